@@ -1,0 +1,8 @@
+file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc")
+foreach(src ${bench_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  oic_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE oic::codec oic::decoder benchmark::benchmark ZLIB::ZLIB)
+  target_compile_definitions(${name} PRIVATE OIC_SHARED_MODELS_DIR="${OIC_SHARED_MODELS_DIR}")
+endforeach()

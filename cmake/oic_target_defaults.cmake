@@ -1,0 +1,42 @@
+# Warnings, sanitizers and include roots shared by every oic target.
+set(OIC_SHARED_MODELS_DIR "${CMAKE_SOURCE_DIR}/../shared/models" CACHE PATH
+    "Folder of the shared real models used by benchmarks and model tests (optional)")
+
+function(oic_target_defaults target)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+                                             $<$<BOOL:${OIC_WERROR}>:-Werror>)
+  endif()
+  if(OIC_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=${OIC_SANITIZE} -fno-omit-frame-pointer
+                                             -fno-sanitize-recover=all)
+    target_link_options(${target} PRIVATE -fsanitize=${OIC_SANITIZE})
+  endif()
+endfunction()
+
+# A library's sources are its *.cc files that are not tests; its tests are the *_test.cc beside them.
+function(oic_sources out_lib out_tests dir)
+  file(GLOB all CONFIGURE_DEPENDS "${dir}/*.cc")
+  file(GLOB tests CONFIGURE_DEPENDS "${dir}/*_test.cc")
+  if(tests)
+    list(REMOVE_ITEM all ${tests})
+  endif()
+  set(${out_lib} ${all} PARENT_SCOPE)
+  set(${out_tests} ${tests} PARENT_SCOPE)
+endfunction()
+
+# One gtest binary per folder, registered with ctest.
+function(oic_add_test_binary name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  oic_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE OIC_SHARED_MODELS_DIR="${OIC_SHARED_MODELS_DIR}"
+                                             OIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()

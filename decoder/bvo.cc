@@ -1,0 +1,242 @@
+#include "decoder/bvo.h"
+
+#include <algorithm>
+#include <bit>
+
+#include "decoder/morton.h"
+
+namespace oic {
+
+int DepthForResolution(uint32_t resolution) {
+  if (resolution <= 1) return 0;
+  return std::bit_width(resolution - 1);  // ceil(log2 R)
+}
+
+Status CheckResolution(uint32_t resolution) {
+  if (resolution < 1 || resolution > kMaxResolution) {
+    return InvalidArgument("octreeResolution ", resolution, " is outside [1, ", kMaxResolution, "]");
+  }
+  return Status::Ok();
+}
+
+void RadixSortKeys(std::vector<uint64_t>& keys, int significant_bits) {
+  constexpr int kDigitBits = 11;  // 2048 buckets: 5 passes for 48 bits, each histogram stays in L1
+  constexpr size_t kBuckets = size_t{1} << kDigitBits;
+  if (keys.size() < 2 || significant_bits <= 0) return;
+  if (keys.size() < 256) {
+    std::sort(keys.begin(), keys.end());
+    return;
+  }
+  std::vector<uint64_t> scratch(keys.size());
+  std::vector<size_t> histogram(kBuckets);
+  for (int shift = 0; shift < significant_bits; shift += kDigitBits) {
+    std::fill(histogram.begin(), histogram.end(), 0);
+    for (uint64_t key : keys) ++histogram[(key >> shift) & (kBuckets - 1)];
+    // A digit every key shares needs no pass.
+    if (std::find(histogram.begin(), histogram.end(), keys.size()) != histogram.end()) continue;
+    size_t sum = 0;
+    for (size_t& h : histogram) {
+      const size_t count = h;
+      h = sum;
+      sum += count;
+    }
+    for (uint64_t key : keys) scratch[histogram[(key >> shift) & (kBuckets - 1)]++] = key;
+    keys.swap(scratch);
+  }
+}
+
+StatusOr<std::vector<uint64_t>> ValidateNodeBytes(uint32_t resolution, std::span<const uint8_t> nodes) {
+  OIC_RETURN_IF_ERROR(CheckResolution(resolution));
+  const int depth = DepthForResolution(resolution);
+  std::vector<uint64_t> counts(depth + 1, 0);
+  if (nodes.empty()) return counts;  // the empty octree
+  if (depth == 0) return Corrupt("a depth-0 octree (R = 1) has no node bytes, but ", nodes.size(), " were given");
+
+  const bool clipped = resolution != (1u << depth);
+  // For a clipped cube, the minimum corner of each node of the current level, in voxels (Morton prefix).
+  std::vector<uint64_t> prefixes, next_prefixes;
+  if (clipped) prefixes.push_back(0);
+
+  counts[0] = 1;
+  size_t offset = 0;
+  for (int level = 0; level < depth; ++level) {
+    const uint64_t count = counts[level];
+    if (count > nodes.size() - offset) {
+      return Corrupt("node bytes end inside level ", level, ": it needs ", count, " bytes, ", nodes.size() - offset,
+                     " are left (byte offset ", offset, ")");
+    }
+    uint64_t children = 0;
+    const int child_shift = depth - level - 1;  // log2 of a child's side in voxels
+    for (uint64_t j = 0; j < count; ++j) {
+      const uint8_t byte = nodes[offset + j];
+      if (byte == 0) return Corrupt("node byte ", offset + j, " (level ", level, ") is zero: a node with no children");
+      children += std::popcount(byte);
+      if (clipped) {
+        for (int c = 0; c < 8; ++c) {
+          if (!(byte & (1u << c))) continue;
+          const uint64_t child = (prefixes[j] << 3) | static_cast<uint64_t>(c);
+          uint32_t x, y, z;
+          MortonDecode(child, x, y, z);
+          const uint64_t limit = resolution;
+          if ((uint64_t{x} << child_shift) >= limit || (uint64_t{y} << child_shift) >= limit ||
+              (uint64_t{z} << child_shift) >= limit) {
+            return Corrupt("node byte ", offset + j, " (level ", level, ") marks child ", c,
+                           " outside the cube of side ", resolution);
+          }
+          next_prefixes.push_back(child);
+        }
+      }
+    }
+    offset += count;
+    counts[level + 1] = children;
+    if (clipped) {
+      prefixes.swap(next_prefixes);
+      next_prefixes.clear();
+    }
+  }
+  if (offset != nodes.size()) {
+    return Corrupt(nodes.size() - offset, " node bytes follow the last level (byte offset ", offset, ")");
+  }
+  return counts;
+}
+
+StatusOr<Bvo> Bvo::FromVoxels(uint32_t resolution, std::span<const Voxel> voxels) {
+  OIC_RETURN_IF_ERROR(CheckResolution(resolution));
+  std::vector<uint64_t> codes(voxels.size());
+  for (size_t i = 0; i < voxels.size(); ++i) {
+    const Voxel& v = voxels[i];
+    if (v.x >= resolution || v.y >= resolution || v.z >= resolution) {
+      return InvalidArgument("voxel ", i, " (", v.x, ", ", v.y, ", ", v.z, ") is outside [0, ", resolution, ")^3");
+    }
+    codes[i] = MortonEncode(v.x, v.y, v.z);
+  }
+  return FromMortonCodes(resolution, std::move(codes));
+}
+
+StatusOr<Bvo> Bvo::FromMortonCodes(uint32_t resolution, std::vector<uint64_t> codes) {
+  OIC_RETURN_IF_ERROR(CheckResolution(resolution));
+  const int depth = DepthForResolution(resolution);
+  for (size_t i = 0; i < codes.size(); ++i) {
+    uint32_t x, y, z;
+    MortonDecode(codes[i], x, y, z);
+    if ((codes[i] >> (3 * kMaxDepth)) != 0 || x >= resolution || y >= resolution || z >= resolution) {
+      return InvalidArgument("Morton code ", i, " is outside the cube of side ", resolution);
+    }
+  }
+  RadixSortKeys(codes, 3 * depth);
+  codes.erase(std::unique(codes.begin(), codes.end()), codes.end());
+
+  Bvo bvo;
+  bvo.resolution_ = resolution;
+  bvo.depth_ = depth;
+  bvo.level_counts_.assign(depth + 1, 0);
+  bvo.level_counts_[depth] = codes.size();
+  if (codes.empty()) return bvo;
+
+  // Level by level from the leaves up: each run of codes sharing a parent prefix makes one parent byte.
+  // Breadth-first order within a level is ascending prefix order, which the sort already gives.
+  std::vector<std::vector<uint8_t>> level_bytes(depth);
+  for (int level = depth - 1; level >= 0; --level) {
+    std::vector<uint8_t>& bytes = level_bytes[level];
+    size_t parents = 0;
+    for (size_t i = 0; i < codes.size();) {
+      const uint64_t parent = codes[i] >> 3;
+      uint8_t byte = 0;
+      for (; i < codes.size() && (codes[i] >> 3) == parent; ++i) byte |= static_cast<uint8_t>(1u << (codes[i] & 7));
+      bytes.push_back(byte);
+      codes[parents++] = parent;  // in place: the write index never passes the read index
+    }
+    codes.resize(parents);
+    bvo.level_counts_[level] = parents;
+  }
+  size_t total = 0;
+  for (const auto& bytes : level_bytes) total += bytes.size();
+  bvo.nodes_.reserve(total);
+  for (const auto& bytes : level_bytes) bvo.nodes_.insert(bvo.nodes_.end(), bytes.begin(), bytes.end());
+  return bvo;
+}
+
+StatusOr<Bvo> Bvo::FromNodeBytes(uint32_t resolution, std::vector<uint8_t> nodes, uint64_t voxel_count) {
+  OIC_ASSIGN_OR_RETURN(std::vector<uint64_t> counts, ValidateNodeBytes(resolution, nodes));
+  const int depth = DepthForResolution(resolution);
+  if (depth == 0) {
+    if (voxel_count > 1) return Corrupt("a depth-0 octree holds at most one voxel, not ", voxel_count);
+    counts[0] = voxel_count;
+  } else if (counts[depth] != voxel_count) {
+    return Corrupt("the node bytes mark ", counts[depth], " voxels, the stream says ", voxel_count);
+  }
+  Bvo bvo;
+  bvo.resolution_ = resolution;
+  bvo.depth_ = depth;
+  bvo.nodes_ = std::move(nodes);
+  bvo.level_counts_ = std::move(counts);
+  return bvo;
+}
+
+std::span<const uint8_t> Bvo::LevelBytes(int level) const {
+  size_t offset = 0;
+  for (int k = 0; k < level; ++k) offset += level_counts_[k];
+  return std::span<const uint8_t>(nodes_).subspan(offset, level_counts_[level]);
+}
+
+std::vector<uint64_t> Bvo::ToMortonCodes() const {
+  std::vector<uint64_t> prefixes;
+  if (empty()) return prefixes;
+  prefixes.reserve(voxel_count());
+  prefixes.push_back(0);
+  std::vector<uint64_t> next;
+  next.reserve(voxel_count());
+  size_t offset = 0;
+  for (int level = 0; level < depth_; ++level) {
+    next.clear();
+    for (uint64_t prefix : prefixes) {
+      const uint8_t byte = nodes_[offset++];
+      for (int c = 0; c < 8; ++c) {
+        if (byte & (1u << c)) next.push_back((prefix << 3) | static_cast<uint64_t>(c));
+      }
+    }
+    prefixes.swap(next);
+  }
+  return prefixes;
+}
+
+std::vector<Voxel> Bvo::ToVoxels() const {
+  const std::vector<uint64_t> codes = ToMortonCodes();
+  std::vector<Voxel> voxels(codes.size());
+  for (size_t i = 0; i < codes.size(); ++i) MortonDecode(codes[i], voxels[i].x, voxels[i].y, voxels[i].z);
+  return voxels;
+}
+
+Bvo Bvo::CutToLevel(int level) const {
+  level = std::clamp(level, 0, depth_);
+  const int dropped = depth_ - level;
+  Bvo cut;
+  cut.resolution_ = static_cast<uint32_t>((uint64_t{resolution_} + (uint64_t{1} << dropped) - 1) >> dropped);
+  cut.depth_ = level;
+  cut.level_counts_.assign(level_counts_.begin(), level_counts_.begin() + level + 1);
+  if (empty()) cut.level_counts_.back() = 0;
+  size_t bytes = 0;
+  for (int k = 0; k < level; ++k) bytes += level_counts_[k];
+  cut.nodes_.assign(nodes_.begin(), nodes_.begin() + static_cast<std::ptrdiff_t>(bytes));
+  cut.mapping_ = mapping_;
+  cut.mapping_.scale = mapping_.scale * static_cast<double>(uint64_t{1} << dropped);
+  return cut;
+}
+
+int FarChildMask(double dx, double dy, double dz) {
+  return (dx > 0 ? 1 : 0) | (dy > 0 ? 2 : 0) | (dz > 0 ? 4 : 0);
+}
+
+std::array<uint8_t, 8> BackToFrontChildOrder(int far_mask) {
+  std::array<uint8_t, 8> order{};
+  for (int i = 0; i < 8; ++i) order[i] = static_cast<uint8_t>(i ^ (far_mask & 7));
+  return order;
+}
+
+std::array<uint8_t, 8> FrontToBackChildOrder(int far_mask) {
+  std::array<uint8_t, 8> order{};
+  for (int i = 0; i < 8; ++i) order[i] = static_cast<uint8_t>((7 - i) ^ (far_mask & 7));
+  return order;
+}
+
+}  // namespace oic
