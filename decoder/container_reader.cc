@@ -1,0 +1,141 @@
+#include <algorithm>
+#include <cmath>
+
+#include <zlib.h>
+
+#include "decoder/bvo.h"
+#include "decoder/byte_reader.h"
+#include "decoder/container.h"
+
+namespace oic {
+namespace {
+
+// Reads fields through ByteReader for VisitHeaderFields.
+struct FieldReader {
+  ByteReader& in;
+  void U8(uint8_t& v) { v = in.U8(); }
+  void U16(uint16_t& v) { v = in.U16(); }
+  void U32(uint32_t& v) { v = in.U32(); }
+  void U64(uint64_t& v) { v = in.U64(); }
+  void F64(double& v) { v = in.F64(); }
+};
+
+Status CheckHeader(const Header& h, const DecodeLimits& limits) {
+  if (h.version_major != kVersionMajor) {
+    return Unsupported("OHDR: format version ", h.version_major, ".", h.version_minor, " (this decoder reads ",
+                       kVersionMajor, ".x)");
+  }
+  OIC_RETURN_IF_ERROR(CheckResolution(h.octree_resolution).WithContext("OHDR: "));
+  for (double o : h.origin) {
+    if (!std::isfinite(o)) return Corrupt("OHDR: cube origin is not finite");
+  }
+  if (!std::isfinite(h.scale) || h.scale <= 0) return Corrupt("OHDR: cube scale ", h.scale, " is not positive");
+  if (h.profile > static_cast<uint8_t>(Profile::kAfx)) return Unsupported("OHDR: unknown coding profile ", int{h.profile});
+  if (h.image_count > limits.max_images) {
+    return LimitExceeded("OHDR: ", h.image_count, " reference images exceed the limit of ", limits.max_images);
+  }
+  if (h.image_count != 0) return Unsupported("OHDR: reference images are not supported by this version yet");
+  return Status::Ok();
+}
+
+}  // namespace
+
+std::string ChunkTypeName(uint32_t type) {
+  std::string name;
+  for (int i = 0; i < 4; ++i) {
+    const char c = static_cast<char>((type >> (8 * i)) & 0xFF);
+    name += (c >= 0x20 && c < 0x7F) ? c : '?';
+  }
+  return name;
+}
+
+const char* ProfileName(Profile profile) {
+  switch (profile) {
+    case Profile::kRaw: return "raw";
+    case Profile::kAfx: return "afx";
+  }
+  return "unknown";
+}
+
+StatusOr<Profile> ParseProfileName(const std::string& name) {
+  if (name == "raw") return Profile::kRaw;
+  if (name == "afx") return Profile::kAfx;
+  return InvalidArgument("unknown profile '", name, "' (expected raw or afx)");
+}
+
+uint32_t Crc32(std::span<const uint8_t> a, std::span<const uint8_t> b) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  // zlib takes uInt lengths; feed in pieces so a span over 4 GiB cannot wrap.
+  for (std::span<const uint8_t> part : {a, b}) {
+    while (!part.empty()) {
+      const size_t n = std::min<size_t>(part.size(), 1u << 30);
+      crc = crc32(crc, part.data(), static_cast<uInt>(n));
+      part = part.subspan(n);
+    }
+  }
+  return static_cast<uint32_t>(crc);
+}
+
+const ChunkView* Container::Find(uint32_t type) const {
+  for (const ChunkView& c : chunks) {
+    if (c.type == type) return &c;
+  }
+  return nullptr;
+}
+
+StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLimits& limits) {
+  if (file.size() < kMagic.size()) return Truncated("file is ", file.size(), " bytes, shorter than the magic");
+  if (!std::equal(kMagic.begin(), kMagic.end(), file.begin())) return Corrupt("not an .oic file (bad magic)");
+
+  Container container;
+  ByteReader in(file);
+  in.Bytes(kMagic.size());
+  bool saw_bvo = false, saw_end = false;
+  while (in.remaining() > 0 && !saw_end) {
+    const uint64_t offset = in.position();
+    if (in.remaining() < kChunkOverhead) {
+      return Truncated("chunk at byte offset ", offset, ": ", in.remaining(), " bytes left, framing needs 12");
+    }
+    const uint32_t length = in.U32();
+    const std::span<const uint8_t> type_bytes = file.subspan(in.position(), 4);
+    const uint32_t type = in.U32();
+    const std::string name = ChunkTypeName(type);
+    if (uint64_t{length} + 4 > in.remaining()) {
+      return Truncated("chunk '", name, "' at byte offset ", offset, " declares ", length, " payload bytes, ",
+                       in.remaining() >= 4 ? in.remaining() - 4 : 0, " are left");
+    }
+    const std::span<const uint8_t> payload = in.Bytes(length);
+    const uint32_t crc = in.U32();
+    if (Crc32(type_bytes, payload) != crc) {
+      return Corrupt("chunk '", name, "' at byte offset ", offset, ": CRC-32 mismatch");
+    }
+    const bool first = container.chunks.empty();
+    if (first != (type == kChunkHeader)) {
+      return Corrupt("chunk '", name, "' at byte offset ", offset,
+                     first ? ": the first chunk must be OHDR" : ": OHDR appears twice");
+    }
+    if (type == kChunkHeader) {
+      ByteReader fields(payload, offset + 8);
+      FieldReader reader{fields};
+      VisitHeaderFields(reader, container.header);
+      // Minor versions may append fields, so only a short header is an error here.
+      OIC_RETURN_IF_ERROR(fields.Close("OHDR", container.header.version_minor <= kVersionMinor));
+      OIC_RETURN_IF_ERROR(CheckHeader(container.header, limits));
+    } else if (type == kChunkBvo) {
+      if (saw_bvo) return Corrupt("chunk 'BVO ' at byte offset ", offset, " appears twice");
+      saw_bvo = true;
+    } else if (type == kChunkEnd) {
+      if (length != 0) return Corrupt("chunk 'OEND' at byte offset ", offset, " is not empty");
+      saw_end = true;
+    }
+    container.chunks.push_back(ChunkView{type, offset, payload});
+  }
+  if (!saw_end) return Truncated("file ends at byte ", file.size(), " without the OEND chunk");
+  if (in.remaining() != 0) {
+    return Corrupt(in.remaining(), " bytes follow the OEND chunk at byte offset ", in.position());
+  }
+  if (!saw_bvo) return Corrupt("the file has no 'BVO ' chunk");
+  return container;
+}
+
+}  // namespace oic

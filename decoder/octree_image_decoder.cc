@@ -1,0 +1,87 @@
+#include "decoder/octree_image_decoder.h"
+
+#if __has_include("decoder/afx_bvo_decoder.h")  // TEMP until the afx decoder lands
+#include "decoder/afx_bvo_decoder.h"
+#define OIC_HAVE_AFX 1
+#endif
+#include "decoder/byte_reader.h"
+
+namespace oic {
+namespace {
+
+struct FieldReader {
+  ByteReader& in;
+  void U64(uint64_t& v) { v = in.U64(); }
+};
+
+constexpr uint64_t kBvoChunkHeaderSize = 16;
+
+}  // namespace
+
+StatusOr<BvoChunkHeader> ReadBvoChunkHeader(std::span<const uint8_t> payload, uint64_t payload_offset) {
+  ByteReader in(payload.first(std::min<size_t>(payload.size(), kBvoChunkHeaderSize)), payload_offset);
+  BvoChunkHeader h;
+  FieldReader reader{in};
+  VisitBvoChunkFields(reader, h);
+  OIC_RETURN_IF_ERROR(in.Close("BVO chunk header", true));
+  return h;
+}
+
+StatusOr<Bvo> DecodeBvoChunk(std::span<const uint8_t> payload, const Header& header, const DecodeLimits& limits,
+                             uint64_t payload_offset) {
+  OIC_ASSIGN_OR_RETURN(const BvoChunkHeader h, ReadBvoChunkHeader(payload, payload_offset));
+  if (h.node_count > limits.max_nodes) {
+    return LimitExceeded("BVO chunk: ", h.node_count, " nodes exceed the limit of ", limits.max_nodes);
+  }
+  if (h.voxel_count > limits.max_voxels) {
+    return LimitExceeded("BVO chunk: ", h.voxel_count, " voxels exceed the limit of ", limits.max_voxels);
+  }
+  // Node bytes plus the Morton codes a consumer expands them to: the bulk of what a decode holds.
+  if (h.node_count + 8 * h.voxel_count > limits.max_memory_bytes) {
+    return LimitExceeded("BVO chunk: ", h.node_count, " nodes and ", h.voxel_count,
+                         " voxels exceed the memory limit of ", limits.max_memory_bytes, " bytes");
+  }
+  // Every node has at least one child, so a level never has more nodes than the next: voxels >= nodes / depth.
+  const int depth = DepthForResolution(header.octree_resolution);
+  if (h.node_count > h.voxel_count * static_cast<uint64_t>(depth)) {
+    return Corrupt("BVO chunk: ", h.node_count, " nodes cannot hold only ", h.voxel_count, " voxels at depth ",
+                   depth);
+  }
+  const std::span<const uint8_t> data = payload.subspan(kBvoChunkHeaderSize);
+  const uint64_t data_offset = payload_offset + kBvoChunkHeaderSize;
+  std::vector<uint8_t> nodes;
+  switch (static_cast<Profile>(header.profile)) {
+    case Profile::kRaw:
+      if (data.size() != h.node_count) {
+        return Corrupt("BVO chunk (raw) at byte offset ", data_offset, ": ", data.size(), " node bytes, header says ",
+                       h.node_count);
+      }
+      nodes.assign(data.begin(), data.end());
+      break;
+    case Profile::kAfx: {
+#ifndef OIC_HAVE_AFX
+      return Unsupported("afx");
+#else
+      auto decoded = DecodeAfxBvo(data, depth, h.node_count, limits);
+      if (!decoded.ok()) return decoded.status().WithContext(StrCat("BVO chunk (afx) at byte offset ", data_offset, ": "));
+      nodes = std::move(decoded).value();
+      break;
+#endif
+    }
+  }
+  auto bvo = Bvo::FromNodeBytes(header.octree_resolution, std::move(nodes), h.voxel_count);
+  if (!bvo.ok()) return bvo.status().WithContext("BVO chunk: ");
+  bvo->set_mapping(CubeMapping{header.origin, header.scale});
+  return bvo;
+}
+
+StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const DecodeLimits& limits) {
+  OIC_ASSIGN_OR_RETURN(const Container container, ParseContainer(file, limits));
+  OctreeImage image;
+  image.profile = static_cast<Profile>(container.header.profile);
+  const ChunkView* bvo_chunk = container.Find(kChunkBvo);
+  OIC_ASSIGN_OR_RETURN(image.bvo, DecodeBvoChunk(bvo_chunk->payload, container.header, limits, bvo_chunk->offset + 8));
+  return image;
+}
+
+}  // namespace oic
