@@ -4,6 +4,7 @@ add_library(oic::decoder ALIAS oic_decoder)
 oic_target_defaults(oic_decoder)
 target_include_directories(oic_decoder PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(oic_decoder PRIVATE ZLIB::ZLIB)
+target_compile_definitions(oic_decoder PRIVATE OIC_VERSION="${PROJECT_VERSION}")
 set_target_properties(oic_decoder PROPERTIES OUTPUT_NAME oicdecoder)
 
 if(OIC_BUILD_TESTS)

@@ -1,1 +1,130 @@
-int main() { return 1; }
+// oicdec: an OctreeImage bitstream (.oic) -> voxel centres in model coordinates (PLY), or a report (--info).
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "codec/ply_writer.h"
+#include "decoder/container.h"
+#include "decoder/octree_image_decoder.h"
+#include "tools/tool_support.h"
+
+namespace {
+
+constexpr const char* kTool = "oicdec";
+
+struct Options {
+  std::string input;
+  std::string output;
+  bool info = false;
+  int level = -1;
+  bool ascii = false;
+  bool double_precision = false;
+  bool quiet = false;
+};
+
+void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic::Container& container,
+               const oic::OctreeImage& image) {
+  using namespace oic;
+  const Header& h = container.header;
+  const Bvo& bvo = image.bvo;
+  std::printf("file: %s (%s bytes)\n", name.c_str(), WithThousands(file.size()).c_str());
+  std::printf("format: oic %u.%u\n", h.version_major, h.version_minor);
+  std::printf("profile: %s\n", ProfileName(image.profile));
+  std::printf("octreeResolution: %u (depth %d)\n", h.octree_resolution, bvo.depth());
+  std::printf("cube: origin (%.9g, %.9g, %.9g), scale %.9g model units per voxel\n", h.origin[0], h.origin[1],
+              h.origin[2], h.scale);
+  std::printf("images: %u\n", h.image_count);
+  std::printf("chunks:\n");
+  for (const ChunkView& chunk : container.chunks) {
+    std::printf("  %s  at byte %s, %s payload bytes", ChunkTypeName(chunk.type).c_str(),
+                WithThousands(chunk.offset).c_str(), WithThousands(chunk.payload.size()).c_str());
+    if (chunk.type == kChunkBvo && bvo.voxel_count() > 0) {
+      const double stream_bits = 8.0 * static_cast<double>(chunk.payload.size() - 16);
+      std::printf(" (node data %s bytes, %.4f bits per occupied voxel)",
+                  WithThousands(chunk.payload.size() - 16).c_str(), stream_bits / bvo.voxel_count());
+    }
+    std::printf("\n");
+  }
+  std::printf("nodes per level:\n");
+  for (int level = 0; level < bvo.depth(); ++level) {
+    std::printf("  %2d: %s\n", level, WithThousands(bvo.LevelNodeCount(level)).c_str());
+  }
+  std::printf("nodes: %s\n", WithThousands(bvo.node_count()).c_str());
+  std::printf("voxels: %s\n", WithThousands(bvo.voxel_count()).c_str());
+  if (bvo.voxel_count() > 0) {
+    std::printf("bpov: %.4f (whole file), %.4f (raw node bytes)\n",
+                8.0 * static_cast<double>(file.size()) / bvo.voxel_count(),
+                8.0 * static_cast<double>(bvo.node_count()) / bvo.voxel_count());
+  }
+}
+
+int Run(const Options& options) {
+  using namespace oic;
+  if (!options.info && options.output.empty()) {
+    return ReportError(kTool, InvalidArgument("give -o OUTPUT.ply or --info (see --help)"));
+  }
+  ProgressBar progress(3, options.quiet || options.info);
+  progress.Stage("reading");
+  auto file = ReadInput(options.input);
+  if (!file.ok()) return ReportError(kTool, file.status());
+  progress.Stage("decoding");
+  auto image = DecodeOctreeImage(*file);
+  if (!image.ok()) return ReportError(kTool, image.status().WithContext(StrCat("'", options.input, "': ")));
+  if (options.info) {
+    progress.Done();
+    auto container = ParseContainer(*file, DecodeLimits{});
+    PrintInfo(options.input, *file, *container, *image);
+    return 0;
+  }
+
+  Bvo bvo = std::move(image->bvo);
+  if (options.level >= 0) {
+    if (options.level > bvo.depth()) {
+      return ReportError(kTool, InvalidArgument("--level ", options.level, " is deeper than the octree (depth ",
+                                                bvo.depth(), ")"));
+    }
+    bvo = bvo.CutToLevel(options.level);
+  }
+  progress.Stage("writing");
+  const std::vector<Voxel> voxels = bvo.ToVoxels();
+  std::vector<std::array<double, 3>> centres(voxels.size());
+  for (size_t i = 0; i < voxels.size(); ++i) centres[i] = bvo.mapping().VoxelCentre(voxels[i]);
+  PlyWriteOptions ply;
+  ply.ascii = options.ascii;
+  ply.coords = options.double_precision ? PlyCoordType::kDouble : PlyCoordType::kFloat;
+  ply.comment = "voxel centres decoded by oicdec " OIC_VERSION;
+  const Status written = WriteOutputAtomically(options.output, WritePly(centres, {}, ply));
+  progress.Done();
+  if (!written.ok()) return ReportError(kTool, written);
+  if (!options.quiet) {
+    std::fprintf(stderr, "%s: %s voxels at R=%u -> %s\n", kTool, WithThousands(voxels.size()).c_str(),
+                 bvo.resolution(), options.output == "-" ? "standard output" : options.output.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  CLI::App app{"Decodes an MPEG-4 AFX OctreeImage bitstream (.oic): writes the voxel centres in model coordinates "
+               "as PLY, or reports what the stream holds.",
+               kTool};
+  app.add_option("input", options.input, "Input .oic file; '-' reads standard input")->required();
+  app.add_option("-o,--output", options.output, "Output PLY of voxel centres; '-' writes standard output");
+  app.add_flag("--info", options.info, "Print the header, each chunk with its size, nodes per level and voxels");
+  app.add_option("--level", options.level, "Decode the level-of-detail cut at this octree level")
+      ->check(CLI::Range(0, 16));
+  app.add_flag("--ascii", options.ascii, "Write ASCII PLY (default: binary little endian)");
+  app.add_flag("--double", options.double_precision, "Write double-precision coordinates (default: float)");
+  app.add_flag("-q,--quiet", options.quiet, "No summary line and no progress bar");
+  app.set_version_flag("--version", std::string(kTool) + " " OIC_VERSION);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "%s: error: %s (see --help)\n", kTool, e.what());
+    return 2;
+  }
+  return Run(options);
+}

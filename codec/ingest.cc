@@ -1,0 +1,125 @@
+#include "codec/ingest.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+
+#include "codec/mesh.h"
+#include "codec/mesh_import.h"
+#include "codec/ply_reader.h"
+#include "codec/procedural.h"
+#include "codec/voxelizer.h"
+
+namespace oic {
+namespace {
+
+StatusOr<std::vector<uint8_t>> ReadWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return IoError("cannot open '", path, "'");
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) return IoError("cannot read '", path, "'");
+  return bytes;
+}
+
+CubeMapping MappingFor(const std::array<std::array<double, 3>, 2>& bounds, const IngestOptions& options) {
+  return options.placement == Placement::kIntegerGrid ? CubeMapping::IntegerGrid()
+                                                      : FitCubeMapping(bounds, options.resolution);
+}
+
+StatusOr<VoxelSet> FromPointCloud(const PointCloud& cloud, const IngestOptions& options, IngestReport* report) {
+  if (report) *report = {"point cloud", cloud.positions.size()};
+  return QuantizePointCloud(cloud, options.resolution, MappingFor(Bounds(cloud), options), options.placement);
+}
+
+StatusOr<VoxelSet> FromMesh(const Mesh& mesh, const IngestOptions& options, const char* kind, IngestReport* report) {
+  if (report) *report = {kind, mesh.triangles.size()};
+  return VoxelizeMesh(mesh, options.resolution, MappingFor(Bounds(mesh), options));
+}
+
+}  // namespace
+
+StatusOr<InputFormat> ParseInputFormat(const std::string& name) {
+  if (name == "auto") return InputFormat::kAuto;
+  if (name == "ply") return InputFormat::kPly;
+  if (name == "obj") return InputFormat::kObj;
+  if (name == "gltf") return InputFormat::kGltf;
+  if (name == "glb") return InputFormat::kGlb;
+  return InvalidArgument("unknown input format '", name, "' (expected auto, ply, obj, gltf or glb)");
+}
+
+const char* InputFormatName(InputFormat format) {
+  switch (format) {
+    case InputFormat::kAuto: return "auto";
+    case InputFormat::kPly: return "ply";
+    case InputFormat::kObj: return "obj";
+    case InputFormat::kGltf: return "gltf";
+    case InputFormat::kGlb: return "glb";
+  }
+  return "auto";
+}
+
+InputFormat FormatFromPath(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".ply") return InputFormat::kPly;
+  if (ext == ".obj") return InputFormat::kObj;
+  if (ext == ".gltf") return InputFormat::kGltf;
+  if (ext == ".glb") return InputFormat::kGlb;
+  return InputFormat::kAuto;
+}
+
+InputFormat SniffFormat(std::span<const uint8_t> bytes) {
+  auto starts_with = [&](std::string_view s) {
+    return bytes.size() >= s.size() && std::equal(s.begin(), s.end(), bytes.begin());
+  };
+  if (starts_with("ply\n") || starts_with("ply\r\n")) return InputFormat::kPly;
+  if (starts_with("glTF")) return InputFormat::kGlb;
+  for (uint8_t c : bytes) {
+    if (std::isspace(c)) continue;
+    return c == '{' ? InputFormat::kGltf : InputFormat::kObj;
+  }
+  return InputFormat::kObj;
+}
+
+StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& options, IngestReport* report) {
+  InputFormat format = options.format != InputFormat::kAuto ? options.format : FormatFromPath(path);
+  if (format == InputFormat::kAuto || format == InputFormat::kPly) {
+    OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadWholeFile(path));
+    if (format == InputFormat::kAuto) format = SniffFormat(bytes);
+    if (format == InputFormat::kPly) {
+      auto header = ParsePlyHeader(bytes);
+      if (!header.ok()) return header.status().WithContext(StrCat("'", path, "': "));
+      if (!header->HasFaces()) {
+        auto cloud = ReadPlyPointCloud(bytes);
+        if (!cloud.ok()) return cloud.status().WithContext(StrCat("'", path, "': "));
+        return FromPointCloud(*cloud, options, report);
+      }
+    }
+  }
+  // Meshes go through assimp by path, so side files (.mtl, textures, .bin buffers) resolve.
+  auto mesh = ImportMeshFile(path);
+  if (!mesh.ok()) return mesh.status().WithContext(StrCat("'", path, "': "));
+  return FromMesh(*mesh, options, "mesh", report);
+}
+
+StatusOr<VoxelSet> IngestBytes(std::span<const uint8_t> bytes, const IngestOptions& options, IngestReport* report) {
+  const InputFormat format = options.format != InputFormat::kAuto ? options.format : SniffFormat(bytes);
+  if (format == InputFormat::kPly) {
+    OIC_ASSIGN_OR_RETURN(const PlyHeader header, ParsePlyHeader(bytes));
+    if (!header.HasFaces()) {
+      OIC_ASSIGN_OR_RETURN(const PointCloud cloud, ReadPlyPointCloud(bytes));
+      return FromPointCloud(cloud, options, report);
+    }
+  }
+  OIC_ASSIGN_OR_RETURN(const Mesh mesh, ImportMeshFromMemory(bytes, InputFormatName(format)));
+  return FromMesh(mesh, options, "mesh", report);
+}
+
+StatusOr<VoxelSet> IngestProceduralModel(const std::string& name, const IngestOptions& options,
+                                         IngestReport* report) {
+  OIC_ASSIGN_OR_RETURN(const Mesh mesh, MakeProceduralModel(name));
+  return FromMesh(mesh, options, "procedural mesh", report);
+}
+
+}  // namespace oic

@@ -1,0 +1,45 @@
+// Real assets -> voxel set: the encoder's first stage. Point clouds (PLY without faces) are quantized;
+// meshes (OBJ, PLY with faces, glTF/GLB through assimp) are surface-voxelized; procedural models are built in.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+
+#include "codec/point_quantizer.h"
+#include "codec/voxel_set.h"
+#include "decoder/status.h"
+
+namespace oic {
+
+enum class InputFormat { kAuto, kPly, kObj, kGltf, kGlb };
+StatusOr<InputFormat> ParseInputFormat(const std::string& name);
+const char* InputFormatName(InputFormat format);
+
+// From the file name's extension; kAuto when it says nothing.
+InputFormat FormatFromPath(const std::string& path);
+// From the first bytes: "ply" line, "glTF" magic, a JSON object, else OBJ text.
+InputFormat SniffFormat(std::span<const uint8_t> bytes);
+
+struct IngestOptions {
+  uint32_t resolution = 1024;
+  Placement placement = Placement::kFit;
+  InputFormat format = InputFormat::kAuto;
+};
+
+struct IngestReport {
+  std::string kind;         // "point cloud", "mesh" or "procedural mesh"
+  uint64_t input_elements = 0;  // points, or triangles
+};
+
+// A file on disk (mesh side files such as .mtl and textures are found next to it).
+StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& options, IngestReport* report = nullptr);
+// Bytes already in memory (standard input); the format comes from options or is sniffed.
+StatusOr<VoxelSet> IngestBytes(std::span<const uint8_t> bytes, const IngestOptions& options,
+                               IngestReport* report = nullptr);
+// One of ProceduralModelNames().
+StatusOr<VoxelSet> IngestProceduralModel(const std::string& name, const IngestOptions& options,
+                                         IngestReport* report = nullptr);
+
+}  // namespace oic

@@ -1,0 +1,239 @@
+// The container and the raw BVO chunk: round trips, and every malformed file rejected with its reason.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "codec/byte_writer.h"
+#include "codec/container_writer.h"
+#include "codec/octree_image_encoder.h"
+#include "decoder/container.h"
+#include "decoder/octree_image_decoder.h"
+
+namespace oic {
+namespace {
+
+Bvo SampleBvo(uint32_t resolution = 100, size_t count = 500, uint32_t seed = 1) {
+  std::mt19937 rng(seed);
+  std::vector<Voxel> voxels(count);
+  for (Voxel& v : voxels) v = {rng() % resolution, rng() % resolution, rng() % resolution};
+  Bvo bvo = Bvo::FromVoxels(resolution, voxels).value();
+  bvo.set_mapping(CubeMapping{{-1.5, 2.25, 1e6}, 0.03125});
+  return bvo;
+}
+
+std::vector<uint8_t> Encode(const Bvo& bvo, Profile profile = Profile::kRaw) {
+  return EncodeOctreeImage(bvo, EncodeOptions{profile}).value();
+}
+
+void ExpectError(std::span<const uint8_t> file, StatusCode code, const std::string& fragment,
+                 const DecodeLimits& limits = {}) {
+  auto image = DecodeOctreeImage(file, limits);
+  ASSERT_FALSE(image.ok()) << "expected: " << fragment;
+  EXPECT_EQ(image.status().code(), code) << image.status().ToString();
+  EXPECT_NE(image.status().message().find(fragment), std::string::npos) << image.status().ToString();
+}
+
+Header HeaderFor(const Bvo& bvo, Profile profile = Profile::kRaw) {
+  Header h;
+  h.octree_resolution = bvo.resolution();
+  h.origin = bvo.mapping().origin;
+  h.scale = bvo.mapping().scale;
+  h.profile = static_cast<uint8_t>(profile);
+  return h;
+}
+
+std::vector<uint8_t> BvoPayload(uint64_t nodes, uint64_t voxels, std::span<const uint8_t> data) {
+  ByteWriter out;
+  out.U64(nodes);
+  out.U64(voxels);
+  out.Bytes(data);
+  return out.Take();
+}
+
+TEST(Container, RawRoundTripKeepsOctreeAndMapping) {
+  for (uint32_t r : {1u, 2u, 100u, 1024u}) {
+    const Bvo bvo = SampleBvo(r, r == 1 ? 1 : 700, r);
+    const std::vector<uint8_t> file = Encode(bvo);
+    auto image = DecodeOctreeImage(file);
+    ASSERT_TRUE(image.ok()) << image.status().ToString();
+    EXPECT_EQ(image->profile, Profile::kRaw);
+    EXPECT_EQ(image->bvo, bvo);
+    EXPECT_EQ(image->bvo.mapping(), bvo.mapping());
+  }
+}
+
+TEST(Container, LayoutIsMagicHeaderBvoEnd) {
+  const Bvo bvo = SampleBvo();
+  const std::vector<uint8_t> file = Encode(bvo);
+  ASSERT_GE(file.size(), 8u);
+  EXPECT_TRUE(std::equal(kMagic.begin(), kMagic.end(), file.begin()));
+  auto container = ParseContainer(file, {});
+  ASSERT_TRUE(container.ok());
+  ASSERT_EQ(container->chunks.size(), 3u);
+  EXPECT_EQ(container->chunks[0].type, kChunkHeader);
+  EXPECT_EQ(container->chunks[0].offset, 8u);
+  EXPECT_EQ(container->chunks[0].payload.size(), 48u);  // docs/bitstream.md: the OHDR field table
+  EXPECT_EQ(container->chunks[1].type, kChunkBvo);
+  EXPECT_EQ(container->chunks[1].payload.size(), 16 + bvo.node_count());
+  EXPECT_EQ(container->chunks[2].type, kChunkEnd);
+  EXPECT_EQ(file.size(), 8 + 3 * kChunkOverhead + 48 + 16 + bvo.node_count());
+  // The raw node bytes sit verbatim after the BVO chunk's 16-byte fixed part.
+  EXPECT_TRUE(std::equal(bvo.nodes().begin(), bvo.nodes().end(), container->chunks[1].payload.begin() + 16));
+}
+
+TEST(Container, EveryPrefixFailsAndTrailingBytesFail) {
+  const std::vector<uint8_t> file = Encode(SampleBvo(64, 200));
+  for (size_t n = 0; n < file.size(); ++n) {
+    std::vector<uint8_t> prefix(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(n));  // exact-size copy
+    auto image = DecodeOctreeImage(prefix);
+    ASSERT_FALSE(image.ok()) << "prefix of " << n << " bytes decoded";
+  }
+  std::vector<uint8_t> longer = file;
+  longer.push_back(0);
+  ExpectError(longer, StatusCode::kCorrupt, "follow the OEND chunk");
+}
+
+TEST(Container, FlippedBytesNeverPass) {
+  const std::vector<uint8_t> file = Encode(SampleBvo(64, 200));
+  for (size_t i = 0; i < file.size(); ++i) {
+    std::vector<uint8_t> bad = file;
+    bad[i] ^= 0x10;
+    EXPECT_FALSE(DecodeOctreeImage(bad).ok()) << "flip at byte " << i;  // the CRC catches what framing doesn't
+  }
+}
+
+TEST(Container, RejectsBadFraming) {
+  const Bvo bvo = SampleBvo();
+  std::vector<uint8_t> file = Encode(bvo);
+  std::vector<uint8_t> bad_magic = file;
+  bad_magic[1] = 'X';
+  ExpectError(bad_magic, StatusCode::kCorrupt, "bad magic");
+  ExpectError(std::vector<uint8_t>(file.begin(), file.begin() + 5), StatusCode::kTruncated, "shorter than the magic");
+
+  std::vector<uint8_t> crc = file;
+  crc[8 + 8 + 4] ^= 1;  // inside the OHDR payload
+  ExpectError(crc, StatusCode::kCorrupt, "'OHDR' at byte offset 8: CRC-32 mismatch");
+
+  {  // OHDR not first: the same chunks, BVO moved in front
+    const Container c = ParseContainer(file, {}).value();
+    auto bytes_of = [&](const ChunkView& v) {
+      const auto begin = file.begin() + static_cast<std::ptrdiff_t>(v.offset);
+      return std::vector<uint8_t>(begin, begin + static_cast<std::ptrdiff_t>(kChunkOverhead + v.payload.size()));
+    };
+    std::vector<uint8_t> f(kMagic.begin(), kMagic.end());
+    for (int i : {1, 0, 2}) {
+      const std::vector<uint8_t> chunk = bytes_of(c.chunks[i]);
+      f.insert(f.end(), chunk.begin(), chunk.end());
+    }
+    ExpectError(f, StatusCode::kCorrupt, "the first chunk must be OHDR");
+  }
+  {  // BVO chunk missing, then twice
+    ContainerWriter none(HeaderFor(bvo));
+    ExpectError(none.Finish(), StatusCode::kCorrupt, "no 'BVO ' chunk");
+    ContainerWriter twice(HeaderFor(bvo));
+    const std::vector<uint8_t> payload = BvoPayload(bvo.node_count(), bvo.voxel_count(), bvo.nodes());
+    twice.AddChunk(kChunkBvo, payload);
+    twice.AddChunk(kChunkBvo, payload);
+    ExpectError(twice.Finish(), StatusCode::kCorrupt, "appears twice");
+  }
+  {  // no OEND: cut right after the BVO chunk
+    const size_t end_chunk = file.size() - kChunkOverhead;
+    ExpectError(std::vector<uint8_t>(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(end_chunk)),
+                StatusCode::kTruncated, "without the OEND chunk");
+  }
+  {  // a chunk's length running past the end of the file
+    std::vector<uint8_t> f = file;
+    const size_t bvo_at = 8 + kChunkOverhead + 48;
+    f[bvo_at + 3] = 0x7F;
+    ExpectError(f, StatusCode::kTruncated, "declares");
+  }
+}
+
+TEST(Container, UnknownChunksAreSkipped) {
+  const Bvo bvo = SampleBvo();
+  ContainerWriter w(HeaderFor(bvo));
+  const std::vector<uint8_t> extra = {1, 2, 3, 4, 5};
+  w.AddChunk(ChunkType("XTRA"), extra);
+  w.AddChunk(kChunkBvo, BvoPayload(bvo.node_count(), bvo.voxel_count(), bvo.nodes()));
+  w.AddChunk(ChunkType("meta"), {});
+  auto image = DecodeOctreeImage(w.Finish());
+  ASSERT_TRUE(image.ok()) << image.status().ToString();
+  EXPECT_EQ(image->bvo, bvo);
+}
+
+TEST(Container, RejectsBadHeaderFields) {
+  const Bvo bvo = SampleBvo();
+  auto with_header = [&](const Header& h) {
+    ContainerWriter w(h);
+    w.AddChunk(kChunkBvo, BvoPayload(bvo.node_count(), bvo.voxel_count(), bvo.nodes()));
+    return w.Finish();
+  };
+  Header h = HeaderFor(bvo);
+  h.version_major = 2;
+  ExpectError(with_header(h), StatusCode::kUnsupported, "format version 2.0");
+  h = HeaderFor(bvo);
+  h.octree_resolution = 0;
+  ExpectError(with_header(h), StatusCode::kInvalidArgument, "octreeResolution 0");
+  h = HeaderFor(bvo);
+  h.octree_resolution = 70000;
+  ExpectError(with_header(h), StatusCode::kInvalidArgument, "octreeResolution 70000");
+  h = HeaderFor(bvo);
+  h.scale = 0;
+  ExpectError(with_header(h), StatusCode::kCorrupt, "scale");
+  h = HeaderFor(bvo);
+  h.origin[1] = std::numeric_limits<double>::quiet_NaN();
+  ExpectError(with_header(h), StatusCode::kCorrupt, "origin");
+  h = HeaderFor(bvo);
+  h.profile = 9;
+  ExpectError(with_header(h), StatusCode::kUnsupported, "unknown coding profile 9");
+  h = HeaderFor(bvo);
+  h.image_count = 100000;
+  ExpectError(with_header(h), StatusCode::kLimitExceeded, "reference images");
+  {  // a short OHDR
+    std::vector<uint8_t> header = SerializeHeader(HeaderFor(bvo));
+    header.resize(20);
+    std::vector<uint8_t> f(kMagic.begin(), kMagic.end());
+    ByteWriter out;
+    out.U32(static_cast<uint32_t>(header.size()));
+    out.U32(kChunkHeader);
+    out.Bytes(header);
+    std::vector<uint8_t> framed = out.Take();
+    out.U32(Crc32(std::span<const uint8_t>(framed).subspan(4)));
+    f.insert(f.end(), framed.begin(), framed.end());
+    const std::vector<uint8_t> crc = out.Take();
+    f.insert(f.end(), crc.begin(), crc.end());
+    ExpectError(f, StatusCode::kTruncated, "OHDR ends early");
+  }
+}
+
+TEST(Container, RejectsInconsistentBvoChunks) {
+  const Bvo bvo = SampleBvo(64, 300);
+  auto with_payload = [&](const std::vector<uint8_t>& payload) {
+    ContainerWriter w(HeaderFor(bvo));
+    w.AddChunk(kChunkBvo, payload);
+    return w.Finish();
+  };
+  const std::vector<uint8_t> nodes(bvo.nodes().begin(), bvo.nodes().end());
+  ExpectError(with_payload(BvoPayload(bvo.node_count() + 1, bvo.voxel_count(), nodes)), StatusCode::kCorrupt,
+              "node bytes, header says");
+  ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count() + 1, nodes)), StatusCode::kCorrupt,
+              "the stream says");
+  std::vector<uint8_t> zero = nodes;
+  zero[3] = 0;
+  ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count(), zero)), StatusCode::kCorrupt,
+              "node byte 3 (level 1) is zero");
+  ExpectError(with_payload({1, 2, 3}), StatusCode::kTruncated, "BVO chunk header ends early");
+  DecodeLimits tight;
+  tight.max_nodes = bvo.node_count() - 1;
+  ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count(), nodes)), StatusCode::kLimitExceeded,
+              "exceed the limit", tight);
+  tight = {};
+  tight.max_voxels = 10;
+  ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count(), nodes)), StatusCode::kLimitExceeded,
+              "voxels exceed the limit", tight);
+  // A node count no octree of that many voxels can have is refused before anything is allocated.
+  ExpectError(with_payload(BvoPayload(uint64_t{1} << 27, 2, {})), StatusCode::kCorrupt, "cannot hold only 2 voxels");
+}
+
+}  // namespace
+}  // namespace oic

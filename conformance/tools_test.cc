@@ -1,0 +1,262 @@
+// oicenc and oicdec end to end, as a user runs them: exit codes, one-line errors, no partial outputs,
+// '-' for standard streams, and the voxel sets they recover.
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <set>
+
+#include "codec/ingest.h"
+#include "codec/ply_reader.h"
+#include "codec/ply_writer.h"
+#include "decoder/morton.h"
+#include "decoder/octree_image_decoder.h"
+
+namespace oic {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+class ToolsTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("oic_tools_" + std::to_string(::getpid()) + "_" +
+            testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+
+  RunResult Run(const std::string& command) const {
+    const std::string out = Path("stdout.txt"), err = Path("stderr.txt");
+    const int status = std::system((command + " > '" + out + "' 2> '" + err + "'").c_str());
+    RunResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = ReadText(out);
+    r.err = ReadText(err);
+    return r;
+  }
+
+  static std::string ReadText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  void WriteFile(const std::string& path, const std::vector<uint8_t>& bytes) const {
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
+                                                static_cast<std::streamsize>(bytes.size()));
+  }
+  std::vector<uint8_t> ReadBytes(const std::string& path) const {
+    const std::string text = ReadText(path);
+    return std::vector<uint8_t>(text.begin(), text.end());
+  }
+  // Nothing but the named files may remain in the folder (no temp files, no partial outputs).
+  void ExpectOnlyFiles(std::set<std::string> names) const {
+    names.insert("stdout.txt");
+    names.insert("stderr.txt");
+    std::set<std::string> present;
+    for (const auto& entry : fs::directory_iterator(dir_)) present.insert(entry.path().filename().string());
+    EXPECT_EQ(present, names);
+  }
+  void ExpectOneLineError(const RunResult& r, const std::string& fragment) const {
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+
+  fs::path dir_;
+  const std::string enc_ = OIC_OICENC, dec_ = OIC_OICDEC;
+};
+
+std::vector<std::array<double, 3>> RandomPoints(size_t count, double lo, double hi, bool integers, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(lo, hi);
+  std::vector<std::array<double, 3>> points(count);
+  for (auto& p : points) {
+    for (double& c : p) c = integers ? std::floor(u(rng)) : u(rng);
+  }
+  return points;
+}
+
+TEST_F(ToolsTest, HelpAndVersion) {
+  for (const std::string& tool : {enc_, dec_}) {
+    RunResult help = Run(tool + " --help");
+    EXPECT_EQ(help.exit_code, 0);
+    EXPECT_NE(help.out.find("Usage"), std::string::npos) << help.out;
+    RunResult version = Run(tool + " --version");
+    EXPECT_EQ(version.exit_code, 0);
+    EXPECT_NE(version.out.find("0."), std::string::npos) << version.out;
+  }
+}
+
+TEST_F(ToolsTest, IntegerGridRecoversTheVoxelSetExactly) {
+  const uint32_t r = 300;  // not a power of two
+  auto points = RandomPoints(5000, 0, r, true, 1);
+  points.push_back({0, 0, 0});
+  points.push_back({r - 1.0, r - 1.0, r - 1.0});
+  points.push_back(points[7]);  // a duplicate
+  WriteFile(Path("in.ply"), WritePly(points, {}, PlyWriteOptions{}));
+  for (const std::string profile : {"raw", "afx"}) {
+    SCOPED_TRACE(profile);
+    RunResult enc = Run(enc_ + " " + Path("in.ply") + " -o " + Path("x.oic") + " --integer-grid -r 300 --profile " +
+                        profile);
+    ASSERT_EQ(enc.exit_code, 0) << enc.err;
+    RunResult dec = Run(dec_ + " " + Path("x.oic") + " -o " + Path("out.ply"));
+    ASSERT_EQ(dec.exit_code, 0) << dec.err;
+    auto decoded = ReadPlyPointCloud(ReadBytes(Path("out.ply")));
+    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+    std::set<std::array<double, 3>> expected(points.begin(), points.end());
+    std::set<std::array<double, 3>> got(decoded->positions.begin(), decoded->positions.end());
+    EXPECT_EQ(got.size(), decoded->positions.size()) << "duplicate voxels in the output";
+    EXPECT_EQ(got, expected);
+  }
+}
+
+TEST_F(ToolsTest, FittingKeepsEveryPointWithinHalfAVoxel) {
+  const auto points = RandomPoints(20000, -3.7, 12.9, false, 2);
+  WriteFile(Path("in.ply"), WritePly(points, {}, PlyWriteOptions{}));
+  RunResult enc = Run(enc_ + " " + Path("in.ply") + " -o " + Path("x.oic") + " -r 64 -q");
+  ASSERT_EQ(enc.exit_code, 0) << enc.err;
+  EXPECT_TRUE(enc.err.empty()) << "-q must be quiet: " << enc.err;
+  RunResult dec = Run(dec_ + " " + Path("x.oic") + " --double -o " + Path("out.ply"));
+  ASSERT_EQ(dec.exit_code, 0) << dec.err;
+  auto decoded = ReadPlyPointCloud(ReadBytes(Path("out.ply")));
+  ASSERT_TRUE(decoded.ok());
+  const Bvo bvo = DecodeOctreeImage(ReadBytes(Path("x.oic"))).value().bvo;
+  const double s = bvo.mapping().scale;
+  // The longest side spans R voxels.
+  double lo = 1e9, hi = -1e9;
+  for (const auto& p : points) {
+    lo = std::min(lo, p[0]);
+    hi = std::max(hi, p[0]);
+  }
+  EXPECT_NEAR(s * 64, hi - lo, 1e-3 * s);
+  std::map<std::array<int64_t, 3>, std::array<double, 3>> centres;
+  for (const auto& c : decoded->positions) {
+    std::array<int64_t, 3> key;
+    for (int a = 0; a < 3; ++a) key[a] = static_cast<int64_t>(std::floor((c[a] - bvo.mapping().origin[a]) / s));
+    centres[key] = c;
+  }
+  EXPECT_EQ(centres.size(), decoded->positions.size());
+  std::set<std::array<int64_t, 3>> used;
+  for (const auto& p : points) {
+    // The decoded centre nearest p on every axis must be within half a voxel.
+    std::array<int64_t, 3> key;
+    for (int a = 0; a < 3; ++a) {
+      key[a] = std::clamp<int64_t>(static_cast<int64_t>(std::floor((p[a] - bvo.mapping().origin[a]) / s)), 0, 63);
+    }
+    auto it = centres.find(key);
+    ASSERT_NE(it, centres.end());
+    for (int a = 0; a < 3; ++a) EXPECT_LE(std::abs(it->second[a] - p[a]), 0.5 * s * (1 + 1e-9));
+    used.insert(key);
+  }
+  EXPECT_EQ(used.size(), centres.size()) << "decoded voxels that no input point explains";
+}
+
+TEST_F(ToolsTest, StandardInputAndOutput) {
+  const auto points = RandomPoints(3000, 0, 100, true, 3);
+  WriteFile(Path("in.ply"), WritePly(points, {}, PlyWriteOptions{}));
+  RunResult piped = Run("cat " + Path("in.ply") + " | " + enc_ + " - -o - --integer-grid -r 100 -q | " + dec_ +
+                        " - -o - -q > " + Path("out.ply"));
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  auto decoded = ReadPlyPointCloud(ReadBytes(Path("out.ply")));
+  ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+  std::set<std::array<double, 3>> expected(points.begin(), points.end());
+  std::set<std::array<double, 3>> got(decoded->positions.begin(), decoded->positions.end());
+  EXPECT_EQ(got, expected);
+}
+
+TEST_F(ToolsTest, InfoReportsHeaderChunksAndLevels) {
+  RunResult enc = Run(enc_ + " --example box -r 32 -o " + Path("box.oic"));
+  ASSERT_EQ(enc.exit_code, 0) << enc.err;
+  const Bvo bvo = DecodeOctreeImage(ReadBytes(Path("box.oic"))).value().bvo;
+  RunResult info = Run(dec_ + " --info " + Path("box.oic"));
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("octreeResolution: 32 (depth 5)"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("profile: afx"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("OHDR"), std::string::npos);
+  EXPECT_NE(info.out.find("BVO "), std::string::npos);
+  EXPECT_NE(info.out.find("OEND"), std::string::npos);
+  EXPECT_NE(info.out.find("voxels: " + std::to_string(bvo.voxel_count())), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("   4: " + std::to_string(bvo.LevelNodeCount(4))), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("bits per occupied voxel"), std::string::npos) << info.out;
+}
+
+TEST_F(ToolsTest, ToolMatchesTheLibraryOnAMesh) {
+  // An OBJ box, voxelized by the tool and by the library with the same options.
+  const std::string obj =
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+      "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+  WriteFile(Path("box.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
+  RunResult enc = Run(enc_ + " " + Path("box.obj") + " -r 40 -o " + Path("box.oic"));
+  ASSERT_EQ(enc.exit_code, 0) << enc.err;
+  const Bvo bvo = DecodeOctreeImage(ReadBytes(Path("box.oic"))).value().bvo;
+  IngestOptions options;
+  options.resolution = 40;
+  auto direct = IngestFile(Path("box.obj"), options);
+  ASSERT_TRUE(direct.ok()) << direct.status().ToString();
+  EXPECT_EQ(bvo.ToMortonCodes(), direct->codes);
+  EXPECT_GT(bvo.voxel_count(), 6u * 38 * 38);  // a closed surface: at least the six faces' interiors
+}
+
+TEST_F(ToolsTest, ErrorsAreOneLineAndLeaveNoOutput) {
+  ExpectOneLineError(Run(enc_ + " " + Path("missing.ply") + " -o " + Path("x.oic")), "missing.ply");
+  ExpectOnlyFiles({});
+
+  const std::string garbage = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n2\n";
+  WriteFile(Path("bad.ply"), std::vector<uint8_t>(garbage.begin(), garbage.end()));
+  ExpectOneLineError(Run(enc_ + " " + Path("bad.ply") + " -o " + Path("x.oic")), "bad.ply");
+  ExpectOnlyFiles({"bad.ply"});
+
+  ExpectOneLineError(Run(enc_ + " --example torus -r 0 -o " + Path("x.oic")), "resolution");
+  ExpectOneLineError(Run(enc_ + " --example torus -r 70000 -o " + Path("x.oic")), "resolution");
+  ExpectOneLineError(Run(enc_ + " --example torus"), "output");
+  ExpectOneLineError(Run(enc_ + " -o " + Path("x.oic")), "INPUT");
+  ExpectOnlyFiles({"bad.ply"});
+
+  const auto points = RandomPoints(100, 0, 200, true, 4);
+  WriteFile(Path("big.ply"), WritePly(points, {}, PlyWriteOptions{}));
+  ExpectOneLineError(Run(enc_ + " " + Path("big.ply") + " --integer-grid -r 100 -o " + Path("x.oic")),
+                     "outside the voxel grid");
+  ExpectOnlyFiles({"bad.ply", "big.ply"});
+
+  // The decoder: garbage, a truncated stream, a missing file; an existing output is left untouched.
+  WriteFile(Path("junk.oic"), std::vector<uint8_t>(100, 0x42));
+  ExpectOneLineError(Run(dec_ + " " + Path("junk.oic") + " -o " + Path("out.ply")), "bad magic");
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 16 -q -o " + Path("s.oic")).exit_code, 0);
+  std::vector<uint8_t> stream = ReadBytes(Path("s.oic"));
+  stream.resize(stream.size() - 5);
+  WriteFile(Path("cut.oic"), stream);
+  WriteFile(Path("out.ply"), {'k', 'e', 'e', 'p'});
+  ExpectOneLineError(Run(dec_ + " " + Path("cut.oic") + " -o " + Path("out.ply")), "truncated");
+  EXPECT_EQ(ReadText(Path("out.ply")), "keep");
+  ExpectOneLineError(Run(dec_ + " " + Path("nothere.oic") + " --info"), "nothere.oic");
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic")), "--info");
+  ExpectOnlyFiles({"bad.ply", "big.ply", "junk.oic", "s.oic", "cut.oic", "out.ply"});
+}
+
+TEST_F(ToolsTest, LevelOfDetailOutput) {
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 64 -q -o " + Path("s.oic")).exit_code, 0);
+  const Bvo bvo = DecodeOctreeImage(ReadBytes(Path("s.oic"))).value().bvo;
+  ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " --level 3 -q --ascii -o " + Path("lod.ply")).exit_code, 0);
+  auto lod = ReadPlyPointCloud(ReadBytes(Path("lod.ply")));
+  ASSERT_TRUE(lod.ok());
+  EXPECT_EQ(lod->positions.size(), bvo.LevelNodeCount(3));
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --level 9 -o " + Path("lod2.ply")), "deeper");
+}
+
+}  // namespace
+}  // namespace oic
