@@ -17,6 +17,11 @@ option(OIC_WERROR "Treat compiler warnings as errors" OFF)
 set(OIC_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
 include(cmake/oic_target_defaults.cmake)
+if(OIC_ENABLE_FUZZERS)
+  # Coverage instrumentation for the libraries the fuzzers drive.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
