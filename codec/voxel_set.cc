@@ -1,6 +1,6 @@
 #include "codec/voxel_set.h"
 
-#include <algorithm>
+#include "decoder/radix_sort.h"
 
 namespace oic {
 
@@ -11,26 +11,8 @@ VoxelSet VoxelSetBuilder::Finish() {
   set.resolution = resolution_;
   set.mapping = mapping_;
 
-  // LSD radix sort of the hits by code (stable, so the colour average is order-independent anyway).
-  const int bits = 3 * DepthForResolution(resolution_);
-  constexpr int kDigitBits = 11;
-  constexpr size_t kBuckets = size_t{1} << kDigitBits;
-  std::vector<Hit> scratch(hits_.size());
-  std::vector<size_t> histogram(kBuckets);
-  for (int shift = 0; shift < bits && hits_.size() > 1; shift += kDigitBits) {
-    std::fill(histogram.begin(), histogram.end(), 0);
-    for (const Hit& h : hits_) ++histogram[(h.code >> shift) & (kBuckets - 1)];
-    if (std::find(histogram.begin(), histogram.end(), hits_.size()) != histogram.end()) continue;
-    size_t sum = 0;
-    for (size_t& h : histogram) {
-      const size_t count = h;
-      h = sum;
-      sum += count;
-    }
-    for (const Hit& h : hits_) scratch[histogram[(h.code >> shift) & (kBuckets - 1)]++] = h;
-    hits_.swap(scratch);
-  }
-  scratch = {};
+  // Stable, so equal codes keep their input order (the colour average does not depend on it anyway).
+  RadixSortBy(hits_, 3 * DepthForResolution(resolution_), [](const Hit& h) { return h.code; });
 
   for (size_t i = 0; i < hits_.size();) {
     const uint64_t code = hits_[i].code;

@@ -4,6 +4,7 @@
 #include <bit>
 
 #include "decoder/morton.h"
+#include "decoder/radix_sort.h"
 
 namespace oic {
 
@@ -20,29 +21,11 @@ Status CheckResolution(uint32_t resolution) {
 }
 
 void RadixSortKeys(std::vector<uint64_t>& keys, int significant_bits) {
-  constexpr int kDigitBits = 11;  // 2048 buckets: 5 passes for 48 bits, each histogram stays in L1
-  constexpr size_t kBuckets = size_t{1} << kDigitBits;
-  if (keys.size() < 2 || significant_bits <= 0) return;
   if (keys.size() < 256) {
     std::sort(keys.begin(), keys.end());
     return;
   }
-  std::vector<uint64_t> scratch(keys.size());
-  std::vector<size_t> histogram(kBuckets);
-  for (int shift = 0; shift < significant_bits; shift += kDigitBits) {
-    std::fill(histogram.begin(), histogram.end(), 0);
-    for (uint64_t key : keys) ++histogram[(key >> shift) & (kBuckets - 1)];
-    // A digit every key shares needs no pass.
-    if (std::find(histogram.begin(), histogram.end(), keys.size()) != histogram.end()) continue;
-    size_t sum = 0;
-    for (size_t& h : histogram) {
-      const size_t count = h;
-      h = sum;
-      sum += count;
-    }
-    for (uint64_t key : keys) scratch[histogram[(key >> shift) & (kBuckets - 1)]++] = key;
-    keys.swap(scratch);
-  }
+  RadixSortBy(keys, significant_bits, [](uint64_t key) { return key; });
 }
 
 StatusOr<std::vector<uint64_t>> ValidateNodeBytes(uint32_t resolution, std::span<const uint8_t> nodes) {

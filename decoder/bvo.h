@@ -93,7 +93,7 @@ class Bvo {
   CubeMapping mapping_;
 };
 
-// Sorts 48-bit keys in place (LSD radix, skipping digits above significant_bits); the BVO builder's sort.
+// Sorts keys below 2^significant_bits in place (decoder/radix_sort.h); the BVO builder's sort.
 void RadixSortKeys(std::vector<uint64_t>& keys, int significant_bits);
 
 // Back-to-front drawing order of the 8 children for a view direction d (from the eye into the scene):
