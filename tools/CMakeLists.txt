@@ -9,5 +9,5 @@ target_compile_definitions(oicenc PRIVATE OIC_VERSION="${PROJECT_VERSION}")
 
 add_executable(oicdec oicdec.cc)
 oic_target_defaults(oicdec)
-target_link_libraries(oicdec PRIVATE oic::decoder oic::codec oic_tool_support CLI11::CLI11)
+target_link_libraries(oicdec PRIVATE oic::decoder oic::codec oic::renderer oic_tool_support CLI11::CLI11)
 target_compile_definitions(oicdec PRIVATE OIC_VERSION="${PROJECT_VERSION}")

@@ -4,8 +4,10 @@
 #include <cstdio>
 
 #include "codec/ply_writer.h"
+#include "codec/png_encoder.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
+#include "renderer/preview_renderer.h"
 #include "tools/tool_support.h"
 
 namespace {
@@ -20,6 +22,9 @@ struct Options {
   bool ascii = false;
   bool double_precision = false;
   bool quiet = false;
+  std::string render;
+  int size = 512;
+  std::vector<double> view = {-0.55, -0.45, -0.70};
 };
 
 void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic::Container& container,
@@ -60,8 +65,8 @@ void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic
 
 int Run(const Options& options) {
   using namespace oic;
-  if (!options.info && options.output.empty()) {
-    return ReportError(kTool, InvalidArgument("give -o OUTPUT.ply or --info (see --help)"));
+  if (!options.info && options.output.empty() && options.render.empty()) {
+    return ReportError(kTool, InvalidArgument("give -o OUTPUT.ply, --render IMAGE.png or --info (see --help)"));
   }
   ProgressBar progress(3, options.quiet || options.info);
   progress.Stage("reading");
@@ -86,20 +91,38 @@ int Run(const Options& options) {
     bvo = bvo.CutToLevel(options.level);
   }
   progress.Stage("writing");
-  const std::vector<Voxel> voxels = bvo.ToVoxels();
-  std::vector<std::array<double, 3>> centres(voxels.size());
-  for (size_t i = 0; i < voxels.size(); ++i) centres[i] = bvo.mapping().VoxelCentre(voxels[i]);
-  PlyWriteOptions ply;
-  ply.ascii = options.ascii;
-  ply.coords = options.double_precision ? PlyCoordType::kDouble : PlyCoordType::kFloat;
-  ply.comment = "voxel centres decoded by oicdec " OIC_VERSION;
-  const Status written = WriteOutputAtomically(options.output, WritePly(centres, {}, ply));
-  progress.Done();
-  if (!written.ok()) return ReportError(kTool, written);
-  if (!options.quiet) {
-    std::fprintf(stderr, "%s: %s voxels at R=%u -> %s\n", kTool, WithThousands(voxels.size()).c_str(),
-                 bvo.resolution(), options.output == "-" ? "standard output" : options.output.c_str());
+  if (!options.render.empty()) {
+    PreviewOptions preview;
+    preview.width = preview.height = options.size;
+    preview.view_direction = {options.view[0], options.view[1], options.view[2]};
+    PreviewStats stats;
+    const RgbaImage picture = RenderPreview(bvo, preview, &stats);
+    auto png = EncodePng(picture.width, picture.height, 4, picture.pixels);
+    if (!png.ok()) return ReportError(kTool, png.status());
+    const Status written = WriteOutputAtomically(options.render, *png);
+    if (!written.ok()) return ReportError(kTool, written);
+    if (!options.quiet) {
+      std::fprintf(stderr, "%s: rendered %dx%d preview (%s splats, %s pixels covered) -> %s\n", kTool, picture.width,
+                   picture.height, WithThousands(stats.splats).c_str(), WithThousands(stats.covered_pixels).c_str(),
+                   options.render.c_str());
+    }
   }
+  if (!options.output.empty()) {
+    const std::vector<Voxel> voxels = bvo.ToVoxels();
+    std::vector<std::array<double, 3>> centres(voxels.size());
+    for (size_t i = 0; i < voxels.size(); ++i) centres[i] = bvo.mapping().VoxelCentre(voxels[i]);
+    PlyWriteOptions ply;
+    ply.ascii = options.ascii;
+    ply.coords = options.double_precision ? PlyCoordType::kDouble : PlyCoordType::kFloat;
+    ply.comment = "voxel centres decoded by oicdec " OIC_VERSION;
+    const Status written = WriteOutputAtomically(options.output, WritePly(centres, {}, ply));
+    if (!written.ok()) return ReportError(kTool, written);
+    if (!options.quiet) {
+      std::fprintf(stderr, "%s: %s voxels at R=%u -> %s\n", kTool, WithThousands(voxels.size()).c_str(),
+                   bvo.resolution(), options.output == "-" ? "standard output" : options.output.c_str());
+    }
+  }
+  progress.Done();
   return 0;
 }
 
@@ -117,6 +140,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 16));
   app.add_flag("--ascii", options.ascii, "Write ASCII PLY (default: binary little endian)");
   app.add_flag("--double", options.double_precision, "Write double-precision coordinates (default: float)");
+  app.add_option("--render", options.render,
+                 "Also render a depth-shaded orthographic preview to this PNG ('-' writes standard output)");
+  app.add_option("--size", options.size, "Preview width and height in pixels")
+      ->check(CLI::Range(1, 8192))
+      ->capture_default_str();
+  app.add_option("--view", options.view, "Preview view direction x y z, from the eye into the scene")
+      ->expected(3)
+      ->capture_default_str();
   app.add_flag("-q,--quiet", options.quiet, "No summary line and no progress bar");
   app.set_version_flag("--version", std::string(kTool) + " " OIC_VERSION);
   try {
