@@ -248,6 +248,20 @@ TEST_F(ToolsTest, ErrorsAreOneLineAndLeaveNoOutput) {
   ExpectOnlyFiles({"bad.ply", "big.ply", "junk.oic", "s.oic", "cut.oic", "out.ply"});
 }
 
+TEST_F(ToolsTest, RendersAPreviewPng) {
+  ASSERT_EQ(Run(enc_ + " --example torus -r 64 -q -o " + Path("t.oic")).exit_code, 0);
+  RunResult r = Run(dec_ + " " + Path("t.oic") + " --render " + Path("t.png") + " --size 96");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<uint8_t> png = ReadBytes(Path("t.png"));
+  const std::vector<uint8_t> signature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  ASSERT_GT(png.size(), 33u);
+  EXPECT_TRUE(std::equal(signature.begin(), signature.end(), png.begin()));
+  EXPECT_EQ(png[16 + 3], 96);  // IHDR width, big endian
+  EXPECT_EQ(png[20 + 3], 96);
+  EXPECT_NE(r.err.find("pixels covered"), std::string::npos) << r.err;
+  ExpectOnlyFiles({"t.oic", "t.png"});
+}
+
 TEST_F(ToolsTest, LevelOfDetailOutput) {
   ASSERT_EQ(Run(enc_ + " --example sphere -r 64 -q -o " + Path("s.oic")).exit_code, 0);
   const Bvo bvo = DecodeOctreeImage(ReadBytes(Path("s.oic"))).value().bvo;
