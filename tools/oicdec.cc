@@ -46,7 +46,7 @@ void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic
     if (chunk.type == kChunkBvo && bvo.voxel_count() > 0) {
       const double stream_bits = 8.0 * static_cast<double>(chunk.payload.size() - 16);
       std::printf(" (node data %s bytes, %.4f bits per occupied voxel)",
-                  WithThousands(chunk.payload.size() - 16).c_str(), stream_bits / bvo.voxel_count());
+                  WithThousands(chunk.payload.size() - 16).c_str(), stream_bits / static_cast<double>(bvo.voxel_count()));
     }
     std::printf("\n");
   }
@@ -58,8 +58,8 @@ void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic
   std::printf("voxels: %s\n", WithThousands(bvo.voxel_count()).c_str());
   if (bvo.voxel_count() > 0) {
     std::printf("bpov: %.4f (whole file), %.4f (raw node bytes)\n",
-                8.0 * static_cast<double>(file.size()) / bvo.voxel_count(),
-                8.0 * static_cast<double>(bvo.node_count()) / bvo.voxel_count());
+                8.0 * static_cast<double>(file.size()) / static_cast<double>(bvo.voxel_count()),
+                8.0 * static_cast<double>(bvo.node_count()) / static_cast<double>(bvo.voxel_count()));
   }
 }
 

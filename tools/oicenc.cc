@@ -68,7 +68,7 @@ int Run(const Options& options) {
   if (!written.ok()) return ReportError(kTool, written);
 
   if (!options.quiet) {
-    const double bpov = bvo->voxel_count() ? 8.0 * static_cast<double>(stream->size()) / bvo->voxel_count() : 0.0;
+    const double bpov = bvo->voxel_count() ? 8.0 * static_cast<double>(stream->size()) / static_cast<double>(bvo->voxel_count()) : 0.0;
     std::fprintf(stderr, "%s: %s, %s %s -> %s voxels at R=%u (%s nodes); %s bytes, profile %s, %.3f bits/voxel\n",
                  kTool, options.example.empty() ? options.input.c_str() : options.example.c_str(),
                  WithThousands(report.input_elements).c_str(),
