@@ -37,6 +37,8 @@ std::vector<uint64_t> FirstChildIndex(const Bvo& bvo) {
 
 class Splatter {
  public:
+  static constexpr int kFramingLevel = 5;  // 32^3 cells: a tight enough box, a cheap pass
+
   Splatter(const Bvo& bvo, const PreviewOptions& options)
       : bvo_(bvo), options_(options), first_child_(FirstChildIndex(bvo)) {
     forward_ = Normalize(options.view_direction);
@@ -45,10 +47,25 @@ class Splatter {
       right_ = Normalize(Cross(forward_, Vec3{0, 0, 1}));
     }
     up_ = Cross(right_, forward_);
-    const double side = static_cast<double>(uint64_t{1} << bvo.depth());
-    centre_ = {side / 2, side / 2, side / 2};
-    // The whole cube's bounding sphere fits the smaller image side, with a small margin.
-    pixels_per_voxel_ = 0.96 * std::min(options.width, options.height) / (side * std::sqrt(3.0));
+    // Frame the occupied part of the cube: its bounding box at a coarse level, whose sphere fits the smaller
+    // image side with a small margin.
+    Vec3 lo{0, 0, 0}, hi{1, 1, 1};
+    if (!bvo.empty()) {
+      const int level = std::min(bvo.depth(), kFramingLevel);
+      const double cell = static_cast<double>(uint64_t{1} << (bvo.depth() - level));
+      lo = {1e300, 1e300, 1e300};
+      hi = {-1e300, -1e300, -1e300};
+      for (const Voxel& v : bvo.CutToLevel(level).ToVoxels()) {
+        const Vec3 p{v.x * cell, v.y * cell, v.z * cell};
+        for (int a = 0; a < 3; ++a) {
+          lo[a] = std::min(lo[a], p[a]);
+          hi[a] = std::max(hi[a], p[a] + cell);
+        }
+      }
+    }
+    centre_ = {(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+    const Vec3 extent{hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+    pixels_per_voxel_ = 0.96 * std::min(options.width, options.height) / std::sqrt(Dot(extent, extent));
     const Vec3 abs_right{std::abs(right_[0]), std::abs(right_[1]), std::abs(right_[2])};
     const Vec3 abs_up{std::abs(up_[0]), std::abs(up_[1]), std::abs(up_[2])};
     // Half the screen extent of a unit cube along each screen axis: a square splat this size leaves no holes.

@@ -29,7 +29,8 @@ TEST(PreviewRenderer, SphereCoversItsDiskWithoutHoles) {
   PreviewStats stats;
   const RgbaImage image = RenderPreview(bvo, options, &stats);
   ASSERT_EQ(image.pixels.size(), 256u * 256u * 4u);
-  const double ppv = 0.96 * 256 / (64 * std::sqrt(3.0));
+  // Framed on the shell's bounding box at level 5 (cells of 2 voxels): voxels 7..56 give [6, 58)^3.
+  const double ppv = 0.96 * 256 / (52 * std::sqrt(3.0));
   const double disk = std::numbers::pi * (radius * ppv) * (radius * ppv);
   // Square splats overshoot the silhouette by up to a splat; the disk must be covered, no more than a rim more.
   EXPECT_GT(static_cast<double>(stats.covered_pixels), disk);
@@ -61,8 +62,9 @@ TEST(PreviewRenderer, LightFromTheUpperLeftShadesThatSideBrighter) {
 TEST(PreviewRenderer, LevelOfDetailStopsAtAPixel) {
   const Bvo bvo = SphereShell(128, 60);
   PreviewOptions options;
-  // A voxel is 0.96 * 32 / (128 * sqrt 3) = 0.139 px: level-4 nodes (8 voxels, 1.1 px) are opened, level-5 nodes
-  // (4 voxels, 0.55 px) are the first under a pixel and each drawn as one splat.
+  // Framed on [0, 128)^3 (voxels 3..124, level-5 cells of 4 voxels), a voxel is 0.96 * 32 / (128 sqrt 3) =
+  // 0.139 px: level-4 nodes (8 voxels, 1.1 px) are opened, level-5 nodes (4 voxels, 0.55 px) are the first
+  // under a pixel, each drawn as one splat.
   options.width = options.height = 32;
   PreviewStats stats;
   RenderPreview(bvo, options, &stats);
