@@ -14,6 +14,10 @@ VoxelSet VoxelSetBuilder::Finish() {
   // Stable, so equal codes keep their input order (the colour average does not depend on it anyway).
   RadixSortBy(hits_, 3 * DepthForResolution(resolution_), [](const Hit& h) { return h.code; });
 
+  size_t distinct = hits_.empty() ? 0 : 1;
+  for (size_t i = 1; i < hits_.size(); ++i) distinct += hits_[i].code != hits_[i - 1].code;
+  set.codes.reserve(distinct);
+  if (coloured_) set.colours.reserve(distinct);
   for (size_t i = 0; i < hits_.size();) {
     const uint64_t code = hits_[i].code;
     uint64_t sum[4] = {0, 0, 0, 0};
