@@ -1,9 +1,6 @@
 #include "codec/octree_image_encoder.h"
 
-#if __has_include("codec/afx_bvo_encoder.h")  // TEMP until the afx encoder lands
 #include "codec/afx_bvo_encoder.h"
-#define OIC_HAVE_AFX 1
-#endif
 #include "codec/byte_writer.h"
 #include "codec/container_writer.h"
 
@@ -27,9 +24,7 @@ std::vector<uint8_t> EncodeBvoChunk(const Bvo& bvo, Profile profile) {
       out.Bytes(bvo.nodes());
       break;
     case Profile::kAfx:
-#ifdef OIC_HAVE_AFX
       out.Bytes(EncodeAfxBvo(bvo.nodes(), bvo.depth()));
-#endif
       break;
   }
   return out.Take();

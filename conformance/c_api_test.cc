@@ -14,7 +14,7 @@ namespace {
 Bvo Sample() {
   std::mt19937 rng(9);
   std::vector<Voxel> voxels(400);
-  for (Voxel& v : voxels) v = {rng() % 77, rng() % 77, rng() % 77};
+  for (Voxel& v : voxels) v = {static_cast<uint32_t>(rng() % 77), static_cast<uint32_t>(rng() % 77), static_cast<uint32_t>(rng() % 77)};
   Bvo bvo = Bvo::FromVoxels(77, voxels).value();
   bvo.set_mapping(CubeMapping{{1, 2, 3}, 0.5});
   return bvo;

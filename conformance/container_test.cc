@@ -15,7 +15,10 @@ namespace {
 Bvo SampleBvo(uint32_t resolution = 100, size_t count = 500, uint32_t seed = 1) {
   std::mt19937 rng(seed);
   std::vector<Voxel> voxels(count);
-  for (Voxel& v : voxels) v = {rng() % resolution, rng() % resolution, rng() % resolution};
+  for (Voxel& v : voxels) {
+    v = {static_cast<uint32_t>(rng() % resolution), static_cast<uint32_t>(rng() % resolution),
+         static_cast<uint32_t>(rng() % resolution)};
+  }
   Bvo bvo = Bvo::FromVoxels(resolution, voxels).value();
   bvo.set_mapping(CubeMapping{{-1.5, 2.25, 1e6}, 0.03125});
   return bvo;
@@ -50,16 +53,20 @@ std::vector<uint8_t> BvoPayload(uint64_t nodes, uint64_t voxels, std::span<const
   return out.Take();
 }
 
-TEST(Container, RawRoundTripKeepsOctreeAndMapping) {
-  for (uint32_t r : {1u, 2u, 100u, 1024u}) {
-    const Bvo bvo = SampleBvo(r, r == 1 ? 1 : 700, r);
-    const std::vector<uint8_t> file = Encode(bvo);
-    auto image = DecodeOctreeImage(file);
-    ASSERT_TRUE(image.ok()) << image.status().ToString();
-    EXPECT_EQ(image->profile, Profile::kRaw);
-    EXPECT_EQ(image->bvo, bvo);
-    EXPECT_EQ(image->bvo.mapping(), bvo.mapping());
-  }
+TEST(Container, RoundTripKeepsOctreeAndMapping) {
+  for (Profile profile : {Profile::kRaw, Profile::kAfx})
+    for (uint32_t r : {1u, 2u, 100u, 1024u, 65536u}) {
+      for (size_t count : {size_t{0}, size_t{1}, size_t{700}}) {
+        SCOPED_TRACE(testing::Message() << ProfileName(profile) << " R=" << r << " voxels=" << count);
+        const Bvo bvo = SampleBvo(r, r == 1 ? std::min<size_t>(count, 1) : count, r);
+        const std::vector<uint8_t> file = Encode(bvo, profile);
+        auto image = DecodeOctreeImage(file);
+        ASSERT_TRUE(image.ok()) << image.status().ToString();
+        EXPECT_EQ(image->profile, profile);
+        EXPECT_EQ(image->bvo, bvo);
+        EXPECT_EQ(image->bvo.mapping(), bvo.mapping());
+      }
+    }
 }
 
 TEST(Container, LayoutIsMagicHeaderBvoEnd) {
@@ -82,23 +89,29 @@ TEST(Container, LayoutIsMagicHeaderBvoEnd) {
 }
 
 TEST(Container, EveryPrefixFailsAndTrailingBytesFail) {
-  const std::vector<uint8_t> file = Encode(SampleBvo(64, 200));
-  for (size_t n = 0; n < file.size(); ++n) {
-    std::vector<uint8_t> prefix(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(n));  // exact-size copy
-    auto image = DecodeOctreeImage(prefix);
-    ASSERT_FALSE(image.ok()) << "prefix of " << n << " bytes decoded";
+  for (Profile profile : {Profile::kRaw, Profile::kAfx}) {
+    const std::vector<uint8_t> file = Encode(SampleBvo(64, 200), profile);
+    for (size_t n = 0; n < file.size(); ++n) {
+      std::vector<uint8_t> prefix(file.begin(),
+                                  file.begin() + static_cast<std::ptrdiff_t>(n));  // exact-size copy
+      auto image = DecodeOctreeImage(prefix);
+      ASSERT_FALSE(image.ok()) << "prefix of " << n << " bytes decoded";
+    }
+    std::vector<uint8_t> longer = file;
+    longer.push_back(0);
+    ExpectError(longer, StatusCode::kCorrupt, "follow the OEND chunk");
   }
-  std::vector<uint8_t> longer = file;
-  longer.push_back(0);
-  ExpectError(longer, StatusCode::kCorrupt, "follow the OEND chunk");
 }
 
 TEST(Container, FlippedBytesNeverPass) {
-  const std::vector<uint8_t> file = Encode(SampleBvo(64, 200));
-  for (size_t i = 0; i < file.size(); ++i) {
-    std::vector<uint8_t> bad = file;
-    bad[i] ^= 0x10;
-    EXPECT_FALSE(DecodeOctreeImage(bad).ok()) << "flip at byte " << i;  // the CRC catches what framing doesn't
+  for (Profile profile : {Profile::kRaw, Profile::kAfx}) {
+    const std::vector<uint8_t> file = Encode(SampleBvo(64, 200), profile);
+    for (size_t i = 0; i < file.size(); ++i) {
+      std::vector<uint8_t> bad = file;
+      bad[i] ^= 0x10;
+      EXPECT_FALSE(DecodeOctreeImage(bad).ok())
+          << "flip at byte " << i;  // the CRC catches what framing doesn't
+    }
   }
 }
 
@@ -108,7 +121,8 @@ TEST(Container, RejectsBadFraming) {
   std::vector<uint8_t> bad_magic = file;
   bad_magic[1] = 'X';
   ExpectError(bad_magic, StatusCode::kCorrupt, "bad magic");
-  ExpectError(std::vector<uint8_t>(file.begin(), file.begin() + 5), StatusCode::kTruncated, "shorter than the magic");
+  ExpectError(std::vector<uint8_t>(file.begin(), file.begin() + 5), StatusCode::kTruncated,
+              "shorter than the magic");
 
   std::vector<uint8_t> crc = file;
   crc[8 + 8 + 4] ^= 1;  // inside the OHDR payload
@@ -118,7 +132,8 @@ TEST(Container, RejectsBadFraming) {
     const Container c = ParseContainer(file, {}).value();
     auto bytes_of = [&](const ChunkView& v) {
       const auto begin = file.begin() + static_cast<std::ptrdiff_t>(v.offset);
-      return std::vector<uint8_t>(begin, begin + static_cast<std::ptrdiff_t>(kChunkOverhead + v.payload.size()));
+      return std::vector<uint8_t>(begin,
+                                  begin + static_cast<std::ptrdiff_t>(kChunkOverhead + v.payload.size()));
     };
     std::vector<uint8_t> f(kMagic.begin(), kMagic.end());
     for (int i : {1, 0, 2}) {
@@ -225,14 +240,15 @@ TEST(Container, RejectsInconsistentBvoChunks) {
   ExpectError(with_payload({1, 2, 3}), StatusCode::kTruncated, "BVO chunk header ends early");
   DecodeLimits tight;
   tight.max_nodes = bvo.node_count() - 1;
-  ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count(), nodes)), StatusCode::kLimitExceeded,
-              "exceed the limit", tight);
+  ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count(), nodes)),
+              StatusCode::kLimitExceeded, "exceed the limit", tight);
   tight = {};
   tight.max_voxels = 10;
-  ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count(), nodes)), StatusCode::kLimitExceeded,
-              "voxels exceed the limit", tight);
+  ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count(), nodes)),
+              StatusCode::kLimitExceeded, "voxels exceed the limit", tight);
   // A node count no octree of that many voxels can have is refused before anything is allocated.
-  ExpectError(with_payload(BvoPayload(uint64_t{1} << 27, 2, {})), StatusCode::kCorrupt, "cannot hold only 2 voxels");
+  ExpectError(with_payload(BvoPayload(uint64_t{1} << 27, 2, {})), StatusCode::kCorrupt,
+              "cannot hold only 2 voxels");
 }
 
 }  // namespace

@@ -127,7 +127,9 @@ TEST_F(ToolsTest, IntegerGridRecoversTheVoxelSetExactly) {
 
 TEST_F(ToolsTest, FittingKeepsEveryPointWithinHalfAVoxel) {
   const auto points = RandomPoints(20000, -3.7, 12.9, false, 2);
-  WriteFile(Path("in.ply"), WritePly(points, {}, PlyWriteOptions{}));
+  PlyWriteOptions exact;
+  exact.coords = PlyCoordType::kDouble;
+  WriteFile(Path("in.ply"), WritePly(points, {}, exact));
   RunResult enc = Run(enc_ + " " + Path("in.ply") + " -o " + Path("x.oic") + " -r 64 -q");
   ASSERT_EQ(enc.exit_code, 0) << enc.err;
   EXPECT_TRUE(enc.err.empty()) << "-q must be quiet: " << enc.err;
@@ -138,12 +140,16 @@ TEST_F(ToolsTest, FittingKeepsEveryPointWithinHalfAVoxel) {
   const Bvo bvo = DecodeOctreeImage(ReadBytes(Path("x.oic"))).value().bvo;
   const double s = bvo.mapping().scale;
   // The longest side spans R voxels.
-  double lo = 1e9, hi = -1e9;
-  for (const auto& p : points) {
-    lo = std::min(lo, p[0]);
-    hi = std::max(hi, p[0]);
+  double longest = 0;
+  for (int a = 0; a < 3; ++a) {
+    double lo = 1e9, hi = -1e9;
+    for (const auto& p : points) {
+      lo = std::min(lo, p[a]);
+      hi = std::max(hi, p[a]);
+    }
+    longest = std::max(longest, hi - lo);
   }
-  EXPECT_NEAR(s * 64, hi - lo, 1e-3 * s);
+  EXPECT_NEAR(s * 64, longest, 1e-9 * longest);
   std::map<std::array<int64_t, 3>, std::array<double, 3>> centres;
   for (const auto& c : decoded->positions) {
     std::array<int64_t, 3> key;
@@ -170,9 +176,10 @@ TEST_F(ToolsTest, StandardInputAndOutput) {
   const auto points = RandomPoints(3000, 0, 100, true, 3);
   WriteFile(Path("in.ply"), WritePly(points, {}, PlyWriteOptions{}));
   RunResult piped = Run("cat " + Path("in.ply") + " | " + enc_ + " - -o - --integer-grid -r 100 -q | " + dec_ +
-                        " - -o - -q > " + Path("out.ply"));
+                        " - -o - -q");
   ASSERT_EQ(piped.exit_code, 0) << piped.err;
-  auto decoded = ReadPlyPointCloud(ReadBytes(Path("out.ply")));
+  EXPECT_TRUE(piped.err.empty()) << piped.err;
+  auto decoded = ReadPlyPointCloud(std::vector<uint8_t>(piped.out.begin(), piped.out.end()));
   ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
   std::set<std::array<double, 3>> expected(points.begin(), points.end());
   std::set<std::array<double, 3>> got(decoded->positions.begin(), decoded->positions.end());

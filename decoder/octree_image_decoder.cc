@@ -1,9 +1,6 @@
 #include "decoder/octree_image_decoder.h"
 
-#if __has_include("decoder/afx_bvo_decoder.h")  // TEMP until the afx decoder lands
 #include "decoder/afx_bvo_decoder.h"
-#define OIC_HAVE_AFX 1
-#endif
 #include "decoder/byte_reader.h"
 
 namespace oic {
@@ -59,14 +56,10 @@ StatusOr<Bvo> DecodeBvoChunk(std::span<const uint8_t> payload, const Header& hea
       nodes.assign(data.begin(), data.end());
       break;
     case Profile::kAfx: {
-#ifndef OIC_HAVE_AFX
-      return Unsupported("afx");
-#else
       auto decoded = DecodeAfxBvo(data, depth, h.node_count, limits);
       if (!decoded.ok()) return decoded.status().WithContext(StrCat("BVO chunk (afx) at byte offset ", data_offset, ": "));
       nodes = std::move(decoded).value();
       break;
-#endif
     }
   }
   auto bvo = Bvo::FromNodeBytes(header.octree_resolution, std::move(nodes), h.voxel_count);

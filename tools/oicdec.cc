@@ -32,7 +32,7 @@ void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic
   using namespace oic;
   const Header& h = container.header;
   const Bvo& bvo = image.bvo;
-  std::printf("file: %s (%s bytes)\n", name.c_str(), WithThousands(file.size()).c_str());
+  std::printf("file: %s (%s bytes)\n", name.c_str(), std::to_string(file.size()).c_str());
   std::printf("format: oic %u.%u\n", h.version_major, h.version_minor);
   std::printf("profile: %s\n", ProfileName(image.profile));
   std::printf("octreeResolution: %u (depth %d)\n", h.octree_resolution, bvo.depth());
@@ -42,20 +42,20 @@ void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic
   std::printf("chunks:\n");
   for (const ChunkView& chunk : container.chunks) {
     std::printf("  %s  at byte %s, %s payload bytes", ChunkTypeName(chunk.type).c_str(),
-                WithThousands(chunk.offset).c_str(), WithThousands(chunk.payload.size()).c_str());
+                std::to_string(chunk.offset).c_str(), std::to_string(chunk.payload.size()).c_str());
     if (chunk.type == kChunkBvo && bvo.voxel_count() > 0) {
       const double stream_bits = 8.0 * static_cast<double>(chunk.payload.size() - 16);
       std::printf(" (node data %s bytes, %.4f bits per occupied voxel)",
-                  WithThousands(chunk.payload.size() - 16).c_str(), stream_bits / static_cast<double>(bvo.voxel_count()));
+                  std::to_string(chunk.payload.size() - 16).c_str(), stream_bits / static_cast<double>(bvo.voxel_count()));
     }
     std::printf("\n");
   }
   std::printf("nodes per level:\n");
   for (int level = 0; level < bvo.depth(); ++level) {
-    std::printf("  %2d: %s\n", level, WithThousands(bvo.LevelNodeCount(level)).c_str());
+    std::printf("  %2d: %s\n", level, std::to_string(bvo.LevelNodeCount(level)).c_str());
   }
-  std::printf("nodes: %s\n", WithThousands(bvo.node_count()).c_str());
-  std::printf("voxels: %s\n", WithThousands(bvo.voxel_count()).c_str());
+  std::printf("nodes: %s\n", std::to_string(bvo.node_count()).c_str());
+  std::printf("voxels: %s\n", std::to_string(bvo.voxel_count()).c_str());
   if (bvo.voxel_count() > 0) {
     std::printf("bpov: %.4f (whole file), %.4f (raw node bytes)\n",
                 8.0 * static_cast<double>(file.size()) / static_cast<double>(bvo.voxel_count()),
