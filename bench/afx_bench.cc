@@ -10,12 +10,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <iterator>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "codec/afx_bvo_encoder.h"
+#include "codec/ingest.h"
 #include "decoder/afx_bvo_decoder.h"
 #include "decoder/bvo.h"
 
@@ -51,88 +51,55 @@ std::vector<oic::Voxel> SphereShell(uint32_t resolution, uint32_t radius) {
   return voxels;
 }
 
-// A minimal binary little-endian PLY vertex reader: float x, y, z among the vertex properties.
-std::vector<oic::Voxel> LoadPlyVoxels(const std::string& path, uint32_t resolution) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const size_t end = data.find("end_header\n");
-  if (end == std::string::npos) return {};
-  size_t count = 0, stride = 0;
-  int offset[3] = {-1, -1, -1};
-  bool in_vertex = false;
-  size_t pos = 0;
-  while (pos < end) {
-    const size_t eol = data.find('\n', pos);
-    const std::string line = data.substr(pos, eol - pos);
-    pos = eol + 1;
-    char type[32] = {}, name[32] = {};
-    unsigned long n = 0;
-    if (std::sscanf(line.c_str(), "element %31s %lu", name, &n) == 2) {
-      in_vertex = std::strcmp(name, "vertex") == 0;
-      if (in_vertex) count = n;
-    } else if (in_vertex && std::sscanf(line.c_str(), "property %31s %31s", type, name) == 2) {
-      const std::string t = type;
-      const size_t size = (t == "float" || t == "int" || t == "uint" || t == "float32") ? 4
-                          : (t == "double" || t == "float64")                           ? 8
-                          : (t == "short" || t == "ushort")                             ? 2
-                                                                                        : 1;
-      for (int k = 0; k < 3; ++k) {
-        if (name[0] == "xyz"[k] && name[1] == 0 && size == 4) offset[k] = static_cast<int>(stride);
-      }
-      stride += size;
-    }
-  }
-  const size_t body = end + 11;
-  if (offset[0] < 0 || offset[1] < 0 || offset[2] < 0 || data.size() < body + count * stride) return {};
-  std::vector<oic::Voxel> voxels;
-  voxels.reserve(count);
-  for (size_t i = 0; i < count; ++i) {
-    uint32_t c[3];
-    for (int k = 0; k < 3; ++k) {
-      float f;
-      std::memcpy(&f, data.data() + body + i * stride + offset[k], 4);
-      const double v = std::floor(static_cast<double>(f) + 0.5);
-      c[k] = static_cast<uint32_t>(std::clamp(v, 0.0, static_cast<double>(resolution - 1)));
-    }
-    voxels.push_back({c[0], c[1], c[2]});
-  }
-  return voxels;
-}
-
 struct Dataset {
   oic::Bvo bvo;
   std::vector<uint8_t> stream;
-  bool ok = false;
+  std::string error;  // empty when the data set was built
+};
+
+struct DatasetSpec {
+  const char* model;  // a file in OIC_SHARED_MODELS_DIR, or nullptr for a procedural sphere shell
+  uint32_t resolution;
+  oic::Placement placement;
+};
+
+// The data sets, by id; the real models go through the encoder's own ingest (oicenc's voxels exactly).
+constexpr DatasetSpec kDatasets[] = {
+    {nullptr, 256, oic::Placement::kFit},
+    {nullptr, 1024, oic::Placement::kFit},
+    {"sarah9_frame0000_cwi9.ply", 512, oic::Placement::kIntegerGrid},
+    {"stanford-bunny.obj", 256, oic::Placement::kFit},
+    {"stanford-bunny.obj", 1024, oic::Placement::kFit},
+    {"fandisk.obj", 256, oic::Placement::kFit},
+    {"fandisk.obj", 1024, oic::Placement::kFit},
 };
 
 const Dataset& GetDataset(int id) {
-  static Dataset datasets[3];
-  static bool built[3] = {false, false, false};
-  Dataset& d = datasets[id];
-  if (!built[id]) {
-    built[id] = true;
-    std::vector<oic::Voxel> voxels;
-    uint32_t resolution = 0;
-    if (id == 0) {
-      resolution = 256;
-      voxels = SphereShell(256, 115);
-    } else if (id == 1) {
-      resolution = 1024;
-      voxels = SphereShell(1024, 460);
-    } else {
-      resolution = 512;
-      voxels = LoadPlyVoxels(std::string(OIC_SHARED_MODELS_DIR) + "/sarah9_frame0000_cwi9.ply", resolution);
+  static std::map<int, Dataset> datasets;
+  auto [it, inserted] = datasets.try_emplace(id);
+  Dataset& d = it->second;
+  if (!inserted) return d;
+  const DatasetSpec& spec = kDatasets[id];
+  oic::StatusOr<oic::Bvo> bvo = oic::Status::Ok();
+  if (!spec.model) {
+    bvo = oic::Bvo::FromVoxels(spec.resolution, SphereShell(spec.resolution, spec.resolution * 115 / 256));
+  } else {
+    oic::IngestOptions options;
+    options.resolution = spec.resolution;
+    options.placement = spec.placement;
+    auto voxels = oic::IngestFile(std::string(OIC_SHARED_MODELS_DIR) + "/" + spec.model, options);
+    if (!voxels.ok()) {
+      d.error = voxels.status().ToString();
+      return d;
     }
-    if (!voxels.empty()) {
-      auto bvo = oic::Bvo::FromVoxels(resolution, voxels);
-      if (bvo.ok()) {
-        d.bvo = std::move(bvo).value();
-        d.stream = oic::EncodeAfxBvo(d.bvo.nodes(), d.bvo.depth());
-        d.ok = true;
-      }
-    }
+    bvo = oic::Bvo::FromMortonCodes(voxels->resolution, std::move(voxels->codes));
   }
+  if (!bvo.ok()) {
+    d.error = bvo.status().ToString();
+    return d;
+  }
+  d.bvo = std::move(bvo).value();
+  d.stream = oic::EncodeAfxBvo(d.bvo.nodes(), d.bvo.depth());
   return d;
 }
 
@@ -159,8 +126,8 @@ void SetCounters(benchmark::State& state, const Dataset& d) {
 
 void BM_AfxEncode(benchmark::State& state, int id) {
   const Dataset& d = GetDataset(id);
-  if (!d.ok) {
-    state.SkipWithError("model not found (OIC_SHARED_MODELS_DIR)");
+  if (!d.error.empty()) {
+    state.SkipWithError(d.error.c_str());
     return;
   }
   for (auto _ : state) {
@@ -172,8 +139,8 @@ void BM_AfxEncode(benchmark::State& state, int id) {
 
 void BM_AfxDecode(benchmark::State& state, int id) {
   const Dataset& d = GetDataset(id);
-  if (!d.ok) {
-    state.SkipWithError("model not found (OIC_SHARED_MODELS_DIR)");
+  if (!d.error.empty()) {
+    state.SkipWithError(d.error.c_str());
     return;
   }
   for (auto _ : state) {
@@ -187,12 +154,16 @@ void BM_AfxDecode(benchmark::State& state, int id) {
   SetCounters(state, d);
 }
 
-BENCHMARK_CAPTURE(BM_AfxEncode, shell_R256, 0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_AfxEncode, shell_R1024, 1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_AfxEncode, sarah9_R512, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_AfxDecode, shell_R256, 0)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_AfxDecode, shell_R1024, 1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_AfxDecode, sarah9_R512, 2)->Unit(benchmark::kMillisecond);
+#define OIC_AFX_BENCHMARKS(name, id)                                              \
+  BENCHMARK_CAPTURE(BM_AfxEncode, name, id)->Unit(benchmark::kMillisecond); \
+  BENCHMARK_CAPTURE(BM_AfxDecode, name, id)->Unit(benchmark::kMillisecond)
+OIC_AFX_BENCHMARKS(shell_R256, 0);
+OIC_AFX_BENCHMARKS(shell_R1024, 1);
+OIC_AFX_BENCHMARKS(sarah9_R512_integer_grid, 2);
+OIC_AFX_BENCHMARKS(bunny_R256, 3);
+OIC_AFX_BENCHMARKS(bunny_R1024, 4);
+OIC_AFX_BENCHMARKS(fandisk_R256, 5);
+OIC_AFX_BENCHMARKS(fandisk_R1024, 6);
 
 }  // namespace
 
