@@ -115,6 +115,7 @@ void SetCounters(benchmark::State& state, const Dataset& d) {
   state.counters["nodes/s"] = benchmark::Counter(nodes, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["voxels/s"] = benchmark::Counter(voxels, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["voxels"] = voxels;
+  state.counters["nodes"] = nodes;
   state.counters["bpov"] = coded / voxels;
   state.counters["kt_bpov"] = kt / voxels;
   state.counters["model_bpov"] = model / voxels;
