@@ -17,6 +17,7 @@
 #include "decoder/morton.h"
 #include "decoder/octree_image_decoder.h"
 
+#ifdef OIC_OICENC  // the tools are built (OIC_BUILD_TOOLS)
 namespace oic {
 namespace {
 
@@ -281,3 +282,4 @@ TEST_F(ToolsTest, LevelOfDetailOutput) {
 
 }  // namespace
 }  // namespace oic
+#endif  // OIC_OICENC
