@@ -9,6 +9,11 @@ function(oic_target_defaults target)
     target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
                                              $<$<BOOL:${OIC_WERROR}>:-Werror>)
   endif()
+  # GCC 12's SLP vectorizer drops double -> float -> double roundings of adjacent array elements at -O2
+  # (wrong code: codec/compiler_sanity_test.cc reproduces it); keep every build type bit-identical.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -fno-tree-slp-vectorize)
+  endif()
   if(OIC_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=${OIC_SANITIZE} -fno-omit-frame-pointer
                                              -fno-sanitize-recover=all)
