@@ -15,21 +15,10 @@
 #include "codec/afx_bvo_encoder.h"
 #include "decoder/afx_bvo_decoder.h"
 #include "decoder/bvo.h"
+#include "decoder/test_rng.h"
 
 namespace oic {
 namespace {
-
-// xorshift64: deterministic everywhere and 32-bit results (std::mt19937's result_type is wider).
-struct TestRng {
-  explicit TestRng(uint64_t seed) : state(seed * 0x9E3779B97F4A7C15ull + 1) {}
-  uint32_t operator()() {
-    state ^= state << 13;
-    state ^= state >> 7;
-    state ^= state << 17;
-    return static_cast<uint32_t>(state >> 32);
-  }
-  uint64_t state;
-};
 
 // Voxels whose centre lies at distance [r - 1, r) from the centre of the cube [0, R)^3; integer arithmetic
 // only (distances doubled), so the set is the same on every build.

@@ -9,21 +9,10 @@
 #include "codec/range_encoder.h"
 #include "decoder/adaptive_frequency_model.h"
 #include "decoder/range_decoder.h"
+#include "decoder/test_rng.h"
 
 namespace oic {
 namespace {
-
-// xorshift64: deterministic everywhere and 32-bit results (std::mt19937's result_type is wider).
-struct TestRng {
-  explicit TestRng(uint64_t seed) : state(seed * 0x9E3779B97F4A7C15ull + 1) {}
-  uint32_t operator()() {
-    state ^= state << 13;
-    state ^= state >> 7;
-    state ^= state << 17;
-    return static_cast<uint32_t>(state >> 32);
-  }
-  uint64_t state;
-};
 
 // A static table: cumulative frequencies of `freqs`.
 struct StaticTable {

@@ -1,4 +1,5 @@
 #include "decoder/afx_context_model.h"
+#include "decoder/test_rng.h"
 
 #include <gtest/gtest.h>
 
@@ -6,18 +7,6 @@
 
 namespace oic {
 namespace {
-
-// xorshift64: deterministic everywhere and 32-bit results (std::mt19937's result_type is wider).
-struct TestRng {
-  explicit TestRng(uint64_t seed) : state(seed * 0x9E3779B97F4A7C15ull + 1) {}
-  uint32_t operator()() {
-    state ^= state << 13;
-    state ^= state >> 7;
-    state ^= state << 17;
-    return static_cast<uint32_t>(state >> 32);
-  }
-  uint64_t state;
-};
 
 TEST(AfxContextModelTest, ConstantsAreThoseDocumented) {
   EXPECT_EQ(kAfxStage1End, 512u);

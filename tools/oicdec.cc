@@ -1,6 +1,4 @@
 // oicdec: an OctreeImage bitstream (.oic) -> voxel centres in model coordinates (PLY), or a report (--info).
-#include <CLI/CLI.hpp>
-
 #include <cstdio>
 
 #include "codec/ply_writer.h"
@@ -8,6 +6,7 @@
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
 #include "renderer/preview_renderer.h"
+#include "tools/command_line.h"
 #include "tools/tool_support.h"
 
 namespace {
@@ -150,12 +149,6 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("-q,--quiet", options.quiet, "No summary line and no progress bar");
   app.set_version_flag("--version", std::string(kTool) + " " OIC_VERSION);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::fprintf(stderr, "%s: error: %s (see --help)\n", kTool, e.what());
-    return 2;
-  }
+  if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
   return Run(options);
 }

@@ -1,10 +1,9 @@
 // oicenc: a mesh, point cloud or built-in model -> an OctreeImage bitstream (.oic).
-#include <CLI/CLI.hpp>
-
 #include <cstdio>
 
 #include "codec/ingest.h"
 #include "codec/octree_image_encoder.h"
+#include "tools/command_line.h"
 #include "tools/tool_support.h"
 
 namespace {
@@ -104,12 +103,6 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"sphere", "torus", "box"}));
   app.add_flag("-q,--quiet", options.quiet, "No summary line and no progress bar");
   app.set_version_flag("--version", std::string(kTool) + " " OIC_VERSION);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::fprintf(stderr, "%s: error: %s (see --help)\n", kTool, e.what());
-    return 2;
-  }
+  if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
   return Run(options);
 }
