@@ -37,4 +37,14 @@ class ByteWriter {
   std::vector<uint8_t> data_;
 };
 
+// Adapts a ByteWriter to the field lists (VisitHeaderFields and friends in decoder/container.h).
+struct FieldWriter {
+  ByteWriter& out;
+  void U8(const uint8_t& v) { out.U8(v); }
+  void U16(const uint16_t& v) { out.U16(v); }
+  void U32(const uint32_t& v) { out.U32(v); }
+  void U64(const uint64_t& v) { out.U64(v); }
+  void F64(const double& v) { out.F64(v); }
+};
+
 }  // namespace oic

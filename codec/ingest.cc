@@ -83,9 +83,11 @@ InputFormat SniffFormat(std::span<const uint8_t> bytes) {
 }
 
 StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& options, IngestReport* report) {
-  InputFormat format = options.format != InputFormat::kAuto ? options.format : FormatFromPath(path);
+  const InputFormat by_name = FormatFromPath(path);
+  InputFormat format = options.format != InputFormat::kAuto ? options.format : by_name;
+  std::vector<uint8_t> bytes;
   if (format == InputFormat::kAuto || format == InputFormat::kPly) {
-    OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadWholeFile(path));
+    OIC_ASSIGN_OR_RETURN(bytes, ReadWholeFile(path));
     if (format == InputFormat::kAuto) format = SniffFormat(bytes);
     if (format == InputFormat::kPly) {
       auto header = ParsePlyHeader(bytes);
@@ -97,8 +99,16 @@ StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& opti
       }
     }
   }
-  // Meshes go through assimp by path, so side files (.mtl, textures, .bin buffers) resolve.
-  auto mesh = ImportMeshFile(path);
+  if (format == by_name) {
+    // By path, so side files (.mtl, textures, .bin buffers) resolve; its errors name the file.
+    OIC_ASSIGN_OR_RETURN(const Mesh mesh, ImportMeshFile(path));
+    return FromMesh(mesh, options, "mesh", report);
+  }
+  // The name does not say the format (or says another): import the bytes with the format as a hint.
+  if (bytes.empty()) {
+    OIC_ASSIGN_OR_RETURN(bytes, ReadWholeFile(path));
+  }
+  auto mesh = ImportMeshFromMemory(bytes, InputFormatName(format));
   if (!mesh.ok()) return mesh.status().WithContext(StrCat("'", path, "': "));
   return FromMesh(*mesh, options, "mesh", report);
 }

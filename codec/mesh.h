@@ -35,6 +35,7 @@ struct Texture {
   // An empty texture samples white.
   Rgba8 Sample(float u, float v) const {
     if (empty()) return {255, 255, 255, 255};
+    if (!std::isfinite(u) || !std::isfinite(v)) u = v = 0.0f;  // a broken uv must not index out of the image
     const double x = (static_cast<double>(u) - std::floor(static_cast<double>(u))) * width - 0.5;
     const double y = (1.0 - (static_cast<double>(v) - std::floor(static_cast<double>(v)))) * height - 0.5;
     const double x0f = std::floor(x), y0f = std::floor(y);

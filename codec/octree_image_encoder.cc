@@ -7,11 +7,6 @@
 namespace oic {
 namespace {
 
-struct FieldWriter {
-  ByteWriter& out;
-  void U64(const uint64_t& v) { out.U64(v); }
-};
-
 }  // namespace
 
 std::vector<uint8_t> EncodeBvoChunk(const Bvo& bvo, Profile profile) {
@@ -36,9 +31,15 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const Bvo& bvo, const EncodeOpt
   header.origin = bvo.mapping().origin;
   header.scale = bvo.mapping().scale;
   header.profile = static_cast<uint8_t>(options.profile);
-  if (!(bvo.mapping().scale > 0)) return InvalidArgument("the cube mapping's scale must be positive");
+  const Status valid = CheckHeader(header, DecodeLimits{});
+  if (!valid.ok()) return InvalidArgument("cannot encode: ", valid.message());
+  const std::vector<uint8_t> bvo_chunk = EncodeBvoChunk(bvo, options.profile);
+  if (bvo_chunk.size() > kMaxChunkPayload) {
+    return InvalidArgument("cannot encode: the BVO chunk would be ", bvo_chunk.size(), " bytes, over the ",
+                           kMaxChunkPayload, "-byte chunk limit");
+  }
   ContainerWriter writer(header);
-  writer.AddChunk(kChunkBvo, EncodeBvoChunk(bvo, options.profile));
+  writer.AddChunk(kChunkBvo, bvo_chunk);
   return writer.Finish();
 }
 

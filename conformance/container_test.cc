@@ -188,10 +188,10 @@ TEST(Container, RejectsBadHeaderFields) {
   ExpectError(with_header(h), StatusCode::kUnsupported, "format version 2.0");
   h = HeaderFor(bvo);
   h.octree_resolution = 0;
-  ExpectError(with_header(h), StatusCode::kInvalidArgument, "octreeResolution 0");
+  ExpectError(with_header(h), StatusCode::kCorrupt, "octreeResolution 0");
   h = HeaderFor(bvo);
   h.octree_resolution = 70000;
-  ExpectError(with_header(h), StatusCode::kInvalidArgument, "octreeResolution 70000");
+  ExpectError(with_header(h), StatusCode::kCorrupt, "octreeResolution 70000");
   h = HeaderFor(bvo);
   h.scale = 0;
   ExpectError(with_header(h), StatusCode::kCorrupt, "scale");
@@ -204,21 +204,24 @@ TEST(Container, RejectsBadHeaderFields) {
   h = HeaderFor(bvo);
   h.image_count = 100000;
   ExpectError(with_header(h), StatusCode::kLimitExceeded, "reference images");
-  {  // a short OHDR
-    std::vector<uint8_t> header = SerializeHeader(HeaderFor(bvo));
-    header.resize(20);
-    std::vector<uint8_t> f(kMagic.begin(), kMagic.end());
+  // An OHDR cut to `size` bytes, framed with a valid CRC.
+  auto short_header = [&](Header header, size_t size) {
+    std::vector<uint8_t> fields = SerializeHeader(header);
+    fields.resize(size);
     ByteWriter out;
-    out.U32(static_cast<uint32_t>(header.size()));
+    out.Bytes(kMagic);
+    out.U32(static_cast<uint32_t>(fields.size()));
     out.U32(kChunkHeader);
-    out.Bytes(header);
-    std::vector<uint8_t> framed = out.Take();
-    out.U32(Crc32(std::span<const uint8_t>(framed).subspan(4)));
-    f.insert(f.end(), framed.begin(), framed.end());
-    const std::vector<uint8_t> crc = out.Take();
-    f.insert(f.end(), crc.begin(), crc.end());
-    ExpectError(f, StatusCode::kTruncated, "OHDR ends early");
-  }
+    out.Bytes(fields);
+    const std::span<const uint8_t> typed = std::span<const uint8_t>(out.data()).subspan(12);
+    out.U32(Crc32(typed));
+    return out.Take();
+  };
+  ExpectError(short_header(HeaderFor(bvo), 20), StatusCode::kTruncated, "OHDR ends early");
+  h = HeaderFor(bvo);
+  h.version_major = 2;
+  // A newer major version is reported as such, whatever its header's length.
+  ExpectError(short_header(h, 4), StatusCode::kUnsupported, "format version 2.0");
 }
 
 TEST(Container, RejectsInconsistentBvoChunks) {
@@ -246,6 +249,20 @@ TEST(Container, RejectsInconsistentBvoChunks) {
   tight.max_voxels = 10;
   ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count(), nodes)),
               StatusCode::kLimitExceeded, "voxels exceed the limit", tight);
+  {
+    // A clipped cube (R = 63) declaring far fewer voxels than its node bytes mark: refused at the first level
+    // that outgrows the declared count, before the per-node work and memory of the deeper levels.
+    std::vector<Voxel> all;
+    for (uint32_t z = 0; z < 63; ++z)
+      for (uint32_t y = 0; y < 63; ++y)
+        for (uint32_t x = 0; x < 63; ++x) all.push_back({x, y, z});
+    const Bvo full = Bvo::FromVoxels(63, all).value();
+    const uint64_t declared = (full.node_count() + 5) / 6;  // the fewest voxels 6 levels of nodes can hold
+    ContainerWriter w(HeaderFor(full));
+    w.AddChunk(kChunkBvo, BvoPayload(full.node_count(), declared, full.nodes()));
+    ExpectError(w.Finish(), StatusCode::kCorrupt, "level 5 has " + std::to_string(full.LevelNodeCount(5)) +
+                                                      " nodes, more than the " + std::to_string(declared));
+  }
   // A node count no octree of that many voxels can have is refused before anything is allocated.
   ExpectError(with_payload(BvoPayload(uint64_t{1} << 27, 2, {})), StatusCode::kCorrupt,
               "cannot hold only 2 voxels");

@@ -220,6 +220,21 @@ TEST_F(ToolsTest, ToolMatchesTheLibraryOnAMesh) {
   EXPECT_GT(bvo.voxel_count(), 6u * 38 * 38);  // a closed surface: at least the six faces' interiors
 }
 
+TEST_F(ToolsTest, FormatFromContentOrFlagWhenTheNameDoesNotTell) {
+  const std::string obj = "v 0 0 0\nv 4 0 0\nv 0 4 1\nf 1 2 3\n";
+  WriteFile(Path("tri.dat"), std::vector<uint8_t>(obj.begin(), obj.end()));
+  WriteFile(Path("tri.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
+  ASSERT_EQ(Run(enc_ + " " + Path("tri.obj") + " -r 16 -q -o " + Path("a.oic")).exit_code, 0);
+  RunResult sniffed = Run(enc_ + " " + Path("tri.dat") + " -r 16 -q -o " + Path("b.oic"));
+  ASSERT_EQ(sniffed.exit_code, 0) << sniffed.err;
+  RunResult flagged = Run(enc_ + " --input-format obj " + Path("tri.dat") + " -r 16 -q -o " + Path("c.oic"));
+  ASSERT_EQ(flagged.exit_code, 0) << flagged.err;
+  EXPECT_EQ(ReadBytes(Path("b.oic")), ReadBytes(Path("a.oic")));
+  EXPECT_EQ(ReadBytes(Path("c.oic")), ReadBytes(Path("a.oic")));
+  // The flag wins over the content: this OBJ text is no PLY.
+  ExpectOneLineError(Run(enc_ + " --input-format ply " + Path("tri.dat") + " -r 16 -o " + Path("d.oic")), "PLY");
+}
+
 TEST_F(ToolsTest, ErrorsAreOneLineAndLeaveNoOutput) {
   ExpectOneLineError(Run(enc_ + " " + Path("missing.ply") + " -o " + Path("x.oic")), "missing.ply");
   ExpectOnlyFiles({});
@@ -253,6 +268,7 @@ TEST_F(ToolsTest, ErrorsAreOneLineAndLeaveNoOutput) {
   EXPECT_EQ(ReadText(Path("out.ply")), "keep");
   ExpectOneLineError(Run(dec_ + " " + Path("nothere.oic") + " --info"), "nothere.oic");
   ExpectOneLineError(Run(dec_ + " " + Path("s.oic")), "--info");
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " -o - --render -"), "both write standard output");
   ExpectOnlyFiles({"bad.ply", "big.ply", "junk.oic", "s.oic", "cut.oic", "out.ply"});
 }
 

@@ -28,7 +28,8 @@ void RadixSortKeys(std::vector<uint64_t>& keys, int significant_bits) {
   RadixSortBy(keys, significant_bits, [](uint64_t key) { return key; });
 }
 
-StatusOr<std::vector<uint64_t>> ValidateNodeBytes(uint32_t resolution, std::span<const uint8_t> nodes) {
+StatusOr<std::vector<uint64_t>> ValidateNodeBytes(uint32_t resolution, std::span<const uint8_t> nodes,
+                                                  uint64_t max_voxels) {
   OIC_RETURN_IF_ERROR(CheckResolution(resolution));
   const int depth = DepthForResolution(resolution);
   std::vector<uint64_t> counts(depth + 1, 0);
@@ -36,7 +37,8 @@ StatusOr<std::vector<uint64_t>> ValidateNodeBytes(uint32_t resolution, std::span
   if (depth == 0) return Corrupt("a depth-0 octree (R = 1) has no node bytes, but ", nodes.size(), " were given");
 
   const bool clipped = resolution != (1u << depth);
-  // For a clipped cube, the minimum corner of each node of the current level, in voxels (Morton prefix).
+  // For a clipped cube, the minimum corner of each node of the current level (its Morton prefix). Levels
+  // never shrink, so checking each level's count against max_voxels first bounds this by max_voxels.
   std::vector<uint64_t> prefixes, next_prefixes;
   if (clipped) prefixes.push_back(0);
 
@@ -48,15 +50,25 @@ StatusOr<std::vector<uint64_t>> ValidateNodeBytes(uint32_t resolution, std::span
       return Corrupt("node bytes end inside level ", level, ": it needs ", count, " bytes, ", nodes.size() - offset,
                      " are left (byte offset ", offset, ")");
     }
+    const std::span<const uint8_t> bytes = nodes.subspan(offset, count);
     uint64_t children = 0;
-    const int child_shift = depth - level - 1;  // log2 of a child's side in voxels
     for (uint64_t j = 0; j < count; ++j) {
-      const uint8_t byte = nodes[offset + j];
-      if (byte == 0) return Corrupt("node byte ", offset + j, " (level ", level, ") is zero: a node with no children");
-      children += std::popcount(byte);
-      if (clipped) {
+      if (bytes[j] == 0) {
+        return Corrupt("node byte ", offset + j, " (level ", level, ") is zero: a node with no children");
+      }
+      children += std::popcount(bytes[j]);
+    }
+    if (children > max_voxels) {
+      return Corrupt("level ", level + 1, " has ", children, " nodes, more than the ", max_voxels,
+                     " voxels the stream declares");
+    }
+    if (clipped) {
+      const int child_shift = depth - level - 1;  // log2 of a child's side in voxels
+      const bool keep = level + 1 < depth;        // the last level's prefixes are not needed
+      if (keep) next_prefixes.reserve(children);
+      for (uint64_t j = 0; j < count; ++j) {
         for (int c = 0; c < 8; ++c) {
-          if (!(byte & (1u << c))) continue;
+          if (!(bytes[j] & (1u << c))) continue;
           const uint64_t child = (prefixes[j] << 3) | static_cast<uint64_t>(c);
           uint32_t x, y, z;
           MortonDecode(child, x, y, z);
@@ -66,16 +78,14 @@ StatusOr<std::vector<uint64_t>> ValidateNodeBytes(uint32_t resolution, std::span
             return Corrupt("node byte ", offset + j, " (level ", level, ") marks child ", c,
                            " outside the cube of side ", resolution);
           }
-          next_prefixes.push_back(child);
+          if (keep) next_prefixes.push_back(child);
         }
       }
-    }
-    offset += count;
-    counts[level + 1] = children;
-    if (clipped) {
       prefixes.swap(next_prefixes);
       next_prefixes.clear();
     }
+    offset += count;
+    counts[level + 1] = children;
   }
   if (offset != nodes.size()) {
     return Corrupt(nodes.size() - offset, " node bytes follow the last level (byte offset ", offset, ")");
@@ -140,7 +150,7 @@ StatusOr<Bvo> Bvo::FromMortonCodes(uint32_t resolution, std::vector<uint64_t> co
 }
 
 StatusOr<Bvo> Bvo::FromNodeBytes(uint32_t resolution, std::vector<uint8_t> nodes, uint64_t voxel_count) {
-  OIC_ASSIGN_OR_RETURN(std::vector<uint64_t> counts, ValidateNodeBytes(resolution, nodes));
+  OIC_ASSIGN_OR_RETURN(std::vector<uint64_t> counts, ValidateNodeBytes(resolution, nodes, voxel_count));
   const int depth = DepthForResolution(resolution);
   if (depth == 0) {
     if (voxel_count > 1) return Corrupt("a depth-0 octree holds at most one voxel, not ", voxel_count);

@@ -45,8 +45,10 @@ struct CubeMapping {
 // The per-level node counts of a node-byte sequence, checked: level 0 has one node (or none for an empty
 // octree), level k + 1 has as many nodes as level k has set bits, the bytes end exactly after level L - 1,
 // no byte is zero, and no occupied child lies outside [0, R) when R is not a power of two.
-// counts has L + 1 entries; counts[L] is the number of voxels.
-StatusOr<std::vector<uint64_t>> ValidateNodeBytes(uint32_t resolution, std::span<const uint8_t> nodes);
+// counts has L + 1 entries; counts[L] is the number of voxels. A level with more nodes than max_voxels is
+// corrupt at once (levels never shrink), which bounds the work and memory by what the caller accepts.
+StatusOr<std::vector<uint64_t>> ValidateNodeBytes(uint32_t resolution, std::span<const uint8_t> nodes,
+                                                  uint64_t max_voxels = UINT64_MAX);
 
 class Bvo {
  public:

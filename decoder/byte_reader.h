@@ -80,4 +80,14 @@ class ByteReader {
   bool overrun_ = false;
 };
 
+// Adapts a ByteReader to the field lists (VisitHeaderFields and friends in decoder/container.h).
+struct FieldReader {
+  ByteReader& in;
+  void U8(uint8_t& v) { v = in.U8(); }
+  void U16(uint16_t& v) { v = in.U16(); }
+  void U32(uint32_t& v) { v = in.U32(); }
+  void U64(uint64_t& v) { v = in.U64(); }
+  void F64(double& v) { v = in.F64(); }
+};
+
 }  // namespace oic

@@ -81,6 +81,9 @@ oic_status oic_decode(const uint8_t* data, size_t size, const oic_limits* limits
   } catch (const std::bad_alloc&) {
     WriteError("out of memory", error, error_size);
     return OIC_ERROR_OUT_OF_MEMORY;
+  } catch (...) {  // nothing may unwind into C
+    WriteError("internal error", error, error_size);
+    return OIC_ERROR_CORRUPT;
   }
 }
 
@@ -114,7 +117,7 @@ oic_status oic_voxels(const oic_object* object, uint32_t* xyz, size_t capacity) 
       xyz[3 * i + 1] = voxels[i].y;
       xyz[3 * i + 2] = voxels[i].z;
     }
-  } catch (const std::bad_alloc&) {
+  } catch (...) {  // only allocation can throw here
     return OIC_ERROR_OUT_OF_MEMORY;
   }
   return OIC_OK;

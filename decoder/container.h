@@ -28,6 +28,7 @@ inline constexpr uint32_t kChunkEnd = ChunkType("OEND");     // last chunk, empt
 std::string ChunkTypeName(uint32_t type);
 
 // Per-chunk framing: u32 length of the payload, u32 type, payload, u32 CRC-32 of type + payload.
+// ContainerWriter::AddChunk takes payloads up to kMaxChunkPayload; its callers check.
 inline constexpr uint64_t kChunkOverhead = 12;
 inline constexpr uint32_t kMaxChunkPayload = 0xFFFFFFFFu;
 
@@ -87,6 +88,10 @@ struct Container {
   std::vector<ChunkView> chunks;  // every chunk in file order, OHDR and OEND included
   const ChunkView* Find(uint32_t type) const;
 };
+
+// The header's own checks: version, resolution (1..65536), a finite mapping with scale > 0, a known profile,
+// the image count within limits. The reader applies them; the writer refuses to write a header that fails them.
+Status CheckHeader(const Header& header, const DecodeLimits& limits);
 
 // Splits a file into checked chunks: magic, framing, CRCs, chunk order (OHDR first, OEND last, nothing after),
 // the header's fields (version, resolution, finite mapping, known profile, image count within limits).

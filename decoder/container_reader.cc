@@ -8,37 +8,27 @@
 #include "decoder/container.h"
 
 namespace oic {
-namespace {
-
-// Reads fields through ByteReader for VisitHeaderFields.
-struct FieldReader {
-  ByteReader& in;
-  void U8(uint8_t& v) { v = in.U8(); }
-  void U16(uint16_t& v) { v = in.U16(); }
-  void U32(uint32_t& v) { v = in.U32(); }
-  void U64(uint64_t& v) { v = in.U64(); }
-  void F64(double& v) { v = in.F64(); }
-};
 
 Status CheckHeader(const Header& h, const DecodeLimits& limits) {
   if (h.version_major != kVersionMajor) {
     return Unsupported("OHDR: format version ", h.version_major, ".", h.version_minor, " (this decoder reads ",
                        kVersionMajor, ".x)");
   }
-  OIC_RETURN_IF_ERROR(CheckResolution(h.octree_resolution).WithContext("OHDR: "));
+  const Status resolution = CheckResolution(h.octree_resolution);
+  if (!resolution.ok()) return Corrupt("OHDR: ", resolution.message());
   for (double o : h.origin) {
     if (!std::isfinite(o)) return Corrupt("OHDR: cube origin is not finite");
   }
   if (!std::isfinite(h.scale) || h.scale <= 0) return Corrupt("OHDR: cube scale ", h.scale, " is not positive");
-  if (h.profile > static_cast<uint8_t>(Profile::kAfx)) return Unsupported("OHDR: unknown coding profile ", int{h.profile});
+  if (h.profile > static_cast<uint8_t>(Profile::kAfx)) {
+    return Unsupported("OHDR: unknown coding profile ", int{h.profile});
+  }
   if (h.image_count > limits.max_images) {
     return LimitExceeded("OHDR: ", h.image_count, " reference images exceed the limit of ", limits.max_images);
   }
   if (h.image_count != 0) return Unsupported("OHDR: reference images are not supported by this version yet");
   return Status::Ok();
 }
-
-}  // namespace
 
 std::string ChunkTypeName(uint32_t type) {
   std::string name;
@@ -118,6 +108,10 @@ StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLi
       ByteReader fields(payload, offset + 8);
       FieldReader reader{fields};
       VisitHeaderFields(reader, container.header);
+      // Another major version may lay the header out differently: say so before judging its length.
+      if (payload.size() >= 2 && container.header.version_major != kVersionMajor) {
+        return CheckHeader(container.header, limits);
+      }
       // Minor versions may append fields, so only a short header is an error here.
       OIC_RETURN_IF_ERROR(fields.Close("OHDR", container.header.version_minor <= kVersionMinor));
       OIC_RETURN_IF_ERROR(CheckHeader(container.header, limits));

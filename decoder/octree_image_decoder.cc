@@ -6,11 +6,6 @@
 namespace oic {
 namespace {
 
-struct FieldReader {
-  ByteReader& in;
-  void U64(uint64_t& v) { v = in.U64(); }
-};
-
 constexpr uint64_t kBvoChunkHeaderSize = 16;
 
 }  // namespace
@@ -33,14 +28,20 @@ StatusOr<Bvo> DecodeBvoChunk(std::span<const uint8_t> payload, const Header& hea
   if (h.voxel_count > limits.max_voxels) {
     return LimitExceeded("BVO chunk: ", h.voxel_count, " voxels exceed the limit of ", limits.max_voxels);
   }
-  // Node bytes plus the Morton codes a consumer expands them to: the bulk of what a decode holds.
-  if (h.node_count + 8 * h.voxel_count > limits.max_memory_bytes) {
+  // The node bytes, plus the two arrays of 8-byte Morton codes that expanding them to voxels holds at once
+  // (Bvo::ToMortonCodes): the bulk of what decoding and using the octree allocates. Division, not
+  // multiplication, so that limits near 2^64 (the C API lets a caller set them) cannot wrap.
+  constexpr uint64_t kBytesPerVoxel = 16;
+  if (h.node_count > limits.max_memory_bytes ||
+      h.voxel_count > (limits.max_memory_bytes - h.node_count) / kBytesPerVoxel) {
     return LimitExceeded("BVO chunk: ", h.node_count, " nodes and ", h.voxel_count,
                          " voxels exceed the memory limit of ", limits.max_memory_bytes, " bytes");
   }
-  // Every node has at least one child, so a level never has more nodes than the next: voxels >= nodes / depth.
+  // Every node has at least one child, so no level has more nodes than the next: nodes <= depth * voxels.
   const int depth = DepthForResolution(header.octree_resolution);
-  if (h.node_count > h.voxel_count * static_cast<uint64_t>(depth)) {
+  const uint64_t min_voxels =
+      depth == 0 ? 0 : h.node_count / static_cast<uint64_t>(depth) + (h.node_count % static_cast<uint64_t>(depth) != 0);
+  if ((depth == 0 && h.node_count != 0) || h.voxel_count < min_voxels) {
     return Corrupt("BVO chunk: ", h.node_count, " nodes cannot hold only ", h.voxel_count, " voxels at depth ",
                    depth);
   }

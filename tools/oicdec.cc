@@ -67,13 +67,21 @@ int Run(const Options& options) {
   if (!options.info && options.output.empty() && options.render.empty()) {
     return ReportError(kTool, InvalidArgument("give -o OUTPUT.ply, --render IMAGE.png or --info (see --help)"));
   }
+  if (options.output == "-" && options.render == "-") {
+    return ReportError(kTool, InvalidArgument("-o - and --render - would both write standard output"));
+  }
   ProgressBar progress(3, options.quiet || options.info);
+  // Errors are reported after the bar is gone, so the one line stands alone.
+  auto fail = [&](const Status& status) {
+    progress.Done();
+    return ReportError(kTool, status);
+  };
   progress.Stage("reading");
   auto file = ReadInput(options.input);
-  if (!file.ok()) return ReportError(kTool, file.status());
+  if (!file.ok()) return fail(file.status());
   progress.Stage("decoding");
   auto image = DecodeOctreeImage(*file);
-  if (!image.ok()) return ReportError(kTool, image.status().WithContext(StrCat("'", options.input, "': ")));
+  if (!image.ok()) return fail(image.status().WithContext(StrCat("'", options.input, "': ")));
   if (options.info) {
     progress.Done();
     auto container = ParseContainer(*file, DecodeLimits{});
@@ -84,7 +92,7 @@ int Run(const Options& options) {
   Bvo bvo = std::move(image->bvo);
   if (options.level >= 0) {
     if (options.level > bvo.depth()) {
-      return ReportError(kTool, InvalidArgument("--level ", options.level, " is deeper than the octree (depth ",
+      return fail(InvalidArgument("--level ", options.level, " is deeper than the octree (depth ",
                                                 bvo.depth(), ")"));
     }
     bvo = bvo.CutToLevel(options.level);
@@ -97,9 +105,9 @@ int Run(const Options& options) {
     PreviewStats stats;
     const RgbaImage picture = RenderPreview(bvo, preview, &stats);
     auto png = EncodePng(picture.width, picture.height, 4, picture.pixels);
-    if (!png.ok()) return ReportError(kTool, png.status());
+    if (!png.ok()) return fail(png.status());
     const Status written = WriteOutputAtomically(options.render, *png);
-    if (!written.ok()) return ReportError(kTool, written);
+    if (!written.ok()) return fail(written);
     if (!options.quiet) {
       std::fprintf(stderr, "%s: rendered %dx%d preview (%s splats, %s pixels covered) -> %s\n", kTool, picture.width,
                    picture.height, WithThousands(stats.splats).c_str(), WithThousands(stats.covered_pixels).c_str(),
@@ -115,7 +123,7 @@ int Run(const Options& options) {
     ply.coords = options.double_precision ? PlyCoordType::kDouble : PlyCoordType::kFloat;
     ply.comment = "voxel centres decoded by oicdec " OIC_VERSION;
     const Status written = WriteOutputAtomically(options.output, WritePly(centres, {}, ply));
-    if (!written.ok()) return ReportError(kTool, written);
+    if (!written.ok()) return fail(written);
     if (!options.quiet) {
       std::fprintf(stderr, "%s: %s voxels at R=%u -> %s\n", kTool, WithThousands(voxels.size()).c_str(),
                    bvo.resolution(), options.output == "-" ? "standard output" : options.output.c_str());
@@ -150,5 +158,12 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", options.quiet, "No summary line and no progress bar");
   app.set_version_flag("--version", std::string(kTool) + " " OIC_VERSION);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
-  return Run(options);
+  try {
+    return Run(options);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: error: out of memory\n", kTool);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", kTool, e.what());
+  }
+  return 1;
 }

@@ -37,6 +37,11 @@ int Run(const Options& options) {
   ingest.format = *format;
 
   ProgressBar progress(3, options.quiet);
+  // Errors are reported after the bar is gone, so the one line stands alone.
+  auto fail = [&](const Status& status) {
+    progress.Done();
+    return ReportError(kTool, status);
+  };
   IngestReport report;
   StatusOr<VoxelSet> voxels = Status::Ok();
   if (!options.example.empty()) {
@@ -45,26 +50,26 @@ int Run(const Options& options) {
   } else if (options.input == "-") {
     progress.Stage("reading standard input");
     auto bytes = ReadInput("-");
-    if (!bytes.ok()) return ReportError(kTool, bytes.status());
+    if (!bytes.ok()) return fail(bytes.status());
     progress.Stage("voxelizing");
     voxels = IngestBytes(*bytes, ingest, &report);
   } else {
     progress.Stage("reading and voxelizing");
     voxels = IngestFile(options.input, ingest, &report);
   }
-  if (!voxels.ok()) return ReportError(kTool, voxels.status());
+  if (!voxels.ok()) return fail(voxels.status());
 
   progress.Stage("building the octree");
   auto bvo = Bvo::FromMortonCodes(voxels->resolution, std::move(voxels->codes));
-  if (!bvo.ok()) return ReportError(kTool, bvo.status());
+  if (!bvo.ok()) return fail(bvo.status());
   bvo->set_mapping(voxels->mapping);
 
   progress.Stage("encoding");
   auto stream = EncodeOctreeImage(*bvo, EncodeOptions{*profile});
-  if (!stream.ok()) return ReportError(kTool, stream.status());
+  if (!stream.ok()) return fail(stream.status());
   const Status written = WriteOutputAtomically(options.output, *stream);
   progress.Done();
-  if (!written.ok()) return ReportError(kTool, written);
+  if (!written.ok()) return fail(written);
 
   if (!options.quiet) {
     const double bpov = bvo->voxel_count() ? 8.0 * static_cast<double>(stream->size()) / static_cast<double>(bvo->voxel_count()) : 0.0;
@@ -104,5 +109,12 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", options.quiet, "No summary line and no progress bar");
   app.set_version_flag("--version", std::string(kTool) + " " OIC_VERSION);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
-  return Run(options);
+  try {
+    return Run(options);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: error: out of memory\n", kTool);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", kTool, e.what());
+  }
+  return 1;
 }

@@ -1,5 +1,6 @@
 #include "tools/tool_support.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -32,23 +33,42 @@ Status WriteOutputAtomically(const std::string& path, std::span<const uint8_t> b
     return Status::Ok();
   }
   const std::filesystem::path target(path);
+  // A fresh name beside the target (same file system, so the rename is atomic), created exclusively so a
+  // planted file or link of that name is never followed.
   std::random_device random;
-  const std::filesystem::path temp =
-      target.parent_path() / (target.filename().string() + ".tmp." + std::to_string(getpid()) + "." +
-                              std::to_string(random() % 1000000));
-  FILE* file = std::fopen(temp.c_str(), "wb");
-  if (!file) return IoError("cannot create '", temp.string(), "': ", std::strerror(errno));
-  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), file) == bytes.size();
-  const int write_error = errno;
-  const bool closed = std::fclose(file) == 0;
-  if (!written || !closed) {
-    std::filesystem::remove(temp);
-    return IoError("cannot write '", path, "': ", std::strerror(written ? errno : write_error));
+  std::filesystem::path temp;
+  int fd = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    temp = target.parent_path() / (target.filename().string() + ".tmp." + std::to_string(getpid()) + "." +
+                                   std::to_string(random()));
+    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno != EEXIST) break;
+  }
+  if (fd < 0) return IoError("cannot create a temporary file beside '", path, "': ", std::strerror(errno));
+  std::error_code ignored;
+  const uint8_t* data = bytes.data();
+  size_t left = bytes.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int error = errno;
+      ::close(fd);
+      std::filesystem::remove(temp, ignored);
+      return IoError("cannot write '", path, "': ", std::strerror(error));
+    }
+    data += n;
+    left -= static_cast<size_t>(n);
+  }
+  if (::close(fd) != 0) {
+    const int error = errno;
+    std::filesystem::remove(temp, ignored);
+    return IoError("cannot write '", path, "': ", std::strerror(error));
   }
   std::error_code ec;
   std::filesystem::rename(temp, target, ec);
   if (ec) {
-    std::filesystem::remove(temp);
+    std::filesystem::remove(temp, ignored);
     return IoError("cannot rename the temporary file to '", path, "': ", ec.message());
   }
   return Status::Ok();
