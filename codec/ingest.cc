@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <fstream>
 
+#include "codec/file_io.h"
 #include "codec/mesh.h"
 #include "codec/mesh_import.h"
 #include "codec/ply_reader.h"
@@ -13,14 +13,6 @@
 
 namespace oic {
 namespace {
-
-StatusOr<std::vector<uint8_t>> ReadWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return IoError("cannot open '", path, "'");
-  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return IoError("cannot read '", path, "'");
-  return bytes;
-}
 
 CubeMapping MappingFor(const std::array<std::array<double, 3>, 2>& bounds, const IngestOptions& options) {
   return options.placement == Placement::kIntegerGrid ? CubeMapping::IntegerGrid()
@@ -87,7 +79,7 @@ StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& opti
   InputFormat format = options.format != InputFormat::kAuto ? options.format : by_name;
   std::vector<uint8_t> bytes;
   if (format == InputFormat::kAuto || format == InputFormat::kPly) {
-    OIC_ASSIGN_OR_RETURN(bytes, ReadWholeFile(path));
+    OIC_ASSIGN_OR_RETURN(bytes, ReadFileBytes(path));
     if (format == InputFormat::kAuto) format = SniffFormat(bytes);
     if (format == InputFormat::kPly) {
       auto header = ParsePlyHeader(bytes);
@@ -106,7 +98,7 @@ StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& opti
   }
   // The name does not say the format (or says another): import the bytes with the format as a hint.
   if (bytes.empty()) {
-    OIC_ASSIGN_OR_RETURN(bytes, ReadWholeFile(path));
+    OIC_ASSIGN_OR_RETURN(bytes, ReadFileBytes(path));
   }
   auto mesh = ImportMeshFromMemory(bytes, InputFormatName(format));
   if (!mesh.ok()) return mesh.status().WithContext(StrCat("'", path, "': "));

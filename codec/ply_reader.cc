@@ -1,5 +1,7 @@
 #include "codec/ply_reader.h"
 
+#include "codec/file_io.h"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -737,26 +739,9 @@ StatusOr<PointCloud> ReadPlyPointCloud(std::span<const uint8_t> bytes) {
 }
 
 StatusOr<PointCloud> ReadPlyPointCloudFile(const std::string& path) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!file) return IoError("PLY file ", path, ": cannot open: ", std::strerror(errno));
-  std::vector<uint8_t> bytes;
-  // The size is only a hint (it fails on pipes); the read loop below is what counts.
-  if (std::fseek(file.get(), 0, SEEK_END) == 0) {
-    const long size = std::ftell(file.get());
-    if (size > 0) bytes.reserve(static_cast<size_t>(size) + 1);  // + 1: the first read then sees the end
-    std::rewind(file.get());
-  }
-  constexpr size_t kChunk = size_t{1} << 20;
-  while (true) {
-    const size_t old_size = bytes.size();
-    const size_t want = std::max(kChunk, bytes.capacity() - old_size);
-    bytes.resize(old_size + want);
-    const size_t got = std::fread(bytes.data() + old_size, 1, want, file.get());
-    bytes.resize(old_size + got);
-    if (got < want) break;
-  }
-  if (std::ferror(file.get())) return IoError("PLY file ", path, ": read failed: ", std::strerror(errno));
-  StatusOr<PointCloud> cloud = ReadPointCloud(bytes);
+  auto bytes = ReadFileBytes(path);
+  if (!bytes.ok()) return bytes.status().WithContext("PLY file: ");
+  StatusOr<PointCloud> cloud = ReadPointCloud(*bytes);
   if (!cloud.ok()) return cloud.status().WithContext(StrCat("PLY file ", path, ": "));
   return cloud;
 }

@@ -1,6 +1,6 @@
 add_library(oic_tool_support STATIC tool_support.cc)
 oic_target_defaults(oic_tool_support)
-target_link_libraries(oic_tool_support PUBLIC oic::decoder)
+target_link_libraries(oic_tool_support PUBLIC oic::decoder PRIVATE oic::codec)
 
 add_executable(oicenc oicenc.cc)
 oic_target_defaults(oicenc)

@@ -1,5 +1,7 @@
 #include "tools/tool_support.h"
 
+#include "codec/file_io.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -12,17 +14,7 @@
 namespace oic {
 
 StatusOr<std::vector<uint8_t>> ReadInput(const std::string& path) {
-  FILE* file = path == "-" ? stdin : std::fopen(path.c_str(), "rb");
-  if (!file) return IoError("cannot open '", path, "': ", std::strerror(errno));
-  std::vector<uint8_t> bytes;
-  uint8_t buffer[1 << 16];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, file)) > 0) bytes.insert(bytes.end(), buffer, buffer + n);
-  const bool failed = std::ferror(file) != 0;
-  const int error = errno;
-  if (file != stdin) std::fclose(file);
-  if (failed) return IoError("cannot read '", path, "': ", std::strerror(error));
-  return bytes;
+  return path == "-" ? ReadStreamBytes(stdin, "standard input") : ReadFileBytes(path);
 }
 
 Status WriteOutputAtomically(const std::string& path, std::span<const uint8_t> bytes) {
