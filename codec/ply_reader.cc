@@ -1,7 +1,5 @@
 #include "codec/ply_reader.h"
 
-#include "codec/file_io.h"
-
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -14,6 +12,8 @@
 #include <memory>
 #include <optional>
 #include <utility>
+
+#include "codec/file_io.h"
 
 namespace oic {
 
