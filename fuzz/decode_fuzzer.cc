@@ -1,6 +1,7 @@
 // libFuzzer target: any byte string into the whole-file decoder, with tight limits as an embedder would set.
 // Build: CC=clang CXX=clang++ cmake -B build-fuzz -DOIC_ENABLE_FUZZERS=ON && ninja -C build-fuzz decode_fuzzer
-// Run:   build-fuzz/fuzz/decode_fuzzer -max_total_time=60 bitstreams/
+// Run:   build-fuzz/fuzz/decode_fuzzer -max_total_time=60 -malloc_limit_mb=256 -rss_limit_mb=1024 CORPUS
+//        (seed CORPUS with bitstreams/conformance/*.oic; the limits catch allocations the checks let through)
 #include <cstddef>
 #include <cstdint>
 
