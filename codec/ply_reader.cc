@@ -351,7 +351,8 @@ class BinaryBody {
         const float x = Load<float, kSwap>(r + ox), y = Load<float, kSwap>(r + ox + 4),
                     z = Load<float, kSwap>(r + ox + 8);
         positions[i] = {x, y, z};
-        finite &= std::isfinite(x) & std::isfinite(y) & std::isfinite(z);
+        // Bitwise on purpose: no branch per point in the hot loop.
+        finite &= (int{std::isfinite(x)} & int{std::isfinite(y)} & int{std::isfinite(z)}) != 0;
         if (layout.has_colour) {
           colours[i] = {r[ored], r[ogreen], r[oblue], layout.has_alpha ? r[oalpha] : uint8_t{255}};
         }
