@@ -4,7 +4,10 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <exception>
+#include <new>
 #include <optional>
+#include <string>
 
 namespace oic {
 
@@ -18,6 +21,26 @@ inline std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv,
     return 2;
   }
   return std::nullopt;
+}
+
+// The flags every tool has: -q and --version.
+inline void AddCommonFlags(CLI::App& app, const char* tool, const char* version, bool* quiet) {
+  app.add_flag("-q,--quiet", *quiet, "No summary line and no progress bar");
+  app.set_version_flag("--version", std::string(tool) + " " + version);
+}
+
+// Runs the tool's work; an exception that escapes it (out of memory, above all) still ends in one line on
+// stderr and a non-zero exit, never an abort.
+template <class Work>
+int RunReportingExceptions(const char* tool, Work&& work) {
+  try {
+    return work();
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: error: out of memory\n", tool);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", tool, e.what());
+  }
+  return 1;
 }
 
 }  // namespace oic

@@ -155,15 +155,7 @@ int main(int argc, char** argv) {
   app.add_option("--view", options.view, "Preview view direction x y z, from the eye into the scene")
       ->expected(3)
       ->capture_default_str();
-  app.add_flag("-q,--quiet", options.quiet, "No summary line and no progress bar");
-  app.set_version_flag("--version", std::string(kTool) + " " OIC_VERSION);
+  oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
-  try {
-    return Run(options);
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "%s: error: out of memory\n", kTool);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", kTool, e.what());
-  }
-  return 1;
+  return oic::RunReportingExceptions(kTool, [&] { return Run(options); });
 }

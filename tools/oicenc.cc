@@ -106,15 +106,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--example", options.example, "Encode a built-in procedural model instead of INPUT")
       ->check(CLI::IsMember({"sphere", "torus", "box"}));
-  app.add_flag("-q,--quiet", options.quiet, "No summary line and no progress bar");
-  app.set_version_flag("--version", std::string(kTool) + " " OIC_VERSION);
+  oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
-  try {
-    return Run(options);
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "%s: error: out of memory\n", kTool);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", kTool, e.what());
-  }
-  return 1;
+  return oic::RunReportingExceptions(kTool, [&] { return Run(options); });
 }
