@@ -36,7 +36,7 @@ int Run(const Options& options) {
   ingest.placement = options.integer_grid ? Placement::kIntegerGrid : Placement::kFit;
   ingest.format = *format;
 
-  ProgressBar progress(3, options.quiet);
+  ProgressBar progress(options.input == "-" ? 4 : 3, options.quiet);  // stdin reads as a stage of its own
   // Errors are reported after the bar is gone, so the one line stands alone.
   auto fail = [&](const Status& status) {
     progress.Done();
