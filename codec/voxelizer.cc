@@ -236,8 +236,17 @@ CubeMapping FitCubeMapping(const std::array<std::array<double, 3>, 2>& bounds, u
     bool inside = true;
     for (int k = 0; k < 3; ++k) {
       // Centre the shorter sides; origin <= min keeps the minimum at a grid coordinate >= 0.
-      mapping.origin[k] = bounds[0][k] - std::max(0.0, r * mapping.scale - extent[k]) / 2;
-      if ((bounds[1][k] - mapping.origin[k]) / mapping.scale >= r) inside = false;
+      const double slack = std::max(0.0, r * mapping.scale - extent[k]);
+      mapping.origin[k] = bounds[0][k] - slack / 2;
+      // Where there is a voxel of room, move the side's middle onto a voxel centre: a flat model would
+      // otherwise lie exactly on a grid plane (at R / 2 for even R) and mark the voxels on both sides of it.
+      if (slack >= mapping.scale) {
+        const double middle = (bounds[0][k] + extent[k] / 2 - mapping.origin[k]) / mapping.scale;
+        mapping.origin[k] -= (std::floor(middle) + 0.5 - middle) * mapping.scale;
+      }
+      if ((bounds[1][k] - mapping.origin[k]) / mapping.scale >= r || bounds[0][k] < mapping.origin[k]) {
+        inside = false;
+      }
     }
     if (inside || attempt == 200) break;
     mapping.scale = attempt < 100 ? std::nextafter(mapping.scale, std::numeric_limits<double>::infinity())

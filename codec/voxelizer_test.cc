@@ -156,12 +156,17 @@ TEST(FitCubeMappingTest, BoundsMapIntoTheGridAndVerticesNearTheirVoxelCentre) {
       const auto centre = m.VoxelCentre(Voxel{uint32_t(v[0]), uint32_t(v[1]), uint32_t(v[2])});
       for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(p[k] - centre[k]), 0.5 * m.scale * (1 + 1e-9));
     }
-    // The shorter sides are centred: the gaps on both sides match.
+    // The shorter sides are centred to within half a voxel; where there is a voxel of room, their middle
+    // sits on a voxel centre (so a flat side never lies on a grid plane).
     for (int k = 0; k < 3; ++k) {
       if (k == longest) continue;
       const double below = bounds[0][k] - m.origin[k];
       const double above = m.origin[k] + r * m.scale - bounds[1][k];
-      EXPECT_NEAR(below, above, 1e-9 * m.scale * r);
+      EXPECT_LE(std::abs(below - above), m.scale * (1 + 1e-9));
+      if (below + above >= m.scale) {
+        const double middle = ((bounds[0][k] + bounds[1][k]) / 2 - m.origin[k]) / m.scale;
+        EXPECT_NEAR(middle - std::floor(middle), 0.5, 1e-6) << "axis " << k << " R " << r;
+      }
     }
   }
 }
@@ -170,7 +175,8 @@ TEST(FitCubeMappingTest, ZeroExtents) {
   // Flat in z.
   CubeMapping m = FitCubeMapping({{{0, 0, 5}, {4, 2, 5}}}, 8);
   EXPECT_NEAR(m.scale, 0.5, 1e-12);
-  EXPECT_NEAR(m.origin[2] + 4 * m.scale, 5.0, 1e-12);  // the plane sits mid-cube
+  // The plane sits in the middle of voxel layer 4 (grid z = 4.5), not on the grid plane z = 4 between layers.
+  EXPECT_NEAR(m.origin[2] + 4.5 * m.scale, 5.0, 1e-12);
   EXPECT_EQ(VoxelOf(m, 8, {4, 2, 5})[0], 7);
   // One point: scale 1, the point in the middle voxel.
   m = FitCubeMapping({{{3, -2, 7}, {3, -2, 7}}}, 16);
@@ -179,6 +185,19 @@ TEST(FitCubeMappingTest, ZeroExtents) {
   m = FitCubeMapping({{{0, 0, 0}, {0, 0, 0}}}, 1);
   EXPECT_EQ(m.scale, 1.0);
   EXPECT_EQ(VoxelOf(m, 1, {0, 0, 0}), (std::array<int64_t, 3>{0, 0, 0}));
+}
+
+TEST(FitCubeMappingTest, AFlatModelFillsOneLayer) {
+  // A square in a plane of constant z, fitted at an even R: one layer of R x R voxels, not two.
+  Mesh quad;
+  quad.positions = {{0, 0, 2}, {1, 0, 2}, {1, 1, 2}, {0, 1, 2}};
+  quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+  for (const uint32_t r : {8u, 64u}) {
+    const CubeMapping m = FitCubeMapping(Bounds(quad), r);
+    auto set = VoxelizeMesh(quad, r, m);
+    ASSERT_TRUE(set.ok());
+    EXPECT_EQ(set->codes.size(), uint64_t{r} * r) << r;
+  }
 }
 
 TEST(FitCubeMappingTest, MaxFaceStaysInsideForAwkwardScales) {
