@@ -188,7 +188,8 @@ void ExpectTruncationSweep(const Bvo& bvo, size_t stride) {
   const std::vector<uint8_t> stream = EncodeAfxBvo(nodes, bvo.depth());
   for (size_t len = 0; len < stream.size(); len += (len + stride < stream.size() - 16) ? stride : 1) {
     StatusOr<std::vector<uint8_t>> decoded = DecodeCopy(stream, len, bvo.depth(), nodes.size());
-    EXPECT_FALSE(decoded.ok()) << "prefix of " << len << " of " << stream.size() << " bytes decoded";
+    ASSERT_FALSE(decoded.ok()) << "prefix of " << len << " of " << stream.size() << " bytes decoded";
+    EXPECT_EQ(decoded.status().code(), StatusCode::kTruncated) << len << ": " << decoded.status().ToString();
   }
   StatusOr<std::vector<uint8_t>> full = DecodeCopy(stream, stream.size(), bvo.depth(), nodes.size());
   ASSERT_TRUE(full.ok()) << full.status().ToString();
@@ -294,14 +295,14 @@ TEST(AfxBvoTest, AbsurdNodeCountForStreamSizeFailsWithoutAllocating) {
   const uint64_t huge = 40'000'000'000'000ull;
   const std::vector<uint8_t> tiny(10, 0x55);
   StatusOr<std::vector<uint8_t>> decoded = DecodeAfxBvo(tiny, 16, huge, unlimited);
-  EXPECT_EQ(decoded.status().code(), StatusCode::kCorrupt) << decoded.status().ToString();
+  EXPECT_EQ(decoded.status().code(), StatusCode::kTruncated) << decoded.status().ToString();
   // Just above the bound for this size, and at the bound (which then fails on the content instead).
   const uint64_t bound = AfxMaxSymbolsForStreamBytes(tiny.size());
   EXPECT_EQ(bound, 8 * 7 * uint64_t{kAfxRescaleLimit} / 255);
-  EXPECT_EQ(DecodeAfxBvo(tiny, 16, bound + 1, unlimited).status().code(), StatusCode::kCorrupt);
+  EXPECT_EQ(DecodeAfxBvo(tiny, 16, bound + 1, unlimited).status().code(), StatusCode::kTruncated);
   EXPECT_FALSE(DecodeAfxBvo(tiny, 16, bound, unlimited).ok());
   EXPECT_EQ(AfxMaxSymbolsForStreamBytes(3), 0u);
-  EXPECT_EQ(DecodeAfxBvo(std::vector<uint8_t>(3, 0), 4, 1, {}).status().code(), StatusCode::kCorrupt);
+  EXPECT_EQ(DecodeAfxBvo(std::vector<uint8_t>(3, 0), 4, 1, {}).status().code(), StatusCode::kTruncated);
 }
 
 TEST(AfxBvoTest, SymbolBoundHoldsForTheMostCompressibleOctree) {

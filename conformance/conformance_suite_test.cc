@@ -239,7 +239,10 @@ json LoadManifest() {
 }
 
 TEST(ConformanceSuite, EveryStreamDecodesAsTheManifestSays) {
-  if (std::getenv("OIC_REGENERATE_CONFORMANCE")) Regenerate();
+  const char* regenerate = std::getenv("OIC_REGENERATE_CONFORMANCE");
+  if (regenerate && std::string(regenerate) == "1") {
+    Regenerate();
+  }
   const json manifest = LoadManifest();
   ASSERT_FALSE(manifest.is_discarded()) << "bitstreams/conformance/manifest.json is missing or not JSON";
   ASSERT_GE(manifest["streams"].size(), 20u);

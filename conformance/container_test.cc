@@ -96,6 +96,7 @@ TEST(Container, EveryPrefixFailsAndTrailingBytesFail) {
                                   file.begin() + static_cast<std::ptrdiff_t>(n));  // exact-size copy
       auto image = DecodeOctreeImage(prefix);
       ASSERT_FALSE(image.ok()) << "prefix of " << n << " bytes decoded";
+      EXPECT_EQ(image.status().code(), StatusCode::kTruncated) << n << ": " << image.status().ToString();
     }
     std::vector<uint8_t> longer = file;
     longer.push_back(0);
@@ -222,6 +223,78 @@ TEST(Container, RejectsBadHeaderFields) {
   h.version_major = 2;
   // A newer major version is reported as such, whatever its header's length.
   ExpectError(short_header(h, 4), StatusCode::kUnsupported, "format version 2.0");
+}
+
+TEST(Container, RejectsMisplacedAndMalformedFramingChunks) {
+  const Bvo bvo = SampleBvo();
+  const std::vector<uint8_t> payload = BvoPayload(bvo.node_count(), bvo.voxel_count(), bvo.nodes());
+  {  // OEND with a payload
+    ContainerWriter w(HeaderFor(bvo));
+    w.AddChunk(kChunkBvo, payload);
+    const std::vector<uint8_t> one = {7};
+    w.AddChunk(kChunkEnd, one);
+    ExpectError(w.Finish(), StatusCode::kCorrupt, "'OEND' at byte offset");
+  }
+  {  // a second OHDR
+    ContainerWriter w(HeaderFor(bvo));
+    w.AddChunk(kChunkHeader, SerializeHeader(HeaderFor(bvo)));
+    w.AddChunk(kChunkBvo, payload);
+    ExpectError(w.Finish(), StatusCode::kCorrupt, "OHDR appears twice");
+  }
+  {  // an OHDR longer than its (current) minor version defines
+    std::vector<uint8_t> header = SerializeHeader(HeaderFor(bvo));
+    header.push_back(0);
+    ByteWriter out;
+    out.Bytes(kMagic);
+    out.U32(static_cast<uint32_t>(header.size()));
+    out.U32(kChunkHeader);
+    out.Bytes(header);
+    out.U32(Crc32(std::span<const uint8_t>(out.data()).subspan(12)));
+    ContainerWriter rest(HeaderFor(bvo));
+    rest.AddChunk(kChunkBvo, payload);
+    const std::vector<uint8_t> tail = rest.Finish();
+    std::vector<uint8_t> file = out.Take();
+    const size_t skip = kMagic.size() + kChunkOverhead + 48;  // the writer's own magic and OHDR
+    file.insert(file.end(), tail.begin() + static_cast<std::ptrdiff_t>(skip), tail.end());
+    ExpectError(file, StatusCode::kCorrupt, "OHDR has 1 trailing bytes");
+    // The same extra byte from a newer minor version is a field this reader does not know: accepted.
+    Header newer = HeaderFor(bvo);
+    newer.version_minor = kVersionMinor + 1;
+    std::vector<uint8_t> newer_fields = SerializeHeader(newer);
+    newer_fields.push_back(0);
+    ByteWriter out2;
+    out2.Bytes(kMagic);
+    out2.U32(static_cast<uint32_t>(newer_fields.size()));
+    out2.U32(kChunkHeader);
+    out2.Bytes(newer_fields);
+    out2.U32(Crc32(std::span<const uint8_t>(out2.data()).subspan(12)));
+    std::vector<uint8_t> file2 = out2.Take();
+    file2.insert(file2.end(), tail.begin() + static_cast<std::ptrdiff_t>(skip), tail.end());
+    auto image = DecodeOctreeImage(file2);
+    ASSERT_TRUE(image.ok()) << image.status().ToString();
+    EXPECT_EQ(image->bvo, bvo);
+  }
+}
+
+TEST(Container, MemoryLimitCoversNodesAndExpandedVoxels) {
+  const Bvo bvo = SampleBvo(64, 300);
+  const std::vector<uint8_t> file = Encode(bvo);
+  // Exactly enough: node bytes + 16 bytes per voxel.
+  DecodeLimits limits;
+  limits.max_memory_bytes = bvo.node_count() + 16 * bvo.voxel_count();
+  ASSERT_TRUE(DecodeOctreeImage(file, limits).ok());
+  limits.max_memory_bytes -= 1;
+  ExpectError(file, StatusCode::kLimitExceeded, "exceed the memory limit", limits);
+  limits.max_memory_bytes = bvo.node_count() - 1;  // not even the node bytes fit
+  ExpectError(file, StatusCode::kLimitExceeded, "exceed the memory limit", limits);
+  // Limits near 2^64 (settable through the C API) must not wrap the arithmetic into a pass or a crash.
+  DecodeLimits open;
+  open.max_nodes = open.max_voxels = open.max_memory_bytes = UINT64_MAX;
+  ContainerWriter w(HeaderFor(bvo));
+  w.AddChunk(kChunkBvo, BvoPayload(UINT64_MAX / 2, UINT64_MAX / 2 + 7, bvo.nodes()));
+  auto image = DecodeOctreeImage(w.Finish(), open);
+  ASSERT_FALSE(image.ok());
+  EXPECT_EQ(image.status().code(), StatusCode::kLimitExceeded) << image.status().ToString();
 }
 
 TEST(Container, RejectsInconsistentBvoChunks) {

@@ -14,6 +14,7 @@
 #include "codec/ingest.h"
 #include "codec/ply_reader.h"
 #include "codec/ply_writer.h"
+#include "decoder/container.h"
 #include "decoder/morton.h"
 #include "decoder/octree_image_decoder.h"
 
@@ -200,7 +201,14 @@ TEST_F(ToolsTest, InfoReportsHeaderChunksAndLevels) {
   EXPECT_NE(info.out.find("OEND"), std::string::npos);
   EXPECT_NE(info.out.find("voxels: " + std::to_string(bvo.voxel_count())), std::string::npos) << info.out;
   EXPECT_NE(info.out.find("   4: " + std::to_string(bvo.LevelNodeCount(4))), std::string::npos) << info.out;
-  EXPECT_NE(info.out.find("bits per occupied voxel"), std::string::npos) << info.out;
+  // The BVO stream's own rate: 8 * (payload - 16 fixed bytes) / voxels, printed with 4 decimals.
+  const Container container = ParseContainer(ReadBytes(Path("box.oic")), {}).value();
+  const uint64_t data_bytes = container.Find(kChunkBvo)->payload.size() - 16;
+  char expected[128];
+  std::snprintf(expected, sizeof expected, "(node data %llu bytes, %.4f bits per occupied voxel)",
+                static_cast<unsigned long long>(data_bytes),
+                8.0 * static_cast<double>(data_bytes) / static_cast<double>(bvo.voxel_count()));
+  EXPECT_NE(info.out.find(expected), std::string::npos) << expected << "\n" << info.out;
 }
 
 TEST_F(ToolsTest, ToolMatchesTheLibraryOnAMesh) {
@@ -293,6 +301,17 @@ TEST_F(ToolsTest, LevelOfDetailOutput) {
   auto lod = ReadPlyPointCloud(ReadBytes(Path("lod.ply")));
   ASSERT_TRUE(lod.ok());
   EXPECT_EQ(lod->positions.size(), bvo.LevelNodeCount(3));
+  // The coarse voxels' centres, in model coordinates: scale * 2^(L - 3) from the same origin.
+  const Bvo cut = bvo.CutToLevel(3);
+  std::set<std::array<double, 3>> expected;
+  for (const Voxel& v : cut.ToVoxels()) {
+    const auto c = cut.mapping().VoxelCentre(v);
+    expected.insert({static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2])});
+  }
+  std::set<std::array<double, 3>> got;
+  for (const auto& p : lod->positions) got.insert({static_cast<float>(p[0]), static_cast<float>(p[1]),
+                                                   static_cast<float>(p[2])});
+  EXPECT_EQ(got, expected);
   ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --level 9 -o " + Path("lod2.ply")), "deeper");
 }
 

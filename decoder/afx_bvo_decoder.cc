@@ -36,7 +36,8 @@ StatusOr<std::vector<uint8_t>> DecodeAfxBvo(std::span<const uint8_t> stream, int
     return Corrupt("afx BVO: ", node_count, " nodes is more than an octree of depth ", depth, " can have");
   }
   if (node_count > AfxMaxSymbolsForStreamBytes(stream.size())) {
-    return Corrupt("afx BVO: ", node_count, " nodes cannot be coded in ", stream.size(), " bytes");
+    // Too few bytes for that many symbols: the stream ends before its nodes do.
+    return Truncated("afx BVO: ", node_count, " nodes cannot be coded in ", stream.size(), " bytes");
   }
 
   RangeDecoder decoder(stream);

@@ -20,7 +20,8 @@ uint64_t AfxMaxSymbolsForStreamBytes(uint64_t stream_bytes);
 
 // Decodes the payload of EncodeAfxBvo back into exactly node_count node bytes, breadth first, for an octree
 // of the given depth in [0, 16]. Checks, before allocating: node_count <= limits.max_nodes (LimitExceeded),
-// <= the nodes a tree of this depth can have, <= AfxMaxSymbolsForStreamBytes(stream size) (Corrupt). While
+// <= the nodes a tree of this depth can have (Corrupt), <= AfxMaxSymbolsForStreamBytes(stream size)
+// (Truncated: the stream is too short to hold them). While
 // decoding: no node byte is zero, and the levels imply exactly node_count nodes (Corrupt, with the node
 // index); then the range decoder's close check: a stream ending early is Truncated, bytes left over are
 // Corrupt. Clipping to a resolution that is not a power of two is the caller's check

@@ -228,6 +228,7 @@ TEST(Bvo, LevelOfDetailCut) {
     EXPECT_EQ(cut.depth(), level);
     EXPECT_EQ(cut.resolution(), (r + (1u << shift) - 1) >> shift);
     EXPECT_DOUBLE_EQ(cut.mapping().scale, 0.25 * (1 << shift));
+    EXPECT_EQ(cut.mapping().origin, bvo->mapping().origin);  // the cut covers the same space
     std::vector<Voxel> coarse;
     for (const Voxel& v : voxels) coarse.push_back({v.x >> shift, v.y >> shift, v.z >> shift});
     EXPECT_EQ(cut.ToMortonCodes(), ReferenceCodes(coarse)) << level;
