@@ -53,6 +53,18 @@ std::vector<uint8_t> BvoPayload(uint64_t nodes, uint64_t voxels, std::span<const
   return out.Take();
 }
 
+// The magic and an OHDR chunk of these exact field bytes (any length), with a valid CRC; `rest` follows it.
+std::vector<uint8_t> WithRawHeader(std::span<const uint8_t> fields, std::span<const uint8_t> rest = {}) {
+  ByteWriter out;
+  out.Bytes(kMagic);
+  out.U32(static_cast<uint32_t>(fields.size()));
+  out.U32(kChunkHeader);
+  out.Bytes(fields);
+  out.U32(Crc32(std::span<const uint8_t>(out.data()).subspan(kMagic.size() + 4)));
+  out.Bytes(rest);
+  return out.Take();
+}
+
 TEST(Container, RoundTripKeepsOctreeAndMapping) {
   for (Profile profile : {Profile::kRaw, Profile::kAfx})
     for (uint32_t r : {1u, 2u, 100u, 1024u, 65536u}) {
@@ -209,14 +221,7 @@ TEST(Container, RejectsBadHeaderFields) {
   auto short_header = [&](Header header, size_t size) {
     std::vector<uint8_t> fields = SerializeHeader(header);
     fields.resize(size);
-    ByteWriter out;
-    out.Bytes(kMagic);
-    out.U32(static_cast<uint32_t>(fields.size()));
-    out.U32(kChunkHeader);
-    out.Bytes(fields);
-    const std::span<const uint8_t> typed = std::span<const uint8_t>(out.data()).subspan(12);
-    out.U32(Crc32(typed));
-    return out.Take();
+    return WithRawHeader(fields);
   };
   ExpectError(short_header(HeaderFor(bvo), 20), StatusCode::kTruncated, "OHDR ends early");
   h = HeaderFor(bvo);
@@ -242,35 +247,20 @@ TEST(Container, RejectsMisplacedAndMalformedFramingChunks) {
     ExpectError(w.Finish(), StatusCode::kCorrupt, "OHDR appears twice");
   }
   {  // an OHDR longer than its (current) minor version defines
-    std::vector<uint8_t> header = SerializeHeader(HeaderFor(bvo));
-    header.push_back(0);
-    ByteWriter out;
-    out.Bytes(kMagic);
-    out.U32(static_cast<uint32_t>(header.size()));
-    out.U32(kChunkHeader);
-    out.Bytes(header);
-    out.U32(Crc32(std::span<const uint8_t>(out.data()).subspan(12)));
     ContainerWriter rest(HeaderFor(bvo));
     rest.AddChunk(kChunkBvo, payload);
-    const std::vector<uint8_t> tail = rest.Finish();
-    std::vector<uint8_t> file = out.Take();
-    const size_t skip = kMagic.size() + kChunkOverhead + 48;  // the writer's own magic and OHDR
-    file.insert(file.end(), tail.begin() + static_cast<std::ptrdiff_t>(skip), tail.end());
-    ExpectError(file, StatusCode::kCorrupt, "OHDR has 1 trailing bytes");
+    const std::vector<uint8_t> whole = rest.Finish();
+    // The chunks after the writer's own magic and OHDR.
+    const auto tail = std::span<const uint8_t>(whole).subspan(kMagic.size() + kChunkOverhead + 48);
+    std::vector<uint8_t> longer = SerializeHeader(HeaderFor(bvo));
+    longer.push_back(0);
+    ExpectError(WithRawHeader(longer, tail), StatusCode::kCorrupt, "OHDR has 1 trailing bytes");
     // The same extra byte from a newer minor version is a field this reader does not know: accepted.
     Header newer = HeaderFor(bvo);
     newer.version_minor = kVersionMinor + 1;
     std::vector<uint8_t> newer_fields = SerializeHeader(newer);
     newer_fields.push_back(0);
-    ByteWriter out2;
-    out2.Bytes(kMagic);
-    out2.U32(static_cast<uint32_t>(newer_fields.size()));
-    out2.U32(kChunkHeader);
-    out2.Bytes(newer_fields);
-    out2.U32(Crc32(std::span<const uint8_t>(out2.data()).subspan(12)));
-    std::vector<uint8_t> file2 = out2.Take();
-    file2.insert(file2.end(), tail.begin() + static_cast<std::ptrdiff_t>(skip), tail.end());
-    auto image = DecodeOctreeImage(file2);
+    auto image = DecodeOctreeImage(WithRawHeader(newer_fields, tail));
     ASSERT_TRUE(image.ok()) << image.status().ToString();
     EXPECT_EQ(image->bvo, bvo);
   }
