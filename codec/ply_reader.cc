@@ -260,25 +260,11 @@ double LoadAsDouble(const uint8_t* p, PlyType type) {
   return 0.0;
 }
 
-// A list's length: count types are integers (checked in the header), so this is exact; negative is an error.
+// A list's length: count types are integers (checked in the header), so the double is exact; negative is an
+// error the caller reports.
 template <bool kSwap>
 int64_t LoadCount(const uint8_t* p, PlyType type) {
-  switch (type) {
-    case PlyType::kInt8:
-      return Load<int8_t, kSwap>(p);
-    case PlyType::kUint8:
-      return p[0];
-    case PlyType::kInt16:
-      return Load<int16_t, kSwap>(p);
-    case PlyType::kUint16:
-      return Load<uint16_t, kSwap>(p);
-    case PlyType::kInt32:
-      return Load<int32_t, kSwap>(p);
-    case PlyType::kUint32:
-      return Load<uint32_t, kSwap>(p);
-    default:
-      return -1;
-  }
+  return PlyTypeIsInteger(type) ? static_cast<int64_t>(LoadAsDouble<kSwap>(p, type)) : -1;
 }
 
 template <bool kSwap>
