@@ -15,6 +15,8 @@ struct TestRng {
     state ^= state << 17;
     return static_cast<uint32_t>(state >> 32);
   }
+  // Uniform in [lo, hi).
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * ((*this)() * (1.0 / 4294967296.0)); }
   uint64_t state;
 };
 

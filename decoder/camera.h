@@ -1,0 +1,95 @@
+// A reference camera: the fields of one DepthImage node (../shared/spec, VRML conventions) plus the size of
+// its image, and the projection between world points and pixels.
+//
+// Conventions (docs/bitstream.md, "Cameras"):
+// - The camera sits at `position`. `orientation` (axis x y z, angle in radians, right-handed) rotates the
+//   default frame, in which the camera looks down -Z with +Y up and +X to the right.
+// - depth = distance along the viewing axis: -z in the camera frame, positive in front of the camera.
+// - Perspective: fieldOfView = the full horizontal and vertical angles. Orthographic: fieldOfView = the width
+//   and height of the view area in world units.
+// - Pixels: x grows to the right, y downwards, row 0 at the top; pixel (i, j) covers [i, i+1) x [j, j+1), so its
+//   centre is (i + 0.5, j + 0.5). The view area maps exactly onto [0, width) x [0, height).
+// - The fields are SFFloat in the node and float here; all arithmetic is in double, so encoder and decoder agree.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+
+#include "decoder/limits.h"
+#include "decoder/status.h"
+
+namespace oic {
+
+struct Camera {
+  std::array<float, 3> position = {0.0f, 0.0f, 10.0f};
+  std::array<float, 4> orientation = {0.0f, 0.0f, 1.0f, 0.0f};  // axis x y z, angle
+  std::array<float, 2> field_of_view = {0.785398f, 0.785398f};
+  float near_plane = 10.0f;
+  float far_plane = 100.0f;
+  bool orthographic = true;
+  uint32_t width = 256;
+  uint32_t height = 256;
+
+  friend bool operator==(const Camera&, const Camera&) = default;
+};
+
+// Finite fields, a usable rotation axis (or angle 0), fieldOfView > 0 (and < pi for a perspective camera),
+// 0 <= near < far (near > 0 for perspective), 1 <= width, height and width * height <= max_image_pixels.
+Status CheckCamera(const Camera& camera, const DecodeLimits& limits = {});
+
+using Vec3 = std::array<double, 3>;
+
+// A point on the image plane: pixel coordinates (continuous, see above) and depth along the viewing axis.
+struct ImagePoint {
+  double x = 0, y = 0, depth = 0;
+};
+
+// A Camera prepared for projecting many points: the rotation as a matrix and the scale factors precomputed.
+class CameraModel {
+ public:
+  explicit CameraModel(const Camera& camera);
+
+  const Camera& camera() const { return camera_; }
+  uint32_t width() const { return camera_.width; }
+  uint32_t height() const { return camera_.height; }
+  bool orthographic() const { return camera_.orthographic; }
+
+  // The camera frame in world coordinates: right (+X), up (+Y), and forward (the viewing direction, -Z).
+  const Vec3& right() const { return axes_[0]; }
+  const Vec3& up() const { return axes_[1]; }
+  Vec3 forward() const { return {-axes_[2][0], -axes_[2][1], -axes_[2][2]}; }
+  Vec3 position() const { return position_; }
+
+  // World point -> image point. For a perspective camera a point with depth <= 0 has no image: nullopt.
+  // Points outside the image or the near/far range are projected all the same; callers clip.
+  std::optional<ImagePoint> Project(const Vec3& world) const {
+    const Vec3 d = {world[0] - position_[0], world[1] - position_[1], world[2] - position_[2]};
+    const double cx = Dot(axes_[0], d), cy = Dot(axes_[1], d), depth = -Dot(axes_[2], d);
+    if (camera_.orthographic) return ImagePoint{half_width_ + cx * sx_, half_height_ - cy * sy_, depth};
+    if (!(depth > 0)) return std::nullopt;
+    return ImagePoint{half_width_ + cx * sx_ / depth, half_height_ - cy * sy_ / depth, depth};
+  }
+  // Image point -> world point: the inverse of Project for every point Project accepts.
+  Vec3 Unproject(const ImagePoint& p) const;
+
+  // Unit direction from a world point towards the camera (constant for an orthographic camera).
+  Vec3 DirectionToCamera(const Vec3& world) const;
+  // The side of one pixel, in world units, at a given depth.
+  double PixelSize(double depth) const { return camera_.orthographic ? 1.0 / sx_ : depth / sx_; }
+
+ private:
+  static double Dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+  Camera camera_;
+  Vec3 position_;
+  std::array<Vec3, 3> axes_;  // camera X, Y, Z in world coordinates (rows of the world->camera rotation)
+  double half_width_, half_height_;
+  double sx_, sy_;  // pixels per world unit (orthographic) or per unit of x/depth (perspective)
+};
+
+// Rotation (axis, angle) that turns the default camera (looking down -Z, +Y up) to look along `forward` with
+// `up` as close to the given up vector as possible; the VRML orientation field for such a camera.
+std::array<float, 4> OrientationLookingAlong(const Vec3& forward, const Vec3& up);
+
+}  // namespace oic
