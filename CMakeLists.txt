@@ -32,6 +32,7 @@ find_package(assimp CONFIG REQUIRED)
 # Debian 12's OpenImageIO CMake config names /usr/include/opencv4; its pkg-config module works as is.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
 
 if(OIC_BUILD_TESTS)
   enable_testing()
