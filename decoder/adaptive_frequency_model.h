@@ -1,4 +1,4 @@
-// An adaptive frequency table over the 256 byte values, for the range coder (decoder/range_decoder.h,
+// An adaptive frequency table over N symbols (256 byte values for the octree; fewer for TBVO), for the range coder (decoder/range_decoder.h,
 // codec/range_encoder.h). Integer only, so encoder and decoder stay bit-exact on every build.
 //
 // Every count starts at `initial_count`; coding symbol s adds `increment` to its count. When the total then
@@ -14,17 +14,20 @@ namespace oic {
 
 // No defaults here: the `afx` profile's values live with its other constants in decoder/afx_context_model.h.
 struct FrequencyModelParams {
-  uint16_t initial_count;  // >= 1, and 256 * initial_count <= limit
+  uint16_t initial_count;  // >= 1, and N * initial_count <= limit
   uint16_t increment;
   uint16_t
-      limit;  // the total stays <= limit at coding time; 2 * (256 + increment) < limit < 2^16 - increment
+      limit;  // the total stays <= limit at coding time; 2 * (N + increment) < limit < 2^16 - increment
 };
 
-class AdaptiveFrequencyModel {
+// N is a power of two, so the Fenwick descent in FindSymbol halves its step cleanly.
+template <int N>
+class BasicAdaptiveFrequencyModel {
  public:
-  static constexpr int kSymbols = 256;
+  static_assert(N >= 2 && N <= 256 && (N & (N - 1)) == 0);
+  static constexpr int kSymbols = N;
 
-  explicit AdaptiveFrequencyModel(const FrequencyModelParams& params)
+  explicit BasicAdaptiveFrequencyModel(const FrequencyModelParams& params)
       : increment_(params.increment), limit_(params.limit) {
     counts_.fill(params.initial_count);
     total_ = uint32_t{params.initial_count} * kSymbols;
@@ -65,7 +68,7 @@ class AdaptiveFrequencyModel {
     if (total_ > limit_) Rescale();
   }
 
-  friend bool operator==(const AdaptiveFrequencyModel&, const AdaptiveFrequencyModel&) = default;
+  friend bool operator==(const BasicAdaptiveFrequencyModel&, const BasicAdaptiveFrequencyModel&) = default;
 
  private:
   void Rescale() {
@@ -93,5 +96,7 @@ class AdaptiveFrequencyModel {
   uint16_t increment_;
   uint16_t limit_;
 };
+
+using AdaptiveFrequencyModel = BasicAdaptiveFrequencyModel<256>;
 
 }  // namespace oic
