@@ -1,0 +1,128 @@
+#include "decoder/voxel_views.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace oic {
+namespace {
+
+constexpr float kEmpty = std::numeric_limits<float>::infinity();
+
+struct DepthMap {
+  uint32_t width = 0, height = 0;
+  std::vector<float> depth;
+  float at(int64_t x, int64_t y) const {
+    if (x < 0 || y < 0 || x >= width || y >= height) return kEmpty;
+    return depth[static_cast<size_t>(y) * width + static_cast<size_t>(x)];
+  }
+};
+
+// Pixel columns (or rows) whose centres fall in [centre - half, centre + half); at least the pixel holding
+// the centre, so a voxel smaller than a pixel still lands somewhere.
+std::pair<int64_t, int64_t> PixelSpan(double centre, double half, uint32_t size) {
+  int64_t lo = static_cast<int64_t>(std::ceil(centre - half - 0.5));
+  int64_t hi = static_cast<int64_t>(std::ceil(centre + half - 0.5));
+  if (hi <= lo) {
+    lo = static_cast<int64_t>(std::floor(centre));
+    hi = lo + 1;
+  }
+  return {std::max<int64_t>(lo, 0), std::min<int64_t>(hi, size)};
+}
+
+bool InDepthRange(const Camera& c, double depth) { return depth >= c.near_plane && depth <= c.far_plane; }
+
+DepthMap SplatDepth(const CameraModel& model, std::span<const Voxel> voxels, const CubeMapping& mapping) {
+  DepthMap map{model.width(), model.height(), std::vector<float>(size_t{model.width()} * model.height(), kEmpty)};
+  for (const Voxel& v : voxels) {
+    const auto p = model.Project(mapping.VoxelCentre(v));
+    if (!p || !InDepthRange(model.camera(), p->depth)) continue;
+    const double half = 0.5 * mapping.scale / model.PixelSize(p->depth);
+    const auto [x0, x1] = PixelSpan(p->x, half, map.width);
+    const auto [y0, y1] = PixelSpan(p->y, half, map.height);
+    const float d = static_cast<float>(p->depth);
+    for (int64_t y = y0; y < y1; ++y) {
+      float* row = &map.depth[static_cast<size_t>(y) * map.width];
+      for (int64_t x = x0; x < x1; ++x) row[x] = std::min(row[x], d);
+    }
+  }
+  return map;
+}
+
+// |gradient| of the depth map at (x, y) in depth units per world unit across the image: tan of the angle
+// between the viewing ray and the surface normal. One-sided at a silhouette; large where both sides are empty.
+double Slope(const DepthMap& map, int64_t x, int64_t y, double pixel_size) {
+  auto derivative = [&](float minus, float centre, float plus) {
+    const bool has_minus = minus != kEmpty, has_plus = plus != kEmpty;
+    if (has_minus && has_plus) return (static_cast<double>(plus) - minus) * 0.5;
+    if (has_plus) return static_cast<double>(plus) - centre;
+    if (has_minus) return static_cast<double>(centre) - minus;
+    return 1e3 * pixel_size;
+  };
+  const float c = map.at(x, y);
+  const double gx = derivative(map.at(x - 1, y), c, map.at(x + 1, y)) / pixel_size;
+  const double gy = derivative(map.at(x, y - 1), c, map.at(x, y + 1)) / pixel_size;
+  return std::sqrt(gx * gx + gy * gy);
+}
+
+}  // namespace
+
+VoxelViews FindBestViews(const Bvo& bvo, std::span<const Camera> cameras, std::span<const RgbaImage> images,
+                         const VoxelViewOptions& options) {
+  const std::vector<Voxel> voxels = bvo.ToVoxels();
+  const CubeMapping& mapping = bvo.mapping();
+  VoxelViews views;
+  views.best_camera.assign(voxels.size(), -1);
+  std::vector<float> best_slope(voxels.size(), std::numeric_limits<float>::infinity());
+  for (size_t c = 0; c < cameras.size(); ++c) {
+    const CameraModel model(cameras[c]);
+    const DepthMap map = SplatDepth(model, voxels, mapping);
+    const RgbaImage* image = c < images.size() ? &images[c] : nullptr;
+    const double tolerance = options.depth_tolerance * mapping.scale;
+    for (size_t i = 0; i < voxels.size(); ++i) {
+      const auto p = model.Project(mapping.VoxelCentre(voxels[i]));
+      if (!p || !InDepthRange(cameras[c], p->depth)) continue;
+      const int64_t x = static_cast<int64_t>(std::floor(p->x)), y = static_cast<int64_t>(std::floor(p->y));
+      if (x < 0 || y < 0 || x >= map.width || y >= map.height) continue;
+      if (p->depth > static_cast<double>(map.at(x, y)) + tolerance) continue;  // hidden
+      if (image != nullptr && image->width == map.width && image->height == map.height &&
+          image->at(static_cast<uint32_t>(x), static_cast<uint32_t>(y))[3] == 0) {
+        continue;  // the image shows background there
+      }
+      const float slope = static_cast<float>(Slope(map, x, y, model.PixelSize(p->depth)));
+      if (slope < best_slope[i]) {
+        best_slope[i] = slope;
+        views.best_camera[i] = static_cast<int32_t>(c);
+      }
+    }
+  }
+  views.unseen = static_cast<uint64_t>(std::count(views.best_camera.begin(), views.best_camera.end(), -1));
+  return views;
+}
+
+std::vector<uint8_t> ColourVoxelsFromImages(const Bvo& bvo, std::span<const Camera> cameras,
+                                            std::span<const RgbaImage> images,
+                                            std::span<const int32_t> camera_per_voxel,
+                                            std::array<uint8_t, 4> fallback) {
+  const std::vector<Voxel> voxels = bvo.ToVoxels();
+  std::vector<CameraModel> models;
+  models.reserve(cameras.size());
+  for (const Camera& c : cameras) models.emplace_back(c);
+  std::vector<uint8_t> rgba(voxels.size() * 4);
+  for (size_t i = 0; i < voxels.size(); ++i) {
+    std::array<uint8_t, 4> colour = fallback;
+    const int32_t c = i < camera_per_voxel.size() ? camera_per_voxel[i] : -1;
+    if (c >= 0 && static_cast<size_t>(c) < models.size() && static_cast<size_t>(c) < images.size()) {
+      const RgbaImage& image = images[static_cast<size_t>(c)];
+      const auto p = models[static_cast<size_t>(c)].Project(bvo.mapping().VoxelCentre(voxels[i]));
+      if (p && p->x >= 0 && p->y >= 0 && p->x < image.width && p->y < image.height) {
+        const uint8_t* px = image.at(static_cast<uint32_t>(p->x), static_cast<uint32_t>(p->y));
+        colour = {px[0], px[1], px[2], px[3]};
+      }
+    }
+    std::copy(colour.begin(), colour.end(), rgba.begin() + static_cast<ptrdiff_t>(4 * i));
+  }
+  return rgba;
+}
+
+}  // namespace oic

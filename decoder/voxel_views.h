@@ -1,0 +1,41 @@
+// Which reference camera sees each voxel best, and the colour that camera gives it. The encoder uses this to
+// choose the TBVO indices; a decoder without a TBVO uses the same rule to colour voxels, so both agree.
+//
+// The rule: per camera, splat every voxel centre into a depth map (a square of the voxel's projected size,
+// keeping the nearest depth). A camera sees a voxel when the voxel lies within `depth_tolerance` voxel sides of
+// that map at its pixel and, when an image is given, the pixel's alpha is not 0. Of the cameras that see it,
+// the best is the one whose depth map is flattest there (the smallest depth gradient: the smallest angle
+// between the viewing ray and the surface normal); the lower camera index wins a tie.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "decoder/bvo.h"
+#include "decoder/camera.h"
+#include "decoder/image.h"
+
+namespace oic {
+
+struct VoxelViewOptions {
+  double depth_tolerance = 1.5;  // in voxel sides
+};
+
+struct VoxelViews {
+  std::vector<int32_t> best_camera;  // per voxel (Morton order): the camera index, or -1 when none sees it
+  uint64_t unseen = 0;               // voxels no camera sees
+};
+
+// images: empty, or one per camera (their alpha masks the views).
+VoxelViews FindBestViews(const Bvo& bvo, std::span<const Camera> cameras, std::span<const RgbaImage> images,
+                         const VoxelViewOptions& options = {});
+
+// RGBA per voxel (4 bytes each, Morton order): the pixel of image camera_per_voxel[i] under voxel i's centre;
+// `fallback` for a voxel whose index is negative or out of range, or whose centre falls outside that image.
+std::vector<uint8_t> ColourVoxelsFromImages(const Bvo& bvo, std::span<const Camera> cameras,
+                                            std::span<const RgbaImage> images,
+                                            std::span<const int32_t> camera_per_voxel,
+                                            std::array<uint8_t, 4> fallback = {128, 128, 128, 255});
+
+}  // namespace oic

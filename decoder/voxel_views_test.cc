@@ -1,0 +1,97 @@
+#include "decoder/voxel_views.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace oic {
+namespace {
+
+// A one-voxel-thick sphere surface (26-connected shell) in a cube of side r, integer mapping.
+Bvo Sphere(uint32_t r, std::vector<double>* radius_of_voxel) {
+  std::vector<Voxel> voxels;
+  const double c = r / 2.0, radius = r / 2.0 - 1;
+  for (uint32_t z = 0; z < r; ++z) {
+    for (uint32_t y = 0; y < r; ++y) {
+      for (uint32_t x = 0; x < r; ++x) {
+        const double d = std::sqrt((x + 0.5 - c) * (x + 0.5 - c) + (y + 0.5 - c) * (y + 0.5 - c) +
+                                   (z + 0.5 - c) * (z + 0.5 - c));
+        if (std::abs(d - radius) <= 0.87) voxels.push_back({x, y, z});
+      }
+    }
+  }
+  Bvo bvo = Bvo::FromVoxels(r, voxels).value();
+  for (const Voxel& v : bvo.ToVoxels()) {
+    radius_of_voxel->push_back(std::sqrt((v.x + 0.5 - c) * (v.x + 0.5 - c) + (v.y + 0.5 - c) * (v.y + 0.5 - c) +
+                                         (v.z + 0.5 - c) * (v.z + 0.5 - c)));
+  }
+  return bvo;
+}
+
+// Six orthographic cameras on the faces of the cube [0, r]^3, in the order +X -X +Y -Y +Z -Z.
+std::vector<Camera> FaceCameras(uint32_t r) {
+  const Vec3 dirs[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
+  std::vector<Camera> cameras;
+  const double c = r / 2.0;
+  for (const Vec3& d : dirs) {
+    Camera cam;
+    cam.position = {static_cast<float>(c - d[0] * (c + 1)), static_cast<float>(c - d[1] * (c + 1)),
+                    static_cast<float>(c - d[2] * (c + 1))};
+    cam.orientation = OrientationLookingAlong(d, std::abs(d[1]) > 0.5 ? Vec3{0, 0, 1} : Vec3{0, 1, 0});
+    cam.field_of_view = {static_cast<float>(r), static_cast<float>(r)};
+    cam.near_plane = 0;
+    cam.far_plane = static_cast<float>(r + 2);
+    cam.width = cam.height = r;
+    cameras.push_back(cam);
+  }
+  return cameras;
+}
+
+TEST(VoxelViewsTest, EachSphereVoxelIsBestSeenAlongItsDominantAxis) {
+  const uint32_t r = 64;
+  std::vector<double> radius;
+  Bvo bvo = Sphere(r, &radius);
+  bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
+  const std::vector<Camera> cameras = FaceCameras(r);
+  const VoxelViews views = FindBestViews(bvo, cameras, {});
+  const std::vector<Voxel> voxels = bvo.ToVoxels();
+  size_t outer = 0, agree = 0, outer_unseen = 0;
+  for (size_t i = 0; i < voxels.size(); ++i) {
+    if (radius[i] < r / 2.0 - 1.3) continue;  // inner voxels may hide behind their outer neighbours
+    ++outer;
+    const double d[3] = {voxels[i].x + 0.5 - r / 2.0, voxels[i].y + 0.5 - r / 2.0, voxels[i].z + 0.5 - r / 2.0};
+    int axis = 0;
+    for (int k = 1; k < 3; ++k) {
+      if (std::abs(d[k]) > std::abs(d[axis])) axis = k;
+    }
+    const int expected = 2 * axis + (d[axis] < 0 ? 1 : 0);
+    if (views.best_camera[i] < 0) ++outer_unseen;
+    if (views.best_camera[i] == expected) ++agree;
+  }
+  EXPECT_EQ(outer_unseen, 0u);
+  // Near the 45-degree seams two cameras are almost equally good; elsewhere the dominant axis must win.
+  EXPECT_GT(static_cast<double>(agree) / static_cast<double>(outer), 0.85);
+}
+
+TEST(VoxelViewsTest, AlphaMasksAndOcclusionHideVoxels) {
+  // Two voxels on one line of sight of the -Z camera (index 4, standing on +Z): only the nearer is seen.
+  Bvo bvo = Bvo::FromVoxels(4, std::vector<Voxel>{{1, 1, 0}, {1, 1, 3}}).value();
+  bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
+  std::vector<Camera> cameras = {FaceCameras(4)[4]};
+  VoxelViews views = FindBestViews(bvo, cameras, {});
+  // Morton order: (1,1,0) first.
+  EXPECT_EQ(views.best_camera, (std::vector<int32_t>{-1, 0}));
+  EXPECT_EQ(views.unseen, 1u);
+  // An image whose alpha is 0 everywhere sees nothing.
+  std::vector<RgbaImage> images = {RgbaImage(4, 4)};
+  views = FindBestViews(bvo, cameras, images);
+  EXPECT_EQ(views.unseen, 2u);
+  // Colour comes from the pixel under the voxel centre.
+  images[0].at(1, 2)[0] = 200;  // voxel y = 1 -> row 4 - 1 - 1 = 2 for a camera with +Y up
+  images[0].at(1, 2)[3] = 255;
+  const std::vector<uint8_t> rgba = ColourVoxelsFromImages(bvo, cameras, images, std::vector<int32_t>{-1, 0});
+  EXPECT_EQ(rgba, (std::vector<uint8_t>{128, 128, 128, 255, 200, 0, 0, 255}));
+}
+
+}  // namespace
+}  // namespace oic
