@@ -1,0 +1,33 @@
+// Reference-image encoding (PNG via libpng, JPEG via libjpeg-turbo's TurboJPEG API): the encoder half of
+// decoder/image_decoder.h. Pixels are 8 bits per sample, rows top to bottom, width * channels bytes each.
+// Both encoders are deterministic: the same pixels give the same bytes on every run (with the same library
+// builds). Bad arguments (zero size, wrong byte count, channels or quality out of range) are InvalidArgument.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "decoder/status.h"
+
+namespace oic {
+
+// channels: 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA. Lossless. zlib level 9 with libpng's adaptive per-row filter
+// choice (a fixed heuristic, so deterministic), no interlacing, and no chunks beyond IHDR, IDAT and IEND (no
+// time, gamma or text). width and height up to 2^31 - 1.
+StatusOr<std::vector<uint8_t>> EncodePng(uint32_t width, uint32_t height, int channels,
+                                         std::span<const uint8_t> pixels);
+
+// channels: 1 grey or 3 RGB; quality 1..100 (the IJG scale). Baseline JPEG, accurate integer DCT, standard
+// Huffman tables. Chroma subsampling: 4:2:0 below quality 90, 4:4:4 from 90 up (at high quality the halved
+// chroma resolution, not quantization, becomes the largest error). width and height up to 65500.
+// libjpeg-turbo reads the environment variables TJ_OPTIMIZE, TJ_ARITHMETIC and TJ_RESTART when compressing;
+// set, they change the bytes (still valid JPEG), so leave them unset where streams must be reproducible.
+StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int channels,
+                                          std::span<const uint8_t> pixels, int quality);
+
+// PSNR in dB between two equal-size 8-bit buffers, over every byte (all channels): 10 log10(255^2 / MSE).
+// Infinity when the buffers are equal (also when both are empty), NaN when their sizes differ.
+double Psnr(std::span<const uint8_t> a, std::span<const uint8_t> b);
+
+}  // namespace oic

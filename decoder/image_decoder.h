@@ -1,0 +1,45 @@
+// Reference-image decoding (PNG, JPEG) behind one interface, so an embedder can supply its own codecs and the
+// rest of the decoder never sees libpng or libjpeg-turbo. The encoder half is codec/image_encoder.h.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "decoder/status.h"
+
+namespace oic {
+
+// The codec tag of a reference-image chunk; the numbers are part of the bitstream.
+enum class ImageCodec : uint8_t { kPng = 1, kJpeg = 2 };
+
+// "PNG", "JPEG", or "unknown" for a value outside the enum.
+const char* ImageCodecName(ImageCodec codec);
+
+struct DecodedImage {
+  uint32_t width = 0, height = 0;
+  uint8_t channels = 0;         // 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA; 8 bits per sample
+  std::vector<uint8_t> pixels;  // rows top to bottom, width * channels bytes each, no padding
+};
+
+// The embedder's seam: the decoder reaches image codecs only through this interface. An implementation must be
+// safe on hostile bytes and must check width * height against max_pixels (LimitExceeded) before it allocates
+// the pixels; a zero-size image is an error.
+class ImageDecoder {
+ public:
+  virtual ~ImageDecoder() = default;
+  virtual StatusOr<DecodedImage> Decode(ImageCodec codec, std::span<const uint8_t> bytes,
+                                        uint64_t max_pixels) const = 0;
+};
+
+// libpng + libjpeg-turbo (TurboJPEG API). Stateless and thread-safe.
+//  PNG: palette expanded to RGB, tRNS turned into an alpha channel, 16-bit samples cut to their high byte, low
+//       bit depths scaled to 8, interlacing undone; grey stays 1 channel, grey+alpha 2, RGB 3, RGBA 4. Ancillary
+//       chunks other than tRNS (gamma, ICC, text) are ignored.
+//  JPEG: grey -> 1 channel, colour -> 3 (RGB), accurate IDCT; every libjpeg warning (premature end of data,
+//        corrupt entropy data) is an error; CMYK/YCCK is Unsupported; progressive scans are limited.
+// Both are strict about the ends: a cut stream is Truncated, and bytes after IEND / EOI are Corrupt.
+// Error messages start with "PNG: " or "JPEG: ".
+const ImageDecoder& DefaultImageDecoder();
+
+}  // namespace oic
