@@ -44,7 +44,9 @@ struct FieldWriter {
   void U16(const uint16_t& v) { out.U16(v); }
   void U32(const uint32_t& v) { out.U32(v); }
   void U64(const uint64_t& v) { out.U64(v); }
+  void F32(const float& v) { out.F32(v); }
   void F64(const double& v) { out.F64(v); }
+  void Bool(const bool& v) { out.U8(v ? 1 : 0); }
 };
 
 }  // namespace oic

@@ -19,14 +19,26 @@ CubeMapping MappingFor(const std::array<std::array<double, 3>, 2>& bounds, const
                                                       : FitCubeMapping(bounds, options.resolution);
 }
 
-StatusOr<VoxelSet> FromPointCloud(const PointCloud& cloud, const IngestOptions& options, IngestReport* report) {
+StatusOr<Scene> FromPointCloud(PointCloud cloud, const IngestOptions& options, IngestReport* report) {
   if (report) *report = {"point cloud", cloud.positions.size()};
-  return QuantizePointCloud(cloud, options.resolution, MappingFor(Bounds(cloud), options), options.placement);
+  Scene scene;
+  OIC_ASSIGN_OR_RETURN(scene.voxels, QuantizePointCloud(cloud, options.resolution, MappingFor(Bounds(cloud), options),
+                                                        options.placement));
+  scene.cloud = std::move(cloud);
+  return scene;
 }
 
-StatusOr<VoxelSet> FromMesh(const Mesh& mesh, const IngestOptions& options, const char* kind, IngestReport* report) {
+StatusOr<Scene> FromMesh(Mesh mesh, const IngestOptions& options, const char* kind, IngestReport* report) {
   if (report) *report = {kind, mesh.triangles.size()};
-  return VoxelizeMesh(mesh, options.resolution, MappingFor(Bounds(mesh), options));
+  Scene scene;
+  OIC_ASSIGN_OR_RETURN(scene.voxels, VoxelizeMesh(mesh, options.resolution, MappingFor(Bounds(mesh), options)));
+  scene.mesh = std::move(mesh);
+  return scene;
+}
+
+StatusOr<VoxelSet> VoxelsOf(StatusOr<Scene> scene) {
+  if (!scene.ok()) return scene.status();
+  return std::move(scene->voxels);
 }
 
 }  // namespace
@@ -74,7 +86,7 @@ InputFormat SniffFormat(std::span<const uint8_t> bytes) {
   return InputFormat::kObj;
 }
 
-StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& options, IngestReport* report) {
+StatusOr<Scene> LoadSceneFile(const std::string& path, const IngestOptions& options, IngestReport* report) {
   const InputFormat by_name = FormatFromPath(path);
   InputFormat format = options.format != InputFormat::kAuto ? options.format : by_name;
   std::vector<uint8_t> bytes;
@@ -87,14 +99,14 @@ StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& opti
       if (!header->HasFaces()) {
         auto cloud = ReadPlyPointCloud(bytes);
         if (!cloud.ok()) return cloud.status().WithContext(StrCat("'", path, "': "));
-        return FromPointCloud(*cloud, options, report);
+        return FromPointCloud(std::move(cloud).value(), options, report);
       }
     }
   }
   if (format == by_name) {
     // By path, so side files (.mtl, textures, .bin buffers) resolve; its errors name the file.
-    OIC_ASSIGN_OR_RETURN(const Mesh mesh, ImportMeshFile(path));
-    return FromMesh(mesh, options, "mesh", report);
+    OIC_ASSIGN_OR_RETURN(Mesh mesh, ImportMeshFile(path));
+    return FromMesh(std::move(mesh), options, "mesh", report);
   }
   // The name does not say the format (or says another): import the bytes with the format as a hint.
   if (bytes.empty()) {
@@ -102,26 +114,38 @@ StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& opti
   }
   auto mesh = ImportMeshFromMemory(bytes, InputFormatName(format));
   if (!mesh.ok()) return mesh.status().WithContext(StrCat("'", path, "': "));
-  return FromMesh(*mesh, options, "mesh", report);
+  return FromMesh(std::move(mesh).value(), options, "mesh", report);
 }
 
-StatusOr<VoxelSet> IngestBytes(std::span<const uint8_t> bytes, const IngestOptions& options, IngestReport* report) {
+StatusOr<Scene> LoadSceneBytes(std::span<const uint8_t> bytes, const IngestOptions& options, IngestReport* report) {
   const InputFormat format = options.format != InputFormat::kAuto ? options.format : SniffFormat(bytes);
   if (format == InputFormat::kPly) {
     OIC_ASSIGN_OR_RETURN(const PlyHeader header, ParsePlyHeader(bytes));
     if (!header.HasFaces()) {
-      OIC_ASSIGN_OR_RETURN(const PointCloud cloud, ReadPlyPointCloud(bytes));
-      return FromPointCloud(cloud, options, report);
+      OIC_ASSIGN_OR_RETURN(PointCloud cloud, ReadPlyPointCloud(bytes));
+      return FromPointCloud(std::move(cloud), options, report);
     }
   }
-  OIC_ASSIGN_OR_RETURN(const Mesh mesh, ImportMeshFromMemory(bytes, InputFormatName(format)));
-  return FromMesh(mesh, options, "mesh", report);
+  OIC_ASSIGN_OR_RETURN(Mesh mesh, ImportMeshFromMemory(bytes, InputFormatName(format)));
+  return FromMesh(std::move(mesh), options, "mesh", report);
+}
+
+StatusOr<Scene> LoadProceduralScene(const std::string& name, const IngestOptions& options, IngestReport* report) {
+  OIC_ASSIGN_OR_RETURN(Mesh mesh, MakeProceduralModel(name));
+  return FromMesh(std::move(mesh), options, "procedural mesh", report);
+}
+
+StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& options, IngestReport* report) {
+  return VoxelsOf(LoadSceneFile(path, options, report));
+}
+
+StatusOr<VoxelSet> IngestBytes(std::span<const uint8_t> bytes, const IngestOptions& options, IngestReport* report) {
+  return VoxelsOf(LoadSceneBytes(bytes, options, report));
 }
 
 StatusOr<VoxelSet> IngestProceduralModel(const std::string& name, const IngestOptions& options,
                                          IngestReport* report) {
-  OIC_ASSIGN_OR_RETURN(const Mesh mesh, MakeProceduralModel(name));
-  return FromMesh(mesh, options, "procedural mesh", report);
+  return VoxelsOf(LoadProceduralScene(name, options, report));
 }
 
 }  // namespace oic

@@ -7,6 +7,8 @@
 #include <span>
 #include <string>
 
+#include "codec/mesh.h"
+#include "codec/point_cloud.h"
 #include "codec/point_quantizer.h"
 #include "codec/voxel_set.h"
 #include "decoder/status.h"
@@ -32,6 +34,20 @@ struct IngestReport {
   std::string kind;         // "point cloud", "mesh" or "procedural mesh"
   uint64_t input_elements = 0;  // points, or triangles
 };
+
+// What ingest read, kept for rendering the reference views: the voxels and the surface they came from.
+struct Scene {
+  VoxelSet voxels;
+  Mesh mesh;         // the input surface when it was a mesh; empty otherwise
+  PointCloud cloud;  // the input points when it was a point cloud; empty otherwise
+};
+
+// The same three entry points as below, keeping the model.
+StatusOr<Scene> LoadSceneFile(const std::string& path, const IngestOptions& options, IngestReport* report = nullptr);
+StatusOr<Scene> LoadSceneBytes(std::span<const uint8_t> bytes, const IngestOptions& options,
+                               IngestReport* report = nullptr);
+StatusOr<Scene> LoadProceduralScene(const std::string& name, const IngestOptions& options,
+                                    IngestReport* report = nullptr);
 
 // A file on disk (mesh side files such as .mtl and textures are found next to it).
 StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& options, IngestReport* report = nullptr);

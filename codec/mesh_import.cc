@@ -69,7 +69,12 @@ Texture ToTexture(int width, int height, int channels, const std::vector<uint8_t
 // selects the format by its extension).
 StatusOr<Texture> ReadImage(const std::string& name, OIIO::Filesystem::IOProxy* proxy,
                             const std::string& what) {
-  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(name, nullptr, proxy);
+  // OIIO premultiplies colour by alpha on read unless asked not to; a texture keeps its colour under any alpha.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  // With a config, OIIO 2.4 takes the proxy from it rather than from the third argument.
+  if (proxy != nullptr) config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(name, &config, proxy);
   if (!in) {
     const std::string error = OIIO::geterror();
     if (proxy == nullptr && !fs::exists(name)) return IoError(what, ": no such file");

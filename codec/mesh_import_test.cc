@@ -230,6 +230,16 @@ TEST_F(MeshImportTest, ObjWithMtlAndPngTexture) {
   EXPECT_EQ(mesh->base_colour, (Rgba8{255, 255, 255, 255}));
 }
 
+// A half-transparent texel keeps its colour: OIIO would premultiply it by alpha unless told not to.
+TEST_F(MeshImportTest, TextureAlphaIsNotPremultiplied) {
+  Write("quad.mtl", "newmtl textured\nKd 1 1 1\nmap_Kd tex.png\n");
+  Write("tex.png", EncodePng(1, 1, {Rgba8{200, 100, 50, 128}}));
+  StatusOr<Mesh> mesh = ImportMeshFile(Write("quad.obj", kQuadObj));
+  ASSERT_TRUE(mesh.ok()) << mesh.status().ToString();
+  ASSERT_EQ(mesh->textures.size(), 1u);
+  EXPECT_EQ(mesh->textures[0].pixels[0], (Rgba8{200, 100, 50, 128}));
+}
+
 TEST_F(MeshImportTest, ObjMissingTextureIsAnError) {
   Write("quad.mtl", "newmtl textured\nKd 1 1 1\nmap_Kd missing.png\n");
   StatusOr<Mesh> mesh = ImportMeshFile(Write("quad.obj", kQuadObj));

@@ -6,17 +6,44 @@
 
 #include "decoder/bvo.h"
 #include "decoder/container.h"
+#include "decoder/octree_image.h"
 #include "decoder/status.h"
 
 namespace oic {
 
 struct EncodeOptions {
   Profile profile = Profile::kAfx;
+  ImageCodec image_codec = ImageCodec::kJpeg;  // colour of every reference image; alpha is always PNG
+  int jpeg_quality = 90;                       // 1..100
 };
 
+// Where the bytes of a stream went: chunk payloads plus their 12 bytes of framing each.
+struct EncodeStats {
+  uint64_t header_bytes = 0;  // magic, OHDR, CAMS, OEND
+  uint64_t bvo_bytes = 0;
+  uint64_t tbvo_bytes = 0;
+  uint64_t image_bytes = 0;  // every IMAG chunk
+  uint64_t alpha_bytes = 0;  // of which separate alpha planes
+  uint64_t total_bytes = 0;
+};
+
+// The whole node: image.bvo, image.cameras with image.images (pixels and has_alpha; codec and coded_bytes are
+// ignored: options decide), and image.voxel_image_index when not empty (a TBVO chunk). InvalidArgument when
+// the parts disagree (sizes, counts, a camera that fails CheckCamera, more than 256 images with a TBVO).
+StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const EncodeOptions& options,
+                                                 EncodeStats* stats = nullptr);
+// Geometry only: no cameras, no images.
 StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const Bvo& bvo, const EncodeOptions& options);
 
-// The BVO chunk's payload alone (fixed fields + node data in the given profile).
+// The chunk payloads alone, each the mirror of its decoder in decoder/octree_image_decoder.h.
 std::vector<uint8_t> EncodeBvoChunk(const Bvo& bvo, Profile profile);
+std::vector<uint8_t> EncodeCamerasChunk(const std::vector<Camera>& cameras);
+StatusOr<std::vector<uint8_t>> EncodeImageChunk(const RgbaImage& pixels, bool has_alpha, uint32_t ordinal,
+                                                const EncodeOptions& options, uint64_t* alpha_bytes = nullptr);
+
+// Fills the colour of every pixel whose alpha is 0 from the nearest covered pixels (push-pull over a pyramid),
+// leaving covered pixels as they are: a JPEG then spends no bits on a hard edge against the background and
+// does not bleed background colour into the object's silhouette.
+void FillBackgroundColour(RgbaImage& image);
 
 }  // namespace oic

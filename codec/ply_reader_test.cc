@@ -491,6 +491,30 @@ TEST(PlyWriter, AsciiTextIsExact) {
       "0.5 -2 1e-07 1 2 3 4\n0.1 3 100 255 0 9 200\n");
 }
 
+TEST(PlyWriter, ImageIndexPropertyAsciiAndBinary) {
+  const std::vector<Xyz> points = {{1, 2, 3}, {4, 5, 6}};
+  const std::vector<Rgba8> colours = {{1, 2, 3, 255}, {7, 8, 9, 255}};
+  const std::vector<int32_t> index = {5, -1};
+  PlyWriteOptions options;
+  options.ascii = true;
+  options.image_index = index;
+  const std::vector<uint8_t> ascii = WritePly(points, colours, options);
+  EXPECT_EQ(std::string(ascii.begin(), ascii.end()),
+            "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+            "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty int image_index\nend_header\n"
+            "1 2 3 1 2 3 5\n4 5 6 7 8 9 -1\n");
+  options.ascii = false;
+  const std::vector<uint8_t> binary = WritePly(points, {}, options);
+  ASSERT_GE(binary.size(), 32u);
+  int32_t last = 0;
+  std::memcpy(&last, binary.data() + binary.size() - 4, 4);
+  EXPECT_EQ(last, -1);
+  // The reader skips the extra property and keeps the rest.
+  const PointCloud cloud = ReadOk(ascii);
+  EXPECT_EQ(cloud.positions[1][2], 6.0);
+  EXPECT_EQ(cloud.colours[1][0], 7);
+}
+
 TEST(PlyWriter, MismatchedColoursAreLeftOut) {
   const std::vector<Xyz> points = {{1, 2, 3}, {4, 5, 6}};
   const std::vector<Rgba8> colours = {{1, 2, 3, 4}};

@@ -45,6 +45,7 @@ std::vector<uint8_t> WritePly(std::span<const std::array<double, 3>> positions,
   const bool with_colour = !colours.empty() && colours.size() == positions.size();
   const bool with_alpha = with_colour && options.write_alpha;
   const bool as_double = options.coords == PlyCoordType::kDouble;
+  const bool with_index = !options.image_index.empty() && options.image_index.size() == positions.size();
 
   // The header is built as a string and the body written through a pointer: GCC 12 reports false
   // -Wstringop-overflow for small vector<uint8_t>::insert calls.
@@ -68,12 +69,13 @@ std::vector<uint8_t> WritePly(std::span<const std::array<double, 3>> positions,
   for (const char* axis : {"x", "y", "z"}) header += "property " + coord_type + " " + axis + "\n";
   if (with_colour) header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   if (with_alpha) header += "property uchar alpha\n";
+  if (with_index) header += "property int image_index\n";
   header += "end_header\n";
 
   const size_t channels = with_alpha ? 4 : with_colour ? 3 : 0;
   std::vector<uint8_t> out;
   if (options.ascii) {
-    constexpr size_t kMaxLine = 3 * (kMaxNumber + 1) + 4 * 4;
+    constexpr size_t kMaxLine = 4 * (kMaxNumber + 1) + 4 * 4;
     // A guess at the size, grown when a line might not fit, trimmed at the end.
     out.resize(header.size() + positions.size() * (as_double ? 48 : 32) + kMaxLine);
     std::memcpy(out.data(), header.data(), header.size());
@@ -83,18 +85,19 @@ std::vector<uint8_t> WritePly(std::span<const std::array<double, 3>> positions,
       char* w = reinterpret_cast<char*>(out.data()) + used;
       const std::array<double, 3>& p = positions[i];
       for (int a = 0; a < 3; ++a) {
-        const char separator = a < 2 || channels > 0 ? ' ' : '\n';
+        const char separator = a < 2 || channels > 0 || with_index ? ' ' : '\n';
         w = as_double ? PutNumber(w, p[a], separator) : PutNumber(w, ToFloat(p[a]), separator);
       }
       for (size_t c = 0; c < channels; ++c)
-        w = PutNumber(w, int{colours[i][c]}, c + 1 < channels ? ' ' : '\n');
+        w = PutNumber(w, int{colours[i][c]}, c + 1 < channels || with_index ? ' ' : '\n');
+      if (with_index) w = PutNumber(w, options.image_index[i], '\n');
       used = static_cast<size_t>(reinterpret_cast<uint8_t*>(w) - out.data());
     }
     out.resize(used);
     return out;
   }
 
-  const size_t record = 3 * (as_double ? 8 : 4) + channels;
+  const size_t record = 3 * (as_double ? 8 : 4) + channels + (with_index ? 4 : 0);
   out.resize(header.size() + positions.size() * record);
   std::memcpy(out.data(), header.data(), header.size());
   uint8_t* w = out.data() + header.size();
@@ -106,6 +109,7 @@ std::vector<uint8_t> WritePly(std::span<const std::array<double, 3>> positions,
       for (int a = 0; a < 3; ++a) w = StoreLittleEndian(w, ToFloat(p[a]));
     }
     for (size_t c = 0; c < channels; ++c) *w++ = colours[i][c];
+    if (with_index) w = StoreLittleEndian(w, options.image_index[i]);
   }
   return out;
 }

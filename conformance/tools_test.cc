@@ -10,7 +10,10 @@
 #include <map>
 #include <random>
 #include <set>
+#include <sstream>
 
+#include "codec/camera_json.h"
+#include "codec/dibr_ingest.h"
 #include "codec/ingest.h"
 #include "codec/ply_reader.h"
 #include "codec/ply_writer.h"
@@ -313,6 +316,117 @@ TEST_F(ToolsTest, LevelOfDetailOutput) {
                                                    static_cast<float>(p[2])});
   EXPECT_EQ(got, expected);
   ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --level 9 -o " + Path("lod2.ply")), "deeper");
+}
+
+TEST_F(ToolsTest, ReferenceImagesCamerasAndTbvoEndToEnd) {
+  // Default: the 6 box faces, JPEG colour with alpha planes.
+  RunResult enc = Run(enc_ + " --example torus -r 64 --image-size 48 --specular -o " + Path("box.oic"));
+  ASSERT_EQ(enc.exit_code, 0) << enc.err;
+  EXPECT_NE(enc.err.find("6 JPEG images"), std::string::npos) << enc.err;
+  OctreeImage box = DecodeOctreeImage(ReadBytes(Path("box.oic"))).value();
+  ASSERT_EQ(box.cameras.size(), 6u);
+  EXPECT_TRUE(box.cameras[0].orthographic);
+  EXPECT_EQ(box.cameras[0].width, 48u);
+  EXPECT_TRUE(box.voxel_image_index.empty());
+
+  // sphere:5, PNG, TBVO; then every output of the decoder.
+  enc = Run(enc_ + " --example torus -r 64 --image-size 40 --cameras sphere:5 --image-format png --tbvo -o " +
+            Path("s.oic"));
+  ASSERT_EQ(enc.exit_code, 0) << enc.err;
+  const OctreeImage image = DecodeOctreeImage(ReadBytes(Path("s.oic"))).value();
+  ASSERT_EQ(image.cameras.size(), 5u);
+  EXPECT_FALSE(image.cameras[0].orthographic);
+  ASSERT_EQ(image.voxel_image_index.size(), image.bvo.voxel_count());
+  RunResult dec = Run(dec_ + " " + Path("s.oic") + " --images " + Path("imgs") + " --cameras-json " +
+                      Path("cams.json") + " -o " + Path("v.ply") + " --index-property --ascii");
+  ASSERT_EQ(dec.exit_code, 0) << dec.err;
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(fs::exists(Path("imgs/image_00" + std::to_string(i) + ".png"))) << i;
+  EXPECT_FALSE(fs::exists(Path("imgs/image_005.png")));
+  const std::string json = ReadText(Path("cams.json"));
+  EXPECT_EQ(ParseCamerasJson(json, "cams.json").value(), image.cameras);
+  // The PLY: coloured voxels with the TBVO's index, in Morton order.
+  const std::string ply = ReadText(Path("v.ply"));
+  EXPECT_NE(ply.find("property int image_index"), std::string::npos);
+  auto cloud = ReadPlyPointCloud(ReadBytes(Path("v.ply")));
+  ASSERT_TRUE(cloud.ok()) << cloud.status().ToString();
+  ASSERT_EQ(cloud->positions.size(), image.bvo.voxel_count());
+  ASSERT_EQ(cloud->colours.size(), image.bvo.voxel_count());
+  {
+    std::istringstream lines(ply.substr(ply.find("end_header\n") + 11));
+    std::string line;
+    size_t i = 0, mismatches = 0;
+    while (std::getline(lines, line) && i < image.voxel_image_index.size()) {
+      const int index = std::stoi(line.substr(line.rfind(' ') + 1));
+      mismatches += index != image.voxel_image_index[i++];
+    }
+    EXPECT_EQ(i, image.voxel_image_index.size());
+    EXPECT_EQ(mismatches, 0u);
+  }
+  // The torus's vertex colours run red with x: the decoded voxel colours must follow.
+  double sum_xr = 0, sum_x = 0, sum_r = 0, sum_xx = 0, sum_rr = 0;
+  const double n = static_cast<double>(cloud->positions.size());
+  for (size_t i = 0; i < cloud->positions.size(); ++i) {
+    const double x = cloud->positions[i][0], r = cloud->colours[i][0];
+    sum_xr += x * r, sum_x += x, sum_r += r, sum_xx += x * x, sum_rr += r * r;
+  }
+  const double correlation = (n * sum_xr - sum_x * sum_r) /
+                             std::sqrt((n * sum_xx - sum_x * sum_x) * (n * sum_rr - sum_r * sum_r));
+  EXPECT_GT(correlation, 0.9);
+
+  // The cameras back in through --cameras FILE.json give the same cameras.
+  enc = Run(enc_ + " --example torus -r 64 --cameras " + Path("cams.json") + " -q -o " + Path("again.oic"));
+  ASSERT_EQ(enc.exit_code, 0) << enc.err;
+  EXPECT_EQ(DecodeOctreeImage(ReadBytes(Path("again.oic"))).value().cameras, image.cameras);
+
+  // Geometry only.
+  ASSERT_EQ(Run(enc_ + " --example torus -r 64 --no-images -q -o " + Path("g.oic")).exit_code, 0);
+  EXPECT_TRUE(DecodeOctreeImage(ReadBytes(Path("g.oic"))).value().cameras.empty());
+}
+
+TEST_F(ToolsTest, EncodesADibrRig) {
+  // A rig written from the reference views of a stream, encoded again from its depth and colour images.
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 64 --image-size 128 --image-format png -q -o " + Path("s.oic")).exit_code,
+            0);
+  const OctreeImage source = DecodeOctreeImage(ReadBytes(Path("s.oic"))).value();
+  // Depth from an analytic unit sphere at the origin (the procedural sphere), per pixel of every camera.
+  DibrRig rig;
+  for (size_t c = 0; c < source.cameras.size(); ++c) {
+    const Camera& camera = source.cameras[c];
+    const CameraModel model(camera);
+    std::vector<float> depth(size_t{camera.width} * camera.height, std::numeric_limits<float>::infinity());
+    for (uint32_t y = 0; y < camera.height; ++y) {
+      for (uint32_t x = 0; x < camera.width; ++x) {
+        const Vec3 near = model.Unproject({x + 0.5, y + 0.5, 1.0}), far = model.Unproject({x + 0.5, y + 0.5, 2.0});
+        const Vec3 d = {far[0] - near[0], far[1] - near[1], far[2] - near[2]};
+        // |near + t d| = 1: depth = 1 + t
+        const double a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        const double b = 2 * (near[0] * d[0] + near[1] * d[1] + near[2] * d[2]);
+        const double cc = near[0] * near[0] + near[1] * near[1] + near[2] * near[2] - 1;
+        const double disc = b * b - 4 * a * cc;
+        if (disc >= 0) depth[size_t{y} * camera.width + x] = static_cast<float>(1 + (-b - std::sqrt(disc)) / (2 * a));
+      }
+    }
+    rig.cameras.push_back(camera);
+    rig.colours.push_back(source.images[c].pixels);
+    rig.depths.push_back(std::move(depth));
+  }
+  ASSERT_TRUE(WriteDibrRig(Path("rig"), rig).ok());
+  RunResult enc = Run(enc_ + " --dibr " + Path("rig/rig.json") + " -r 64 --tbvo -o " + Path("d.oic"));
+  ASSERT_EQ(enc.exit_code, 0) << enc.err;
+  EXPECT_NE(enc.err.find("6 cameras"), std::string::npos) << enc.err;
+  const OctreeImage decoded = DecodeOctreeImage(ReadBytes(Path("d.oic"))).value();
+  EXPECT_EQ(decoded.cameras, source.cameras);
+  // Back-projected samples of the sphere's visible surface: about as many voxels as direct voxelization.
+  const double ratio = static_cast<double>(decoded.bvo.voxel_count()) / static_cast<double>(source.bvo.voxel_count());
+  EXPECT_GT(ratio, 0.75);
+  EXPECT_LT(ratio, 1.1);
+
+  ExpectOneLineError(Run(enc_ + " --dibr " + Path("rig/none.json") + " -o " + Path("x.oic")), "none.json");
+  ExpectOneLineError(Run(enc_ + " --example torus --cameras ring:3 -o " + Path("x.oic")), "ring:3");
+  ExpectOneLineError(Run(enc_ + " --example torus --tbvo --no-images -o " + Path("x.oic")), "--no-images");
+  ExpectOneLineError(Run(enc_ + " --example torus --dibr " + Path("rig/rig.json") + " -o " + Path("x.oic")),
+                     "exactly one");
+  EXPECT_FALSE(fs::exists(Path("x.oic")));
 }
 
 }  // namespace

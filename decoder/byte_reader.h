@@ -87,7 +87,15 @@ struct FieldReader {
   void U16(uint16_t& v) { v = in.U16(); }
   void U32(uint32_t& v) { v = in.U32(); }
   void U64(uint64_t& v) { v = in.U64(); }
+  void F32(float& v) { v = in.F32(); }
   void F64(double& v) { v = in.F64(); }
+  // A flag stored as one byte: 0 or 1; any other value sets bad_flag, which the caller reports.
+  void Bool(bool& v) {
+    const uint8_t b = in.U8();
+    v = b != 0;
+    bad_flag |= b > 1;
+  }
+  bool bad_flag = false;
 };
 
 }  // namespace oic

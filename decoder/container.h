@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "decoder/camera.h"
 #include "decoder/limits.h"
 #include "decoder/status.h"
 
@@ -24,6 +25,9 @@ constexpr uint32_t ChunkType(const char (&name)[5]) {
 }
 inline constexpr uint32_t kChunkHeader = ChunkType("OHDR");  // first chunk, exactly once
 inline constexpr uint32_t kChunkBvo = ChunkType("BVO ");     // exactly once
+inline constexpr uint32_t kChunkCameras = ChunkType("CAMS");  // once when image_count > 0, absent otherwise
+inline constexpr uint32_t kChunkTbvo = ChunkType("TBVO");     // at most once, only with images
+inline constexpr uint32_t kChunkImage = ChunkType("IMAG");    // image_count times, in camera order
 inline constexpr uint32_t kChunkEnd = ChunkType("OEND");     // last chunk, empty payload
 std::string ChunkTypeName(uint32_t type);
 
@@ -49,7 +53,7 @@ struct Header {
   uint8_t profile = 0;                       // Profile
   uint8_t flags = 0;                         // reserved, 0
   uint16_t reserved = 0;
-  uint32_t image_count = 0;                  // reference images (DepthImage nodes); 0 in this version
+  uint32_t image_count = 0;                  // reference images (DepthImage nodes), each with its camera
 };
 
 // The one field list of Header. V has U8/U16/U32/F64 taking the field by reference.
@@ -77,6 +81,63 @@ void VisitBvoChunkFields(V& v, H& h) {
   v.U64(h.voxel_count);
 }
 
+// One camera record of the CAMS chunk (56 bytes): the DepthImage fields as float32, then the image size.
+// CAMS holds u32 count (= image_count) and then count records.
+struct CameraRecord {
+  Camera camera;
+  uint8_t reserved8 = 0;  // 0
+  uint16_t reserved16 = 0;  // 0
+};
+template <class V, class R>
+void VisitCameraFields(V& v, R& r) {
+  auto& c = r.camera;
+  for (auto& p : c.position) v.F32(p);
+  for (auto& o : c.orientation) v.F32(o);
+  for (auto& f : c.field_of_view) v.F32(f);
+  v.F32(c.near_plane);
+  v.F32(c.far_plane);
+  v.Bool(c.orthographic);
+  v.U8(r.reserved8);
+  v.U16(r.reserved16);
+  v.U32(c.width);
+  v.U32(c.height);
+}
+inline constexpr uint64_t kCameraRecordSize = 56;
+
+// The IMAG chunk's fixed part (12 bytes). The colour stream (colour_bytes) follows it; with alpha_mode
+// kSeparatePng the alpha plane's PNG fills the rest of the chunk, otherwise nothing may follow.
+enum class AlphaMode : uint8_t {
+  kOpaque = 0,       // no alpha: every pixel 255
+  kInColour = 1,     // the colour stream is a PNG with an alpha channel (grey+alpha or RGBA)
+  kSeparatePng = 2,  // a one-channel PNG of the alpha plane follows the colour stream (JPEG colour)
+};
+struct ImageChunkHeader {
+  uint32_t camera_index = 0;  // equals the chunk's ordinal among the IMAG chunks
+  uint8_t colour_codec = 0;   // ImageCodec (decoder/image_decoder.h): 1 PNG, 2 JPEG
+  uint8_t alpha_mode = 0;     // AlphaMode
+  uint16_t reserved = 0;
+  uint32_t colour_bytes = 0;
+};
+template <class V, class H>
+void VisitImageChunkFields(V& v, H& h) {
+  v.U32(h.camera_index);
+  v.U8(h.colour_codec);
+  v.U8(h.alpha_mode);
+  v.U16(h.reserved);
+  v.U32(h.colour_bytes);
+}
+inline constexpr uint64_t kImageChunkHeaderSize = 12;
+
+// The TBVO chunk's fixed part; the range-coded stream (decoder/tbvo_model.h) fills the rest.
+struct TbvoChunkHeader {
+  uint64_t voxel_count = 0;  // must equal the BVO's
+};
+template <class V, class H>
+void VisitTbvoChunkFields(V& v, H& h) {
+  v.U64(h.voxel_count);
+}
+inline constexpr uint64_t kTbvoChunkHeaderSize = 8;
+
 struct ChunkView {
   uint32_t type = 0;
   uint64_t offset = 0;  // of the chunk's length field in the file
@@ -87,14 +148,17 @@ struct Container {
   Header header;
   std::vector<ChunkView> chunks;  // every chunk in file order, OHDR and OEND included
   const ChunkView* Find(uint32_t type) const;
+  std::vector<const ChunkView*> FindAll(uint32_t type) const;
 };
 
 // The header's own checks: version, resolution (1..65536), a finite mapping with scale > 0, a known profile,
-// the image count within limits. The reader applies them; the writer refuses to write a header that fails them.
+// zero flags and reserved bits, the image count within limits. The reader applies them; the writer refuses to write a header that fails them.
 Status CheckHeader(const Header& header, const DecodeLimits& limits);
 
 // Splits a file into checked chunks: magic, framing, CRCs, chunk order (OHDR first, OEND last, nothing after),
-// the header's fields (version, resolution, finite mapping, known profile, image count within limits).
+// the header's fields (version, resolution, finite mapping, known profile, image count within limits), and the
+// chunk counts: one BVO; CAMS once exactly when image_count > 0; image_count IMAG chunks; TBVO at most once
+// and only with images.
 // Unknown chunk types are kept (and skipped by the decoder) so the format can grow.
 StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLimits& limits);
 

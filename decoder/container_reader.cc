@@ -26,7 +26,6 @@ Status CheckHeader(const Header& h, const DecodeLimits& limits) {
   if (h.image_count > limits.max_images) {
     return LimitExceeded("OHDR: ", h.image_count, " reference images exceed the limit of ", limits.max_images);
   }
-  if (h.image_count != 0) return Unsupported("OHDR: reference images are not supported by this version yet");
   return Status::Ok();
 }
 
@@ -66,6 +65,14 @@ uint32_t Crc32(std::span<const uint8_t> a, std::span<const uint8_t> b) {
   return static_cast<uint32_t>(crc);
 }
 
+std::vector<const ChunkView*> Container::FindAll(uint32_t type) const {
+  std::vector<const ChunkView*> found;
+  for (const ChunkView& c : chunks) {
+    if (c.type == type) found.push_back(&c);
+  }
+  return found;
+}
+
 const ChunkView* Container::Find(uint32_t type) const {
   for (const ChunkView& c : chunks) {
     if (c.type == type) return &c;
@@ -81,6 +88,7 @@ StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLi
   ByteReader in(file);
   in.Bytes(kMagic.size());
   bool saw_bvo = false, saw_end = false;
+  uint64_t cameras_chunks = 0, image_chunks = 0, tbvo_chunks = 0;
   while (in.remaining() > 0 && !saw_end) {
     const uint64_t offset = in.position();
     if (in.remaining() < kChunkOverhead) {
@@ -118,6 +126,15 @@ StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLi
     } else if (type == kChunkBvo) {
       if (saw_bvo) return Corrupt("chunk 'BVO ' at byte offset ", offset, " appears twice");
       saw_bvo = true;
+    } else if (type == kChunkCameras || type == kChunkTbvo) {
+      if ((type == kChunkCameras ? cameras_chunks : tbvo_chunks)++ != 0) {
+        return Corrupt("chunk '", name, "' at byte offset ", offset, " appears twice");
+      }
+    } else if (type == kChunkImage) {
+      if (++image_chunks > container.header.image_count) {
+        return Corrupt("chunk 'IMAG' at byte offset ", offset, " is one more than the header's ",
+                       container.header.image_count, " images");
+      }
     } else if (type == kChunkEnd) {
       if (length != 0) return Corrupt("chunk 'OEND' at byte offset ", offset, " is not empty");
       saw_end = true;
@@ -129,6 +146,15 @@ StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLi
     return Corrupt(in.remaining(), " bytes follow the OEND chunk at byte offset ", in.position());
   }
   if (!saw_bvo) return Corrupt("the file has no 'BVO ' chunk");
+  const uint32_t images = container.header.image_count;
+  if ((images > 0) != (cameras_chunks == 1)) {
+    return Corrupt(images > 0 ? "the file has no 'CAMS' chunk for its " : "a 'CAMS' chunk in a file of ", images,
+                   " reference images");
+  }
+  if (image_chunks != images) {
+    return Corrupt("the file has ", image_chunks, " 'IMAG' chunks, the header says ", images, " images");
+  }
+  if (tbvo_chunks != 0 && images == 0) return Corrupt("a 'TBVO' chunk in a file without reference images");
   return container;
 }
 

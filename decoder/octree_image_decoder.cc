@@ -1,14 +1,130 @@
 #include "decoder/octree_image_decoder.h"
 
+#include <algorithm>
+
 #include "decoder/afx_bvo_decoder.h"
 #include "decoder/byte_reader.h"
+#include "decoder/tbvo_decoder.h"
+#include "decoder/tbvo_model.h"
 
 namespace oic {
 namespace {
 
 constexpr uint64_t kBvoChunkHeaderSize = 16;
 
+// A decoded colour or alpha stream of the expected size, or the error naming which.
+StatusOr<DecodedImage> DecodeStream(const ImageDecoder& decoder, ImageCodec codec, std::span<const uint8_t> bytes,
+                                    const Camera& camera, const DecodeLimits& limits, const char* what) {
+  auto decoded = decoder.Decode(codec, bytes, limits.max_image_pixels);
+  if (!decoded.ok()) return decoded.status().WithContext(StrCat(what, ": "));
+  if (decoded->width != camera.width || decoded->height != camera.height) {
+    return Corrupt(what, " is ", decoded->width, "x", decoded->height, ", its camera ", camera.width, "x",
+                   camera.height);
+  }
+  if (decoded->pixels.size() != size_t{decoded->width} * decoded->height * decoded->channels) {
+    return Corrupt(what, ": the image decoder returned ", decoded->pixels.size(), " bytes for ", decoded->width, "x",
+                   decoded->height, "x", int{decoded->channels});
+  }
+  return decoded;
+}
+
+// Widens 1-4 channel pixels to RGBA (grey to r = g = b; a missing alpha is 255).
+RgbaImage ToRgba(const DecodedImage& d) {
+  RgbaImage out(d.width, d.height);
+  const size_t n = out.pixel_count();
+  const uint8_t* in = d.pixels.data();
+  for (size_t i = 0; i < n; ++i) {
+    uint8_t* o = &out.rgba[4 * i];
+    switch (d.channels) {
+      case 1: o[0] = o[1] = o[2] = in[i]; o[3] = 255; break;
+      case 2: o[0] = o[1] = o[2] = in[2 * i]; o[3] = in[2 * i + 1]; break;
+      case 3: o[0] = in[3 * i]; o[1] = in[3 * i + 1]; o[2] = in[3 * i + 2]; o[3] = 255; break;
+      default: o[0] = in[4 * i]; o[1] = in[4 * i + 1]; o[2] = in[4 * i + 2]; o[3] = in[4 * i + 3]; break;
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+StatusOr<std::vector<Camera>> DecodeCamerasChunk(std::span<const uint8_t> payload, uint32_t image_count,
+                                                 const DecodeLimits& limits, uint64_t payload_offset) {
+  ByteReader in(payload, payload_offset);
+  const uint32_t count = in.U32();
+  if (in.overrun()) return Truncated("CAMS chunk at byte offset ", payload_offset, " has no camera count");
+  if (count != image_count) return Corrupt("CAMS chunk: ", count, " cameras, the header says ", image_count);
+  const uint64_t expected = 4 + kCameraRecordSize * count;
+  if (payload.size() < expected) {
+    return Truncated("CAMS chunk: ", payload.size(), " bytes for ", count, " cameras of ", kCameraRecordSize, " bytes");
+  }
+  if (payload.size() > expected) {
+    return Corrupt("CAMS chunk: ", payload.size(), " bytes for ", count, " cameras of ", kCameraRecordSize, " bytes");
+  }
+  std::vector<Camera> cameras;
+  cameras.reserve(count);
+  for (uint32_t i = 0; i < count; ++i) {
+    CameraRecord record;
+    FieldReader reader{in};
+    VisitCameraFields(reader, record);
+    const Status valid = CheckCamera(record.camera, limits);
+    if (!valid.ok()) return valid.WithContext(StrCat("CAMS chunk: camera ", i, ": "));
+    if (reader.bad_flag || record.reserved8 != 0 || record.reserved16 != 0) {
+      return Corrupt("CAMS chunk: camera ", i, ": orthographic is not 0 or 1, or reserved bytes are not 0");
+    }
+    cameras.push_back(record.camera);
+  }
+  return cameras;
+}
+
+StatusOr<ReferenceImage> DecodeImageChunk(std::span<const uint8_t> payload, uint32_t ordinal, const Camera& camera,
+                                          const ImageDecoder& image_decoder, const DecodeLimits& limits,
+                                          uint64_t payload_offset) {
+  const std::string where = StrCat("IMAG chunk ", ordinal, " at byte offset ", payload_offset);
+  ByteReader in(payload, payload_offset);
+  ImageChunkHeader h;
+  FieldReader reader{in};
+  VisitImageChunkFields(reader, h);
+  OIC_RETURN_IF_ERROR(in.Close(where, false));
+  if (h.camera_index != ordinal) return Corrupt(where, ": camera index ", h.camera_index, ", expected ", ordinal);
+  if (h.colour_codec != static_cast<uint8_t>(ImageCodec::kPng) &&
+      h.colour_codec != static_cast<uint8_t>(ImageCodec::kJpeg)) {
+    return Unsupported(where, ": unknown image codec ", int{h.colour_codec});
+  }
+  if (h.alpha_mode > static_cast<uint8_t>(AlphaMode::kSeparatePng) || h.reserved != 0) {
+    return Unsupported(where, ": unknown alpha mode ", int{h.alpha_mode}, " or reserved bits set");
+  }
+  const ImageCodec codec = static_cast<ImageCodec>(h.colour_codec);
+  const AlphaMode alpha = static_cast<AlphaMode>(h.alpha_mode);
+  if (alpha == AlphaMode::kInColour && codec != ImageCodec::kPng) {
+    return Corrupt(where, ": alpha inside a JPEG colour stream");
+  }
+  if (h.colour_bytes > in.remaining()) {
+    return Truncated(where, ": colour stream of ", h.colour_bytes, " bytes, ", in.remaining(), " are left");
+  }
+  const std::span<const uint8_t> colour_bytes = in.Bytes(h.colour_bytes);
+  const std::span<const uint8_t> alpha_bytes = in.Bytes(in.remaining());
+  if (alpha != AlphaMode::kSeparatePng && !alpha_bytes.empty()) {
+    return Corrupt(where, ": ", alpha_bytes.size(), " bytes after the colour stream");
+  }
+  OIC_ASSIGN_OR_RETURN(const DecodedImage colour, DecodeStream(image_decoder, codec, colour_bytes, camera, limits,
+                                                               StrCat(where, ": colour").c_str()));
+  const bool colour_has_alpha = colour.channels == 2 || colour.channels == 4;
+  if (colour_has_alpha != (alpha == AlphaMode::kInColour)) {
+    return Corrupt(where, ": the colour stream has ", int{colour.channels}, " channels, alpha mode ", int{h.alpha_mode});
+  }
+  ReferenceImage image;
+  image.codec = codec;
+  image.has_alpha = alpha != AlphaMode::kOpaque;
+  image.coded_bytes = payload.size() - kImageChunkHeaderSize;
+  image.pixels = ToRgba(colour);
+  if (alpha == AlphaMode::kSeparatePng) {
+    OIC_ASSIGN_OR_RETURN(const DecodedImage plane, DecodeStream(image_decoder, ImageCodec::kPng, alpha_bytes, camera,
+                                                                limits, StrCat(where, ": alpha plane").c_str()));
+    if (plane.channels != 1) return Corrupt(where, ": the alpha plane has ", int{plane.channels}, " channels, not 1");
+    for (size_t i = 0; i < plane.pixels.size(); ++i) image.pixels.rgba[4 * i + 3] = plane.pixels[i];
+  }
+  return image;
+}
 
 StatusOr<BvoChunkHeader> ReadBvoChunkHeader(std::span<const uint8_t> payload, uint64_t payload_offset) {
   ByteReader in(payload.first(std::min<size_t>(payload.size(), kBvoChunkHeaderSize)), payload_offset);
@@ -69,12 +185,70 @@ StatusOr<Bvo> DecodeBvoChunk(std::span<const uint8_t> payload, const Header& hea
   return bvo;
 }
 
-StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const DecodeLimits& limits) {
+StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const DecodeLimits& limits,
+                                        const ImageDecoder* image_decoder) {
   OIC_ASSIGN_OR_RETURN(const Container container, ParseContainer(file, limits));
+  const Header& header = container.header;
   OctreeImage image;
-  image.profile = static_cast<Profile>(container.header.profile);
+  image.profile = static_cast<Profile>(header.profile);
   const ChunkView* bvo_chunk = container.Find(kChunkBvo);
-  OIC_ASSIGN_OR_RETURN(image.bvo, DecodeBvoChunk(bvo_chunk->payload, container.header, limits, bvo_chunk->offset + 8));
+  OIC_ASSIGN_OR_RETURN(image.bvo, DecodeBvoChunk(bvo_chunk->payload, header, limits, bvo_chunk->offset + 8));
+  if (header.image_count == 0) return image;
+
+  const ChunkView* cameras_chunk = container.Find(kChunkCameras);
+  OIC_ASSIGN_OR_RETURN(image.cameras, DecodeCamerasChunk(cameras_chunk->payload, header.image_count, limits,
+                                                         cameras_chunk->offset + 8));
+  // The memory of the whole result: the octree (as DecodeBvoChunk counts it), 4 bytes a pixel for every image
+  // plus as much again for the largest one in flight, and 3 bytes a voxel for a TBVO.
+  uint64_t budget = limits.max_memory_bytes;
+  auto take = [&budget](uint64_t bytes) {
+    if (bytes > budget) return false;
+    budget -= bytes;
+    return true;
+  };
+  // DecodeBvoChunk has checked nodes + 16 * voxels against the same limit, so this cannot wrap.
+  bool fits = take(image.bvo.node_count() + 16 * image.bvo.voxel_count());
+  uint64_t largest = 0;
+  for (const Camera& c : image.cameras) {
+    const uint64_t pixels = uint64_t{c.width} * c.height;  // <= max_image_pixels < 2^62 after CheckCamera
+    fits = fits && take(4 * pixels);
+    largest = std::max(largest, pixels);
+  }
+  const ChunkView* tbvo_chunk = container.Find(kChunkTbvo);
+  fits = fits && take(4 * largest) && (tbvo_chunk == nullptr || take(3 * image.bvo.voxel_count()));
+  if (!fits) {
+    return LimitExceeded("the octree, ", header.image_count, " images and their TBVO exceed the memory limit of ",
+                         limits.max_memory_bytes, " bytes");
+  }
+
+  const ImageDecoder& decoder = image_decoder != nullptr ? *image_decoder : DefaultImageDecoder();
+  const std::vector<const ChunkView*> image_chunks = container.FindAll(kChunkImage);
+  image.images.reserve(image_chunks.size());
+  for (uint32_t i = 0; i < image_chunks.size(); ++i) {
+    OIC_ASSIGN_OR_RETURN(ReferenceImage decoded, DecodeImageChunk(image_chunks[i]->payload, i, image.cameras[i],
+                                                                  decoder, limits, image_chunks[i]->offset + 8));
+    image.images.push_back(std::move(decoded));
+  }
+
+  if (tbvo_chunk != nullptr) {
+    const uint64_t offset = tbvo_chunk->offset + 8;
+    ByteReader in(tbvo_chunk->payload, offset);
+    TbvoChunkHeader h;
+    FieldReader reader{in};
+    VisitTbvoChunkFields(reader, h);
+    OIC_RETURN_IF_ERROR(in.Close("TBVO chunk header", false));
+    if (h.voxel_count != image.bvo.voxel_count()) {
+      return Corrupt("TBVO chunk at byte offset ", offset, ": ", h.voxel_count, " voxels, the BVO has ",
+                     image.bvo.voxel_count());
+    }
+    if (header.image_count > kMaxTbvoImages) {
+      return Unsupported("TBVO chunk at byte offset ", offset, ": ", header.image_count,
+                         " images, a TBVO names at most ", kMaxTbvoImages);
+    }
+    auto indices = DecodeTbvo(tbvo_chunk->payload.subspan(kTbvoChunkHeaderSize), image.bvo, header.image_count);
+    if (!indices.ok()) return indices.status().WithContext(StrCat("TBVO chunk at byte offset ", offset, ": "));
+    image.voxel_image_index = std::move(indices).value();
+  }
   return image;
 }
 

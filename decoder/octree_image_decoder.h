@@ -11,7 +11,19 @@
 
 namespace oic {
 
-StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const DecodeLimits& limits = {});
+// Decodes everything: the BVO, the cameras, every image (through image_decoder, or libpng / libjpeg-turbo when
+// it is null) and the TBVO. The limits bound the octree, the images (count and pixels each) and the memory of
+// the whole result, all checked before the allocations they size.
+StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const DecodeLimits& limits = {},
+                                        const ImageDecoder* image_decoder = nullptr);
+
+// The CAMS chunk alone: image_count camera records, each passing CheckCamera.
+StatusOr<std::vector<Camera>> DecodeCamerasChunk(std::span<const uint8_t> payload, uint32_t image_count,
+                                                 const DecodeLimits& limits, uint64_t payload_offset = 0);
+// One IMAG chunk for `camera` (the ordinal-th image): colour and alpha decoded and checked against its size.
+StatusOr<ReferenceImage> DecodeImageChunk(std::span<const uint8_t> payload, uint32_t ordinal, const Camera& camera,
+                                          const ImageDecoder& image_decoder, const DecodeLimits& limits,
+                                          uint64_t payload_offset = 0);
 
 // The BVO chunk alone, given the header it belongs to; `payload_offset` is its place in the file for messages.
 StatusOr<Bvo> DecodeBvoChunk(std::span<const uint8_t> payload, const Header& header, const DecodeLimits& limits,

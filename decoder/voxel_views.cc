@@ -74,16 +74,20 @@ VoxelViews FindBestViews(const Bvo& bvo, std::span<const Camera> cameras, std::s
   VoxelViews views;
   views.best_camera.assign(voxels.size(), -1);
   std::vector<float> best_slope(voxels.size(), std::numeric_limits<float>::infinity());
+  const bool prefer = options.preferred.size() == voxels.size();
+  std::vector<float> preferred_slope(prefer ? voxels.size() : 0, std::numeric_limits<float>::infinity());
   for (size_t c = 0; c < cameras.size(); ++c) {
     const CameraModel model(cameras[c]);
     const DepthMap map = SplatDepth(model, voxels, mapping);
     const RgbaImage* image = c < images.size() ? &images[c] : nullptr;
-    const double tolerance = options.depth_tolerance * mapping.scale;
     for (size_t i = 0; i < voxels.size(); ++i) {
       const auto p = model.Project(mapping.VoxelCentre(voxels[i]));
       if (!p || !InDepthRange(cameras[c], p->depth)) continue;
       const int64_t x = static_cast<int64_t>(std::floor(p->x)), y = static_cast<int64_t>(std::floor(p->y));
       if (x < 0 || y < 0 || x >= map.width || y >= map.height) continue;
+      // Within tolerance of the nearest depth in its pixel; a pixel wider than a voxel holds a span of depths on a
+      // slanted surface, so the tolerance grows with the pixel.
+      const double tolerance = options.depth_tolerance * std::max(mapping.scale, model.PixelSize(p->depth));
       if (p->depth > static_cast<double>(map.at(x, y)) + tolerance) continue;  // hidden
       if (image != nullptr && image->width == map.width && image->height == map.height &&
           image->at(static_cast<uint32_t>(x), static_cast<uint32_t>(y))[3] == 0) {
@@ -94,6 +98,13 @@ VoxelViews FindBestViews(const Bvo& bvo, std::span<const Camera> cameras, std::s
         best_slope[i] = slope;
         views.best_camera[i] = static_cast<int32_t>(c);
       }
+      if (prefer && options.preferred[i] == static_cast<int32_t>(c)) preferred_slope[i] = slope;
+    }
+  }
+  for (size_t i = 0; prefer && i < voxels.size(); ++i) {
+    const bool seen = preferred_slope[i] != std::numeric_limits<float>::infinity();
+    if (seen && preferred_slope[i] <= best_slope[i] * (1 + options.relative_slack) + options.absolute_slack) {
+      views.best_camera[i] = options.preferred[i];
     }
   }
   views.unseen = static_cast<uint64_t>(std::count(views.best_camera.begin(), views.best_camera.end(), -1));

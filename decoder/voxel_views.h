@@ -2,8 +2,8 @@
 // choose the TBVO indices; a decoder without a TBVO uses the same rule to colour voxels, so both agree.
 //
 // The rule: per camera, splat every voxel centre into a depth map (a square of the voxel's projected size,
-// keeping the nearest depth). A camera sees a voxel when the voxel lies within `depth_tolerance` voxel sides of
-// that map at its pixel and, when an image is given, the pixel's alpha is not 0. Of the cameras that see it,
+// keeping the nearest depth). A camera sees a voxel when the voxel lies within `depth_tolerance` voxel sides (or
+// pixel sides, when a pixel is wider than a voxel) of that map at its pixel and, when an image is given, the pixel's alpha is not 0. Of the cameras that see it,
 // the best is the one whose depth map is flattest there (the smallest depth gradient: the smallest angle
 // between the viewing ray and the surface normal); the lower camera index wins a tie.
 #pragma once
@@ -20,6 +20,12 @@ namespace oic {
 
 struct VoxelViewOptions {
   double depth_tolerance = 1.5;  // in voxel sides
+  // A preferred camera per voxel (empty: none) wins over the flattest one when it sees the voxel with a slope
+  // within slope <= best * (1 + relative_slack) + absolute_slack. The encoder passes the majority camera of
+  // each voxel's neighbourhood, so that nearly-equal views do not flicker from voxel to voxel.
+  std::span<const int32_t> preferred;
+  double relative_slack = 0.5;
+  double absolute_slack = 0.15;
 };
 
 struct VoxelViews {

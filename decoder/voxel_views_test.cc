@@ -73,6 +73,36 @@ TEST(VoxelViewsTest, EachSphereVoxelIsBestSeenAlongItsDominantAxis) {
   EXPECT_GT(static_cast<double>(agree) / static_cast<double>(outer), 0.85);
 }
 
+TEST(VoxelViewsTest, APreferredCameraWinsWithinTheSlack) {
+  const uint32_t r = 32;
+  std::vector<double> radius;
+  Bvo bvo = Sphere(r, &radius);
+  bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
+  const std::vector<Camera> cameras = FaceCameras(r);
+  const VoxelViews plain = FindBestViews(bvo, cameras, {});
+  const std::vector<int32_t> preferred(plain.best_camera.size(), 0);
+  VoxelViewOptions no_slack;
+  no_slack.preferred = preferred;
+  no_slack.relative_slack = no_slack.absolute_slack = 0;
+  const VoxelViews strict = FindBestViews(bvo, cameras, {}, no_slack);
+  VoxelViewOptions any;
+  any.preferred = preferred;
+  any.relative_slack = any.absolute_slack = 1e9;
+  const VoxelViews loose = FindBestViews(bvo, cameras, {}, any);
+  // Camera 0 (on +X) sees the +X half; given any slack it takes every voxel it sees, and only those.
+  const VoxelViews only_zero = FindBestViews(bvo, std::span(cameras).first(1), {});
+  size_t changed_strict = 0;
+  for (size_t i = 0; i < plain.best_camera.size(); ++i) {
+    const bool seen_by_zero = only_zero.best_camera[i] == 0;
+    EXPECT_EQ(loose.best_camera[i], seen_by_zero ? 0 : plain.best_camera[i]) << i;
+    changed_strict += strict.best_camera[i] != plain.best_camera[i];
+    if (strict.best_camera[i] != plain.best_camera[i]) {
+      EXPECT_EQ(strict.best_camera[i], 0);
+    }
+  }
+  EXPECT_LT(changed_strict, plain.best_camera.size() / 20);  // exact ties only
+}
+
 TEST(VoxelViewsTest, AlphaMasksAndOcclusionHideVoxels) {
   // Two voxels on one line of sight of the -Z camera (index 4, standing on +Z): only the nearer is seen.
   Bvo bvo = Bvo::FromVoxels(4, std::vector<Voxel>{{1, 1, 0}, {1, 1, 3}}).value();

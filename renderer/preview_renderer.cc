@@ -146,13 +146,13 @@ RgbaImage RenderPreview(const Bvo& bvo, const PreviewOptions& options, PreviewSt
   splatter.Run();
   const std::vector<double>& depth = splatter.depth();
   const int w = options.width, h = options.height;
-  RgbaImage image{w, h, std::vector<uint8_t>(static_cast<size_t>(w) * h * 4)};
+  RgbaImage image(static_cast<uint32_t>(w), static_cast<uint32_t>(h));
   const Vec3 light = Normalize({-0.4, 0.6, -1.0});  // view space: from the upper left, towards the viewer
   uint64_t covered = 0;
   auto at = [&](int x, int y) { return depth[static_cast<size_t>(y) * w + x]; };
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
-      uint8_t* out = &image.pixels[(static_cast<size_t>(y) * w + x) * 4];
+      uint8_t* out = &image.rgba[(static_cast<size_t>(y) * w + x) * 4];
       const double d = at(x, y);
       if (!std::isfinite(d)) {
         std::copy(options.background.begin(), options.background.end(), out);

@@ -9,13 +9,9 @@
 #include <vector>
 
 #include "decoder/bvo.h"
+#include "decoder/image.h"
 
 namespace oic {
-
-struct RgbaImage {
-  int width = 0, height = 0;
-  std::vector<uint8_t> pixels;  // RGBA8, row 0 at the top
-};
 
 struct PreviewOptions {
   int width = 512, height = 512;

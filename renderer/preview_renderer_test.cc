@@ -28,7 +28,7 @@ TEST(PreviewRenderer, SphereCoversItsDiskWithoutHoles) {
   options.width = options.height = 256;
   PreviewStats stats;
   const RgbaImage image = RenderPreview(bvo, options, &stats);
-  ASSERT_EQ(image.pixels.size(), 256u * 256u * 4u);
+  ASSERT_EQ(image.rgba.size(), 256u * 256u * 4u);
   // Framed on the shell's bounding box at level 5 (cells of 2 voxels): voxels 7..56 give [6, 58)^3.
   const double ppv = 0.96 * 256 / (52 * std::sqrt(3.0));
   const double disk = std::numbers::pi * (radius * ppv) * (radius * ppv);
@@ -39,12 +39,12 @@ TEST(PreviewRenderer, SphereCoversItsDiskWithoutHoles) {
   for (int y = 0; y < 256; ++y) {
     for (int x = 0; x < 256; ++x) {
       if (std::hypot(x + 0.5 - 128, y + 0.5 - 128) < radius * ppv - 1.5) {
-        ASSERT_EQ(image.pixels[(static_cast<size_t>(y) * 256 + x) * 4 + 3], 255) << x << "," << y;
+        ASSERT_EQ(image.rgba[(static_cast<size_t>(y) * 256 + x) * 4 + 3], 255) << x << "," << y;
       }
     }
   }
   // Corners are background.
-  EXPECT_EQ(image.pixels[3], 0);
+  EXPECT_EQ(image.rgba[3], 0);
   EXPECT_EQ(stats.splats, bvo.voxel_count());  // at this zoom every voxel is bigger than a pixel
 }
 
@@ -54,7 +54,7 @@ TEST(PreviewRenderer, LightFromTheUpperLeftShadesThatSideBrighter) {
   options.width = options.height = 128;
   options.view_direction = {0, 0, -1};
   const RgbaImage image = RenderPreview(bvo, options);
-  auto red = [&](int x, int y) { return image.pixels[(static_cast<size_t>(y) * 128 + x) * 4]; };
+  auto red = [&](int x, int y) { return image.rgba[(static_cast<size_t>(y) * 128 + x) * 4]; };
   // Upper left of the disk faces the light; lower right faces away.
   EXPECT_GT(red(64 - 12, 64 - 12), red(64 + 12, 64 + 12) + 40);
 }
@@ -78,7 +78,7 @@ TEST(PreviewRenderer, EmptyAndSingleVoxel) {
   PreviewStats stats;
   const RgbaImage empty = RenderPreview(Bvo(), options, &stats);
   EXPECT_EQ(stats.covered_pixels, 0u);
-  for (size_t i = 3; i < empty.pixels.size(); i += 4) EXPECT_EQ(empty.pixels[i], 0);
+  for (size_t i = 3; i < empty.rgba.size(); i += 4) EXPECT_EQ(empty.rgba[i], 0);
   const Bvo one = Bvo::FromVoxels(1, std::vector<Voxel>{{0, 0, 0}}).value();
   RenderPreview(one, options, &stats);
   EXPECT_EQ(stats.splats, 1u);

@@ -1,8 +1,14 @@
 // oicdec: an OctreeImage bitstream (.oic) -> voxel centres in model coordinates (PLY), or a report (--info).
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
+#include "codec/camera_json.h"
+#include "codec/image_encoder.h"
 #include "codec/ply_writer.h"
 #include "codec/png_encoder.h"
+#include "codec/tbvo_encoder.h"
+#include "decoder/voxel_views.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
 #include "renderer/preview_renderer.h"
@@ -24,7 +30,50 @@ struct Options {
   std::string render;
   int size = 512;
   std::vector<double> view = {-0.55, -0.45, -0.70};
+  std::string images_dir;
+  std::string cameras_json;
+  bool index_property = false;
+  bool no_colour = false;
 };
+
+// Which image colours each voxel of `bvo` (the octree, or its cut at `level`): the TBVO's choice when the
+// stream has one (at a cut, each node's own index), else the best view (decoder/voxel_views.h).
+std::vector<int32_t> ImagePerVoxel(const oic::OctreeImage& image, const oic::Bvo& bvo, int level) {
+  using namespace oic;
+  if (!image.voxel_image_index.empty()) {
+    std::vector<uint8_t> chosen = image.voxel_image_index;
+    if (level >= 0 && level < image.bvo.depth()) {
+      chosen = LabelTbvoNodes(image.bvo, image.voxel_image_index).index[static_cast<size_t>(level)];
+    }
+    return std::vector<int32_t>(chosen.begin(), chosen.end());
+  }
+  std::vector<RgbaImage> pixels;
+  for (const ReferenceImage& r : image.images) pixels.push_back(r.pixels);
+  return FindBestViews(bvo, image.cameras, pixels).best_camera;
+}
+
+// Every decoded reference image as DIR/image_NNN.png (RGBA when it has alpha), each written atomically.
+oic::Status WriteImages(const std::string& dir, const oic::OctreeImage& image) {
+  using namespace oic;
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) return IoError("cannot create folder '", dir, "': ", error.message());
+  for (size_t i = 0; i < image.images.size(); ++i) {
+    const ReferenceImage& r = image.images[i];
+    std::vector<uint8_t> rgb;
+    if (!r.has_alpha) {
+      rgb.reserve(r.pixels.pixel_count() * 3);
+      for (size_t p = 0; p < r.pixels.pixel_count(); ++p) rgb.insert(rgb.end(), &r.pixels.rgba[4 * p], &r.pixels.rgba[4 * p + 3]);
+    }
+    OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> png,
+                         EncodePng(r.pixels.width, r.pixels.height, r.has_alpha ? 4 : 3,
+                                   r.has_alpha ? std::span<const uint8_t>(r.pixels.rgba) : std::span<const uint8_t>(rgb)));
+    char name[32];
+    std::snprintf(name, sizeof name, "image_%03zu.png", i);
+    OIC_RETURN_IF_ERROR(WriteOutputAtomically((std::filesystem::path(dir) / name).string(), png));
+  }
+  return Status::Ok();
+}
 
 void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic::Container& container,
                const oic::OctreeImage& image) {
@@ -37,7 +86,17 @@ void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic
   std::printf("octreeResolution: %u (depth %d)\n", h.octree_resolution, bvo.depth());
   std::printf("cube: origin (%.9g, %.9g, %.9g), scale %.9g model units per voxel\n", h.origin[0], h.origin[1],
               h.origin[2], h.scale);
-  std::printf("images: %u\n", h.image_count);
+  std::printf("images: %u%s\n", h.image_count, image.voxel_image_index.empty() ? "" : " (with TBVO voxelImageIndex)");
+  for (size_t i = 0; i < image.cameras.size(); ++i) {
+    const Camera& c = image.cameras[i];
+    const ReferenceImage& r = image.images[i];
+    std::printf("  %zu: %s %ux%u, position (%.6g, %.6g, %.6g), orientation (%.6g, %.6g, %.6g, %.6g), "
+                "fieldOfView (%.6g, %.6g), near %.6g, far %.6g; %s%s, %s bytes\n",
+                i, c.orthographic ? "orthographic" : "perspective", c.width, c.height, c.position[0], c.position[1],
+                c.position[2], c.orientation[0], c.orientation[1], c.orientation[2], c.orientation[3],
+                c.field_of_view[0], c.field_of_view[1], c.near_plane, c.far_plane, ImageCodecName(r.codec),
+                r.has_alpha ? " + alpha" : "", std::to_string(r.coded_bytes).c_str());
+  }
   std::printf("chunks:\n");
   for (const ChunkView& chunk : container.chunks) {
     std::printf("  %s  at byte %s, %s payload bytes", ChunkTypeName(chunk.type).c_str(),
@@ -64,8 +123,13 @@ void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic
 
 int Run(const Options& options) {
   using namespace oic;
-  if (!options.info && options.output.empty() && options.render.empty()) {
-    return ReportError(kTool, InvalidArgument("give -o OUTPUT.ply, --render IMAGE.png or --info (see --help)"));
+  if (!options.info && options.output.empty() && options.render.empty() && options.images_dir.empty() &&
+      options.cameras_json.empty()) {
+    return ReportError(kTool, InvalidArgument("give -o OUTPUT.ply, --render IMAGE.png, --images DIR, --cameras-json "
+                                              "FILE or --info (see --help)"));
+  }
+  if (options.output == "-" && options.cameras_json == "-") {
+    return ReportError(kTool, InvalidArgument("-o - and --cameras-json - would both write standard output"));
   }
   if (options.output == "-" && options.render == "-") {
     return ReportError(kTool, InvalidArgument("-o - and --render - would both write standard output"));
@@ -89,7 +153,17 @@ int Run(const Options& options) {
     return 0;
   }
 
-  Bvo bvo = std::move(image->bvo);
+  if (!options.images_dir.empty()) {
+    const Status written = WriteImages(options.images_dir, *image);
+    if (!written.ok()) return fail(written);
+  }
+  if (!options.cameras_json.empty()) {
+    const std::string json = CamerasToJson(image->cameras);
+    const Status written = WriteOutputAtomically(
+        options.cameras_json, std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(json.data()), json.size()));
+    if (!written.ok()) return fail(written);
+  }
+  Bvo bvo = image->bvo;
   if (options.level >= 0) {
     if (options.level > bvo.depth()) {
       return fail(InvalidArgument("--level ", options.level, " is deeper than the octree (depth ",
@@ -104,12 +178,12 @@ int Run(const Options& options) {
     preview.view_direction = {options.view[0], options.view[1], options.view[2]};
     PreviewStats stats;
     const RgbaImage picture = RenderPreview(bvo, preview, &stats);
-    auto png = EncodePng(picture.width, picture.height, 4, picture.pixels);
+    auto png = EncodePng(picture.width, picture.height, 4, picture.rgba);
     if (!png.ok()) return fail(png.status());
     const Status written = WriteOutputAtomically(options.render, *png);
     if (!written.ok()) return fail(written);
     if (!options.quiet) {
-      std::fprintf(stderr, "%s: rendered %dx%d preview (%s splats, %s pixels covered) -> %s\n", kTool, picture.width,
+      std::fprintf(stderr, "%s: rendered %ux%u preview (%s splats, %s pixels covered) -> %s\n", kTool, picture.width,
                    picture.height, WithThousands(stats.splats).c_str(), WithThousands(stats.covered_pixels).c_str(),
                    options.render.c_str());
     }
@@ -122,7 +196,20 @@ int Run(const Options& options) {
     ply.ascii = options.ascii;
     ply.coords = options.double_precision ? PlyCoordType::kDouble : PlyCoordType::kFloat;
     ply.comment = "voxel centres decoded by oicdec " OIC_VERSION;
-    const Status written = WriteOutputAtomically(options.output, WritePly(centres, {}, ply));
+    std::vector<Rgba8> colours;
+    std::vector<int32_t> chosen;
+    if (!image->cameras.empty() && !options.no_colour) {
+      chosen = ImagePerVoxel(*image, bvo, options.level);
+      std::vector<RgbaImage> pixels;
+      for (const ReferenceImage& r : image->images) pixels.push_back(r.pixels);
+      const std::vector<uint8_t> rgba = ColourVoxelsFromImages(bvo, image->cameras, pixels, chosen);
+      colours.resize(voxels.size());
+      for (size_t i = 0; i < voxels.size(); ++i) colours[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]};
+      ply.write_alpha = std::any_of(image->images.begin(), image->images.end(),
+                                    [](const ReferenceImage& r) { return r.has_alpha; });
+      if (options.index_property) ply.image_index = chosen;
+    }
+    const Status written = WriteOutputAtomically(options.output, WritePly(centres, colours, ply));
     if (!written.ok()) return fail(written);
     if (!options.quiet) {
       std::fprintf(stderr, "%s: %s voxels at R=%u -> %s\n", kTool, WithThousands(voxels.size()).c_str(),
@@ -141,7 +228,14 @@ int main(int argc, char** argv) {
                "as PLY, or reports what the stream holds.",
                kTool};
   app.add_option("input", options.input, "Input .oic file; '-' reads standard input")->required();
-  app.add_option("-o,--output", options.output, "Output PLY of voxel centres; '-' writes standard output");
+  app.add_option("-o,--output", options.output,
+                 "Output PLY of voxel centres, coloured from the reference images; '-' writes standard output");
+  app.add_option("--images", options.images_dir, "Write the decoded reference images as DIR/image_NNN.png");
+  app.add_option("--cameras-json", options.cameras_json,
+                 "Write the reference cameras as JSON (docs/dibr-rig.md); '-' writes standard output");
+  app.add_flag("--index-property", options.index_property,
+               "Add each voxel's image index (TBVO, or the best camera) to the PLY as property int image_index");
+  app.add_flag("--no-colour", options.no_colour, "Write voxel centres only, without colours");
   app.add_flag("--info", options.info, "Print the header, each chunk with its size, nodes per level and voxels");
   app.add_option("--level", options.level, "Decode the level-of-detail cut at this octree level")
       ->check(CLI::Range(0, 16));

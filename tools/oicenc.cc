@@ -1,7 +1,11 @@
 // oicenc: a mesh, point cloud or built-in model -> an OctreeImage bitstream (.oic).
+#include <algorithm>
 #include <cstdio>
 
+#include "codec/camera_json.h"
+#include "codec/file_io.h"
 #include "codec/ingest.h"
+#include "codec/octree_image_builder.h"
 #include "codec/octree_image_encoder.h"
 #include "tools/command_line.h"
 #include "tools/tool_support.h"
@@ -18,8 +22,34 @@ struct Options {
   std::string profile = "afx";
   std::string input_format = "auto";
   std::string example;
+  std::string dibr;
+  std::string cameras = "box6";
+  uint32_t image_size = 512;
+  std::string image_format = "jpeg";
+  int quality = 90;
+  bool specular = false;
+  bool tbvo = false;
+  bool no_images = false;
   bool quiet = false;
 };
+
+// The reference views the options ask for: a rig spec, and the cameras of a camera file.
+oic::StatusOr<oic::ViewOptions> ViewOptionsFor(const Options& options) {
+  using namespace oic;
+  ViewOptions views;
+  OIC_ASSIGN_OR_RETURN(views.rig, ParseRigSpec(options.cameras));
+  if (views.rig.kind == RigSpec::Kind::kFile) {
+    OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> text, ReadFileBytes(views.rig.path));
+    OIC_ASSIGN_OR_RETURN(views.cameras,
+                         ParseCamerasJson(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()),
+                                          views.rig.path));
+  }
+  views.image_size = options.image_size;
+  views.shading.specular = options.specular;
+  views.tbvo = options.tbvo;
+  views.images = !options.no_images;
+  return views;
+}
 
 int Run(const Options& options) {
   using namespace oic;
@@ -27,58 +57,87 @@ int Run(const Options& options) {
   if (!profile.ok()) return ReportError(kTool, profile.status());
   auto format = ParseInputFormat(options.input_format);
   if (!format.ok()) return ReportError(kTool, format.status());
-  if (options.example.empty() == options.input.empty()) {
-    return ReportError(kTool, InvalidArgument("give either an INPUT file or --example NAME (see --help)"));
+  const int sources = !options.example.empty() + !options.input.empty() + !options.dibr.empty();
+  if (sources != 1) {
+    return ReportError(kTool, InvalidArgument("give exactly one of an INPUT file, --example NAME or --dibr RIG.json "
+                                              "(see --help)"));
   }
+  if (options.tbvo && options.no_images) {
+    return ReportError(kTool, InvalidArgument("--tbvo needs reference images; it cannot go with --no-images"));
+  }
+  auto views = ViewOptionsFor(options);
+  if (!views.ok()) return ReportError(kTool, views.status());
+  EncodeOptions encode;
+  encode.profile = *profile;
+  encode.image_codec = options.image_format == "png" ? ImageCodec::kPng : ImageCodec::kJpeg;
+  encode.jpeg_quality = options.quality;
 
   IngestOptions ingest;
   ingest.resolution = options.resolution;
   ingest.placement = options.integer_grid ? Placement::kIntegerGrid : Placement::kFit;
   ingest.format = *format;
 
-  ProgressBar progress(options.input == "-" ? 4 : 3, options.quiet);  // stdin reads as a stage of its own
+  ProgressBar progress(options.input == "-" ? 5 : 4, options.quiet);  // stdin reads as a stage of its own
   // Errors are reported after the bar is gone, so the one line stands alone.
   auto fail = [&](const Status& status) {
     progress.Done();
     return ReportError(kTool, status);
   };
   IngestReport report;
-  StatusOr<VoxelSet> voxels = Status::Ok();
-  if (!options.example.empty()) {
-    progress.Stage("building " + options.example);
-    voxels = IngestProceduralModel(options.example, ingest, &report);
-  } else if (options.input == "-") {
-    progress.Stage("reading standard input");
-    auto bytes = ReadInput("-");
-    if (!bytes.ok()) return fail(bytes.status());
-    progress.Stage("voxelizing");
-    voxels = IngestBytes(*bytes, ingest, &report);
+  StatusOr<OctreeImage> image = Status::Ok();
+  if (!options.dibr.empty()) {
+    progress.Stage("reading the DIBR rig");
+    auto rig = LoadDibrRig(options.dibr);
+    if (!rig.ok()) return fail(rig.status());
+    report = {"DIBR rig", rig->cameras.size()};
+    progress.Stage("back-projecting");
+    image = BuildOctreeImageFromDibr(*rig, options.resolution, options.tbvo);
   } else {
-    progress.Stage("reading and voxelizing");
-    voxels = IngestFile(options.input, ingest, &report);
+    StatusOr<Scene> scene = Status::Ok();
+    if (!options.example.empty()) {
+      progress.Stage("building " + options.example);
+      scene = LoadProceduralScene(options.example, ingest, &report);
+    } else if (options.input == "-") {
+      progress.Stage("reading standard input");
+      auto bytes = ReadInput("-");
+      if (!bytes.ok()) return fail(bytes.status());
+      progress.Stage("voxelizing");
+      scene = LoadSceneBytes(*bytes, ingest, &report);
+    } else {
+      progress.Stage("reading and voxelizing");
+      scene = LoadSceneFile(options.input, ingest, &report);
+    }
+    if (!scene.ok()) return fail(scene.status());
+    progress.Stage(views->images ? "rendering the reference views" : "building the octree");
+    image = BuildOctreeImage(*scene, *views);
   }
-  if (!voxels.ok()) return fail(voxels.status());
-
-  progress.Stage("building the octree");
-  auto bvo = Bvo::FromMortonCodes(voxels->resolution, std::move(voxels->codes));
-  if (!bvo.ok()) return fail(bvo.status());
-  bvo->set_mapping(voxels->mapping);
+  if (!image.ok()) return fail(image.status());
 
   progress.Stage("encoding");
-  auto stream = EncodeOctreeImage(*bvo, EncodeOptions{*profile});
+  EncodeStats stats;
+  auto stream = EncodeOctreeImage(*image, encode, &stats);
   if (!stream.ok()) return fail(stream.status());
   const Status written = WriteOutputAtomically(options.output, *stream);
   progress.Done();
   if (!written.ok()) return fail(written);
 
   if (!options.quiet) {
-    const double bpov = bvo->voxel_count() ? 8.0 * static_cast<double>(stream->size()) / static_cast<double>(bvo->voxel_count()) : 0.0;
+    const Bvo& bvo = image->bvo;
+    const double voxels = static_cast<double>(std::max<uint64_t>(bvo.voxel_count(), 1));
+    const char* unit = report.kind == "point cloud" ? "points" : report.kind == "DIBR rig" ? "cameras" : "triangles";
+    const std::string source = !options.example.empty() ? options.example : !options.dibr.empty() ? options.dibr : options.input;
     std::fprintf(stderr, "%s: %s, %s %s -> %s voxels at R=%u (%s nodes); %s bytes, profile %s, %.3f bits/voxel\n",
-                 kTool, options.example.empty() ? options.input.c_str() : options.example.c_str(),
-                 WithThousands(report.input_elements).c_str(),
-                 report.kind == "point cloud" ? "points" : "triangles", WithThousands(bvo->voxel_count()).c_str(),
-                 bvo->resolution(), WithThousands(bvo->node_count()).c_str(), WithThousands(stream->size()).c_str(),
-                 ProfileName(*profile), bpov);
+                 kTool, source.c_str(), WithThousands(report.input_elements).c_str(), unit,
+                 WithThousands(bvo.voxel_count()).c_str(), bvo.resolution(), WithThousands(bvo.node_count()).c_str(),
+                 WithThousands(stream->size()).c_str(), ProfileName(*profile),
+                 8.0 * static_cast<double>(stream->size()) / voxels);
+    if (!image->cameras.empty()) {
+      std::fprintf(stderr, "%s: BVO %s bytes (%.3f bits/voxel), TBVO %s, %zu %s images %s (alpha %s), other %s\n",
+                   kTool, WithThousands(stats.bvo_bytes).c_str(), 8.0 * static_cast<double>(stats.bvo_bytes) / voxels,
+                   WithThousands(stats.tbvo_bytes).c_str(), image->cameras.size(),
+                   ImageCodecName(encode.image_codec), WithThousands(stats.image_bytes).c_str(),
+                   WithThousands(stats.alpha_bytes).c_str(), WithThousands(stats.header_bytes).c_str());
+    }
   }
   return 0;
 }
@@ -106,6 +165,23 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--example", options.example, "Encode a built-in procedural model instead of INPUT")
       ->check(CLI::IsMember({"sphere", "torus", "box"}));
+  app.add_option("--dibr", options.dibr,
+                 "Encode a DIBR rig instead of INPUT: cameras with colour and depth images (docs/dibr-rig.md)");
+  app.add_option("--cameras", options.cameras,
+                 "Reference cameras: box6 (the 6 orthographic faces of the cube), sphere:N (N perspective cameras "
+                 "around it) or a FILE.json of cameras (docs/dibr-rig.md)")
+      ->capture_default_str();
+  app.add_option("--image-size", options.image_size, "Width and height of each rendered reference view")
+      ->check(CLI::Range(1u, 8192u))
+      ->capture_default_str();
+  app.add_option("--image-format", options.image_format, "Reference image colour coding; alpha is always lossless")
+      ->check(CLI::IsMember({"jpeg", "png"}))
+      ->capture_default_str();
+  app.add_option("--quality", options.quality, "JPEG quality")->check(CLI::Range(1, 100))->capture_default_str();
+  app.add_flag("--specular", options.specular,
+               "Render the reference views with Phong highlights from a fixed light (view-dependent colour)");
+  app.add_flag("--tbvo", options.tbvo, "Also code voxelImageIndex: the reference image that colours each voxel");
+  app.add_flag("--no-images", options.no_images, "Geometry only: no cameras, no reference images");
   oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
   return oic::RunReportingExceptions(kTool, [&] { return Run(options); });

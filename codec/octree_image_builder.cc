@@ -1,0 +1,128 @@
+#include "codec/octree_image_builder.h"
+
+#include <thread>
+
+#include "codec/tbvo_encoder.h"
+#include "decoder/tbvo_model.h"
+#include "decoder/voxel_views.h"
+
+namespace oic {
+namespace {
+
+// Renders every camera's view, two cameras at a time.
+std::vector<ReferenceImage> RenderViews(const Scene& scene, const std::vector<Camera>& cameras, double point_size,
+                                        const Shading& shading) {
+  std::vector<ReferenceImage> images(cameras.size());
+  auto render = [&](size_t first, size_t step) {
+    for (size_t i = first; i < cameras.size(); i += step) {
+      RenderedView view = scene.mesh.triangles.empty() ? RenderPointCloud(scene.cloud, cameras[i], point_size)
+                                                       : RenderMesh(scene.mesh, cameras[i], shading);
+      images[i].pixels = std::move(view.colour);
+      images[i].has_alpha = true;  // the background around the object is transparent
+    }
+  };
+  std::thread helper(render, 1, 2);
+  render(0, 2);
+  helper.join();
+  return images;
+}
+
+StatusOr<Bvo> OctreeOf(VoxelSet& voxels) {
+  OIC_ASSIGN_OR_RETURN(Bvo bvo, Bvo::FromMortonCodes(voxels.resolution, std::move(voxels.codes)));
+  bvo.set_mapping(voxels.mapping);
+  return bvo;
+}
+
+}  // namespace
+
+StatusOr<std::vector<Camera>> RigCameras(const Bvo& bvo, const ViewOptions& options) {
+  const double side = bvo.resolution() * bvo.mapping().scale;
+  switch (options.rig.kind) {
+    case RigSpec::Kind::kBox6: return Box6Rig(bvo.mapping().origin, side, options.image_size);
+    case RigSpec::Kind::kSphere: return SphereRig(options.rig.count, bvo.mapping().origin, side, options.image_size);
+    case RigSpec::Kind::kFile:
+      if (options.cameras.empty()) return InvalidArgument("camera file '", options.rig.path, "' has no cameras");
+      return options.cameras;
+  }
+  return InvalidArgument("unknown camera rig");
+}
+
+StatusOr<std::vector<uint8_t>> ChooseTbvoIndices(const OctreeImage& image, uint64_t* unseen) {
+  if (image.cameras.empty() || image.cameras.size() > kMaxTbvoImages) {
+    return InvalidArgument("a TBVO needs 1 to ", kMaxTbvoImages, " reference images, not ", image.cameras.size());
+  }
+  std::vector<RgbaImage> pixels;
+  pixels.reserve(image.images.size());
+  for (const ReferenceImage& r : image.images) pixels.push_back(r.pixels);
+  auto fill_unseen = [](const VoxelViews& views) {
+    std::vector<uint8_t> indices(views.best_camera.size());
+    uint8_t previous = 0;
+    for (size_t i = 0; i < indices.size(); ++i) {
+      if (views.best_camera[i] >= 0) previous = static_cast<uint8_t>(views.best_camera[i]);
+      indices[i] = previous;
+    }
+    return indices;
+  };
+  // First the flattest view of every voxel; then again, preferring the majority choice of the voxel's
+  // ancestor kSmoothingLevels up, which keeps nearly-equal views from alternating (and so costs fewer bits).
+  constexpr int kSmoothingLevels = 2;
+  const VoxelViews first = FindBestViews(image.bvo, image.cameras, pixels);
+  std::vector<uint8_t> indices = fill_unseen(first);
+  if (image.bvo.depth() >= kSmoothingLevels) {
+    const TbvoLabels labels = LabelTbvoNodes(image.bvo, indices);
+    const std::vector<uint8_t>& ancestor = labels.index[static_cast<size_t>(image.bvo.depth() - kSmoothingLevels)];
+    // Voxel i's ancestor kSmoothingLevels up: Morton order keeps each subtree's voxels contiguous.
+    const std::vector<uint64_t> codes = image.bvo.ToMortonCodes();
+    std::vector<int32_t> preferred(indices.size());
+    size_t node = 0;
+    for (size_t i = 0; i < codes.size(); ++i) {
+      if (i > 0 && (codes[i] >> (3 * kSmoothingLevels)) != (codes[i - 1] >> (3 * kSmoothingLevels))) ++node;
+      preferred[i] = ancestor[node];
+    }
+    VoxelViewOptions options;
+    options.preferred = preferred;
+    const VoxelViews second = FindBestViews(image.bvo, image.cameras, pixels, options);
+    // A voxel no camera sees takes its neighbourhood's image, the cheapest to code.
+    for (size_t i = 0; i < indices.size(); ++i) {
+      indices[i] = static_cast<uint8_t>(second.best_camera[i] >= 0 ? second.best_camera[i] : preferred[i]);
+    }
+  }
+  if (unseen != nullptr) *unseen = first.unseen;
+  return indices;
+}
+
+StatusOr<OctreeImage> BuildOctreeImage(Scene& scene, const ViewOptions& options) {
+  OctreeImage image;
+  OIC_ASSIGN_OR_RETURN(image.bvo, OctreeOf(scene.voxels));
+  if (!options.images) return image;
+  OIC_ASSIGN_OR_RETURN(image.cameras, RigCameras(image.bvo, options));
+  for (size_t i = 0; i < image.cameras.size(); ++i) {
+    const Status valid = CheckCamera(image.cameras[i]);
+    if (!valid.ok()) return InvalidArgument("camera ", i, ": ", valid.message());
+  }
+  image.images = RenderViews(scene, image.cameras, image.bvo.mapping().scale, options.shading);
+  if (options.tbvo) {
+    OIC_ASSIGN_OR_RETURN(image.voxel_image_index, ChooseTbvoIndices(image));
+  }
+  return image;
+}
+
+StatusOr<OctreeImage> BuildOctreeImageFromDibr(const DibrRig& rig, uint32_t resolution, bool tbvo) {
+  OIC_RETURN_IF_ERROR(CheckDibrRig(rig));
+  OIC_ASSIGN_OR_RETURN(VoxelSet voxels, VoxelizeDibr(rig, resolution));
+  OctreeImage image;
+  OIC_ASSIGN_OR_RETURN(image.bvo, OctreeOf(voxels));
+  image.cameras = rig.cameras;
+  for (const RgbaImage& colour : rig.colours) {
+    ReferenceImage r;
+    r.pixels = colour;
+    r.has_alpha = colour.HasTransparency();
+    image.images.push_back(std::move(r));
+  }
+  if (tbvo) {
+    OIC_ASSIGN_OR_RETURN(image.voxel_image_index, ChooseTbvoIndices(image));
+  }
+  return image;
+}
+
+}  // namespace oic

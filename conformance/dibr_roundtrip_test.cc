@@ -1,0 +1,90 @@
+// DIBR input end to end: render depth + colour views of a procedural scene, write them as a rig, load the rig,
+// back-project, and compare the voxels with direct voxelization of the same scene at the same R.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "codec/camera_rig.h"
+#include "codec/dibr_ingest.h"
+#include "codec/ingest.h"
+#include "codec/octree_image_builder.h"
+#include "codec/point_quantizer.h"
+#include "codec/rasterizer.h"
+
+namespace oic {
+namespace {
+
+struct Agreement {
+  double precision = 0;  // of the DIBR voxels, the share direct voxelization also has
+  double recall = 0;     // of the direct voxels, the share DIBR found
+};
+
+Agreement Compare(const std::vector<uint64_t>& dibr, const std::vector<uint64_t>& direct) {
+  std::vector<uint64_t> common;
+  std::set_intersection(dibr.begin(), dibr.end(), direct.begin(), direct.end(), std::back_inserter(common));
+  return {static_cast<double>(common.size()) / static_cast<double>(dibr.size()),
+          static_cast<double>(common.size()) / static_cast<double>(direct.size())};
+}
+
+// The scene's views from a rig around its cube, as a DIBR rig.
+DibrRig RenderRig(const Scene& scene, const std::vector<Camera>& cameras) {
+  DibrRig rig;
+  for (const Camera& camera : cameras) {
+    RenderedView view = RenderMesh(scene.mesh, camera);
+    rig.cameras.push_back(camera);
+    rig.colours.push_back(std::move(view.colour));
+    rig.depths.push_back(std::move(view.depth));
+  }
+  return rig;
+}
+
+std::string TempFolder(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / ("oic_dibr_" + name);
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+class DibrRoundTrip : public testing::TestWithParam<const char*> {};
+
+TEST_P(DibrRoundTrip, VoxelsAgreeWithDirectVoxelization) {
+  constexpr uint32_t kResolution = 128;
+  IngestOptions ingest;
+  ingest.resolution = kResolution;
+  const Scene scene = LoadProceduralScene(GetParam(), ingest).value();
+  const CubeMapping& mapping = scene.voxels.mapping;
+  const double side = kResolution * mapping.scale;
+  // Views of twice the voxel resolution, so every visible voxel face gets pixels.
+  std::vector<Camera> cameras = Box6Rig(mapping.origin, side, 2 * kResolution);
+  const std::vector<Camera> sphere = SphereRig(24, mapping.origin, side, 2 * kResolution);
+  cameras.insert(cameras.end(), sphere.begin(), sphere.end());
+
+  // Through files: 16-bit PNG depth quantizes depth to (far - near) / 65535.
+  const std::string folder = TempFolder(GetParam());
+  ASSERT_TRUE(WriteDibrRig(folder, RenderRig(scene, cameras)).ok());
+  const DibrRig rig = LoadDibrRig((std::filesystem::path(folder) / "rig.json").string()).value();
+  ASSERT_EQ(rig.cameras.size(), cameras.size());
+
+  const VoxelSet dibr = QuantizePointCloud(BackProjectDibr(rig), kResolution, mapping, Placement::kFit).value();
+  const Agreement a = Compare(dibr.codes, scene.voxels.codes);
+  RecordProperty("precision", std::to_string(a.precision));
+  RecordProperty("recall", std::to_string(a.recall));
+  std::printf("%s: %zu DIBR voxels, %zu direct; precision %.4f, recall %.4f\n", GetParam(), dibr.codes.size(),
+              scene.voxels.codes.size(), a.precision, a.recall);
+  EXPECT_GE(a.precision, 0.95);
+  EXPECT_GE(a.recall, 0.80);
+
+  // The encoder's own path (its cube fitted to the back-projected points) finds about as many voxels.
+  const OctreeImage image = BuildOctreeImageFromDibr(rig, kResolution, true).value();
+  const double ratio = static_cast<double>(image.bvo.voxel_count()) / static_cast<double>(dibr.codes.size());
+  EXPECT_GT(ratio, 0.9);
+  EXPECT_LT(ratio, 1.1);
+  EXPECT_EQ(image.cameras.size(), cameras.size());
+  EXPECT_EQ(image.voxel_image_index.size(), image.bvo.voxel_count());
+  std::filesystem::remove_all(folder);
+}
+
+INSTANTIATE_TEST_SUITE_P(Procedural, DibrRoundTrip, testing::Values("sphere", "torus", "box"));
+
+}  // namespace
+}  // namespace oic

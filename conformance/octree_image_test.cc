@@ -1,0 +1,304 @@
+// The whole OctreeImage in one stream: cameras, reference images with alpha, TBVO. Round trips through the
+// encoder and decoder, and every malformed camera, image and TBVO chunk rejected with its reason.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "codec/byte_writer.h"
+#include "codec/camera_rig.h"
+#include "codec/container_writer.h"
+#include "codec/image_encoder.h"
+#include "codec/octree_image_builder.h"
+#include "codec/octree_image_encoder.h"
+#include "codec/procedural.h"
+#include "codec/voxelizer.h"
+#include "decoder/octree_image_decoder.h"
+
+namespace oic {
+namespace {
+
+// A procedural torus at R = 64 with its box6 views at 64 x 64 (small enough to be quick, large enough that
+// JPEG has structure to lose).
+OctreeImage SampleImage(const ViewOptions& views = {}) {
+  IngestOptions ingest;
+  ingest.resolution = 64;
+  Scene scene = LoadProceduralScene("torus", ingest).value();
+  ViewOptions options = views;
+  options.image_size = 64;
+  return BuildOctreeImage(scene, options).value();
+}
+
+// PSNR of the colour over the pixels the alpha of `a` covers.
+double MaskedPsnr(const RgbaImage& a, const RgbaImage& b) {
+  std::vector<uint8_t> x, y;
+  for (size_t i = 0; i < a.pixel_count(); ++i) {
+    if (a.rgba[4 * i + 3] == 0) continue;
+    for (int c = 0; c < 3; ++c) {
+      x.push_back(a.rgba[4 * i + c]);
+      y.push_back(b.rgba[4 * i + c]);
+    }
+  }
+  return Psnr(x, y);
+}
+
+TEST(OctreeImageTest, PngRoundTripIsExact) {
+  ViewOptions views;
+  views.tbvo = true;
+  const OctreeImage source = SampleImage(views);
+  ASSERT_EQ(source.cameras.size(), 6u);
+  EncodeOptions options;
+  options.image_codec = ImageCodec::kPng;
+  EncodeStats stats;
+  const std::vector<uint8_t> file = EncodeOctreeImage(source, options, &stats).value();
+  EXPECT_EQ(stats.total_bytes, file.size());
+  EXPECT_EQ(stats.header_bytes + stats.bvo_bytes + stats.tbvo_bytes + stats.image_bytes, file.size());
+  EXPECT_GT(stats.tbvo_bytes, 0u);
+  const OctreeImage decoded = DecodeOctreeImage(file).value();
+  EXPECT_EQ(decoded.bvo, source.bvo);
+  EXPECT_EQ(decoded.cameras, source.cameras);
+  ASSERT_EQ(decoded.images.size(), 6u);
+  for (size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(decoded.images[i].pixels, source.images[i].pixels) << i;
+    EXPECT_TRUE(decoded.images[i].has_alpha);
+    EXPECT_EQ(decoded.images[i].codec, ImageCodec::kPng);
+  }
+  EXPECT_EQ(decoded.voxel_image_index, source.voxel_image_index);
+  // Encoding is deterministic: the decoded node encodes to the same bytes.
+  EXPECT_EQ(EncodeOctreeImage(decoded, options).value(), file);
+}
+
+TEST(OctreeImageTest, JpegKeepsAlphaExactAndColourAboveAFloor) {
+  const OctreeImage source = SampleImage();
+  double previous = 0;
+  // Floors a little under the measured masked PSNR of the worst of the six views (31.8 / 33.3 / 41.4 dB at these
+  // qualities: 64 x 64 views of a torus are mostly edges).
+  for (const auto& [quality, floor] : {std::pair{50, 30.5}, std::pair{75, 32.0}, std::pair{95, 40.0}}) {
+    EncodeOptions options;
+    options.image_codec = ImageCodec::kJpeg;
+    options.jpeg_quality = quality;
+    EncodeStats stats;
+    const OctreeImage decoded = DecodeOctreeImage(EncodeOctreeImage(source, options, &stats).value()).value();
+    EXPECT_GT(stats.alpha_bytes, 0u);
+    double worst = 1e9;
+    for (size_t i = 0; i < source.images.size(); ++i) {
+      const RgbaImage& a = source.images[i].pixels;
+      const RgbaImage& b = decoded.images[i].pixels;
+      ASSERT_EQ(a.width, b.width);
+      for (size_t p = 0; p < a.pixel_count(); ++p) ASSERT_EQ(a.rgba[4 * p + 3], b.rgba[4 * p + 3]) << i << " " << p;
+      worst = std::min(worst, MaskedPsnr(a, b));
+      EXPECT_EQ(decoded.images[i].codec, ImageCodec::kJpeg);
+    }
+    EXPECT_GT(worst, floor) << "quality " << quality;
+    EXPECT_GT(worst, previous) << "quality " << quality;
+    previous = worst;
+  }
+}
+
+TEST(OctreeImageTest, OpaqueImagesCarryNoAlpha) {
+  OctreeImage source = SampleImage();
+  for (ReferenceImage& r : source.images) {
+    for (size_t i = 3; i < r.pixels.rgba.size(); i += 4) r.pixels.rgba[i] = 255;
+    r.has_alpha = false;
+  }
+  for (ImageCodec codec : {ImageCodec::kPng, ImageCodec::kJpeg}) {
+    EncodeOptions options;
+    options.image_codec = codec;
+    EncodeStats stats;
+    const OctreeImage decoded = DecodeOctreeImage(EncodeOctreeImage(source, options, &stats).value()).value();
+    EXPECT_EQ(stats.alpha_bytes, 0u);
+    for (const ReferenceImage& r : decoded.images) {
+      EXPECT_FALSE(r.has_alpha);
+      EXPECT_FALSE(r.pixels.HasTransparency());
+    }
+  }
+}
+
+TEST(OctreeImageTest, EncoderRefusesInconsistentNodes) {
+  OctreeImage source = SampleImage();
+  OctreeImage bad = source;
+  bad.images.pop_back();
+  EXPECT_EQ(EncodeOctreeImage(bad, {}).status().code(), StatusCode::kInvalidArgument);
+  bad = source;
+  bad.cameras[2].width = 65;
+  EXPECT_EQ(EncodeOctreeImage(bad, {}).status().code(), StatusCode::kInvalidArgument);
+  bad = source;
+  bad.cameras[1].far_plane = -1;
+  EXPECT_EQ(EncodeOctreeImage(bad, {}).status().code(), StatusCode::kInvalidArgument);
+  bad = source;
+  bad.voxel_image_index.assign(source.bvo.voxel_count(), 6);  // image 6 of 6
+  EXPECT_EQ(EncodeOctreeImage(bad, {}).status().code(), StatusCode::kInvalidArgument);
+}
+
+// A file assembled chunk by chunk, so each can be broken on its own.
+struct Parts {
+  Header header;
+  std::vector<uint8_t> cameras, bvo, tbvo;
+  std::vector<std::vector<uint8_t>> images;
+  std::vector<uint8_t> Assemble() const {
+    ContainerWriter w(header);
+    if (!cameras.empty()) w.AddChunk(kChunkCameras, cameras);
+    w.AddChunk(kChunkBvo, bvo);
+    if (!tbvo.empty()) w.AddChunk(kChunkTbvo, tbvo);
+    for (const auto& image : images) w.AddChunk(kChunkImage, image);
+    return w.Finish();
+  }
+};
+
+Parts SampleParts(const OctreeImage& image, const EncodeOptions& options) {
+  // Split a valid encoding into its chunks.
+  const std::vector<uint8_t> file = EncodeOctreeImage(image, options).value();
+  const Container container = ParseContainer(file, {}).value();
+  Parts parts;
+  parts.header = container.header;
+  for (const ChunkView& chunk : container.chunks) {
+    const std::vector<uint8_t> payload(chunk.payload.begin(), chunk.payload.end());
+    if (chunk.type == kChunkCameras) parts.cameras = payload;
+    if (chunk.type == kChunkBvo) parts.bvo = payload;
+    if (chunk.type == kChunkTbvo) parts.tbvo = payload;
+    if (chunk.type == kChunkImage) parts.images.push_back(payload);
+  }
+  return parts;
+}
+
+void ExpectError(const Parts& parts, StatusCode code, const std::string& fragment) {
+  const auto decoded = DecodeOctreeImage(parts.Assemble());
+  ASSERT_FALSE(decoded.ok()) << "expected: " << fragment;
+  EXPECT_EQ(decoded.status().code(), code) << decoded.status().ToString();
+  EXPECT_NE(decoded.status().message().find(fragment), std::string::npos) << decoded.status().ToString();
+}
+
+TEST(OctreeImageTest, RejectsMalformedCameraAndTbvoChunks) {
+  ViewOptions views;
+  views.tbvo = true;
+  const OctreeImage image = SampleImage(views);
+  EncodeOptions options;
+  options.image_codec = ImageCodec::kPng;
+  const Parts good = SampleParts(image, options);
+  ASSERT_TRUE(DecodeOctreeImage(good.Assemble()).ok());
+
+  Parts p = good;
+  p.cameras.clear();
+  ExpectError(p, StatusCode::kCorrupt, "no 'CAMS' chunk");
+  p = good;
+  p.cameras[0] = 5;  // count
+  ExpectError(p, StatusCode::kCorrupt, "CAMS chunk: 5 cameras, the header says 6");
+  p = good;
+  p.cameras.pop_back();
+  ExpectError(p, StatusCode::kTruncated, "CAMS chunk");
+  p = good;
+  p.cameras.push_back(0);
+  ExpectError(p, StatusCode::kCorrupt, "CAMS chunk");
+  p = good;
+  p.cameras[4 + 56 + 44] = 2;  // camera 1's orthographic byte
+  ExpectError(p, StatusCode::kCorrupt, "camera 1: orthographic is not 0 or 1");
+  p = good;
+  p.cameras[4 + 2 * 56 + 48] = 0;  // camera 2's width, low byte: 64 -> 0
+  ExpectError(p, StatusCode::kCorrupt, "camera 2");
+  p = good;
+  {
+    // camera 3's far plane below its near plane
+    ByteWriter far;
+    far.F32(-1.0f);
+    std::copy(far.data().begin(), far.data().end(), p.cameras.begin() + 4 + 3 * 56 + 40);
+  }
+  ExpectError(p, StatusCode::kCorrupt, "camera 3: camera planes");
+  p = good;
+  p.header.image_count = 0;
+  p.images.clear();
+  p.tbvo.clear();
+  ExpectError(p, StatusCode::kCorrupt, "a 'CAMS' chunk in a file of 0");
+  p = good;
+  p.images.pop_back();
+  ExpectError(p, StatusCode::kCorrupt, "5 'IMAG' chunks, the header says 6");
+
+  p = good;
+  p.tbvo[0] ^= 1;  // voxel count
+  ExpectError(p, StatusCode::kCorrupt, "TBVO chunk");
+  p = good;
+  p.tbvo.resize(5);
+  ExpectError(p, StatusCode::kTruncated, "TBVO chunk header");
+  p = good;
+  p.tbvo.resize(p.tbvo.size() - 1);
+  {
+    const auto decoded = DecodeOctreeImage(p.Assemble());
+    ASSERT_FALSE(decoded.ok());
+    EXPECT_NE(decoded.status().message().find("TBVO"), std::string::npos) << decoded.status().ToString();
+  }
+}
+
+TEST(OctreeImageTest, RejectsMalformedImageChunks) {
+  const OctreeImage image = SampleImage();
+  EncodeOptions jpeg;
+  const Parts good = SampleParts(image, jpeg);  // JPEG colour + separate alpha planes
+  ASSERT_TRUE(DecodeOctreeImage(good.Assemble()).ok());
+  Parts p = good;
+  p.images[2][0] = 3;  // camera index
+  ExpectError(p, StatusCode::kCorrupt, "IMAG chunk 2 at byte offset");
+  p = good;
+  p.images[1][4] = 7;  // codec
+  ExpectError(p, StatusCode::kUnsupported, "unknown image codec 7");
+  p = good;
+  p.images[1][5] = 9;  // alpha mode
+  ExpectError(p, StatusCode::kUnsupported, "unknown alpha mode 9");
+  p = good;
+  p.images[1][5] = 1;  // alpha "in colour" for a JPEG
+  ExpectError(p, StatusCode::kCorrupt, "alpha inside a JPEG");
+  p = good;
+  p.images[1][5] = 0;  // opaque, yet an alpha plane follows
+  ExpectError(p, StatusCode::kCorrupt, "bytes after the colour stream");
+  p = good;
+  p.images[0][11] = 0x7F;  // colour byte count far past the chunk
+  ExpectError(p, StatusCode::kTruncated, "colour stream of");
+  p = good;
+  p.images[0].resize(20);  // both streams cut
+  ExpectError(p, StatusCode::kTruncated, "IMAG chunk 0");
+  p = good;
+  p.images[3].resize(p.images[3].size() - 10);  // the alpha plane's PNG cut
+  ExpectError(p, StatusCode::kTruncated, "IMAG chunk 3");
+
+  // An image whose size is not its camera's.
+  p = good;
+  {
+    std::vector<uint8_t> grey(32 * 32, 100);
+    const std::vector<uint8_t> png = EncodePng(32, 32, 1, grey).value();
+    ByteWriter chunk;
+    chunk.U32(4);
+    chunk.U8(static_cast<uint8_t>(ImageCodec::kPng));
+    chunk.U8(0);
+    chunk.U16(0);
+    chunk.U32(static_cast<uint32_t>(png.size()));
+    chunk.Bytes(png);
+    p.images[4] = chunk.Take();
+  }
+  ExpectError(p, StatusCode::kCorrupt, "is 32x32, its camera 64x64");
+  // A pixel limit below the cameras' images.
+  DecodeLimits small;
+  small.max_image_pixels = 1000;
+  const auto limited = DecodeOctreeImage(good.Assemble(), small);
+  ASSERT_FALSE(limited.ok());
+  EXPECT_EQ(limited.status().code(), StatusCode::kLimitExceeded) << limited.status().ToString();
+  DecodeLimits tight;
+  tight.max_memory_bytes = 100000;
+  const auto memory = DecodeOctreeImage(good.Assemble(), tight);
+  ASSERT_FALSE(memory.ok());
+  EXPECT_EQ(memory.status().code(), StatusCode::kLimitExceeded) << memory.status().ToString();
+}
+
+TEST(OctreeImageTest, UnknownChunksBetweenKnownOnesAreSkipped) {
+  const OctreeImage image = SampleImage();
+  const Parts parts = SampleParts(image, EncodeOptions{});
+  ContainerWriter w(parts.header);
+  w.AddChunk(ChunkType("zzzz"), std::vector<uint8_t>(17, 0xAB));
+  w.AddChunk(kChunkCameras, parts.cameras);
+  w.AddChunk(kChunkBvo, parts.bvo);
+  for (const auto& im : parts.images) {
+    w.AddChunk(im.size() % 2 ? ChunkType("meta") : ChunkType("xtra"), std::vector<uint8_t>{1, 2, 3});
+    w.AddChunk(kChunkImage, im);
+  }
+  const auto decoded = DecodeOctreeImage(w.Finish());
+  ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+  EXPECT_EQ(decoded->images.size(), 6u);
+}
+
+}  // namespace
+}  // namespace oic
