@@ -1,9 +1,8 @@
-// DIBR input end to end: render depth + colour views of a procedural scene, write them as a rig, load the rig,
-// back-project, and compare the voxels with direct voxelization of the same scene at the same R.
+// DIBR input end to end: render depth + colour views of a procedural scene, back-project them, and compare the
+// voxels with direct voxelization of the same scene at the same R and cube.
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <filesystem>
 
 #include "codec/camera_rig.h"
 #include "codec/dibr_ingest.h"
@@ -39,40 +38,33 @@ DibrRig RenderRig(const Scene& scene, const std::vector<Camera>& cameras) {
   return rig;
 }
 
-std::string TempFolder(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / ("oic_dibr_" + name);
-  std::filesystem::remove_all(dir);
-  return dir.string();
-}
-
 class DibrRoundTrip : public testing::TestWithParam<const char*> {};
 
 TEST_P(DibrRoundTrip, VoxelsAgreeWithDirectVoxelization) {
-  constexpr uint32_t kResolution = 128;
+  constexpr uint32_t kResolution = 64;
   IngestOptions ingest;
   ingest.resolution = kResolution;
   const Scene scene = LoadProceduralScene(GetParam(), ingest).value();
   const CubeMapping& mapping = scene.voxels.mapping;
   const double side = kResolution * mapping.scale;
-  // Views of twice the voxel resolution, so every visible voxel face gets pixels.
-  std::vector<Camera> cameras = Box6Rig(mapping.origin, side, 2 * kResolution);
-  const std::vector<Camera> sphere = SphereRig(24, mapping.origin, side, 2 * kResolution);
+  // Views of 8 pixels per voxel: a voxel the surface only clips at a corner is hit by a pixel ray only when
+  // the rays are dense (2 pixels per voxel found 86 % of the sphere's voxels at R = 128; 8 find 97 % at R = 64).
+  std::vector<Camera> cameras = Box6Rig(mapping.origin, side, 8 * kResolution);
+  const std::vector<Camera> sphere = SphereRig(24, mapping.origin, side, 8 * kResolution);
   cameras.insert(cameras.end(), sphere.begin(), sphere.end());
 
-  // Through files: 16-bit PNG depth quantizes depth to (far - near) / 65535.
-  const std::string folder = TempFolder(GetParam());
-  ASSERT_TRUE(WriteDibrRig(folder, RenderRig(scene, cameras)).ok());
-  const DibrRig rig = LoadDibrRig((std::filesystem::path(folder) / "rig.json").string()).value();
-  ASSERT_EQ(rig.cameras.size(), cameras.size());
-
+  // In memory: the 16-bit PNG depth files of a rig are tested in codec/dibr_ingest_test.cc and, through
+  // oicenc --dibr, in tools_test.cc; here the question is only how well back-projection recovers the voxels.
+  const DibrRig rig = RenderRig(scene, cameras);
   const VoxelSet dibr = QuantizePointCloud(BackProjectDibr(rig), kResolution, mapping, Placement::kFit).value();
   const Agreement a = Compare(dibr.codes, scene.voxels.codes);
   RecordProperty("precision", std::to_string(a.precision));
   RecordProperty("recall", std::to_string(a.recall));
   std::printf("%s: %zu DIBR voxels, %zu direct; precision %.4f, recall %.4f\n", GetParam(), dibr.codes.size(),
               scene.voxels.codes.size(), a.precision, a.recall);
+  // Measured: precision 1.000 for all three; recall 0.967 (sphere), 0.968 (torus), 1.000 (box).
   EXPECT_GE(a.precision, 0.95);
-  EXPECT_GE(a.recall, 0.80);
+  EXPECT_GE(a.recall, 0.95);
 
   // The encoder's own path (its cube fitted to the back-projected points) finds about as many voxels.
   const OctreeImage image = BuildOctreeImageFromDibr(rig, kResolution, true).value();
@@ -81,7 +73,6 @@ TEST_P(DibrRoundTrip, VoxelsAgreeWithDirectVoxelization) {
   EXPECT_LT(ratio, 1.1);
   EXPECT_EQ(image.cameras.size(), cameras.size());
   EXPECT_EQ(image.voxel_image_index.size(), image.bvo.voxel_count());
-  std::filesystem::remove_all(folder);
 }
 
 INSTANTIATE_TEST_SUITE_P(Procedural, DibrRoundTrip, testing::Values("sphere", "torus", "box"));
