@@ -4,7 +4,7 @@ add_library(oic::decoder ALIAS oic_decoder)
 oic_target_defaults(oic_decoder)
 target_include_directories(oic_decoder PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # libpng and libjpeg-turbo only behind the image adapter (decoder/image_decoder.*).
-target_link_libraries(oic_decoder PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG)
+target_link_libraries(oic_decoder PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG Threads::Threads)
 target_compile_definitions(oic_decoder PRIVATE OIC_VERSION="${PROJECT_VERSION}")
 set_target_properties(oic_decoder PROPERTIES OUTPUT_NAME oicdecoder)
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 namespace oic {
 namespace {
@@ -67,16 +68,24 @@ double Slope(const DepthMap& map, int64_t x, int64_t y, double pixel_size) {
 
 }  // namespace
 
-VoxelViews FindBestViews(const Bvo& bvo, std::span<const Camera> cameras, std::span<const RgbaImage> images,
-                         const VoxelViewOptions& options) {
-  const std::vector<Voxel> voxels = bvo.ToVoxels();
-  const CubeMapping& mapping = bvo.mapping();
-  VoxelViews views;
-  views.best_camera.assign(voxels.size(), -1);
-  std::vector<float> best_slope(voxels.size(), std::numeric_limits<float>::infinity());
+namespace {
+
+// The best view among the cameras first, first + step, ... of every voxel, and the preferred camera's slope.
+struct PartialViews {
+  std::vector<int32_t> best_camera;
+  std::vector<float> best_slope;
+  std::vector<float> preferred_slope;
+};
+
+void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping, std::span<const Camera> cameras,
+                     std::span<const RgbaImage> images, const VoxelViewOptions& options, size_t first, size_t step,
+                     PartialViews& out) {
+  constexpr float kNone = std::numeric_limits<float>::infinity();
+  out.best_camera.assign(voxels.size(), -1);
+  out.best_slope.assign(voxels.size(), kNone);
   const bool prefer = options.preferred.size() == voxels.size();
-  std::vector<float> preferred_slope(prefer ? voxels.size() : 0, std::numeric_limits<float>::infinity());
-  for (size_t c = 0; c < cameras.size(); ++c) {
+  out.preferred_slope.assign(prefer ? voxels.size() : 0, kNone);
+  for (size_t c = first; c < cameras.size(); c += step) {
     const CameraModel model(cameras[c]);
     const DepthMap map = SplatDepth(model, voxels, mapping);
     const RgbaImage* image = c < images.size() ? &images[c] : nullptr;
@@ -94,16 +103,47 @@ VoxelViews FindBestViews(const Bvo& bvo, std::span<const Camera> cameras, std::s
         continue;  // the image shows background there
       }
       const float slope = static_cast<float>(Slope(map, x, y, model.PixelSize(p->depth)));
-      if (slope < best_slope[i]) {
-        best_slope[i] = slope;
-        views.best_camera[i] = static_cast<int32_t>(c);
+      if (slope < out.best_slope[i]) {  // strict: the lower camera index keeps a tie
+        out.best_slope[i] = slope;
+        out.best_camera[i] = static_cast<int32_t>(c);
       }
-      if (prefer && options.preferred[i] == static_cast<int32_t>(c)) preferred_slope[i] = slope;
+      if (prefer && options.preferred[i] == static_cast<int32_t>(c)) out.preferred_slope[i] = slope;
     }
   }
-  for (size_t i = 0; prefer && i < voxels.size(); ++i) {
-    const bool seen = preferred_slope[i] != std::numeric_limits<float>::infinity();
-    if (seen && preferred_slope[i] <= best_slope[i] * (1 + options.relative_slack) + options.absolute_slack) {
+}
+
+}  // namespace
+
+VoxelViews FindBestViews(const Bvo& bvo, std::span<const Camera> cameras, std::span<const RgbaImage> images,
+                         const VoxelViewOptions& options) {
+  const std::vector<Voxel> voxels = bvo.ToVoxels();
+  // Cameras are split over threads; merging by (slope, camera index) gives exactly the one-thread result.
+  const size_t threads = std::clamp<size_t>(std::min<size_t>(options.threads, cameras.size()), 1, 16);
+  std::vector<PartialViews> parts(threads);
+  std::vector<std::thread> workers;
+  for (size_t t = 1; t < threads; ++t) {
+    workers.emplace_back([&, t] { FindBestViewsOf(voxels, bvo.mapping(), cameras, images, options, t, threads, parts[t]); });
+  }
+  FindBestViewsOf(voxels, bvo.mapping(), cameras, images, options, 0, threads, parts[0]);
+  for (std::thread& w : workers) w.join();
+
+  PartialViews& all = parts[0];
+  for (size_t t = 1; t < threads; ++t) {
+    for (size_t i = 0; i < voxels.size(); ++i) {
+      const PartialViews& p = parts[t];
+      if (p.best_camera[i] >= 0 && (all.best_camera[i] < 0 || p.best_slope[i] < all.best_slope[i] ||
+                                    (p.best_slope[i] == all.best_slope[i] && p.best_camera[i] < all.best_camera[i]))) {
+        all.best_slope[i] = p.best_slope[i];
+        all.best_camera[i] = p.best_camera[i];
+      }
+      if (!p.preferred_slope.empty()) all.preferred_slope[i] = std::min(all.preferred_slope[i], p.preferred_slope[i]);
+    }
+  }
+  VoxelViews views;
+  views.best_camera = std::move(all.best_camera);
+  for (size_t i = 0; i < all.preferred_slope.size(); ++i) {
+    const bool seen = all.preferred_slope[i] != std::numeric_limits<float>::infinity();
+    if (seen && all.preferred_slope[i] <= all.best_slope[i] * (1 + options.relative_slack) + options.absolute_slack) {
       views.best_camera[i] = options.preferred[i];
     }
   }

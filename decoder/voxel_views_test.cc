@@ -103,6 +103,27 @@ TEST(VoxelViewsTest, APreferredCameraWinsWithinTheSlack) {
   EXPECT_LT(changed_strict, plain.best_camera.size() / 20);  // exact ties only
 }
 
+TEST(VoxelViewsTest, ThreadCountDoesNotChangeTheResult) {
+  std::vector<double> radius;
+  Bvo bvo = Sphere(40, &radius);
+  bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
+  const std::vector<Camera> cameras = FaceCameras(40);
+  VoxelViewOptions one;
+  one.threads = 1;
+  const VoxelViews reference = FindBestViews(bvo, cameras, {}, one);
+  std::vector<int32_t> preferred(reference.best_camera.size());
+  for (size_t i = 0; i < preferred.size(); ++i) preferred[i] = static_cast<int32_t>(i % 6);
+  for (unsigned threads : {2u, 3u, 5u, 16u}) {
+    VoxelViewOptions many;
+    many.threads = threads;
+    EXPECT_EQ(FindBestViews(bvo, cameras, {}, many).best_camera, reference.best_camera) << threads;
+    one.preferred = many.preferred = preferred;
+    EXPECT_EQ(FindBestViews(bvo, cameras, {}, many).best_camera, FindBestViews(bvo, cameras, {}, one).best_camera)
+        << threads;
+    one.preferred = {};
+  }
+}
+
 TEST(VoxelViewsTest, AlphaMasksAndOcclusionHideVoxels) {
   // Two voxels on one line of sight of the -Z camera (index 4, standing on +Z): only the nearer is seen.
   Bvo bvo = Bvo::FromVoxels(4, std::vector<Voxel>{{1, 1, 0}, {1, 1, 3}}).value();
