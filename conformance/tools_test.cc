@@ -421,6 +421,11 @@ TEST_F(ToolsTest, EncodesADibrRig) {
   EXPECT_GT(ratio, 0.75);
   EXPECT_LT(ratio, 1.1);
 
+  // A rig is also a camera file for rendering a model's views.
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 32 -q --cameras " + Path("rig/rig.json") + " -o " + Path("c.oic")).exit_code,
+            0);
+  EXPECT_EQ(DecodeOctreeImage(ReadBytes(Path("c.oic"))).value().cameras, source.cameras);
+
   ExpectOneLineError(Run(enc_ + " --dibr " + Path("rig/none.json") + " -o " + Path("x.oic")), "none.json");
   ExpectOneLineError(Run(enc_ + " --example torus --cameras ring:3 -o " + Path("x.oic")), "ring:3");
   ExpectOneLineError(Run(enc_ + " --example torus --tbvo --no-images -o " + Path("x.oic")), "--no-images");

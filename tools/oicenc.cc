@@ -40,9 +40,18 @@ oic::StatusOr<oic::ViewOptions> ViewOptionsFor(const Options& options) {
   OIC_ASSIGN_OR_RETURN(views.rig, ParseRigSpec(options.cameras));
   if (views.rig.kind == RigSpec::Kind::kFile) {
     OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> text, ReadFileBytes(views.rig.path));
-    OIC_ASSIGN_OR_RETURN(views.cameras,
-                         ParseCamerasJson(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()),
-                                          views.rig.path));
+    // A camera list, or a DIBR rig whose images are not needed here.
+    CameraJsonExtension rig_members;
+    rig_members.string_keys = {{"colour", "color"}, {"depth"}};
+    rig_members.strings_required = false;
+    OIC_ASSIGN_OR_RETURN(const std::vector<CameraJsonEntry> entries,
+                         ParseCameraEntriesJson(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()),
+                                                views.rig.path, rig_members));
+    for (size_t i = 0; i < entries.size(); ++i) {
+      const Status valid = CheckCamera(entries[i].camera);
+      if (!valid.ok()) return InvalidArgument(views.rig.path, ": camera ", i, ": ", valid.message());
+      views.cameras.push_back(entries[i].camera);
+    }
   }
   views.image_size = options.image_size;
   views.shading.specular = options.specular;
