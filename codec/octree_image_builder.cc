@@ -1,5 +1,6 @@
 #include "codec/octree_image_builder.h"
 
+#include <algorithm>
 #include <thread>
 
 #include "codec/tbvo_encoder.h"
@@ -54,13 +55,10 @@ StatusOr<std::vector<uint8_t>> ChooseTbvoIndices(const OctreeImage& image, uint6
   std::vector<RgbaImage> pixels;
   pixels.reserve(image.images.size());
   for (const ReferenceImage& r : image.images) pixels.push_back(r.pixels);
-  auto fill_unseen = [](const VoxelViews& views) {
+  auto fill_unseen = [](VoxelViews views) {
+    FillUnseenFromNeighbours(views.best_camera);
     std::vector<uint8_t> indices(views.best_camera.size());
-    uint8_t previous = 0;
-    for (size_t i = 0; i < indices.size(); ++i) {
-      if (views.best_camera[i] >= 0) previous = static_cast<uint8_t>(views.best_camera[i]);
-      indices[i] = previous;
-    }
+    for (size_t i = 0; i < indices.size(); ++i) indices[i] = static_cast<uint8_t>(std::max(views.best_camera[i], 0));
     return indices;
   };
   // First the flattest view of every voxel; then again, preferring the majority choice of the voxel's

@@ -13,6 +13,7 @@
 #include "codec/procedural.h"
 #include "codec/voxelizer.h"
 #include "decoder/octree_image_decoder.h"
+#include "decoder/voxel_views.h"
 
 namespace oic {
 namespace {
@@ -110,6 +111,39 @@ TEST(OctreeImageTest, OpaqueImagesCarryNoAlpha) {
       EXPECT_FALSE(r.has_alpha);
       EXPECT_FALSE(r.pixels.HasTransparency());
     }
+  }
+}
+
+// Voxel colours read back from the decoded images (TBVO choice, and the best-view rule without TBVO) against
+// the colours voxelization gave the same voxels (the mean of the surface colour inside each).
+TEST(OctreeImageTest, VoxelColoursFromImagesMatchTheSurface) {
+  IngestOptions ingest;
+  ingest.resolution = 64;
+  Scene scene = LoadProceduralScene("torus", ingest).value();
+  const std::vector<Rgba8> truth = scene.voxels.colours;
+  ViewOptions views;
+  views.image_size = 128;
+  views.tbvo = true;
+  const OctreeImage source = BuildOctreeImage(scene, views).value();
+  EncodeOptions options;
+  options.image_codec = ImageCodec::kJpeg;
+  const OctreeImage decoded = DecodeOctreeImage(EncodeOctreeImage(source, options).value()).value();
+  std::vector<RgbaImage> pixels;
+  for (const ReferenceImage& r : decoded.images) pixels.push_back(r.pixels);
+  std::vector<int32_t> tbvo(decoded.voxel_image_index.begin(), decoded.voxel_image_index.end());
+  std::vector<int32_t> best = FindBestViews(decoded.bvo, decoded.cameras, pixels).best_camera;
+  FillUnseenFromNeighbours(best);
+  for (const auto* chosen : {&tbvo, &best}) {
+    const std::vector<uint8_t> rgba = ColourVoxelsFromImages(decoded.bvo, decoded.cameras, pixels, *chosen);
+    ASSERT_EQ(rgba.size(), 4 * truth.size());
+    double error = 0;
+    for (size_t i = 0; i < truth.size(); ++i) {
+      for (int c = 0; c < 3; ++c) error += std::abs(static_cast<double>(rgba[4 * i + c]) - truth[i][c]);
+    }
+    error /= 3.0 * static_cast<double>(truth.size());
+    RecordProperty(chosen == &tbvo ? "tbvo_mean_abs_error" : "best_view_mean_abs_error", std::to_string(error));
+    std::printf("%s: mean absolute colour error %.2f of 255\n", chosen == &tbvo ? "TBVO" : "best view", error);
+    EXPECT_LT(error, 4.0);
   }
 }
 

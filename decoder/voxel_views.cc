@@ -151,6 +151,16 @@ VoxelViews FindBestViews(const Bvo& bvo, std::span<const Camera> cameras, std::s
   return views;
 }
 
+void FillUnseenFromNeighbours(std::vector<int32_t>& camera_per_voxel) {
+  const auto first = std::find_if(camera_per_voxel.begin(), camera_per_voxel.end(), [](int32_t c) { return c >= 0; });
+  if (first == camera_per_voxel.end()) return;
+  int32_t previous = *first;
+  for (int32_t& c : camera_per_voxel) {
+    if (c < 0) c = previous;
+    previous = c;
+  }
+}
+
 std::vector<uint8_t> ColourVoxelsFromImages(const Bvo& bvo, std::span<const Camera> cameras,
                                             std::span<const RgbaImage> images,
                                             std::span<const int32_t> camera_per_voxel,

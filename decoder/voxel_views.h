@@ -39,6 +39,10 @@ struct VoxelViews {
 VoxelViews FindBestViews(const Bvo& bvo, std::span<const Camera> cameras, std::span<const RgbaImage> images,
                          const VoxelViewOptions& options = {});
 
+// Gives each unseen voxel (-1) the camera of the voxel before it in Morton order, or for leading unseen voxels
+// the first seen one's: a neighbour's camera is the likeliest to see its colour. All -1 stays -1.
+void FillUnseenFromNeighbours(std::vector<int32_t>& camera_per_voxel);
+
 // RGBA per voxel (4 bytes each, Morton order): the pixel of image camera_per_voxel[i] under voxel i's centre;
 // `fallback` for a voxel whose index is negative or out of range, or whose centre falls outside that image.
 std::vector<uint8_t> ColourVoxelsFromImages(const Bvo& bvo, std::span<const Camera> cameras,

@@ -49,7 +49,9 @@ std::vector<int32_t> ImagePerVoxel(const oic::OctreeImage& image, const oic::Bvo
   }
   std::vector<RgbaImage> pixels;
   for (const ReferenceImage& r : image.images) pixels.push_back(r.pixels);
-  return FindBestViews(bvo, image.cameras, pixels).best_camera;
+  std::vector<int32_t> best = FindBestViews(bvo, image.cameras, pixels).best_camera;
+  FillUnseenFromNeighbours(best);
+  return best;
 }
 
 // Every decoded reference image as DIR/image_NNN.png (RGBA when it has alpha), each written atomically.
