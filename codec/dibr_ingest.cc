@@ -18,13 +18,8 @@
 #include "codec/png_encoder.h"
 #include "codec/point_quantizer.h"
 #include "codec/voxelizer.h"
+#include "codec/oiio.h"
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wpedantic"
-#include <OpenImageIO/imageio.h>
-#pragma GCC diagnostic pop
 
 namespace oic {
 namespace {

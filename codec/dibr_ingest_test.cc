@@ -17,14 +17,9 @@
 #include <vector>
 
 #include "codec/camera_json.h"
+#include "codec/oiio.h"
 #include "decoder/morton.h"
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wconversion"
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wpedantic"
-#include <OpenImageIO/imageio.h>
-#pragma GCC diagnostic pop
 
 namespace oic {
 namespace {

@@ -16,14 +16,14 @@
 #pragma GCC diagnostic ignored "-Wconversion"
 #pragma GCC diagnostic ignored "-Wshadow"
 #pragma GCC diagnostic ignored "-Wpedantic"
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 #include <assimp/config.h>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 #pragma GCC diagnostic pop
+
+#include "codec/oiio.h"
 
 namespace oic {
 namespace {

@@ -1,0 +1,11 @@
+// OpenImageIO's headers, with the warnings our flags (-Wconversion, -Wshadow, -Wpedantic) would raise inside
+// them silenced: they are not our code. Tool-side only; decoder/ never includes this.
+#pragma once
+
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wpedantic"
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#pragma GCC diagnostic pop
