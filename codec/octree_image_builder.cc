@@ -36,11 +36,14 @@ StatusOr<Bvo> OctreeOf(VoxelSet& voxels) {
 
 }  // namespace
 
+uint32_t DefaultImageSize(uint32_t resolution) { return std::clamp<uint32_t>(resolution, 64, 512); }
+
 StatusOr<std::vector<Camera>> RigCameras(const Bvo& bvo, const ViewOptions& options) {
   const double side = bvo.resolution() * bvo.mapping().scale;
+  const uint32_t size = options.image_size != 0 ? options.image_size : DefaultImageSize(bvo.resolution());
   switch (options.rig.kind) {
-    case RigSpec::Kind::kBox6: return Box6Rig(bvo.mapping().origin, side, options.image_size);
-    case RigSpec::Kind::kSphere: return SphereRig(options.rig.count, bvo.mapping().origin, side, options.image_size);
+    case RigSpec::Kind::kBox6: return Box6Rig(bvo.mapping().origin, side, size);
+    case RigSpec::Kind::kSphere: return SphereRig(options.rig.count, bvo.mapping().origin, side, size);
     case RigSpec::Kind::kFile:
       if (options.cameras.empty()) return InvalidArgument("camera file '", options.rig.path, "' has no cameras");
       return options.cameras;

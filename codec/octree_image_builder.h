@@ -18,11 +18,15 @@ namespace oic {
 struct ViewOptions {
   RigSpec rig;                  // box6 (default), sphere:N, or a file (then `cameras` holds its cameras)
   std::vector<Camera> cameras;  // for RigSpec::Kind::kFile
-  uint32_t image_size = 512;    // width and height of every rendered view (rig cameras; file cameras keep theirs)
+  // Width and height of every rendered view of a rig (file cameras keep theirs); 0: DefaultImageSize(R).
+  uint32_t image_size = 0;
   Shading shading;              // specular on or off
   bool tbvo = false;            // choose and carry voxelImageIndex
   bool images = true;           // false: geometry only, no cameras
 };
+
+// About one pixel per voxel across the cube: R clamped to [64, 512].
+uint32_t DefaultImageSize(uint32_t resolution);
 
 // The reference cameras of a rig around the octree's cube.
 StatusOr<std::vector<Camera>> RigCameras(const Bvo& bvo, const ViewOptions& options);

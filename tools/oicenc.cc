@@ -24,7 +24,7 @@ struct Options {
   std::string example;
   std::string dibr;
   std::string cameras = "box6";
-  uint32_t image_size = 512;
+  uint32_t image_size = 0;  // ViewOptions: automatic
   std::string image_format = "jpeg";
   int quality = 90;
   bool specular = false;
@@ -180,9 +180,10 @@ int main(int argc, char** argv) {
                  "Reference cameras: box6 (the 6 orthographic faces of the cube), sphere:N (N perspective cameras "
                  "around it) or a FILE.json of cameras (docs/dibr-rig.md)")
       ->capture_default_str();
-  app.add_option("--image-size", options.image_size, "Width and height of each rendered reference view")
-      ->check(CLI::Range(1u, 8192u))
-      ->capture_default_str();
+  app.add_option("--image-size", options.image_size,
+                 "Width and height of each rendered reference view (default: R, clamped to 64..512, about a pixel "
+                 "per voxel)")
+      ->check(CLI::Range(1u, 8192u));
   app.add_option("--image-format", options.image_format, "Reference image colour coding; alpha is always lossless")
       ->check(CLI::IsMember({"jpeg", "png"}))
       ->capture_default_str();
