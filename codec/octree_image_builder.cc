@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "codec/tbvo_encoder.h"
+#include "decoder/octree_image_decoder.h"
 #include "decoder/tbvo_model.h"
 #include "decoder/voxel_views.h"
 
@@ -101,6 +102,10 @@ StatusOr<OctreeImage> BuildOctreeImage(Scene& scene, const ViewOptions& options)
     const Status valid = CheckCamera(image.cameras[i]);
     if (!valid.ok()) return InvalidArgument("camera ", i, ": ", valid.message());
   }
+  // Before rendering: views a decoder with the default limits would refuse are not worth the time and memory.
+  const Status fits = CheckDecodedMemory(image.bvo.node_count(), image.bvo.voxel_count(), image.cameras, options.tbvo,
+                                         DecodeLimits{});
+  if (!fits.ok()) return InvalidArgument("these reference views are too large: ", fits.message());
   image.images = RenderViews(scene, image.cameras, image.bvo.mapping().scale, options.shading);
   if (options.tbvo) {
     OIC_ASSIGN_OR_RETURN(image.voxel_image_index, ChooseTbvoIndices(image));

@@ -7,6 +7,7 @@
 #include "codec/container_writer.h"
 #include "codec/image_encoder.h"
 #include "codec/tbvo_encoder.h"
+#include "decoder/octree_image_decoder.h"
 #include "decoder/tbvo_model.h"
 
 namespace oic {
@@ -172,6 +173,11 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const
                              image.cameras[i].width, "x", image.cameras[i].height, " camera");
     }
   }
+
+  // A stream the decoder's default limits would refuse is not worth writing.
+  const Status fits = CheckDecodedMemory(bvo.node_count(), bvo.voxel_count(), image.cameras,
+                                         !image.voxel_image_index.empty(), DecodeLimits{});
+  if (!fits.ok()) return InvalidArgument("cannot encode: a decoder with the default limits would refuse it: ", fits.message());
 
   EncodeStats s;
   ContainerWriter writer(header);

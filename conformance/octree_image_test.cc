@@ -215,7 +215,7 @@ TEST(OctreeImageTest, RejectsMalformedCameraAndTbvoChunks) {
   ExpectError(p, StatusCode::kCorrupt, "no 'CAMS' chunk");
   p = good;
   p.cameras[0] = 5;  // count
-  ExpectError(p, StatusCode::kCorrupt, "CAMS chunk: 5 cameras, the header says 6");
+  ExpectError(p, StatusCode::kCorrupt, "5 cameras, the header says 6");
   p = good;
   p.cameras.pop_back();
   ExpectError(p, StatusCode::kTruncated, "CAMS chunk");
@@ -224,7 +224,7 @@ TEST(OctreeImageTest, RejectsMalformedCameraAndTbvoChunks) {
   ExpectError(p, StatusCode::kCorrupt, "CAMS chunk");
   p = good;
   p.cameras[4 + 56 + 44] = 2;  // camera 1's orthographic byte
-  ExpectError(p, StatusCode::kCorrupt, "camera 1: orthographic is not 0 or 1");
+  ExpectError(p, StatusCode::kCorrupt, "camera 1 at byte offset");
   p = good;
   p.cameras[4 + 2 * 56 + 48] = 0;  // camera 2's width, low byte: 64 -> 0
   ExpectError(p, StatusCode::kCorrupt, "camera 2");
@@ -235,7 +235,7 @@ TEST(OctreeImageTest, RejectsMalformedCameraAndTbvoChunks) {
     far.F32(-1.0f);
     std::copy(far.data().begin(), far.data().end(), p.cameras.begin() + 4 + 3 * 56 + 40);
   }
-  ExpectError(p, StatusCode::kCorrupt, "camera 3: camera planes");
+  ExpectError(p, StatusCode::kCorrupt, "camera 3 at byte offset");
   p = good;
   p.header.image_count = 0;
   p.images.clear();
@@ -316,6 +316,85 @@ TEST(OctreeImageTest, RejectsMalformedImageChunks) {
   const auto memory = DecodeOctreeImage(good.Assemble(), tight);
   ASSERT_FALSE(memory.ok());
   EXPECT_EQ(memory.status().code(), StatusCode::kLimitExceeded) << memory.status().ToString();
+}
+
+// A PNG whose header claims far more pixels than its camera has: refused before the codec allocates for them.
+TEST(OctreeImageTest, ImageLargerThanItsCameraIsRefusedBeforeAllocation) {
+  OctreeImage image = SampleImage();
+  EncodeOptions png_options;
+  png_options.image_codec = ImageCodec::kPng;
+  const Parts good = SampleParts(image, png_options);
+  std::vector<uint8_t> png = EncodePng(64, 64, 4, std::vector<uint8_t>(64 * 64 * 4, 7)).value();
+  // IHDR at byte 8: length, "IHDR", width, height (big endian) ... then its CRC over type + data.
+  png[16] = 0x00, png[17] = 0x00, png[18] = 0x20, png[19] = 0x00;  // width 8192
+  png[20] = 0x00, png[21] = 0x00, png[22] = 0x20, png[23] = 0x00;  // height 8192
+  const uint32_t crc = Crc32(std::span<const uint8_t>(png).subspan(12, 17));
+  for (int k = 0; k < 4; ++k) png[29 + k] = static_cast<uint8_t>(crc >> (24 - 8 * k));
+  Parts p = good;
+  ByteWriter chunk;
+  chunk.U32(0);
+  chunk.U8(static_cast<uint8_t>(ImageCodec::kPng));
+  chunk.U8(static_cast<uint8_t>(AlphaMode::kInColour));
+  chunk.U16(0);
+  chunk.U32(static_cast<uint32_t>(png.size()));
+  chunk.Bytes(png);
+  p.images[0] = chunk.Take();
+  ExpectError(p, StatusCode::kCorrupt, "larger than its camera's 64x64");
+}
+
+TEST(OctreeImageTest, MemoryArithmeticCannotWrap) {
+  // Cameras of 2^31 x 2^31 pixels with every limit at its maximum: the sum of their pixels overflows 64 bits
+  // unless the budget is taken by division.
+  std::vector<Camera> cameras(4);
+  for (Camera& c : cameras) c.width = c.height = 1u << 31;
+  DecodeLimits limits;
+  limits.max_memory_bytes = UINT64_MAX;
+  limits.max_image_pixels = UINT64_MAX;
+  EXPECT_EQ(CheckDecodedMemory(10, 10, cameras, true, limits).code(), StatusCode::kLimitExceeded);
+  cameras.resize(1);
+  cameras[0].width = cameras[0].height = 1000;
+  limits.max_memory_bytes = 100 + 16 * 10 + 4 * 1000000 + 8 * 1000000 + 8 * 1000 + 3 * 10;
+  EXPECT_TRUE(CheckDecodedMemory(100, 10, cameras, true, limits).ok());
+  limits.max_memory_bytes -= 1;
+  EXPECT_EQ(CheckDecodedMemory(100, 10, cameras, true, limits).code(), StatusCode::kLimitExceeded);
+  EXPECT_TRUE(CheckDecodedMemory(100, 10, cameras, false, limits).ok());
+}
+
+// An embedder's image decoder that returns nonsense is caught, not trusted.
+TEST(OctreeImageTest, CustomImageDecoderResultsAreChecked) {
+  struct Liar : ImageDecoder {
+    uint8_t channels;
+    explicit Liar(uint8_t c) : channels(c) {}
+    StatusOr<DecodedImage> Decode(ImageCodec, std::span<const uint8_t>, uint64_t) const override {
+      DecodedImage d;
+      d.width = d.height = 64;
+      d.channels = channels;
+      d.pixels.resize(size_t{64} * 64 * channels);
+      return d;
+    }
+  };
+  const std::vector<uint8_t> file = EncodeOctreeImage(SampleImage(), EncodeOptions{}).value();
+  for (uint8_t channels : {uint8_t{0}, uint8_t{5}}) {
+    const Liar liar(channels);
+    const auto decoded = DecodeOctreeImage(file, {}, &liar);
+    ASSERT_FALSE(decoded.ok());
+    EXPECT_EQ(decoded.status().code(), StatusCode::kCorrupt) << decoded.status().ToString();
+  }
+  const Liar grey(1);  // one channel for a JPEG colour stream is fine (grey), and so is its alpha plane
+  EXPECT_TRUE(DecodeOctreeImage(file, {}, &grey).ok());
+}
+
+TEST(OctreeImageTest, ViewsTheDecoderWouldRefuseAreRefusedBeforeRendering) {
+  IngestOptions ingest;
+  ingest.resolution = 16;
+  Scene scene = LoadProceduralScene("sphere", ingest).value();
+  ViewOptions views;
+  views.rig = ParseRigSpec("sphere:70").value();
+  views.image_size = 8192;  // 70 x 8192^2 x 12 bytes: far over the default 4 GiB
+  const auto built = BuildOctreeImage(scene, views);
+  ASSERT_FALSE(built.ok());
+  EXPECT_EQ(built.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(built.status().message().find("memory limit"), std::string::npos) << built.status().ToString();
 }
 
 TEST(OctreeImageTest, UnknownChunksBetweenKnownOnesAreSkipped) {

@@ -15,8 +15,20 @@ constexpr uint64_t kBvoChunkHeaderSize = 16;
 // A decoded colour or alpha stream of the expected size, or the error naming which.
 StatusOr<DecodedImage> DecodeStream(const ImageDecoder& decoder, ImageCodec codec, std::span<const uint8_t> bytes,
                                     const Camera& camera, const DecodeLimits& limits, const char* what) {
-  auto decoded = decoder.Decode(codec, bytes, limits.max_image_pixels);
-  if (!decoded.ok()) return decoded.status().WithContext(StrCat(what, ": "));
+  // The stream must be its camera's size: no image decoder may allocate for more pixels than that, whatever the
+  // image's own header claims (the memory budget counted the camera's size).
+  const uint64_t expected = uint64_t{camera.width} * camera.height;
+  auto decoded = decoder.Decode(codec, bytes, std::min(limits.max_image_pixels, expected));
+  if (!decoded.ok()) {
+    if (decoded.status().code() == StatusCode::kLimitExceeded && expected < limits.max_image_pixels) {
+      return Corrupt(what, ": larger than its camera's ", camera.width, "x", camera.height, " (",
+                     decoded.status().message(), ")");
+    }
+    return decoded.status().WithContext(StrCat(what, ": "));
+  }
+  if (decoded->channels < 1 || decoded->channels > 4) {
+    return Corrupt(what, ": the image decoder returned ", int{decoded->channels}, " channels");
+  }
   if (decoded->width != camera.width || decoded->height != camera.height) {
     return Corrupt(what, " is ", decoded->width, "x", decoded->height, ", its camera ", camera.width, "x",
                    camera.height);
@@ -47,18 +59,51 @@ RgbaImage ToRgba(const DecodedImage& d) {
 
 }  // namespace
 
+Status CheckDecodedMemory(uint64_t node_count, uint64_t voxel_count, std::span<const Camera> cameras, bool tbvo,
+                          const DecodeLimits& limits) {
+  uint64_t budget = limits.max_memory_bytes;
+  // bytes = count * per_unit, taken from the budget by division so that nothing can wrap.
+  auto take = [&budget](uint64_t count, uint64_t per_unit) {
+    if (count > budget / per_unit) return false;
+    budget -= count * per_unit;
+    return true;
+  };
+  bool fits = take(node_count, 1) && take(voxel_count, 16);
+  uint64_t largest = 0;
+  for (const Camera& c : cameras) {
+    const uint64_t pixels = uint64_t{c.width} * c.height;  // < 2^64: both are u32
+    fits = fits && take(pixels, 4);
+    // In flight: the codec's own buffers (libjpeg's progressive coefficients, ~6 bytes a pixel; the decoded
+    // samples) and libpng's row pointers, 8 bytes a row.
+    largest = std::max(largest, fits && pixels <= (UINT64_MAX - 8 * uint64_t{c.height}) / 8
+                                    ? 8 * pixels + 8 * uint64_t{c.height}
+                                    : UINT64_MAX);
+  }
+  fits = fits && take(largest, 1) && (!tbvo || take(voxel_count, 3));
+  if (!fits) {
+    return LimitExceeded("the octree (", node_count, " nodes, ", voxel_count, " voxels) and ", cameras.size(),
+                         tbvo ? " images with a TBVO" : " images", " exceed the memory limit of ",
+                         limits.max_memory_bytes, " bytes");
+  }
+  return Status::Ok();
+}
+
 StatusOr<std::vector<Camera>> DecodeCamerasChunk(std::span<const uint8_t> payload, uint32_t image_count,
                                                  const DecodeLimits& limits, uint64_t payload_offset) {
   ByteReader in(payload, payload_offset);
   const uint32_t count = in.U32();
   if (in.overrun()) return Truncated("CAMS chunk at byte offset ", payload_offset, " has no camera count");
-  if (count != image_count) return Corrupt("CAMS chunk: ", count, " cameras, the header says ", image_count);
+  if (count != image_count) {
+    return Corrupt("CAMS chunk at byte offset ", payload_offset, ": ", count, " cameras, the header says ", image_count);
+  }
   const uint64_t expected = 4 + kCameraRecordSize * count;
   if (payload.size() < expected) {
-    return Truncated("CAMS chunk: ", payload.size(), " bytes for ", count, " cameras of ", kCameraRecordSize, " bytes");
+    return Truncated("CAMS chunk at byte offset ", payload_offset, ": ", payload.size(), " bytes for ", count,
+                     " cameras of ", kCameraRecordSize, " bytes");
   }
   if (payload.size() > expected) {
-    return Corrupt("CAMS chunk: ", payload.size(), " bytes for ", count, " cameras of ", kCameraRecordSize, " bytes");
+    return Corrupt("CAMS chunk at byte offset ", payload_offset, ": ", payload.size(), " bytes for ", count,
+                   " cameras of ", kCameraRecordSize, " bytes");
   }
   std::vector<Camera> cameras;
   cameras.reserve(count);
@@ -66,10 +111,12 @@ StatusOr<std::vector<Camera>> DecodeCamerasChunk(std::span<const uint8_t> payloa
     CameraRecord record;
     FieldReader reader{in};
     VisitCameraFields(reader, record);
+    const uint64_t at = payload_offset + 4 + kCameraRecordSize * i;
     const Status valid = CheckCamera(record.camera, limits);
-    if (!valid.ok()) return valid.WithContext(StrCat("CAMS chunk: camera ", i, ": "));
+    if (!valid.ok()) return valid.WithContext(StrCat("CAMS chunk: camera ", i, " at byte offset ", at, ": "));
     if (reader.bad_flag || record.reserved8 != 0 || record.reserved16 != 0) {
-      return Corrupt("CAMS chunk: camera ", i, ": orthographic is not 0 or 1, or reserved bytes are not 0");
+      return Corrupt("CAMS chunk: camera ", i, " at byte offset ", at,
+                     ": orthographic is not 0 or 1, or reserved bytes are not 0");
     }
     cameras.push_back(record.camera);
   }
@@ -198,28 +245,13 @@ StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const Dec
   const ChunkView* cameras_chunk = container.Find(kChunkCameras);
   OIC_ASSIGN_OR_RETURN(image.cameras, DecodeCamerasChunk(cameras_chunk->payload, header.image_count, limits,
                                                          cameras_chunk->offset + 8));
-  // The memory of the whole result: the octree (as DecodeBvoChunk counts it), 4 bytes a pixel for every image
-  // plus as much again for the largest one in flight, and 3 bytes a voxel for a TBVO.
-  uint64_t budget = limits.max_memory_bytes;
-  auto take = [&budget](uint64_t bytes) {
-    if (bytes > budget) return false;
-    budget -= bytes;
-    return true;
-  };
-  // DecodeBvoChunk has checked nodes + 16 * voxels against the same limit, so this cannot wrap.
-  bool fits = take(image.bvo.node_count() + 16 * image.bvo.voxel_count());
-  uint64_t largest = 0;
-  for (const Camera& c : image.cameras) {
-    const uint64_t pixels = uint64_t{c.width} * c.height;  // <= max_image_pixels < 2^62 after CheckCamera
-    fits = fits && take(4 * pixels);
-    largest = std::max(largest, pixels);
-  }
   const ChunkView* tbvo_chunk = container.Find(kChunkTbvo);
-  fits = fits && take(4 * largest) && (tbvo_chunk == nullptr || take(3 * image.bvo.voxel_count()));
-  if (!fits) {
-    return LimitExceeded("the octree, ", header.image_count, " images and their TBVO exceed the memory limit of ",
-                         limits.max_memory_bytes, " bytes");
+  if (tbvo_chunk != nullptr && header.image_count > kMaxTbvoImages) {
+    return Unsupported("TBVO chunk at byte offset ", tbvo_chunk->offset + 8, ": ", header.image_count,
+                       " images, a TBVO names at most ", kMaxTbvoImages);
   }
+  OIC_RETURN_IF_ERROR(CheckDecodedMemory(image.bvo.node_count(), image.bvo.voxel_count(), image.cameras,
+                                         tbvo_chunk != nullptr, limits));
 
   const ImageDecoder& decoder = image_decoder != nullptr ? *image_decoder : DefaultImageDecoder();
   const std::vector<const ChunkView*> image_chunks = container.FindAll(kChunkImage);
@@ -231,7 +263,7 @@ StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const Dec
   }
 
   if (tbvo_chunk != nullptr) {
-    const uint64_t offset = tbvo_chunk->offset + 8;
+    const uint64_t offset = tbvo_chunk->offset + 8;  // image_count <= kMaxTbvoImages was checked above
     ByteReader in(tbvo_chunk->payload, offset);
     TbvoChunkHeader h;
     FieldReader reader{in};
@@ -240,10 +272,6 @@ StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const Dec
     if (h.voxel_count != image.bvo.voxel_count()) {
       return Corrupt("TBVO chunk at byte offset ", offset, ": ", h.voxel_count, " voxels, the BVO has ",
                      image.bvo.voxel_count());
-    }
-    if (header.image_count > kMaxTbvoImages) {
-      return Unsupported("TBVO chunk at byte offset ", offset, ": ", header.image_count,
-                         " images, a TBVO names at most ", kMaxTbvoImages);
     }
     auto indices = DecodeTbvo(tbvo_chunk->payload.subspan(kTbvoChunkHeaderSize), image.bvo, header.image_count);
     if (!indices.ok()) return indices.status().WithContext(StrCat("TBVO chunk at byte offset ", offset, ": "));

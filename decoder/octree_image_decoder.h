@@ -17,6 +17,13 @@ namespace oic {
 StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const DecodeLimits& limits = {},
                                         const ImageDecoder* image_decoder = nullptr);
 
+// Whether a decoded node of this size fits limits.max_memory_bytes: the octree (node bytes, and 16 bytes a voxel
+// for the Morton-code arrays of expanding it), 4 bytes a pixel of every image, 8 bytes a pixel and a row of the
+// largest (the codec's buffers while it decodes), and 3 bytes a voxel for a TBVO. Division-based: no
+// wrap-around for any limits. The decoder checks it before decoding any image; the encoder before writing.
+Status CheckDecodedMemory(uint64_t node_count, uint64_t voxel_count, std::span<const Camera> cameras, bool tbvo,
+                          const DecodeLimits& limits);
+
 // The CAMS chunk alone: image_count camera records, each passing CheckCamera.
 StatusOr<std::vector<Camera>> DecodeCamerasChunk(std::span<const uint8_t> payload, uint32_t image_count,
                                                  const DecodeLimits& limits, uint64_t payload_offset = 0);
