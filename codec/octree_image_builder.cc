@@ -56,6 +56,10 @@ StatusOr<std::vector<uint8_t>> ChooseTbvoIndices(const OctreeImage& image, uint6
   if (image.cameras.empty() || image.cameras.size() > kMaxTbvoImages) {
     return InvalidArgument("a TBVO needs 1 to ", kMaxTbvoImages, " reference images, not ", image.cameras.size());
   }
+  if (image.bvo.voxel_count() > kMaxViewPairs / image.cameras.size()) {
+    return InvalidArgument("choosing the TBVO for ", image.bvo.voxel_count(), " voxels and ", image.cameras.size(),
+                           " cameras is over the limit of ", kMaxViewPairs, " (voxel, camera) pairs");
+  }
   std::vector<RgbaImage> pixels;
   pixels.reserve(image.images.size());
   for (const ReferenceImage& r : image.images) pixels.push_back(r.pixels);

@@ -212,6 +212,10 @@ TEST(Container, RejectsBadHeaderFields) {
   h.origin[1] = std::numeric_limits<double>::quiet_NaN();
   ExpectError(with_header(h), StatusCode::kCorrupt, "origin");
   h = HeaderFor(bvo);
+  h.origin = {1e308, 0, 0};
+  h.scale = 1e307;  // finite, but voxel 100's centre is not
+  ExpectError(with_header(h), StatusCode::kCorrupt, "far corner");
+  h = HeaderFor(bvo);
   h.profile = 9;
   ExpectError(with_header(h), StatusCode::kUnsupported, "unknown coding profile 9");
   h = HeaderFor(bvo);

@@ -427,6 +427,8 @@ TEST_F(ToolsTest, EncodesADibrRig) {
   EXPECT_EQ(DecodeOctreeImage(ReadBytes(Path("c.oic"))).value().cameras, source.cameras);
 
   ExpectOneLineError(Run(enc_ + " --dibr " + Path("rig/none.json") + " -o " + Path("x.oic")), "none.json");
+  ExpectOneLineError(Run(enc_ + " --dibr " + Path("rig/rig.json") + " --no-images -o " + Path("x.oic")),
+                     "do not apply");
   ExpectOneLineError(Run(enc_ + " --example torus --cameras ring:3 -o " + Path("x.oic")), "ring:3");
   ExpectOneLineError(Run(enc_ + " --example torus --tbvo --no-images -o " + Path("x.oic")), "--no-images");
   ExpectOneLineError(Run(enc_ + " --example torus --dibr " + Path("rig/rig.json") + " -o " + Path("x.oic")),

@@ -152,7 +152,8 @@ struct Container {
 };
 
 // The header's own checks: version, resolution (1..65536), a finite mapping with scale > 0, a known profile,
-// zero flags and reserved bits, the image count within limits. The reader applies them; the writer refuses to write a header that fails them.
+// a finite far corner, the image count within limits. flags and reserved are not checked: later minor versions
+// may use them. The reader applies them; the writer refuses to write a header that fails them.
 Status CheckHeader(const Header& header, const DecodeLimits& limits);
 
 // Splits a file into checked chunks: magic, framing, CRCs, chunk order (OHDR first, OEND last, nothing after),

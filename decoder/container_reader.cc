@@ -20,6 +20,10 @@ Status CheckHeader(const Header& h, const DecodeLimits& limits) {
     if (!std::isfinite(o)) return Corrupt("OHDR: cube origin is not finite");
   }
   if (!std::isfinite(h.scale) || h.scale <= 0) return Corrupt("OHDR: cube scale ", h.scale, " is not positive");
+  for (double o : h.origin) {
+    // The far corner too: every voxel centre must be a finite point.
+    if (!std::isfinite(o + h.scale * h.octree_resolution)) return Corrupt("OHDR: the cube's far corner is not finite");
+  }
   if (h.profile > static_cast<uint8_t>(Profile::kAfx)) {
     return Unsupported("OHDR: unknown coding profile ", int{h.profile});
   }

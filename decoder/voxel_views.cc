@@ -19,16 +19,33 @@ struct DepthMap {
   }
 };
 
+// A voxel wider than this many pixels is splatted this wide: the work per voxel stays bounded however fine the
+// image (such views are far finer than the octree, and visibility near their silhouettes becomes approximate).
+constexpr double kMaxSplatHalfWidth = 8.0;
+
 // Pixel columns (or rows) whose centres fall in [centre - half, centre + half); at least the pixel holding
-// the centre, so a voxel smaller than a pixel still lands somewhere.
+// the centre, so a voxel smaller than a pixel still lands somewhere. Empty for a centre that is not finite;
+// computed in double and clamped before any conversion, so far-off projections cannot overflow an integer.
 std::pair<int64_t, int64_t> PixelSpan(double centre, double half, uint32_t size) {
-  int64_t lo = static_cast<int64_t>(std::ceil(centre - half - 0.5));
-  int64_t hi = static_cast<int64_t>(std::ceil(centre + half - 0.5));
+  if (!std::isfinite(centre) || !(half >= 0)) return {0, 0};
+  half = std::min(half, kMaxSplatHalfWidth);
+  const double limit = static_cast<double>(size) + 1.0;
+  const double lo_f = std::clamp(std::ceil(centre - half - 0.5), -1.0, limit);
+  const double hi_f = std::clamp(std::ceil(centre + half - 0.5), -1.0, limit);
+  int64_t lo = static_cast<int64_t>(lo_f), hi = static_cast<int64_t>(hi_f);
   if (hi <= lo) {
-    lo = static_cast<int64_t>(std::floor(centre));
+    lo = static_cast<int64_t>(std::clamp(std::floor(centre), -1.0, limit));
     hi = lo + 1;
   }
   return {std::max<int64_t>(lo, 0), std::min<int64_t>(hi, size)};
+}
+
+// The pixel holding an image point, or false when it is outside the image (or not finite).
+bool PixelOf(const ImagePoint& p, uint32_t width, uint32_t height, int64_t* x, int64_t* y) {
+  if (!(p.x >= 0 && p.x < width && p.y >= 0 && p.y < height)) return false;
+  *x = static_cast<int64_t>(p.x);
+  *y = static_cast<int64_t>(p.y);
+  return true;
 }
 
 bool InDepthRange(const Camera& c, double depth) { return depth >= c.near_plane && depth <= c.far_plane; }
@@ -92,8 +109,8 @@ void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping, 
     for (size_t i = 0; i < voxels.size(); ++i) {
       const auto p = model.Project(mapping.VoxelCentre(voxels[i]));
       if (!p || !InDepthRange(cameras[c], p->depth)) continue;
-      const int64_t x = static_cast<int64_t>(std::floor(p->x)), y = static_cast<int64_t>(std::floor(p->y));
-      if (x < 0 || y < 0 || x >= map.width || y >= map.height) continue;
+      int64_t x = 0, y = 0;
+      if (!PixelOf(*p, map.width, map.height, &x, &y)) continue;
       // Within tolerance of the nearest depth in its pixel; a pixel wider than a voxel holds a span of depths on a
       // slanted surface, so the tolerance grows with the pixel.
       const double tolerance = options.depth_tolerance * std::max(mapping.scale, model.PixelSize(p->depth));
@@ -102,7 +119,9 @@ void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping, 
           image->at(static_cast<uint32_t>(x), static_cast<uint32_t>(y))[3] == 0) {
         continue;  // the image shows background there
       }
-      const float slope = static_cast<float>(Slope(map, x, y, model.PixelSize(p->depth)));
+      // Clamped: a slope past float's range (or NaN) is still a visible voxel, just the worst view of it.
+      const double raw = Slope(map, x, y, model.PixelSize(p->depth));
+      const float slope = raw < 1e30 ? static_cast<float>(raw) : 1e30f;
       if (slope < out.best_slope[i]) {  // strict: the lower camera index keeps a tie
         out.best_slope[i] = slope;
         out.best_camera[i] = static_cast<int32_t>(c);

@@ -18,6 +18,11 @@
 
 namespace oic {
 
+// FindBestViews costs about 25 ns per (voxel, camera) pair on one core (measured: a solid 256^3 cube, 2^24
+// voxels, with 256 cameras took 108 s); callers refuse more pairs than this (about 30 s) with a clear error
+// rather than appear to hang. 4 M voxels with 256 cameras still fit.
+inline constexpr uint64_t kMaxViewPairs = uint64_t{1} << 30;
+
 struct VoxelViewOptions {
   double depth_tolerance = 1.5;  // in voxel sides
   // A preferred camera per voxel (empty: none) wins over the flattest one when it sees the voxel with a slope

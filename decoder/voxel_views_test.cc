@@ -124,6 +124,28 @@ TEST(VoxelViewsTest, ThreadCountDoesNotChangeTheResult) {
   }
 }
 
+// Projections far outside any image (a field of view of 1e-30, a voxel at the eye) and voxels far wider than a
+// pixel must neither overflow an integer conversion (UBSan checks it) nor cost more than a bounded splat.
+TEST(VoxelViewsTest, ExtremeProjectionsAreSafe) {
+  Bvo bvo = Bvo::FromVoxels(4, std::vector<Voxel>{{0, 0, 0}, {1, 2, 3}, {3, 3, 3}}).value();
+  bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
+  std::vector<Camera> cameras = FaceCameras(4);
+  cameras[0].field_of_view = {1e-30f, 1e-30f};
+  cameras[1].orthographic = false;
+  cameras[1].position = {0.5f, 0.5f, 0.5f};  // inside voxel (0, 0, 0)
+  cameras[1].near_plane = 1e-6f;
+  cameras[1].field_of_view = {3.1f, 3.1f};
+  cameras[2].width = cameras[2].height = 2048;  // a voxel is 512 pixels wide
+  cameras[3].position = {1e30f, 0, 0};
+  cameras[3].far_plane = 3e30f;
+  const VoxelViews views = FindBestViews(bvo, cameras, {});
+  ASSERT_EQ(views.best_camera.size(), 3u);
+  for (int32_t c : views.best_camera) EXPECT_LT(c, 6);
+  // The 2048-pixel camera (on +Y) still sees the voxels facing it.
+  const VoxelViews fine = FindBestViews(bvo, std::span(cameras).subspan(2, 1), {});
+  EXPECT_EQ(fine.best_camera[2], 0);  // (3, 3, 3), the topmost
+}
+
 TEST(VoxelViewsTest, AlphaMasksAndOcclusionHideVoxels) {
   // Two voxels on one line of sight of the -Z camera (index 4, standing on +Z): only the nearer is seen.
   Bvo bvo = Bvo::FromVoxels(4, std::vector<Voxel>{{1, 1, 0}, {1, 1, 3}}).value();

@@ -201,6 +201,11 @@ int Run(const Options& options) {
     std::vector<Rgba8> colours;
     std::vector<int32_t> chosen;
     if (!image->cameras.empty() && !options.no_colour) {
+      if (image->voxel_image_index.empty() && voxels.size() > kMaxViewPairs / image->cameras.size()) {
+        return fail(InvalidArgument("colouring ", voxels.size(), " voxels from ", image->cameras.size(),
+                                    " cameras without a TBVO is over the limit of ", kMaxViewPairs,
+                                    " (voxel, camera) pairs; use --no-colour, or --level to colour a coarser cut"));
+      }
       chosen = ImagePerVoxel(*image, bvo, options.level);
       std::vector<RgbaImage> pixels;
       for (const ReferenceImage& r : image->images) pixels.push_back(r.pixels);

@@ -71,6 +71,11 @@ int Run(const Options& options) {
     return ReportError(kTool, InvalidArgument("give exactly one of an INPUT file, --example NAME or --dibr RIG.json "
                                               "(see --help)"));
   }
+  if (!options.dibr.empty() && (options.no_images || options.specular || options.image_size != 0 ||
+                                 options.cameras != "box6" || options.integer_grid)) {
+    return ReportError(kTool, InvalidArgument("--dibr takes its cameras and images from the rig: --cameras, "
+                                              "--image-size, --specular, --no-images and --integer-grid do not apply"));
+  }
   if (options.tbvo && options.no_images) {
     return ReportError(kTool, InvalidArgument("--tbvo needs reference images; it cannot go with --no-images"));
   }
