@@ -316,6 +316,12 @@ TEST_F(ToolsTest, LevelOfDetailOutput) {
                                                    static_cast<float>(p[2])});
   EXPECT_EQ(got, expected);
   ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --level 9 -o " + Path("lod2.ply")), "deeper");
+  // Nothing is written when any output fails: here the level, after --images and --cameras-json were asked for.
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --images " + Path("views") + " --cameras-json " +
+                         Path("c.json") + " --level 9 -o " + Path("lod3.ply")),
+                     "deeper");
+  EXPECT_FALSE(fs::exists(Path("views")));
+  EXPECT_FALSE(fs::exists(Path("c.json")));
 }
 
 TEST_F(ToolsTest, ReferenceImagesCamerasAndTbvoEndToEnd) {

@@ -54,12 +54,10 @@ std::vector<int32_t> ImagePerVoxel(const oic::OctreeImage& image, const oic::Bvo
   return best;
 }
 
-// Every decoded reference image as DIR/image_NNN.png (RGBA when it has alpha), each written atomically.
-oic::Status WriteImages(const std::string& dir, const oic::OctreeImage& image) {
+// Every decoded reference image as DIR/image_NNN.png (RGBA when it has alpha), appended to `outputs`.
+oic::Status EncodeImages(const std::string& dir, const oic::OctreeImage& image,
+                         std::vector<std::pair<std::string, std::vector<uint8_t>>>& outputs) {
   using namespace oic;
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error) return IoError("cannot create folder '", dir, "': ", error.message());
   for (size_t i = 0; i < image.images.size(); ++i) {
     const ReferenceImage& r = image.images[i];
     std::vector<uint8_t> rgb;
@@ -67,12 +65,12 @@ oic::Status WriteImages(const std::string& dir, const oic::OctreeImage& image) {
       rgb.reserve(r.pixels.pixel_count() * 3);
       for (size_t p = 0; p < r.pixels.pixel_count(); ++p) rgb.insert(rgb.end(), &r.pixels.rgba[4 * p], &r.pixels.rgba[4 * p + 3]);
     }
-    OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> png,
+    OIC_ASSIGN_OR_RETURN(std::vector<uint8_t> png,
                          EncodePng(r.pixels.width, r.pixels.height, r.has_alpha ? 4 : 3,
                                    r.has_alpha ? std::span<const uint8_t>(r.pixels.rgba) : std::span<const uint8_t>(rgb)));
     char name[32];
     std::snprintf(name, sizeof name, "image_%03zu.png", i);
-    OIC_RETURN_IF_ERROR(WriteOutputAtomically((std::filesystem::path(dir) / name).string(), png));
+    outputs.emplace_back((std::filesystem::path(dir) / name).string(), std::move(png));
   }
   return Status::Ok();
 }
@@ -155,16 +153,10 @@ int Run(const Options& options) {
     return 0;
   }
 
-  if (!options.images_dir.empty()) {
-    const Status written = WriteImages(options.images_dir, *image);
-    if (!written.ok()) return fail(written);
-  }
-  if (!options.cameras_json.empty()) {
-    const std::string json = CamerasToJson(image->cameras);
-    const Status written = WriteOutputAtomically(
-        options.cameras_json, std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(json.data()), json.size()));
-    if (!written.ok()) return fail(written);
-  }
+  // Every output is produced in memory first and written only when all of them are ready, so an error (a
+  // work limit, a level too deep) leaves no output behind; each file is then written atomically.
+  std::vector<std::pair<std::string, std::vector<uint8_t>>> outputs;
+  std::vector<std::string> messages;
   Bvo bvo = image->bvo;
   if (options.level >= 0) {
     if (options.level > bvo.depth()) {
@@ -172,6 +164,14 @@ int Run(const Options& options) {
                                                 bvo.depth(), ")"));
     }
     bvo = bvo.CutToLevel(options.level);
+  }
+  if (!options.images_dir.empty()) {
+    const Status encoded = EncodeImages(options.images_dir, *image, outputs);
+    if (!encoded.ok()) return fail(encoded);
+  }
+  if (!options.cameras_json.empty()) {
+    const std::string json = CamerasToJson(image->cameras);
+    outputs.emplace_back(options.cameras_json, std::vector<uint8_t>(json.begin(), json.end()));
   }
   progress.Stage("writing");
   if (!options.render.empty()) {
@@ -182,13 +182,10 @@ int Run(const Options& options) {
     const RgbaImage picture = RenderPreview(bvo, preview, &stats);
     auto png = EncodePng(picture.width, picture.height, 4, picture.rgba);
     if (!png.ok()) return fail(png.status());
-    const Status written = WriteOutputAtomically(options.render, *png);
-    if (!written.ok()) return fail(written);
-    if (!options.quiet) {
-      std::fprintf(stderr, "%s: rendered %ux%u preview (%s splats, %s pixels covered) -> %s\n", kTool, picture.width,
-                   picture.height, WithThousands(stats.splats).c_str(), WithThousands(stats.covered_pixels).c_str(),
-                   options.render.c_str());
-    }
+    outputs.emplace_back(options.render, std::move(png).value());
+    messages.push_back(StrCat(kTool, ": rendered ", picture.width, "x", picture.height, " preview (",
+                              WithThousands(stats.splats), " splats, ", WithThousands(stats.covered_pixels),
+                              " pixels covered) -> ", options.render));
   }
   if (!options.output.empty()) {
     const std::vector<Voxel> voxels = bvo.ToVoxels();
@@ -216,14 +213,24 @@ int Run(const Options& options) {
                                     [](const ReferenceImage& r) { return r.has_alpha; });
       if (options.index_property) ply.image_index = chosen;
     }
-    const Status written = WriteOutputAtomically(options.output, WritePly(centres, colours, ply));
+    outputs.emplace_back(options.output, WritePly(centres, colours, ply));
+    messages.push_back(StrCat(kTool, ": ", WithThousands(voxels.size()), " voxels at R=", bvo.resolution(), " -> ",
+                              options.output == "-" ? "standard output" : options.output));
+  }
+
+  if (!options.images_dir.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(options.images_dir, error);
+    if (error) return fail(IoError("cannot create folder '", options.images_dir, "': ", error.message()));
+  }
+  for (const auto& [path, bytes] : outputs) {
+    const Status written = WriteOutputAtomically(path, bytes);
     if (!written.ok()) return fail(written);
-    if (!options.quiet) {
-      std::fprintf(stderr, "%s: %s voxels at R=%u -> %s\n", kTool, WithThousands(voxels.size()).c_str(),
-                   bvo.resolution(), options.output == "-" ? "standard output" : options.output.c_str());
-    }
   }
   progress.Done();
+  if (!options.quiet) {
+    for (const std::string& m : messages) std::fprintf(stderr, "%s\n", m.c_str());
+  }
   return 0;
 }
 
