@@ -13,15 +13,6 @@ constexpr int64_t kHalfPixel = 128;
 constexpr uint32_t kNoTriangle = std::numeric_limits<uint32_t>::max();
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
-double Dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 Sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 Cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Vec3 Normalized(const Vec3& v) {
-  const double n = std::sqrt(Dot(v, v));
-  return n > 0 ? Vec3{v[0] / n, v[1] / n, v[2] / n} : Vec3{0, 0, 0};
-}
 Vec3 ToVec3(const std::array<float, 3>& p) { return {p[0], p[1], p[2]}; }
 
 // A vertex of a (possibly clipped) triangle in camera space, with its weights in the original triangle.

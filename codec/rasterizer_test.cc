@@ -12,15 +12,6 @@
 namespace oic {
 namespace {
 
-double Dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 Sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3 Cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Vec3 Normalized(const Vec3& v) {
-  const double n = std::sqrt(Dot(v, v));
-  return {v[0] / n, v[1] / n, v[2] / n};
-}
 Vec3 ToVec3(const std::array<float, 3>& p) { return {p[0], p[1], p[2]}; }
 std::array<float, 3> ToFloat3(const Vec3& v) {
   return {static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};

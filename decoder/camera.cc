@@ -7,15 +7,6 @@
 namespace oic {
 namespace {
 
-Vec3 Normalized(const Vec3& v) {
-  const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  return n > 0 ? Vec3{v[0] / n, v[1] / n, v[2] / n} : Vec3{0, 0, 0};
-}
-
-Vec3 Cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-
 // Columns of the rotation matrix of (axis, angle): the images of the unit vectors X, Y, Z (Rodrigues).
 std::array<Vec3, 3> RotationColumns(const std::array<float, 4>& orientation) {
   const Vec3 axis = Normalized({orientation[0], orientation[1], orientation[2]});

@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "decoder/limits.h"
+#include "decoder/vec3.h"
 #include "decoder/status.h"
 
 namespace oic {
@@ -37,8 +38,6 @@ struct Camera {
 // Finite fields, a usable rotation axis (or angle 0), fieldOfView > 0 (and < pi for a perspective camera),
 // 0 <= near < far (near > 0 for perspective), 1 <= width, height and width * height <= max_image_pixels.
 Status CheckCamera(const Camera& camera, const DecodeLimits& limits = {});
-
-using Vec3 = std::array<double, 3>;
 
 // A point on the image plane: pixel coordinates (continuous, see above) and depth along the viewing axis.
 struct ImagePoint {
@@ -79,8 +78,6 @@ class CameraModel {
   double PixelSize(double depth) const { return camera_.orthographic ? 1.0 / sx_ : depth / sx_; }
 
  private:
-  static double Dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-
   Camera camera_;
   Vec3 position_;
   std::array<Vec3, 3> axes_;  // camera X, Y, Z in world coordinates (rows of the world->camera rotation)
