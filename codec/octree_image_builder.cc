@@ -60,40 +60,39 @@ StatusOr<std::vector<uint8_t>> ChooseTbvoIndices(const OctreeImage& image, uint6
     return InvalidArgument("choosing the TBVO for ", image.bvo.voxel_count(), " voxels and ", image.cameras.size(),
                            " cameras is over the limit of ", kMaxViewPairs, " (voxel, camera) pairs");
   }
-  std::vector<RgbaImage> pixels;
-  pixels.reserve(image.images.size());
-  for (const ReferenceImage& r : image.images) pixels.push_back(r.pixels);
-  auto fill_unseen = [](VoxelViews views) {
-    FillUnseenFromNeighbours(views.best_camera);
-    std::vector<uint8_t> indices(views.best_camera.size());
-    for (size_t i = 0; i < indices.size(); ++i) indices[i] = static_cast<uint8_t>(std::max(views.best_camera[i], 0));
-    return indices;
-  };
+  const std::vector<Voxel> voxels = image.bvo.ToVoxels();
+  const CubeMapping& mapping = image.bvo.mapping();
   // First the flattest view of every voxel; then again, preferring the majority choice of the voxel's
   // ancestor kSmoothingLevels up, which keeps nearly-equal views from alternating (and so costs fewer bits).
   constexpr int kSmoothingLevels = 2;
-  const VoxelViews first = FindBestViews(image.bvo, image.cameras, pixels);
-  std::vector<uint8_t> indices = fill_unseen(first);
+  VoxelViews first = FindBestViews(voxels, mapping, image.cameras, image.images);
+  if (unseen != nullptr) *unseen = first.unseen;
+  FillUnseenFromNeighbours(first.best_camera);
+  std::vector<uint8_t> indices(voxels.size());
+  for (size_t i = 0; i < indices.size(); ++i) indices[i] = static_cast<uint8_t>(std::max(first.best_camera[i], 0));
   if (image.bvo.depth() >= kSmoothingLevels) {
     const TbvoLabels labels = LabelTbvoNodes(image.bvo, indices);
     const std::vector<uint8_t>& ancestor = labels.index[static_cast<size_t>(image.bvo.depth() - kSmoothingLevels)];
     // Voxel i's ancestor kSmoothingLevels up: Morton order keeps each subtree's voxels contiguous.
-    const std::vector<uint64_t> codes = image.bvo.ToMortonCodes();
+    auto same_ancestor = [](const Voxel& a, const Voxel& b) {
+      return (a.x >> kSmoothingLevels) == (b.x >> kSmoothingLevels) &&
+             (a.y >> kSmoothingLevels) == (b.y >> kSmoothingLevels) &&
+             (a.z >> kSmoothingLevels) == (b.z >> kSmoothingLevels);
+    };
     std::vector<int32_t> preferred(indices.size());
     size_t node = 0;
-    for (size_t i = 0; i < codes.size(); ++i) {
-      if (i > 0 && (codes[i] >> (3 * kSmoothingLevels)) != (codes[i - 1] >> (3 * kSmoothingLevels))) ++node;
+    for (size_t i = 0; i < voxels.size(); ++i) {
+      if (i > 0 && !same_ancestor(voxels[i], voxels[i - 1])) ++node;
       preferred[i] = ancestor[node];
     }
     VoxelViewOptions options;
     options.preferred = preferred;
-    const VoxelViews second = FindBestViews(image.bvo, image.cameras, pixels, options);
+    const VoxelViews second = FindBestViews(voxels, mapping, image.cameras, image.images, options);
     // A voxel no camera sees takes its neighbourhood's image, the cheapest to code.
     for (size_t i = 0; i < indices.size(); ++i) {
       indices[i] = static_cast<uint8_t>(second.best_camera[i] >= 0 ? second.best_camera[i] : preferred[i]);
     }
   }
-  if (unseen != nullptr) *unseen = first.unseen;
   return indices;
 }
 

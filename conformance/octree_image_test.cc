@@ -128,13 +128,12 @@ TEST(OctreeImageTest, VoxelColoursFromImagesMatchTheSurface) {
   EncodeOptions options;
   options.image_codec = ImageCodec::kJpeg;
   const OctreeImage decoded = DecodeOctreeImage(EncodeOctreeImage(source, options).value()).value();
-  std::vector<RgbaImage> pixels;
-  for (const ReferenceImage& r : decoded.images) pixels.push_back(r.pixels);
+  const std::vector<Voxel> voxels = decoded.bvo.ToVoxels();
   std::vector<int32_t> tbvo(decoded.voxel_image_index.begin(), decoded.voxel_image_index.end());
-  std::vector<int32_t> best = FindBestViews(decoded.bvo, decoded.cameras, pixels).best_camera;
+  std::vector<int32_t> best = FindBestViews(voxels, decoded.bvo.mapping(), decoded.cameras, decoded.images).best_camera;
   FillUnseenFromNeighbours(best);
   for (const auto* chosen : {&tbvo, &best}) {
-    const std::vector<uint8_t> rgba = ColourVoxelsFromImages(decoded.bvo, decoded.cameras, pixels, *chosen);
+    const std::vector<uint8_t> rgba = ColourVoxelsFromImages(voxels, decoded.bvo.mapping(), decoded.cameras, decoded.images, *chosen);
     ASSERT_EQ(rgba.size(), 4 * truth.size());
     double error = 0;
     for (size_t i = 0; i < truth.size(); ++i) {

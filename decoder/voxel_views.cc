@@ -95,7 +95,7 @@ struct PartialViews {
 };
 
 void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping, std::span<const Camera> cameras,
-                     std::span<const RgbaImage> images, const VoxelViewOptions& options, size_t first, size_t step,
+                     std::span<const ReferenceImage> images, const VoxelViewOptions& options, size_t first, size_t step,
                      PartialViews& out) {
   constexpr float kNone = std::numeric_limits<float>::infinity();
   out.best_camera.assign(voxels.size(), -1);
@@ -105,7 +105,7 @@ void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping, 
   for (size_t c = first; c < cameras.size(); c += step) {
     const CameraModel model(cameras[c]);
     const DepthMap map = SplatDepth(model, voxels, mapping);
-    const RgbaImage* image = c < images.size() ? &images[c] : nullptr;
+    const RgbaImage* image = c < images.size() ? &images[c].pixels : nullptr;
     for (size_t i = 0; i < voxels.size(); ++i) {
       const auto p = model.Project(mapping.VoxelCentre(voxels[i]));
       if (!p || !InDepthRange(cameras[c], p->depth)) continue;
@@ -133,17 +133,16 @@ void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping, 
 
 }  // namespace
 
-VoxelViews FindBestViews(const Bvo& bvo, std::span<const Camera> cameras, std::span<const RgbaImage> images,
-                         const VoxelViewOptions& options) {
-  const std::vector<Voxel> voxels = bvo.ToVoxels();
+VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mapping, std::span<const Camera> cameras,
+                         std::span<const ReferenceImage> images, const VoxelViewOptions& options) {
   // Cameras are split over threads; merging by (slope, camera index) gives exactly the one-thread result.
   const size_t threads = std::clamp<size_t>(std::min<size_t>(options.threads, cameras.size()), 1, 16);
   std::vector<PartialViews> parts(threads);
   std::vector<std::thread> workers;
   for (size_t t = 1; t < threads; ++t) {
-    workers.emplace_back([&, t] { FindBestViewsOf(voxels, bvo.mapping(), cameras, images, options, t, threads, parts[t]); });
+    workers.emplace_back([&, t] { FindBestViewsOf(voxels, mapping, cameras, images, options, t, threads, parts[t]); });
   }
-  FindBestViewsOf(voxels, bvo.mapping(), cameras, images, options, 0, threads, parts[0]);
+  FindBestViewsOf(voxels, mapping, cameras, images, options, 0, threads, parts[0]);
   for (std::thread& w : workers) w.join();
 
   PartialViews& all = parts[0];
@@ -180,11 +179,10 @@ void FillUnseenFromNeighbours(std::vector<int32_t>& camera_per_voxel) {
   }
 }
 
-std::vector<uint8_t> ColourVoxelsFromImages(const Bvo& bvo, std::span<const Camera> cameras,
-                                            std::span<const RgbaImage> images,
+std::vector<uint8_t> ColourVoxelsFromImages(std::span<const Voxel> voxels, const CubeMapping& mapping,
+                                            std::span<const Camera> cameras, std::span<const ReferenceImage> images,
                                             std::span<const int32_t> camera_per_voxel,
                                             std::array<uint8_t, 4> fallback) {
-  const std::vector<Voxel> voxels = bvo.ToVoxels();
   std::vector<CameraModel> models;
   models.reserve(cameras.size());
   for (const Camera& c : cameras) models.emplace_back(c);
@@ -193,8 +191,8 @@ std::vector<uint8_t> ColourVoxelsFromImages(const Bvo& bvo, std::span<const Came
     std::array<uint8_t, 4> colour = fallback;
     const int32_t c = i < camera_per_voxel.size() ? camera_per_voxel[i] : -1;
     if (c >= 0 && static_cast<size_t>(c) < models.size() && static_cast<size_t>(c) < images.size()) {
-      const RgbaImage& image = images[static_cast<size_t>(c)];
-      const auto p = models[static_cast<size_t>(c)].Project(bvo.mapping().VoxelCentre(voxels[i]));
+      const RgbaImage& image = images[static_cast<size_t>(c)].pixels;
+      const auto p = models[static_cast<size_t>(c)].Project(mapping.VoxelCentre(voxels[i]));
       if (p && p->x >= 0 && p->y >= 0 && p->x < image.width && p->y < image.height) {
         const uint8_t* px = image.at(static_cast<uint32_t>(p->x), static_cast<uint32_t>(p->y));
         colour = {px[0], px[1], px[2], px[3]};

@@ -15,6 +15,7 @@
 #include "decoder/bvo.h"
 #include "decoder/camera.h"
 #include "decoder/image.h"
+#include "decoder/octree_image.h"
 
 namespace oic {
 
@@ -40,9 +41,10 @@ struct VoxelViews {
   uint64_t unseen = 0;               // voxels no camera sees
 };
 
-// images: empty, or one per camera (their alpha masks the views).
-VoxelViews FindBestViews(const Bvo& bvo, std::span<const Camera> cameras, std::span<const RgbaImage> images,
-                         const VoxelViewOptions& options = {});
+// voxels: an octree's voxels (Bvo::ToVoxels, Morton order) under its mapping; the caller expands them once for
+// all the calls below. images: empty, or one per camera (their alpha masks the views).
+VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mapping, std::span<const Camera> cameras,
+                         std::span<const ReferenceImage> images, const VoxelViewOptions& options = {});
 
 // Gives each unseen voxel (-1) the camera of the voxel before it in Morton order, or for leading unseen voxels
 // the first seen one's: a neighbour's camera is the likeliest to see its colour. All -1 stays -1.
@@ -50,8 +52,8 @@ void FillUnseenFromNeighbours(std::vector<int32_t>& camera_per_voxel);
 
 // RGBA per voxel (4 bytes each, Morton order): the pixel of image camera_per_voxel[i] under voxel i's centre;
 // `fallback` for a voxel whose index is negative or out of range, or whose centre falls outside that image.
-std::vector<uint8_t> ColourVoxelsFromImages(const Bvo& bvo, std::span<const Camera> cameras,
-                                            std::span<const RgbaImage> images,
+std::vector<uint8_t> ColourVoxelsFromImages(std::span<const Voxel> voxels, const CubeMapping& mapping,
+                                            std::span<const Camera> cameras, std::span<const ReferenceImage> images,
                                             std::span<const int32_t> camera_per_voxel,
                                             std::array<uint8_t, 4> fallback = {128, 128, 128, 255});
 

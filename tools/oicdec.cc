@@ -38,7 +38,8 @@ struct Options {
 
 // Which image colours each voxel of `bvo` (the octree, or its cut at `level`): the TBVO's choice when the
 // stream has one (at a cut, each node's own index), else the best view (decoder/voxel_views.h).
-std::vector<int32_t> ImagePerVoxel(const oic::OctreeImage& image, const oic::Bvo& bvo, int level) {
+std::vector<int32_t> ImagePerVoxel(const oic::OctreeImage& image, std::span<const oic::Voxel> voxels,
+                                   const oic::CubeMapping& mapping, int level) {
   using namespace oic;
   if (!image.voxel_image_index.empty()) {
     std::vector<uint8_t> chosen = image.voxel_image_index;
@@ -47,9 +48,7 @@ std::vector<int32_t> ImagePerVoxel(const oic::OctreeImage& image, const oic::Bvo
     }
     return std::vector<int32_t>(chosen.begin(), chosen.end());
   }
-  std::vector<RgbaImage> pixels;
-  for (const ReferenceImage& r : image.images) pixels.push_back(r.pixels);
-  std::vector<int32_t> best = FindBestViews(bvo, image.cameras, pixels).best_camera;
+  std::vector<int32_t> best = FindBestViews(voxels, mapping, image.cameras, image.images).best_camera;
   FillUnseenFromNeighbours(best);
   return best;
 }
@@ -203,10 +202,8 @@ int Run(const Options& options) {
                                     " cameras without a TBVO is over the limit of ", kMaxViewPairs,
                                     " (voxel, camera) pairs; use --no-colour, or --level to colour a coarser cut"));
       }
-      chosen = ImagePerVoxel(*image, bvo, options.level);
-      std::vector<RgbaImage> pixels;
-      for (const ReferenceImage& r : image->images) pixels.push_back(r.pixels);
-      const std::vector<uint8_t> rgba = ColourVoxelsFromImages(bvo, image->cameras, pixels, chosen);
+      chosen = ImagePerVoxel(*image, voxels, bvo.mapping(), options.level);
+      const std::vector<uint8_t> rgba = ColourVoxelsFromImages(voxels, bvo.mapping(), image->cameras, image->images, chosen);
       colours.resize(voxels.size());
       for (size_t i = 0; i < voxels.size(); ++i) colours[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]};
       ply.write_alpha = std::any_of(image->images.begin(), image->images.end(),
