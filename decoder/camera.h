@@ -76,6 +76,14 @@ class CameraModel {
   Vec3 DirectionToCamera(const Vec3& world) const;
   // The side of one pixel, in world units, at a given depth.
   double PixelSize(double depth) const { return camera_.orthographic ? 1.0 / sx_ : depth / sx_; }
+  // The projection's constants: pixels per world unit (orthographic) or per unit of x / depth (perspective),
+  // and the image centre in pixels. Project is x = half_width + cx * scale_x (/ depth), y likewise, downwards.
+  double scale_x() const { return sx_; }
+  double scale_y() const { return sy_; }
+  double half_width() const { return half_width_; }
+  double half_height() const { return half_height_; }
+  // Camera-frame axis k (0 right, 1 up, 2 backwards: towards the viewer) in world coordinates.
+  const Vec3& axis(int k) const { return axes_[k]; }
 
  private:
   Camera camera_;

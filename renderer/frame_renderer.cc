@@ -1,0 +1,509 @@
+#include "renderer/frame_renderer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <thread>
+
+#include "decoder/bvo.h"
+
+namespace oic {
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+constexpr int kDirectionTableSize = 4096;  // δ_dir over cos(angle) in [-1, 1]: 4097 entries, 16 KiB
+
+// Opaque modes: per pixel, the nearest surface's weighted sums (w * colour, w * normal when lit) and depth.
+// `core`: some splat covered the pixel with its node's projected box itself, not only with the widening that
+// blends zoomed-in neighbours; only such pixels are drawn, so the widening never grows the silhouette.
+struct SurfacePixel {
+  float r = 0, g = 0, b = 0, w = 0, z = kInfinity;
+  bool core = false;
+};
+struct NormalSum {
+  float x = 0, y = 0, z = 0;
+};
+// Transparent mode: the composite of the layers in front of which the current one lies (premultiplied), and
+// the current layer's weighted sums.
+struct LayerPixel {
+  float cr = 0, cg = 0, cb = 0, ca = 0;
+  float r = 0, g = 0, b = 0, a = 0, w = 0, z = kInfinity;
+};
+
+struct Colour {
+  float r, g, b, a;
+};
+
+Vec3 UnitFromInt16(const std::array<int16_t, 3>& v) {
+  constexpr double kScale = 1.0 / 32767.0;
+  return {v[0] * kScale, v[1] * kScale, v[2] * kScale};
+}
+
+// Everything a frame's bands share: the camera as an affine map from voxel coordinates, per-frame tables.
+struct FrameSetup {
+  const RenderModel& model;
+  const RenderOptions& options;
+  CameraModel camera;
+  bool orthographic;
+  double fx, fy, half_width, half_height, near_plane, far_plane;
+  // Camera coordinates (right, up, depth) of the voxel-coordinate point v: t[k] + Σ_a m[k][a] v_a.
+  double t[3], m[3][3];
+  double half_extent[3];   // half the extent along right, up, depth of a one-voxel cube, world units
+  double half_diagonal;    // of a one-voxel cube, world units
+  double voxel_side;       // world units
+  Vec3 eye_voxel;          // the eye in voxel coordinates (perspective)
+  Vec3 to_eye;             // orthographic: unit direction towards the viewer
+  int far_mask_orthographic;
+  Kernel direction_kernel;
+  std::vector<float> direction_table;  // δ_dir(acos(cos)) relative to δ_dir(0), by cos
+  std::vector<Vec3> light_vectors;     // directional: unit vector towards the light
+
+  FrameSetup(const RenderModel& m_, const RenderOptions& o)
+      : model(m_), options(o), camera(o.camera), orthographic(o.camera.orthographic) {
+    fx = camera.scale_x();
+    fy = camera.scale_y();
+    half_width = camera.half_width();
+    half_height = camera.half_height();
+    near_plane = o.camera.near_plane;
+    far_plane = o.camera.far_plane;
+    const CubeMapping& map = model.mapping;
+    voxel_side = map.scale;
+    const Vec3 pos = camera.position();
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& axis = camera.axis(k);
+      const double sign = k == 2 ? -1.0 : 1.0;  // depth = -z
+      double offset = 0;
+      for (int a = 0; a < 3; ++a) {
+        m[k][a] = sign * axis[a] * map.scale;
+        offset += sign * axis[a] * (map.origin[a] - pos[a]);
+      }
+      t[k] = offset;
+      half_extent[k] = 0.5 * map.scale * (std::abs(axis[0]) + std::abs(axis[1]) + std::abs(axis[2]));
+    }
+    half_diagonal = 0.5 * std::sqrt(3.0) * map.scale;
+    for (int a = 0; a < 3; ++a) eye_voxel[a] = (pos[a] - map.origin[a]) / map.scale;
+    to_eye = camera.axis(2);
+    const Vec3 forward = camera.forward();
+    far_mask_orthographic = FarChildMask(forward[0], forward[1], forward[2]);
+    direction_kernel = o.direction_kernel.a == 0 ? DefaultDirectionKernel(model.cameras.size()) : o.direction_kernel;
+    if (o.mode.view_dependent) {
+      direction_table.resize(kDirectionTableSize + 1);
+      for (int i = 0; i <= kDirectionTableSize; ++i) {
+        const double cosine = std::clamp(2.0 * i / kDirectionTableSize - 1.0, -1.0, 1.0);
+        direction_table[i] = static_cast<float>(direction_kernel.Relative(std::acos(cosine)));
+      }
+    }
+    for (const Light& light : o.lights) light_vectors.push_back(light.point ? light.vector : Normalized(light.vector));
+  }
+
+  Vec3 CameraCoordinates(double vx, double vy, double vz) const {
+    return {t[0] + m[0][0] * vx + m[0][1] * vy + m[0][2] * vz, t[1] + m[1][0] * vx + m[1][1] * vy + m[1][2] * vz,
+            t[2] + m[2][0] * vx + m[2][1] * vy + m[2][2] * vz};
+  }
+  Vec3 World(double vx, double vy, double vz) const {
+    const CubeMapping& map = model.mapping;
+    return {map.origin[0] + vx * map.scale, map.origin[1] + vy * map.scale, map.origin[2] + vz * map.scale};
+  }
+
+  // Phong: ambient + Σ lights (diffuse + specular); n and v unit vectors (v towards the eye).
+  Colour Shade(const Colour& albedo, const Vec3& n, const Vec3& position, const Vec3& v) const {
+    const Material& mat = options.material;
+    double r = mat.ambient * albedo.r, g = mat.ambient * albedo.g, b = mat.ambient * albedo.b;
+    for (size_t i = 0; i < light_vectors.size(); ++i) {
+      const Light& light = options.lights[i];
+      const Vec3 l = light.point ? Normalized(Sub(light_vectors[i], position)) : light_vectors[i];
+      const double n_dot_l = Dot(n, l);
+      if (n_dot_l <= 0) continue;
+      const double spec_base = 2 * n_dot_l * Dot(n, v) - Dot(l, v);  // r . v with r = 2 (n.l) n - l
+      const double spec = spec_base > 0 ? mat.specular * std::pow(spec_base, mat.shininess) : 0.0;
+      const double d = mat.diffuse * n_dot_l;
+      r += (d * albedo.r + spec) * light.colour[0];
+      g += (d * albedo.g + spec) * light.colour[1];
+      b += (d * albedo.b + spec) * light.colour[2];
+    }
+    return {static_cast<float>(r), static_cast<float>(g), static_cast<float>(b), albedo.a};
+  }
+};
+
+struct Band {
+  int x0, y0, x1, y1;  // pixels [x0, x1) x [y0, y1)
+};
+
+// Draws one band of rows: its own traversal, clipped to the band, writing only the band's pixels.
+class BandRenderer {
+ public:
+  BandRenderer(const FrameSetup& setup, const Band& band, SurfacePixel* surface, NormalSum* normals, LayerPixel* layers)
+      : s_(setup), m_(setup.model), band_(band), surface_(surface), normals_(normals), layers_(layers),
+        width_(static_cast<int>(setup.options.camera.width)), depth_(setup.model.depth),
+        transparent_(setup.options.mode.transparent), view_dependent_(setup.options.mode.view_dependent),
+        lit_(setup.options.mode.lit) {}
+
+  void Run() {
+    if (m_.empty()) return;
+    Visit(0, 0, 0, 0, 0);
+  }
+  const RenderStats& stats() const { return stats_; }
+
+ private:
+  void Visit(uint64_t id, int level, uint32_t x, uint32_t y, uint32_t z) {
+    ++stats_.nodes_visited;
+    const uint32_t size_voxels = uint32_t{1} << (depth_ - level);
+    const double size = size_voxels;
+    const double vx = x + size / 2, vy = y + size / 2, vz = z + size / 2;
+    const Vec3 c = s_.CameraCoordinates(vx, vy, vz);
+    const double d = c[2];
+    const bool leaf = level == depth_;
+    double px, py, hx, hy, ex, ey, side_px;
+    if (s_.orthographic) {
+      const double reach = s_.half_extent[2] * size;
+      if (d + reach < s_.near_plane || d - reach > s_.far_plane) return;
+      if (leaf && (d < s_.near_plane || d > s_.far_plane)) return;
+      px = s_.half_width + c[0] * s_.fx;
+      py = s_.half_height - c[1] * s_.fy;
+      hx = ex = s_.half_extent[0] * size * s_.fx;
+      hy = ey = s_.half_extent[1] * size * s_.fy;
+      side_px = s_.voxel_side * size * std::max(s_.fx, s_.fy);
+    } else {
+      const double radius = s_.half_diagonal * size;
+      if (d + radius <= s_.near_plane || d - radius > s_.far_plane) return;
+      if (d - radius <= s_.near_plane) {
+        // The node reaches the near plane: its projection is unbounded, so look at its children instead.
+        if (!leaf) {
+          VisitChildren(id, level, x, y, z, vx, vy, vz);
+        } else if (d > s_.near_plane) {
+          ProjectPerspective(c, size, d, px, py, hx, hy, side_px);
+          Splat(id, size, px, py, d, hx, hy, side_px, vx, vy, vz);
+        }
+        return;
+      }
+      ProjectPerspective(c, size, d, px, py, hx, hy, side_px);
+      // A conservative bound of the perspective projection of the cube around the projected centre.
+      const double d_min = d - radius;
+      ex = s_.fx * size * (s_.half_extent[0] + std::abs(c[0]) * s_.half_extent[2] / d) / d_min;
+      ey = s_.fy * size * (s_.half_extent[1] + std::abs(c[1]) * s_.half_extent[2] / d) / d_min;
+    }
+    // Culling allows for the widest footprint Splat may draw: the widening and a pixel of rounding.
+    const double margin = (side_px > 2 ? 0.5 * side_px : 0.0) + 1.0;
+    ex += margin;
+    ey += margin;
+    if (px + ex < band_.x0 || px - ex > band_.x1 || py + ey < band_.y0 || py - ey > band_.y1) return;
+    if (leaf || side_px < s_.options.lod_pixels) {
+      Splat(id, size, px, py, d, hx, hy, side_px, vx, vy, vz);
+      return;
+    }
+    VisitChildren(id, level, x, y, z, vx, vy, vz);
+  }
+
+  void ProjectPerspective(const Vec3& c, double size, double d, double& px, double& py, double& hx, double& hy,
+                          double& side_px) const {
+    const double inv = 1.0 / d;
+    px = s_.half_width + c[0] * s_.fx * inv;
+    py = s_.half_height - c[1] * s_.fy * inv;
+    hx = s_.half_extent[0] * size * s_.fx * inv;
+    hy = s_.half_extent[1] * size * s_.fy * inv;
+    side_px = s_.voxel_side * size * std::max(s_.fx, s_.fy) * inv;
+  }
+
+  void VisitChildren(uint64_t id, int level, uint32_t x, uint32_t y, uint32_t z, double vx, double vy, double vz) {
+    const int far_mask = s_.orthographic ? s_.far_mask_orthographic
+                                         : FarChildMask(vx - s_.eye_voxel[0], vy - s_.eye_voxel[1], vz - s_.eye_voxel[2]);
+    const std::array<uint8_t, 8> order = transparent_ ? BackToFrontChildOrder(far_mask) : FrontToBackChildOrder(far_mask);
+    const unsigned mask = m_.child_mask[id];
+    const uint64_t first = m_.first_child[id];
+    const uint32_t half = uint32_t{1} << (depth_ - level - 1);
+    for (uint8_t child : order) {
+      if (!(mask & (1u << child))) continue;
+      const uint64_t child_id = first + std::popcount(mask & ((1u << child) - 1));
+      Visit(child_id, level + 1, x + (child & 1) * half, y + ((child >> 1) & 1) * half, z + ((child >> 2) & 1) * half);
+    }
+  }
+
+  Vec3 DirectionToEye(double vx, double vy, double vz) const {
+    if (s_.orthographic) return s_.to_eye;
+    return Normalized({s_.eye_voxel[0] - vx, s_.eye_voxel[1] - vy, s_.eye_voxel[2] - vz});
+  }
+
+  Colour NodeColour(uint64_t id, double vx, double vy, double vz) const {
+    const NodeShade& shade = m_.shade[id];
+    Colour colour{shade.rgba[0] / 255.0f, shade.rgba[1] / 255.0f, shade.rgba[2] / 255.0f, shade.rgba[3] / 255.0f};
+    if (!view_dependent_) return colour;
+    const uint64_t begin = m_.sample_begin[id], end = m_.sample_begin[id + 1];
+    if (begin == end) return colour;
+    const Vec3 v = DirectionToEye(vx, vy, vz);
+    // cos(angle) = (dir . v) / 32767 -> table index (cos + 1) * size / 2.
+    const float scale = static_cast<float>(kDirectionTableSize / 2.0 / 32767.0);
+    const float vx_s = static_cast<float>(v[0]) * scale, vy_s = static_cast<float>(v[1]) * scale,
+                vz_s = static_cast<float>(v[2]) * scale;
+    const float* table = s_.direction_table.data();
+    float r = 0, g = 0, b = 0, sum = 0;
+    for (uint64_t i = begin; i < end; ++i) {
+      const ViewSample& sample = m_.samples[i];
+      const float index = sample.direction[0] * vx_s + sample.direction[1] * vy_s + sample.direction[2] * vz_s +
+                          kDirectionTableSize / 2.0f + 0.5f;
+      const int k = std::clamp(static_cast<int>(index), 0, kDirectionTableSize);
+      const float weight = sample.weight * table[k];
+      r += weight * sample.rgba[0];
+      g += weight * sample.rgba[1];
+      b += weight * sample.rgba[2];
+      sum += weight;
+    }
+    if (!(sum > 0)) return colour;
+    const float inv = 1.0f / (255.0f * sum);
+    return {r * inv, g * inv, b * inv, colour.a};
+  }
+
+  void Splat(uint64_t id, double size, double px, double py, double d, double hx, double hy, double side_px,
+             double vx, double vy, double vz) {
+    ++stats_.splats;
+    Colour colour = NodeColour(id, vx, vy, vz);
+    const NodeShade& shade = m_.shade[id];
+    Vec3 normal = UnitFromInt16(shade.normal);
+    if (transparent_ && lit_) {
+      const Vec3 v = DirectionToEye(vx, vy, vz);
+      if (Dot(normal, normal) == 0) normal = v;
+      colour = s_.Shade(colour, normal, s_.World(vx, vy, vz), v);
+    }
+    // Zoomed in past 2 pixels a node: widen by half its side so that neighbours overlap and blend.
+    const double widen = side_px > 2 ? 0.5 * side_px : 0.0;
+    const double rx = hx + widen, ry = hy + widen;
+    int i0 = static_cast<int>(std::ceil(px - rx - 0.5)), i1 = static_cast<int>(std::floor(px + rx - 0.5));
+    int j0 = static_cast<int>(std::ceil(py - ry - 0.5)), j1 = static_cast<int>(std::floor(py + ry - 0.5));
+    if (i0 > i1) i0 = i1 = static_cast<int>(std::floor(px));  // under a pixel: the pixel holding the centre
+    if (j0 > j1) j0 = j1 = static_cast<int>(std::floor(py));
+    i0 = std::max(i0, band_.x0);
+    i1 = std::min(i1, band_.x1 - 1);
+    j0 = std::max(j0, band_.y0);
+    j1 = std::min(j1, band_.y1 - 1);
+    if (i0 > i1 || j0 > j1) return;
+    const float inv_rx = static_cast<float>(1.0 / (rx + 0.5)), inv_ry = static_cast<float>(1.0 / (ry + 0.5));
+    const float fpx = static_cast<float>(px - 0.5), fpy = static_cast<float>(py - 0.5);
+    const float z = static_cast<float>(d);
+    const float eps = static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side);
+    const float nx = static_cast<float>(normal[0]), ny = static_cast<float>(normal[1]),
+                nz = static_cast<float>(normal[2]);
+    // The core: pixels whose centres lie in the node's projected box (at least the one under its centre).
+    const float core_x = static_cast<float>(std::max(hx, 0.5)), core_y = static_cast<float>(std::max(hy, 0.5));
+    for (int j = j0; j <= j1; ++j) {
+      const float dy = std::abs(static_cast<float>(j) - fpy);
+      const float wy = std::max(0.0f, 1.0f - dy * inv_ry);
+      const bool core_row = dy <= core_y;
+      const size_t row = static_cast<size_t>(j) * width_;
+      for (int i = i0; i <= i1; ++i) {
+        const float dx = std::abs(static_cast<float>(i) - fpx);
+        const float w = wy * std::max(0.0f, 1.0f - dx * inv_rx);
+        if (transparent_) {
+          if (!core_row || dx > core_x) continue;
+          LayerPixel& p = layers_[row + i];
+          if (z < p.z - eps) {  // a nearer surface: the current layer goes under the composite
+            FlushLayer(p);
+            p.r = p.g = p.b = p.a = p.w = 0;
+          }
+          p.r += w * colour.r;
+          p.g += w * colour.g;
+          p.b += w * colour.b;
+          p.a += w * colour.a;
+          p.w += w;
+          p.z = std::min(p.z, z);
+          continue;
+        }
+        SurfacePixel& p = surface_[row + i];
+        const bool core = core_row && dx <= core_x;
+        // A core splat replaces a pixel only widening reached, wherever it lies; widening never hides a core.
+        const bool nearer = z < p.z - eps, farther = z > p.z + eps;
+        if (core ? nearer || (farther && !p.core) : nearer && !p.core) {
+          p = {w * colour.r, w * colour.g, w * colour.b, w, z, core};
+          if (lit_) normals_[row + i] = {w * nx, w * ny, w * nz};
+        } else if (!nearer && !farther) {
+          p.core = p.core || core;
+          p.r += w * colour.r;
+          p.g += w * colour.g;
+          p.b += w * colour.b;
+          p.w += w;
+          p.z = std::min(p.z, z);
+          if (lit_) {
+            NormalSum& n = normals_[row + i];
+            n.x += w * nx;
+            n.y += w * ny;
+            n.z += w * nz;
+          }
+        }
+      }
+    }
+  }
+
+ public:
+  // The layer's average colour and alpha go over the composite of what lies behind it.
+  static void FlushLayer(LayerPixel& p) {
+    if (!(p.w > 0)) return;
+    const float inv = 1.0f / p.w;
+    const float alpha = std::clamp(p.a * inv, 0.0f, 1.0f);
+    const float keep = 1.0f - alpha;
+    p.cr = p.r * inv * alpha + p.cr * keep;
+    p.cg = p.g * inv * alpha + p.cg * keep;
+    p.cb = p.b * inv * alpha + p.cb * keep;
+    p.ca = alpha + p.ca * keep;
+  }
+
+ private:
+  const FrameSetup& s_;
+  const RenderModel& m_;
+  const Band band_;
+  SurfacePixel* surface_;
+  NormalSum* normals_;
+  LayerPixel* layers_;
+  const int width_;
+  const int depth_;
+  const bool transparent_, view_dependent_, lit_;
+  RenderStats stats_;
+};
+
+Status CheckOptions(const RenderOptions& o) {
+  if (const Status camera = CheckCamera(o.camera); !camera.ok()) {
+    return InvalidArgument("viewing camera: ", camera.message());
+  }
+  if (o.direction_kernel.a != 0 && !o.direction_kernel.valid()) {
+    return InvalidArgument("direction kernel: a, b and c must be finite and > 0");
+  }
+  const Material& mat = o.material;
+  for (double v : {mat.ambient, mat.diffuse, mat.specular, mat.shininess}) {
+    if (!std::isfinite(v) || v < 0) return InvalidArgument("material: ambient, diffuse, specular and shininess must be finite and >= 0");
+  }
+  for (const Light& light : o.lights) {
+    for (double v : light.vector) {
+      if (!std::isfinite(v)) return InvalidArgument("light: the vector must be finite");
+    }
+    for (double v : light.colour) {
+      if (!std::isfinite(v) || v < 0) return InvalidArgument("light: the colour must be finite and >= 0");
+    }
+    if (!light.point && Dot(light.vector, light.vector) == 0) return InvalidArgument("light: a directional light needs a non-zero direction");
+  }
+  for (double v : o.background) {
+    if (!std::isfinite(v) || v < 0 || v > 1) return InvalidArgument("background: components must lie in [0, 1]");
+  }
+  if (!std::isfinite(o.lod_pixels) || o.lod_pixels < 0) return InvalidArgument("lod_pixels must be finite and >= 0");
+  if (!std::isfinite(o.depth_tolerance) || o.depth_tolerance < 0) return InvalidArgument("depth_tolerance must be finite and >= 0");
+  return Status::Ok();
+}
+
+}  // namespace
+
+Kernel DefaultDirectionKernel(size_t camera_count) {
+  // The cameras' typical angular spacing; the kernel halves (c = 2, a = 2: (b / (x^2 + b))^2 = 1/2) at about a
+  // quarter of it, so the nearest camera dominates and its neighbours blend in between.
+  const double n = static_cast<double>(std::max<size_t>(camera_count, 1));
+  const double spacing = std::sqrt(4 * std::numbers::pi / n);
+  const double half_width = 0.25 * spacing;
+  return Kernel{2.0, half_width * half_width / (std::sqrt(2.0) - 1.0), 2.0};
+}
+
+StatusOr<Frame> RenderFrame(const RenderModel& model, const RenderOptions& options, RenderStats* stats) {
+  OIC_RETURN_IF_ERROR(CheckOptions(options));
+  const FrameSetup setup(model, options);
+  const int width = static_cast<int>(options.camera.width), height = static_cast<int>(options.camera.height);
+  const size_t pixels = static_cast<size_t>(width) * height;
+  const bool transparent = options.mode.transparent, lit = options.mode.lit && !transparent;
+  std::vector<SurfacePixel> surface(transparent ? 0 : pixels);
+  std::vector<NormalSum> normals(lit ? pixels : 0);
+  std::vector<LayerPixel> layers(transparent ? pixels : 0);
+
+  const unsigned threads =
+      options.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : std::min(options.threads, 64u);
+  // Bands of rows, handed out in order: several per thread so that an object covering part of the frame still
+  // keeps every thread busy.
+  const int band_count = threads == 1 ? 1 : std::clamp(height / 16, 1, static_cast<int>(threads) * 4);
+  std::atomic<int> next_band{0};
+  std::vector<RenderStats> thread_stats(threads);
+  auto work = [&](unsigned t) {
+    for (int b = next_band++; b < band_count; b = next_band++) {
+      const Band band{0, static_cast<int>(int64_t{height} * b / band_count), width,
+                      static_cast<int>(int64_t{height} * (b + 1) / band_count)};
+      BandRenderer renderer(setup, band, surface.data(), normals.data(), layers.data());
+      renderer.Run();
+      thread_stats[t].nodes_visited += renderer.stats().nodes_visited;
+      thread_stats[t].splats += renderer.stats().splats;
+    }
+  };
+  if (threads == 1) {
+    work(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work, t);
+    for (std::thread& th : pool) th.join();
+  }
+
+  Frame frame;
+  frame.width = options.camera.width;
+  frame.height = options.camera.height;
+  frame.rgba.resize(pixels * 4);
+  frame.depth.assign(pixels, kInfinity);
+  const auto& bg = options.background;
+  uint64_t covered = 0;
+  const CameraModel& camera = setup.camera;
+  for (size_t p = 0; p < pixels; ++p) {
+    float* out = &frame.rgba[p * 4];
+    if (transparent) {
+      LayerPixel& px = layers[p];
+      BandRenderer::FlushLayer(px);
+      if (px.w > 0 || px.ca > 0) {
+        ++covered;
+        frame.depth[p] = px.z;
+      }
+      // The composite (premultiplied) over the background (straight alpha).
+      const double keep = 1.0 - px.ca;
+      const double a = px.ca + bg[3] * keep;
+      const double r = px.cr + bg[0] * bg[3] * keep, g = px.cg + bg[1] * bg[3] * keep, b = px.cb + bg[2] * bg[3] * keep;
+      out[3] = static_cast<float>(a);
+      if (a > 0) {
+        out[0] = static_cast<float>(r / a);
+        out[1] = static_cast<float>(g / a);
+        out[2] = static_cast<float>(b / a);
+      } else {
+        out[0] = out[1] = out[2] = 0;
+      }
+      continue;
+    }
+    const SurfacePixel& px = surface[p];
+    if (!px.core || !(px.w > 0)) {
+      for (int k = 0; k < 4; ++k) out[k] = static_cast<float>(bg[k]);
+      continue;
+    }
+    ++covered;
+    frame.depth[p] = px.z;
+    const float inv = 1.0f / px.w;
+    Colour colour{px.r * inv, px.g * inv, px.b * inv, 1.0f};
+    if (lit) {
+      const int x = static_cast<int>(p % width), y = static_cast<int>(p / width);
+      const Vec3 position = camera.Unproject({x + 0.5, y + 0.5, px.z});
+      const Vec3 v = camera.DirectionToCamera(position);
+      Vec3 n = Normalized({normals[p].x, normals[p].y, normals[p].z});
+      if (Dot(n, n) == 0) n = v;
+      colour = setup.Shade(colour, n, position, v);
+    }
+    out[0] = colour.r;
+    out[1] = colour.g;
+    out[2] = colour.b;
+    out[3] = 1.0f;
+  }
+  if (stats) {
+    *stats = {};
+    for (const RenderStats& s : thread_stats) {
+      stats->nodes_visited += s.nodes_visited;
+      stats->splats += s.splats;
+    }
+    stats->covered_pixels = covered;
+  }
+  return frame;
+}
+
+RgbaImage FrameToRgba8(const Frame& frame) {
+  RgbaImage image(frame.width, frame.height);
+  for (size_t i = 0; i < frame.rgba.size(); ++i) {
+    image.rgba[i] = static_cast<uint8_t>(std::lround(std::clamp(frame.rgba[i], 0.0f, 1.0f) * 255.0f));
+  }
+  return image;
+}
+
+}  // namespace oic
