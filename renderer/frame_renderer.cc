@@ -5,7 +5,9 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
+#include <span>
 #include <thread>
 
 #include "decoder/bvo.h"
@@ -32,6 +34,23 @@ struct LayerPixel {
   float cr = 0, cg = 0, cb = 0, ca = 0;
   float r = 0, g = 0, b = 0, a = 0, w = 0, z = kInfinity;
 };
+
+// Set bits of a byte (std::popcount compiles to a library call on the baseline x86-64 target).
+constexpr std::array<uint8_t, 256> kBitCount = [] {
+  std::array<uint8_t, 256> table{};
+  for (int i = 0; i < 256; ++i) table[i] = static_cast<uint8_t>(std::popcount(static_cast<unsigned>(i)));
+  return table;
+}();
+
+// floor and ceil to int for |x| < 2^31 (std::floor is a library call on the baseline x86-64 target).
+inline int Floor(double x) {
+  const int i = static_cast<int>(x);
+  return i - (x < i ? 1 : 0);
+}
+inline int Ceil(double x) {
+  const int i = static_cast<int>(x);
+  return i + (x > i ? 1 : 0);
+}
 
 struct Colour {
   float r, g, b, a;
@@ -132,6 +151,15 @@ struct Band {
   int x0, y0, x1, y1;  // pixels [x0, x1) x [y0, y1)
 };
 
+// A node on the traversal's stack: its id, level and centre in voxel and in camera coordinates (children are
+// reached by adding per-level offsets, so the camera transform runs once per frame, not once per node).
+struct NodeRef {
+  uint64_t id;
+  int level;
+  Vec3 voxel;   // centre, voxel coordinates
+  Vec3 camera;  // centre, camera coordinates (right, up, depth)
+};
+
 // Draws one band of rows: its own traversal, clipped to the band, writing only the band's pixels.
 class BandRenderer {
  public:
@@ -139,23 +167,34 @@ class BandRenderer {
       : s_(setup), m_(setup.model), band_(band), surface_(surface), normals_(normals), layers_(layers),
         width_(static_cast<int>(setup.options.camera.width)), depth_(setup.model.depth),
         transparent_(setup.options.mode.transparent), view_dependent_(setup.options.mode.view_dependent),
-        lit_(setup.options.mode.lit) {}
+        lit_(setup.options.mode.lit) {
+    // Child centre = parent centre + a quarter of the parent's side on each axis, signed by the child's bits.
+    child_offsets_.resize(static_cast<size_t>(depth_));
+    for (int level = 0; level < depth_; ++level) {
+      const double quarter = static_cast<double>(uint64_t{1} << (depth_ - level)) / 4;
+      for (int c = 0; c < 8; ++c) {
+        const Vec3 v{(c & 1) ? quarter : -quarter, (c & 2) ? quarter : -quarter, (c & 4) ? quarter : -quarter};
+        child_offsets_[level][c] = {v, {s_.m[0][0] * v[0] + s_.m[0][1] * v[1] + s_.m[0][2] * v[2],
+                                        s_.m[1][0] * v[0] + s_.m[1][1] * v[1] + s_.m[1][2] * v[2],
+                                        s_.m[2][0] * v[0] + s_.m[2][1] * v[1] + s_.m[2][2] * v[2]}};
+      }
+    }
+  }
 
   void Run() {
     if (m_.empty()) return;
-    Visit(0, 0, 0, 0, 0);
+    const double half = static_cast<double>(uint64_t{1} << depth_) / 2;
+    Visit({0, 0, {half, half, half}, s_.CameraCoordinates(half, half, half)});
   }
   const RenderStats& stats() const { return stats_; }
 
  private:
-  void Visit(uint64_t id, int level, uint32_t x, uint32_t y, uint32_t z) {
+  void Visit(const NodeRef& node) {
     ++stats_.nodes_visited;
-    const uint32_t size_voxels = uint32_t{1} << (depth_ - level);
-    const double size = size_voxels;
-    const double vx = x + size / 2, vy = y + size / 2, vz = z + size / 2;
-    const Vec3 c = s_.CameraCoordinates(vx, vy, vz);
+    const double size = static_cast<double>(uint64_t{1} << (depth_ - node.level));
+    const Vec3& c = node.camera;
     const double d = c[2];
-    const bool leaf = level == depth_;
+    const bool leaf = node.level == depth_;
     double px, py, hx, hy, ex, ey, side_px;
     if (s_.orthographic) {
       const double reach = s_.half_extent[2] * size;
@@ -172,18 +211,19 @@ class BandRenderer {
       if (d - radius <= s_.near_plane) {
         // The node reaches the near plane: its projection is unbounded, so look at its children instead.
         if (!leaf) {
-          VisitChildren(id, level, x, y, z, vx, vy, vz);
+          VisitChildren(node);
         } else if (d > s_.near_plane) {
           ProjectPerspective(c, size, d, px, py, hx, hy, side_px);
-          Splat(id, size, px, py, d, hx, hy, side_px, vx, vy, vz);
+          Splat(node, size, px, py, hx, hy, side_px);
         }
         return;
       }
-      ProjectPerspective(c, size, d, px, py, hx, hy, side_px);
+      const double inv = ProjectPerspective(c, size, d, px, py, hx, hy, side_px);
       // A conservative bound of the perspective projection of the cube around the projected centre.
-      const double d_min = d - radius;
-      ex = s_.fx * size * (s_.half_extent[0] + std::abs(c[0]) * s_.half_extent[2] / d) / d_min;
-      ey = s_.fy * size * (s_.half_extent[1] + std::abs(c[1]) * s_.half_extent[2] / d) / d_min;
+      const double scale = size / (d - radius);
+      const double reach = s_.half_extent[2] * inv;
+      ex = s_.fx * scale * (s_.half_extent[0] + std::abs(c[0]) * reach);
+      ey = s_.fy * scale * (s_.half_extent[1] + std::abs(c[1]) * reach);
     }
     // Culling allows for the widest footprint Splat may draw: the widening and a pixel of rounding.
     const double margin = (side_px > 2 ? 0.5 * side_px : 0.0) + 1.0;
@@ -191,48 +231,110 @@ class BandRenderer {
     ey += margin;
     if (px + ex < band_.x0 || px - ex > band_.x1 || py + ey < band_.y0 || py - ey > band_.y1) return;
     if (leaf || side_px < s_.options.lod_pixels) {
-      Splat(id, size, px, py, d, hx, hy, side_px, vx, vy, vz);
+      Splat(node, size, px, py, hx, hy, side_px);
       return;
     }
-    VisitChildren(id, level, x, y, z, vx, vy, vz);
+    if (!transparent_ && ex <= kOcclusionTestPixels && ey <= kOcclusionTestPixels &&
+        Occluded(px, py, ex, ey, d - (s_.orthographic ? s_.half_extent[2] : s_.half_diagonal) * size,
+                 static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side))) {
+      ++stats_.occluded;
+      return;
+    }
+    VisitChildren(node, node.level + 1 == depth_);
   }
 
-  void ProjectPerspective(const Vec3& c, double size, double d, double& px, double& py, double& hx, double& hy,
-                          double& side_px) const {
+  // Front to back, a node is hidden when every pixel its splats could reach (the culling box) already shows a
+  // surface (a core) nearer than the node's nearest point by more than the depth tolerance: nothing below it
+  // can then pass the depth test, so the traversal skips it (the opaque modes' early-out).
+  static constexpr double kOcclusionTestPixels = 8;  // half-extent limit: a test reads at most 17 x 17 pixels
+  bool Occluded(double px, double py, double ex, double ey, double nearest, float eps) const {
+    const int i0 = Floor(px - ex), i1 = Floor(px + ex), j0 = Floor(py - ey), j1 = Floor(py + ey);
+    if (i0 < band_.x0 || i1 >= band_.x1 || j0 < band_.y0 || j1 >= band_.y1) return false;
+    const float limit = static_cast<float>(nearest) - eps;
+    for (int j = j0; j <= j1; ++j) {
+      const SurfacePixel* row = surface_ + static_cast<size_t>(j) * width_;
+      for (int i = i0; i <= i1; ++i) {
+        if (!row[i].core || !(row[i].z < limit)) return false;
+      }
+    }
+    return true;
+  }
+
+  // Returns 1 / d.
+  double ProjectPerspective(const Vec3& c, double size, double d, double& px, double& py, double& hx, double& hy,
+                            double& side_px) const {
     const double inv = 1.0 / d;
     px = s_.half_width + c[0] * s_.fx * inv;
     py = s_.half_height - c[1] * s_.fy * inv;
     hx = s_.half_extent[0] * size * s_.fx * inv;
     hy = s_.half_extent[1] * size * s_.fy * inv;
     side_px = s_.voxel_side * size * std::max(s_.fx, s_.fy) * inv;
+    return inv;
   }
 
-  void VisitChildren(uint64_t id, int level, uint32_t x, uint32_t y, uint32_t z, double vx, double vy, double vz) {
-    const int far_mask = s_.orthographic ? s_.far_mask_orthographic
-                                         : FarChildMask(vx - s_.eye_voxel[0], vy - s_.eye_voxel[1], vz - s_.eye_voxel[2]);
-    const std::array<uint8_t, 8> order = transparent_ ? BackToFrontChildOrder(far_mask) : FrontToBackChildOrder(far_mask);
-    const unsigned mask = m_.child_mask[id];
-    const uint64_t first = m_.first_child[id];
-    const uint32_t half = uint32_t{1} << (depth_ - level - 1);
+  // The children of a node one level above the voxels, once the node passed the near-plane and culling tests
+  // (so its voxels lie in front of the near plane): each voxel is splatted straight away, the footprint's
+  // clipping to the band doing the culling.
+  void SplatLeaves(const NodeRef& node, const std::array<uint8_t, 8>& order, unsigned mask, uint64_t first) {
+    const auto& offsets = child_offsets_[node.level];
     for (uint8_t child : order) {
       if (!(mask & (1u << child))) continue;
-      const uint64_t child_id = first + std::popcount(mask & ((1u << child) - 1));
-      Visit(child_id, level + 1, x + (child & 1) * half, y + ((child >> 1) & 1) * half, z + ((child >> 2) & 1) * half);
+      ++stats_.nodes_visited;
+      const auto& [ov, oc] = offsets[child];
+      const NodeRef leaf{first + kBitCount[mask & ((1u << child) - 1)], depth_,
+                         {node.voxel[0] + ov[0], node.voxel[1] + ov[1], node.voxel[2] + ov[2]},
+                         {node.camera[0] + oc[0], node.camera[1] + oc[1], node.camera[2] + oc[2]}};
+      const Vec3& c = leaf.camera;
+      double px, py, hx, hy, side_px;
+      if (s_.orthographic) {
+        if (c[2] < s_.near_plane || c[2] > s_.far_plane) continue;
+        px = s_.half_width + c[0] * s_.fx;
+        py = s_.half_height - c[1] * s_.fy;
+        hx = s_.half_extent[0] * s_.fx;
+        hy = s_.half_extent[1] * s_.fy;
+        side_px = s_.voxel_side * std::max(s_.fx, s_.fy);
+      } else {
+        if (c[2] > s_.far_plane) continue;
+        ProjectPerspective(c, 1.0, c[2], px, py, hx, hy, side_px);
+      }
+      Splat(leaf, 1.0, px, py, hx, hy, side_px);
     }
   }
 
-  Vec3 DirectionToEye(double vx, double vy, double vz) const {
-    if (s_.orthographic) return s_.to_eye;
-    return Normalized({s_.eye_voxel[0] - vx, s_.eye_voxel[1] - vy, s_.eye_voxel[2] - vz});
+  // leaves_in_front: the children are voxels, and the node lies wholly beyond the near plane.
+  void VisitChildren(const NodeRef& node, bool leaves_in_front = false) {
+    const Vec3& v = node.voxel;
+    const int far_mask = s_.orthographic ? s_.far_mask_orthographic
+                                         : FarChildMask(v[0] - s_.eye_voxel[0], v[1] - s_.eye_voxel[1], v[2] - s_.eye_voxel[2]);
+    const std::array<uint8_t, 8> order = transparent_ ? BackToFrontChildOrder(far_mask) : FrontToBackChildOrder(far_mask);
+    const unsigned mask = m_.child_mask[node.id];
+    const uint64_t first = m_.first_child[node.id];
+    if (leaves_in_front) {
+      SplatLeaves(node, order, mask, first);
+      return;
+    }
+    const auto& offsets = child_offsets_[node.level];
+    for (uint8_t child : order) {
+      if (!(mask & (1u << child))) continue;
+      const auto& [ov, oc] = offsets[child];
+      Visit({first + kBitCount[mask & ((1u << child) - 1)], node.level + 1,
+             {v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]},
+             {node.camera[0] + oc[0], node.camera[1] + oc[1], node.camera[2] + oc[2]}});
+    }
   }
 
-  Colour NodeColour(uint64_t id, double vx, double vy, double vz) const {
-    const NodeShade& shade = m_.shade[id];
+  Vec3 DirectionToEye(const Vec3& v) const {
+    if (s_.orthographic) return s_.to_eye;
+    return Normalized({s_.eye_voxel[0] - v[0], s_.eye_voxel[1] - v[1], s_.eye_voxel[2] - v[2]});
+  }
+
+  Colour NodeColour(const NodeRef& node) const {
+    const NodeShade& shade = m_.shade[node.id];
     Colour colour{shade.rgba[0] / 255.0f, shade.rgba[1] / 255.0f, shade.rgba[2] / 255.0f, shade.rgba[3] / 255.0f};
     if (!view_dependent_) return colour;
-    const uint64_t begin = m_.sample_begin[id], end = m_.sample_begin[id + 1];
+    const uint64_t begin = m_.sample_begin[node.id], end = m_.sample_begin[node.id + 1];
     if (begin == end) return colour;
-    const Vec3 v = DirectionToEye(vx, vy, vz);
+    const Vec3 v = DirectionToEye(node.voxel);
     // cos(angle) = (dir . v) / 32767 -> table index (cos + 1) * size / 2.
     const float scale = static_cast<float>(kDirectionTableSize / 2.0 / 32767.0);
     const float vx_s = static_cast<float>(v[0]) * scale, vy_s = static_cast<float>(v[1]) * scale,
@@ -255,67 +357,81 @@ class BandRenderer {
     return {r * inv, g * inv, b * inv, colour.a};
   }
 
-  void Splat(uint64_t id, double size, double px, double py, double d, double hx, double hy, double side_px,
-             double vx, double vy, double vz) {
-    ++stats_.splats;
-    Colour colour = NodeColour(id, vx, vy, vz);
-    const NodeShade& shade = m_.shade[id];
-    Vec3 normal = UnitFromInt16(shade.normal);
-    if (transparent_ && lit_) {
-      const Vec3 v = DirectionToEye(vx, vy, vz);
-      if (Dot(normal, normal) == 0) normal = v;
-      colour = s_.Shade(colour, normal, s_.World(vx, vy, vz), v);
-    }
+  // The footprint: pixel ranges and tent weights of a splat (see the header).
+  struct Footprint {
+    int i0, i1, j0, j1;
+    float fpx, fpy, inv_rx, inv_ry, core_x, core_y;
+  };
+
+  bool MakeFootprint(double px, double py, double hx, double hy, double side_px, Footprint& f) const {
     // Zoomed in past 2 pixels a node: widen by half its side so that neighbours overlap and blend.
     const double widen = side_px > 2 ? 0.5 * side_px : 0.0;
     const double rx = hx + widen, ry = hy + widen;
-    int i0 = static_cast<int>(std::ceil(px - rx - 0.5)), i1 = static_cast<int>(std::floor(px + rx - 0.5));
-    int j0 = static_cast<int>(std::ceil(py - ry - 0.5)), j1 = static_cast<int>(std::floor(py + ry - 0.5));
-    if (i0 > i1) i0 = i1 = static_cast<int>(std::floor(px));  // under a pixel: the pixel holding the centre
-    if (j0 > j1) j0 = j1 = static_cast<int>(std::floor(py));
-    i0 = std::max(i0, band_.x0);
-    i1 = std::min(i1, band_.x1 - 1);
-    j0 = std::max(j0, band_.y0);
-    j1 = std::min(j1, band_.y1 - 1);
-    if (i0 > i1 || j0 > j1) return;
-    const float inv_rx = static_cast<float>(1.0 / (rx + 0.5)), inv_ry = static_cast<float>(1.0 / (ry + 0.5));
-    const float fpx = static_cast<float>(px - 0.5), fpy = static_cast<float>(py - 0.5);
-    const float z = static_cast<float>(d);
+    if (px + rx < band_.x0 - 1 || px - rx > band_.x1 + 1 || py + ry < band_.y0 - 1 || py - ry > band_.y1 + 1) {
+      return false;  // (this also keeps the coordinates below in int range)
+    }
+    f.i0 = Ceil(px - rx - 0.5);
+    f.i1 = Floor(px + rx - 0.5);
+    f.j0 = Ceil(py - ry - 0.5);
+    f.j1 = Floor(py + ry - 0.5);
+    if (f.i0 > f.i1) f.i0 = f.i1 = Floor(px);  // under a pixel: the pixel holding the centre
+    if (f.j0 > f.j1) f.j0 = f.j1 = Floor(py);
+    f.i0 = std::max(f.i0, band_.x0);
+    f.i1 = std::min(f.i1, band_.x1 - 1);
+    f.j0 = std::max(f.j0, band_.y0);
+    f.j1 = std::min(f.j1, band_.y1 - 1);
+    if (f.i0 > f.i1 || f.j0 > f.j1) return false;
+    f.inv_rx = static_cast<float>(1.0 / (rx + 0.5));
+    f.inv_ry = static_cast<float>(1.0 / (ry + 0.5));
+    f.fpx = static_cast<float>(px - 0.5);
+    f.fpy = static_cast<float>(py - 0.5);
+    // The core: pixels whose centres lie in the node's projected box (at least the one under its centre).
+    f.core_x = static_cast<float>(std::max(hx, 0.5));
+    f.core_y = static_cast<float>(std::max(hy, 0.5));
+    return true;
+  }
+
+  void Splat(const NodeRef& node, double size, double px, double py, double hx, double hy, double side_px) {
+    ++stats_.splats;
+    Footprint f;
+    if (!MakeFootprint(px, py, hx, hy, side_px, f)) return;
+    Colour colour = NodeColour(node);
+    Vec3 normal = UnitFromInt16(m_.shade[node.id].normal);
+    const float z = static_cast<float>(node.camera[2]);
     const float eps = static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side);
+    if (transparent_) {
+      if (lit_) {
+        const Vec3 v = DirectionToEye(node.voxel);
+        if (Dot(normal, normal) == 0) normal = v;
+        colour = s_.Shade(colour, normal, s_.World(node.voxel[0], node.voxel[1], node.voxel[2]), v);
+      }
+      SplatLayer(f, colour, z, eps);
+    } else if (lit_) {
+      SplatSurface<true>(f, colour, normal, z, eps);
+    } else {
+      SplatSurface<false>(f, colour, normal, z, eps);
+    }
+  }
+
+  template <bool kLit>
+  void SplatSurface(const Footprint& f, const Colour& colour, const Vec3& normal, float z, float eps) {
     const float nx = static_cast<float>(normal[0]), ny = static_cast<float>(normal[1]),
                 nz = static_cast<float>(normal[2]);
-    // The core: pixels whose centres lie in the node's projected box (at least the one under its centre).
-    const float core_x = static_cast<float>(std::max(hx, 0.5)), core_y = static_cast<float>(std::max(hy, 0.5));
-    for (int j = j0; j <= j1; ++j) {
-      const float dy = std::abs(static_cast<float>(j) - fpy);
-      const float wy = std::max(0.0f, 1.0f - dy * inv_ry);
-      const bool core_row = dy <= core_y;
+    for (int j = f.j0; j <= f.j1; ++j) {
+      const float dy = std::abs(static_cast<float>(j) - f.fpy);
+      const float wy = std::max(0.0f, 1.0f - dy * f.inv_ry);
+      const bool core_row = dy <= f.core_y;
       const size_t row = static_cast<size_t>(j) * width_;
-      for (int i = i0; i <= i1; ++i) {
-        const float dx = std::abs(static_cast<float>(i) - fpx);
-        const float w = wy * std::max(0.0f, 1.0f - dx * inv_rx);
-        if (transparent_) {
-          if (!core_row || dx > core_x) continue;
-          LayerPixel& p = layers_[row + i];
-          if (z < p.z - eps) {  // a nearer surface: the current layer goes under the composite
-            FlushLayer(p);
-            p.r = p.g = p.b = p.a = p.w = 0;
-          }
-          p.r += w * colour.r;
-          p.g += w * colour.g;
-          p.b += w * colour.b;
-          p.a += w * colour.a;
-          p.w += w;
-          p.z = std::min(p.z, z);
-          continue;
-        }
+      for (int i = f.i0; i <= f.i1; ++i) {
+        const float dx = std::abs(static_cast<float>(i) - f.fpx);
+        const float w = wy * std::max(0.0f, 1.0f - dx * f.inv_rx);
         SurfacePixel& p = surface_[row + i];
-        const bool core = core_row && dx <= core_x;
-        // A core splat replaces a pixel only widening reached, wherever it lies; widening never hides a core.
+        const bool core = core_row && dx <= f.core_x;
         const bool nearer = z < p.z - eps, farther = z > p.z + eps;
+        // A core splat replaces a pixel only widening reached, wherever it lies; widening never hides a core.
         if (core ? nearer || (farther && !p.core) : nearer && !p.core) {
           p = {w * colour.r, w * colour.g, w * colour.b, w, z, core};
-          if (lit_) normals_[row + i] = {w * nx, w * ny, w * nz};
+          if constexpr (kLit) normals_[row + i] = {w * nx, w * ny, w * nz};
         } else if (!nearer && !farther) {
           p.core = p.core || core;
           p.r += w * colour.r;
@@ -323,13 +439,38 @@ class BandRenderer {
           p.b += w * colour.b;
           p.w += w;
           p.z = std::min(p.z, z);
-          if (lit_) {
+          if constexpr (kLit) {
             NormalSum& n = normals_[row + i];
             n.x += w * nx;
             n.y += w * ny;
             n.z += w * nz;
           }
         }
+      }
+    }
+  }
+
+  // Back to front: a splat within the tolerance of the pixel's current layer blends into it; a nearer one
+  // first puts that layer over the composite and starts the next. Only the core is drawn (no widening: the
+  // layers' weights must not spill past the silhouette).
+  void SplatLayer(const Footprint& f, const Colour& colour, float z, float eps) {
+    for (int j = f.j0; j <= f.j1; ++j) {
+      const float dy = std::abs(static_cast<float>(j) - f.fpy);
+      if (dy > f.core_y) continue;
+      const float wy = std::max(0.0f, 1.0f - dy * f.inv_ry);
+      const size_t row = static_cast<size_t>(j) * width_;
+      for (int i = f.i0; i <= f.i1; ++i) {
+        const float dx = std::abs(static_cast<float>(i) - f.fpx);
+        if (dx > f.core_x) continue;
+        const float w = wy * std::max(0.0f, 1.0f - dx * f.inv_rx);
+        LayerPixel& p = layers_[row + i];
+        if (z < p.z - eps) FlushLayer(p);  // a nearer surface: the current layer goes under the composite
+        p.r += w * colour.r;
+        p.g += w * colour.g;
+        p.b += w * colour.b;
+        p.a += w * colour.a;
+        p.w += w;
+        p.z = std::min(p.z, z);
       }
     }
   }
@@ -345,6 +486,7 @@ class BandRenderer {
     p.cg = p.g * inv * alpha + p.cg * keep;
     p.cb = p.b * inv * alpha + p.cb * keep;
     p.ca = alpha + p.ca * keep;
+    p.r = p.g = p.b = p.a = p.w = 0;
   }
 
  private:
@@ -357,6 +499,7 @@ class BandRenderer {
   const int width_;
   const int depth_;
   const bool transparent_, view_dependent_, lit_;
+  std::vector<std::array<std::pair<Vec3, Vec3>, 8>> child_offsets_;  // per level, per child: voxel, camera
   RenderStats stats_;
 };
 
@@ -399,31 +542,121 @@ Kernel DefaultDirectionKernel(size_t camera_count) {
   return Kernel{2.0, half_width * half_width / (std::sqrt(2.0) - 1.0), 2.0};
 }
 
-StatusOr<Frame> RenderFrame(const RenderModel& model, const RenderOptions& options, RenderStats* stats) {
+namespace {
+
+// Turns one band's accumulated pixels into the frame's colour and depth, and returns how many it covered.
+uint64_t ResolveBand(const FrameSetup& setup, const Band& band, std::span<SurfacePixel> surface,
+                     std::span<const NormalSum> normals, std::span<LayerPixel> layers, Frame& frame) {
+  const RenderOptions& options = setup.options;
+  const bool transparent = options.mode.transparent, lit = options.mode.lit && !transparent;
+  const auto& bg = options.background;
+  const int width = static_cast<int>(frame.width);
+  uint64_t covered = 0;
+  for (int y = band.y0; y < band.y1; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const size_t p = static_cast<size_t>(y) * width + x;
+      float* out = &frame.rgba[p * 4];
+      frame.depth[p] = kInfinity;
+      if (transparent) {
+        LayerPixel& px = layers[p];
+        if (px.w > 0 || px.ca > 0) {
+          ++covered;
+          frame.depth[p] = px.z;
+        }
+        BandRenderer::FlushLayer(px);
+        // The composite (premultiplied) over the background (straight alpha).
+        const double keep = 1.0 - px.ca;
+        const double a = px.ca + bg[3] * keep;
+        out[3] = static_cast<float>(a);
+        if (a > 0) {
+          out[0] = static_cast<float>((px.cr + bg[0] * bg[3] * keep) / a);
+          out[1] = static_cast<float>((px.cg + bg[1] * bg[3] * keep) / a);
+          out[2] = static_cast<float>((px.cb + bg[2] * bg[3] * keep) / a);
+        } else {
+          out[0] = out[1] = out[2] = 0;
+        }
+        continue;
+      }
+      const SurfacePixel& px = surface[p];
+      if (!px.core || !(px.w > 0)) {
+        for (int k = 0; k < 4; ++k) out[k] = static_cast<float>(bg[k]);
+        continue;
+      }
+      ++covered;
+      frame.depth[p] = px.z;
+      const float inv = 1.0f / px.w;
+      Colour colour{px.r * inv, px.g * inv, px.b * inv, 1.0f};
+      if (lit) {
+        const Vec3 position = setup.camera.Unproject({x + 0.5, y + 0.5, px.z});
+        const Vec3 v = setup.camera.DirectionToCamera(position);
+        Vec3 n = Normalized({normals[p].x, normals[p].y, normals[p].z});
+        if (Dot(n, n) == 0) n = v;
+        colour = setup.Shade(colour, n, position, v);
+      }
+      out[0] = colour.r;
+      out[1] = colour.g;
+      out[2] = colour.b;
+      out[3] = 1.0f;
+    }
+  }
+  return covered;
+}
+
+}  // namespace
+
+struct FrameRenderer::Buffers {
+  std::vector<SurfacePixel> surface;
+  std::vector<NormalSum> normals;
+  std::vector<LayerPixel> layers;
+};
+
+FrameRenderer::FrameRenderer() : buffers_(std::make_unique<Buffers>()) {}
+FrameRenderer::~FrameRenderer() = default;
+FrameRenderer::FrameRenderer(FrameRenderer&&) noexcept = default;
+FrameRenderer& FrameRenderer::operator=(FrameRenderer&&) noexcept = default;
+
+Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& options, Frame& frame, RenderStats* stats) {
   OIC_RETURN_IF_ERROR(CheckOptions(options));
   const FrameSetup setup(model, options);
   const int width = static_cast<int>(options.camera.width), height = static_cast<int>(options.camera.height);
   const size_t pixels = static_cast<size_t>(width) * height;
   const bool transparent = options.mode.transparent, lit = options.mode.lit && !transparent;
-  std::vector<SurfacePixel> surface(transparent ? 0 : pixels);
-  std::vector<NormalSum> normals(lit ? pixels : 0);
-  std::vector<LayerPixel> layers(transparent ? pixels : 0);
+  // The buffers keep their memory from frame to frame; each band clears its own rows.
+  Buffers& b = *buffers_;
+  b.surface.resize(transparent ? 0 : pixels);
+  b.normals.resize(lit ? pixels : 0);
+  b.layers.resize(transparent ? pixels : 0);
+  frame.width = options.camera.width;
+  frame.height = options.camera.height;
+  frame.rgba.resize(pixels * 4);
+  frame.depth.resize(pixels);
 
   const unsigned threads =
       options.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : std::min(options.threads, 64u);
   // Bands of rows, handed out in order: several per thread so that an object covering part of the frame still
-  // keeps every thread busy.
-  const int band_count = threads == 1 ? 1 : std::clamp(height / 16, 1, static_cast<int>(threads) * 4);
+  // keeps every thread busy, and about kBandRows high so that a band's pixels stay in the cache while its
+  // traversal splats into them (one band of a 1024-wide frame: 1.5 MB). Each band traverses the octree on its
+  // own, culling what falls outside it.
+  constexpr int kBandRows = 64;
+  const int band_count = std::max({1, static_cast<int>(threads) * 4, (height + kBandRows - 1) / kBandRows});
   std::atomic<int> next_band{0};
   std::vector<RenderStats> thread_stats(threads);
   auto work = [&](unsigned t) {
-    for (int b = next_band++; b < band_count; b = next_band++) {
-      const Band band{0, static_cast<int>(int64_t{height} * b / band_count), width,
-                      static_cast<int>(int64_t{height} * (b + 1) / band_count)};
-      BandRenderer renderer(setup, band, surface.data(), normals.data(), layers.data());
+    for (int i = next_band++; i < band_count; i = next_band++) {
+      const Band band{0, static_cast<int>(int64_t{height} * i / band_count), width,
+                      static_cast<int>(int64_t{height} * (i + 1) / band_count)};
+      const size_t first = static_cast<size_t>(band.y0) * width, last = static_cast<size_t>(band.y1) * width;
+      if (transparent) {
+        std::fill(b.layers.begin() + first, b.layers.begin() + last, LayerPixel{});
+      } else {
+        std::fill(b.surface.begin() + first, b.surface.begin() + last, SurfacePixel{});
+      }
+      BandRenderer renderer(setup, band, b.surface.data(), b.normals.data(), b.layers.data());
       renderer.Run();
       thread_stats[t].nodes_visited += renderer.stats().nodes_visited;
       thread_stats[t].splats += renderer.stats().splats;
+      thread_stats[t].occluded += renderer.stats().occluded;
+      thread_stats[t].covered_pixels += ResolveBand(setup, band, b.surface, b.normals, b.layers, frame);
     }
   };
   if (threads == 1) {
@@ -433,68 +666,22 @@ StatusOr<Frame> RenderFrame(const RenderModel& model, const RenderOptions& optio
     for (unsigned t = 0; t < threads; ++t) pool.emplace_back(work, t);
     for (std::thread& th : pool) th.join();
   }
-
-  Frame frame;
-  frame.width = options.camera.width;
-  frame.height = options.camera.height;
-  frame.rgba.resize(pixels * 4);
-  frame.depth.assign(pixels, kInfinity);
-  const auto& bg = options.background;
-  uint64_t covered = 0;
-  const CameraModel& camera = setup.camera;
-  for (size_t p = 0; p < pixels; ++p) {
-    float* out = &frame.rgba[p * 4];
-    if (transparent) {
-      LayerPixel& px = layers[p];
-      BandRenderer::FlushLayer(px);
-      if (px.w > 0 || px.ca > 0) {
-        ++covered;
-        frame.depth[p] = px.z;
-      }
-      // The composite (premultiplied) over the background (straight alpha).
-      const double keep = 1.0 - px.ca;
-      const double a = px.ca + bg[3] * keep;
-      const double r = px.cr + bg[0] * bg[3] * keep, g = px.cg + bg[1] * bg[3] * keep, b = px.cb + bg[2] * bg[3] * keep;
-      out[3] = static_cast<float>(a);
-      if (a > 0) {
-        out[0] = static_cast<float>(r / a);
-        out[1] = static_cast<float>(g / a);
-        out[2] = static_cast<float>(b / a);
-      } else {
-        out[0] = out[1] = out[2] = 0;
-      }
-      continue;
-    }
-    const SurfacePixel& px = surface[p];
-    if (!px.core || !(px.w > 0)) {
-      for (int k = 0; k < 4; ++k) out[k] = static_cast<float>(bg[k]);
-      continue;
-    }
-    ++covered;
-    frame.depth[p] = px.z;
-    const float inv = 1.0f / px.w;
-    Colour colour{px.r * inv, px.g * inv, px.b * inv, 1.0f};
-    if (lit) {
-      const int x = static_cast<int>(p % width), y = static_cast<int>(p / width);
-      const Vec3 position = camera.Unproject({x + 0.5, y + 0.5, px.z});
-      const Vec3 v = camera.DirectionToCamera(position);
-      Vec3 n = Normalized({normals[p].x, normals[p].y, normals[p].z});
-      if (Dot(n, n) == 0) n = v;
-      colour = setup.Shade(colour, n, position, v);
-    }
-    out[0] = colour.r;
-    out[1] = colour.g;
-    out[2] = colour.b;
-    out[3] = 1.0f;
-  }
   if (stats) {
     *stats = {};
     for (const RenderStats& s : thread_stats) {
       stats->nodes_visited += s.nodes_visited;
       stats->splats += s.splats;
+      stats->occluded += s.occluded;
+      stats->covered_pixels += s.covered_pixels;
     }
-    stats->covered_pixels = covered;
   }
+  return Status::Ok();
+}
+
+StatusOr<Frame> RenderFrame(const RenderModel& model, const RenderOptions& options, RenderStats* stats) {
+  Frame frame;
+  FrameRenderer renderer;
+  OIC_RETURN_IF_ERROR(renderer.Render(model, options, frame, stats));
   return frame;
 }
 

@@ -23,6 +23,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "decoder/camera.h"
@@ -70,6 +71,7 @@ struct Frame {
 struct RenderStats {
   uint64_t nodes_visited = 0;  // nodes the traversal entered (all bands)
   uint64_t splats = 0;         // nodes drawn
+  uint64_t occluded = 0;       // inner nodes skipped, hidden behind what was drawn (opaque modes)
   uint64_t covered_pixels = 0;
 };
 
@@ -77,7 +79,24 @@ struct RenderStats {
 // sqrt(4 pi / n) sets its width), so that in the limit of many cameras it returns the nearest camera's colour.
 Kernel DefaultDirectionKernel(size_t camera_count);
 
-// InvalidArgument for an invalid camera (CheckCamera), kernel, material or light.
+// Draws frames, keeping its per-pixel buffers (and the frame's) from one frame to the next: an animation or a
+// benchmark allocates once. Not for concurrent use; one per thread.
+class FrameRenderer {
+ public:
+  FrameRenderer();
+  ~FrameRenderer();
+  FrameRenderer(FrameRenderer&&) noexcept;
+  FrameRenderer& operator=(FrameRenderer&&) noexcept;
+
+  // InvalidArgument for an invalid camera (CheckCamera), kernel, material or light; `frame` is then untouched.
+  Status Render(const RenderModel& model, const RenderOptions& options, Frame& frame, RenderStats* stats = nullptr);
+
+ private:
+  struct Buffers;
+  std::unique_ptr<Buffers> buffers_;
+};
+
+// One frame with fresh buffers.
 StatusOr<Frame> RenderFrame(const RenderModel& model, const RenderOptions& options, RenderStats* stats = nullptr);
 
 // 8-bit RGBA (rounded, clamped) of a frame.
