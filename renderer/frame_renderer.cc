@@ -226,16 +226,17 @@ class BandRenderer {
       ey = s_.fy * scale * (s_.half_extent[1] + std::abs(c[1]) * reach);
     }
     // Culling allows for the widest footprint Splat may draw: the widening and a pixel of rounding.
-    const double margin = (side_px > 2 ? 0.5 * side_px : 0.0) + 1.0;
-    ex += margin;
-    ey += margin;
-    if (px + ex < band_.x0 || px - ex > band_.x1 || py + ey < band_.y0 || py - ey > band_.y1) return;
+    const double widen = side_px > 2 ? 0.5 * side_px : 0.0;
+    if (px + ex + widen + 1 < band_.x0 || px - ex - widen - 1 > band_.x1 || py + ey + widen + 1 < band_.y0 ||
+        py - ey - widen - 1 > band_.y1) {
+      return;
+    }
     if (leaf || side_px < s_.options.lod_pixels) {
       Splat(node, size, px, py, hx, hy, side_px);
       return;
     }
-    if (!transparent_ && ex <= kOcclusionTestPixels && ey <= kOcclusionTestPixels &&
-        Occluded(px, py, ex, ey, d - (s_.orthographic ? s_.half_extent[2] : s_.half_diagonal) * size,
+    if (!transparent_ && ex + widen <= kOcclusionTestPixels && ey + widen <= kOcclusionTestPixels &&
+        Occluded(px, py, ex + widen, ey + widen, d - (s_.orthographic ? s_.half_extent[2] : s_.half_diagonal) * size,
                  static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side))) {
       ++stats_.occluded;
       return;
@@ -243,12 +244,15 @@ class BandRenderer {
     VisitChildren(node, node.level + 1 == depth_);
   }
 
-  // Front to back, a node is hidden when every pixel its splats could reach (the culling box) already shows a
-  // surface (a core) nearer than the node's nearest point by more than the depth tolerance: nothing below it
-  // can then pass the depth test, so the traversal skips it (the opaque modes' early-out).
-  static constexpr double kOcclusionTestPixels = 8;  // half-extent limit: a test reads at most 17 x 17 pixels
+  // Front to back, a node is hidden when every pixel its splats could reach (the pixel centres in its
+  // projected box, widened as Splat widens) already shows a surface (a core) nearer than the node's nearest
+  // point by more than the depth tolerance: nothing below it can then pass the depth test, so the traversal
+  // skips it (the opaque modes' early-out).
+  static constexpr double kOcclusionTestPixels = 8;  // half-extent limit: a test reads at most 16 x 16 pixels
   bool Occluded(double px, double py, double ex, double ey, double nearest, float eps) const {
-    const int i0 = Floor(px - ex), i1 = Floor(px + ex), j0 = Floor(py - ey), j1 = Floor(py + ey);
+    int i0 = Ceil(px - ex - 0.5), i1 = Floor(px + ex - 0.5), j0 = Ceil(py - ey - 0.5), j1 = Floor(py + ey - 0.5);
+    if (i0 > i1) i0 = i1 = Floor(px);
+    if (j0 > j1) j0 = j1 = Floor(py);
     if (i0 < band_.x0 || i1 >= band_.x1 || j0 < band_.y0 || j1 >= band_.y1) return false;
     const float limit = static_cast<float>(nearest) - eps;
     for (int j = j0; j <= j1; ++j) {
