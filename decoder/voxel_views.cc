@@ -50,20 +50,31 @@ bool PixelOf(const ImagePoint& p, uint32_t width, uint32_t height, int64_t* x, i
 
 bool InDepthRange(const Camera& c, double depth) { return depth >= c.near_plane && depth <= c.far_plane; }
 
-DepthMap SplatDepth(const CameraModel& model, std::span<const Voxel> voxels, const CubeMapping& mapping) {
-  DepthMap map{model.width(), model.height(), std::vector<float>(size_t{model.width()} * model.height(), kEmpty)};
+}  // namespace
+
+void SplatVoxelCentres(const CameraModel& model, std::span<const Voxel> voxels, const CubeMapping& mapping,
+                       std::vector<float>& depth) {
+  const uint32_t width = model.width(), height = model.height();
+  depth.assign(size_t{width} * height, kEmpty);
   for (const Voxel& v : voxels) {
     const auto p = model.Project(mapping.VoxelCentre(v));
     if (!p || !InDepthRange(model.camera(), p->depth)) continue;
     const double half = 0.5 * mapping.scale / model.PixelSize(p->depth);
-    const auto [x0, x1] = PixelSpan(p->x, half, map.width);
-    const auto [y0, y1] = PixelSpan(p->y, half, map.height);
+    const auto [x0, x1] = PixelSpan(p->x, half, width);
+    const auto [y0, y1] = PixelSpan(p->y, half, height);
     const float d = static_cast<float>(p->depth);
     for (int64_t y = y0; y < y1; ++y) {
-      float* row = &map.depth[static_cast<size_t>(y) * map.width];
+      float* row = &depth[static_cast<size_t>(y) * width];
       for (int64_t x = x0; x < x1; ++x) row[x] = std::min(row[x], d);
     }
   }
+}
+
+namespace {
+
+DepthMap SplatDepth(const CameraModel& model, std::span<const Voxel> voxels, const CubeMapping& mapping) {
+  DepthMap map{model.width(), model.height(), {}};
+  SplatVoxelCentres(model, voxels, mapping, map.depth);
   return map;
 }
 

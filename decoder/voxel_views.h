@@ -46,6 +46,14 @@ struct VoxelViews {
 VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mapping, std::span<const Camera> cameras,
                          std::span<const ReferenceImage> images, const VoxelViewOptions& options = {});
 
+// The depth splat behind the rule above, shared with the renderer's preprocessing (renderer/preprocess.h):
+// every voxel centre in the camera's near..far range drawn as a square of the voxel's projected size (at
+// least the pixel holding the centre, at most 16 pixels wide), keeping the nearest depth. depth becomes
+// width * height depths along the viewing axis, rows top to bottom, +infinity where no voxel lands (its
+// capacity is reused).
+void SplatVoxelCentres(const CameraModel& camera, std::span<const Voxel> voxels, const CubeMapping& mapping,
+                       std::vector<float>& depth);
+
 // Gives each unseen voxel (-1) the camera of the voxel before it in Morton order, or for leading unseen voxels
 // the first seen one's: a neighbour's camera is the likeliest to see its colour. All -1 stays -1.
 void FillUnseenFromNeighbours(std::vector<int32_t>& camera_per_voxel);
