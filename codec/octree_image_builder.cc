@@ -1,6 +1,7 @@
 #include "codec/octree_image_builder.h"
 
 #include <algorithm>
+#include <cmath>
 #include <thread>
 
 #include "codec/tbvo_encoder.h"
@@ -27,6 +28,15 @@ std::vector<ReferenceImage> RenderViews(const Scene& scene, const std::vector<Ca
   render(0, 2);
   helper.join();
   return images;
+}
+
+// alpha * opacity, rounded, in every view.
+void ScaleAlpha(std::vector<ReferenceImage>& images, double opacity) {
+  for (ReferenceImage& image : images) {
+    for (size_t i = 3; i < image.pixels.rgba.size(); i += 4) {
+      image.pixels.rgba[i] = static_cast<uint8_t>(std::lround(image.pixels.rgba[i] * opacity));
+    }
+  }
 }
 
 StatusOr<Bvo> OctreeOf(VoxelSet& voxels) {
@@ -97,6 +107,9 @@ StatusOr<std::vector<uint8_t>> ChooseTbvoIndices(const OctreeImage& image, uint6
 }
 
 StatusOr<OctreeImage> BuildOctreeImage(Scene& scene, const ViewOptions& options) {
+  if (!(options.opacity > 0 && options.opacity <= 1)) {
+    return InvalidArgument("opacity ", options.opacity, " is not in (0, 1]");
+  }
   OctreeImage image;
   OIC_ASSIGN_OR_RETURN(image.bvo, OctreeOf(scene.voxels));
   if (!options.images) return image;
@@ -110,6 +123,7 @@ StatusOr<OctreeImage> BuildOctreeImage(Scene& scene, const ViewOptions& options)
                                          DecodeLimits{});
   if (!fits.ok()) return InvalidArgument("these reference views are too large: ", fits.message());
   image.images = RenderViews(scene, image.cameras, image.bvo.mapping().scale, options.shading);
+  if (options.opacity != 1) ScaleAlpha(image.images, options.opacity);
   if (options.tbvo) {
     OIC_ASSIGN_OR_RETURN(image.voxel_image_index, ChooseTbvoIndices(image));
   }

@@ -23,6 +23,9 @@ struct ViewOptions {
   Shading shading;              // specular on or off
   bool tbvo = false;            // choose and carry voxelImageIndex
   bool images = true;           // false: geometry only, no cameras
+  // Multiplies every rendered view's alpha (rounded), in (0, 1]: a semi-transparent object for the renderer's
+  // transparent mode. Applies to rendered views only (BuildOctreeImage).
+  double opacity = 1.0;
 };
 
 // About one pixel per voxel across the cube: R clamped to [64, 512].
@@ -32,7 +35,8 @@ uint32_t DefaultImageSize(uint32_t resolution);
 StatusOr<std::vector<Camera>> RigCameras(const Bvo& bvo, const ViewOptions& options);
 
 // The scene's voxels as an octree plus, unless options.images is false, its reference views: meshes rendered
-// with options.shading, point clouds splatted at the voxel size. Consumes the scene's voxels.
+// with options.shading, point clouds splatted at the voxel size, alpha scaled by options.opacity
+// (InvalidArgument outside (0, 1]). Consumes the scene's voxels.
 StatusOr<OctreeImage> BuildOctreeImage(Scene& scene, const ViewOptions& options);
 
 // A DIBR rig: the octree of its back-projected depth pixels, its own cameras and colour images.

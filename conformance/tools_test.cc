@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -17,7 +18,9 @@
 #include "codec/ingest.h"
 #include "codec/ply_reader.h"
 #include "codec/ply_writer.h"
+#include "codec/oiio.h"
 #include "decoder/container.h"
+#include "decoder/image_decoder.h"
 #include "decoder/morton.h"
 #include "decoder/octree_image_decoder.h"
 
@@ -283,9 +286,9 @@ TEST_F(ToolsTest, ErrorsAreOneLineAndLeaveNoOutput) {
   ExpectOnlyFiles({"bad.ply", "big.ply", "junk.oic", "s.oic", "cut.oic", "out.ply"});
 }
 
-TEST_F(ToolsTest, RendersAPreviewPng) {
+TEST_F(ToolsTest, RendersAPng) {
   ASSERT_EQ(Run(enc_ + " --example torus -r 64 -q -o " + Path("t.oic")).exit_code, 0);
-  RunResult r = Run(dec_ + " " + Path("t.oic") + " --render " + Path("t.png") + " --size 96");
+  RunResult r = Run(dec_ + " " + Path("t.oic") + " --render " + Path("t.png") + " --size 96");  // N: N x N
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::vector<uint8_t> png = ReadBytes(Path("t.png"));
   const std::vector<uint8_t> signature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
@@ -294,9 +297,242 @@ TEST_F(ToolsTest, RendersAPreviewPng) {
   EXPECT_EQ(png[16 + 3], 96);  // IHDR width, big endian
   EXPECT_EQ(png[20 + 3], 96);
   EXPECT_NE(r.err.find("pixels covered"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("96x96 diffuse"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("preprocessing"), std::string::npos) << r.err;
   ExpectOnlyFiles({"t.oic", "t.png"});
 }
 
+// A rendered PNG, decoded to RGBA.
+RgbaImage DecodeRgbaPng(const std::vector<uint8_t>& bytes) {
+  const DecodedImage d = DefaultImageDecoder().Decode(ImageCodec::kPng, bytes, uint64_t{1} << 26).value();
+  EXPECT_EQ(d.channels, 4);
+  RgbaImage image(d.width, d.height);
+  if (d.channels == 4) image.rgba = d.pixels;
+  return image;
+}
+
+// The pixels within `radius` of the image centre.
+std::vector<const uint8_t*> CentrePixels(const RgbaImage& image, uint32_t radius) {
+  std::vector<const uint8_t*> pixels;
+  for (uint32_t y = image.height / 2 - radius; y <= image.height / 2 + radius; ++y) {
+    for (uint32_t x = image.width / 2 - radius; x <= image.width / 2 + radius; ++x) pixels.push_back(image.at(x, y));
+  }
+  return pixels;
+}
+
+TEST_F(ToolsTest, RendersEveryMode) {
+  // A sphere seen from 12 cameras with highlights, so that view-dependent colour has something to show.
+  RunResult enc = Run(enc_ + " --example sphere -r 64 --image-size 64 --cameras sphere:12 --specular -q -o " +
+                      Path("s.oic"));
+  ASSERT_EQ(enc.exit_code, 0) << enc.err;
+  std::map<std::string, RgbaImage> frames;
+  for (const std::string mode : {"diffuse", "view", "lit", "view,lit", "transparent"}) {
+    SCOPED_TRACE(mode);
+    const std::string out = Path(mode + ".png");
+    RunResult r = Run(dec_ + " " + Path("s.oic") + " --render " + out + " --mode " + mode + " --size 120x90 " +
+                      "--background 10,20,30 --threads 2");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::string name = mode;
+    std::replace(name.begin(), name.end(), ',', '+');
+    EXPECT_NE(r.err.find("120x90 " + name + " from 12 reference views"), std::string::npos) << r.err;
+    const RgbaImage image = DecodeRgbaPng(ReadBytes(out));
+    ASSERT_EQ(image.width, 120u);
+    ASSERT_EQ(image.height, 90u);
+    // The object fills the middle; the corners show the (opaque) background.
+    for (const uint8_t* px : CentrePixels(image, 10)) {
+      EXPECT_EQ(px[3], 255);
+      EXPECT_FALSE(px[0] == 10 && px[1] == 20 && px[2] == 30);
+      EXPECT_GT(px[0] + px[1] + px[2], 60);
+    }
+    const uint8_t* corner = image.at(0, 0);
+    EXPECT_EQ((std::array<uint8_t, 4>{corner[0], corner[1], corner[2], corner[3]}),
+              (std::array<uint8_t, 4>{10, 20, 30, 255}));
+    frames[mode] = image;
+  }
+  // The highlights the reference views caught change the colour; lighting changes it again.
+  auto differing = [](const RgbaImage& a, const RgbaImage& b) {
+    size_t n = 0;
+    for (size_t i = 0; i < a.rgba.size(); ++i) n += std::abs(a.rgba[i] - b.rgba[i]) > 8;
+    return n;
+  };
+  EXPECT_GT(differing(frames["view"], frames["diffuse"]), 100u);
+  EXPECT_GT(differing(frames["lit"], frames["diffuse"]), 100u);
+  EXPECT_GT(differing(frames["view,lit"], frames["lit"]), 100u);
+}
+
+TEST_F(ToolsTest, RendersAGeometryOnlyStream) {
+  // Without reference images the default is lit; lights and material are taken.
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 64 --no-images -q -o " + Path("g.oic")).exit_code, 0);
+  RunResult lit = Run(dec_ + " " + Path("g.oic") + " --render " + Path("g.png") + " --size 64 --light " +
+                      "dir:0,0,1,1,0.5,0.25 --light point:3,3,3 --material 0.1,0.8,0.5,16 --view orbit:0,0");
+  ASSERT_EQ(lit.exit_code, 0) << lit.err;
+  EXPECT_NE(lit.err.find("64x64 lit from 0 reference views"), std::string::npos) << lit.err;
+  for (const uint8_t* px : CentrePixels(DecodeRgbaPng(ReadBytes(Path("g.png"))), 4)) EXPECT_EQ(px[3], 255);
+}
+
+TEST_F(ToolsTest, OpacityMakesASemiTransparentObject) {
+  RunResult enc = Run(enc_ + " --example sphere -r 64 --image-size 64 --image-format png --opacity 0.5 -q -o " +
+                      Path("half.oic"));
+  ASSERT_EQ(enc.exit_code, 0) << enc.err;
+  const OctreeImage image = DecodeOctreeImage(ReadBytes(Path("half.oic"))).value();
+  ASSERT_FALSE(image.images.empty());
+  for (const ReferenceImage& view : image.images) {
+    ASSERT_TRUE(view.has_alpha);
+    const RgbaImage& pixels = view.pixels;
+    EXPECT_EQ(pixels.at(pixels.width / 2, pixels.height / 2)[3], 128);  // round(255 * 0.5)
+    uint8_t most = 0;
+    for (size_t i = 3; i < pixels.rgba.size(); i += 4) most = std::max(most, pixels.rgba[i]);
+    EXPECT_EQ(most, 128);
+  }
+  // Composited front and back: more than one layer's alpha, less than opaque.
+  RunResult r = Run(dec_ + " " + Path("half.oic") + " --render " + Path("half.png") + " --mode transparent --size 80");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const uint8_t* px : CentrePixels(DecodeRgbaPng(ReadBytes(Path("half.png"))), 5)) {
+    EXPECT_GT(px[3], 128);
+    EXPECT_LT(px[3], 255);
+  }
+  // An opaque stream in transparent mode stays opaque.
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 64 --image-size 64 -q -o " + Path("full.oic")).exit_code, 0);
+  ASSERT_EQ(Run(dec_ + " " + Path("full.oic") + " --render " + Path("full.png") + " --mode transparent --size 80 -q")
+                .exit_code,
+            0);
+  for (const uint8_t* px : CentrePixels(DecodeRgbaPng(ReadBytes(Path("full.png"))), 5)) EXPECT_EQ(px[3], 255);
+
+  for (const std::string bad : {"0", "1.5", "-0.2", "nan"}) {
+    ExpectOneLineError(Run(enc_ + " --example sphere -r 16 --opacity " + bad + " -o " + Path("x.oic")), "opacity");
+  }
+  ExpectOneLineError(Run(enc_ + " --example sphere -r 16 --opacity 0.5 --no-images -o " + Path("x.oic")),
+                     "--no-images");
+  EXPECT_FALSE(fs::exists(Path("x.oic")));
+}
+
+TEST_F(ToolsTest, TurntableWritesNumberedFrames) {
+  ASSERT_EQ(Run(enc_ + " --example torus -r 32 --image-size 32 -q -o " + Path("t.oic")).exit_code, 0);
+  RunResult r = Run(dec_ + " " + Path("t.oic") + " --render " + Path("spin.png") + " --turntable 3 --size 40x30");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("3 frames 40x30"), std::string::npos) << r.err;
+  ASSERT_EQ(Run(dec_ + " " + Path("t.oic") + " --render " + Path("f%02d.exr") + " --turntable 2 --size 20 -q")
+                .exit_code,
+            0);
+  ExpectOnlyFiles({"t.oic", "spin_0000.png", "spin_0001.png", "spin_0002.png", "f00.exr", "f01.exr"});
+  // The frames turn: each differs from the next.
+  const std::vector<uint8_t> a = ReadBytes(Path("spin_0000.png")), b = ReadBytes(Path("spin_0001.png"));
+  EXPECT_NE(a, b);
+  // A single orbit frame at the turntable's first azimuth is its frame 0.
+  ASSERT_EQ(Run(dec_ + " " + Path("t.oic") + " --render " + Path("one.png") + " --size 40x30 -q").exit_code, 0);
+  EXPECT_EQ(ReadBytes(Path("one.png")), a);
+}
+
+TEST_F(ToolsTest, ExrMatchesThePng) {
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 32 --image-size 48 --opacity 0.6 -q -o " + Path("s.oic")).exit_code, 0);
+  for (const std::string mode : {"diffuse", "transparent,lit"}) {
+    SCOPED_TRACE(mode);
+    const std::string common = " --mode " + mode + " --size 50x40 --view orbit:10,30,3 -q";
+    ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " --render " + Path("f.png") + common).exit_code, 0);
+    for (bool depth : {false, true}) {
+      RunResult r = Run(dec_ + " " + Path("s.oic") + " --render " + Path("f.EXR") + common + (depth ? " --depth" : ""));
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      auto in = OIIO::ImageInput::open(Path("f.EXR"));
+      ASSERT_TRUE(in) << OIIO::geterror();
+      const OIIO::ImageSpec spec = in->spec();
+      ASSERT_EQ(spec.width, 50);
+      ASSERT_EQ(spec.height, 40);
+      ASSERT_EQ(spec.nchannels, depth ? 5 : 4);
+      EXPECT_EQ(spec.format, OIIO::TypeFloat);
+      EXPECT_EQ(spec.channelnames[3], "A");
+      if (depth) {
+        EXPECT_EQ(spec.channelnames[4], "Z");
+      }
+      std::vector<float> exr(size_t{50} * 40 * static_cast<size_t>(spec.nchannels));
+      ASSERT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeFloat, exr.data()));
+      in->close();
+      const RgbaImage png = DecodeRgbaPng(ReadBytes(Path("f.png")));
+      size_t covered = 0;
+      for (size_t p = 0; p < png.pixel_count(); ++p) {
+        const float* e = &exr[p * static_cast<size_t>(spec.nchannels)];
+        const uint8_t* q = &png.rgba[4 * p];
+        // EXR colour is premultiplied; the PNG's is straight.
+        EXPECT_NEAR(e[3], q[3] / 255.0, 0.5 / 255 + 1e-6);
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(e[k], q[k] / 255.0 * e[3], 1.0 / 255) << p;
+        if (depth) {
+          // Depth where something was drawn, +inf where nothing was (an opaque frame draws with alpha 1).
+          if (q[3] > 0) {
+            EXPECT_GT(e[4], 0) << p;
+            EXPECT_TRUE(std::isfinite(e[4])) << p;
+          }
+          if (mode == "diffuse") {
+            EXPECT_EQ(std::isfinite(e[4]), e[3] > 0) << p;
+          }
+        }
+        covered += q[3] > 0;
+      }
+      EXPECT_GT(covered, 200u);
+    }
+  }
+  ExpectOnlyFiles({"s.oic", "f.png", "f.EXR"});
+}
+
+TEST_F(ToolsTest, RenderViews) {
+  ASSERT_EQ(Run(enc_ + " --example torus -r 32 --image-size 32 --cameras sphere:4 -q -o " + Path("t.oic")).exit_code,
+            0);
+  ASSERT_EQ(Run(dec_ + " " + Path("t.oic") + " --cameras-json " + Path("c.json") + " -q").exit_code, 0);
+  // A reference camera, resized: the frame matches what that camera saw.
+  RunResult r = Run(dec_ + " " + Path("t.oic") + " --render " + Path("c2.png") + " --view " + Path("c.json") +
+                    "#2 --size 32x32");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const OctreeImage image = DecodeOctreeImage(ReadBytes(Path("t.oic"))).value();
+  const RgbaImage frame = DecodeRgbaPng(ReadBytes(Path("c2.png"))), &view = image.images[2].pixels;
+  ASSERT_EQ(frame.width, view.width);
+  size_t agree = 0, seen = 0;
+  for (size_t p = 0; p < frame.pixel_count(); ++p) {
+    seen += view.rgba[4 * p + 3] > 0;
+    agree += view.rgba[4 * p + 3] > 0 && frame.rgba[4 * p + 3] > 0;
+  }
+  EXPECT_GT(agree, 0.9 * static_cast<double>(seen));
+  // A camera placed by hand, perspective and orthographic.
+  for (const std::string projection : {"perspective", "orthographic"}) {
+    r = Run(dec_ + " " + Path("t.oic") + " --render " + Path("p.png") + " --view camera:0,0,4,0,0,1,0 --fov 40" +
+            " --size 48 --projection " + projection);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(DecodeRgbaPng(ReadBytes(Path("p.png"))).width, 48u);
+  }
+  // Orthographic orbit, on stdout.
+  r = Run(dec_ + " " + Path("t.oic") + " --render - --projection orthographic --view orbit:90,10 --size 24 -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(DecodeRgbaPng(std::vector<uint8_t>(r.out.begin(), r.out.end())).width, 24u);
+}
+
+TEST_F(ToolsTest, RenderErrorsAreOneLineAndWriteNothing) {
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 16 --image-size 16 -q -o " + Path("s.oic")).exit_code, 0);
+  ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " --cameras-json " + Path("c.json") + " -q").exit_code, 0);
+  const std::string base = dec_ + " " + Path("s.oic") + " -o " + Path("v.ply") + " --render " + Path("out.png");
+  ExpectOneLineError(Run(base + " --mode shiny"), "unknown mode 'shiny'");
+  ExpectOneLineError(Run(base + " --mode diffuse,view"), "alternatives");
+  ExpectOneLineError(Run(base + " --size 0x10"), "--size");
+  ExpectOneLineError(Run(base + " --size 10x"), "--size");
+  ExpectOneLineError(Run(base + " --view orbit:1"), "--view");
+  ExpectOneLineError(Run(base + " --view orbit:0,0,0.5"), "above 1");
+  ExpectOneLineError(Run(base + " --view sideways"), "--view");
+  ExpectOneLineError(Run(base + " --view " + Path("c.json") + "#6"), "has 6 cameras");
+  ExpectOneLineError(Run(base + " --view " + Path("none.json")), "none.json");
+  ExpectOneLineError(Run(base + " --view camera:0,0,4,0,1,0,3.14159"), "behind the camera");
+  ExpectOneLineError(Run(base + " --turntable 3 --view camera:0,0,4,0,0,1,0"), "orbit view");
+  ExpectOneLineError(Run(base + " --turntable 3 --view " + Path("c.json")), "orbit view");
+  ExpectOneLineError(Run(base + " --turntable 0"), "--turntable");
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --render " + Path("f%s.png") + " --turntable 2"), "%d");
+  ExpectOneLineError(Run(base + " --light dir:0,0,0"), "non-zero direction");
+  ExpectOneLineError(Run(base + " --light lamp"), "--light");
+  ExpectOneLineError(Run(base + " --material 1,2"), "--material");
+  ExpectOneLineError(Run(base + " --kernel 2,0,1"), "--kernel");
+  ExpectOneLineError(Run(base + " --background '#12345'"), "--background");
+  ExpectOneLineError(Run(base + " --fov 180"), "--fov");
+  ExpectOneLineError(Run(base + " --depth"), ".exr");
+  ExpectOneLineError(Run(base + " --projection fisheye"), "--projection");
+  ExpectOneLineError(Run(base + " --view " + Path("c.json") + " --fov 30"), "do not apply");
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --mode lit -o " + Path("v.ply")), "--render");
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --render - --turntable 2"), "--render -");
+  ExpectOnlyFiles({"s.oic", "c.json"});
+}
 TEST_F(ToolsTest, LevelOfDetailOutput) {
   ASSERT_EQ(Run(enc_ + " --example sphere -r 64 -q -o " + Path("s.oic")).exit_code, 0);
   const Bvo bvo = DecodeOctreeImage(ReadBytes(Path("s.oic"))).value().bvo;

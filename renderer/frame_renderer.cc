@@ -52,6 +52,26 @@ inline int Ceil(double x) {
   return i + (x > i ? 1 : 0);
 }
 
+// The child visiting orders: key far_mask (+ 8 for back to front), entry i the i-th child to visit; and, per
+// key and child mask, the mask of the positions i whose child is occupied, so that a loop over its set bits
+// visits exactly the occupied children in order (no branch per absent child).
+constexpr int ChildAt(int key, int i) { return key < 8 ? (7 - i) ^ key : i ^ (key - 8); }
+constexpr std::array<std::array<uint8_t, 256>, 16> kOccupiedPositions = [] {
+  std::array<std::array<uint8_t, 256>, 16> table{};
+  for (int key = 0; key < 16; ++key) {
+    for (int mask = 0; mask < 256; ++mask) {
+      int positions = 0;
+      for (int i = 0; i < 8; ++i) {
+        if (mask & (1 << ChildAt(key, i))) positions |= 1 << i;
+      }
+      table[key][mask] = static_cast<uint8_t>(positions);
+    }
+  }
+  return table;
+}();
+
+inline float Positive(float x) { return x > 0.0f ? x : 0.0f; }
+
 struct Colour {
   float r, g, b, a;
 };
@@ -279,10 +299,10 @@ class BandRenderer {
   // The children of a node one level above the voxels, once the node passed the near-plane and culling tests
   // (so its voxels lie in front of the near plane): each voxel is splatted straight away, the footprint's
   // clipping to the band doing the culling.
-  void SplatLeaves(const NodeRef& node, const std::array<uint8_t, 8>& order, unsigned mask, uint64_t first) {
+  void SplatLeaves(const NodeRef& node, int key, unsigned mask, uint64_t first) {
     const auto& offsets = child_offsets_[node.level];
-    for (uint8_t child : order) {
-      if (!(mask & (1u << child))) continue;
+    for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
+      const int child = ChildAt(key, std::countr_zero(positions));
       ++stats_.nodes_visited;
       const auto& [ov, oc] = offsets[child];
       const NodeRef leaf{first + kBitCount[mask & ((1u << child) - 1)], depth_,
@@ -310,16 +330,16 @@ class BandRenderer {
     const Vec3& v = node.voxel;
     const int far_mask = s_.orthographic ? s_.far_mask_orthographic
                                          : FarChildMask(v[0] - s_.eye_voxel[0], v[1] - s_.eye_voxel[1], v[2] - s_.eye_voxel[2]);
-    const std::array<uint8_t, 8> order = transparent_ ? BackToFrontChildOrder(far_mask) : FrontToBackChildOrder(far_mask);
+    const int key = far_mask + (transparent_ ? 8 : 0);
     const unsigned mask = m_.child_mask[node.id];
     const uint64_t first = m_.first_child[node.id];
     if (leaves_in_front) {
-      SplatLeaves(node, order, mask, first);
+      SplatLeaves(node, key, mask, first);
       return;
     }
     const auto& offsets = child_offsets_[node.level];
-    for (uint8_t child : order) {
-      if (!(mask & (1u << child))) continue;
+    for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
+      const int child = ChildAt(key, std::countr_zero(positions));
       const auto& [ov, oc] = offsets[child];
       Visit({first + kBitCount[mask & ((1u << child) - 1)], node.level + 1,
              {v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]},
@@ -334,7 +354,8 @@ class BandRenderer {
 
   Colour NodeColour(const NodeRef& node) const {
     const NodeShade& shade = m_.shade[node.id];
-    Colour colour{shade.rgba[0] / 255.0f, shade.rgba[1] / 255.0f, shade.rgba[2] / 255.0f, shade.rgba[3] / 255.0f};
+    constexpr float kInv255 = 1.0f / 255.0f;
+    Colour colour{shade.rgba[0] * kInv255, shade.rgba[1] * kInv255, shade.rgba[2] * kInv255, shade.rgba[3] * kInv255};
     if (!view_dependent_) return colour;
     const uint64_t begin = m_.sample_begin[node.id], end = m_.sample_begin[node.id + 1];
     if (begin == end) return colour;
@@ -385,8 +406,11 @@ class BandRenderer {
     f.j0 = std::max(f.j0, band_.y0);
     f.j1 = std::min(f.j1, band_.y1 - 1);
     if (f.i0 > f.i1 || f.j0 > f.j1) return false;
-    f.inv_rx = static_cast<float>(1.0 / (rx + 0.5));
-    f.inv_ry = static_cast<float>(1.0 / (ry + 0.5));
+    // 1 / (rx + 0.5) and 1 / (ry + 0.5) with one division.
+    const float tx = static_cast<float>(rx + 0.5), ty = static_cast<float>(ry + 0.5);
+    const float inv = 1.0f / (tx * ty);
+    f.inv_rx = inv * ty;
+    f.inv_ry = inv * tx;
     f.fpx = static_cast<float>(px - 0.5);
     f.fpy = static_cast<float>(py - 0.5);
     // The core: pixels whose centres lie in the node's projected box (at least the one under its centre).
@@ -423,32 +447,32 @@ class BandRenderer {
                 nz = static_cast<float>(normal[2]);
     for (int j = f.j0; j <= f.j1; ++j) {
       const float dy = std::abs(static_cast<float>(j) - f.fpy);
-      const float wy = std::max(0.0f, 1.0f - dy * f.inv_ry);
+      const float wy = Positive(1.0f - dy * f.inv_ry);
       const bool core_row = dy <= f.core_y;
       const size_t row = static_cast<size_t>(j) * width_;
       for (int i = f.i0; i <= f.i1; ++i) {
         const float dx = std::abs(static_cast<float>(i) - f.fpx);
-        const float w = wy * std::max(0.0f, 1.0f - dx * f.inv_rx);
+        const float w = wy * Positive(1.0f - dx * f.inv_rx);
         SurfacePixel& p = surface_[row + i];
         const bool core = core_row && dx <= f.core_x;
         const bool nearer = z < p.z - eps, farther = z > p.z + eps;
         // A core splat replaces a pixel only widening reached, wherever it lies; widening never hides a core.
-        if (core ? nearer || (farther && !p.core) : nearer && !p.core) {
-          p = {w * colour.r, w * colour.g, w * colour.b, w, z, core};
-          if constexpr (kLit) normals_[row + i] = {w * nx, w * ny, w * nz};
-        } else if (!nearer && !farther) {
-          p.core = p.core || core;
-          p.r += w * colour.r;
-          p.g += w * colour.g;
-          p.b += w * colour.b;
-          p.w += w;
-          p.z = std::min(p.z, z);
-          if constexpr (kLit) {
-            NormalSum& n = normals_[row + i];
-            n.x += w * nx;
-            n.y += w * ny;
-            n.z += w * nz;
-          }
+        // Branch-free: which case applies is data-dependent and mispredicts (measured: 25 % of a frame).
+        const bool replace = core ? nearer || (farther && !p.core) : nearer && !p.core;
+        const bool blend = !nearer && !farther;
+        const float keep = replace ? 0.0f : 1.0f;
+        const float add = (replace || blend) ? w : 0.0f;
+        p.r = p.r * keep + add * colour.r;
+        p.g = p.g * keep + add * colour.g;
+        p.b = p.b * keep + add * colour.b;
+        p.w = p.w * keep + add;
+        p.z = replace ? z : (blend ? std::min(p.z, z) : p.z);
+        p.core = replace ? core : (p.core || (blend && core));
+        if constexpr (kLit) {
+          NormalSum& n = normals_[row + i];
+          n.x = n.x * keep + add * nx;
+          n.y = n.y * keep + add * ny;
+          n.z = n.z * keep + add * nz;
         }
       }
     }

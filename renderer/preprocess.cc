@@ -220,7 +220,8 @@ struct LevelSamples {
   uint64_t begin(size_t i) const { return i == 0 ? 0 : ends[i - 1]; }
   std::span<const ViewSample> Of(size_t i) const {
     const size_t count = ends[i] - begin(i);
-    if (flat != nullptr) return {flat + begin(i), count};
+    // The voxel level is flat (model.samples itself, whose data() is null when no voxel has a sample).
+    if (parts.empty()) return count == 0 ? std::span<const ViewSample>() : std::span<const ViewSample>(flat + begin(i), count);
     const size_t part = i / chunk;
     return std::span<const ViewSample>(parts[part]).subspan(begin(i) - begin(part * chunk), count);
   }
@@ -440,7 +441,52 @@ void SmoothDepthMapAdaptively(DepthMap& map, double step, int iterations) {
   for (uint32_t y = 0; y < h; ++y) std::copy_n(&src[(y + 1) * pw + 1], w, &map.depth[size_t{y} * w]);
 }
 
+namespace {
+
+// A geometry-only stream has no cameras to find normals with: six orthographic cameras on the faces of the
+// cube, with plain grey images of about one pixel per voxel, stand in for them. Their depth maps give the
+// normals (so `lit` shades the shape); the colour is that grey.
+OctreeImage WithFaceCameras(const OctreeImage& object) {
+  OctreeImage out;
+  out.profile = object.profile;
+  out.bvo = object.bvo;
+  const CubeMapping& map = object.bvo.mapping();
+  const double side = map.scale * (1u << object.bvo.depth());
+  const double margin = side / 1024;
+  const uint32_t size = std::clamp<uint32_t>(object.bvo.resolution(), 64, 512);
+  const Vec3 centre{map.origin[0] + side / 2, map.origin[1] + side / 2, map.origin[2] + side / 2};
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double sign : {1.0, -1.0}) {
+      Vec3 towards{0, 0, 0};
+      towards[axis] = sign;
+      Camera camera;
+      for (int k = 0; k < 3; ++k) camera.position[k] = static_cast<float>(centre[k] + towards[k] * (side / 2 + margin));
+      camera.orientation = OrientationLookingAlong({-towards[0], -towards[1], -towards[2]},
+                                                   axis == 1 ? Vec3{0, 0, 1} : Vec3{0, 1, 0});
+      camera.orthographic = true;
+      camera.field_of_view = {static_cast<float>(side), static_cast<float>(side)};
+      camera.near_plane = 0;
+      camera.far_plane = static_cast<float>(side + 2 * margin);
+      camera.width = camera.height = size;
+      out.cameras.push_back(camera);
+      ReferenceImage image;
+      image.pixels = RgbaImage(size, size);
+      for (size_t i = 0; i < image.pixels.rgba.size(); i += 4) {
+        image.pixels.rgba[i] = image.pixels.rgba[i + 1] = image.pixels.rgba[i + 2] = 200;
+        image.pixels.rgba[i + 3] = 255;
+      }
+      out.images.push_back(std::move(image));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const PreprocessOptions& options) {
+  if (object.cameras.empty() && object.images.empty() && !object.bvo.empty()) {
+    return PreprocessOctreeImage(WithFaceCameras(object), options);
+  }
   OIC_RETURN_IF_ERROR(CheckInput(object, options));
   const Bvo& bvo = object.bvo;
   const int depth = bvo.depth();

@@ -58,7 +58,9 @@ DepthMap SplatVoxelDepth(std::span<const Voxel> voxels, const CubeMapping& mappi
 // of distance) or more apart do not mix. Empty (+infinity) pixels stay empty and never contribute.
 void SmoothDepthMapAdaptively(DepthMap& map, double step, int iterations);
 
-// Builds the render model. InvalidArgument for inconsistent input (camera and image counts or sizes differ,
+// Builds the render model. A geometry-only object (no cameras) is seen by six orthographic cameras on the
+// faces of its cube with plain grey (200) images instead, so that it still has normals; model.cameras then
+// lists those. InvalidArgument for inconsistent input (camera and image counts or sizes differ,
 // an invalid camera, kernel or option, more than 65536 cameras); LimitExceeded for more (voxel, camera) pairs
 // than kMaxViewPairs (decoder/voxel_views.h). An empty octree gives a model with no nodes (level_begin all 0,
 // sample_begin = {0}).

@@ -275,6 +275,24 @@ TEST(PreprocessTest, NormalsOfAVoxelizedSphereAreRadial) {
   }
 }
 
+TEST(PreprocessTest, GeometryOnlyObjectGetsNormalsFromFaceCameras) {
+  const uint32_t r = 64;
+  OctreeImage object = SphereObject(r, 28, 0.87, true, r);
+  object.cameras.clear();
+  object.images.clear();
+  const RenderModel m = PreprocessOctreeImage(object).value();
+  EXPECT_EQ(m.cameras.size(), 6u);
+  double mean = 0, worst = 0, seen = 0;
+  SphereNormalErrors(m, object.bvo.ToVoxels(), r, &mean, &worst, &seen);
+  EXPECT_GT(seen, 0.9);
+  EXPECT_LT(mean, 2.0 * kDegree) << mean / kDegree;
+  for (uint64_t id = m.voxel_begin(); id < m.node_count(); ++id) {
+    if (m.shade[id].flags & kShadeSeen) {
+      ASSERT_EQ(m.shade[id].rgba, (std::array<uint8_t, 4>{200, 200, 200, 255}));
+    }
+  }
+}
+
 TEST(PreprocessTest, SamplesComeFromTheCamerasThatSeeTheVoxel) {
   const uint32_t r = 64;
   const double radius = 28, c = r / 2.0;

@@ -1,9 +1,14 @@
-// oicdec: an OctreeImage bitstream (.oic) -> voxel centres in model coordinates (PLY), or a report (--info).
+// oicdec: an OctreeImage bitstream (.oic) -> voxel centres in model coordinates (PLY), rendered frames (PNG,
+// EXR), the reference images and cameras, or a report (--info).
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <thread>
 
 #include "codec/camera_json.h"
+#include "codec/file_io.h"
 #include "codec/image_encoder.h"
 #include "codec/ply_writer.h"
 #include "codec/png_encoder.h"
@@ -11,8 +16,12 @@
 #include "decoder/voxel_views.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
-#include "renderer/preview_renderer.h"
+#include "renderer/frame_renderer.h"
+#include "renderer/preprocess.h"
+#include "renderer/view_camera.h"
 #include "tools/command_line.h"
+#include "tools/frame_output.h"
+#include "tools/render_options.h"
 #include "tools/tool_support.h"
 
 namespace {
@@ -27,9 +36,21 @@ struct Options {
   bool ascii = false;
   bool double_precision = false;
   bool quiet = false;
+  // --render and its options (docs/rendering.md); the specs are parsed by PlanRender.
   std::string render;
-  int size = 512;
-  std::vector<double> view = {-0.55, -0.45, -0.70};
+  std::string size = "512x512";
+  std::string view = "orbit:30,20,2.6";
+  std::string projection = "perspective";
+  double fov = 45;
+  bool fov_given = false, projection_given = false;
+  std::string mode;  // empty: diffuse, or lit when the stream has no reference images
+  std::vector<std::string> lights;
+  std::string material;
+  std::string kernel;
+  std::string background = "0,0,0,0";
+  int turntable = 0;
+  bool depth = false;
+  unsigned threads = 0;
   std::string images_dir;
   std::string cameras_json;
   bool index_property = false;
@@ -120,6 +141,213 @@ void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic
   }
 }
 
+// Everything --render asks for, parsed and checked before the stream is read.
+struct RenderPlan {
+  oic::ViewSpec view;
+  std::optional<oic::Camera> file_camera;  // ViewSpec::Kind::kFile, already given the frame size
+  std::array<uint32_t, 2> size{};
+  bool orthographic = false;
+  std::optional<oic::RenderMode> mode;  // unset: the default for the stream
+  oic::RenderOptions render;            // all but the camera and the mode
+  std::vector<std::string> outputs;     // one per frame
+  bool exr = false;
+};
+
+oic::StatusOr<oic::Camera> CameraFromFile(const oic::ViewSpec& view) {
+  using namespace oic;
+  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> text, ReadFileBytes(view.path));
+  // A camera list (oicdec --cameras-json), or a DIBR rig whose images are not needed here.
+  CameraJsonExtension rig_members;
+  rig_members.string_keys = {{"colour", "color"}, {"depth"}};
+  rig_members.strings_required = false;
+  OIC_ASSIGN_OR_RETURN(const std::vector<CameraJsonEntry> entries,
+                       ParseCameraEntriesJson(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()),
+                                              view.path, rig_members));
+  if (view.index >= entries.size()) {
+    return InvalidArgument("--view '", view.path, "#", view.index, "': the file has ", entries.size(), " camera",
+                           entries.size() == 1 ? "" : "s");
+  }
+  const Camera& camera = entries[view.index].camera;
+  if (const Status valid = CheckCamera(camera); !valid.ok()) {
+    return InvalidArgument(view.path, ": camera ", view.index, ": ", valid.message());
+  }
+  return camera;
+}
+
+oic::StatusOr<RenderPlan> PlanRender(const Options& options) {
+  using namespace oic;
+  RenderPlan plan;
+  OIC_ASSIGN_OR_RETURN(plan.view, ParseViewSpec(options.view));
+  OIC_ASSIGN_OR_RETURN(plan.size, ParseImageSize(options.size));
+  plan.orthographic = options.projection == "orthographic";
+  if (!plan.orthographic && !(options.fov > 0 && options.fov < 180)) {
+    return InvalidArgument("--fov ", options.fov, ": the field of view is in degrees, in (0, 180)");
+  }
+  if (!options.mode.empty()) {
+    OIC_ASSIGN_OR_RETURN(plan.mode, ParseRenderMode(options.mode));
+  }
+  if (!options.lights.empty()) {
+    plan.render.lights.clear();
+    for (const std::string& text : options.lights) {
+      OIC_ASSIGN_OR_RETURN(Light light, ParseLight(text));
+      plan.render.lights.push_back(light);
+    }
+  }
+  if (!options.material.empty()) {
+    OIC_ASSIGN_OR_RETURN(plan.render.material, ParseMaterial(options.material));
+  }
+  if (!options.kernel.empty()) {
+    OIC_ASSIGN_OR_RETURN(plan.render.direction_kernel, ParseKernel(options.kernel));
+  }
+  OIC_ASSIGN_OR_RETURN(plan.render.background, ParseBackground(options.background));
+  plan.render.threads = options.threads;
+  plan.exr = IsExrName(options.render);
+  if (options.depth && !plan.exr) {
+    return InvalidArgument("--depth needs an .exr output (PNG has no depth channel)");
+  }
+  if (plan.view.kind == ViewSpec::Kind::kFile) {
+    if (options.projection_given || options.fov_given) {
+      return InvalidArgument("--view ", options.view, " takes its projection and field of view from the file; "
+                             "--projection and --fov do not apply");
+    }
+    OIC_ASSIGN_OR_RETURN(const Camera camera, CameraFromFile(plan.view));
+    plan.file_camera = WithImageSize(camera, plan.size[0], plan.size[1]);
+    if (const Status valid = CheckCamera(*plan.file_camera); !valid.ok()) {
+      return InvalidArgument("--view ", options.view, " at --size ", options.size, ": ", valid.message());
+    }
+  }
+  if (options.turntable > 0) {
+    if (plan.view.kind != ViewSpec::Kind::kOrbit) {
+      return InvalidArgument("--turntable needs an orbit view (--view orbit:AZ,EL[,DIST]), not '", options.view, "'");
+    }
+    if (options.render == "-") return InvalidArgument("--turntable writes files; it cannot go with --render -");
+    OIC_ASSIGN_OR_RETURN(plan.outputs, FrameFileNames(options.render, static_cast<size_t>(options.turntable)));
+  } else {
+    plan.outputs = {options.render};
+  }
+  return plan;
+}
+
+// The viewing camera of frame k of the plan (k > 0 only for a turntable).
+oic::StatusOr<oic::Camera> FrameCamera(const RenderPlan& plan, const oic::ObjectBounds& bounds, const Options& options,
+                                       size_t k) {
+  using namespace oic;
+  switch (plan.view.kind) {
+    case ViewSpec::Kind::kOrbit: {
+      OrbitView orbit;
+      orbit.azimuth_deg = plan.view.azimuth_deg + 360.0 * static_cast<double>(k) / std::max(options.turntable, 1);
+      orbit.elevation_deg = plan.view.elevation_deg;
+      orbit.distance = plan.view.distance;
+      orbit.fov_deg = options.fov_given ? options.fov : 0;
+      orbit.orthographic = plan.orthographic;
+      orbit.width = plan.size[0];
+      orbit.height = plan.size[1];
+      if (const Status valid = CheckOrbitView(orbit); !valid.ok()) {
+        return InvalidArgument("--view ", options.view, ": ", valid.message());
+      }
+      return OrbitCamera(bounds, orbit);
+    }
+    case ViewSpec::Kind::kCamera: {
+      auto camera = PosedCamera(plan.view.position, plan.view.orientation, bounds, options.fov, plan.orthographic,
+                                plan.size[0], plan.size[1]);
+      if (!camera.ok()) return camera.status().WithContext(StrCat("--view ", options.view, ": "));
+      return camera;
+    }
+    case ViewSpec::Kind::kFile: return *plan.file_camera;
+  }
+  return InvalidArgument("unknown view");
+}
+
+// "0.4,0.8,0.45": defaults for --help.
+template <class Values>
+std::string Numbers(const Values& values) {
+  std::string text;
+  for (double v : values) {
+    char number[32];
+    std::snprintf(number, sizeof number, "%s%g", text.empty() ? "" : ",", v);
+    text += number;
+  }
+  return text;
+}
+std::string Numbers(std::initializer_list<double> values) { return Numbers<std::initializer_list<double>>(values); }
+
+double MillisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Preprocesses the object and renders every frame of the plan into `outputs` (encoded, not yet written);
+// returns the summary line.
+oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const RenderPlan& plan, const Options& options,
+                                        oic::ProgressBar& progress,
+                                        std::vector<std::pair<std::string, std::vector<uint8_t>>>& outputs) {
+  using namespace oic;
+  const ObjectBounds bounds = BoundsOf(object.bvo);
+  std::vector<Camera> cameras;
+  for (size_t k = 0; k < plan.outputs.size(); ++k) {
+    OIC_ASSIGN_OR_RETURN(Camera camera, FrameCamera(plan, bounds, options, k));
+    cameras.push_back(camera);
+  }
+  RenderOptions render = plan.render;
+  render.mode = plan.mode.value_or(object.cameras.empty() ? RenderMode{false, false, true} : RenderMode{});
+
+  progress.Stage("preprocessing");
+  const auto preprocess_start = std::chrono::steady_clock::now();
+  PreprocessOptions preprocess;
+  preprocess.threads = options.threads;
+  auto model = PreprocessOctreeImage(object, preprocess);
+  if (!model.ok()) return model.status().WithContext("preprocessing: ");
+  const double preprocess_ms = MillisecondsSince(preprocess_start);
+
+  progress.Stage("rendering");
+  // Frames are rendered one after the other (each on all threads), then encoded in parallel batches: PNG's
+  // deflate costs more than the frame itself, and a batch bounds the frames held in memory.
+  const size_t batch = std::clamp<size_t>(options.threads == 0 ? std::thread::hardware_concurrency() : options.threads,
+                                          1, 16);
+  FrameRenderer renderer;
+  std::vector<Frame> frames(std::min(batch, cameras.size()));
+  RenderStats total;
+  double render_ms = 0;
+  for (size_t first = 0; first < cameras.size(); first += batch) {
+    const size_t count = std::min(batch, cameras.size() - first);
+    for (size_t i = 0; i < count; ++i) {
+      render.camera = cameras[first + i];
+      RenderStats stats;
+      const auto start = std::chrono::steady_clock::now();
+      OIC_RETURN_IF_ERROR(renderer.Render(*model, render, frames[i], &stats));
+      render_ms += MillisecondsSince(start);
+      total.splats += stats.splats;
+      total.covered_pixels += stats.covered_pixels;
+    }
+    std::vector<StatusOr<std::vector<uint8_t>>> encoded(count, Status::Ok());
+    auto encode = [&](size_t i) {
+      encoded[i] = plan.exr ? EncodeFrameExr(frames[i], options.depth) : EncodeFramePng(frames[i]);
+    };
+    std::vector<std::thread> helpers;
+    for (size_t i = 1; i < count; ++i) helpers.emplace_back(encode, i);
+    encode(0);
+    for (std::thread& helper : helpers) helper.join();
+    for (size_t i = 0; i < count; ++i) {
+      if (!encoded[i].ok()) return encoded[i].status();
+      outputs.emplace_back(plan.outputs[first + i], std::move(encoded[i]).value());
+    }
+  }
+  const uint64_t n = cameras.size();
+  const std::string size = StrCat(plan.size[0], "x", plan.size[1]);
+  const std::string where = n == 1 ? (plan.outputs[0] == "-" ? "standard output" : plan.outputs[0])
+                                   : StrCat(plan.outputs.front(), " .. ", plan.outputs.back());
+  char timing[128];
+  if (n == 1) {
+    std::snprintf(timing, sizeof timing, "preprocessing %.0f ms, frame %.1f ms", preprocess_ms, render_ms);
+  } else {
+    std::snprintf(timing, sizeof timing, "preprocessing %.0f ms, %llu frames %.0f ms (%.1f ms each)", preprocess_ms,
+                  static_cast<unsigned long long>(n), render_ms, render_ms / static_cast<double>(n));
+  }
+  return StrCat(kTool, ": rendered ", n == 1 ? "" : StrCat(n, " frames "), size, " ", RenderModeName(render.mode),
+                " from ", object.cameras.size(), " reference views (", WithThousands(total.splats / n), " splats, ",
+                WithThousands(total.covered_pixels / n), " pixels covered", n == 1 ? "" : " per frame", "); ", timing,
+                " -> ", where);
+}
+
 int Run(const Options& options) {
   using namespace oic;
   if (!options.info && options.output.empty() && options.render.empty() && options.images_dir.empty() &&
@@ -133,7 +361,13 @@ int Run(const Options& options) {
   if (options.output == "-" && options.render == "-") {
     return ReportError(kTool, InvalidArgument("-o - and --render - would both write standard output"));
   }
-  ProgressBar progress(3, options.quiet || options.info);
+  std::optional<RenderPlan> plan;
+  if (!options.render.empty()) {
+    auto planned = PlanRender(options);
+    if (!planned.ok()) return ReportError(kTool, planned.status());
+    plan = std::move(planned).value();
+  }
+  ProgressBar progress(plan ? 5 : 3, options.quiet || options.info);
   // Errors are reported after the bar is gone, so the one line stands alone.
   auto fail = [&](const Status& status) {
     progress.Done();
@@ -172,20 +406,6 @@ int Run(const Options& options) {
     const std::string json = CamerasToJson(image->cameras);
     outputs.emplace_back(options.cameras_json, std::vector<uint8_t>(json.begin(), json.end()));
   }
-  progress.Stage("writing");
-  if (!options.render.empty()) {
-    PreviewOptions preview;
-    preview.width = preview.height = options.size;
-    preview.view_direction = {options.view[0], options.view[1], options.view[2]};
-    PreviewStats stats;
-    const RgbaImage picture = RenderPreview(bvo, preview, &stats);
-    auto png = EncodePng(picture.width, picture.height, 4, picture.rgba);
-    if (!png.ok()) return fail(png.status());
-    outputs.emplace_back(options.render, std::move(png).value());
-    messages.push_back(StrCat(kTool, ": rendered ", picture.width, "x", picture.height, " preview (",
-                              WithThousands(stats.splats), " splats, ", WithThousands(stats.covered_pixels),
-                              " pixels covered) -> ", options.render));
-  }
   if (!options.output.empty()) {
     const std::vector<Voxel> voxels = bvo.ToVoxels();
     std::vector<std::array<double, 3>> centres(voxels.size());
@@ -214,6 +434,15 @@ int Run(const Options& options) {
     messages.push_back(StrCat(kTool, ": ", WithThousands(voxels.size()), " voxels at R=", bvo.resolution(), " -> ",
                               options.output == "-" ? "standard output" : options.output));
   }
+  if (plan) {
+    // Last, so the octree (or its --level cut) can move into the object rendered; no TBVO goes with a cut.
+    if (options.level >= 0) image->voxel_image_index.clear();
+    image->bvo = std::move(bvo);
+    auto message = RenderFrames(*image, *plan, options, progress, outputs);
+    if (!message.ok()) return fail(message.status());
+    messages.push_back(std::move(message).value());
+  }
+  progress.Stage("writing");
 
   if (!options.images_dir.empty()) {
     std::error_code error;
@@ -236,7 +465,8 @@ int Run(const Options& options) {
 int main(int argc, char** argv) {
   Options options;
   CLI::App app{"Decodes an MPEG-4 AFX OctreeImage bitstream (.oic): writes the voxel centres in model coordinates "
-               "as PLY, or reports what the stream holds.",
+               "as PLY, renders the object (PNG or EXR), writes the reference images and cameras, or reports what the "
+               "stream holds.",
                kTool};
   app.add_option("input", options.input, "Input .oic file; '-' reads standard input")->required();
   app.add_option("-o,--output", options.output,
@@ -252,15 +482,79 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 16));
   app.add_flag("--ascii", options.ascii, "Write ASCII PLY (default: binary little endian)");
   app.add_flag("--double", options.double_precision, "Write double-precision coordinates (default: float)");
-  app.add_option("--render", options.render,
-                 "Also render a depth-shaded orthographic preview to this PNG ('-' writes standard output)");
-  app.add_option("--size", options.size, "Preview width and height in pixels")
-      ->check(CLI::Range(1, 8192))
-      ->capture_default_str();
-  app.add_option("--view", options.view, "Preview view direction x y z, from the eye into the scene")
-      ->expected(3)
-      ->capture_default_str();
+  CLI::Option* render =
+      app.add_option("--render", options.render,
+                     "Render the object to this image: PNG (8-bit RGBA), or .exr (float RGBA, colour premultiplied); "
+                     "'-' writes PNG to standard output (docs/rendering.md)")
+          ->type_name("IMAGE");
+  auto needs_render = [&](CLI::Option* option) { option->needs(render)->group("Rendering (with --render)"); };
+  needs_render(app.add_option("--view", options.view,
+                              "Viewing camera: orbit:AZ,EL[,DIST] (degrees about +Y from +Z towards +X, above the "
+                              "XZ plane; DIST in bounding radii from the centre, > 1), camera:PX,PY,PZ,AX,AY,AZ,ANGLE "
+                              "(VRML position and orientation axis + angle in radians), or FILE.json[#K] (camera K, "
+                              "default 0, of a camera file as --cameras-json writes it, resized to --size)")
+                   ->type_name("SPEC")
+                   ->capture_default_str());
+  CLI::Option* projection =
+      app.add_option("--projection", options.projection, "perspective or orthographic (orbit and camera: views)")
+          ->check(CLI::IsMember({"perspective", "orthographic"}))
+          ->type_name("KIND")
+          ->capture_default_str();
+  needs_render(projection);
+  CLI::Option* fov = app.add_option("--fov", options.fov,
+                                    "Perspective field of view in degrees across the smaller image side (camera: "
+                                    "views; orbit views fit the object unless --fov is given)")
+                         ->type_name("DEG")
+                         ->capture_default_str();
+  needs_render(fov);
+  needs_render(app.add_option("--mode", options.mode,
+                              "Comma-separated: diffuse (view-independent colour), view (view-dependent colour, the "
+                              "Implicit Light Field), transparent (alpha composited back to front), lit (Phong with "
+                              "the preprocessed normals); e.g. view,lit. Default: diffuse, or lit for a stream "
+                              "without reference images")
+                   ->type_name("LIST"));
+  const oic::Light default_light;
+  const oic::Material default_material;
+  needs_render(app.add_option("--light", options.lights,
+                              oic::StrCat("A light (repeatable): dir:X,Y,Z[,R,G,B] (towards the light) or "
+                                          "point:X,Y,Z[,R,G,B] (its position, model coordinates); colour 1,1,1 is "
+                                          "white. Default: one white directional light towards ",
+                                          Numbers(default_light.vector)))
+                   ->type_name("SPEC")
+                   ->expected(1)
+                   ->take_all());
+  needs_render(app.add_option("--material", options.material,
+                              oic::StrCat("Phong material for lit: KA,KD,KS,SHININESS (ambient, diffuse, specular, "
+                                          "exponent; default ",
+                                          Numbers({default_material.ambient, default_material.diffuse,
+                                                   default_material.specular, default_material.shininess}),
+                                          ")"))
+                   ->type_name("K,K,K,N"));
+  needs_render(app.add_option("--kernel", options.kernel,
+                              "Direction kernel of view: A,B,C of 1 / (angle^A + B)^C, angle in radians (default: "
+                              "chosen from the number of reference cameras, sharper with more)")
+                   ->type_name("A,B,C"));
+  needs_render(app.add_option("--size", options.size, "Frame size WIDTHxHEIGHT, or N for NxN")
+                   ->type_name("WxH")
+                   ->capture_default_str());
+  needs_render(app.add_option("--background", options.background,
+                              "Background R,G,B[,A] (0..255, A 255 when left out) or #rrggbb[aa]; default "
+                              "transparent black")
+                   ->type_name("RGBA")
+                   ->capture_default_str());
+  needs_render(app.add_option("--turntable", options.turntable,
+                              "Render N frames, the orbit's azimuth stepping by 360/N; names from a %d or %0Nd in the "
+                              "output name, else _0000, _0001, ... before its extension")
+                   ->type_name("N")
+                   ->check(CLI::Range(1, 3600)));
+  needs_render(app.add_flag("--depth", options.depth, "Add a Z channel (depth along the viewing axis) to .exr output"));
+  needs_render(app.add_option("--threads", options.threads, "Threads for preprocessing and rendering; 0: all cores")
+                   ->type_name("N")
+                   ->check(CLI::Range(0u, 256u))
+                   ->capture_default_str());
   oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
+  options.fov_given = fov->count() > 0;
+  options.projection_given = projection->count() > 0;
   return oic::RunReportingExceptions(kTool, [&] { return Run(options); });
 }

@@ -30,6 +30,7 @@ struct Options {
   bool specular = false;
   bool tbvo = false;
   bool no_images = false;
+  double opacity = 1;
   bool quiet = false;
 };
 
@@ -57,6 +58,7 @@ oic::StatusOr<oic::ViewOptions> ViewOptionsFor(const Options& options) {
   views.shading.specular = options.specular;
   views.tbvo = options.tbvo;
   views.images = !options.no_images;
+  views.opacity = options.opacity;
   return views;
 }
 
@@ -75,6 +77,13 @@ int Run(const Options& options) {
                                  options.cameras != "box6" || options.integer_grid)) {
     return ReportError(kTool, InvalidArgument("--dibr takes its cameras and images from the rig: --cameras, "
                                               "--image-size, --specular, --no-images and --integer-grid do not apply"));
+  }
+  if (options.opacity != 1 && (options.no_images || !options.dibr.empty())) {
+    return ReportError(kTool, InvalidArgument("--opacity scales the alpha of rendered reference views; it cannot go "
+                                              "with --no-images or --dibr"));
+  }
+  if (!(options.opacity > 0 && options.opacity <= 1)) {
+    return ReportError(kTool, InvalidArgument("--opacity ", options.opacity, " is not in (0, 1]"));
   }
   if (options.tbvo && options.no_images) {
     return ReportError(kTool, InvalidArgument("--tbvo needs reference images; it cannot go with --no-images"));
@@ -197,6 +206,11 @@ int main(int argc, char** argv) {
                "Render the reference views with Phong highlights from a fixed light (view-dependent colour)");
   app.add_flag("--tbvo", options.tbvo, "Also code voxelImageIndex: the reference image that colours each voxel");
   app.add_flag("--no-images", options.no_images, "Geometry only: no cameras, no reference images");
+  app.add_option("--opacity", options.opacity,
+                 "Multiply the alpha of every rendered reference view by A, 0 < A <= 1: a semi-transparent object "
+                 "(for oicdec --render --mode transparent)")
+      ->type_name("A")
+      ->capture_default_str();
   oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
   return oic::RunReportingExceptions(kTool, [&] { return Run(options); });
