@@ -43,13 +43,15 @@ constexpr std::array<uint8_t, 256> kBitCount = [] {
 }();
 
 // floor and ceil to int for |x| < 2^31 (std::floor is a library call on the baseline x86-64 target).
-inline int Floor(double x) {
+template <typename T>
+inline int Floor(T x) {
   const int i = static_cast<int>(x);
-  return i - (x < i ? 1 : 0);
+  return i - (x < static_cast<T>(i) ? 1 : 0);
 }
-inline int Ceil(double x) {
+template <typename T>
+inline int Ceil(T x) {
   const int i = static_cast<int>(x);
-  return i + (x > i ? 1 : 0);
+  return i + (x > static_cast<T>(i) ? 1 : 0);
 }
 
 // The child visiting orders: key far_mask (+ 8 for back to front), entry i the i-th child to visit; and, per
@@ -298,9 +300,13 @@ class BandRenderer {
 
   // The children of a node one level above the voxels, once the node passed the near-plane and culling tests
   // (so its voxels lie in front of the near plane): each voxel is splatted straight away, the footprint's
-  // clipping to the band doing the culling.
+  // clipping to the band doing the culling. The voxels share one footprint size, the one at the node's centre
+  // depth (under perspective they differ from their own by less than one part in the depth in voxels).
   void SplatLeaves(const NodeRef& node, int key, unsigned mask, uint64_t first) {
     const auto& offsets = child_offsets_[node.level];
+    const double scale = s_.orthographic ? 1.0 : 1.0 / node.camera[2];
+    const Footprint shape = FootprintShape(s_.half_extent[0] * s_.fx * scale, s_.half_extent[1] * s_.fy * scale,
+                                           s_.voxel_side * std::max(s_.fx, s_.fy) * scale);
     for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
       const int child = ChildAt(key, std::countr_zero(positions));
       ++stats_.nodes_visited;
@@ -309,19 +315,19 @@ class BandRenderer {
                          {node.voxel[0] + ov[0], node.voxel[1] + ov[1], node.voxel[2] + ov[2]},
                          {node.camera[0] + oc[0], node.camera[1] + oc[1], node.camera[2] + oc[2]}};
       const Vec3& c = leaf.camera;
-      double px, py, hx, hy, side_px;
+      double px, py;
       if (s_.orthographic) {
         if (c[2] < s_.near_plane || c[2] > s_.far_plane) continue;
         px = s_.half_width + c[0] * s_.fx;
         py = s_.half_height - c[1] * s_.fy;
-        hx = s_.half_extent[0] * s_.fx;
-        hy = s_.half_extent[1] * s_.fy;
-        side_px = s_.voxel_side * std::max(s_.fx, s_.fy);
       } else {
         if (c[2] > s_.far_plane) continue;
-        ProjectPerspective(c, 1.0, c[2], px, py, hx, hy, side_px);
+        const double inv = 1.0 / c[2];
+        px = s_.half_width + c[0] * s_.fx * inv;
+        py = s_.half_height - c[1] * s_.fy * inv;
       }
-      Splat(leaf, 1.0, px, py, hx, hy, side_px);
+      Footprint f = shape;
+      if (PlaceFootprint(px, py, f)) Draw(leaf, 1.0, f);
     }
   }
 
@@ -383,46 +389,59 @@ class BandRenderer {
   }
 
   // The footprint: pixel ranges and tent weights of a splat (see the header).
+  // A splat's size and weights (FootprintShape), then where it lands (PlaceFootprint). Sizes are in pixels.
   struct Footprint {
-    int i0, i1, j0, j1;
-    float fpx, fpy, inv_rx, inv_ry, core_x, core_y;
+    float rx, ry;            // half-extents of the drawn square, widening included
+    float ex, ey;            // max(r, 0.5): under a pixel, the pixel holding the centre is drawn
+    float inv_rx, inv_ry;    // tent slopes: 1 / (r + 0.5)
+    float core_x, core_y;    // the node's projected box (at least half a pixel)
+    int i0, i1, j0, j1;      // pixels drawn, clipped to the band
+    float fpx, fpy;          // centre - 0.5: pixel i's centre lies |i - fpx| away
   };
 
-  bool MakeFootprint(double px, double py, double hx, double hy, double side_px, Footprint& f) const {
+  // In float: the per-splat arithmetic is a good part of a frame's time, and pixel coordinates need no more.
+  static Footprint FootprintShape(double hx_d, double hy_d, double side_px) {
+    Footprint f;
+    const float hx = static_cast<float>(hx_d), hy = static_cast<float>(hy_d);
     // Zoomed in past 2 pixels a node: widen by half its side so that neighbours overlap and blend.
-    const double widen = side_px > 2 ? 0.5 * side_px : 0.0;
-    const double rx = hx + widen, ry = hy + widen;
-    if (px + rx < band_.x0 - 1 || px - rx > band_.x1 + 1 || py + ry < band_.y0 - 1 || py - ry > band_.y1 + 1) {
-      return false;  // (this also keeps the coordinates below in int range)
-    }
-    f.i0 = Ceil(px - rx - 0.5);
-    f.i1 = Floor(px + rx - 0.5);
-    f.j0 = Ceil(py - ry - 0.5);
-    f.j1 = Floor(py + ry - 0.5);
-    if (f.i0 > f.i1) f.i0 = f.i1 = Floor(px);  // under a pixel: the pixel holding the centre
-    if (f.j0 > f.j1) f.j0 = f.j1 = Floor(py);
-    f.i0 = std::max(f.i0, band_.x0);
-    f.i1 = std::min(f.i1, band_.x1 - 1);
-    f.j0 = std::max(f.j0, band_.y0);
-    f.j1 = std::min(f.j1, band_.y1 - 1);
-    if (f.i0 > f.i1 || f.j0 > f.j1) return false;
+    const float widen = side_px > 2 ? static_cast<float>(0.5 * side_px) : 0.0f;
+    f.rx = hx + widen;
+    f.ry = hy + widen;
+    f.ex = std::max(f.rx, 0.5f);
+    f.ey = std::max(f.ry, 0.5f);
     // 1 / (rx + 0.5) and 1 / (ry + 0.5) with one division.
-    const float tx = static_cast<float>(rx + 0.5), ty = static_cast<float>(ry + 0.5);
+    const float tx = f.rx + 0.5f, ty = f.ry + 0.5f;
     const float inv = 1.0f / (tx * ty);
     f.inv_rx = inv * ty;
     f.inv_ry = inv * tx;
-    f.fpx = static_cast<float>(px - 0.5);
-    f.fpy = static_cast<float>(py - 0.5);
-    // The core: pixels whose centres lie in the node's projected box (at least the one under its centre).
-    f.core_x = static_cast<float>(std::max(hx, 0.5));
-    f.core_y = static_cast<float>(std::max(hy, 0.5));
-    return true;
+    f.core_x = std::max(hx, 0.5f);
+    f.core_y = std::max(hy, 0.5f);
+    return f;
+  }
+
+  // Pixel centres within the footprint: |i + 0.5 - px| <= ex. False when none lies in the band.
+  bool PlaceFootprint(double px_d, double py_d, Footprint& f) const {
+    const float px = static_cast<float>(px_d), py = static_cast<float>(py_d);
+    if (px + f.rx < band_lo_x_ || px - f.rx > band_hi_x_ || py + f.ry < band_lo_y_ || py - f.ry > band_hi_y_) {
+      return false;  // (this also keeps the coordinates below in int range)
+    }
+    f.i0 = std::max(Ceil(px - f.ex - 0.5f), band_.x0);
+    f.i1 = std::min(Floor(px + f.ex - 0.5f), band_.x1 - 1);
+    f.j0 = std::max(Ceil(py - f.ey - 0.5f), band_.y0);
+    f.j1 = std::min(Floor(py + f.ey - 0.5f), band_.y1 - 1);
+    f.fpx = px - 0.5f;
+    f.fpy = py - 0.5f;
+    return f.i0 <= f.i1 && f.j0 <= f.j1;
   }
 
   void Splat(const NodeRef& node, double size, double px, double py, double hx, double hy, double side_px) {
+    Footprint f = FootprintShape(hx, hy, side_px);
+    if (PlaceFootprint(px, py, f)) Draw(node, size, f);
+  }
+
+  // Colours the node and draws it over the placed footprint.
+  void Draw(const NodeRef& node, double size, const Footprint& f) {
     ++stats_.splats;
-    Footprint f;
-    if (!MakeFootprint(px, py, hx, hy, side_px, f)) return;
     Colour colour = NodeColour(node);
     Vec3 normal = UnitFromInt16(m_.shade[node.id].normal);
     const float z = static_cast<float>(node.camera[2]);
@@ -521,6 +540,9 @@ class BandRenderer {
   const FrameSetup& s_;
   const RenderModel& m_;
   const Band band_;
+  // The band widened by a pixel, in float, for PlaceFootprint's quick rejection.
+  const float band_lo_x_ = static_cast<float>(band_.x0 - 1), band_hi_x_ = static_cast<float>(band_.x1 + 1);
+  const float band_lo_y_ = static_cast<float>(band_.y0 - 1), band_hi_y_ = static_cast<float>(band_.y1 + 1);
   SurfacePixel* surface_;
   NormalSum* normals_;
   LayerPixel* layers_;
