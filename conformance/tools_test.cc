@@ -512,6 +512,8 @@ TEST_F(ToolsTest, RenderErrorsAreOneLineAndWriteNothing) {
   ExpectOneLineError(Run(base + " --size 10x"), "--size");
   ExpectOneLineError(Run(base + " --view orbit:1"), "--view");
   ExpectOneLineError(Run(base + " --view orbit:0,0,0.5"), "above 1");
+  ExpectOneLineError(Run(base + " --size 16384"), "unusable camera");  // over 2^26 pixels
+  ExpectOneLineError(Run(base + " --view orbit:0,0,1e39"), "unusable camera");
   ExpectOneLineError(Run(base + " --view sideways"), "--view");
   ExpectOneLineError(Run(base + " --view " + Path("c.json") + "#6"), "has 6 cameras");
   ExpectOneLineError(Run(base + " --view " + Path("none.json")), "none.json");

@@ -101,6 +101,8 @@ struct FrameSetup {
   Kernel direction_kernel;
   std::vector<float> direction_table;  // δ_dir(acos(cos)) relative to δ_dir(0), by cos
   std::vector<Vec3> light_vectors;     // directional: unit vector towards the light
+  static constexpr int kSpecularTableSize = 4096;
+  std::vector<double> specular_table;  // (i / size)^shininess, lit frames only
 
   FrameSetup(const RenderModel& m_, const RenderOptions& o)
       : model(m_), options(o), camera(o.camera), orthographic(o.camera.orthographic) {
@@ -138,6 +140,12 @@ struct FrameSetup {
       }
     }
     for (const Light& light : o.lights) light_vectors.push_back(light.point ? light.vector : Normalized(light.vector));
+    if (o.mode.lit && o.material.shininess <= 256) {
+      specular_table.resize(kSpecularTableSize + 1);
+      for (int i = 0; i <= kSpecularTableSize; ++i) {
+        specular_table[i] = std::pow(static_cast<double>(i) / kSpecularTableSize, o.material.shininess);
+      }
+    }
   }
 
   Vec3 CameraCoordinates(double vx, double vy, double vz) const {
@@ -147,6 +155,16 @@ struct FrameSetup {
   Vec3 World(double vx, double vy, double vz) const {
     const CubeMapping& map = model.mapping;
     return {map.origin[0] + vx * map.scale, map.origin[1] + vy * map.scale, map.origin[2] + vz * map.scale};
+  }
+
+  // x^shininess for x in (0, 1]: from a table with linear interpolation (std::pow was a third of a lit frame),
+  // or std::pow for a shininess too high for the table's spacing (error under 1e-3 up to 256).
+  double SpecularPower(double x) const {
+    if (specular_table.empty()) return std::pow(x, options.material.shininess);
+    const double at = std::min(x, 1.0) * kSpecularTableSize;
+    const int i = std::min(static_cast<int>(at), kSpecularTableSize - 1);
+    const double f = at - i;
+    return specular_table[i] + f * (specular_table[i + 1] - specular_table[i]);
   }
 
   // Phong: ambient + Σ lights (diffuse + specular); n and v unit vectors (v towards the eye).
@@ -159,7 +177,7 @@ struct FrameSetup {
       const double n_dot_l = Dot(n, l);
       if (n_dot_l <= 0) continue;
       const double spec_base = 2 * n_dot_l * Dot(n, v) - Dot(l, v);  // r . v with r = 2 (n.l) n - l
-      const double spec = spec_base > 0 ? mat.specular * std::pow(spec_base, mat.shininess) : 0.0;
+      const double spec = spec_base > 0 ? mat.specular * SpecularPower(spec_base) : 0.0;
       const double d = mat.diffuse * n_dot_l;
       r += (d * albedo.r + spec) * light.colour[0];
       g += (d * albedo.g + spec) * light.colour[1];
@@ -249,8 +267,9 @@ class BandRenderer {
     }
     // Culling allows for the widest footprint Splat may draw: the widening and a pixel of rounding.
     const double widen = side_px > 2 ? 0.5 * side_px : 0.0;
-    if (px + ex + widen + 1 < band_.x0 || px - ex - widen - 1 > band_.x1 || py + ey + widen + 1 < band_.y0 ||
-        py - ey - widen - 1 > band_.y1) {
+    // (Written so that a NaN position, from an extreme camera, is culled too.)
+    if (!(px + ex + widen + 1 >= band_.x0 && px - ex - widen - 1 <= band_.x1 && py + ey + widen + 1 >= band_.y0 &&
+          py - ey - widen - 1 <= band_.y1)) {
       return;
     }
     if (leaf || side_px < s_.options.lod_pixels) {
@@ -266,16 +285,17 @@ class BandRenderer {
     VisitChildren(node, node.level + 1 == depth_);
   }
 
-  // Front to back, a node is hidden when every pixel its splats could reach (the pixel centres in its
-  // projected box, widened as Splat widens) already shows a surface (a core) nearer than the node's nearest
-  // point by more than the depth tolerance: nothing below it can then pass the depth test, so the traversal
-  // skips it (the opaque modes' early-out).
+  // Front to back, a node is hidden when every pixel its splats could reach (its projected box, widened as
+  // Splat widens) already shows a surface (a core) nearer than the node's nearest point by more than the depth
+  // tolerance: nothing below it can then pass the depth test, so the traversal skips it (the opaque modes'
+  // early-out).
   static constexpr double kOcclusionTestPixels = 8;  // half-extent limit: a test reads at most 16 x 16 pixels
+  // The box tested is every pixel the node's box overlaps: a descendant drawn under a pixel draws the pixel
+  // holding its centre, which lies in the box but may be the neighbour of the one a centre test would pick.
+  // The skip is then exact (the image is the same as without it), so it cannot depend on the bands.
   bool Occluded(double px, double py, double ex, double ey, double nearest, float eps) const {
-    int i0 = Ceil(px - ex - 0.5), i1 = Floor(px + ex - 0.5), j0 = Ceil(py - ey - 0.5), j1 = Floor(py + ey - 0.5);
-    if (i0 > i1) i0 = i1 = Floor(px);
-    if (j0 > j1) j0 = j1 = Floor(py);
-    if (i0 < band_.x0 || i1 >= band_.x1 || j0 < band_.y0 || j1 >= band_.y1) return false;
+    if (!(px - ex >= band_.x0 && px + ex < band_.x1 && py - ey >= band_.y0 && py + ey < band_.y1)) return false;
+    const int i0 = Floor(px - ex), i1 = Floor(px + ex), j0 = Floor(py - ey), j1 = Floor(py + ey);
     const float limit = static_cast<float>(nearest) - eps;
     for (int j = j0; j <= j1; ++j) {
       const SurfacePixel* row = surface_ + static_cast<size_t>(j) * width_;
@@ -300,13 +320,12 @@ class BandRenderer {
 
   // The children of a node one level above the voxels, once the node passed the near-plane and culling tests
   // (so its voxels lie in front of the near plane): each voxel is splatted straight away, the footprint's
-  // clipping to the band doing the culling. The voxels share one footprint size, the one at the node's centre
-  // depth (under perspective they differ from their own by less than one part in the depth in voxels).
+  // clipping to the band doing the culling. (Each voxel needs its own footprint size under perspective: one
+  // shared with its siblings opens cracks in close-ups.)
   void SplatLeaves(const NodeRef& node, int key, unsigned mask, uint64_t first) {
     const auto& offsets = child_offsets_[node.level];
-    const double scale = s_.orthographic ? 1.0 : 1.0 / node.camera[2];
-    const Footprint shape = FootprintShape(s_.half_extent[0] * s_.fx * scale, s_.half_extent[1] * s_.fy * scale,
-                                           s_.voxel_side * std::max(s_.fx, s_.fy) * scale);
+    const Footprint orthographic_shape =
+        FootprintShape(s_.half_extent[0] * s_.fx, s_.half_extent[1] * s_.fy, s_.voxel_side * std::max(s_.fx, s_.fy));
     for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
       const int child = ChildAt(key, std::countr_zero(positions));
       ++stats_.nodes_visited;
@@ -315,19 +334,16 @@ class BandRenderer {
                          {node.voxel[0] + ov[0], node.voxel[1] + ov[1], node.voxel[2] + ov[2]},
                          {node.camera[0] + oc[0], node.camera[1] + oc[1], node.camera[2] + oc[2]}};
       const Vec3& c = leaf.camera;
-      double px, py;
       if (s_.orthographic) {
         if (c[2] < s_.near_plane || c[2] > s_.far_plane) continue;
-        px = s_.half_width + c[0] * s_.fx;
-        py = s_.half_height - c[1] * s_.fy;
+        Footprint f = orthographic_shape;
+        if (PlaceFootprint(s_.half_width + c[0] * s_.fx, s_.half_height - c[1] * s_.fy, f)) Draw(leaf, 1.0, f);
       } else {
         if (c[2] > s_.far_plane) continue;
-        const double inv = 1.0 / c[2];
-        px = s_.half_width + c[0] * s_.fx * inv;
-        py = s_.half_height - c[1] * s_.fy * inv;
+        double px, py, hx, hy, side_px;
+        ProjectPerspective(c, 1.0, c[2], px, py, hx, hy, side_px);
+        Splat(leaf, 1.0, px, py, hx, hy, side_px);
       }
-      Footprint f = shape;
-      if (PlaceFootprint(px, py, f)) Draw(leaf, 1.0, f);
     }
   }
 
@@ -422,13 +438,15 @@ class BandRenderer {
   // Pixel centres within the footprint: |i + 0.5 - px| <= ex. False when none lies in the band.
   bool PlaceFootprint(double px_d, double py_d, Footprint& f) const {
     const float px = static_cast<float>(px_d), py = static_cast<float>(py_d);
-    if (px + f.rx < band_lo_x_ || px - f.rx > band_hi_x_ || py + f.ry < band_lo_y_ || py - f.ry > band_hi_y_) {
-      return false;  // (this also keeps the coordinates below in int range)
+    // Written so that NaN fails too: such a splat (an extreme camera) is dropped.
+    if (!(px + f.rx >= band_lo_x_ && px - f.rx <= band_hi_x_ && py + f.ry >= band_lo_y_ && py - f.ry <= band_hi_y_)) {
+      return false;
     }
-    f.i0 = std::max(Ceil(px - f.ex - 0.5f), band_.x0);
-    f.i1 = std::min(Floor(px + f.ex - 0.5f), band_.x1 - 1);
-    f.j0 = std::max(Ceil(py - f.ey - 0.5f), band_.y0);
-    f.j1 = std::min(Floor(py + f.ey - 0.5f), band_.y1 - 1);
+    // Clamped to the band (widened by a pixel) before converting, so that a huge footprint stays in int range.
+    f.i0 = std::max(Ceil(std::max(px - f.ex - 0.5f, band_lo_x_)), band_.x0);
+    f.i1 = std::min(Floor(std::min(px + f.ex - 0.5f, band_hi_x_)), band_.x1 - 1);
+    f.j0 = std::max(Ceil(std::max(py - f.ey - 0.5f, band_lo_y_)), band_.y0);
+    f.j1 = std::min(Floor(std::min(py + f.ey - 0.5f, band_hi_y_)), band_.y1 - 1);
     f.fpx = px - 0.5f;
     f.fpy = py - 0.5f;
     return f.i0 <= f.i1 && f.j0 <= f.j1;
@@ -665,8 +683,24 @@ FrameRenderer::~FrameRenderer() = default;
 FrameRenderer::FrameRenderer(FrameRenderer&&) noexcept = default;
 FrameRenderer& FrameRenderer::operator=(FrameRenderer&&) noexcept = default;
 
+// The array sizes render_model.h promises (PreprocessOctreeImage always meets them); a hand-made model that
+// does not is refused rather than read out of bounds. Indices inside the arrays are trusted.
+Status CheckModel(const RenderModel& m) {
+  if (m.depth < 0 || m.depth > 16 || m.level_begin.size() != static_cast<size_t>(m.depth) + 2) {
+    return InvalidArgument("render model: level_begin must have depth + 2 entries (depth 0 to 16)");
+  }
+  const uint64_t nodes = m.shade.size();
+  if (m.level_begin.back() != nodes || m.sample_begin.size() != nodes + 1 ||
+      (nodes > 0 && (m.child_mask.size() != m.level_begin[m.depth] || m.first_child.size() != m.level_begin[m.depth] ||
+                     m.level_begin[1] != 1 || m.sample_begin.back() != m.samples.size()))) {
+    return InvalidArgument("render model: inconsistent array sizes (see renderer/render_model.h)");
+  }
+  return Status::Ok();
+}
+
 Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& options, Frame& frame, RenderStats* stats) {
   OIC_RETURN_IF_ERROR(CheckOptions(options));
+  OIC_RETURN_IF_ERROR(CheckModel(model));
   const FrameSetup setup(model, options);
   const int width = static_cast<int>(options.camera.width), height = static_cast<int>(options.camera.height);
   const size_t pixels = static_cast<size_t>(width) * height;
@@ -688,7 +722,7 @@ Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& opti
   // traversal splats into them (one band of a 1024-wide frame: 1.5 MB). Each band traverses the octree on its
   // own, culling what falls outside it.
   constexpr int kBandRows = 64;
-  const int band_count = std::max({1, static_cast<int>(threads) * 4, (height + kBandRows - 1) / kBandRows});
+  const int band_count = std::min(height, std::max({1, static_cast<int>(threads) * 4, (height + kBandRows - 1) / kBandRows}));
   std::atomic<int> next_band{0};
   std::vector<RenderStats> thread_stats(threads);
   auto work = [&](unsigned t) {

@@ -249,6 +249,60 @@ TEST(FrameRenderer, ThreadsAndBandsDoNotChangeTheImage) {
   }
 }
 
+// Zoomed out (nodes under a pixel, drawn whole) and in odd sizes, where the occlusion early-out is tested on
+// boxes that straddle pixels: still the same image for any split into bands.
+TEST(FrameRenderer, ThreadsDoNotChangeTheImageZoomedOut) {
+  const uint32_t r = 64;
+  const Bvo bvo = Shell(r, 24, 12);
+  const RenderModel model = ModelFromVoxels(bvo, [&](const Voxel& v) { return GradientColour(v, r); },
+                                            [&](const Voxel& v) { return Radial(v, r); });
+  for (double distance : {2.5, 4.0, 6.0, 9.0}) {
+    for (RenderMode mode : {RenderMode{}, RenderMode{false, false, true}}) {
+      RenderOptions options;
+      options.camera = ViewCamera(false, 97, {0.7, -0.2, 0.4}, distance);
+      options.camera.height = 73;
+      options.mode = mode;
+      const Frame one = RenderFrame(model, options).value();
+      for (unsigned threads : {2u, 5u, 64u}) {
+        options.threads = threads;
+        const Frame many = RenderFrame(model, options).value();
+        EXPECT_EQ(one.rgba, many.rgba) << "distance " << distance << ", threads " << threads;
+      }
+    }
+  }
+}
+
+// A perspective close-up (voxels tens of pixels wide, a few voxels from the eye): no cracks between voxels.
+TEST(FrameRenderer, PerspectiveCloseUpHasNoCracks) {
+  const uint32_t r = 64;
+  const Bvo bvo = Shell(r, 24);
+  const RenderModel model = ModelFromVoxels(bvo, [&](const Voxel& v) { return GradientColour(v, r); },
+                                            [&](const Voxel& v) { return Radial(v, r); });
+  RenderOptions options;
+  options.camera = ViewCamera(false, 256, {0, 0, 1}, 0.85);  // 0.1 in front of the shell at 0.75
+  options.camera.near_plane = 0.01f;
+  options.camera.field_of_view = {0.8f, 0.8f};
+  const Frame frame = RenderFrame(model, options).value();
+  for (size_t p = 0; p < frame.depth.size(); ++p) ASSERT_TRUE(std::isfinite(frame.depth[p])) << p;
+}
+
+TEST(FrameRenderer, ExtremeFieldsOfViewDoNotBreakIt) {
+  const uint32_t r = 32;
+  const Bvo bvo = Shell(r, 12);
+  const RenderModel model = ModelFromVoxels(bvo, [&](const Voxel& v) { return GradientColour(v, r); },
+                                            [&](const Voxel& v) { return Radial(v, r); });
+  for (float fov : {1e-8f, 1e-4f, 3.1f}) {
+    RenderOptions options;
+    options.camera = ViewCamera(false, 64, {0, 0, 1});
+    options.camera.field_of_view = {fov, fov};
+    RenderStats stats;
+    const Frame frame = RenderFrame(model, options, &stats).value();
+    // A tiny field of view looks at the middle of the front face: all covered; the widest sees it all.
+    EXPECT_EQ(stats.covered_pixels, fov < 1 ? 64u * 64u : stats.covered_pixels) << fov;
+    EXPECT_GT(stats.covered_pixels, 0u) << fov;
+  }
+}
+
 TEST(FrameRenderer, LevelOfDetailDrawsFewerSplatsAndLeavesNoHoles) {
   const uint32_t r = 128;
   const Bvo bvo = Shell(r, 50);
@@ -418,6 +472,14 @@ TEST(FrameRenderer, RejectsBadOptions) {
   options.lights = {};
   options.background = {0, 0, 2, 1};
   EXPECT_EQ(RenderFrame(model, options).status().code(), StatusCode::kInvalidArgument);
+  // A model whose arrays do not fit together is refused.
+  options.background = {0, 0, 0, 0};
+  RenderModel broken = model;
+  broken.first_child.pop_back();
+  EXPECT_EQ(RenderFrame(broken, options).status().code(), StatusCode::kInvalidArgument);
+  broken = model;
+  broken.level_begin.pop_back();
+  EXPECT_EQ(RenderFrame(broken, options).status().code(), StatusCode::kInvalidArgument);
   // An empty model renders the background.
   options.background = {0.5, 0.25, 0, 1};
   const Frame empty = RenderFrame(RenderModel{}, options).value();

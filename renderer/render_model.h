@@ -43,11 +43,11 @@ struct RenderModel {
   CubeMapping mapping;      // voxel grid -> model (world) coordinates
   std::vector<Camera> cameras;
 
-  std::vector<uint64_t> level_begin;   // L + 2 entries: level k is [level_begin[k], level_begin[k + 1])
+  std::vector<uint64_t> level_begin = {0, 0};  // L + 2 entries: level k is [level_begin[k], level_begin[k + 1])
   std::vector<uint8_t> child_mask;     // per inner node (ids below level_begin[L]): the BVO node byte
   std::vector<uint64_t> first_child;   // per inner node: id of its first child
   std::vector<NodeShade> shade;        // per node (all levels)
-  std::vector<uint64_t> sample_begin;  // per node + 1: its samples are [sample_begin[id], sample_begin[id + 1])
+  std::vector<uint64_t> sample_begin = {0};  // per node + 1: its samples are [sample_begin[id], sample_begin[id + 1])
   std::vector<ViewSample> samples;
 
   uint64_t node_count() const { return shade.size(); }

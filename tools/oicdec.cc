@@ -285,6 +285,12 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
   std::vector<Camera> cameras;
   for (size_t k = 0; k < plan.outputs.size(); ++k) {
     OIC_ASSIGN_OR_RETURN(Camera camera, FrameCamera(plan, bounds, options, k));
+    // Checked before the (expensive) preprocessing: the frame's pixel count, and fields a view can push out of
+    // float range (a huge orbit distance, a field of view that rounds to 180 degrees).
+    if (const Status valid = CheckCamera(camera); !valid.ok()) {
+      return InvalidArgument("--view ", options.view, " at --size ", plan.size[0], "x", plan.size[1],
+                             " gives an unusable camera: ", valid.message());
+    }
     cameras.push_back(camera);
   }
   RenderOptions render = plan.render;
@@ -300,9 +306,14 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
 
   progress.Stage("rendering");
   // Frames are rendered one after the other (each on all threads), then encoded in parallel batches: PNG's
-  // deflate costs more than the frame itself, and a batch bounds the frames held in memory.
-  const size_t batch = std::clamp<size_t>(options.threads == 0 ? std::thread::hardware_concurrency() : options.threads,
-                                          1, 16);
+  // deflate costs more than the frame itself. A batch's frames and their encoders' buffers (about 40 bytes a
+  // pixel) stay within 1 GiB; the encoded files are all kept until the end (so that nothing is written if a
+  // frame fails).
+  const uint64_t frame_bytes = uint64_t{plan.size[0]} * plan.size[1] * 40;
+  const size_t batch = std::clamp<size_t>(
+      std::min<uint64_t>(options.threads == 0 ? std::thread::hardware_concurrency() : options.threads,
+                         (uint64_t{1} << 30) / std::max<uint64_t>(frame_bytes, 1)),
+      1, 16);
   FrameRenderer renderer;
   std::vector<Frame> frames(std::min(batch, cameras.size()));
   RenderStats total;

@@ -19,8 +19,10 @@ StatusOr<std::vector<double>> Numbers(std::string_view text, size_t min_count, s
     const std::string_view item = text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     double v = 0;
     const char* end = item.data() + item.size();
-    const auto [ptr, ec] = std::from_chars(item.data() + (!item.empty() && item[0] == '+'), end, v);
-    if (item.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) {
+    const bool plus = !item.empty() && item[0] == '+';
+    const auto [ptr, ec] = std::from_chars(item.data() + plus, end, v);
+    if (item.empty() || (plus && item.size() > 1 && item[1] == '-') || ec != std::errc() || ptr != end ||
+        !std::isfinite(v)) {
       return InvalidArgument(what, ": '", std::string(item), "' is not a finite number");
     }
     values.push_back(v);

@@ -67,7 +67,8 @@ TEST(RenderOptions, LightsMaterialKernel) {
   EXPECT_EQ(l.vector, (Vec3{1, -2, 3.5}));
   EXPECT_EQ(l.colour, (std::array<double, 3>{1, 0.5, 0}));
   EXPECT_TRUE(ParseLight("point:0,0,0").ok());  // a point light may sit at the origin
-  for (const char* bad : {"dir:0,0,0", "dir:1,2", "dir:1,2,3,4", "spot:1,2,3", "point:1,2,3,1,-1,1", "dir:1,2,inf"}) {
+  for (const char* bad : {"dir:0,0,0", "dir:1,2", "dir:1,2,3,4", "spot:1,2,3", "point:1,2,3,1,-1,1", "dir:1,2,inf",
+                          "dir:+-1,1,1", "dir:++1,1,1"}) {
     EXPECT_FALSE(ParseLight(bad).ok()) << bad;
   }
   const Material m = ParseMaterial("0.1,0.6,0.5,64").value();
