@@ -265,7 +265,8 @@ class BandRenderer {
       ex = s_.fx * scale * (s_.half_extent[0] + std::abs(c[0]) * reach);
       ey = s_.fy * scale * (s_.half_extent[1] + std::abs(c[1]) * reach);
     }
-    // Culling allows for the widest footprint Splat may draw: the widening and a pixel of rounding.
+    // Culling allows for the widest footprint Splat may draw: the widening (under half a side, as the box is at
+    // least half a side) and a pixel of rounding.
     const double widen = side_px > 2 ? 0.5 * side_px : 0.0;
     // (Written so that a NaN position, from an extreme camera, is culled too.)
     if (!(px + ex + widen + 1 >= band_.x0 && px - ex - widen - 1 <= band_.x1 && py + ey + widen + 1 >= band_.y0 &&
@@ -419,10 +420,11 @@ class BandRenderer {
   static Footprint FootprintShape(double hx_d, double hy_d, double side_px) {
     Footprint f;
     const float hx = static_cast<float>(hx_d), hy = static_cast<float>(hy_d);
-    // Zoomed in past 2 pixels a node: widen by half its side so that neighbours overlap and blend.
-    const float widen = side_px > 2 ? static_cast<float>(0.5 * side_px) : 0.0f;
-    f.rx = hx + widen;
-    f.ry = hy + widen;
+    // Zoomed in past 2 pixels a node: reach at least a node side from the centre, to the neighbours' centres,
+    // so that neighbours overlap and the tents blend them (no more: the pixels drawn grow with its square).
+    const float side = static_cast<float>(side_px);
+    f.rx = side_px > 2 ? std::max(hx, side) : hx;
+    f.ry = side_px > 2 ? std::max(hy, side) : hy;
     f.ex = std::max(f.rx, 0.5f);
     f.ey = std::max(f.ry, 0.5f);
     // 1 / (rx + 0.5) and 1 / (ry + 0.5) with one division.

@@ -6,7 +6,7 @@
 // level-of-detail stop where a node's side projects under `lod_pixels`: the node is drawn whole with the
 // attributes preprocessing blended for it.
 // Splats: a square footprint covering the node's projected bounding box (at least the pixel under its centre),
-// widened by half a node side when zoomed in past 2 pixels per node so that neighbours overlap, weighted by a
+// widened to a node side from the centre when zoomed in past 2 pixels per node so that neighbours overlap, weighted by a
 // tent falling from the centre. Pixels keep the nearest surface: a splat more than `depth_tolerance` node sides
 // in front of a pixel's surface replaces it, one within the tolerance blends into it (weighted), one behind is
 // dropped. Colour is Σ w c / Σ w: bilinear-like when zoomed in, a box average of the nodes under a pixel when
