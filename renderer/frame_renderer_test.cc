@@ -4,6 +4,7 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <numbers>
 
@@ -225,9 +226,11 @@ TEST(FrameRenderer, MatchesTheReferenceRayCasterOrthographicAndPerspective) {
       const Frame frame = RenderFrame(model, options).value();
       const Comparison c = Compare(FrameToRgba8(frame), ReferenceRayCast(bvo, options.camera, colour));
       SCOPED_TRACE(testing::Message() << (orthographic ? "orthographic " : "perspective ") << size);
-      // Measured: mismatch 0.9-2.6 % (the silhouette rim), colour error 0.9-1.6 / 255.
-      EXPECT_LT(c.coverage_mismatch, 0.04);
-      EXPECT_LT(c.mean_abs_error, 2.5);
+      std::printf("ray caster, %s %u: mismatch %.4f, colour error %.3f\n", orthographic ? "orthographic" : "perspective",
+                  size, c.coverage_mismatch, c.mean_abs_error);
+      // Measured: mismatch 0.44-0.94 % (the silhouette rim), colour error 1.17-1.26 / 255.
+      EXPECT_LT(c.coverage_mismatch, 0.02);
+      EXPECT_LT(c.mean_abs_error, 2.0);
     }
   }
 }
@@ -314,9 +317,13 @@ TEST(FrameRenderer, LevelOfDetailDrawsFewerSplatsAndLeavesNoHoles) {
   const Frame frame = RenderFrame(model, options, &stats).value();
   EXPECT_LT(stats.splats, bvo.voxel_count() / 4);
   const Comparison c = Compare(FrameToRgba8(frame), ReferenceRayCast(bvo, options.camera, colour));
-  // Measured: the blended nodes differ from the voxel the ray hits by a few levels; coverage only at the rim.
+  std::printf("zoomed out: splats %llu of %llu voxels, mismatch %.4f, colour error %.3f\n",
+              static_cast<unsigned long long>(stats.splats), static_cast<unsigned long long>(bvo.voxel_count()),
+              c.coverage_mismatch, c.mean_abs_error);
+  // Measured: 8,002 splats for 54,632 voxels; mismatch 5.4 % (the rim), colour error 1.26 / 255 (a blended node
+  // against the voxel the ray hits).
   EXPECT_LT(c.coverage_mismatch, 0.08);
-  EXPECT_LT(c.mean_abs_error, 6.0);
+  EXPECT_LT(c.mean_abs_error, 2.5);
 }
 
 TEST(FrameRenderer, ZoomedInThereAreNoHolesAndNeighboursBlend) {
@@ -411,8 +418,9 @@ TEST(FrameRenderer, LitSphereMatchesAnalyticPhong) {
     }
   }
   const double psnr = 10 * std::log10(255.0 * 255.0 / (squared / count));
-  // Measured: 37.6 dB (the voxel normals are exact, the error is where they sit and the splat blend).
-  EXPECT_GT(psnr, 34.0);
+  std::printf("lit sphere, exact normals: %.2f dB\n", psnr);
+  // Measured: 44.86 dB (the voxel normals are exact, the error is where they sit and the splat blend).
+  EXPECT_GT(psnr, 41.0);
 }
 
 ViewSample Sample(std::array<uint8_t, 4> rgba, const Vec3& direction, uint16_t camera) {
