@@ -461,11 +461,15 @@ class BandRenderer {
 
   // Colours the node and draws it over the placed footprint.
   void Draw(const NodeRef& node, double size, const Footprint& f) {
+    const float z = static_cast<float>(node.camera[2]);
+    const float eps = static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side);
+    if (!transparent_ && Hidden(f, z - eps)) {
+      ++stats_.occluded;
+      return;
+    }
     ++stats_.splats;
     Colour colour = NodeColour(node);
     Vec3 normal = UnitFromInt16(m_.shade[node.id].normal);
-    const float z = static_cast<float>(node.camera[2]);
-    const float eps = static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side);
     if (transparent_) {
       if (lit_) {
         const Vec3 v = DirectionToEye(node.voxel);
@@ -478,6 +482,19 @@ class BandRenderer {
     } else {
       SplatSurface<false>(f, colour, normal, z, eps);
     }
+  }
+
+  // True when every pixel of the footprint shows a core nearer than `limit`: each of them would drop the splat
+  // (SplatSurface's rules), so skipping it, and its colouring, changes nothing. Reading is cheaper than the
+  // update, and about half of a surface's voxels are hidden behind its front layer.
+  bool Hidden(const Footprint& f, float limit) const {
+    for (int j = f.j0; j <= f.j1; ++j) {
+      const SurfacePixel* row = surface_ + static_cast<size_t>(j) * width_;
+      for (int i = f.i0; i <= f.i1; ++i) {
+        if (!row[i].core || !(row[i].z < limit)) return false;
+      }
+    }
+    return true;
   }
 
   template <bool kLit>
