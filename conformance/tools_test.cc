@@ -367,7 +367,8 @@ TEST_F(ToolsTest, RendersAGeometryOnlyStream) {
                       "dir:0,0,1,1,0.5,0.25 --light point:3,3,3 --material 0.1,0.8,0.5,16 --view orbit:0,0");
   ASSERT_EQ(lit.exit_code, 0) << lit.err;
   EXPECT_NE(lit.err.find("64x64 lit from 0 reference views"), std::string::npos) << lit.err;
-  for (const uint8_t* px : CentrePixels(DecodeRgbaPng(ReadBytes(Path("g.png"))), 4)) EXPECT_EQ(px[3], 255);
+  const RgbaImage lit_image = DecodeRgbaPng(ReadBytes(Path("g.png")));  // kept alive: CentrePixels points into it
+  for (const uint8_t* px : CentrePixels(lit_image, 4)) EXPECT_EQ(px[3], 255);
 }
 
 TEST_F(ToolsTest, OpacityMakesASemiTransparentObject) {
@@ -387,7 +388,8 @@ TEST_F(ToolsTest, OpacityMakesASemiTransparentObject) {
   // Composited front and back: more than one layer's alpha, less than opaque.
   RunResult r = Run(dec_ + " " + Path("half.oic") + " --render " + Path("half.png") + " --mode transparent --size 80");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const uint8_t* px : CentrePixels(DecodeRgbaPng(ReadBytes(Path("half.png"))), 5)) {
+  const RgbaImage half_image = DecodeRgbaPng(ReadBytes(Path("half.png")));
+  for (const uint8_t* px : CentrePixels(half_image, 5)) {
     EXPECT_GT(px[3], 128);
     EXPECT_LT(px[3], 255);
   }
@@ -396,7 +398,8 @@ TEST_F(ToolsTest, OpacityMakesASemiTransparentObject) {
   ASSERT_EQ(Run(dec_ + " " + Path("full.oic") + " --render " + Path("full.png") + " --mode transparent --size 80 -q")
                 .exit_code,
             0);
-  for (const uint8_t* px : CentrePixels(DecodeRgbaPng(ReadBytes(Path("full.png"))), 5)) EXPECT_EQ(px[3], 255);
+  const RgbaImage full_image = DecodeRgbaPng(ReadBytes(Path("full.png")));
+  for (const uint8_t* px : CentrePixels(full_image, 5)) EXPECT_EQ(px[3], 255);
 
   for (const std::string bad : {"0", "1.5", "-0.2", "nan"}) {
     ExpectOneLineError(Run(enc_ + " --example sphere -r 16 --opacity " + bad + " -o " + Path("x.oic")), "opacity");
