@@ -4,7 +4,8 @@
 // Traversal: hierarchical from the root, children in the view's order (front to back for opaque modes, back to
 // front for `transparent`), frustum culling against the frame (or the band of rows a thread draws), and a
 // level-of-detail stop where a node's side projects under `lod_pixels`: the node is drawn whole with the
-// attributes preprocessing blended for it.
+// attributes preprocessing blended for it. Opaque modes skip what is hidden, exactly: an inner node or a splat
+// whose every reachable pixel already shows a nearer surface (by more than the tolerance) is not drawn.
 // Splats: a square footprint covering the node's projected bounding box (at least the pixel under its centre),
 // widened to a node side from the centre when zoomed in past 2 pixels per node so that neighbours overlap, weighted by a
 // tent falling from the centre. Pixels keep the nearest surface: a splat more than `depth_tolerance` node sides
@@ -71,7 +72,7 @@ struct Frame {
 struct RenderStats {
   uint64_t nodes_visited = 0;  // nodes the traversal entered (all bands)
   uint64_t splats = 0;         // nodes drawn
-  uint64_t occluded = 0;       // inner nodes skipped, hidden behind what was drawn (opaque modes)
+  uint64_t occluded = 0;       // nodes and splats skipped, hidden behind what was drawn (opaque modes)
   uint64_t covered_pixels = 0;
 };
 
