@@ -49,31 +49,6 @@ StatusOr<RigSpec> ParseRigSpec(const std::string& text) {
   return BadRig(text);
 }
 
-std::vector<Camera> Box6Rig(const std::array<double, 3>& cube_origin, double cube_side, uint32_t image_size) {
-  const double half = cube_side * 0.5, margin = cube_side / 1024;
-  const Vec3 centre = {cube_origin[0] + half, cube_origin[1] + half, cube_origin[2] + half};
-  std::vector<Camera> cameras;
-  for (int axis = 0; axis < 3; ++axis) {
-    for (const double sign : {1.0, -1.0}) {
-      Vec3 side_dir = {0, 0, 0};
-      side_dir[static_cast<size_t>(axis)] = sign;
-      Camera c;
-      c.position =
-          ToFloat3({centre[0] + side_dir[0] * (half + margin), centre[1] + side_dir[1] * (half + margin),
-                    centre[2] + side_dir[2] * (half + margin)});
-      c.orientation = OrientationLookingAlong({-side_dir[0], -side_dir[1], -side_dir[2]},
-                                              axis == 1 ? Vec3{0, 0, 1} : Vec3{0, 1, 0});
-      c.field_of_view = {static_cast<float>(cube_side), static_cast<float>(cube_side)};
-      c.near_plane = 0.0f;
-      c.far_plane = static_cast<float>(cube_side + 2 * margin);
-      c.orthographic = true;
-      c.width = c.height = image_size;
-      cameras.push_back(c);
-    }
-  }
-  return cameras;
-}
-
 std::vector<Camera> SphereRig(int count, const std::array<double, 3>& cube_origin, double cube_side,
                               uint32_t image_size) {
   count = std::clamp(count, 1, kMaxSphereCameras);

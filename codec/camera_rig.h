@@ -22,13 +22,7 @@ struct RigSpec {
 // Anything else: InvalidArgument naming the text and the accepted forms.
 StatusOr<RigSpec> ParseRigSpec(const std::string& text);
 
-// Six orthographic cameras, one per face, in the order +X, -X, +Y, -Y, +Z, -Z (the side of the cube the
-// camera stands on; it looks at the centre, along the opposite axis). Each view area is exactly the face
-// (fieldOfView = side x side), so the cube's silhouette fills the image and every corner projects onto an
-// image corner. The camera stands side / 1024 outside its face; near = 0, far = side + 2 side / 1024 (the far
-// face with the same margin). Up: +Y for the +-X and +-Z cameras, +Z for the +-Y cameras (so the +Y camera's
-// image has +X on its left, the -Y camera's on its right). Square images of image_size.
-std::vector<Camera> Box6Rig(const std::array<double, 3>& cube_origin, double cube_side, uint32_t image_size);
+// Box6Rig (six orthographic cameras on the cube's faces) is in decoder/camera.h: the renderer uses it too.
 
 // `count` perspective cameras on a sphere around the cube's centre, in golden-spiral (Fibonacci) order:
 // camera i at height y = 1 - (2 i + 1) / count (unit sphere, +Y first), azimuth i * pi * (3 - sqrt 5) from +X

@@ -220,16 +220,4 @@ int FarChildMask(double dx, double dy, double dz) {
   return (dx > 0 ? 1 : 0) | (dy > 0 ? 2 : 0) | (dz > 0 ? 4 : 0);
 }
 
-std::array<uint8_t, 8> BackToFrontChildOrder(int far_mask) {
-  std::array<uint8_t, 8> order{};
-  for (int i = 0; i < 8; ++i) order[i] = static_cast<uint8_t>(i ^ (far_mask & 7));
-  return order;
-}
-
-std::array<uint8_t, 8> FrontToBackChildOrder(int far_mask) {
-  std::array<uint8_t, 8> order{};
-  for (int i = 0; i < 8; ++i) order[i] = static_cast<uint8_t>((7 - i) ^ (far_mask & 7));
-  return order;
-}
-
 }  // namespace oic

@@ -103,7 +103,15 @@ void RadixSortKeys(std::vector<uint64_t>& keys, int significant_bits);
 // centre. The 8 orders are i ^ far_mask for i = 0..7, with bit a of far_mask set when d points to +a:
 // every child comes after all children that are farther on every axis where they differ.
 int FarChildMask(double dx, double dy, double dz);
-std::array<uint8_t, 8> BackToFrontChildOrder(int far_mask);
-std::array<uint8_t, 8> FrontToBackChildOrder(int far_mask);
+constexpr std::array<uint8_t, 8> BackToFrontChildOrder(int far_mask) {
+  std::array<uint8_t, 8> order{};
+  for (int i = 0; i < 8; ++i) order[i] = static_cast<uint8_t>(i ^ (far_mask & 7));
+  return order;
+}
+constexpr std::array<uint8_t, 8> FrontToBackChildOrder(int far_mask) {
+  std::array<uint8_t, 8> order{};
+  for (int i = 0; i < 8; ++i) order[i] = static_cast<uint8_t>((7 - i) ^ (far_mask & 7));
+  return order;
+}
 
 }  // namespace oic

@@ -116,4 +116,28 @@ std::array<float, 4> OrientationLookingAlong(const Vec3& forward, const Vec3& up
           static_cast<float>(angle)};
 }
 
+std::vector<Camera> Box6Rig(const std::array<double, 3>& cube_origin, double cube_side, uint32_t image_size) {
+  const double half = cube_side * 0.5, margin = cube_side / 1024;
+  std::vector<Camera> cameras;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (const double sign : {1.0, -1.0}) {
+      Vec3 side_dir = {0, 0, 0};
+      side_dir[static_cast<size_t>(axis)] = sign;
+      Camera c;
+      for (int k = 0; k < 3; ++k) {
+        c.position[k] = static_cast<float>(cube_origin[k] + half + side_dir[k] * (half + margin));
+      }
+      c.orientation = OrientationLookingAlong({-side_dir[0], -side_dir[1], -side_dir[2]},
+                                              axis == 1 ? Vec3{0, 0, 1} : Vec3{0, 1, 0});
+      c.field_of_view = {static_cast<float>(cube_side), static_cast<float>(cube_side)};
+      c.near_plane = 0.0f;
+      c.far_plane = static_cast<float>(cube_side + 2 * margin);
+      c.orthographic = true;
+      c.width = c.height = image_size;
+      cameras.push_back(c);
+    }
+  }
+  return cameras;
+}
+
 }  // namespace oic

@@ -15,6 +15,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "decoder/limits.h"
 #include "decoder/vec3.h"
@@ -96,5 +97,14 @@ class CameraModel {
 // Rotation (axis, angle) that turns the default camera (looking down -Z, +Y up) to look along `forward` with
 // `up` as close to the given up vector as possible; the VRML orientation field for such a camera.
 std::array<float, 4> OrientationLookingAlong(const Vec3& forward, const Vec3& up);
+
+// Six orthographic cameras, one per face, in the order +X, -X, +Y, -Y, +Z, -Z (the side of the cube the
+// camera stands on; it looks at the centre, along the opposite axis). Each view area is exactly the face
+// (fieldOfView = side x side), so the cube's silhouette fills the image and every corner projects onto an
+// image corner. The camera stands side / 1024 outside its face; near = 0, far = side + 2 side / 1024 (the far
+// face with the same margin). Up: +Y for the +-X and +-Z cameras, +Z for the +-Y cameras (so the +Y camera's
+// image has +X on its left, the -Y camera's on its right). Square images of image_size.
+std::vector<Camera> Box6Rig(const std::array<double, 3>& cube_origin, double cube_side, uint32_t image_size);
+
 
 }  // namespace oic

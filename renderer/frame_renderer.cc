@@ -54,10 +54,15 @@ inline int Ceil(T x) {
   return i + (x > static_cast<T>(i) ? 1 : 0);
 }
 
-// The child visiting orders: key far_mask (+ 8 for back to front), entry i the i-th child to visit; and, per
-// key and child mask, the mask of the positions i whose child is occupied, so that a loop over its set bits
-// visits exactly the occupied children in order (no branch per absent child).
-constexpr int ChildAt(int key, int i) { return key < 8 ? (7 - i) ^ key : i ^ (key - 8); }
+// The child visiting orders (decoder/bvo.h): key far_mask (+ 8 for back to front), entry i the i-th child to
+// visit; and, per key and child mask, the mask of the positions i whose child is occupied, so that a loop over
+// its set bits visits exactly the occupied children in order (no branch per absent child).
+constexpr std::array<std::array<uint8_t, 8>, 16> kChildOrder = [] {
+  std::array<std::array<uint8_t, 8>, 16> table{};
+  for (int key = 0; key < 16; ++key) table[key] = key < 8 ? FrontToBackChildOrder(key) : BackToFrontChildOrder(key - 8);
+  return table;
+}();
+constexpr int ChildAt(int key, int i) { return kChildOrder[key][i]; }
 constexpr std::array<std::array<uint8_t, 256>, 16> kOccupiedPositions = [] {
   std::array<std::array<uint8_t, 256>, 16> table{};
   for (int key = 0; key < 16; ++key) {
@@ -296,8 +301,11 @@ class BandRenderer {
   // The skip is then exact (the image is the same as without it), so it cannot depend on the bands.
   bool Occluded(double px, double py, double ex, double ey, double nearest, float eps) const {
     if (!(px - ex >= band_.x0 && px + ex < band_.x1 && py - ey >= band_.y0 && py + ey < band_.y1)) return false;
-    const int i0 = Floor(px - ex), i1 = Floor(px + ex), j0 = Floor(py - ey), j1 = Floor(py + ey);
-    const float limit = static_cast<float>(nearest) - eps;
+    return AllNearer(Floor(px - ex), Floor(px + ex), Floor(py - ey), Floor(py + ey), static_cast<float>(nearest) - eps);
+  }
+
+  // Every pixel of [i0, i1] x [j0, j1] (inside the band) shows a core nearer than `limit`.
+  bool AllNearer(int i0, int i1, int j0, int j1, float limit) const {
     for (int j = j0; j <= j1; ++j) {
       const SurfacePixel* row = surface_ + static_cast<size_t>(j) * width_;
       for (int i = i0; i <= i1; ++i) {
@@ -487,15 +495,7 @@ class BandRenderer {
   // True when every pixel of the footprint shows a core nearer than `limit`: each of them would drop the splat
   // (SplatSurface's rules), so skipping it, and its colouring, changes nothing. Reading is cheaper than the
   // update, and about half of a surface's voxels are hidden behind its front layer.
-  bool Hidden(const Footprint& f, float limit) const {
-    for (int j = f.j0; j <= f.j1; ++j) {
-      const SurfacePixel* row = surface_ + static_cast<size_t>(j) * width_;
-      for (int i = f.i0; i <= f.i1; ++i) {
-        if (!row[i].core || !(row[i].z < limit)) return false;
-      }
-    }
-    return true;
-  }
+  bool Hidden(const Footprint& f, float limit) const { return AllNearer(f.i0, f.i1, f.j0, f.j1, limit); }
 
   template <bool kLit>
   void SplatSurface(const Footprint& f, const Colour& colour, const Vec3& normal, float z, float eps) {

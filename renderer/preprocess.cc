@@ -451,32 +451,16 @@ OctreeImage WithFaceCameras(const OctreeImage& object) {
   out.profile = object.profile;
   out.bvo = object.bvo;
   const CubeMapping& map = object.bvo.mapping();
-  const double side = map.scale * (1u << object.bvo.depth());
-  const double margin = side / 1024;
   const uint32_t size = std::clamp<uint32_t>(object.bvo.resolution(), 64, 512);
-  const Vec3 centre{map.origin[0] + side / 2, map.origin[1] + side / 2, map.origin[2] + side / 2};
-  for (int axis = 0; axis < 3; ++axis) {
-    for (double sign : {1.0, -1.0}) {
-      Vec3 towards{0, 0, 0};
-      towards[axis] = sign;
-      Camera camera;
-      for (int k = 0; k < 3; ++k) camera.position[k] = static_cast<float>(centre[k] + towards[k] * (side / 2 + margin));
-      camera.orientation = OrientationLookingAlong({-towards[0], -towards[1], -towards[2]},
-                                                   axis == 1 ? Vec3{0, 0, 1} : Vec3{0, 1, 0});
-      camera.orthographic = true;
-      camera.field_of_view = {static_cast<float>(side), static_cast<float>(side)};
-      camera.near_plane = 0;
-      camera.far_plane = static_cast<float>(side + 2 * margin);
-      camera.width = camera.height = size;
-      out.cameras.push_back(camera);
-      ReferenceImage image;
-      image.pixels = RgbaImage(size, size);
-      for (size_t i = 0; i < image.pixels.rgba.size(); i += 4) {
-        image.pixels.rgba[i] = image.pixels.rgba[i + 1] = image.pixels.rgba[i + 2] = 200;
-        image.pixels.rgba[i + 3] = 255;
-      }
-      out.images.push_back(std::move(image));
+  out.cameras = Box6Rig(map.origin, map.scale * object.bvo.resolution(), size);
+  for (size_t i = 0; i < out.cameras.size(); ++i) {
+    ReferenceImage image;
+    image.pixels = RgbaImage(size, size);
+    for (size_t k = 0; k < image.pixels.rgba.size(); k += 4) {
+      image.pixels.rgba[k] = image.pixels.rgba[k + 1] = image.pixels.rgba[k + 2] = 200;
+      image.pixels.rgba[k + 3] = 255;
     }
+    out.images.push_back(std::move(image));
   }
   return out;
 }
