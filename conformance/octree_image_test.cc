@@ -317,6 +317,21 @@ TEST(OctreeImageTest, RejectsMalformedImageChunks) {
   EXPECT_EQ(memory.status().code(), StatusCode::kLimitExceeded) << memory.status().ToString();
 }
 
+// A caller's depth limit refuses a deeper octree at the header, before any chunk is read; the stream's own
+// depth passes.
+TEST(OctreeImageTest, DepthLimitIsCheckedAtTheHeader) {
+  const std::vector<uint8_t> stream = EncodeOctreeImage(SampleImage(), EncodeOptions{}).value();  // R = 64: depth 6
+  DecodeLimits limits;
+  limits.max_depth = 5;
+  const auto refused = DecodeOctreeImage(stream, limits);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.status().code(), StatusCode::kLimitExceeded) << refused.status().ToString();
+  EXPECT_NE(refused.status().message().find("needs 6 octree levels"), std::string::npos)
+      << refused.status().message();
+  limits.max_depth = 6;
+  EXPECT_TRUE(DecodeOctreeImage(stream, limits).ok());
+}
+
 // A PNG whose header claims far more pixels than its camera has: refused before the codec allocates for them.
 TEST(OctreeImageTest, ImageLargerThanItsCameraIsRefusedBeforeAllocation) {
   OctreeImage image = SampleImage();

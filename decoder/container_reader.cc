@@ -16,6 +16,10 @@ Status CheckHeader(const Header& h, const DecodeLimits& limits) {
   }
   const Status resolution = CheckResolution(h.octree_resolution);
   if (!resolution.ok()) return Corrupt("OHDR: ", resolution.message());
+  if (const int depth = DepthForResolution(h.octree_resolution); depth > limits.max_depth) {
+    return LimitExceeded("OHDR: octreeResolution ", h.octree_resolution, " needs ", depth,
+                         " octree levels, more than the limit of ", limits.max_depth);
+  }
   for (double o : h.origin) {
     if (!std::isfinite(o)) return Corrupt("OHDR: cube origin is not finite");
   }
