@@ -1,299 +1,462 @@
-// The conformance suite: bitstreams/conformance/*.oic and manifest.json, which says what each stream
-// exercises and what decoding it must give: the octree's counts and a hash of its node bytes, or the error.
-// Valid streams must also come out of the encoder byte for byte (the format and the encoder are frozen per
-// version). OIC_REGENERATE_CONFORMANCE=1 rewrites the suite from its procedural definitions; the default
-// never writes.
+// The conformance suite (bitstreams/README.md): every valid stream in bitstreams/valid decodes, through the
+// C++ decoder and the C API, to exactly what bitstreams/manifest.json says (counts and SHA-256 of the
+// canonical forms); every stream in bitstreams/malformed fails with the code and message
+// bitstreams/malformed/manifest.json gives, quickly and in bounded memory; and the definitions in
+// conformance_streams.cc still produce every committed file byte for byte. Nothing here writes to the source
+// tree: `make_conformance --out bitstreams` does.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
-#include <cstdlib>
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
-#include <random>
+#include <set>
 
-#include "codec/byte_writer.h"
-#include "codec/container_writer.h"
-#include "codec/ingest.h"
 #include "codec/octree_image_encoder.h"
+#include "conformance/conformance_streams.h"
+#include "conformance/sha256.h"
+#include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
 #include "oic/oic.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define OIC_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define OIC_UNDER_ASAN 1
+#endif
+#endif
 
 namespace oic {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using namespace conformance;
 
-const fs::path kSuiteDir = fs::path(OIC_SOURCE_DIR) / "bitstreams" / "conformance";
-
-std::string Fnv1a64(std::span<const uint8_t> bytes) {
-  uint64_t h = 0xcbf29ce484222325ull;
-  for (uint8_t b : bytes) h = (h ^ b) * 0x100000001b3ull;
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
-  return text;
-}
+const fs::path kBitstreams = fs::path(OIC_SOURCE_DIR) / "bitstreams";
 
 std::vector<uint8_t> ReadFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-const char* CodeName(StatusCode code) {
-  switch (code) {
-    case StatusCode::kOk:
-      return "ok";
-    case StatusCode::kInvalidArgument:
-      return "invalid_argument";
-    case StatusCode::kTruncated:
-      return "truncated";
-    case StatusCode::kCorrupt:
-      return "corrupt";
-    case StatusCode::kLimitExceeded:
-      return "limit_exceeded";
-    case StatusCode::kUnsupported:
-      return "unsupported";
-    case StatusCode::kIoError:
-      return "io_error";
-  }
-  return "?";
-}
-
-// ---- The suite's definition (used only to regenerate it) ----
-
-Bvo FromIngest(const std::string& model, uint32_t resolution) {
-  IngestOptions options;
-  options.resolution = resolution;
-  VoxelSet set = IngestProceduralModel(model, options).value();
-  Bvo bvo = Bvo::FromMortonCodes(set.resolution, std::move(set.codes)).value();
-  bvo.set_mapping(set.mapping);
-  return bvo;
-}
-
-Bvo FromVoxels(uint32_t resolution, const std::vector<Voxel>& voxels, const CubeMapping& mapping = {}) {
-  Bvo bvo = Bvo::FromVoxels(resolution, voxels).value();
-  bvo.set_mapping(mapping);
-  return bvo;
-}
-
-// Rebuilds a file with one chunk's payload changed (CRC recomputed), so the fault reaches the chunk's
-// decoder.
-std::vector<uint8_t> WithChunk(const std::vector<uint8_t>& file, uint32_t type,
-                               const std::function<void(std::vector<uint8_t>&)>& change) {
-  const Container c = ParseContainer(file, {}).value();
-  ContainerWriter writer(c.header);
-  for (const ChunkView& chunk : c.chunks) {
-    if (chunk.type == kChunkHeader || chunk.type == kChunkEnd) continue;
-    std::vector<uint8_t> payload(chunk.payload.begin(), chunk.payload.end());
-    if (chunk.type == type) change(payload);
-    writer.AddChunk(chunk.type, payload);
-  }
-  return writer.Finish();
-}
-
-struct Entry {
-  std::string file, exercises;
-  std::vector<uint8_t> bytes;
-  StatusCode expect = StatusCode::kOk;
-  std::string message;  // for errors: a fragment the message must contain
-};
-
-std::vector<Entry> DefineSuite() {
-  std::vector<Entry> suite;
-  auto valid = [&](const std::string& file, const std::string& exercises, const Bvo& bvo, Profile profile) {
-    suite.push_back({file, exercises, EncodeOctreeImage(bvo, EncodeOptions{profile}).value(), StatusCode::kOk, ""});
-  };
-  const Bvo torus = FromIngest("torus", 64);
-  valid("torus_r64_afx.oic", "a voxelized procedural torus, fit mapping, afx", torus, Profile::kAfx);
-  valid("torus_r64_raw.oic", "the same octree in the raw profile", torus, Profile::kRaw);
-  valid("sphere_r100_afx.oic", "R not a power of two (clipped cube), afx", FromIngest("sphere", 100),
-        Profile::kAfx);
-  valid("box_r33_raw.oic", "R = 2^5 + 1: one voxel past a power of two, raw", FromIngest("box", 33),
-        Profile::kRaw);
-  {
-    std::vector<Voxel> full;
-    for (uint32_t z = 0; z < 16; ++z)
-      for (uint32_t y = 0; y < 16; ++y)
-        for (uint32_t x = 0; x < 16; ++x) full.push_back({x, y, z});
-    valid("full_r16_afx.oic", "the full cube: every node byte 0xFF", FromVoxels(16, full), Profile::kAfx);
-  }
-  {
-    std::mt19937 rng(65536);
-    std::vector<Voxel> sparse = {
-        {0, 0, 0}, {65535, 65535, 65535}, {65535, 0, 0}, {0, 65535, 0}, {0, 0, 65535}};
-    for (int i = 0; i < 200; ++i)
-      sparse.push_back({static_cast<uint32_t>(rng() & 0xFFFF), static_cast<uint32_t>(rng() & 0xFFFF),
-                        static_cast<uint32_t>(rng() & 0xFFFF)});
-    valid("sparse_r65536_afx.oic", "maximum depth 16, corners and random voxels, integer-grid mapping",
-          FromVoxels(65536, sparse, CubeMapping::IntegerGrid()), Profile::kAfx);
-  }
-  valid("empty_r256_afx.oic", "an empty octree: no node bytes, 4-byte afx stream", FromVoxels(256, {}),
-        Profile::kAfx);
-  valid("one_voxel_r1_raw.oic", "R = 1, depth 0: the voxel count alone", FromVoxels(1, {{0, 0, 0}}),
-        Profile::kRaw);
-  valid("one_voxel_r1_afx.oic", "R = 1, depth 0, afx", FromVoxels(1, {{0, 0, 0}}), Profile::kAfx);
-  valid(
-      "line_r128_afx.oic", "one long line along x",
-      [] {
-        std::vector<Voxel> line;
-        for (uint32_t x = 0; x < 128; ++x) line.push_back({x, 5, 77});
-        return FromVoxels(128, line);
-      }(),
-      Profile::kAfx);
-
-  const std::vector<uint8_t> afx = suite[0].bytes, raw = suite[1].bytes;
-  auto bad = [&](const std::string& file, const std::string& exercises, std::vector<uint8_t> bytes,
-                 StatusCode code, const std::string& message) {
-    suite.push_back({file, exercises, std::move(bytes), code, message});
-  };
-  bad(
-      "bad_magic.oic", "not an .oic file",
-      [&] {
-        auto b = afx;
-        b[2] = 'X';
-        return b;
-      }(),
-      StatusCode::kCorrupt, "bad magic");
-  bad("bad_truncated.oic", "the file cut in the middle of the BVO chunk",
-      std::vector<uint8_t>(afx.begin(), afx.begin() + static_cast<std::ptrdiff_t>(afx.size() / 2)),
-      StatusCode::kTruncated, "declares");
-  bad("bad_no_end.oic", "cut at a chunk boundary: OEND missing",
-      std::vector<uint8_t>(afx.begin(), afx.end() - static_cast<std::ptrdiff_t>(kChunkOverhead)),
-      StatusCode::kTruncated, "without the OEND chunk");
-  bad(
-      "bad_trailing.oic", "a byte after OEND",
-      [&] {
-        auto b = afx;
-        b.push_back(0);
-        return b;
-      }(),
-      StatusCode::kCorrupt, "follow the OEND chunk");
-  bad(
-      "bad_crc.oic", "a flipped bit in the BVO chunk",
-      [&] {
-        auto b = afx;
-        b[b.size() - 40] ^= 4;
-        return b;
-      }(),
-      StatusCode::kCorrupt, "CRC-32 mismatch");
-  bad(
-      "bad_version.oic", "format version 2.0",
-      [&] {
-        const Container c = ParseContainer(afx, {}).value();
-        Header h = c.header;
-        h.version_major = 2;
-        ContainerWriter w(h);
-        w.AddChunk(kChunkBvo, c.Find(kChunkBvo)->payload);
-        return w.Finish();
-      }(),
-      StatusCode::kUnsupported, "format version 2");
-  bad("bad_afx_short.oic", "the afx stream one byte short inside a valid chunk",
-      WithChunk(afx, kChunkBvo, [](std::vector<uint8_t>& p) { p.pop_back(); }), StatusCode::kTruncated,
-      "afx");
-  bad("bad_afx_long.oic", "the afx stream with one byte too many inside a valid chunk",
-      WithChunk(afx, kChunkBvo, [](std::vector<uint8_t>& p) { p.push_back(0x55); }), StatusCode::kCorrupt,
-      "trailing");
-  bad("bad_raw_zero_node.oic", "a zero node byte (raw)",
-      WithChunk(raw, kChunkBvo, [](std::vector<uint8_t>& p) { p[16 + 5] = 0; }), StatusCode::kCorrupt,
-      "is zero");
-  bad("bad_node_limit.oic", "a BVO chunk claiming 2^40 nodes",
-      WithChunk(raw, kChunkBvo,
-                [](std::vector<uint8_t>& p) {
-                  ByteWriter w;
-                  w.U64(uint64_t{1} << 40);
-                  w.U64(uint64_t{1} << 40);
-                  std::copy(w.data().begin(), w.data().end(), p.begin());
-                }),
-      StatusCode::kLimitExceeded, "exceed the limit");
-  return suite;
-}
-
-void Regenerate() {
-  fs::create_directories(kSuiteDir);
-  json manifest = {{"version", 1}, {"hash", "FNV-1a 64 of the decoded node bytes / of the file"}};
-  for (const Entry& e : DefineSuite()) {
-    std::ofstream(kSuiteDir / e.file, std::ios::binary)
-        .write(reinterpret_cast<const char*>(e.bytes.data()), static_cast<std::streamsize>(e.bytes.size()));
-    json entry = {{"file", e.file}, {"exercises", e.exercises}, {"expect", CodeName(e.expect)}};
-    if (e.expect == StatusCode::kOk) {
-      const OctreeImage image = DecodeOctreeImage(e.bytes).value();
-      entry["profile"] = ProfileName(image.profile);
-      entry["resolution"] = image.bvo.resolution();
-      entry["voxels"] = image.bvo.voxel_count();
-      entry["nodes"] = image.bvo.node_count();
-      entry["node_bytes_fnv1a64"] = Fnv1a64(image.bvo.nodes());
-      entry["file_fnv1a64"] = Fnv1a64(e.bytes);
-    } else {
-      entry["message"] = e.message;
-    }
-    manifest["streams"].push_back(entry);
-  }
-  std::ofstream(kSuiteDir / "manifest.json") << manifest.dump(2) << "\n";
-}
-
-// ---- The suite's check ----
-
-json LoadManifest() {
-  std::ifstream in(kSuiteDir / "manifest.json");
+json LoadJson(const fs::path& path) {
+  std::ifstream in(path);
   return json::parse(in, nullptr, /*allow_exceptions=*/false);
 }
 
-TEST(ConformanceSuite, EveryStreamDecodesAsTheManifestSays) {
-  const char* regenerate = std::getenv("OIC_REGENERATE_CONFORMANCE");
-  if (regenerate && std::string(regenerate) == "1") {
-    Regenerate();
+json ValidEntries() {
+  const json manifest = LoadJson(kBitstreams / kValidManifest);
+  return manifest.is_object() && manifest.contains("streams") ? manifest["streams"] : json::array();
+}
+json MalformedEntries() {
+  const json manifest = LoadJson(kBitstreams / kMalformedManifest);
+  return manifest.is_object() && manifest.contains("streams") ? manifest["streams"] : json::array();
+}
+
+oic_status ToC(const std::string& expect) {
+  if (expect == "truncated") return OIC_ERROR_TRUNCATED;
+  if (expect == "corrupt") return OIC_ERROR_CORRUPT;
+  if (expect == "limit_exceeded") return OIC_ERROR_LIMIT_EXCEEDED;
+  if (expect == "unsupported") return OIC_ERROR_UNSUPPORTED;
+  if (expect == "invalid_argument") return OIC_ERROR_INVALID_ARGUMENT;
+  return OIC_OK;
+}
+
+StatusCode FromExpectName(const std::string& name) {
+  for (StatusCode code :
+       {StatusCode::kOk, StatusCode::kInvalidArgument, StatusCode::kTruncated, StatusCode::kCorrupt,
+        StatusCode::kLimitExceeded, StatusCode::kUnsupported, StatusCode::kIoError}) {
+    if (name == ExpectName(code)) return code;
   }
-  const json manifest = LoadManifest();
-  ASSERT_FALSE(manifest.is_discarded()) << "bitstreams/conformance/manifest.json is missing or not JSON";
-  ASSERT_GE(manifest["streams"].size(), 20u);
-  for (const json& entry : manifest["streams"]) {
-    const std::string file = entry["file"];
-    SCOPED_TRACE(file);
-    const std::vector<uint8_t> bytes = ReadFile(kSuiteDir / file);
-    ASSERT_FALSE(bytes.empty());
-    EXPECT_LT(bytes.size(), 64u * 1024) << "conformance streams stay small";
-    auto image = DecodeOctreeImage(bytes);
-    oic_object* object = nullptr;
-    const oic_status c_status = oic_decode(bytes.data(), bytes.size(), nullptr, &object, nullptr, 0);
-    if (entry["expect"] == "ok") {
-      ASSERT_TRUE(image.ok()) << image.status().ToString();
-      EXPECT_EQ(ProfileName(image->profile), entry["profile"].get<std::string>());
-      EXPECT_EQ(image->bvo.resolution(), entry["resolution"].get<uint32_t>());
-      EXPECT_EQ(image->bvo.voxel_count(), entry["voxels"].get<uint64_t>());
-      EXPECT_EQ(image->bvo.node_count(), entry["nodes"].get<uint64_t>());
-      EXPECT_EQ(Fnv1a64(image->bvo.nodes()), entry["node_bytes_fnv1a64"].get<std::string>());
-      EXPECT_EQ(Fnv1a64(bytes), entry["file_fnv1a64"].get<std::string>());
-      // The encoder reproduces the stream exactly from the decoded octree.
-      const std::vector<uint8_t> again = EncodeOctreeImage(image->bvo, EncodeOptions{image->profile}).value();
-      EXPECT_TRUE(again == bytes) << "re-encoding changed the stream";
-      ASSERT_EQ(c_status, OIC_OK);
-      EXPECT_EQ(oic_voxel_count(object), image->bvo.voxel_count());
-    } else {
-      ASSERT_FALSE(image.ok()) << "a malformed stream decoded";
-      EXPECT_EQ(CodeName(image.status().code()), entry["expect"].get<std::string>())
-          << image.status().ToString();
-      EXPECT_NE(image.status().message().find(entry["message"].get<std::string>()), std::string::npos)
-          << image.status().ToString();
-      EXPECT_NE(c_status, OIC_OK);
-      EXPECT_EQ(object, nullptr);
+  return StatusCode::kOk;
+}
+
+// The code this decoder must report now: the expected one, or what a listed known issue makes it report.
+std::string CurrentExpect(const json& entry) {
+  return entry.contains("currently") ? entry["currently"].get<std::string>()
+                                     : entry["expect"].get<std::string>();
+}
+
+// ---- Layout ----
+
+TEST(ConformanceSuite, ManifestsListEveryFileOnceAndEachIsSmall) {
+  const json valid = ValidEntries(), malformed = MalformedEntries();
+  ASSERT_GE(valid.size(), 12u) << "bitstreams/manifest.json is missing, not JSON, or too short";
+  EXPECT_LE(valid.size(), 20u);
+  ASSERT_GE(malformed.size(), 30u) << "bitstreams/malformed/manifest.json is missing, not JSON, or too short";
+  std::set<fs::path> listed;
+  for (const json& e : valid) {
+    const fs::path path = kBitstreams / e["file"].get<std::string>();
+    EXPECT_TRUE(listed.insert(path.lexically_normal()).second) << path << " is listed twice";
+  }
+  for (const json& e : malformed) {
+    const fs::path path = kBitstreams / kMalformedDir / e["file"].get<std::string>();
+    EXPECT_TRUE(listed.insert(path.lexically_normal()).second) << path << " is listed twice";
+  }
+  for (const fs::path& path : listed) {
+    SCOPED_TRACE(path.string());
+    ASSERT_TRUE(fs::is_regular_file(path));
+    EXPECT_LE(fs::file_size(path), kMaxStreamBytes) << "conformance streams stay small";
+  }
+  for (const char* sub : {kValidDir, kMalformedDir}) {
+    for (const auto& entry : fs::directory_iterator(kBitstreams / sub)) {
+      if (entry.path().filename() == "manifest.json") continue;
+      EXPECT_TRUE(listed.count(entry.path().lexically_normal())) << entry.path() << " is in no manifest";
     }
+  }
+  for (const json& e : valid) {
+    const std::vector<uint8_t> bytes = ReadFile(kBitstreams / e["file"].get<std::string>());
+    EXPECT_EQ(bytes.size(), e["bytes"].get<uint64_t>()) << e["file"];
+    EXPECT_EQ(Sha256Hex(bytes), e["file_sha256"].get<std::string>()) << e["file"];
+  }
+  for (const json& e : malformed) {
+    const std::vector<uint8_t> bytes = ReadFile(kBitstreams / kMalformedDir / e["file"].get<std::string>());
+    EXPECT_EQ(Sha256Hex(bytes), e["file_sha256"].get<std::string>()) << e["file"];
+  }
+}
+
+// What the issue asks the valid streams to cover, together.
+TEST(ConformanceSuite, ValidStreamsCoverEveryFeature) {
+  std::set<std::string> profiles, codecs, alpha_modes, versions;
+  std::set<uint32_t> resolutions;
+  bool sparse_65536 = false, orthographic = false, perspective = false, tbvo_on = false, tbvo_off = false;
+  bool no_images = false, images_without_voxels = false, non_square = false;
+  for (const json& e : ValidEntries()) {
+    profiles.insert(e["profile"].get<std::string>());
+    versions.insert(e["version"].get<std::string>());
+    const uint32_t r = e["resolution"];
+    resolutions.insert(r);
+    sparse_65536 |= r == 65536 && e["voxels"].get<uint64_t>() > 0 && e["voxels"].get<uint64_t>() < 10000;
+    orthographic |= e["cameras"]["orthographic"].get<int>() > 0;
+    perspective |= e["cameras"]["perspective"].get<int>() > 0;
+    const bool has_images = !e["images"].empty();
+    no_images |= !has_images;
+    images_without_voxels |= has_images && e["voxels"].get<uint64_t>() == 0;
+    tbvo_on |= has_images && e["tbvo"].get<bool>();
+    tbvo_off |= has_images && !e["tbvo"].get<bool>();
+    for (const json& image : e["images"]) {
+      codecs.insert(image["codec"].get<std::string>());
+      alpha_modes.insert(image["alpha"].get<std::string>());
+      non_square |= image["width"] != image["height"];
+    }
+  }
+  EXPECT_EQ(profiles, (std::set<std::string>{"afx", "raw"}));
+  for (uint32_t r : {1u, 2u, 3u, 256u, 1024u, 65536u}) EXPECT_TRUE(resolutions.count(r)) << "R = " << r;
+  EXPECT_TRUE(sparse_65536);
+  EXPECT_TRUE(orthographic);
+  EXPECT_TRUE(perspective);
+  EXPECT_EQ(codecs, (std::set<std::string>{"jpeg", "png"}));
+  EXPECT_EQ(alpha_modes, (std::set<std::string>{"in_colour", "opaque", "separate_png"}));
+  EXPECT_TRUE(tbvo_on);
+  EXPECT_TRUE(tbvo_off);
+  EXPECT_TRUE(no_images);
+  EXPECT_TRUE(images_without_voxels);
+  EXPECT_TRUE(non_square);
+  EXPECT_TRUE(versions.count("1.1")) << "a newer minor version a 1.0 reader must accept";
+}
+
+// ---- Valid streams ----
+
+std::string AlphaModeOf(const Container& container, size_t image) {
+  const uint8_t mode = container.FindAll(kChunkImage)[image]->payload[5];
+  return mode == 0 ? "opaque" : mode == 1 ? "in_colour" : mode == 2 ? "separate_png" : "?";
+}
+
+TEST(ConformanceSuite, ValidStreamsDecodeToTheManifestHashes) {
+  const json entries = ValidEntries();
+  ASSERT_FALSE(entries.empty());
+  for (const json& e : entries) {
+    const std::string file = e["file"];
+    SCOPED_TRACE(file);
+    const std::vector<uint8_t> bytes = ReadFile(kBitstreams / file);
+    const auto decoded = DecodeOctreeImage(bytes);
+    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+    const OctreeImage& image = *decoded;
+    const Bvo& bvo = image.bvo;
+    const auto container = ParseContainer(bytes, {});
+    ASSERT_TRUE(container.ok());
+    EXPECT_EQ(StrCat(container->header.version_major, ".", container->header.version_minor), e["version"]);
+    EXPECT_EQ(ProfileName(image.profile), e["profile"].get<std::string>());
+    EXPECT_EQ(bvo.resolution(), e["resolution"].get<uint32_t>());
+    EXPECT_EQ(bvo.depth(), e["depth"].get<int>());
+    EXPECT_EQ(bvo.mapping().origin, (e["origin"].get<std::array<double, 3>>()));
+    EXPECT_EQ(bvo.mapping().scale, e["scale"].get<double>());
+    EXPECT_EQ(bvo.node_count(), e["nodes"].get<uint64_t>());
+    EXPECT_EQ(bvo.voxel_count(), e["voxels"].get<uint64_t>());
+    EXPECT_EQ(Sha256Hex(bvo.nodes()), e["node_bytes_sha256"].get<std::string>());
+    EXPECT_EQ(Sha256Hex(CanonicalVoxels(bvo.ToVoxels())), e["voxels_sha256"].get<std::string>());
+    const json& cameras = e["cameras"];
+    EXPECT_EQ(image.cameras.size(), cameras["count"].get<size_t>());
+    int orthographic = 0;
+    for (const Camera& c : image.cameras) orthographic += c.orthographic ? 1 : 0;
+    EXPECT_EQ(orthographic, cameras["orthographic"].get<int>());
+    EXPECT_EQ(static_cast<int>(image.cameras.size()) - orthographic, cameras["perspective"].get<int>());
+    EXPECT_EQ(Sha256Hex(CanonicalCamerasJson(image.cameras)), cameras["sha256"].get<std::string>());
+    ASSERT_EQ(image.images.size(), e["images"].size());
+    for (size_t i = 0; i < image.images.size(); ++i) {
+      const json& want = e["images"][i];
+      const ReferenceImage& r = image.images[i];
+      EXPECT_EQ(r.codec == ImageCodec::kPng ? "png" : "jpeg", want["codec"].get<std::string>()) << i;
+      EXPECT_EQ(AlphaModeOf(*container, i), want["alpha"].get<std::string>()) << i;
+      EXPECT_EQ(r.pixels.width, want["width"].get<uint32_t>()) << i;
+      EXPECT_EQ(r.pixels.height, want["height"].get<uint32_t>()) << i;
+      EXPECT_EQ(Sha256Hex(r.pixels.rgba), want["rgba_sha256"].get<std::string>()) << i;
+    }
+    EXPECT_EQ(!image.voxel_image_index.empty(), e["tbvo"].get<bool>());
+    if (!image.voxel_image_index.empty()) {
+      EXPECT_EQ(Sha256Hex(image.voxel_image_index), e["voxel_image_index_sha256"].get<std::string>());
+    }
+  }
+}
+
+TEST(ConformanceSuite, ValidStreamsDecodeThroughTheCApi) {
+  const json entries = ValidEntries();
+  ASSERT_FALSE(entries.empty());
+  for (const json& e : entries) {
+    const std::string file = e["file"];
+    SCOPED_TRACE(file);
+    const std::vector<uint8_t> bytes = ReadFile(kBitstreams / file);
+    oic_object* object = nullptr;
+    char error[1024] = "";
+    ASSERT_EQ(oic_decode(bytes.data(), bytes.size(), nullptr, &object, error, sizeof error), OIC_OK) << error;
+    ASSERT_NE(object, nullptr);
+    EXPECT_EQ(oic_resolution(object), e["resolution"].get<uint32_t>());
+    EXPECT_EQ(oic_depth(object), e["depth"].get<uint32_t>());
+    const uint64_t nodes = oic_node_count(object), voxels = oic_voxel_count(object);
+    EXPECT_EQ(nodes, e["nodes"].get<uint64_t>());
+    EXPECT_EQ(voxels, e["voxels"].get<uint64_t>());
+    const uint8_t* node_bytes = oic_node_bytes(object);
+    ASSERT_TRUE(node_bytes != nullptr || nodes == 0);
+    EXPECT_EQ(Sha256Hex(std::span<const uint8_t>(node_bytes, nodes)),
+              e["node_bytes_sha256"].get<std::string>());
+    std::vector<uint32_t> xyz(3 * voxels + 1, 0xDEADBEEF);  // one spare value: nothing is written past 3 n
+    EXPECT_EQ(oic_voxels(object, xyz.data(), 3 * voxels), OIC_OK);
+    EXPECT_EQ(xyz.back(), 0xDEADBEEFu);
+    xyz.pop_back();
+    EXPECT_EQ(Sha256Hex(CanonicalVoxelsFromXyz(xyz)), e["voxels_sha256"].get<std::string>());
+    double origin[3], scale = 0;
+    oic_cube_mapping(object, origin, &scale);
+    EXPECT_EQ((std::array<double, 3>{origin[0], origin[1], origin[2]}),
+              (e["origin"].get<std::array<double, 3>>()));
+    EXPECT_EQ(scale, e["scale"].get<double>());
     oic_object_destroy(object);
   }
 }
 
-TEST(ConformanceSuite, TheDefinitionStillProducesTheCommittedStreams) {
-  // Ingest, voxelizer or encoder drift shows up here first; regenerate only for a deliberate format change.
-  const json manifest = LoadManifest();
-  ASSERT_FALSE(manifest.is_discarded());
-  std::map<std::string, std::string> committed;
-  for (const json& entry : manifest["streams"]) {
-    committed[entry["file"]] = Fnv1a64(ReadFile(kSuiteDir / entry["file"].get<std::string>()));
-  }
-  for (const Entry& e : DefineSuite()) {
-    ASSERT_TRUE(committed.count(e.file)) << e.file << " is defined but not in the manifest";
-    EXPECT_EQ(Fnv1a64(e.bytes), committed[e.file]) << e.file;
+// Meshoptimizer's truncation sweep: every strict prefix of every valid stream, each in an allocation of its
+// own size (so a sanitizer sees an over-read), is truncated; the whole stream plus one byte is corrupt.
+TEST(ConformanceSuite, EveryPrefixOfAValidStreamIsTruncated) {
+  for (const json& e : ValidEntries()) {
+    const std::string file = e["file"];
+    SCOPED_TRACE(file);
+    const std::vector<uint8_t> bytes = ReadFile(kBitstreams / file);
+    int wrong = 0;
+    for (size_t n = 0; n < bytes.size() && wrong < 3; ++n) {
+      const std::vector<uint8_t> prefix(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(n));
+      const auto decoded = DecodeOctreeImage(prefix);
+      if (decoded.ok() || decoded.status().code() != StatusCode::kTruncated) {
+        ADD_FAILURE() << "prefix of " << n
+                      << " bytes: " << (decoded.ok() ? std::string("decoded") : decoded.status().ToString());
+        ++wrong;
+      }
+    }
+    std::vector<uint8_t> longer = bytes;
+    longer.push_back(0);
+    const auto decoded = DecodeOctreeImage(longer);
+    ASSERT_FALSE(decoded.ok());
+    EXPECT_EQ(decoded.status().code(), StatusCode::kCorrupt) << decoded.status().ToString();
   }
 }
+
+// ---- The definitions reproduce the committed suite ----
+
+TEST(ConformanceSuite, TheDefinitionsReproduceEveryCommittedFile) {
+  // Encoder, TBVO coder, image codecs and scene drift shows up here: valid streams are frozen per format
+  // version.
+  const auto files = BuildSuite();
+  ASSERT_TRUE(files.ok()) << files.status().ToString();
+  size_t valid = 0, malformed = 0;
+  for (const SuiteFile& f : *files) {
+    const std::vector<uint8_t> committed = ReadFile(kBitstreams / f.path);
+    EXPECT_TRUE(committed == f.bytes)
+        << f.path << ": the definitions give " << f.bytes.size() << " bytes (SHA-256 " << Sha256Hex(f.bytes)
+        << "), bitstreams/ has " << committed.size() << " (" << Sha256Hex(committed) << ")";
+    valid += f.path.rfind(std::string(kValidDir) + "/", 0) == 0;
+    malformed += f.path.rfind(std::string(kMalformedDir) + "/", 0) == 0 && f.path != kMalformedManifest;
+  }
+  EXPECT_EQ(valid, ValidEntries().size());
+  EXPECT_EQ(malformed, MalformedEntries().size());
+}
+
+// The format and the encoder are frozen together: decoding a stream the encoder wrote and encoding the result
+// again gives the same bytes, where nothing lossy is in between (geometry, PNG, TBVO).
+TEST(ConformanceSuite, ReencodingTheDecodedNodeGivesTheSameStream) {
+  int checked = 0;
+  for (const json& e : ValidEntries()) {
+    if (e["producer"] != "encoder") continue;
+    bool lossless = true;
+    for (const json& image : e["images"]) lossless = lossless && image["codec"] == "png";
+    if (!lossless) continue;
+    const std::string file = e["file"];
+    SCOPED_TRACE(file);
+    const std::vector<uint8_t> bytes = ReadFile(kBitstreams / file);
+    const auto decoded = DecodeOctreeImage(bytes);
+    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+    EncodeOptions options;
+    options.profile = decoded->profile;
+    options.image_codec = ImageCodec::kPng;
+    const auto again = EncodeOctreeImage(*decoded, options);
+    ASSERT_TRUE(again.ok()) << again.status().ToString();
+    EXPECT_TRUE(*again == bytes) << "re-encoding changed the stream";
+    ++checked;
+  }
+  EXPECT_GE(checked, 14);
+}
+
+// ---- Malformed streams ----
+
+TEST(ConformanceSuite, MalformedStreamsFailWithTheirCodes) {
+  const json entries = MalformedEntries();
+  ASSERT_GE(entries.size(), 30u);
+  // "Quickly": the slowest (bomb_afx_full_tree, 2^22 symbols) takes about 0.1 s optimised.
+#ifdef NDEBUG
+  constexpr double kBudgetSeconds = 2;
+#else
+  constexpr double kBudgetSeconds = 30;
+#endif
+  std::set<std::string> categories;
+  for (const json& e : entries) {
+    const std::string file = e["file"];
+    SCOPED_TRACE(file);
+    categories.insert(e["category"].get<std::string>());
+    const std::vector<uint8_t> bytes = ReadFile(kBitstreams / kMalformedDir / file);
+    const std::string expect = CurrentExpect(e);
+    const std::string fragment = e.contains("currently") ? e["currently_message"] : e["message"];
+    const auto start = std::chrono::steady_clock::now();
+    const auto decoded = DecodeOctreeImage(bytes);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LT(seconds, kBudgetSeconds) << "rejected too slowly";
+    ASSERT_FALSE(decoded.ok()) << "a malformed stream decoded";
+    EXPECT_EQ(ExpectName(decoded.status().code()), expect) << decoded.status().ToString();
+    EXPECT_EQ(std::string(CStatusName(FromExpectName(e["expect"]))), e["c_status"].get<std::string>());
+    EXPECT_NE(decoded.status().message().find(fragment), std::string::npos) << decoded.status().ToString();
+    if (e.contains("currently")) {
+      EXPECT_NE(e["currently"], e["expect"]);
+      std::printf("known decoder issue, %s: reports %s, should report %s: %s\n", file.c_str(), expect.c_str(),
+                  e["expect"].get<std::string>().c_str(), e["known_issue"].get<std::string>().c_str());
+    }
+
+    oic_object* object = reinterpret_cast<oic_object*>(&categories);  // must be reset to NULL
+    char error[1024] = "";
+    EXPECT_EQ(oic_decode(bytes.data(), bytes.size(), nullptr, &object, error, sizeof error), ToC(expect))
+        << error;
+    EXPECT_EQ(object, nullptr);
+    const std::string message = error;
+    EXPECT_NE(message.find(fragment), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line";
+  }
+  for (const char* c : {"truncation", "bad_crc", "flipped_bits", "lying_count", "giant", "version",
+                        "trailing", "chunks", "bomb"}) {
+    EXPECT_TRUE(categories.count(c)) << "no malformed stream of category " << c;
+  }
+}
+
+// Bounded memory, concretely: each malformed stream is decoded in a child process whose address space may
+// grow by no more than 256 MiB (the default limits allow 4 GiB), and must still be refused with its code
+// rather than running out of memory. (Not under AddressSanitizer, whose shadow memory an address-space limit
+// breaks.)
+TEST(ConformanceSuite, MalformedStreamsAreRefusedInBoundedMemory) {
+#ifdef OIC_UNDER_ASAN
+  GTEST_SKIP() << "address-space limits do not work under AddressSanitizer";
+#else
+  long pages = 0;
+  {
+    std::ifstream statm("/proc/self/statm");
+    statm >> pages;
+  }
+  ASSERT_GT(pages, 0);
+  const rlim_t limit =
+      static_cast<rlim_t>(pages) * static_cast<rlim_t>(::sysconf(_SC_PAGESIZE)) + (rlim_t{256} << 20);
+  for (const json& e : MalformedEntries()) {
+    const std::string file = e["file"];
+    SCOPED_TRACE(file);
+    const std::vector<uint8_t> bytes = ReadFile(kBitstreams / kMalformedDir / file);
+    std::fflush(nullptr);
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      const rlimit as = {limit, limit};
+      if (::setrlimit(RLIMIT_AS, &as) != 0) ::_exit(100);
+      oic_object* object = nullptr;
+      const oic_status status = oic_decode(bytes.data(), bytes.size(), nullptr, &object, nullptr, 0);
+      ::_exit(static_cast<int>(status));
+    }
+    int wstatus = 0;
+    ASSERT_EQ(::waitpid(child, &wstatus, 0), child);
+    ASSERT_TRUE(WIFEXITED(wstatus)) << "the decoder crashed";
+    EXPECT_EQ(WEXITSTATUS(wstatus), static_cast<int>(ToC(CurrentExpect(e))))
+        << "(7 is OIC_ERROR_OUT_OF_MEMORY: the decoder allocated beyond the bound)";
+  }
+#endif
+}
+
+#ifdef OIC_OICDEC
+// oicdec on malformed streams: a non-zero exit, one line on stderr naming the fault, and no output left
+// behind.
+TEST(ConformanceSuite, OicdecRefusesMalformedStreamsCleanly) {
+  const fs::path dir = fs::temp_directory_path() / ("oic_conformance_oicdec_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "out");
+  const fs::path err = dir / "stderr.txt", out_dir = dir / "out";
+  auto run = [&](const fs::path& input, const std::string& outputs) {
+    const std::string command = std::string(OIC_OICDEC) + " '" + input.string() + "' " + outputs +
+                                " -q > /dev/null 2> '" + err.string() + "'";
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  auto read_text = [](const fs::path& path) {
+    std::ifstream in(path);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string outputs = "-o '" + (out_dir / "voxels.ply").string() + "' --images '" +
+                              (out_dir / "views").string() + "' --cameras-json '" +
+                              (out_dir / "cameras.json").string() + "'";
+  // The harness sees success: a valid stream with images writes all three.
+  ASSERT_EQ(run(kBitstreams / kValidDir / "torus_r32_box6_png_alpha_tbvo.oic", outputs), 0) << read_text(err);
+  EXPECT_TRUE(fs::exists(out_dir / "voxels.ply"));
+  EXPECT_TRUE(fs::exists(out_dir / "cameras.json"));
+  fs::remove_all(out_dir);
+  fs::create_directories(out_dir);
+
+  std::map<std::string, json> entries;
+  for (const json& e : MalformedEntries()) entries[e["file"]] = e;
+  for (const char* name :
+       {"bad_crc.oic", "truncated_in_image.oic", "truncated_png_stream.oic", "giant_camera_image.oic",
+        "unknown_profile.oic", "bomb_full_depth16_claim.oic", "flip_png_idat.oic", "lie_image_width.oic"}) {
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(entries.count(name));
+    EXPECT_NE(run(kBitstreams / kMalformedDir / name, outputs), 0);
+    const std::string text = read_text(err);
+    ASSERT_FALSE(text.empty());
+    EXPECT_EQ(text.find('\n'), text.size() - 1) << "one line: " << text;
+    EXPECT_NE(text.find(entries[name]["message"].get<std::string>()), std::string::npos) << text;
+    std::vector<std::string> left;
+    for (const auto& f : fs::recursive_directory_iterator(out_dir)) {
+      if (!f.is_directory()) left.push_back(f.path().string());
+    }
+    EXPECT_TRUE(left.empty()) << "left behind: " << (left.empty() ? "" : left[0]);
+  }
+  fs::remove_all(dir);
+}
+#endif
 
 }  // namespace
 }  // namespace oic

@@ -89,8 +89,11 @@ const ChunkView* Container::Find(uint32_t type) const {
 }
 
 StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLimits& limits) {
+  // Bytes that differ from the magic make a stream no longer file could fix (corrupt); a true prefix of it is
+  // only truncated.
+  const size_t checked = std::min(file.size(), kMagic.size());
+  if (!std::equal(kMagic.begin(), kMagic.begin() + checked, file.begin())) return Corrupt("not an .oic file (bad magic)");
   if (file.size() < kMagic.size()) return Truncated("file is ", file.size(), " bytes, shorter than the magic");
-  if (!std::equal(kMagic.begin(), kMagic.end(), file.begin())) return Corrupt("not an .oic file (bad magic)");
 
   Container container;
   ByteReader in(file);

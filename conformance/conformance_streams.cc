@@ -1,0 +1,1579 @@
+#include "conformance/conformance_streams.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <set>
+
+#include "codec/afx_bvo_encoder.h"
+#include "codec/byte_writer.h"
+#include "codec/container_writer.h"
+#include "codec/image_encoder.h"
+#include "codec/ingest.h"
+#include "codec/octree_image_encoder.h"
+#include "codec/tbvo_encoder.h"
+#include "conformance/sha256.h"
+#include "decoder/container.h"
+#include "decoder/morton.h"
+#include "decoder/octree_image_decoder.h"
+
+namespace oic::conformance {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Rgb = std::array<uint8_t, 3>;
+
+// ---- Scenes: voxel sets by integer (or correctly rounded) arithmetic only ----
+
+StatusOr<Bvo> MakeBvo(uint32_t resolution, const std::vector<Voxel>& voxels, const CubeMapping& mapping) {
+  OIC_ASSIGN_OR_RETURN(Bvo bvo, Bvo::FromVoxels(resolution, voxels));
+  bvo.set_mapping(mapping);
+  return bvo;
+}
+
+// Voxels whose centre lies within half a voxel of the sphere of `radius` voxels about voxel `c`'s centre:
+// (2r - 1)^2 <= 4 |v - c|^2 < (2r + 1)^2, all in integers.
+std::vector<Voxel> SphereShell(uint32_t resolution, const std::array<int64_t, 3>& c, int64_t radius) {
+  std::vector<Voxel> voxels;
+  auto range = [&](int axis, int64_t& lo, int64_t& hi) {
+    lo = std::max<int64_t>(0, c[axis] - radius - 1);
+    hi = std::min<int64_t>(resolution - 1, c[axis] + radius + 1);
+  };
+  int64_t x0, x1, y0, y1, z0, z1;
+  range(0, x0, x1), range(1, y0, y1), range(2, z0, z1);
+  const int64_t inner = (2 * radius - 1) * (2 * radius - 1), outer = (2 * radius + 1) * (2 * radius + 1);
+  for (int64_t z = z0; z <= z1; ++z) {
+    for (int64_t y = y0; y <= y1; ++y) {
+      for (int64_t x = x0; x <= x1; ++x) {
+        const int64_t d = 4 * ((x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) + (z - c[2]) * (z - c[2]));
+        if (d >= inner && d < outer) {
+          voxels.push_back({static_cast<uint32_t>(x), static_cast<uint32_t>(y), static_cast<uint32_t>(z)});
+        }
+      }
+    }
+  }
+  return voxels;
+}
+
+// A torus about the cube's z axis: voxels whose centre is within `half_thickness` voxels of the surface at
+// `minor` voxels from the circle of radius `major` (IEEE sqrt is correctly rounded: the same set everywhere).
+std::vector<Voxel> TorusShell(uint32_t resolution, double major, double minor, double half_thickness) {
+  std::vector<Voxel> voxels;
+  const double mid = resolution / 2.0;
+  for (uint32_t z = 0; z < resolution; ++z) {
+    for (uint32_t y = 0; y < resolution; ++y) {
+      for (uint32_t x = 0; x < resolution; ++x) {
+        const double px = x + 0.5 - mid, py = y + 0.5 - mid, pz = z + 0.5 - mid;
+        const double ring = std::sqrt(px * px + py * py) - major;
+        if (std::abs(std::sqrt(ring * ring + pz * pz) - minor) <= half_thickness) voxels.push_back({x, y, z});
+      }
+    }
+  }
+  return voxels;
+}
+
+std::vector<Voxel> Block(const std::array<uint32_t, 3>& lo, const std::array<uint32_t, 3>& hi) {
+  std::vector<Voxel> voxels;
+  for (uint32_t z = lo[2]; z < hi[2]; ++z) {
+    for (uint32_t y = lo[1]; y < hi[1]; ++y) {
+      for (uint32_t x = lo[0]; x < hi[0]; ++x) voxels.push_back({x, y, z});
+    }
+  }
+  return voxels;
+}
+
+// ---- Cameras ----
+
+// An orthographic camera on a face of the box of half side `half` about `centre`, looking at the centre:
+// face 0..5 = +X, -X, +Y, -Y, +Z, -Z (+Z up for the Y faces, +Y for the others). The view area is the face,
+// widened on one axis to the image's aspect so that pixels stay square.
+Camera OrthoFace(int face, const std::array<double, 3>& centre, double half, uint32_t width,
+                 uint32_t height) {
+  constexpr float kHalfTurn = static_cast<float>(std::numbers::pi);
+  constexpr float kQuarterTurn = static_cast<float>(std::numbers::pi / 2);
+  constexpr float kRootHalf = static_cast<float>(std::numbers::sqrt2 / 2);
+  static constexpr std::array<std::array<float, 4>, 6> kOrientation = {{
+      {0, 1, 0, kQuarterTurn},               // +X, looks down -X
+      {0, 1, 0, -kQuarterTurn},              // -X, looks down +X
+      {0, kRootHalf, kRootHalf, kHalfTurn},  // +Y, looks down -Y, +Z up
+      {1, 0, 0, kQuarterTurn},               // -Y, looks down +Y, +Z up
+      {0, 0, 1, 0},                          // +Z, looks down -Z
+      {0, 1, 0, kHalfTurn},                  // -Z, looks down +Z
+  }};
+  static constexpr std::array<std::array<int, 3>, 6> kDirection = {
+      {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
+  Camera c;
+  for (int k = 0; k < 3; ++k) {
+    c.position[k] = static_cast<float>(centre[k] + kDirection[face][k] * 1.25 * half);
+  }
+  c.orientation = kOrientation[face];
+  const double aspect = static_cast<double>(width) / height;
+  c.field_of_view = {static_cast<float>(2 * half * std::max(1.0, aspect)),
+                     static_cast<float>(2 * half * std::max(1.0, 1 / aspect))};
+  c.near_plane = 0;
+  c.far_plane = static_cast<float>(2.5 * half);
+  c.orthographic = true;
+  c.width = width;
+  c.height = height;
+  return c;
+}
+
+// A perspective camera turned by (axis, angle) from the default view down -Z, standing `distance` from
+// `centre` and looking at it; the vertical field of view is fov_y, the horizontal one follows the image's
+// aspect; the near and far planes bracket a sphere of `radius` about the centre.
+Camera LookingAt(const std::array<double, 3>& centre, double distance, const std::array<float, 3>& axis,
+                 float angle, double fov_y, uint32_t width, uint32_t height, double radius) {
+  Camera c;
+  c.orientation = {axis[0], axis[1], axis[2], angle};
+  c.orthographic = false;
+  const Vec3 forward = CameraModel(c).forward();  // the decoder's own rotation of -Z
+  for (int k = 0; k < 3; ++k) c.position[k] = static_cast<float>(centre[k] - distance * forward[k]);
+  const double aspect = static_cast<double>(width) / height;
+  c.field_of_view = {static_cast<float>(2 * std::atan(std::tan(fov_y / 2) * aspect)),
+                     static_cast<float>(fov_y)};
+  c.near_plane = static_cast<float>(distance - 1.5 * radius);
+  c.far_plane = static_cast<float>(distance + 1.5 * radius);
+  c.width = width;
+  c.height = height;
+  return c;
+}
+
+// ---- Views and image indices ----
+
+// Colour follows position (red with x, green with y, blue with z) with a one-voxel checker darkening, so the
+// images have edges for JPEG to code.
+Rgb VoxelColour(const Voxel& v, uint32_t resolution) {
+  auto ramp = [resolution](uint32_t i) {
+    return static_cast<uint32_t>(resolution <= 1 ? 160 : 255 * uint64_t{i} / (resolution - 1));
+  };
+  Rgb rgb = {static_cast<uint8_t>(ramp(v.x)), static_cast<uint8_t>(ramp(v.y)),
+             static_cast<uint8_t>(ramp(v.z))};
+  if (((v.x ^ v.y ^ v.z) & 1) != 0) {
+    for (uint8_t& c : rgb) c = static_cast<uint8_t>(c * 7 / 8);
+  }
+  return rgb;
+}
+
+// Splats every voxel centre as a square of the voxel's projected size (at least one pixel), the nearest depth
+// winning and the earlier voxel (Morton order) on a tie. Pixels no voxel covers are `background` with alpha 0
+// (transparent) or 255.
+RgbaImage RenderView(const Bvo& bvo, const Camera& camera, bool transparent, const Rgb& background) {
+  const CameraModel model(camera);
+  RgbaImage image(camera.width, camera.height);
+  std::vector<double> nearest(image.pixel_count(), std::numeric_limits<double>::infinity());
+  for (size_t i = 0; i < image.pixel_count(); ++i) {
+    for (int k = 0; k < 3; ++k) image.rgba[4 * i + k] = background[k];
+    image.rgba[4 * i + 3] = transparent ? 0 : 255;
+  }
+  const double w = camera.width, h = camera.height;
+  for (const Voxel& v : bvo.ToVoxels()) {
+    const auto p = model.Project(bvo.mapping().VoxelCentre(v));
+    if (!p || p->depth < camera.near_plane || p->depth > camera.far_plane) continue;
+    const double half = std::max(0.5, 0.5 * bvo.mapping().scale / model.PixelSize(p->depth));
+    if (p->x + half < 0 || p->x - half > w || p->y + half < 0 || p->y - half > h) continue;
+    // Pixel i is covered when its centre i + 0.5 lies within [x - half, x + half].
+    const auto x0 = static_cast<int64_t>(std::max(0.0, std::ceil(p->x - half - 0.5)));
+    const auto x1 = static_cast<int64_t>(std::min(w - 1, std::floor(p->x + half - 0.5)));
+    const auto y0 = static_cast<int64_t>(std::max(0.0, std::ceil(p->y - half - 0.5)));
+    const auto y1 = static_cast<int64_t>(std::min(h - 1, std::floor(p->y + half - 0.5)));
+    const Rgb colour = VoxelColour(v, bvo.resolution());
+    for (int64_t y = y0; y <= y1; ++y) {
+      for (int64_t x = x0; x <= x1; ++x) {
+        const size_t i = static_cast<size_t>(y) * camera.width + static_cast<size_t>(x);
+        if (!(p->depth < nearest[i])) continue;
+        nearest[i] = p->depth;
+        for (int k = 0; k < 3; ++k) image.rgba[4 * i + k] = colour[k];
+        image.rgba[4 * i + 3] = 255;
+      }
+    }
+  }
+  return image;
+}
+
+// voxelImageIndex by a fixed rule (not the encoder's heuristic, which may improve): the camera whose
+// direction from the voxel is closest to the voxel's direction from `object_centre`, the lower index on a
+// tie.
+std::vector<uint8_t> ChooseImages(const Bvo& bvo, const std::vector<Camera>& cameras,
+                                  const std::array<double, 3>& object_centre) {
+  std::vector<CameraModel> models(cameras.begin(), cameras.end());
+  std::vector<uint8_t> chosen;
+  for (const Voxel& v : bvo.ToVoxels()) {
+    const Vec3 c = bvo.mapping().VoxelCentre(v);
+    const Vec3 out = Sub(c, object_centre);
+    size_t best = 0;
+    double best_score = -std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < models.size(); ++k) {
+      const double score = Dot(out, models[k].DirectionToCamera(c));
+      if (score > best_score) best = k, best_score = score;
+    }
+    chosen.push_back(static_cast<uint8_t>(best));
+  }
+  return chosen;
+}
+
+struct ViewSpec {
+  std::vector<Camera> cameras;
+  bool alpha = true;              // transparent background, kept as an alpha plane
+  Rgb background = {24, 32, 48};  // opaque background colour when alpha is false
+  bool tbvo = false;
+  std::array<double, 3> object_centre = {0, 0, 0};
+};
+
+OctreeImage WithViews(const Bvo& bvo, const ViewSpec& spec) {
+  OctreeImage image;
+  image.bvo = bvo;
+  image.cameras = spec.cameras;
+  for (const Camera& camera : spec.cameras) {
+    ReferenceImage r;
+    r.pixels = RenderView(bvo, camera, spec.alpha, spec.alpha ? Rgb{0, 0, 0} : spec.background);
+    r.has_alpha = spec.alpha;
+    image.images.push_back(std::move(r));
+  }
+  if (spec.tbvo) image.voxel_image_index = ChooseImages(bvo, spec.cameras, spec.object_centre);
+  return image;
+}
+
+// ---- Chunks, for assembling streams by hand and breaking them ----
+
+struct Chunk {
+  uint32_t type = 0;
+  std::vector<uint8_t> payload;
+};
+
+void AppendChunk(std::vector<uint8_t>& file, uint32_t type, std::span<const uint8_t> payload) {
+  ByteWriter out;
+  out.U32(static_cast<uint32_t>(payload.size()));
+  out.U32(type);
+  const uint32_t crc = Crc32(std::span<const uint8_t>(out.data()).subspan(4, 4), payload);
+  out.Bytes(payload);
+  out.U32(crc);
+  file.insert(file.end(), out.data().begin(), out.data().end());
+}
+
+std::vector<uint8_t> Assemble(const std::vector<Chunk>& chunks) {
+  std::vector<uint8_t> file(kMagic.begin(), kMagic.end());
+  for (const Chunk& c : chunks) AppendChunk(file, c.type, c.payload);
+  return file;
+}
+
+// Every chunk of a valid stream, OHDR and OEND included, in file order.
+StatusOr<std::vector<Chunk>> Split(std::span<const uint8_t> file) {
+  OIC_ASSIGN_OR_RETURN(const Container container, ParseContainer(file, {}));
+  std::vector<Chunk> chunks;
+  for (const ChunkView& c : container.chunks) {
+    chunks.push_back({c.type, {c.payload.begin(), c.payload.end()}});
+  }
+  return chunks;
+}
+
+// The ordinal-th chunk of a type. The definitions only ask for chunks their base streams have; anything else
+// is a bug in the definitions, not in a stream.
+size_t Locate(const std::vector<Chunk>& chunks, uint32_t type, int ordinal = 0) {
+  for (size_t i = 0; i < chunks.size(); ++i) {
+    if (chunks[i].type == type && ordinal-- == 0) return i;
+  }
+  std::fprintf(stderr, "conformance definitions: no chunk '%s' #%d in a base stream\n",
+               ChunkTypeName(type).c_str(), ordinal);
+  std::abort();
+}
+std::vector<uint8_t>& Payload(std::vector<Chunk>& chunks, uint32_t type, int ordinal = 0) {
+  return chunks[Locate(chunks, type, ordinal)].payload;
+}
+const std::vector<uint8_t>& Payload(const std::vector<Chunk>& chunks, uint32_t type, int ordinal = 0) {
+  return chunks[Locate(chunks, type, ordinal)].payload;
+}
+// Where the ordinal-th chunk of a type starts in the assembled file (its length field).
+size_t ChunkOffset(const std::vector<Chunk>& chunks, uint32_t type, int ordinal = 0) {
+  const size_t index = Locate(chunks, type, ordinal);
+  size_t offset = kMagic.size();
+  for (size_t i = 0; i < index; ++i) offset += kChunkOverhead + chunks[i].payload.size();
+  return offset;
+}
+
+void PutLe(std::vector<uint8_t>& bytes, size_t offset, uint64_t value, int size) {
+  for (int i = 0; i < size; ++i) {
+    bytes[offset + static_cast<size_t>(i)] = static_cast<uint8_t>(value >> (8 * i));
+  }
+}
+void PutBe32(std::vector<uint8_t>& bytes, size_t offset, uint32_t value) {
+  for (int i = 0; i < 4; ++i)
+    bytes[offset + static_cast<size_t>(i)] = static_cast<uint8_t>(value >> (24 - 8 * i));
+}
+uint64_t GetLe(const std::vector<uint8_t>& bytes, size_t offset, int size) {
+  uint64_t v = 0;
+  for (int i = 0; i < size; ++i) v |= uint64_t{bytes[offset + static_cast<size_t>(i)]} << (8 * i);
+  return v;
+}
+
+// Offsets inside payloads (docs/bitstream.md).
+constexpr size_t kHeaderResolution = 4, kHeaderProfile = 40, kHeaderImageCount = 44;
+constexpr size_t kBvoNodeCount = 0, kBvoVoxelCount = 8, kBvoData = 16;
+constexpr size_t kCameraWidth = 48, kCameraHeight = 52, kCameraOrthographic = 44, kCameraFov = 28;
+constexpr size_t kImageCodec = 4, kImageAlphaMode = 5, kImageColourBytes = 8, kImageColour = 12;
+size_t CameraRecord(int k) { return 4 + kCameraRecordSize * static_cast<size_t>(k); }
+
+// An IMAG payload's parts.
+struct ImageParts {
+  std::vector<uint8_t> head, colour, alpha;
+};
+ImageParts SplitImage(const std::vector<uint8_t>& payload) {
+  const size_t colour_bytes = GetLe(payload, kImageColourBytes, 4);
+  ImageParts p;
+  p.head.assign(payload.begin(), payload.begin() + kImageColour);
+  p.colour.assign(payload.begin() + kImageColour,
+                  payload.begin() + static_cast<std::ptrdiff_t>(kImageColour + colour_bytes));
+  p.alpha.assign(payload.begin() + static_cast<std::ptrdiff_t>(kImageColour + colour_bytes), payload.end());
+  return p;
+}
+std::vector<uint8_t> JoinImage(ImageParts p) {
+  PutLe(p.head, kImageColourBytes, p.colour.size(), 4);
+  std::vector<uint8_t> out = p.head;
+  out.insert(out.end(), p.colour.begin(), p.colour.end());
+  out.insert(out.end(), p.alpha.begin(), p.alpha.end());
+  return out;
+}
+std::vector<uint8_t> ImagePayload(uint32_t camera_index, ImageCodec codec, AlphaMode alpha,
+                                  const std::vector<uint8_t>& colour,
+                                  const std::vector<uint8_t>& alpha_plane) {
+  ByteWriter out;
+  FieldWriter writer{out};
+  const ImageChunkHeader h{camera_index, static_cast<uint8_t>(codec), static_cast<uint8_t>(alpha), 0,
+                           static_cast<uint32_t>(colour.size())};
+  VisitImageChunkFields(writer, h);
+  out.Bytes(colour);
+  out.Bytes(alpha_plane);
+  return out.Take();
+}
+
+// The offset of a PNG chunk's data (after its length and type) inside a PNG stream, or 0.
+size_t PngChunkData(const std::vector<uint8_t>& png, const char (&type)[5]) {
+  for (size_t at = 8; at + 8 <= png.size();) {
+    const size_t length =
+        (size_t{png[at]} << 24) | (size_t{png[at + 1]} << 16) | (size_t{png[at + 2]} << 8) | png[at + 3];
+    if (std::memcmp(&png[at + 4], type, 4) == 0) return at + 8;
+    at += 12 + length;
+  }
+  return 0;
+}
+// The offset of a JPEG marker (the 0xFF byte), or 0.
+size_t JpegMarker(const std::vector<uint8_t>& jpeg, uint8_t marker) {
+  for (size_t i = 2; i + 1 < jpeg.size(); ++i) {
+    if (jpeg[i] == 0xFF && jpeg[i + 1] == marker) return i;
+  }
+  return 0;
+}
+
+std::vector<uint8_t> Grey(const RgbaImage& image) {
+  std::vector<uint8_t> grey(image.pixel_count());
+  for (size_t i = 0; i < grey.size(); ++i) {
+    const uint8_t* p = &image.rgba[4 * i];
+    grey[i] = static_cast<uint8_t>((77u * p[0] + 150u * p[1] + 29u * p[2] + 128u) >> 8);
+  }
+  return grey;
+}
+std::vector<uint8_t> AlphaPlane(const RgbaImage& image) {
+  std::vector<uint8_t> alpha(image.pixel_count());
+  for (size_t i = 0; i < alpha.size(); ++i) alpha[i] = image.rgba[4 * i + 3];
+  return alpha;
+}
+
+// ---- The valid streams ----
+
+// The first suite (format 1.0): geometry only. Its files are frozen; these definitions must keep giving them.
+StatusOr<Bvo> FromIngest(const std::string& model, uint32_t resolution) {
+  IngestOptions options;
+  options.resolution = resolution;
+  OIC_ASSIGN_OR_RETURN(VoxelSet set, IngestProceduralModel(model, options));
+  OIC_ASSIGN_OR_RETURN(Bvo bvo, Bvo::FromMortonCodes(set.resolution, std::move(set.codes)));
+  bvo.set_mapping(set.mapping);
+  return bvo;
+}
+
+// The assembled stream: what a reader must accept although the encoder never writes it. Version 1.1 with four
+// more header bytes, unknown chunks before, between and after known ones, TBVO and IMAG before BVO and CAMS,
+// and the three grey forms of a reference image.
+StatusOr<std::vector<uint8_t>> AssembledStream() {
+  const std::vector<Voxel> voxels = {{1, 1, 1}, {2, 1, 1}, {3, 1, 1}, {1, 2, 1}, {1, 3, 1}, {1, 1, 2},
+                                     {1, 1, 3}, {6, 6, 6}, {5, 6, 6}, {7, 0, 4}, {0, 7, 5}};
+  OIC_ASSIGN_OR_RETURN(const Bvo bvo, MakeBvo(8, voxels, CubeMapping{{-1.0, -1.0, -1.0}, 0.25}));
+  const std::vector<Camera> cameras = {OrthoFace(4, {0, 0, 0}, 1.0, 16, 16),
+                                       OrthoFace(0, {0, 0, 0}, 1.0, 16, 16),
+                                       OrthoFace(3, {0, 0, 0}, 1.0, 20, 12)};
+  std::vector<RgbaImage> views;
+  for (const Camera& c : cameras) views.push_back(RenderView(bvo, c, true, {0, 0, 0}));
+
+  Header header;
+  header.version_minor = 1;
+  header.octree_resolution = bvo.resolution();
+  header.origin = bvo.mapping().origin;
+  header.scale = bvo.mapping().scale;
+  header.profile = static_cast<uint8_t>(Profile::kAfx);
+  header.image_count = 3;
+  std::vector<uint8_t> ohdr = SerializeHeader(header);
+  ohdr.insert(ohdr.end(), {uint8_t{1}, uint8_t{0}, uint8_t{0},
+                           uint8_t{0}});  // a field of version 1.1 this reader ignores
+
+  // Image 0: grey PNG, opaque. Image 1: grey + alpha PNG. Image 2: grey JPEG with an alpha-plane PNG.
+  const RgbaImage& v0 = views[0];
+  std::vector<uint8_t> grey0 = Grey(v0);
+  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> png0, EncodePng(v0.width, v0.height, 1, grey0));
+  const RgbaImage& v1 = views[1];
+  std::vector<uint8_t> grey_alpha1;
+  const std::vector<uint8_t> grey1 = Grey(v1);
+  for (size_t i = 0; i < grey1.size(); ++i) {
+    grey_alpha1.insert(grey_alpha1.end(), {grey1[i], v1.rgba[4 * i + 3]});
+  }
+  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> png1, EncodePng(v1.width, v1.height, 2, grey_alpha1));
+  RgbaImage v2 = views[2];
+  const std::vector<uint8_t> alpha2 = AlphaPlane(v2);
+  FillBackgroundColour(v2);
+  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> jpeg2, EncodeJpeg(v2.width, v2.height, 1, Grey(v2), 90));
+  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> alpha_png2, EncodePng(v2.width, v2.height, 1, alpha2));
+
+  ByteWriter tbvo;
+  tbvo.U64(bvo.voxel_count());
+  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> tbvo_stream,
+                       EncodeTbvo(bvo, ChooseImages(bvo, cameras, {0, 0, 0}), 3));
+  tbvo.Bytes(tbvo_stream);
+  const std::string note = "oic conformance: an unknown chunk, skipped by its length";
+
+  std::vector<Chunk> chunks;
+  chunks.push_back({kChunkHeader, ohdr});
+  chunks.push_back({ChunkType("xtra"), std::vector<uint8_t>(8, 0xA5)});
+  chunks.push_back({kChunkTbvo, tbvo.Take()});
+  chunks.push_back({kChunkImage, ImagePayload(0, ImageCodec::kPng, AlphaMode::kOpaque, png0, {})});
+  chunks.push_back({kChunkBvo, EncodeBvoChunk(bvo, Profile::kAfx)});
+  chunks.push_back({ChunkType("note"), std::vector<uint8_t>(note.begin(), note.end())});
+  chunks.push_back({kChunkCameras, EncodeCamerasChunk(cameras)});
+  chunks.push_back({kChunkImage, ImagePayload(1, ImageCodec::kPng, AlphaMode::kInColour, png1, {})});
+  chunks.push_back({ChunkType("zzzz"), {}});
+  chunks.push_back(
+      {kChunkImage, ImagePayload(2, ImageCodec::kJpeg, AlphaMode::kSeparatePng, jpeg2, alpha_png2)});
+  chunks.push_back({kChunkEnd, {}});
+  return Assemble(chunks);
+}
+
+void UnsetJpegEnvironment() {
+  for (const char* name : {"TJ_OPTIMIZE", "TJ_ARITHMETIC", "TJ_RESTART", "TJ_PROGRESSIVE"}) ::unsetenv(name);
+}
+
+}  // namespace
+
+StatusOr<std::vector<ValidStream>> DefineValidStreams() {
+  UnsetJpegEnvironment();
+  std::vector<ValidStream> suite;
+  auto encoded = [&](const std::string& name, const std::string& exercises, const OctreeImage& image,
+                     Profile profile, ImageCodec codec = ImageCodec::kPng, int quality = 90) -> Status {
+    EncodeOptions options;
+    options.profile = profile;
+    options.image_codec = codec;
+    options.jpeg_quality = quality;
+    auto bytes = EncodeOctreeImage(image, options);
+    if (!bytes.ok()) return bytes.status().WithContext(name + ": ");
+    suite.push_back({name, exercises, "encoder", std::move(bytes).value()});
+    return Status::Ok();
+  };
+  auto geometry = [&](const std::string& name, const std::string& exercises, const Bvo& bvo,
+                      Profile profile) {
+    OctreeImage image;
+    image.bvo = bvo;
+    return encoded(name, exercises, image, profile);
+  };
+
+  // Format 1.0's first suite, unchanged.
+  OIC_ASSIGN_OR_RETURN(const Bvo torus, FromIngest("torus", 64));
+  OIC_RETURN_IF_ERROR(
+      geometry("torus_r64_afx.oic", "a voxelized procedural torus, fit mapping, afx", torus, Profile::kAfx));
+  OIC_RETURN_IF_ERROR(
+      geometry("torus_r64_raw.oic", "the same octree in the raw profile", torus, Profile::kRaw));
+  OIC_ASSIGN_OR_RETURN(const Bvo sphere, FromIngest("sphere", 100));
+  OIC_RETURN_IF_ERROR(
+      geometry("sphere_r100_afx.oic", "R not a power of two (clipped cube), afx", sphere, Profile::kAfx));
+  OIC_ASSIGN_OR_RETURN(const Bvo box, FromIngest("box", 33));
+  OIC_RETURN_IF_ERROR(
+      geometry("box_r33_raw.oic", "R = 2^5 + 1: one voxel past a power of two, raw", box, Profile::kRaw));
+  OIC_ASSIGN_OR_RETURN(const Bvo full, MakeBvo(16, Block({0, 0, 0}, {16, 16, 16}), {}));
+  OIC_RETURN_IF_ERROR(
+      geometry("full_r16_afx.oic", "the full cube: every node byte 0xFF", full, Profile::kAfx));
+  {
+    std::mt19937 rng(65536);
+    std::vector<Voxel> sparse = {
+        {0, 0, 0}, {65535, 65535, 65535}, {65535, 0, 0}, {0, 65535, 0}, {0, 0, 65535}};
+    for (int i = 0; i < 200; ++i) {
+      sparse.push_back({static_cast<uint32_t>(rng() & 0xFFFF), static_cast<uint32_t>(rng() & 0xFFFF),
+                        static_cast<uint32_t>(rng() & 0xFFFF)});
+    }
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo, MakeBvo(65536, sparse, CubeMapping::IntegerGrid()));
+    OIC_RETURN_IF_ERROR(geometry("sparse_r65536_afx.oic",
+                                 "maximum depth 16, corners and random voxels, integer-grid mapping", bvo,
+                                 Profile::kAfx));
+  }
+  OIC_ASSIGN_OR_RETURN(const Bvo empty, MakeBvo(256, {}, {}));
+  OIC_RETURN_IF_ERROR(geometry("empty_r256_afx.oic", "an empty octree: no node bytes, 4-byte afx stream",
+                               empty, Profile::kAfx));
+  OIC_ASSIGN_OR_RETURN(const Bvo one, MakeBvo(1, {{0, 0, 0}}, {}));
+  OIC_RETURN_IF_ERROR(
+      geometry("one_voxel_r1_raw.oic", "R = 1, depth 0: the voxel count alone", one, Profile::kRaw));
+  OIC_RETURN_IF_ERROR(geometry("one_voxel_r1_afx.oic", "R = 1, depth 0, afx", one, Profile::kAfx));
+  {
+    std::vector<Voxel> line;
+    for (uint32_t x = 0; x < 128; ++x) line.push_back({x, 5, 77});
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo, MakeBvo(128, line, {}));
+    OIC_RETURN_IF_ERROR(geometry("line_r128_afx.oic", "one long line along x", bvo, Profile::kAfx));
+  }
+
+  // Added with the SHA-256 manifest: small R, reference images, TBVO, and what only a hand-assembled stream
+  // has.
+  {
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo,
+                         MakeBvo(2, {{0, 0, 0}, {1, 1, 0}, {1, 0, 1}}, CubeMapping{{0, 0, 0}, 0.5}));
+    OIC_RETURN_IF_ERROR(
+        geometry("tiny_r2_raw.oic", "R = 2: depth 1, a single node byte (0x29), raw", bvo, Profile::kRaw));
+  }
+  {
+    const std::vector<Voxel> voxels = {{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {2, 2, 0}, {0, 0, 2},
+                                       {2, 0, 2}, {0, 2, 2}, {2, 2, 2}, {1, 1, 1}, {2, 1, 0}};
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo, MakeBvo(3, voxels, CubeMapping{{-1.5, -1.5, -1.5}, 1.0}));
+    OIC_RETURN_IF_ERROR(
+        geometry("corners_r3_afx.oic",
+                 "R = 3 (not a power of two): the 4^3 cube clipped to [0, 3)^3, its corners, afx", bvo,
+                 Profile::kAfx));
+  }
+  {
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo,
+                         MakeBvo(32, TorusShell(32, 9.0, 4.0, 0.75), CubeMapping{{-1, -1, -1}, 0.0625}));
+    ViewSpec views;
+    for (int face = 0; face < 6; ++face) views.cameras.push_back(OrthoFace(face, {0, 0, 0}, 1.0, 24, 24));
+    views.tbvo = true;
+    OIC_RETURN_IF_ERROR(
+        encoded("torus_r32_box6_png_alpha_tbvo.oic",
+                "6 orthographic cameras, PNG RGBA images (alpha in the colour stream), TBVO, afx",
+                WithViews(bvo, views), Profile::kAfx, ImageCodec::kPng));
+  }
+  {
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo,
+                         MakeBvo(48, SphereShell(48, {24, 24, 24}, 18), CubeMapping::IntegerGrid()));
+    ViewSpec views;
+    const std::array<double, 3> centre = {24, 24, 24};
+    views.cameras = {LookingAt(centre, 60, {0, 1, 0}, 0.0f, 0.75, 32, 32, 19),
+                     LookingAt(centre, 60, {0, 1, 0}, 2.0f, 0.75, 32, 32, 19),
+                     LookingAt(centre, 60, {1, 0, 0}, -0.9f, 0.75, 32, 32, 19),
+                     LookingAt(centre, 60, {1, 1, 0}, 2.6f, 0.75, 32, 32, 19)};
+    OIC_RETURN_IF_ERROR(
+        encoded("shell_r48_persp4_jpeg_alpha_raw.oic",
+                "4 perspective cameras, JPEG 4:2:0 (quality 75) with alpha-plane PNGs, no TBVO, raw",
+                WithViews(bvo, views), Profile::kRaw, ImageCodec::kJpeg, 75));
+  }
+  {
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo,
+                         MakeBvo(16, Block({3, 5, 6}, {13, 11, 10}), CubeMapping{{0, 0, 0}, 0.25}));
+    ViewSpec views;
+    for (int face = 0; face < 6; ++face) views.cameras.push_back(OrthoFace(face, {2, 2, 2}, 2.0, 16, 16));
+    views.alpha = false;
+    views.tbvo = true;
+    views.object_centre = {2, 2, 2};
+    OIC_RETURN_IF_ERROR(encoded("block_r16_box6_png_opaque_tbvo_raw.oic",
+                                "a solid block, 6 orthographic cameras, opaque PNG RGB images, TBVO, raw",
+                                WithViews(bvo, views), Profile::kRaw, ImageCodec::kPng));
+  }
+  {
+    const CubeMapping mapping{{10, 20, 30}, 0.125};
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo, MakeBvo(256, SphereShell(256, {128, 100, 140}, 12), mapping));
+    const std::array<double, 3> centre = bvo.mapping().VoxelCentre({128, 100, 140});
+    ViewSpec views;
+    views.cameras = {OrthoFace(4, centre, 14 * 0.125, 40, 24), OrthoFace(1, centre, 14 * 0.125, 40, 24),
+                     LookingAt(centre, 6.0, {1, 1, 1}, 0.7f, 0.6, 40, 24, 13 * 0.125)};
+    views.alpha = false;
+    views.background = {200, 190, 180};
+    views.tbvo = true;
+    views.object_centre = centre;
+    OIC_RETURN_IF_ERROR(
+        encoded("mixed_r256_jpeg_opaque_tbvo.oic",
+                "orthographic and perspective cameras, 40x24 opaque JPEG 4:4:4 (quality 95), TBVO, afx",
+                WithViews(bvo, views), Profile::kAfx, ImageCodec::kJpeg, 95));
+  }
+  {
+    std::vector<Voxel> voxels = SphereShell(1024, {600, 400, 300}, 14);
+    for (uint32_t k = 0; k < 8; ++k) {
+      voxels.push_back({k & 1 ? 1023u : 0u, k & 2 ? 1023u : 0u, k & 4 ? 1023u : 0u});
+    }
+    const CubeMapping mapping{{-2, -2, -2}, 1.0 / 256};
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo, MakeBvo(1024, voxels, mapping));
+    const std::array<double, 3> centre = bvo.mapping().VoxelCentre({600, 400, 300});
+    ViewSpec views;
+    views.cameras = {LookingAt(centre, 0.4, {0, 1, 0}, 0.4f, 0.4, 32, 32, 15.0 / 256),
+                     LookingAt(centre, 0.4, {1, 0, 0}, 1.9f, 0.4, 32, 32, 15.0 / 256)};
+    views.tbvo = true;
+    views.object_centre = centre;
+    OIC_RETURN_IF_ERROR(
+        encoded("sparse_r1024_persp2_png_alpha_tbvo.oic",
+                "R = 1024, sparse: a small shell and the cube's corners; 2 perspective cameras, PNG "
+                "RGBA, a depth-10 TBVO, afx",
+                WithViews(bvo, views), Profile::kAfx, ImageCodec::kPng));
+  }
+  {
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo, MakeBvo(1, {{0, 0, 0}}, CubeMapping{{0, 0, 0}, 2.0}));
+    ViewSpec views;
+    views.cameras = {OrthoFace(4, {1, 1, 1}, 2.0, 16, 16)};
+    views.tbvo = true;
+    views.object_centre = {1, 1, 1};
+    OIC_RETURN_IF_ERROR(
+        encoded("voxel_r1_png_alpha_tbvo.oic",
+                "R = 1 with one orthographic camera, a PNG RGBA image and a depth-0 TBVO (the root's "
+                "index alone), afx",
+                WithViews(bvo, views), Profile::kAfx, ImageCodec::kPng));
+  }
+  {
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo, MakeBvo(8, {}, CubeMapping{{0, 0, 0}, 0.5}));
+    ViewSpec views;
+    views.cameras = {OrthoFace(0, {2, 2, 2}, 2.0, 16, 16), OrthoFace(3, {2, 2, 2}, 2.0, 16, 16)};
+    views.alpha = false;
+    OIC_RETURN_IF_ERROR(
+        encoded("empty_r8_png_images.oic",
+                "reference images of an empty octree: 2 opaque PNG views of the background, raw",
+                WithViews(bvo, views), Profile::kRaw, ImageCodec::kPng));
+  }
+  {
+    OIC_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, AssembledStream());
+    suite.push_back(
+        {"assembled_v1_1_grey.oic",
+         "assembled by hand: version 1.1 with a longer header, unknown chunks, TBVO and IMAG before BVO "
+         "and CAMS, grey PNG, grey+alpha PNG, grey JPEG with an alpha plane; TBVO, afx",
+         "assembled", std::move(bytes)});
+  }
+  return suite;
+}
+
+// ---- The malformed streams ----
+
+StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<ValidStream>& valid) {
+  auto base = [&](const std::string& name) -> const std::vector<uint8_t>* {
+    for (const ValidStream& s : valid) {
+      if (s.name == name) return &s.bytes;
+    }
+    return nullptr;
+  };
+  const std::vector<uint8_t>* afx_ptr = base("torus_r64_afx.oic");
+  const std::vector<uint8_t>* raw_ptr = base("torus_r64_raw.oic");
+  const std::vector<uint8_t>* png_ptr = base("torus_r32_box6_png_alpha_tbvo.oic");
+  const std::vector<uint8_t>* jpeg_ptr = base("shell_r48_persp4_jpeg_alpha_raw.oic");
+  const std::vector<uint8_t>* clipped_ptr = base("box_r33_raw.oic");
+  if (!afx_ptr || !raw_ptr || !png_ptr || !jpeg_ptr || !clipped_ptr) {
+    return InvalidArgument("the malformed streams' base streams are missing from the valid suite");
+  }
+  const std::vector<uint8_t>& afx = *afx_ptr;
+  const std::vector<uint8_t>& raw = *raw_ptr;
+  const std::vector<uint8_t>& png = *png_ptr;  // 6 orthographic cameras, PNG with alpha, TBVO, afx
+  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> afx_chunks, Split(afx));
+  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> raw_chunks, Split(raw));
+  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> png_chunks, Split(png));
+  // 4 perspective cameras, JPEG with alpha planes, raw.
+  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> jpeg_chunks, Split(*jpeg_ptr));
+  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> clipped_chunks, Split(*clipped_ptr));
+
+  std::vector<MalformedStream> suite;
+  auto add = [&](const std::string& name, const std::string& category, const std::string& breaks,
+                 std::vector<uint8_t> bytes, StatusCode code,
+                 const std::string& message) -> MalformedStream& {
+    suite.push_back({name, category, breaks, code, message, "", StatusCode::kOk, "", std::move(bytes)});
+    return suite.back();
+  };
+  // A copy of `chunks` changed by `edit`, assembled with every CRC right: the fault reaches the parsers.
+  auto edited = [](std::vector<Chunk> chunks, const std::function<void(std::vector<Chunk>&)>& edit) {
+    edit(chunks);
+    return Assemble(chunks);
+  };
+  auto cut = [](const std::vector<uint8_t>& file, size_t size) {
+    return std::vector<uint8_t>(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(size));
+  };
+  auto flipped = [](std::vector<uint8_t> file, size_t offset, int bit) {
+    file[offset] = static_cast<uint8_t>(file[offset] ^ (1u << bit));
+    return file;
+  };
+  // The file with `size` bytes at `offset` replaced by `value`, little endian.
+  auto patched = [](std::vector<uint8_t> file, size_t offset, uint64_t value, int size = 1) {
+    PutLe(file, offset, value, size);
+    return file;
+  };
+  auto appended = [](std::vector<uint8_t> file, std::span<const uint8_t> tail) {
+    file.insert(file.end(), tail.begin(), tail.end());
+    return file;
+  };
+  const StatusCode kTruncated = StatusCode::kTruncated, kCorrupt = StatusCode::kCorrupt,
+                   kLimit = StatusCode::kLimitExceeded, kUnsupported = StatusCode::kUnsupported;
+
+  // -- Format 1.0's first malformed streams, unchanged (made from torus_r64_afx / _raw).
+  add("bad_magic.oic", "magic", "not an .oic file: the third magic byte changed", patched(afx, 2, 'X'),
+      kCorrupt, "bad magic");
+  add("bad_truncated.oic", "truncation", "the file cut in the middle of the BVO chunk",
+      cut(afx, afx.size() / 2), kTruncated, "declares");
+  add("bad_no_end.oic", "truncation", "cut at a chunk boundary: OEND missing",
+      cut(afx, afx.size() - kChunkOverhead), kTruncated, "without the OEND chunk");
+  const uint8_t zero[] = {0};
+  add("bad_trailing.oic", "trailing", "a byte after OEND", appended(afx, zero), kCorrupt,
+      "follow the OEND chunk");
+  add("bad_crc.oic", "bad_crc", "a flipped bit in the BVO chunk, its CRC left as it was",
+      flipped(afx, afx.size() - 40, 2), kCorrupt, "CRC-32 mismatch");
+  add("bad_version.oic", "version", "format version 2.0 (its header otherwise the same)",
+      edited(afx_chunks, [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), 0, 2, 2); }),
+      kUnsupported, "format version 2");
+  add("bad_afx_short.oic", "truncation", "the afx stream one byte short inside a valid chunk",
+      edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo).pop_back(); }), kTruncated, "afx");
+  add("bad_afx_long.oic", "trailing", "the afx stream with one byte too many inside a valid chunk",
+      edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo).push_back(0x55); }), kCorrupt,
+      "trailing");
+  add("bad_raw_zero_node.oic", "flipped_bits", "a zero node byte (raw), CRC recomputed",
+      edited(raw_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo)[kBvoData + 5] = 0; }), kCorrupt,
+      "is zero");
+  add("bad_node_limit.oic", "bomb", "a BVO chunk claiming 2^40 nodes and 2^40 voxels",
+      edited(raw_chunks,
+             [](std::vector<Chunk>& c) {
+               PutLe(Payload(c, kChunkBvo), kBvoNodeCount, uint64_t{1} << 40, 8);
+               PutLe(Payload(c, kChunkBvo), kBvoVoxelCount, uint64_t{1} << 40, 8);
+             }),
+      kLimit, "exceed the limit");
+
+  // -- Truncations.
+  add("truncated_empty_file.oic", "truncation", "an empty file", {}, kTruncated, "shorter than the magic");
+  add("truncated_in_magic.oic", "truncation", "the first 5 bytes of a valid stream", cut(png, 5), kTruncated,
+      "shorter than the magic");
+  add("truncated_magic_only.oic", "truncation", "the magic and nothing else", cut(png, kMagic.size()),
+      kTruncated, "without the OEND chunk");
+  add("truncated_in_file_header.oic", "truncation", "cut 20 bytes into the OHDR payload",
+      cut(png, kMagic.size() + 8 + 20), kTruncated, "'OHDR' at byte offset 8 declares 48");
+  add("truncated_in_chunk_framing.oic", "truncation", "cut 6 bytes into the framing of the chunk after OHDR",
+      cut(png, ChunkOffset(png_chunks, kChunkCameras) + 6), kTruncated, "framing needs 12");
+  add("truncated_short_header.oic", "truncation", "an OHDR of 40 bytes (the image count missing), CRC right",
+      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkHeader).resize(40); }), kTruncated,
+      "OHDR ends early");
+  add("truncated_bvo_chunk_header.oic", "truncation", "a BVO payload of 10 bytes: its counts cut",
+      edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo).resize(10); }), kTruncated,
+      "BVO chunk header ends early");
+  add("truncated_in_afx_payload.oic", "truncation",
+      "cut in the middle of the afx BVO payload of an image stream",
+      cut(png, ChunkOffset(png_chunks, kChunkBvo) + 12 + Payload(png_chunks, kChunkBvo).size() / 2),
+      kTruncated, "'BVO ' at byte offset");
+  add("truncated_in_image.oic", "truncation", "cut in the middle of the fourth IMAG chunk",
+      cut(png, ChunkOffset(png_chunks, kChunkImage, 3) + 40), kTruncated, "'IMAG' at byte offset");
+  add("truncated_cams_record.oic", "truncation",
+      "the CAMS payload one byte short of its 6 records, CRC right",
+      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkCameras).pop_back(); }), kTruncated,
+      "CAMS chunk at byte offset");
+  add("truncated_png_stream.oic", "truncation", "image 2's PNG cut to half, colour_bytes and CRC matching",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               ImageParts p = SplitImage(Payload(c, kChunkImage, 2));
+               p.colour.resize(p.colour.size() / 2);
+               Payload(c, kChunkImage, 2) = JoinImage(p);
+             }),
+      kTruncated, "PNG: the data ends early");
+  add("truncated_jpeg_stream.oic", "truncation",
+      "image 1's JPEG cut to half (its alpha plane kept), sizes and CRC matching",
+      edited(jpeg_chunks,
+             [](std::vector<Chunk>& c) {
+               ImageParts p = SplitImage(Payload(c, kChunkImage, 1));
+               p.colour.resize(p.colour.size() / 2);
+               Payload(c, kChunkImage, 1) = JoinImage(p);
+             }),
+      kTruncated, "colour: JPEG: ");
+  add("truncated_alpha_plane.oic", "truncation", "image 0's alpha-plane PNG 10 bytes short, CRC right",
+      edited(jpeg_chunks,
+             [](std::vector<Chunk>& c) {
+               std::vector<uint8_t>& p = Payload(c, kChunkImage, 0);
+               p.resize(p.size() - 10);
+             }),
+      kTruncated, "alpha plane: PNG");
+  add("truncated_tbvo_stream.oic", "truncation", "the TBVO range-coded stream one byte short, CRC right",
+      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkTbvo).pop_back(); }), kTruncated,
+      "TBVO: range-coded stream of 98 bytes ended 1 bytes early");
+
+  // -- Flipped bits with the CRC left wrong: the framing catches them.
+  add("crc_flip_in_header.oic", "bad_crc", "a flipped bit in the OHDR resolution, CRC left as it was",
+      flipped(png, kMagic.size() + 8 + kHeaderResolution, 3), kCorrupt,
+      "'OHDR' at byte offset 8: CRC-32 mismatch");
+  add("crc_flip_in_image.oic", "bad_crc", "a flipped bit inside image 4's PNG, CRC left as it was",
+      flipped(png, ChunkOffset(png_chunks, kChunkImage, 4) + 8 + 60, 5), kCorrupt, "'IMAG' at byte offset");
+  add("crc_flip_in_crc.oic", "bad_crc", "a flipped bit in the OEND chunk's CRC field",
+      flipped(png, png.size() - 1, 0), kCorrupt, "'OEND' at byte offset");
+
+  // -- Flipped bits with the CRC recomputed: the payload parsers must catch them.
+  // Three flips in the afx stream, one for each way the decoder notices (every flip tried was noticed).
+  auto afx_flip = [&](size_t at, int bit) {
+    return edited(afx_chunks, [at, bit](std::vector<Chunk>& c) {
+      std::vector<uint8_t>& p = Payload(c, kChunkBvo);
+      p[at] = static_cast<uint8_t>(p[at] ^ (1u << bit));
+    });
+  };
+  add("flip_afx_zero_node.oic", "flipped_bits",
+      "a flipped bit in the afx-coded node bytes that decodes to a zero node byte, CRC recomputed",
+      afx_flip(241, 0), kCorrupt, "node byte 821 (level 4) is zero");
+  add("flip_afx_outside_interval.oic", "flipped_bits",
+      "a flipped bit in the afx-coded node bytes that leads the range decoder outside its interval, CRC "
+      "recomputed",
+      afx_flip(61, 0), kCorrupt, "a code value outside the coding interval");
+  add("flip_afx_runs_out.oic", "flipped_bits",
+      "a flipped bit in the middle of the afx-coded node bytes: the decoder wants more bytes than the chunk "
+      "has "
+      "(reported as the early end it is), CRC recomputed",
+      afx_flip(kBvoData + (Payload(afx_chunks, kChunkBvo).size() - kBvoData) / 2, 4), kTruncated,
+      "range-coded stream of 1772 bytes ended");
+  {
+    // The first node byte of the last level with one bit set: flipping it leaves a node with no children.
+    std::vector<Chunk> c = raw_chunks;
+    std::vector<uint8_t>& p = Payload(c, kChunkBvo);
+    size_t at = p.size() - 1;
+    while (at > kBvoData && std::popcount(p[at]) != 1) --at;
+    p[at] = 0;
+    add("flip_raw_node_to_zero.oic", "flipped_bits",
+        "a last-level raw node byte with one child flipped to 0x00, CRC recomputed", Assemble(c), kCorrupt,
+        "is zero");
+  }
+  add("flip_raw_extra_child.oic", "flipped_bits",
+      "a flipped bit adds a child to the last raw node byte, CRC recomputed",
+      edited(raw_chunks,
+             [](std::vector<Chunk>& c) {
+               std::vector<uint8_t>& p = Payload(c, kChunkBvo);
+               size_t at = p.size() - 1;
+               while (p[at] == 0xFF) --at;  // the last level of a torus has bytes with free bits
+               p[at] = static_cast<uint8_t>(p[at] | (1u << std::countr_one(p[at])));
+             }),
+      kCorrupt, "more than the 10952 voxels the stream declares");
+  {
+    // R = 33: a last-level node of the clipped cube gains a child at x = 33; the voxel count is raised to
+    // match, so the clipping check itself must refuse it.
+    std::vector<Chunk> c = clipped_chunks;
+    std::vector<uint8_t>& p = Payload(c, kChunkBvo);
+    const uint64_t voxels = GetLe(p, kBvoVoxelCount, 8);
+    const std::span<const uint8_t> node_bytes(p.data() + kBvoData, p.size() - kBvoData);
+    auto bvo = Bvo::FromNodeBytes(33, {node_bytes.begin(), node_bytes.end()}, voxels);
+    if (!bvo.ok()) return bvo.status();
+    std::vector<uint64_t> parents;
+    for (uint64_t code : bvo->ToMortonCodes()) {
+      if (parents.empty() || parents.back() != code >> 3) parents.push_back(code >> 3);
+    }
+    const size_t last_level = p.size() - parents.size();
+    bool done = false;
+    for (size_t j = 0; j < parents.size() && !done; ++j) {
+      for (int child = 0; child < 8 && !done; ++child) {
+        uint32_t x, y, z;
+        MortonDecode((parents[j] << 3) | static_cast<uint64_t>(child), x, y, z);
+        if ((p[last_level + j] & (1u << child)) == 0 && (x >= 33 || y >= 33 || z >= 33)) {
+          p[last_level + j] = static_cast<uint8_t>(p[last_level + j] | (1u << child));
+          PutLe(p, kBvoVoxelCount, voxels + 1, 8);
+          done = true;
+        }
+      }
+    }
+    if (!done) return InvalidArgument("box_r33_raw has no last-level node next to the clipped faces");
+    add("flip_raw_child_outside_cube.oic", "flipped_bits",
+        "R = 33: a raw node byte marks a voxel at coordinate 33, outside [0, 33); voxel count and CRC "
+        "matching",
+        Assemble(c), kCorrupt, "outside the cube of side 33");
+  }
+  add("flip_camera_float_nan.oic", "flipped_bits",
+      "camera 2's horizontal fieldOfView made a NaN, CRC recomputed",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               PutLe(Payload(c, kChunkCameras), CameraRecord(2) + kCameraFov, 0x7FC00000u, 4);
+             }),
+      kCorrupt, "camera 2 at byte offset");
+  {
+    // One flipped exponent bit turns a float of magnitude in [1, 2) into a NaN or an infinity.
+    std::vector<Chunk> c = png_chunks;
+    std::vector<uint8_t>& p = Payload(c, kChunkCameras);
+    size_t field = 0;
+    for (size_t f = 0; f < 11 && field == 0; ++f) {
+      const uint32_t bits = static_cast<uint32_t>(GetLe(p, CameraRecord(0) + 4 * f, 4));
+      if (((bits >> 23) & 0xFF) == 0x7F) field = CameraRecord(0) + 4 * f;
+    }
+    if (field == 0) {
+      PutLe(p, CameraRecord(0), 0x7F800000u, 4);  // position x := +infinity
+    } else {
+      p[field + 3] = static_cast<uint8_t>(p[field + 3] ^ 0x40);
+    }
+    add("flip_camera_exponent.oic", "flipped_bits",
+        "one exponent bit of a camera-0 float flipped (-> NaN or inf), CRC recomputed", Assemble(c), kCorrupt,
+        "not finite");
+  }
+  add("flip_orthographic_flag.oic", "flipped_bits", "camera 1's orthographic byte 1 -> 3, CRC recomputed",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               Payload(c, kChunkCameras)[CameraRecord(1) + kCameraOrthographic] = 3;
+             }),
+      kCorrupt, "orthographic is not 0 or 1");
+  add("flip_png_idat.oic", "flipped_bits",
+      "a flipped bit in image 1's PNG IDAT data (the PNG's own CRC wrong), IMAG CRC recomputed",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               ImageParts p = SplitImage(Payload(c, kChunkImage, 1));
+               p.colour[PngChunkData(p.colour, "IDAT") + 10] ^= 0x08;
+               Payload(c, kChunkImage, 1) = JoinImage(p);
+             }),
+      kCorrupt, "colour: PNG: IDAT");
+  add("flip_jpeg_marker.oic", "flipped_bits",
+      "image 2's JPEG start-of-frame marker C0 -> C8 (reserved), IMAG CRC recomputed",
+      edited(jpeg_chunks,
+             [](std::vector<Chunk>& c) {
+               ImageParts p = SplitImage(Payload(c, kChunkImage, 2));
+               p.colour[JpegMarker(p.colour, 0xC0) + 1] ^= 0x08;
+               Payload(c, kChunkImage, 2) = JoinImage(p);
+             }),
+      kCorrupt, "colour: JPEG: Unsupported JPEG process");
+  add("flip_tbvo_stream.oic", "flipped_bits", "a flipped bit in the TBVO range-coded stream, CRC recomputed",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               std::vector<uint8_t>& p = Payload(c, kChunkTbvo);
+               p[kTbvoChunkHeaderSize + 1] ^= 0x80;
+             }),
+      kCorrupt, "TBVO: range-coded stream: 94 trailing bytes");
+
+  // -- Counts that lie.
+  add("lie_raw_node_count.oic", "lying_count", "the raw BVO claims one node byte more than it has",
+      edited(raw_chunks,
+             [](std::vector<Chunk>& c) {
+               auto& p = Payload(c, kChunkBvo);
+               PutLe(p, kBvoNodeCount, GetLe(p, kBvoNodeCount, 8) + 1, 8);
+             }),
+      kCorrupt, "node bytes, header says");
+  add("lie_voxel_count.oic", "lying_count", "the afx BVO claims one voxel fewer than its node bytes mark",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               auto& p = Payload(c, kChunkBvo);
+               PutLe(p, kBvoVoxelCount, GetLe(p, kBvoVoxelCount, 8) - 1, 8);
+             }),
+      kCorrupt, "voxels the stream declares");
+  add("lie_image_count_more.oic", "lying_count", "the header says 7 images, the file has 6",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), kHeaderImageCount, 7, 4); }),
+      kCorrupt, "6 'IMAG' chunks, the header says 7");
+  add("lie_image_count_fewer.oic", "lying_count", "the header says 5 images, the file has 6",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), kHeaderImageCount, 5, 4); }),
+      kCorrupt, "one more than the header's 5 images");
+  add("lie_camera_count.oic", "lying_count", "the CAMS chunk counts 5 cameras for 6 images",
+      edited(png_chunks, [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkCameras), 0, 5, 4); }), kCorrupt,
+      "5 cameras, the header says 6");
+  add("lie_chunk_length.oic", "lying_count", "the BVO chunk's length runs 16 MiB past the end of the file",
+      patched(png, ChunkOffset(png_chunks, kChunkBvo), 0x01000000, 4), kTruncated,
+      "declares 16777216 payload bytes");
+  add("lie_image_width.oic", "lying_count", "camera 3 says 25 pixels wide, its PNG is 24",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               PutLe(Payload(c, kChunkCameras), CameraRecord(3) + kCameraWidth, 25, 4);
+             }),
+      kCorrupt, "is 24x24, its camera 25x24");
+  add("lie_image_height.oic", "lying_count", "camera 1 says 33 pixels high, its JPEG is 32",
+      edited(jpeg_chunks,
+             [](std::vector<Chunk>& c) {
+               PutLe(Payload(c, kChunkCameras), CameraRecord(1) + kCameraHeight, 33, 4);
+             }),
+      kCorrupt, "is 32x32, its camera 32x33");
+  add("lie_image_smaller_camera.oic", "lying_count",
+      "camera 2 says 31 pixels high: its JPEG claims more pixels than that",
+      edited(jpeg_chunks,
+             [](std::vector<Chunk>& c) {
+               PutLe(Payload(c, kChunkCameras), CameraRecord(2) + kCameraHeight, 31, 4);
+             }),
+      kCorrupt, "larger than its camera's 32x31");
+  add("lie_colour_bytes.oic", "lying_count", "image 0's colour_bytes claims 2^31 bytes",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               PutLe(Payload(c, kChunkImage, 0), kImageColourBytes, 0x80000000u, 4);
+             }),
+      kTruncated, "colour stream of 2147483648 bytes");
+  add("lie_camera_index.oic", "lying_count", "IMAG chunk 2 names camera 3",
+      edited(png_chunks, [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkImage, 2), 0, 3, 4); }), kCorrupt,
+      "camera index 3, expected 2");
+  add("lie_tbvo_voxel_count.oic", "lying_count", "the TBVO chunk counts one voxel more than the BVO",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               auto& p = Payload(c, kChunkTbvo);
+               PutLe(p, 0, GetLe(p, 0, 8) + 1, 8);
+             }),
+      kCorrupt, "voxels, the BVO has");
+
+  // -- Giant sizes.
+  add("giant_resolution.oic", "giant", "octreeResolution 65537 (depth 17)",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), kHeaderResolution, 65537, 4); }),
+      kCorrupt, "octreeResolution 65537 is outside [1, 65536]");
+  add("giant_resolution_max.oic", "giant", "octreeResolution 2^32 - 1",
+      edited(
+          afx_chunks,
+          [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), kHeaderResolution, 0xFFFFFFFFu, 4); }),
+      kCorrupt, "octreeResolution 4294967295");
+  add("zero_resolution.oic", "giant", "octreeResolution 0",
+      edited(afx_chunks,
+             [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), kHeaderResolution, 0, 4); }),
+      kCorrupt, "octreeResolution 0 is outside");
+  add("giant_image_count.oic", "giant", "the header claims 1,000,000 reference images",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), kHeaderImageCount, 1000000, 4); }),
+      kLimit, "1000000 reference images exceed the limit of 4096");
+  add("giant_camera_image.oic", "giant", "camera 0 claims a 65536 x 65536 image (2^32 pixels)",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               PutLe(Payload(c, kChunkCameras), CameraRecord(0) + kCameraWidth, 65536, 4);
+               PutLe(Payload(c, kChunkCameras), CameraRecord(0) + kCameraHeight, 65536, 4);
+             }),
+      kLimit, "exceeds the limit of 67108864 pixels");
+  {
+    // 16 cameras of 8192 x 8192, each within the pixel limit, together 4 GiB of RGBA: refused before any
+    // image is decoded (the 16 IMAG chunks are 12-byte stubs).
+    std::vector<Chunk> c = {{kChunkHeader, Payload(afx_chunks, kChunkHeader)}};
+    PutLe(c[0].payload, kHeaderImageCount, 16, 4);
+    std::vector<Camera> cameras(16, OrthoFace(4, {0, 0, 0}, 1.0, 8192, 8192));
+    c.push_back({kChunkCameras, EncodeCamerasChunk(cameras)});
+    c.push_back({kChunkBvo, Payload(afx_chunks, kChunkBvo)});
+    for (uint32_t i = 0; i < 16; ++i) {
+      c.push_back({kChunkImage, ImagePayload(i, ImageCodec::kPng, AlphaMode::kOpaque, {}, {})});
+    }
+    c.push_back({kChunkEnd, {}});
+    add("giant_images_memory.oic", "giant",
+        "16 images of 8192 x 8192: 4 GiB of pixels, over the memory limit", Assemble(c), kLimit,
+        "exceed the memory limit of 4294967296 bytes");
+  }
+  add("giant_png_dimensions.oic", "giant",
+      "image 0's PNG header claims 8192 x 8192 for a 24 x 24 camera (PNG CRC fixed)",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               ImageParts p = SplitImage(Payload(c, kChunkImage, 0));
+               const size_t ihdr = PngChunkData(p.colour, "IHDR");
+               PutBe32(p.colour, ihdr, 8192);      // width
+               PutBe32(p.colour, ihdr + 4, 8192);  // height
+               const uint32_t crc = Crc32(std::span<const uint8_t>(p.colour).subspan(ihdr - 4, 17));
+               PutBe32(p.colour, ihdr + 13, crc);
+               Payload(c, kChunkImage, 0) = JoinImage(p);
+             }),
+      kCorrupt, "larger than its camera's 24x24");
+  add("giant_jpeg_dimensions.oic", "giant",
+      "image 3's JPEG frame header claims 60000 x 60000 for a 32 x 32 camera",
+      edited(jpeg_chunks,
+             [](std::vector<Chunk>& c) {
+               ImageParts p = SplitImage(Payload(c, kChunkImage, 3));
+               const size_t sof = JpegMarker(p.colour, 0xC0);
+               for (size_t k : {sof + 5, sof + 7}) {  // height, width: 60000, big endian
+                 p.colour[k] = 0xEA;
+                 p.colour[k + 1] = 0x60;
+               }
+               Payload(c, kChunkImage, 3) = JoinImage(p);
+             }),
+      kCorrupt, "larger than its camera's 32x32");
+
+  // -- Versions and profiles.
+  add("version_major_0.oic", "version", "format version 0.0",
+      edited(png_chunks, [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), 0, 0, 2); }),
+      kUnsupported, "format version 0.0");
+  add("version_major_2_short_header.oic", "version",
+      "format version 2.0 with a 6-byte header: the version is judged first",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               auto& p = Payload(c, kChunkHeader);
+               PutLe(p, 0, 2, 2);
+               p.resize(6);
+             }),
+      kUnsupported, "format version 2");
+  add("unknown_profile.oic", "version", "coding profile 2",
+      edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkHeader)[kHeaderProfile] = 2; }),
+      kUnsupported, "unknown coding profile 2");
+  add("unknown_image_codec.oic", "version", "image 1's colour codec 7",
+      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkImage, 1)[kImageCodec] = 7; }),
+      kUnsupported, "unknown image codec 7");
+  add("unknown_alpha_mode.oic", "version", "image 1's alpha mode 9",
+      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkImage, 1)[kImageAlphaMode] = 9; }),
+      kUnsupported, "unknown alpha mode 9");
+  add("header_longer_same_minor.oic", "version", "a 52-byte OHDR in a version 1.0 stream",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               for (int i = 0; i < 4; ++i) Payload(c, kChunkHeader).push_back(0);
+             }),
+      kCorrupt, "OHDR has 4 trailing bytes");
+
+  // -- Trailing bytes.
+  add("trailing_oend_payload.oic", "trailing", "an OEND chunk with a one-byte payload",
+      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkEnd).push_back(0); }), kCorrupt,
+      "'OEND' at byte offset");
+  add("trailing_cams_bytes.oic", "trailing", "a byte after the 6 camera records",
+      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkCameras).push_back(0); }), kCorrupt,
+      "bytes for 6 cameras");
+  add("trailing_after_colour_stream.oic", "trailing",
+      "3 bytes after image 5's PNG, outside colour_bytes (alpha mode 1)",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               for (int i = 0; i < 3; ++i) Payload(c, kChunkImage, 5).push_back(7);
+             }),
+      kCorrupt, "3 bytes after the colour stream");
+  add("trailing_after_png_iend.oic", "trailing", "3 bytes after image 5's PNG IEND, inside colour_bytes",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               ImageParts p = SplitImage(Payload(c, kChunkImage, 5));
+               p.colour.insert(p.colour.end(), {1, 2, 3});
+               Payload(c, kChunkImage, 5) = JoinImage(p);
+             }),
+      kCorrupt, "PNG: 3 bytes after the IEND chunk");
+  add("trailing_after_jpeg_eoi.oic", "trailing", "2 bytes after image 0's JPEG EOI, inside colour_bytes",
+      edited(jpeg_chunks,
+             [](std::vector<Chunk>& c) {
+               ImageParts p = SplitImage(Payload(c, kChunkImage, 0));
+               p.colour.insert(p.colour.end(), {0x12, 0x34});
+               Payload(c, kChunkImage, 0) = JoinImage(p);
+             }),
+      kCorrupt, "JPEG: bytes follow the EOI marker");
+  add("trailing_tbvo_byte.oic", "trailing", "a byte after the TBVO range-coded stream",
+      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkTbvo).push_back(0x5A); }), kCorrupt,
+      "TBVO: range-coded stream: 1 trailing bytes");
+
+  // -- Missing and duplicate chunks.
+  auto drop = [](uint32_t type, int ordinal = 0) {
+    return [type, ordinal](std::vector<Chunk>& c) {
+      c.erase(c.begin() + static_cast<std::ptrdiff_t>(Locate(c, type, ordinal)));
+    };
+  };
+  auto twice = [](uint32_t type) {
+    return [type](std::vector<Chunk>& c) {
+      const size_t i = Locate(c, type);
+      c.insert(c.begin() + static_cast<std::ptrdiff_t>(i) + 1, c[i]);
+    };
+  };
+  add("missing_ohdr.oic", "chunks", "no OHDR chunk: BVO first", edited(afx_chunks, drop(kChunkHeader)),
+      kCorrupt, "the first chunk must be OHDR");
+  add("duplicate_ohdr.oic", "chunks", "OHDR twice", edited(afx_chunks, twice(kChunkHeader)), kCorrupt,
+      "OHDR appears twice");
+  add("missing_bvo.oic", "chunks", "no BVO chunk", edited(png_chunks, drop(kChunkBvo)), kCorrupt,
+      "no 'BVO ' chunk");
+  add("duplicate_bvo.oic", "chunks", "BVO twice", edited(afx_chunks, twice(kChunkBvo)), kCorrupt,
+      "appears twice");
+  add("missing_cams.oic", "chunks", "6 images without a CAMS chunk", edited(png_chunks, drop(kChunkCameras)),
+      kCorrupt, "no 'CAMS' chunk");
+  add("duplicate_cams.oic", "chunks", "CAMS twice", edited(png_chunks, twice(kChunkCameras)), kCorrupt,
+      "appears twice");
+  add("duplicate_tbvo.oic", "chunks", "TBVO twice", edited(png_chunks, twice(kChunkTbvo)), kCorrupt,
+      "appears twice");
+  add("missing_image.oic", "chunks", "the last of 6 IMAG chunks missing",
+      edited(png_chunks, drop(kChunkImage, 5)), kCorrupt, "5 'IMAG' chunks, the header says 6");
+  const uint8_t junk[] = {0, 0, 0, 0, 'j', 'u', 'n', 'k', 1, 2, 3, 4};
+  add("missing_oend_then_garbage.oic", "chunks",
+      "OEND replaced by 12 bytes of a chunk of unknown type whose CRC is wrong",
+      appended(cut(png, png.size() - kChunkOverhead), junk), kCorrupt, "'junk' at byte offset");
+  add("tbvo_without_images.oic", "chunks", "a TBVO chunk in a geometry-only stream",
+      edited(afx_chunks,
+             [&](std::vector<Chunk>& c) {
+               c.insert(c.begin() + static_cast<std::ptrdiff_t>(Locate(c, kChunkEnd)),
+                        Chunk{kChunkTbvo, Payload(png_chunks, kChunkTbvo)});
+             }),
+      kCorrupt, "a 'TBVO' chunk in a file without reference images");
+  add("cams_without_images.oic", "chunks", "the header says 0 images; CAMS and the rest are there",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               PutLe(Payload(c, kChunkHeader), kHeaderImageCount, 0, 4);
+               c.erase(std::remove_if(
+                           c.begin(), c.end(),
+                           [](const Chunk& k) { return k.type == kChunkImage || k.type == kChunkTbvo; }),
+                       c.end());
+             }),
+      kCorrupt, "a 'CAMS' chunk in a file of 0 reference images");
+
+  // -- Bombs: small files that claim (or would expand to) enormous octrees. Each must fail fast, in bounded
+  // memory.
+  auto deep_header = [&](Profile profile) {
+    std::vector<uint8_t> h = Payload(afx_chunks, kChunkHeader);
+    PutLe(h, kHeaderResolution, 65536, 4);
+    h[kHeaderProfile] = static_cast<uint8_t>(profile);
+    return h;
+  };
+  auto bvo_payload = [](uint64_t nodes, uint64_t voxels, std::span<const uint8_t> data) {
+    ByteWriter w;
+    w.U64(nodes);
+    w.U64(voxels);
+    w.Bytes(data);
+    return w.Take();
+  };
+  const uint64_t full_depth16_nodes = [] {
+    uint64_t n = 0;
+    for (int k = 0; k < 16; ++k) n += uint64_t{1} << (3 * k);
+    return n;
+  }();
+  const std::vector<uint8_t> one_ff = {0xFF};
+  add("bomb_full_depth16_claim.oic", "bomb",
+      "R = 65536 raw: the counts of a full depth-16 octree (4.1e13 nodes, 2^48 voxels), one node byte",
+      Assemble({{kChunkHeader, deep_header(Profile::kRaw)},
+                {kChunkBvo, bvo_payload(full_depth16_nodes, uint64_t{1} << 48, one_ff)},
+                {kChunkEnd, {}}}),
+      kLimit, "nodes exceed the limit of 268435456");
+  add("bomb_billions_of_voxels.oic", "bomb",
+      "R = 65536 afx: 2^20 nodes said to hold 2^33 voxels, a 4-byte stream",
+      Assemble({{kChunkHeader, deep_header(Profile::kAfx)},
+                {kChunkBvo, bvo_payload(uint64_t{1} << 20, uint64_t{1} << 33, std::vector<uint8_t>(4, 0))},
+                {kChunkEnd, {}}}),
+      kLimit, "voxels exceed the limit of 1073741824");
+  add("bomb_memory_budget.oic", "bomb",
+      "R = 65536 raw: 2^28 nodes and 2^28 voxels, 4.5 GiB to expand, 1 byte given",
+      Assemble({{kChunkHeader, deep_header(Profile::kRaw)},
+                {kChunkBvo, bvo_payload(uint64_t{1} << 28, uint64_t{1} << 28, one_ff)},
+                {kChunkEnd, {}}}),
+      kLimit, "exceed the memory limit");
+  add("bomb_afx_tiny_payload.oic", "bomb", "R = 65536 afx: 2^27 nodes in a 4-byte range-coded stream",
+      Assemble({{kChunkHeader, deep_header(Profile::kAfx)},
+                {kChunkBvo, bvo_payload(uint64_t{1} << 27, uint64_t{1} << 24, std::vector<uint8_t>(4, 0))},
+                {kChunkEnd, {}}}),
+      kTruncated, "cannot be coded in 4 bytes");
+  {
+    // A real afx stream of 2^22 0xFF node bytes (a full octree through level 7 and into level 8), which the
+    // counts call a whole depth-16 octree of 2^22 nodes and 2^18 voxels: the decoder does 2^22 symbols' work
+    // (what the counts allow) and refuses it when level 8 runs past the node count. (Level 7 already outgrows
+    // the voxel count; a decoder that checked that while decoding would stop sooner, so the fragment is
+    // loose.)
+    const std::vector<uint8_t> ff(uint64_t{1} << 22, 0xFF);
+    const std::vector<uint8_t> stream = EncodeAfxBvo(ff, 16);
+    add("bomb_afx_full_tree.oic", "bomb",
+        "R = 65536 afx: a range-coded full octree of 2^22 0xFF node bytes claimed to be all the nodes of a "
+        "depth-16 tree",
+        Assemble({{kChunkHeader, deep_header(Profile::kAfx)},
+                  {kChunkBvo, bvo_payload(ff.size(), uint64_t{1} << 18, stream)},
+                  {kChunkEnd, {}}}),
+        kCorrupt, "afx BVO: level ");
+  }
+  {
+    // A raw full octree through level 4 (4681 node bytes of 0xFF, 4096 nodes at level 5) claiming only 586
+    // voxels: the level that outgrows the voxel count is refused before the next is looked at.
+    const std::vector<uint8_t> ff(1 + 8 + 64 + 512 + 4096, 0xFF);
+    add("bomb_raw_levels_outgrow_voxels.oic", "bomb",
+        "R = 65536 raw: 4681 node bytes of 0xFF whose levels outgrow the 586 voxels declared",
+        Assemble({{kChunkHeader, deep_header(Profile::kRaw)},
+                  {kChunkBvo, bvo_payload(ff.size(), 586, ff)},
+                  {kChunkEnd, {}}}),
+        kCorrupt, "more than the 586 voxels the stream declares");
+  }
+  {
+    const std::vector<uint8_t> text = {'h', 'e', 'l', 'l', 'o'};
+    add("short_not_magic.oic", "magic", "a 5-byte text file: not an .oic file, and no prefix of one", text, kCorrupt,
+        "bad magic");
+  }
+  return suite;
+}
+
+// ---- Canonical forms ----
+
+std::vector<uint8_t> CanonicalVoxels(std::span<const Voxel> voxels) {
+  std::vector<uint8_t> out;
+  out.reserve(12 * voxels.size());
+  for (const Voxel& v : voxels) {
+    for (uint32_t c : {v.x, v.y, v.z}) {
+      for (int i = 0; i < 4; ++i) out.push_back(static_cast<uint8_t>(c >> (8 * i)));
+    }
+  }
+  return out;
+}
+
+std::vector<uint8_t> CanonicalVoxelsFromXyz(std::span<const uint32_t> xyz) {
+  std::vector<uint8_t> out;
+  out.reserve(4 * xyz.size());
+  for (uint32_t c : xyz) {
+    for (int i = 0; i < 4; ++i) out.push_back(static_cast<uint8_t>(c >> (8 * i)));
+  }
+  return out;
+}
+
+std::string CanonicalFloat(float value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", static_cast<double>(value));
+  return text;
+}
+
+std::string CanonicalCamerasJson(std::span<const Camera> cameras) {
+  // Appends only: GCC 12 warns (-Wrestrict, wrongly) on const char* + std::string.
+  std::string out = "[";
+  auto number = [&out](const char* key, float value) {
+    out += key;
+    out += CanonicalFloat(value);
+  };
+  auto floats = [&out](const char* key, std::span<const float> values) {
+    out += key;
+    out += '[';
+    for (size_t i = 0; i < values.size(); ++i) {
+      if (i > 0) out += ',';
+      out += CanonicalFloat(values[i]);
+    }
+    out += ']';
+  };
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const Camera& c = cameras[i];
+    if (i > 0) out += ',';
+    number("{\"farPlane\":", c.far_plane);
+    floats(",\"fieldOfView\":", c.field_of_view);
+    out += ",\"height\":";
+    out += std::to_string(c.height);
+    number(",\"nearPlane\":", c.near_plane);
+    floats(",\"orientation\":", c.orientation);
+    out += ",\"orthographic\":";
+    out += c.orthographic ? "true" : "false";
+    floats(",\"position\":", c.position);
+    out += ",\"width\":";
+    out += std::to_string(c.width);
+    out += '}';
+  }
+  out += ']';
+  return out;
+}
+
+const char* ExpectName(StatusCode code) {
+  switch (code) {
+    case StatusCode::kOk:
+      return "ok";
+    case StatusCode::kInvalidArgument:
+      return "invalid_argument";
+    case StatusCode::kTruncated:
+      return "truncated";
+    case StatusCode::kCorrupt:
+      return "corrupt";
+    case StatusCode::kLimitExceeded:
+      return "limit_exceeded";
+    case StatusCode::kUnsupported:
+      return "unsupported";
+    case StatusCode::kIoError:
+      return "io_error";
+  }
+  return "?";
+}
+
+const char* CStatusName(StatusCode code) {
+  switch (code) {
+    case StatusCode::kOk:
+      return "OIC_OK";
+    case StatusCode::kInvalidArgument:
+      return "OIC_ERROR_INVALID_ARGUMENT";
+    case StatusCode::kTruncated:
+      return "OIC_ERROR_TRUNCATED";
+    case StatusCode::kCorrupt:
+      return "OIC_ERROR_CORRUPT";
+    case StatusCode::kLimitExceeded:
+      return "OIC_ERROR_LIMIT_EXCEEDED";
+    case StatusCode::kUnsupported:
+      return "OIC_ERROR_UNSUPPORTED";
+    case StatusCode::kIoError:
+      return "OIC_ERROR_IO";
+  }
+  return "?";
+}
+
+// ---- Manifests ----
+
+namespace {
+
+const char* AlphaModeName(uint8_t mode) {
+  switch (static_cast<AlphaMode>(mode)) {
+    case AlphaMode::kOpaque:
+      return "opaque";
+    case AlphaMode::kInColour:
+      return "in_colour";
+    case AlphaMode::kSeparatePng:
+      return "separate_png";
+  }
+  return "?";
+}
+
+}  // namespace
+
+StatusOr<json> DescribeValidStream(const ValidStream& stream) {
+  auto decoded = DecodeOctreeImage(stream.bytes);
+  if (!decoded.ok()) return decoded.status().WithContext(stream.name + ": ");
+  OIC_ASSIGN_OR_RETURN(const Container container, ParseContainer(stream.bytes, {}));
+  const OctreeImage& image = *decoded;
+  const Bvo& bvo = image.bvo;
+  json entry;
+  entry["file"] = std::string(kValidDir) + "/" + stream.name;
+  entry["exercises"] = stream.exercises;
+  entry["producer"] = stream.producer;
+  entry["bytes"] = stream.bytes.size();
+  entry["file_sha256"] = Sha256Hex(stream.bytes);
+  entry["version"] = StrCat(container.header.version_major, ".", container.header.version_minor);
+  entry["profile"] = ProfileName(image.profile);
+  entry["resolution"] = bvo.resolution();
+  entry["depth"] = bvo.depth();
+  entry["origin"] = bvo.mapping().origin;
+  entry["scale"] = bvo.mapping().scale;
+  entry["nodes"] = bvo.node_count();
+  entry["voxels"] = bvo.voxel_count();
+  entry["node_bytes_sha256"] = Sha256Hex(bvo.nodes());
+  entry["voxels_sha256"] = Sha256Hex(CanonicalVoxels(bvo.ToVoxels()));
+  int orthographic = 0;
+  for (const Camera& c : image.cameras) orthographic += c.orthographic ? 1 : 0;
+  entry["cameras"] = {{"count", image.cameras.size()},
+                      {"orthographic", orthographic},
+                      {"perspective", static_cast<int>(image.cameras.size()) - orthographic},
+                      {"sha256", Sha256Hex(CanonicalCamerasJson(image.cameras))}};
+  entry["images"] = json::array();
+  const std::vector<const ChunkView*> chunks = container.FindAll(kChunkImage);
+  for (size_t i = 0; i < image.images.size(); ++i) {
+    const ReferenceImage& r = image.images[i];
+    entry["images"].push_back({{"codec", r.codec == ImageCodec::kPng ? "png" : "jpeg"},
+                               {"alpha", AlphaModeName(chunks[i]->payload[kImageAlphaMode])},
+                               {"width", r.pixels.width},
+                               {"height", r.pixels.height},
+                               {"rgba_sha256", Sha256Hex(r.pixels.rgba)}});
+  }
+  entry["tbvo"] = !image.voxel_image_index.empty();
+  if (!image.voxel_image_index.empty()) {
+    entry["voxel_image_index_sha256"] = Sha256Hex(image.voxel_image_index);
+  }
+  return entry;
+}
+
+StatusOr<json> ValidManifest(const std::vector<ValidStream>& streams) {
+  json manifest;
+  manifest["description"] =
+      "The valid conformance streams and what decoding each must give; canonical forms in "
+      "bitstreams/README.md";
+  manifest["hash"] = "SHA-256, lower-case hex";
+  manifest["streams"] = json::array();
+  for (const ValidStream& s : streams) {
+    OIC_ASSIGN_OR_RETURN(json entry, DescribeValidStream(s));
+    manifest["streams"].push_back(std::move(entry));
+  }
+  return manifest;
+}
+
+json MalformedManifest(const std::vector<MalformedStream>& streams) {
+  json manifest;
+  manifest["description"] =
+      "Malformed streams: each must be rejected, quickly and in bounded memory under the default limits, "
+      "with the "
+      "error code given; 'message' is a fragment of this decoder's message";
+  manifest["streams"] = json::array();
+  for (const MalformedStream& s : streams) {
+    json entry = {{"file", s.name},
+                  {"category", s.category},
+                  {"breaks", s.breaks},
+                  {"expect", ExpectName(s.expect)},
+                  {"c_status", CStatusName(s.expect)},
+                  {"message", s.message},
+                  {"bytes", s.bytes.size()},
+                  {"file_sha256", Sha256Hex(s.bytes)}};
+    if (!s.known_issue.empty()) {
+      entry["known_issue"] = s.known_issue;
+      entry["currently"] = ExpectName(s.current);
+      entry["currently_message"] = s.current_message;
+    }
+    manifest["streams"].push_back(std::move(entry));
+  }
+  return manifest;
+}
+
+std::string ManifestText(const json& manifest) { return manifest.dump(2) + "\n"; }
+
+StatusOr<std::vector<SuiteFile>> BuildSuite() {
+  OIC_ASSIGN_OR_RETURN(const std::vector<ValidStream> valid, DefineValidStreams());
+  OIC_ASSIGN_OR_RETURN(const std::vector<MalformedStream> malformed, DefineMalformedStreams(valid));
+  std::vector<SuiteFile> files;
+  for (const ValidStream& s : valid) files.push_back({std::string(kValidDir) + "/" + s.name, s.bytes});
+  for (const MalformedStream& s : malformed) {
+    files.push_back({std::string(kMalformedDir) + "/" + s.name, s.bytes});
+  }
+  OIC_ASSIGN_OR_RETURN(const json valid_manifest, ValidManifest(valid));
+  const std::string valid_text = ManifestText(valid_manifest);
+  const std::string malformed_text = ManifestText(MalformedManifest(malformed));
+  files.push_back({kValidManifest, {valid_text.begin(), valid_text.end()}});
+  files.push_back({kMalformedManifest, {malformed_text.begin(), malformed_text.end()}});
+  return files;
+}
+
+namespace {
+
+StatusOr<std::vector<uint8_t>> ReadExisting(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return IoError("cannot read ", path.string());
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+Status WriteAtomically(const fs::path& path, std::span<const uint8_t> bytes) {
+  // Appended piece by piece: GCC 12 -O3 warns (-Wrestrict, a false positive) on the chain of operator+.
+  std::string name = ".";
+  name += path.filename().string();
+  name += ".tmp";
+  name += std::to_string(::getpid());
+  const fs::path temp = path.parent_path() / name;
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(temp, ignored);
+      return IoError("cannot write ", temp.string());
+    }
+  }
+  std::error_code error;
+  fs::rename(temp, path, error);
+  if (error) {
+    fs::remove(temp, error);
+    return IoError("cannot rename ", temp.string(), " to ", path.string());
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status WriteSuite(const fs::path& bitstreams_dir, bool allow_changed_valid, std::string* log) {
+  OIC_ASSIGN_OR_RETURN(const std::vector<SuiteFile> files, BuildSuite());
+  // Refuse before writing anything, so a refused run changes nothing.
+  for (const SuiteFile& f : files) {
+    const fs::path path = bitstreams_dir / f.path;
+    if (f.path.rfind(std::string(kValidDir) + "/", 0) != 0 || !fs::exists(path) || allow_changed_valid) {
+      continue;
+    }
+    OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> old, ReadExisting(path));
+    if (old != f.bytes) {
+      return InvalidArgument(
+          path.string(),
+          " exists with other bytes: valid streams are frozen (they must keep "
+          "decoding in every later version); pass --allow-changed-valid only for a deliberate "
+          "format change");
+    }
+  }
+  for (const SuiteFile& f : files) {
+    const fs::path path = bitstreams_dir / f.path;
+    std::error_code error;
+    fs::create_directories(path.parent_path(), error);
+    if (error) return IoError("cannot create ", path.parent_path().string());
+    bool same = false;
+    if (fs::exists(path)) {
+      auto old = ReadExisting(path);
+      same = old.ok() && *old == f.bytes;
+    }
+    if (!same) OIC_RETURN_IF_ERROR(WriteAtomically(path, f.bytes));
+    if (log) *log += StrCat(same ? "unchanged " : "wrote     ", f.path, " (", f.bytes.size(), " bytes)\n");
+  }
+  // Streams the definitions no longer make: malformed ones go; a valid one goes only with
+  // allow_changed_valid.
+  std::set<fs::path> written;
+  for (const SuiteFile& f : files) written.insert((bitstreams_dir / f.path).lexically_normal());
+  for (const char* sub : {kValidDir, kMalformedDir}) {
+    std::error_code error;
+    for (const auto& entry : fs::directory_iterator(bitstreams_dir / sub, error)) {
+      const fs::path path = entry.path().lexically_normal();
+      if (path.extension() != ".oic" || written.count(path)) continue;
+      if (std::string(sub) == kValidDir && !allow_changed_valid) {
+        return InvalidArgument(path.string(),
+                               " is a valid stream the definitions no longer make: valid streams are "
+                               "frozen; pass --allow-changed-valid only for a deliberate format change");
+      }
+      fs::remove(path, error);
+      if (error) return IoError("cannot remove ", path.string());
+      if (log) *log += StrCat("removed   ", sub, "/", path.filename().string(), "\n");
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace oic::conformance

@@ -1,0 +1,96 @@
+// The conformance suite's definition (bitstreams/README.md): every valid stream rebuilt from a procedural
+// scene, every malformed stream made from a valid one, the canonical forms of decoded output that the
+// manifests hash, and the manifests themselves. Shared by the generator (make_conformance) and the tests, so
+// what is committed and what is checked come from one place.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "decoder/bvo.h"
+#include "decoder/camera.h"
+#include "decoder/octree_image.h"
+#include "decoder/status.h"
+
+namespace oic::conformance {
+
+// Where the suite lives, relative to the bitstreams/ folder.
+inline constexpr char kValidDir[] = "valid";
+inline constexpr char kMalformedDir[] = "malformed";
+inline constexpr char kValidManifest[] = "manifest.json";                // bitstreams/manifest.json
+inline constexpr char kMalformedManifest[] = "malformed/manifest.json";  // bitstreams/malformed/manifest.json
+inline constexpr uint64_t kMaxStreamBytes = 64 * 1024;
+
+struct ValidStream {
+  std::string name;       // file name in valid/
+  std::string exercises;  // one line: what a decoder must get right to decode it
+  // "encoder": EncodeOctreeImage wrote it; "assembled": the definition put its chunks together by hand (a
+  // decoder must accept what the encoder never writes: minor versions, unknown chunks, other orders, grey).
+  std::string producer;
+  std::vector<uint8_t> bytes;
+};
+
+struct MalformedStream {
+  std::string name;  // file name in malformed/
+  std::string
+      category;  // truncation, bad_crc, flipped_bits, lying_count, giant, version, trailing, chunks, bomb
+  std::string breaks;                        // one line: what is wrong with it
+  StatusCode expect = StatusCode::kCorrupt;  // what a decoder must report
+  std::string message;                       // a fragment this decoder's message contains
+  // Set when this decoder does not (yet) report `expect`: what it reports instead. The suite then checks that
+  // it still reports exactly that, so a fix (or a further change) is noticed and the entry updated.
+  std::string known_issue;
+  StatusCode current = StatusCode::kOk;
+  std::string current_message;
+  std::vector<uint8_t> bytes;
+};
+
+// Deterministic: the same bytes on every run, compiler and optimisation level (integer scenes, double
+// projection through decoder/camera.h, the frozen encoders). Unsets the TurboJPEG environment variables that
+// would change JPEG bytes (TJ_OPTIMIZE, TJ_ARITHMETIC, TJ_RESTART, TJ_PROGRESSIVE).
+StatusOr<std::vector<ValidStream>> DefineValidStreams();
+StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<ValidStream>& valid);
+
+// ---- Canonical forms of decoded output (bitstreams/README.md, "Canonical forms") ----
+
+// x, y, z of every voxel in Morton order (the order of Bvo::ToVoxels and oic_voxels), each a u32 little
+// endian.
+std::vector<uint8_t> CanonicalVoxels(std::span<const Voxel> voxels);
+std::vector<uint8_t> CanonicalVoxelsFromXyz(std::span<const uint32_t> xyz);
+// A float as printf's "%.9g" of its exact value: always reads back to the same float, -0 included.
+std::string CanonicalFloat(float value);
+// The cameras as one JSON array without whitespace, each an object with its keys in ascending byte order:
+// farPlane, fieldOfView, height, nearPlane, orientation, orthographic, position, width.
+std::string CanonicalCamerasJson(std::span<const Camera> cameras);
+// snake_case names used by the manifests: "ok", "truncated", "corrupt", "limit_exceeded", "unsupported", ...
+const char* ExpectName(StatusCode code);
+// The C API's enumerator name for a code: "OIC_ERROR_CORRUPT".
+const char* CStatusName(StatusCode code);
+
+// ---- Manifests ----
+
+// What decoding `stream` gives, as its manifest entry; the stream must decode.
+StatusOr<nlohmann::json> DescribeValidStream(const ValidStream& stream);
+StatusOr<nlohmann::json> ValidManifest(const std::vector<ValidStream>& streams);
+nlohmann::json MalformedManifest(const std::vector<MalformedStream>& streams);
+// The text a manifest is stored as: 2-space indentation and a final newline.
+std::string ManifestText(const nlohmann::json& manifest);
+
+// Every file of the suite, path relative to bitstreams/ -> contents.
+struct SuiteFile {
+  std::string path;
+  std::vector<uint8_t> bytes;
+};
+StatusOr<std::vector<SuiteFile>> BuildSuite();
+
+// Writes the suite under `bitstreams_dir`, each file through a temporary file renamed into place. A valid
+// stream that exists with other bytes is refused unless `allow_changed_valid` (a deliberate format change
+// only: valid streams must keep decoding in every later version). `log` gets one line per file written or
+// unchanged.
+Status WriteSuite(const std::filesystem::path& bitstreams_dir, bool allow_changed_valid, std::string* log);
+
+}  // namespace oic::conformance
