@@ -109,6 +109,8 @@ void BM_Frame(benchmark::State& state, uint32_t resolution, uint32_t size, oic::
   state.counters["voxels"] = static_cast<double>(p.image.bvo.voxel_count());
   state.counters["splats"] = static_cast<double>(stats.splats);
   state.counters["covered"] = static_cast<double>(stats.covered_pixels);
+  state.counters["nodes"] = static_cast<double>(stats.nodes_visited);
+  state.counters["occluded"] = static_cast<double>(stats.occluded);
 }
 
 struct NamedMode {

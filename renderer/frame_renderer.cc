@@ -3,12 +3,16 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <numbers>
 #include <span>
 #include <thread>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "decoder/bvo.h"
 
@@ -18,15 +22,51 @@ namespace {
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 constexpr int kDirectionTableSize = 4096;  // δ_dir over cos(angle) in [-1, 1]: 4097 entries, 16 KiB
 
-// Opaque modes: per pixel, the nearest surface's weighted sums (w * colour, w * normal when lit) and depth.
-// `core`: some splat covered the pixel with its node's projected box itself, not only with the widening that
-// blends zoomed-in neighbours; only such pixels are drawn, so the widening never grows the silhouette.
-struct SurfacePixel {
-  float r = 0, g = 0, b = 0, w = 0, z = kInfinity;
-  bool core = false;
+// Four pixels of a row at once (GCC/Clang vector extensions: SSE2 on x86-64, NEON on Arm): a splat's rows are
+// a few pixels wide; in lanes, a frame of the 10^6-voxel bunny at 1024^2 runs 13 % fewer instructions (callgrind).
+constexpr int kLanes = 4;
+using Lanes = float __attribute__((vector_size(16)));
+using Mask = int32_t __attribute__((vector_size(16)));  // a comparison's result: -1 (true) or 0 per lane
+static_assert(sizeof(Lanes) == kLanes * sizeof(float) && sizeof(Mask) == sizeof(Lanes));
+
+inline Lanes LoadLanes(const float* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline Mask LoadLanes(const int32_t* p) {
+  Mask v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void StoreLanes(float* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
+inline void StoreLanes(int32_t* p, Mask v) { std::memcpy(p, &v, sizeof v); }
+// Lane by lane m ? a : b.
+inline Lanes Select(Mask m, Lanes a, Lanes b) {
+  return reinterpret_cast<Lanes>((m & reinterpret_cast<Mask>(a)) | (~m & reinterpret_cast<Mask>(b)));
+}
+inline Lanes AbsLanes(Lanes x) { return reinterpret_cast<Lanes>(reinterpret_cast<Mask>(x) & 0x7FFFFFFF); }
+#if defined(__SSE2__)
+inline bool AllLanes(Mask m) { return _mm_movemask_ps(reinterpret_cast<__m128>(m)) == 0xF; }
+#else
+inline bool AllLanes(Mask m) { return (m[0] & m[1] & m[2] & m[3]) != 0; }
+#endif
+
+// Opaque modes, per pixel: the nearest surface's weighted sums (w * colour, w * normal when lit), weight and
+// depth, and `core`: some splat covered the pixel with its node's projected box itself, not only with the
+// widening that blends zoomed-in neighbours; only such pixels are drawn, so the widening never grows the
+// silhouette. One plane per quantity, rows `stride` apart: the width plus kLanes - 1 pixels of padding, so that
+// four lanes starting at a row's last pixel stay in the row (lanes past a footprint write back what they read).
+struct SurfacePlanes {
+  size_t stride = 0;
+  float *r = nullptr, *g = nullptr, *b = nullptr, *w = nullptr, *z = nullptr;
+  int32_t* core = nullptr;                               // -1 or 0
+  float *nx = nullptr, *ny = nullptr, *nz = nullptr;    // lit frames only
 };
-struct NormalSum {
-  float x = 0, y = 0, z = 0;
+// Per row of the opaque buffer, the columns splats wrote: only they need resolving and cleaning after the frame
+// (the rest of the row is clean, and becomes background), which keeps a frame's passes over memory to the object.
+struct RowSpan {
+  int first = std::numeric_limits<int>::max(), last = -1;
 };
 // Transparent mode: the composite of the layers in front of which the current one lies (premultiplied), and
 // the current layer's weighted sums.
@@ -208,8 +248,9 @@ struct NodeRef {
 // Draws one band of rows: its own traversal, clipped to the band, writing only the band's pixels.
 class BandRenderer {
  public:
-  BandRenderer(const FrameSetup& setup, const Band& band, SurfacePixel* surface, NormalSum* normals, LayerPixel* layers)
-      : s_(setup), m_(setup.model), band_(band), surface_(surface), normals_(normals), layers_(layers),
+  BandRenderer(const FrameSetup& setup, const Band& band, const SurfacePlanes& surface, RowSpan* spans,
+               LayerPixel* layers)
+      : s_(setup), m_(setup.model), band_(band), surface_(surface), spans_(spans), layers_(layers),
         width_(static_cast<int>(setup.options.camera.width)), depth_(setup.model.depth),
         transparent_(setup.options.mode.transparent), view_dependent_(setup.options.mode.view_dependent),
         lit_(setup.options.mode.lit) {
@@ -295,7 +336,9 @@ class BandRenderer {
   // Splat widens) already shows a surface (a core) nearer than the node's nearest point by more than the depth
   // tolerance: nothing below it can then pass the depth test, so the traversal skips it (the opaque modes'
   // early-out).
-  static constexpr double kOcclusionTestPixels = 8;  // half-extent limit: a test reads at most 16 x 16 pixels
+  // Half-extent limit: a visible node fails the test at its first uncovered pixels, a hidden one reads its box
+  // four pixels at a time; larger nodes are hardly ever hidden whole.
+  static constexpr double kOcclusionTestPixels = 64;
   // The box tested is every pixel the node's box overlaps: a descendant drawn under a pixel draws the pixel
   // holding its centre, which lies in the box but may be the neighbour of the one a centre test would pick.
   // The skip is then exact (the image is the same as without it), so it cannot depend on the bands.
@@ -306,10 +349,13 @@ class BandRenderer {
 
   // Every pixel of [i0, i1] x [j0, j1] (inside the band) shows a core nearer than `limit`.
   bool AllNearer(int i0, int i1, int j0, int j1, float limit) const {
-    for (int j = j0; j <= j1; ++j) {
-      const SurfacePixel* row = surface_ + static_cast<size_t>(j) * width_;
-      for (int i = i0; i <= i1; ++i) {
-        if (!row[i].core || !(row[i].z < limit)) return false;
+    const Mask lane = {0, 1, 2, 3};
+    for (int i = i0; i <= i1; i += kLanes) {
+      const Mask outside = (i + lane) > i1;  // the lanes past the box pass
+      const float* z = surface_.z + static_cast<size_t>(j0) * surface_.stride + i;
+      const int32_t* core = surface_.core + static_cast<size_t>(j0) * surface_.stride + i;
+      for (int j = j0; j <= j1; ++j, z += surface_.stride, core += surface_.stride) {
+        if (!AllLanes(outside | ((LoadLanes(z) < limit) & LoadLanes(core)))) return false;
       }
     }
     return true;
@@ -477,7 +523,7 @@ class BandRenderer {
     }
     ++stats_.splats;
     Colour colour = NodeColour(node);
-    Vec3 normal = UnitFromInt16(m_.shade[node.id].normal);
+    Vec3 normal = lit_ ? UnitFromInt16(m_.shade[node.id].normal) : Vec3{};
     if (transparent_) {
       if (lit_) {
         const Vec3 v = DirectionToEye(node.voxel);
@@ -499,38 +545,53 @@ class BandRenderer {
 
   template <bool kLit>
   void SplatSurface(const Footprint& f, const Colour& colour, const Vec3& normal, float z, float eps) {
-    const float nx = static_cast<float>(normal[0]), ny = static_cast<float>(normal[1]),
-                nz = static_cast<float>(normal[2]);
-    for (int j = f.j0; j <= f.j1; ++j) {
-      const float dy = std::abs(static_cast<float>(j) - f.fpy);
-      const float wy = Positive(1.0f - dy * f.inv_ry);
-      const bool core_row = dy <= f.core_y;
-      const size_t row = static_cast<size_t>(j) * width_;
-      for (int i = f.i0; i <= f.i1; ++i) {
-        const float dx = std::abs(static_cast<float>(i) - f.fpx);
-        const float w = wy * Positive(1.0f - dx * f.inv_rx);
-        SurfacePixel& p = surface_[row + i];
-        const bool core = core_row && dx <= f.core_x;
-        const bool nearer = z < p.z - eps, farther = z > p.z + eps;
-        // A core splat replaces a pixel only widening reached, wherever it lies; widening never hides a core.
-        // Branch-free: which case applies is data-dependent and mispredicts (measured: 25 % of a frame).
-        const bool replace = core ? nearer || (farther && !p.core) : nearer && !p.core;
-        const bool blend = !nearer && !farther;
-        const float keep = replace ? 0.0f : 1.0f;
-        const float add = (replace || blend) ? w : 0.0f;
-        p.r = p.r * keep + add * colour.r;
-        p.g = p.g * keep + add * colour.g;
-        p.b = p.b * keep + add * colour.b;
-        p.w = p.w * keep + add;
-        p.z = replace ? z : (blend ? std::min(p.z, z) : p.z);
-        p.core = replace ? core : (p.core || (blend && core));
-        if constexpr (kLit) {
-          NormalSum& n = normals_[row + i];
-          n.x = n.x * keep + add * nx;
-          n.y = n.y * keep + add * ny;
-          n.z = n.z * keep + add * nz;
-        }
+    const Lanes lane = {0, 1, 2, 3};
+    const Mask lane_index = {0, 1, 2, 3};
+    for (int i = f.i0; i <= f.i1; i += kLanes) {
+      // What depends on the column only: inside the footprint, the tent's horizontal factor, inside the core.
+      const Mask inside = (i + lane_index) <= f.i1;
+      const Lanes dx = AbsLanes(static_cast<float>(i) + lane - f.fpx);
+      const Lanes tent = 1.0f - dx * f.inv_rx;
+      const Lanes wx = Select(tent > 0.0f, tent, Lanes{});
+      const Mask core_x = inside & (dx <= f.core_x);
+      for (int j = f.j0; j <= f.j1; ++j) {
+        const float dy = std::abs(static_cast<float>(j) - f.fpy);
+        const Mask core = dy <= f.core_y ? core_x : Mask{};
+        UpdateSurface<kLit>(static_cast<size_t>(j) * surface_.stride + i, inside, core,
+                            wx * Positive(1.0f - dy * f.inv_ry), colour, normal, z, eps);
       }
+    }
+    for (int j = f.j0; j <= f.j1; ++j) {
+      spans_[j].first = std::min(spans_[j].first, f.i0);
+      spans_[j].last = std::max(spans_[j].last, f.i1);
+    }
+  }
+
+  // Four pixels from `at` take a splat at depth z with weights w (lanes outside `inside` keep what they hold).
+  template <bool kLit>
+  void UpdateSurface(size_t at, Mask inside, Mask core, Lanes w, const Colour& colour, const Vec3& normal, float z,
+                     float eps) {
+    const SurfacePlanes& p = surface_;
+    const Lanes zero{}, splat_z = zero + z;
+    const Lanes pz = LoadLanes(p.z + at);
+    const Mask pcore = LoadLanes(p.core + at);
+    const Mask nearer = splat_z < pz - eps, farther = splat_z > pz + eps;
+    // A core splat replaces a pixel only widening reached, wherever it lies; widening never hides a core.
+    // Branch-free: which case applies is data-dependent and mispredicts (measured: 25 % of a frame).
+    const Mask replace = (core & (nearer | (farther & ~pcore))) | (inside & ~core & nearer & ~pcore);
+    const Mask blend = inside & ~nearer & ~farther;
+    const Lanes keep = Select(replace, zero, zero + 1.0f);
+    const Lanes add = Select(replace | blend, w, zero);
+    StoreLanes(p.r + at, LoadLanes(p.r + at) * keep + add * colour.r);
+    StoreLanes(p.g + at, LoadLanes(p.g + at) * keep + add * colour.g);
+    StoreLanes(p.b + at, LoadLanes(p.b + at) * keep + add * colour.b);
+    StoreLanes(p.w + at, LoadLanes(p.w + at) * keep + add);
+    StoreLanes(p.z + at, Select(replace, splat_z, Select(blend & (splat_z < pz), splat_z, pz)));
+    StoreLanes(p.core + at, (replace & core) | (~replace & (pcore | (blend & core))));
+    if constexpr (kLit) {
+      StoreLanes(p.nx + at, LoadLanes(p.nx + at) * keep + add * static_cast<float>(normal[0]));
+      StoreLanes(p.ny + at, LoadLanes(p.ny + at) * keep + add * static_cast<float>(normal[1]));
+      StoreLanes(p.nz + at, LoadLanes(p.nz + at) * keep + add * static_cast<float>(normal[2]));
     }
   }
 
@@ -580,8 +641,8 @@ class BandRenderer {
   // The band widened by a pixel, in float, for PlaceFootprint's quick rejection.
   const float band_lo_x_ = static_cast<float>(band_.x0 - 1), band_hi_x_ = static_cast<float>(band_.x1 + 1);
   const float band_lo_y_ = static_cast<float>(band_.y0 - 1), band_hi_y_ = static_cast<float>(band_.y1 + 1);
-  SurfacePixel* surface_;
-  NormalSum* normals_;
+  const SurfacePlanes surface_;
+  RowSpan* spans_;
   LayerPixel* layers_;
   const int width_;
   const int depth_;
@@ -631,52 +692,80 @@ Kernel DefaultDirectionKernel(size_t camera_count) {
 
 namespace {
 
-// Turns one band's accumulated pixels into the frame's colour and depth, and returns how many it covered.
-uint64_t ResolveBand(const FrameSetup& setup, const Band& band, std::span<SurfacePixel> surface,
-                     std::span<const NormalSum> normals, std::span<LayerPixel> layers, Frame& frame) {
-  const RenderOptions& options = setup.options;
-  const bool transparent = options.mode.transparent, lit = options.mode.lit && !transparent;
-  const auto& bg = options.background;
+// Transparent: each pixel's composite over the background. Returns how many pixels the object covered.
+uint64_t ResolveLayerBand(const FrameSetup& setup, const Band& band, std::span<LayerPixel> layers, Frame& frame) {
+  const auto& bg = setup.options.background;
+  const size_t width = frame.width;
+  uint64_t covered = 0;
+  for (size_t p = band.y0 * width; p < band.y1 * width; ++p) {
+    float* out = &frame.rgba[p * 4];
+    LayerPixel& px = layers[p];
+    frame.depth[p] = kInfinity;
+    if (px.w > 0 || px.ca > 0) {
+      ++covered;
+      frame.depth[p] = px.z;
+    }
+    BandRenderer::FlushLayer(px);
+    // The composite (premultiplied) over the background (straight alpha).
+    const double keep = 1.0 - px.ca;
+    const double a = px.ca + bg[3] * keep;
+    out[3] = static_cast<float>(a);
+    if (a > 0) {
+      out[0] = static_cast<float>((px.cr + bg[0] * bg[3] * keep) / a);
+      out[1] = static_cast<float>((px.cg + bg[1] * bg[3] * keep) / a);
+      out[2] = static_cast<float>((px.cb + bg[2] * bg[3] * keep) / a);
+    } else {
+      out[0] = out[1] = out[2] = 0;
+    }
+  }
+  return covered;
+}
+
+// Opaque: the columns splats wrote resolve to their surface (Phong-shaded when lit) and are cleaned for the next
+// frame; the rest of each row is background. Returns how many pixels the object covered.
+uint64_t ResolveSurfaceBand(const FrameSetup& setup, const Band& band, const SurfacePlanes& surface,
+                            std::span<RowSpan> spans, Frame& frame) {
+  const bool lit = setup.options.mode.lit;
+  const std::array<float, 4> bg{static_cast<float>(setup.options.background[0]),
+                                static_cast<float>(setup.options.background[1]),
+                                static_cast<float>(setup.options.background[2]),
+                                static_cast<float>(setup.options.background[3])};
   const int width = static_cast<int>(frame.width);
   uint64_t covered = 0;
   for (int y = band.y0; y < band.y1; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const size_t p = static_cast<size_t>(y) * width + x;
-      float* out = &frame.rgba[p * 4];
-      frame.depth[p] = kInfinity;
-      if (transparent) {
-        LayerPixel& px = layers[p];
-        if (px.w > 0 || px.ca > 0) {
-          ++covered;
-          frame.depth[p] = px.z;
-        }
-        BandRenderer::FlushLayer(px);
-        // The composite (premultiplied) over the background (straight alpha).
-        const double keep = 1.0 - px.ca;
-        const double a = px.ca + bg[3] * keep;
-        out[3] = static_cast<float>(a);
-        if (a > 0) {
-          out[0] = static_cast<float>((px.cr + bg[0] * bg[3] * keep) / a);
-          out[1] = static_cast<float>((px.cg + bg[1] * bg[3] * keep) / a);
-          out[2] = static_cast<float>((px.cb + bg[2] * bg[3] * keep) / a);
-        } else {
-          out[0] = out[1] = out[2] = 0;
-        }
-        continue;
+    const size_t row = static_cast<size_t>(y) * width, plane_row = static_cast<size_t>(y) * surface.stride;
+    const RowSpan span = spans[y];
+    spans[y] = RowSpan{};
+    const auto background = [&](int x0, int x1) {
+      for (int x = x0; x < x1; ++x) {
+        std::copy(bg.begin(), bg.end(), &frame.rgba[(row + x) * 4]);
+        frame.depth[row + x] = kInfinity;
       }
-      const SurfacePixel& px = surface[p];
-      if (!px.core || !(px.w > 0)) {
-        for (int k = 0; k < 4; ++k) out[k] = static_cast<float>(bg[k]);
+    };
+    const int first = std::min(span.first, width), last = std::max(span.last, first - 1);
+    background(0, first);
+    for (int x = first; x <= last; ++x) {
+      const size_t p = row + x, q = plane_row + x;
+      float* out = &frame.rgba[p * 4];
+      const float w = surface.w[q], z = surface.z[q];
+      const bool core = surface.core[q] != 0;
+      const Colour sum{surface.r[q], surface.g[q], surface.b[q], 1.0f};
+      // Clean for the next frame: a clean pixel's sums are never read (the first splat replaces them).
+      surface.z[q] = kInfinity;
+      surface.core[q] = 0;
+      if (!core || !(w > 0)) {
+        std::copy(bg.begin(), bg.end(), out);
+        frame.depth[p] = kInfinity;
         continue;
       }
       ++covered;
-      frame.depth[p] = px.z;
-      const float inv = 1.0f / px.w;
-      Colour colour{px.r * inv, px.g * inv, px.b * inv, 1.0f};
+      frame.depth[p] = z;
+      const float inv = 1.0f / w;
+      Colour colour{sum.r * inv, sum.g * inv, sum.b * inv, 1.0f};
       if (lit) {
-        const Vec3 position = setup.camera.Unproject({x + 0.5, y + 0.5, px.z});
+        const Vec3 position = setup.camera.Unproject({x + 0.5, y + 0.5, z});
         const Vec3 v = setup.camera.DirectionToCamera(position);
-        Vec3 n = Normalized({normals[p].x, normals[p].y, normals[p].z});
+        Vec3 n = Normalized({surface.nx[q], surface.ny[q], surface.nz[q]});
         if (Dot(n, n) == 0) n = v;
         colour = setup.Shade(colour, n, position, v);
       }
@@ -685,16 +774,38 @@ uint64_t ResolveBand(const FrameSetup& setup, const Band& band, std::span<Surfac
       out[2] = colour.b;
       out[3] = 1.0f;
     }
+    background(last + 1, width);
   }
   return covered;
 }
 
 }  // namespace
 
+// Between frames the surface buffer and its row spans are clean (each band cleans what it wrote as it resolves
+// it), so an opaque frame needs no clearing pass.
 struct FrameRenderer::Buffers {
-  std::vector<SurfacePixel> surface;
-  std::vector<NormalSum> normals;
+  size_t stride = 0;
+  std::vector<float> r, g, b, w, z, nx, ny, nz;
+  std::vector<int32_t> core;
+  std::vector<RowSpan> spans;
   std::vector<LayerPixel> layers;
+
+  // Keeps what is there (clean) when the rows keep their stride; a new stride starts from clean planes.
+  SurfacePlanes Surface(size_t width, size_t height, bool lit) {
+    const size_t new_stride = width + kLanes - 1, size = new_stride * height;
+    if (new_stride != stride) {
+      for (auto* plane : {&r, &g, &b, &w, &nx, &ny, &nz}) plane->clear();
+      z.clear();
+      core.clear();
+      stride = new_stride;
+    }
+    for (auto* plane : {&r, &g, &b, &w}) plane->resize(size);
+    z.resize(size, kInfinity);
+    core.resize(size);
+    for (auto* plane : {&nx, &ny, &nz}) plane->resize(lit ? size : 0);
+    return {stride, r.data(), g.data(), b.data(), w.data(), z.data(), core.data(),
+            lit ? nx.data() : nullptr, lit ? ny.data() : nullptr, lit ? nz.data() : nullptr};
+  }
 };
 
 FrameRenderer::FrameRenderer() : buffers_(std::make_unique<Buffers>()) {}
@@ -726,8 +837,8 @@ Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& opti
   const bool transparent = options.mode.transparent, lit = options.mode.lit && !transparent;
   // The buffers keep their memory from frame to frame; each band clears its own rows.
   Buffers& b = *buffers_;
-  b.surface.resize(transparent ? 0 : pixels);
-  b.normals.resize(lit ? pixels : 0);
+  const SurfacePlanes surface = transparent ? SurfacePlanes{} : b.Surface(width, height, lit);
+  b.spans.resize(transparent ? 0 : static_cast<size_t>(height));
   b.layers.resize(transparent ? pixels : 0);
   frame.width = options.camera.width;
   frame.height = options.camera.height;
@@ -737,10 +848,11 @@ Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& opti
   const unsigned threads =
       options.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : std::min(options.threads, 64u);
   // Bands of rows, handed out in order: several per thread so that an object covering part of the frame still
-  // keeps every thread busy, and about kBandRows high so that a band's pixels stay in the cache while its
-  // traversal splats into them (one band of a 1024-wide frame: 1.5 MB). Each band traverses the octree on its
-  // own, culling what falls outside it.
-  constexpr int kBandRows = 64;
+  // keeps every thread busy, and about kBandRows high. Each band traverses the octree on its own, culling what
+  // falls outside it, so nodes across a band's edge are visited twice: on the 10^6-voxel bunny at 1024^2, 64-row
+  // bands visited 1.05 M nodes, 128-row ones 0.87 M (and were 12 % faster), 256-row ones 0.81 M but no faster
+  // (their pixels no longer stay in the cache while the traversal splats into them).
+  constexpr int kBandRows = 128;
   const int band_count = std::min(height, std::max({1, static_cast<int>(threads) * 4, (height + kBandRows - 1) / kBandRows}));
   std::atomic<int> next_band{0};
   std::vector<RenderStats> thread_stats(threads);
@@ -749,17 +861,14 @@ Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& opti
       const Band band{0, static_cast<int>(int64_t{height} * i / band_count), width,
                       static_cast<int>(int64_t{height} * (i + 1) / band_count)};
       const size_t first = static_cast<size_t>(band.y0) * width, last = static_cast<size_t>(band.y1) * width;
-      if (transparent) {
-        std::fill(b.layers.begin() + first, b.layers.begin() + last, LayerPixel{});
-      } else {
-        std::fill(b.surface.begin() + first, b.surface.begin() + last, SurfacePixel{});
-      }
-      BandRenderer renderer(setup, band, b.surface.data(), b.normals.data(), b.layers.data());
+      if (transparent) std::fill(b.layers.begin() + first, b.layers.begin() + last, LayerPixel{});
+      BandRenderer renderer(setup, band, surface, b.spans.data(), b.layers.data());
       renderer.Run();
       thread_stats[t].nodes_visited += renderer.stats().nodes_visited;
       thread_stats[t].splats += renderer.stats().splats;
       thread_stats[t].occluded += renderer.stats().occluded;
-      thread_stats[t].covered_pixels += ResolveBand(setup, band, b.surface, b.normals, b.layers, frame);
+      thread_stats[t].covered_pixels += transparent ? ResolveLayerBand(setup, band, b.layers, frame)
+                                                    : ResolveSurfaceBand(setup, band, surface, b.spans, frame);
     }
   };
   if (threads == 1) {
