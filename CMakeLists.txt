@@ -17,6 +17,7 @@ option(OIC_WERROR "Treat compiler warnings as errors" OFF)
 set(OIC_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 
 include(cmake/oic_target_defaults.cmake)
+include(GNUInstallDirs)
 if(OIC_ENABLE_FUZZERS)
   # Coverage instrumentation for the libraries the fuzzers drive.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
@@ -56,4 +57,10 @@ if(OIC_BUILD_BENCH)
 endif()
 if(OIC_ENABLE_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+
+# cmake --install: liboic.so, oic/oic.h and oic/oic.hpp, the tools, the CMake package and oic.pc.
+include(cmake/oic_install.cmake)
+if(OIC_BUILD_TESTS)
+  oic_add_package_test()
 endif()

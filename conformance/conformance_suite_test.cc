@@ -247,6 +247,46 @@ TEST(ConformanceSuite, ValidStreamsDecodeThroughTheCApi) {
     EXPECT_EQ((std::array<double, 3>{origin[0], origin[1], origin[2]}),
               (e["origin"].get<std::array<double, 3>>()));
     EXPECT_EQ(scale, e["scale"].get<double>());
+    // The views: cameras (the canonical JSON of what oic_camera_at gives), each image's pixels, the TBVO.
+    const uint32_t camera_count = oic_camera_count(object);
+    EXPECT_EQ(camera_count, e["cameras"]["count"].get<uint32_t>());
+    std::vector<Camera> cameras(camera_count);
+    for (uint32_t i = 0; i < camera_count; ++i) {
+      oic_camera c{};
+      ASSERT_EQ(oic_camera_at(object, i, &c), OIC_OK);
+      Camera& to = cameras[i];
+      std::copy(std::begin(c.position), std::end(c.position), to.position.begin());
+      std::copy(std::begin(c.orientation), std::end(c.orientation), to.orientation.begin());
+      std::copy(std::begin(c.field_of_view), std::end(c.field_of_view), to.field_of_view.begin());
+      to.near_plane = c.near_plane;
+      to.far_plane = c.far_plane;
+      to.orthographic = c.orthographic != 0;
+      to.width = c.width;
+      to.height = c.height;
+    }
+    EXPECT_EQ(Sha256Hex(CanonicalCamerasJson(cameras)), e["cameras"]["sha256"].get<std::string>());
+    ASSERT_EQ(oic_image_count(object), e["images"].size());
+    for (uint32_t i = 0; i < oic_image_count(object); ++i) {
+      const json& want = e["images"][i];
+      uint32_t width = 0, height = 0;
+      int has_alpha = -1;
+      oic_image_codec codec{};
+      ASSERT_EQ(oic_image_info(object, i, &width, &height, &has_alpha, &codec), OIC_OK);
+      EXPECT_EQ(codec == OIC_IMAGE_CODEC_PNG ? "png" : "jpeg", want["codec"].get<std::string>()) << i;
+      EXPECT_EQ(has_alpha != 0, want["alpha"].get<std::string>() != "opaque") << i;
+      EXPECT_EQ(width, want["width"].get<uint32_t>()) << i;
+      EXPECT_EQ(height, want["height"].get<uint32_t>()) << i;
+      const uint8_t* rgba = oic_image_rgba(object, i);
+      ASSERT_NE(rgba, nullptr);
+      EXPECT_EQ(Sha256Hex(std::span<const uint8_t>(rgba, size_t{width} * height * 4)),
+                want["rgba_sha256"].get<std::string>()) << i;
+    }
+    EXPECT_EQ(oic_has_voxel_image_index(object) != 0, e["tbvo"].get<bool>());
+    if (e["tbvo"].get<bool>()) {
+      const uint8_t* index = oic_voxel_image_index(object);
+      ASSERT_TRUE(index != nullptr || voxels == 0);
+      EXPECT_EQ(Sha256Hex(std::span<const uint8_t>(index, voxels)), e["voxel_image_index_sha256"].get<std::string>());
+    }
     oic_object_destroy(object);
   }
 }

@@ -21,3 +21,5 @@ target_compile_definitions(oicdec PRIVATE OIC_VERSION="${PROJECT_VERSION}")
 if(OIC_BUILD_TESTS)
   oic_add_test_binary(tools_tests SOURCES render_options_test.cc LIBS oic_render_tool oic::codec PkgConfig::OIIO)
 endif()
+
+install(TARGETS oicenc oicdec RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
