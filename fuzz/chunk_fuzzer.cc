@@ -1,103 +1,54 @@
-// libFuzzer target: whole .oic files whose chunks are mutated behind valid framing. A custom mutator splits the
-// file into chunks, lets libFuzzer mutate one payload (or the chunk list), and writes the chunks back with
-// correct lengths and CRCs, so the decoder's CAMS, IMAG, TBVO and BVO parsing is reached instead of stopping at
-// a CRC mismatch (which is all decode_fuzzer mostly finds). Limits are tight, as an embedder would set them.
-// Build: see fuzz/decode_fuzzer.cc. Run (seed with bitstreams/conformance/*.oic and files made by
-//   oicenc --example torus -r 32 --image-size 16 --cameras sphere:3 --tbvo):
-//   build-fuzz/fuzz/chunk_fuzzer -max_total_time=60 -malloc_limit_mb=256 -rss_limit_mb=1024 CORPUS
+// libFuzzer target: whole .oic files mutated behind valid framing (fuzz/chunk_mutator.h: one chunk payload
+// mutated, or chunks dropped, duplicated or swapped, then every length and CRC rewritten), so the decoder's
+// OHDR, CAMS, IMAG (PNG and JPEG through decoder/image_decoder), TBVO and BVO parsing is reached instead of
+// stopping at a CRC mismatch. Limits: oic::fuzz::Limits().
+// Checks: a file that decodes passes oic::fuzz::CheckOctreeImage (canonical node bytes and level-of-detail
+// cuts, every image its camera's size, TBVO indices below the image count, everything within the limits).
+// Then its voxels are coloured as oicdec -o does (decoder/voxel_views.h: the TBVO's image per voxel, or the
+// best view chosen from the hostile cameras), which must give a camera in range or none, and 4 bytes a voxel.
+// Input: a whole .oic file. Seeds: every bitstreams/**/*.oic and the streams fuzz/make_seeds writes.
+// Build: see fuzz/decode_fuzzer.cc or scripts/fuzz. Run:
+//   build-fuzz/fuzz/chunk_fuzzer -max_total_time=60 -timeout=5 -malloc_limit_mb=128 CORPUS_DIR
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <vector>
 
-#include "codec/byte_writer.h"
-#include "decoder/container.h"
-#include "decoder/octree_image_decoder.h"
-
-extern "C" size_t LLVMFuzzerMutate(uint8_t* data, size_t size, size_t max_size);
-
-namespace {
-
-struct Chunk {
-  uint32_t type;
-  std::vector<uint8_t> payload;
-};
-
-// The chunks of a file after the magic, read leniently (CRCs ignored); false when the framing is broken.
-bool Split(const uint8_t* data, size_t size, std::vector<Chunk>& chunks) {
-  if (size < oic::kMagic.size() || std::memcmp(data, oic::kMagic.data(), oic::kMagic.size()) != 0) return false;
-  size_t pos = oic::kMagic.size();
-  while (pos + 12 <= size) {
-    uint32_t length = 0, type = 0;
-    std::memcpy(&length, data + pos, 4);
-    std::memcpy(&type, data + pos + 4, 4);
-    if (length > size - pos - 12) return false;
-    chunks.push_back({type, std::vector<uint8_t>(data + pos + 8, data + pos + 8 + length)});
-    pos += 12 + length;
-  }
-  return pos == size;
-}
-
-std::vector<uint8_t> Join(const std::vector<Chunk>& chunks) {
-  oic::ByteWriter out;
-  out.Bytes(oic::kMagic);
-  for (const Chunk& c : chunks) {
-    out.U32(static_cast<uint32_t>(c.payload.size()));
-    oic::ByteWriter type;
-    type.U32(c.type);
-    out.Bytes(type.data());
-    out.Bytes(c.payload);
-    out.U32(oic::Crc32(type.data(), c.payload));
-  }
-  return out.Take();
-}
-
-}  // namespace
+#include "decoder/voxel_views.h"
+#include "fuzz/chunk_mutator.h"
+#include "fuzz/fuzz_common.h"
 
 extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max_size, unsigned int seed) {
-  std::vector<Chunk> chunks;
-  if (!Split(data, size, chunks) || chunks.empty()) return LLVMFuzzerMutate(data, size, max_size);
-  Chunk& chunk = chunks[seed % chunks.size()];
-  switch ((seed >> 8) % 8) {
-    case 0:  // drop a chunk
-      chunks.erase(chunks.begin() + static_cast<std::ptrdiff_t>(seed % chunks.size()));
-      break;
-    case 1:  // duplicate one
-      chunks.insert(chunks.begin() + static_cast<std::ptrdiff_t>((seed >> 16) % chunks.size()), chunk);
-      break;
-    default: {  // mutate a payload in place, allowing it to grow a little
-      const size_t old_size = chunk.payload.size();
-      chunk.payload.resize(old_size + 64);
-      chunk.payload.resize(LLVMFuzzerMutate(chunk.payload.data(), old_size, chunk.payload.size()));
-      break;
-    }
-  }
-  const std::vector<uint8_t> joined = Join(chunks);
-  if (joined.size() > max_size) return size;
-  std::memcpy(data, joined.data(), joined.size());
-  return joined.size();
+  return oic::fuzz::MutateChunks(data, size, max_size, seed);
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  oic::DecodeLimits limits;
-  limits.max_nodes = 1 << 20;
-  limits.max_voxels = 1 << 22;
-  limits.max_images = 64;
-  limits.max_image_pixels = 1 << 20;
-  limits.max_memory_bytes = 64 << 20;
-  auto image = oic::DecodeOctreeImage(std::span<const uint8_t>(data, size), limits);
-  if (image.ok()) {
-    if (image->images.size() != image->cameras.size()) __builtin_trap();
-    for (size_t i = 0; i < image->images.size(); ++i) {
-      const oic::RgbaImage& p = image->images[i].pixels;
-      if (p.width != image->cameras[i].width || p.height != image->cameras[i].height ||
-          p.rgba.size() != size_t{p.width} * p.height * 4) {
-        __builtin_trap();
-      }
-    }
-    if (!image->voxel_image_index.empty() && image->voxel_image_index.size() != image->bvo.voxel_count()) {
-      __builtin_trap();
-    }
+  const oic::DecodeLimits limits = oic::fuzz::Limits();
+  const std::span<const uint8_t> file(data, size);
+  auto image = oic::DecodeOctreeImage(file, limits);
+  if (!image.ok()) return 0;
+  oic::fuzz::CheckOctreeImage(*image, limits);
+
+  // Voxel colours, bounded like oicdec's kMaxViewPairs but far lower, so that runs stay fast.
+  const size_t cameras = image->cameras.size();
+  if (cameras == 0 || image->bvo.voxel_count() * cameras > (uint64_t{1} << 16)) return 0;
+  const std::vector<oic::Voxel> voxels = image->bvo.ToVoxels();
+  std::vector<int32_t> chosen(image->voxel_image_index.begin(), image->voxel_image_index.end());
+  if (chosen.empty()) {
+    oic::VoxelViewOptions options;
+    options.threads = 1;
+    const oic::VoxelViews views =
+        oic::FindBestViews(voxels, image->bvo.mapping(), image->cameras, image->images, options);
+    OIC_FUZZ_CHECK(views.best_camera.size() == voxels.size());
+    OIC_FUZZ_CHECK(views.unseen ==
+                   static_cast<uint64_t>(std::count(views.best_camera.begin(), views.best_camera.end(), -1)));
+    chosen = views.best_camera;
+    oic::FillUnseenFromNeighbours(chosen);
+    OIC_FUZZ_CHECK(views.unseen == voxels.size() || std::ranges::count(chosen, -1) == 0);
   }
+  for (int32_t c : chosen) OIC_FUZZ_CHECK(c >= -1 && c < static_cast<int32_t>(cameras));
+  const std::vector<uint8_t> rgba =
+      oic::ColourVoxelsFromImages(voxels, image->bvo.mapping(), image->cameras, image->images, chosen);
+  OIC_FUZZ_CHECK(rgba.size() == 4 * voxels.size());
   return 0;
 }

@@ -1,0 +1,491 @@
+// The fuzzers' seed corpora, from real streams: `oic_fuzz_seeds OUT_DIR [FILE.oic ...]` writes
+// OUT_DIR/<target>/ for every fuzz target (scripts/fuzz runs it on every bitstreams/**/*.oic).
+//
+// The streams are the given files plus a few it encodes itself with reference images, since the conformance
+// streams carry octrees only: small procedural models with box6 and sphere rigs, PNG, JPEG and mixed images,
+// alpha (rendered silhouettes, half opacity), a TBVO, and grey and grey+alpha images the encoder never
+// writes. Each stream becomes:
+//   decode_fuzzer, chunk_fuzzer, roundtrip_fuzzer, c_api_fuzzer   the whole file
+//   bvo_chunk_fuzzer       the BVO chunk payload behind its header's profile and resolution
+//   tbvo_fuzzer            the octree's node bytes and the TBVO stream (or, without one, a TBVO encoded for
+//                          six images chosen by each voxel's direction from the centre)
+//   afx_roundtrip_fuzzer   the resolution and up to 1024 of the octree's voxels
+//   image_decoder_fuzzer   every IMAG payload with its camera's size, its colour and alpha streams alone, and
+//                          small PNGs and JPEGs of every layout the adapter handles
+// Malformed streams are split leniently (CRCs ignored), so their chunks seed the targets too.
+#include <png.h>
+#include <turbojpeg.h>
+
+#include <algorithm>
+#include <cmath>
+#include <csetjmp>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "codec/byte_writer.h"
+#include "codec/container_writer.h"
+#include "codec/image_encoder.h"
+#include "codec/ingest.h"
+#include "codec/octree_image_builder.h"
+#include "codec/octree_image_encoder.h"
+#include "codec/tbvo_encoder.h"
+#include "decoder/byte_reader.h"
+#include "decoder/container.h"
+#include "decoder/octree_image_decoder.h"
+#include "fuzz/chunks.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Bytes = std::vector<uint8_t>;
+
+class SeedWriter {
+ public:
+  explicit SeedWriter(fs::path root) : root_(std::move(root)) {}
+  void Write(const std::string& target, const std::string& name, std::span<const uint8_t> bytes) {
+    const fs::path dir = root_ / target;
+    fs::create_directories(dir);
+    std::ofstream out(dir / name, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!out) {
+      std::cerr << "make_seeds: cannot write " << (dir / name) << "\n";
+      std::exit(1);
+    }
+    ++written_;
+  }
+  int written() const { return written_; }
+
+ private:
+  fs::path root_;
+  int written_ = 0;
+};
+
+Bytes Check(oic::StatusOr<Bytes> bytes, const char* what) {
+  if (!bytes.ok()) {
+    std::cerr << "make_seeds: " << what << ": " << bytes.status().ToString() << "\n";
+    std::exit(1);
+  }
+  return std::move(bytes).value();
+}
+
+// ---- Streams with images ----
+
+// The colour channels of an RGBA image as grey (their mean), with or without its alpha.
+Bytes Grey(const oic::RgbaImage& image, bool alpha) {
+  Bytes out;
+  for (size_t i = 0; i < image.pixel_count(); ++i) {
+    const uint8_t* p = &image.rgba[4 * i];
+    out.push_back(static_cast<uint8_t>((p[0] + p[1] + p[2]) / 3));
+    if (alpha) out.push_back(p[3]);
+  }
+  return out;
+}
+
+Bytes ImagChunk(uint32_t ordinal, oic::ImageCodec codec, oic::AlphaMode alpha, const Bytes& colour,
+                const Bytes& alpha_plane) {
+  oic::ImageChunkHeader h;
+  h.camera_index = ordinal;
+  h.colour_codec = static_cast<uint8_t>(codec);
+  h.alpha_mode = static_cast<uint8_t>(alpha);
+  h.colour_bytes = static_cast<uint32_t>(colour.size());
+  oic::ByteWriter out;
+  oic::FieldWriter writer{out};
+  oic::VisitImageChunkFields(writer, h);
+  out.Bytes(colour);
+  out.Bytes(alpha_plane);
+  return out.Take();
+}
+
+// How image i of a generated stream is coded.
+enum class ImageStyle { kPng, kJpeg, kMixed, kGrey };
+
+// One IMAG chunk in the given style: kMixed alternates PNG and JPEG; kGrey cycles through a grey PNG, a
+// grey+alpha PNG and a grey JPEG with a separate alpha plane (layouts the decoder reads, the encoder never
+// writes).
+Bytes StyledImageChunk(const oic::ReferenceImage& image, uint32_t i, ImageStyle style, int quality) {
+  oic::EncodeOptions options;
+  options.jpeg_quality = quality;
+  const oic::RgbaImage& p = image.pixels;
+  switch (style) {
+    case ImageStyle::kPng:
+      options.image_codec = oic::ImageCodec::kPng;
+      break;
+    case ImageStyle::kJpeg:
+      options.image_codec = oic::ImageCodec::kJpeg;
+      break;
+    case ImageStyle::kMixed:
+      options.image_codec = i % 2 == 0 ? oic::ImageCodec::kPng : oic::ImageCodec::kJpeg;
+      break;
+    case ImageStyle::kGrey: {
+      const Bytes alpha = Grey(p, true);
+      Bytes plane;
+      for (size_t k = 1; k < alpha.size(); k += 2) plane.push_back(alpha[k]);
+      switch (i % 3) {
+        case 0:
+          return ImagChunk(i, oic::ImageCodec::kPng, oic::AlphaMode::kOpaque,
+                           Check(oic::EncodePng(p.width, p.height, 1, Grey(p, false)), "grey PNG"), {});
+        case 1:
+          return ImagChunk(i, oic::ImageCodec::kPng, oic::AlphaMode::kInColour,
+                           Check(oic::EncodePng(p.width, p.height, 2, alpha), "grey+alpha PNG"), {});
+        default:
+          return ImagChunk(i, oic::ImageCodec::kJpeg, oic::AlphaMode::kSeparatePng,
+                           Check(oic::EncodeJpeg(p.width, p.height, 1, Grey(p, false), quality), "grey JPEG"),
+                           Check(oic::EncodePng(p.width, p.height, 1, plane), "alpha plane"));
+      }
+    }
+  }
+  return Check(oic::EncodeImageChunk(p, image.has_alpha, i, options), "IMAG chunk");
+}
+
+// The whole stream, chunk by chunk, so its images can mix codecs and layouts.
+Bytes Assemble(const oic::OctreeImage& image, oic::Profile profile, ImageStyle style, int quality) {
+  oic::Header header;
+  header.octree_resolution = image.bvo.resolution();
+  header.origin = image.bvo.mapping().origin;
+  header.scale = image.bvo.mapping().scale;
+  header.profile = static_cast<uint8_t>(profile);
+  header.image_count = static_cast<uint32_t>(image.cameras.size());
+  oic::ContainerWriter writer(header);
+  writer.AddChunk(oic::kChunkCameras, oic::EncodeCamerasChunk(image.cameras));
+  writer.AddChunk(oic::kChunkBvo, oic::EncodeBvoChunk(image.bvo, profile));
+  if (!image.voxel_image_index.empty()) {
+    oic::ByteWriter tbvo;
+    tbvo.U64(image.bvo.voxel_count());
+    tbvo.Bytes(Check(oic::EncodeTbvo(image.bvo, image.voxel_image_index, header.image_count), "TBVO"));
+    writer.AddChunk(oic::kChunkTbvo, tbvo.data());
+  }
+  for (uint32_t i = 0; i < image.images.size(); ++i) {
+    writer.AddChunk(oic::kChunkImage, StyledImageChunk(image.images[i], i, style, quality));
+  }
+  return writer.Finish();
+}
+
+struct Generated {
+  std::string name;
+  Bytes file;
+};
+
+std::vector<Generated> GenerateStreams() {
+  struct Recipe {
+    const char* name;
+    const char* model;
+    uint32_t resolution;
+    const char* rig;
+    uint32_t image_size;
+    bool tbvo;
+    double opacity;
+    oic::Profile profile;
+    ImageStyle style;
+    int quality;
+  };
+  const Recipe recipes[] = {
+      {"gen_torus_r16_box6_png_tbvo_afx", "torus", 16, "box6", 16, true, 1.0, oic::Profile::kAfx,
+       ImageStyle::kPng, 90},
+      {"gen_torus_r16_sphere3_jpeg420_tbvo_raw", "torus", 16, "sphere:3", 16, true, 1.0, oic::Profile::kRaw,
+       ImageStyle::kJpeg, 75},
+      {"gen_sphere_r12_sphere2_jpeg444_half_afx", "sphere", 12, "sphere:2", 12, false, 0.5,
+       oic::Profile::kAfx, ImageStyle::kJpeg, 95},
+      {"gen_box_r8_box6_png_half_raw", "box", 8, "box6", 8, false, 0.5, oic::Profile::kRaw, ImageStyle::kPng,
+       90},
+      {"gen_torus_r32_sphere4_mixed_tbvo_afx", "torus", 32, "sphere:4", 24, true, 1.0, oic::Profile::kAfx,
+       ImageStyle::kMixed, 85},
+      {"gen_sphere_r10_sphere3_grey_tbvo_afx", "sphere", 10, "sphere:3", 10, true, 1.0, oic::Profile::kAfx,
+       ImageStyle::kGrey, 80},
+  };
+  std::vector<Generated> out;
+  for (const Recipe& r : recipes) {
+    oic::IngestOptions ingest;
+    ingest.resolution = r.resolution;
+    auto scene = oic::LoadProceduralScene(r.model, ingest);
+    auto rig = oic::ParseRigSpec(r.rig);
+    if (!scene.ok() || !rig.ok()) {
+      std::cerr << "make_seeds: " << r.name << ": cannot make the scene or the rig\n";
+      std::exit(1);
+    }
+    oic::ViewOptions views;
+    views.rig = *rig;
+    views.image_size = r.image_size;
+    views.tbvo = r.tbvo;
+    views.opacity = r.opacity;
+    auto image = oic::BuildOctreeImage(*scene, views);
+    if (!image.ok()) {
+      std::cerr << "make_seeds: " << r.name << ": " << image.status().ToString() << "\n";
+      std::exit(1);
+    }
+    out.push_back({std::string(r.name) + ".oic", Assemble(*image, r.profile, r.style, r.quality)});
+  }
+  return out;
+}
+
+// ---- Standalone images ----
+
+struct PngSpec {
+  const char* name;
+  uint32_t width, height;
+  int bit_depth, color_type;
+  bool interlaced;
+  bool trns;
+};
+
+// A PNG written through libpng itself, for the layouts EncodePng does not make. Samples follow a gradient.
+Bytes WritePng(const PngSpec& spec) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  Bytes out;
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    std::cerr << "make_seeds: libpng failed on " << spec.name << "\n";
+    std::exit(1);
+  }
+  png_set_write_fn(
+      png, &out,
+      [](png_structp p, png_bytep data, size_t length) {
+        auto* bytes = static_cast<Bytes*>(png_get_io_ptr(p));
+        bytes->insert(bytes->end(), data, data + length);
+      },
+      nullptr);
+  png_set_IHDR(png, info, spec.width, spec.height, spec.bit_depth, spec.color_type,
+               spec.interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  const int levels = 1 << std::min(spec.bit_depth, 8);
+  if (spec.color_type == PNG_COLOR_TYPE_PALETTE) {
+    std::vector<png_color> palette(static_cast<size_t>(levels));
+    std::vector<png_byte> alpha(static_cast<size_t>(levels));
+    for (int i = 0; i < levels; ++i) {
+      palette[i] = {static_cast<png_byte>(i * 255 / (levels - 1)),
+                    static_cast<png_byte>(255 - i * 255 / (levels - 1)), static_cast<png_byte>(i * 37)};
+      alpha[i] = static_cast<png_byte>(i * 255 / (levels - 1));
+    }
+    png_set_PLTE(png, info, palette.data(), levels);
+    if (spec.trns) png_set_tRNS(png, info, alpha.data(), levels / 2, nullptr);
+  } else if (spec.trns) {
+    png_color_16 key{};
+    key.gray = 1;
+    key.red = 1;
+    key.green = 2;
+    key.blue = 3;
+    png_set_tRNS(png, info, nullptr, 0, &key);
+  }
+  png_write_info(png, info);
+  const size_t row_bytes = png_get_rowbytes(png, info);
+  std::vector<Bytes> rows(spec.height, Bytes(row_bytes));
+  std::vector<png_bytep> pointers;
+  for (uint32_t y = 0; y < spec.height; ++y) {
+    for (size_t x = 0; x < row_bytes; ++x) rows[y][x] = static_cast<uint8_t>(x * 29 + y * 53);
+    pointers.push_back(rows[y].data());
+  }
+  png_write_image(png, pointers.data());
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return out;
+}
+
+Bytes Gradient(uint32_t width, uint32_t height, int channels) {
+  Bytes pixels(size_t{width} * height * static_cast<size_t>(channels));
+  for (size_t i = 0; i < pixels.size(); ++i) pixels[i] = static_cast<uint8_t>(i * 7 + i / 13 * 31);
+  return pixels;
+}
+
+Bytes ProgressiveJpeg(uint32_t width, uint32_t height) {
+  tjhandle tj = tjInitCompress();
+  const Bytes rgb = Gradient(width, height, 3);
+  unsigned char* jpeg = nullptr;
+  unsigned long size = 0;
+  if (tj == nullptr ||
+      tjCompress2(tj, rgb.data(), static_cast<int>(width), 0, static_cast<int>(height), TJPF_RGB, &jpeg,
+                  &size, TJSAMP_422, 80, TJFLAG_PROGRESSIVE | TJFLAG_ACCURATEDCT) != 0) {
+    std::cerr << "make_seeds: TurboJPEG cannot write a progressive JPEG\n";
+    std::exit(1);
+  }
+  Bytes out(jpeg, jpeg + size);
+  tjFree(jpeg);
+  tjDestroy(tj);
+  return out;
+}
+
+Bytes Tagged(uint8_t tag, std::span<const uint8_t> bytes) {
+  Bytes out = {tag};
+  out.insert(out.end(), bytes.begin(), bytes.end());
+  return out;
+}
+
+void WriteImageSeeds(SeedWriter& seeds) {
+  const std::string target = "image_decoder_fuzzer";
+  for (int channels = 1; channels <= 4; ++channels) {
+    seeds.Write(target, "png_" + std::to_string(channels) + "ch",
+                Tagged(1, Check(oic::EncodePng(7, 5, channels, Gradient(7, 5, channels)), "PNG")));
+  }
+  const PngSpec specs[] = {
+      {"png_palette4_trns", 9, 6, 4, PNG_COLOR_TYPE_PALETTE, false, true},
+      {"png_palette8", 5, 5, 8, PNG_COLOR_TYPE_PALETTE, false, false},
+      {"png_grey1", 17, 3, 1, PNG_COLOR_TYPE_GRAY, false, false},
+      {"png_grey2_trns", 6, 4, 2, PNG_COLOR_TYPE_GRAY, false, true},
+      {"png_grey4_interlaced", 11, 9, 4, PNG_COLOR_TYPE_GRAY, true, false},
+      {"png_rgb16", 4, 3, 16, PNG_COLOR_TYPE_RGB, false, false},
+      {"png_rgba16_interlaced", 9, 9, 16, PNG_COLOR_TYPE_RGB_ALPHA, true, false},
+      {"png_rgb8_trns_interlaced", 10, 7, 8, PNG_COLOR_TYPE_RGB, true, true},
+      {"png_greyalpha16", 3, 5, 16, PNG_COLOR_TYPE_GRAY_ALPHA, false, false},
+  };
+  for (const PngSpec& spec : specs) seeds.Write(target, spec.name, Tagged(1, WritePng(spec)));
+  seeds.Write(target, "jpeg_grey", Tagged(2, Check(oic::EncodeJpeg(9, 7, 1, Gradient(9, 7, 1), 80), "JPEG")));
+  seeds.Write(target, "jpeg_420",
+              Tagged(2, Check(oic::EncodeJpeg(17, 9, 3, Gradient(17, 9, 3), 70), "JPEG")));
+  seeds.Write(target, "jpeg_444", Tagged(2, Check(oic::EncodeJpeg(8, 8, 3, Gradient(8, 8, 3), 95), "JPEG")));
+  seeds.Write(target, "jpeg_422_progressive", Tagged(2, ProgressiveJpeg(19, 11)));
+}
+
+// ---- Splitting streams ----
+
+void PutU16Le(Bytes& out, uint32_t v) {
+  out.push_back(static_cast<uint8_t>(v));
+  out.push_back(static_cast<uint8_t>(v >> 8));
+}
+void PutU16Be(Bytes& out, uint32_t v) {
+  out.push_back(static_cast<uint8_t>(v >> 8));
+  out.push_back(static_cast<uint8_t>(v));
+}
+
+Bytes TbvoSeed(const oic::Bvo& bvo, uint32_t images, std::span<const uint8_t> stream) {
+  Bytes out = {static_cast<uint8_t>(images - 1)};
+  PutU16Le(out, bvo.resolution() - 1);
+  oic::ByteWriter n;
+  n.U32(static_cast<uint32_t>(bvo.node_count()));
+  out.insert(out.end(), n.data().begin(), n.data().end());
+  out.insert(out.end(), bvo.nodes().begin(), bvo.nodes().end());
+  out.insert(out.end(), stream.begin(), stream.end());
+  return out;
+}
+
+// Six images, one per direction (+-x, +-y, +-z) a voxel lies in from the cube's centre: patches like a box6
+// rig's.
+std::vector<uint8_t> DirectionIndices(const oic::Bvo& bvo) {
+  std::vector<uint8_t> indices;
+  const double c = bvo.resolution() / 2.0;
+  for (const oic::Voxel& v : bvo.ToVoxels()) {
+    const double d[3] = {v.x + 0.5 - c, v.y + 0.5 - c, v.z + 0.5 - c};
+    int axis = 0;
+    for (int a = 1; a < 3; ++a) {
+      if (std::abs(d[a]) > std::abs(d[axis])) axis = a;
+    }
+    indices.push_back(static_cast<uint8_t>(2 * axis + (d[axis] < 0 ? 1 : 0)));
+  }
+  return indices;
+}
+
+void SplitStream(SeedWriter& seeds, const std::string& name, const Bytes& file) {
+  for (const char* target : {"decode_fuzzer", "chunk_fuzzer", "roundtrip_fuzzer", "c_api_fuzzer"})
+    seeds.Write(target, name, file);
+  std::vector<oic::fuzz::RawChunk> chunks;
+  if (!oic::fuzz::SplitChunks(file.data(), file.size(), chunks) || chunks.empty() ||
+      chunks.front().type != oic::kChunkHeader) {
+    return;
+  }
+  oic::Header header;
+  oic::ByteReader fields(chunks.front().payload);
+  oic::FieldReader reader{fields};
+  oic::VisitHeaderFields(reader, header);
+  const oic::DecodeLimits limits;  // the defaults: seeds may be larger than the fuzzers accept
+  if (fields.overrun() || !oic::CheckHeader(header, limits).ok()) return;
+
+  const oic::fuzz::RawChunk* bvo_chunk = nullptr;
+  const oic::fuzz::RawChunk* cams_chunk = nullptr;
+  const oic::fuzz::RawChunk* tbvo_chunk = nullptr;
+  std::vector<const oic::fuzz::RawChunk*> imag_chunks;
+  for (const oic::fuzz::RawChunk& c : chunks) {
+    if (c.type == oic::kChunkBvo && bvo_chunk == nullptr) bvo_chunk = &c;
+    if (c.type == oic::kChunkCameras && cams_chunk == nullptr) cams_chunk = &c;
+    if (c.type == oic::kChunkTbvo && tbvo_chunk == nullptr) tbvo_chunk = &c;
+    if (c.type == oic::kChunkImage) imag_chunks.push_back(&c);
+  }
+  if (bvo_chunk != nullptr) {
+    Bytes seed = {header.profile};
+    PutU16Be(seed, header.octree_resolution - 1);
+    seed.insert(seed.end(), bvo_chunk->payload.begin(), bvo_chunk->payload.end());
+    seeds.Write("bvo_chunk_fuzzer", name, seed);
+
+    auto bvo = oic::DecodeBvoChunk(bvo_chunk->payload, header, limits);
+    if (bvo.ok()) {
+      Bytes voxels;
+      PutU16Be(voxels, bvo->resolution() - 1);
+      const std::vector<oic::Voxel> all = bvo->ToVoxels();
+      const size_t step = std::max<size_t>(1, all.size() / 1024);
+      for (size_t i = 0; i < all.size(); i += step) {
+        for (uint32_t c : {all[i].x, all[i].y, all[i].z}) PutU16Be(voxels, c);
+      }
+      seeds.Write("afx_roundtrip_fuzzer", name, voxels);
+
+      if (bvo->node_count() <= (1u << 16) && bvo->voxel_count() <= (1u << 18)) {
+        if (tbvo_chunk != nullptr && header.image_count >= 1 && header.image_count <= 256 &&
+            tbvo_chunk->payload.size() >= oic::kTbvoChunkHeaderSize) {
+          seeds.Write(
+              "tbvo_fuzzer", name,
+              TbvoSeed(*bvo, header.image_count,
+                       std::span<const uint8_t>(tbvo_chunk->payload).subspan(oic::kTbvoChunkHeaderSize)));
+        }
+        if (!bvo->empty()) {
+          const Bytes stream = Check(oic::EncodeTbvo(*bvo, DirectionIndices(*bvo), 6), "TBVO");
+          seeds.Write("tbvo_fuzzer", name + "_six", TbvoSeed(*bvo, 6, stream));
+        }
+      }
+    }
+  }
+  if (cams_chunk == nullptr || header.image_count == 0) return;
+  auto cameras = oic::DecodeCamerasChunk(cams_chunk->payload, header.image_count, limits);
+  if (!cameras.ok()) return;
+  for (size_t i = 0; i < imag_chunks.size() && i < cameras->size(); ++i) {
+    const Bytes& payload = imag_chunks[i]->payload;
+    const oic::Camera& camera = (*cameras)[i];
+    const std::string stem = name + "_imag" + std::to_string(i);
+    if (camera.width <= 65536 && camera.height <= 65536) {
+      Bytes seed = {0};
+      PutU16Le(seed, camera.width - 1);
+      PutU16Le(seed, camera.height - 1);
+      seed.push_back(static_cast<uint8_t>(i));
+      seed.insert(seed.end(), payload.begin(), payload.end());
+      seeds.Write("image_decoder_fuzzer", stem, seed);
+    }
+    oic::ByteReader in(payload);
+    oic::ImageChunkHeader h;
+    oic::FieldReader fields_reader{in};
+    oic::VisitImageChunkFields(fields_reader, h);
+    if (in.overrun() || h.colour_bytes > in.remaining() || (h.colour_codec != 1 && h.colour_codec != 2))
+      continue;
+    const std::span<const uint8_t> colour = in.Bytes(h.colour_bytes);
+    const std::span<const uint8_t> alpha = in.Bytes(in.remaining());
+    seeds.Write("image_decoder_fuzzer", stem + "_colour", Tagged(h.colour_codec, colour));
+    if (!alpha.empty()) seeds.Write("image_decoder_fuzzer", stem + "_alpha", Tagged(1, alpha));
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << "usage: oic_fuzz_seeds OUT_DIR [FILE.oic ...]\n";
+    return 2;
+  }
+  SeedWriter seeds(argv[1]);
+  for (int i = 2; i < argc; ++i) {
+    std::ifstream in(argv[i], std::ios::binary);
+    if (!in) {
+      std::cerr << "make_seeds: cannot read " << argv[i] << "\n";
+      return 1;
+    }
+    const Bytes file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // The path below the repository's folders keeps names unique (bitstreams/valid/x.oic -> valid_x.oic).
+    std::string name =
+        fs::path(argv[i]).parent_path().filename().string() + "_" + fs::path(argv[i]).filename().string();
+    SplitStream(seeds, name, file);
+  }
+  for (const Generated& g : GenerateStreams()) SplitStream(seeds, g.name, g.file);
+  WriteImageSeeds(seeds);
+  std::cout << "make_seeds: " << seeds.written() << " seeds in " << argv[1] << "\n";
+  return 0;
+}
