@@ -754,8 +754,7 @@ uint64_t ResolveSurfaceBand(const FrameSetup& setup, const Band& band, const Sur
       surface.z[q] = kInfinity;
       surface.core[q] = 0;
       if (!core || !(w > 0)) {
-        std::copy(bg.begin(), bg.end(), out);
-        frame.depth[p] = kInfinity;
+        background(x, x + 1);
         continue;
       }
       ++covered;
