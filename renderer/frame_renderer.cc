@@ -128,6 +128,36 @@ Vec3 UnitFromInt16(const std::array<int16_t, 3>& v) {
   return {v[0] * kScale, v[1] * kScale, v[2] * kScale};
 }
 
+// The footprint: pixel ranges and tent weights of a splat (see the header).
+// A splat's size and weights (FootprintShape), then where it lands (PlaceFootprint). Sizes are in pixels.
+struct Footprint {
+  float rx, ry;            // half-extents of the drawn square, widening included
+  float ex, ey;            // max(r, 0.5): under a pixel, the pixel holding the centre is drawn
+  float inv_rx, inv_ry;    // tent slopes: 1 / (r + 0.5)
+  float core_x, core_y;    // the node's projected box (at least half a pixel)
+  int i0, i1, j0, j1;      // pixels drawn, clipped to the band
+  float fpx, fpy;          // centre - 0.5: pixel i's centre lies |i - fpx| away
+};
+
+// In float: the per-splat arithmetic is a good part of a frame's time, and pixel coordinates need no more.
+inline Footprint FootprintShape(float hx, float hy, float side) {
+  Footprint f;
+  // Zoomed in past 2 pixels a node: reach at least a node side from the centre, to the neighbours' centres,
+  // so that neighbours overlap and the tents blend them (no more: the pixels drawn grow with its square).
+  f.rx = side > 2 ? std::max(hx, side) : hx;
+  f.ry = side > 2 ? std::max(hy, side) : hy;
+  f.ex = std::max(f.rx, 0.5f);
+  f.ey = std::max(f.ry, 0.5f);
+  // 1 / (rx + 0.5) and 1 / (ry + 0.5) with one division.
+  const float tx = f.rx + 0.5f, ty = f.ry + 0.5f;
+  const float inv = 1.0f / (tx * ty);
+  f.inv_rx = inv * ty;
+  f.inv_ry = inv * tx;
+  f.core_x = std::max(hx, 0.5f);
+  f.core_y = std::max(hy, 0.5f);
+  return f;
+}
+
 // Everything a frame's bands share: the camera as an affine map from voxel coordinates, per-frame tables.
 struct FrameSetup {
   const RenderModel& model;
@@ -148,6 +178,13 @@ struct FrameSetup {
   std::vector<Vec3> light_vectors;     // directional: unit vector towards the light
   static constexpr int kSpecularTableSize = 4096;
   std::vector<double> specular_table;  // (i / size)^shininess, lit frames only
+  // For the voxels (BandRenderer::DrawLeavesInside), in float: the camera offsets from their parent's centre,
+  // the projection, a voxel's half-extents and side in pixels (over depth under perspective), its depth
+  // tolerance, and its footprint's shape in an orthographic frame.
+  std::array<std::array<float, 3>, 8> leaf_offsets{};
+  float half_width_f, half_height_f, fx_f, fy_f, near_plane_f, far_plane_f, leaf_half_x, leaf_half_y, leaf_side,
+      leaf_eps;
+  Footprint leaf_shape_orthographic;
 
   FrameSetup(const RenderModel& m_, const RenderOptions& o)
       : model(m_), options(o), camera(o.camera), orthographic(o.camera.orthographic) {
@@ -191,6 +228,22 @@ struct FrameSetup {
         specular_table[i] = std::pow(static_cast<double>(i) / kSpecularTableSize, o.material.shininess);
       }
     }
+    for (int c = 0; c < 8; ++c) {
+      // A voxel's centre lies half a voxel from its parent's on each axis.
+      const Vec3 v{(c & 1) ? 0.5 : -0.5, (c & 2) ? 0.5 : -0.5, (c & 4) ? 0.5 : -0.5};
+      for (int k = 0; k < 3; ++k) leaf_offsets[c][k] = static_cast<float>(m[k][0] * v[0] + m[k][1] * v[1] + m[k][2] * v[2]);
+    }
+    half_width_f = static_cast<float>(half_width);
+    half_height_f = static_cast<float>(half_height);
+    fx_f = static_cast<float>(fx);
+    fy_f = static_cast<float>(fy);
+    near_plane_f = static_cast<float>(near_plane);
+    far_plane_f = static_cast<float>(far_plane);
+    leaf_half_x = static_cast<float>(half_extent[0] * fx);
+    leaf_half_y = static_cast<float>(half_extent[1] * fy);
+    leaf_side = static_cast<float>(voxel_side * std::max(fx, fy));
+    leaf_eps = static_cast<float>(o.depth_tolerance * voxel_side);
+    leaf_shape_orthographic = FootprintShape(leaf_half_x, leaf_half_y, leaf_side);
   }
 
   Vec3 CameraCoordinates(double vx, double vy, double vz) const {
@@ -329,6 +382,11 @@ class BandRenderer {
       ++stats_.occluded;
       return;
     }
+    if (node.level + 1 == depth_ && !transparent_ && px - ex - widen - 2 >= band_.x0 && px + ex + widen + 2 <= band_.x1 &&
+        py - ey - widen - 2 >= band_.y0 && py + ey + widen + 2 <= band_.y1) {
+      DrawLeavesInside(node);
+      return;
+    }
     VisitChildren(node, node.level + 1 == depth_);
   }
 
@@ -373,32 +431,84 @@ class BandRenderer {
     return inv;
   }
 
+  // A node one level above the voxels, lying wholly beyond the near plane: its centre in camera coordinates in
+  // float, from which its voxels are projected (ProjectLeaf).
+  struct LeafParent {
+    float x, y, z;
+    explicit LeafParent(const NodeRef& node)
+        : x(static_cast<float>(node.camera[0])), y(static_cast<float>(node.camera[1])),
+          z(static_cast<float>(node.camera[2])) {}
+  };
+
+  // A voxel's centre (px, py in pixels, z its depth) and footprint shape, in float: the per-voxel arithmetic is
+  // a good part of a frame, and pixel coordinates need no more. Every band projects a voxel this way, whether
+  // its footprint needs clipping or not, so the image does not depend on the bands. False: the voxel lies
+  // beyond the far plane (or, orthographic, before the near plane).
+  bool ProjectLeaf(const LeafParent& parent, int child, float& px, float& py, float& z, Footprint& f) const {
+    const auto& offset = s_.leaf_offsets[child];
+    const float x = parent.x + offset[0], y = parent.y + offset[1];
+    z = parent.z + offset[2];
+    if (s_.orthographic) {
+      if (z < s_.near_plane_f || z > s_.far_plane_f) return false;
+      f = s_.leaf_shape_orthographic;
+      px = s_.half_width_f + x * s_.fx_f;
+      py = s_.half_height_f - y * s_.fy_f;
+    } else {
+      if (z > s_.far_plane_f) return false;
+      const float inv = 1.0f / z;
+      f = FootprintShape(s_.leaf_half_x * inv, s_.leaf_half_y * inv, s_.leaf_side * inv);
+      px = s_.half_width_f + x * (s_.fx_f * inv);
+      py = s_.half_height_f - y * (s_.fy_f * inv);
+    }
+    return true;
+  }
+
+  // The voxels of an opaque frame's node one level above them that passed the near-plane, culling and occlusion
+  // tests and whose splats all land inside the band (its widened box lies two pixels inside): the bulk of a
+  // frame. SplatLeaves' work without the clipping at the band's edges.
+  void DrawLeavesInside(const NodeRef& node) {
+    const Vec3& v = node.voxel;
+    const int key = s_.orthographic ? s_.far_mask_orthographic
+                                    : FarChildMask(v[0] - s_.eye_voxel[0], v[1] - s_.eye_voxel[1], v[2] - s_.eye_voxel[2]);
+    const unsigned mask = m_.child_mask[node.id];
+    const uint64_t first = m_.first_child[node.id];
+    const LeafParent parent(node);
+    for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
+      const int child = ChildAt(key, std::countr_zero(positions));
+      ++stats_.nodes_visited;
+      float px, py, z;
+      Footprint f;
+      if (!ProjectLeaf(parent, child, px, py, z, f)) continue;
+      // PlaceFootprint's clipping, which this footprint cannot need: the same pixels and weights.
+      f.i0 = std::max(Ceil(px - f.ex - 0.5f), band_.x0);
+      f.i1 = std::min(Floor(px + f.ex - 0.5f), band_.x1 - 1);
+      f.j0 = std::max(Ceil(py - f.ey - 0.5f), band_.y0);
+      f.j1 = std::min(Floor(py + f.ey - 0.5f), band_.y1 - 1);
+      f.fpx = px - 0.5f;
+      f.fpy = py - 0.5f;
+      if (f.i0 > f.i1 || f.j0 > f.j1) continue;
+      const auto& ov = child_offsets_[depth_ - 1][child].first;
+      const Vec3 voxel = view_dependent_ ? Vec3{v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]} : Vec3{};
+      DrawSurface(first + kBitCount[mask & ((1u << child) - 1)], voxel, z, s_.leaf_eps, f);
+    }
+  }
+
   // The children of a node one level above the voxels, once the node passed the near-plane and culling tests
   // (so its voxels lie in front of the near plane): each voxel is splatted straight away, the footprint's
   // clipping to the band doing the culling. (Each voxel needs its own footprint size under perspective: one
   // shared with its siblings opens cracks in close-ups.)
   void SplatLeaves(const NodeRef& node, int key, unsigned mask, uint64_t first) {
     const auto& offsets = child_offsets_[node.level];
-    const Footprint orthographic_shape =
-        FootprintShape(s_.half_extent[0] * s_.fx, s_.half_extent[1] * s_.fy, s_.voxel_side * std::max(s_.fx, s_.fy));
+    const LeafParent parent(node);
     for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
       const int child = ChildAt(key, std::countr_zero(positions));
       ++stats_.nodes_visited;
-      const auto& [ov, oc] = offsets[child];
-      const NodeRef leaf{first + kBitCount[mask & ((1u << child) - 1)], depth_,
-                         {node.voxel[0] + ov[0], node.voxel[1] + ov[1], node.voxel[2] + ov[2]},
-                         {node.camera[0] + oc[0], node.camera[1] + oc[1], node.camera[2] + oc[2]}};
-      const Vec3& c = leaf.camera;
-      if (s_.orthographic) {
-        if (c[2] < s_.near_plane || c[2] > s_.far_plane) continue;
-        Footprint f = orthographic_shape;
-        if (PlaceFootprint(s_.half_width + c[0] * s_.fx, s_.half_height - c[1] * s_.fy, f)) Draw(leaf, 1.0, f);
-      } else {
-        if (c[2] > s_.far_plane) continue;
-        double px, py, hx, hy, side_px;
-        ProjectPerspective(c, 1.0, c[2], px, py, hx, hy, side_px);
-        Splat(leaf, 1.0, px, py, hx, hy, side_px);
-      }
+      float px, py, z;
+      Footprint f;
+      if (!ProjectLeaf(parent, child, px, py, z, f) || !PlaceFootprint(px, py, f)) continue;
+      const auto& ov = offsets[child].first;
+      const Vec3 voxel{node.voxel[0] + ov[0], node.voxel[1] + ov[1], node.voxel[2] + ov[2]};
+      Draw(first + kBitCount[mask & ((1u << child) - 1)], voxel, z, s_.leaf_eps, f);
     }
   }
 
@@ -429,14 +539,15 @@ class BandRenderer {
     return Normalized({s_.eye_voxel[0] - v[0], s_.eye_voxel[1] - v[1], s_.eye_voxel[2] - v[2]});
   }
 
-  Colour NodeColour(const NodeRef& node) const {
-    const NodeShade& shade = m_.shade[node.id];
+  // `voxel`: the node's centre (read by view-dependent perspective frames only).
+  Colour NodeColour(uint64_t id, const Vec3& voxel) const {
+    const NodeShade& shade = m_.shade[id];
     constexpr float kInv255 = 1.0f / 255.0f;
     Colour colour{shade.rgba[0] * kInv255, shade.rgba[1] * kInv255, shade.rgba[2] * kInv255, shade.rgba[3] * kInv255};
     if (!view_dependent_) return colour;
-    const uint64_t begin = m_.sample_begin[node.id], end = m_.sample_begin[node.id + 1];
+    const uint64_t begin = m_.sample_begin[id], end = m_.sample_begin[id + 1];
     if (begin == end) return colour;
-    const Vec3 v = DirectionToEye(node.voxel);
+    const Vec3 v = DirectionToEye(voxel);
     // cos(angle) = (dir . v) / 32767 -> table index (cos + 1) * size / 2.
     const float scale = static_cast<float>(kDirectionTableSize / 2.0 / 32767.0);
     const float vx_s = static_cast<float>(v[0]) * scale, vy_s = static_cast<float>(v[1]) * scale,
@@ -459,38 +570,6 @@ class BandRenderer {
     return {r * inv, g * inv, b * inv, colour.a};
   }
 
-  // The footprint: pixel ranges and tent weights of a splat (see the header).
-  // A splat's size and weights (FootprintShape), then where it lands (PlaceFootprint). Sizes are in pixels.
-  struct Footprint {
-    float rx, ry;            // half-extents of the drawn square, widening included
-    float ex, ey;            // max(r, 0.5): under a pixel, the pixel holding the centre is drawn
-    float inv_rx, inv_ry;    // tent slopes: 1 / (r + 0.5)
-    float core_x, core_y;    // the node's projected box (at least half a pixel)
-    int i0, i1, j0, j1;      // pixels drawn, clipped to the band
-    float fpx, fpy;          // centre - 0.5: pixel i's centre lies |i - fpx| away
-  };
-
-  // In float: the per-splat arithmetic is a good part of a frame's time, and pixel coordinates need no more.
-  static Footprint FootprintShape(double hx_d, double hy_d, double side_px) {
-    Footprint f;
-    const float hx = static_cast<float>(hx_d), hy = static_cast<float>(hy_d);
-    // Zoomed in past 2 pixels a node: reach at least a node side from the centre, to the neighbours' centres,
-    // so that neighbours overlap and the tents blend them (no more: the pixels drawn grow with its square).
-    const float side = static_cast<float>(side_px);
-    f.rx = side_px > 2 ? std::max(hx, side) : hx;
-    f.ry = side_px > 2 ? std::max(hy, side) : hy;
-    f.ex = std::max(f.rx, 0.5f);
-    f.ey = std::max(f.ry, 0.5f);
-    // 1 / (rx + 0.5) and 1 / (ry + 0.5) with one division.
-    const float tx = f.rx + 0.5f, ty = f.ry + 0.5f;
-    const float inv = 1.0f / (tx * ty);
-    f.inv_rx = inv * ty;
-    f.inv_ry = inv * tx;
-    f.core_x = std::max(hx, 0.5f);
-    f.core_y = std::max(hy, 0.5f);
-    return f;
-  }
-
   // Pixel centres within the footprint: |i + 0.5 - px| <= ex. False when none lies in the band.
   bool PlaceFootprint(double px_d, double py_d, Footprint& f) const {
     const float px = static_cast<float>(px_d), py = static_cast<float>(py_d);
@@ -509,32 +588,42 @@ class BandRenderer {
   }
 
   void Splat(const NodeRef& node, double size, double px, double py, double hx, double hy, double side_px) {
-    Footprint f = FootprintShape(hx, hy, side_px);
-    if (PlaceFootprint(px, py, f)) Draw(node, size, f);
+    Footprint f = FootprintShape(static_cast<float>(hx), static_cast<float>(hy), static_cast<float>(side_px));
+    if (PlaceFootprint(px, py, f)) {
+      Draw(node.id, node.voxel, static_cast<float>(node.camera[2]),
+           static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side), f);
+    }
   }
 
-  // Colours the node and draws it over the placed footprint.
-  void Draw(const NodeRef& node, double size, const Footprint& f) {
-    const float z = static_cast<float>(node.camera[2]);
-    const float eps = static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side);
-    if (!transparent_ && Hidden(f, z - eps)) {
+  // Colours node `id` (centre `voxel`) and draws it at depth z (tolerance eps) over the placed footprint.
+  void Draw(uint64_t id, const Vec3& voxel, float z, float eps, const Footprint& f) {
+    if (!transparent_) {
+      DrawSurface(id, voxel, z, eps, f);
+      return;
+    }
+    ++stats_.splats;
+    Colour colour = NodeColour(id, voxel);
+    if (lit_) {
+      Vec3 normal = UnitFromInt16(m_.shade[id].normal);
+      const Vec3 v = DirectionToEye(voxel);
+      if (Dot(normal, normal) == 0) normal = v;
+      colour = s_.Shade(colour, normal, s_.World(voxel[0], voxel[1], voxel[2]), v);
+    }
+    SplatLayer(f, colour, z, eps);
+  }
+
+  // Opaque modes: node `id` (centre `voxel`) at depth z over the placed footprint, unless hidden there.
+  void DrawSurface(uint64_t id, const Vec3& voxel, float z, float eps, const Footprint& f) {
+    if (Hidden(f, z - eps)) {
       ++stats_.occluded;
       return;
     }
     ++stats_.splats;
-    Colour colour = NodeColour(node);
-    Vec3 normal = lit_ ? UnitFromInt16(m_.shade[node.id].normal) : Vec3{};
-    if (transparent_) {
-      if (lit_) {
-        const Vec3 v = DirectionToEye(node.voxel);
-        if (Dot(normal, normal) == 0) normal = v;
-        colour = s_.Shade(colour, normal, s_.World(node.voxel[0], node.voxel[1], node.voxel[2]), v);
-      }
-      SplatLayer(f, colour, z, eps);
-    } else if (lit_) {
-      SplatSurface<true>(f, colour, normal, z, eps);
+    const Colour colour = NodeColour(id, voxel);
+    if (lit_) {
+      SplatSurface<true>(f, colour, UnitFromInt16(m_.shade[id].normal), z, eps);
     } else {
-      SplatSurface<false>(f, colour, normal, z, eps);
+      SplatSurface<false>(f, colour, Vec3{}, z, eps);
     }
   }
 
@@ -545,6 +634,9 @@ class BandRenderer {
 
   template <bool kLit>
   void SplatSurface(const Footprint& f, const Colour& colour, const Vec3& normal, float z, float eps) {
+    // Local copies: the lanes' stores (memcpy) may alias anything, so members would be reloaded after each.
+    const SurfacePlanes planes = surface_;
+    RowSpan* const spans = spans_;
     const Lanes lane = {0, 1, 2, 3};
     const Mask lane_index = {0, 1, 2, 3};
     for (int i = f.i0; i <= f.i1; i += kLanes) {
@@ -557,21 +649,20 @@ class BandRenderer {
       for (int j = f.j0; j <= f.j1; ++j) {
         const float dy = std::abs(static_cast<float>(j) - f.fpy);
         const Mask core = dy <= f.core_y ? core_x : Mask{};
-        UpdateSurface<kLit>(static_cast<size_t>(j) * surface_.stride + i, inside, core,
+        UpdateSurface<kLit>(planes, static_cast<size_t>(j) * planes.stride + i, inside, core,
                             wx * Positive(1.0f - dy * f.inv_ry), colour, normal, z, eps);
       }
     }
     for (int j = f.j0; j <= f.j1; ++j) {
-      spans_[j].first = std::min(spans_[j].first, f.i0);
-      spans_[j].last = std::max(spans_[j].last, f.i1);
+      spans[j].first = std::min(spans[j].first, f.i0);
+      spans[j].last = std::max(spans[j].last, f.i1);
     }
   }
 
   // Four pixels from `at` take a splat at depth z with weights w (lanes outside `inside` keep what they hold).
   template <bool kLit>
-  void UpdateSurface(size_t at, Mask inside, Mask core, Lanes w, const Colour& colour, const Vec3& normal, float z,
-                     float eps) {
-    const SurfacePlanes& p = surface_;
+  static void UpdateSurface(const SurfacePlanes& p, size_t at, Mask inside, Mask core, Lanes w, const Colour& colour,
+                            const Vec3& normal, float z, float eps) {
     const Lanes zero{}, splat_z = zero + z;
     const Lanes pz = LoadLanes(p.z + at);
     const Mask pcore = LoadLanes(p.core + at);
