@@ -63,10 +63,11 @@ struct SurfacePlanes {
   int32_t* core = nullptr;                               // -1 or 0
   float *nx = nullptr, *ny = nullptr, *nz = nullptr;    // lit frames only
 };
-// Per row of the opaque buffer, the columns splats wrote: only they need resolving and cleaning after the frame
-// (the rest of the row is clean, and becomes background), which keeps a frame's passes over memory to the object.
-struct RowSpan {
-  int first = std::numeric_limits<int>::max(), last = -1;
+// The pixels a band's splats wrote, [x0, x1] x [y0, y1]: only they need resolving and cleaning after the frame
+// (the rest is clean, and becomes background), which keeps a frame's passes over memory to the object. (Per-row
+// spans resolve fewer pixels, but keeping them cost 1 % more of a frame's instructions than that saved.)
+struct WrittenBox {
+  int x0 = std::numeric_limits<int>::max(), y0 = std::numeric_limits<int>::max(), x1 = -1, y1 = -1;
 };
 // Transparent mode: the composite of the layers in front of which the current one lies (premultiplied), and
 // the current layer's weighted sums.
@@ -301,9 +302,9 @@ struct NodeRef {
 // Draws one band of rows: its own traversal, clipped to the band, writing only the band's pixels.
 class BandRenderer {
  public:
-  BandRenderer(const FrameSetup& setup, const Band& band, const SurfacePlanes& surface, RowSpan* spans,
+  BandRenderer(const FrameSetup& setup, const Band& band, const SurfacePlanes& surface,
                LayerPixel* layers)
-      : s_(setup), m_(setup.model), band_(band), surface_(surface), spans_(spans), layers_(layers),
+      : s_(setup), m_(setup.model), band_(band), surface_(surface), layers_(layers),
         width_(static_cast<int>(setup.options.camera.width)), depth_(setup.model.depth),
         transparent_(setup.options.mode.transparent), view_dependent_(setup.options.mode.view_dependent),
         lit_(setup.options.mode.lit) {
@@ -326,6 +327,7 @@ class BandRenderer {
     Visit({0, 0, {half, half, half}, s_.CameraCoordinates(half, half, half)});
   }
   const RenderStats& stats() const { return stats_; }
+  const WrittenBox& written() const { return written_; }
 
  private:
   void Visit(const NodeRef& node) {
@@ -408,11 +410,12 @@ class BandRenderer {
   // Every pixel of [i0, i1] x [j0, j1] (inside the band) shows a core nearer than `limit`.
   bool AllNearer(int i0, int i1, int j0, int j1, float limit) const {
     const Mask lane = {0, 1, 2, 3};
+    const size_t stride = surface_.stride;
     for (int i = i0; i <= i1; i += kLanes) {
       const Mask outside = (i + lane) > i1;  // the lanes past the box pass
-      const float* z = surface_.z + static_cast<size_t>(j0) * surface_.stride + i;
-      const int32_t* core = surface_.core + static_cast<size_t>(j0) * surface_.stride + i;
-      for (int j = j0; j <= j1; ++j, z += surface_.stride, core += surface_.stride) {
+      const float* z = surface_.z + static_cast<size_t>(j0) * stride + i;
+      const int32_t* core = surface_.core + static_cast<size_t>(j0) * stride + i;
+      for (int j = j0; j <= j1; ++j, z += stride, core += stride) {
         if (!AllLanes(outside | ((LoadLanes(z) < limit) & LoadLanes(core)))) return false;
       }
     }
@@ -479,16 +482,17 @@ class BandRenderer {
       float px, py, z;
       Footprint f;
       if (!ProjectLeaf(parent, child, px, py, z, f)) continue;
-      // PlaceFootprint's clipping, which this footprint cannot need: the same pixels and weights.
+      // PlaceFootprint's clipping, which this footprint cannot need: the same pixels and weights. (The ends
+      // are positive here, so truncation is the floor.)
       f.i0 = std::max(Ceil(px - f.ex - 0.5f), band_.x0);
-      f.i1 = std::min(Floor(px + f.ex - 0.5f), band_.x1 - 1);
+      f.i1 = std::min(static_cast<int>(px + f.ex - 0.5f), band_.x1 - 1);
       f.j0 = std::max(Ceil(py - f.ey - 0.5f), band_.y0);
-      f.j1 = std::min(Floor(py + f.ey - 0.5f), band_.y1 - 1);
+      f.j1 = std::min(static_cast<int>(py + f.ey - 0.5f), band_.y1 - 1);
       f.fpx = px - 0.5f;
       f.fpy = py - 0.5f;
       if (f.i0 > f.i1 || f.j0 > f.j1) continue;
       const auto& ov = child_offsets_[depth_ - 1][child].first;
-      const Vec3 voxel = view_dependent_ ? Vec3{v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]} : Vec3{};
+      const Vec3 voxel{v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]};
       DrawSurface(first + kBitCount[mask & ((1u << child) - 1)], voxel, z, s_.leaf_eps, f);
     }
   }
@@ -613,7 +617,7 @@ class BandRenderer {
   }
 
   // Opaque modes: node `id` (centre `voxel`) at depth z over the placed footprint, unless hidden there.
-  void DrawSurface(uint64_t id, const Vec3& voxel, float z, float eps, const Footprint& f) {
+  [[gnu::always_inline]] void DrawSurface(uint64_t id, const Vec3& voxel, float z, float eps, const Footprint& f) {
     if (Hidden(f, z - eps)) {
       ++stats_.occluded;
       return;
@@ -636,7 +640,6 @@ class BandRenderer {
   void SplatSurface(const Footprint& f, const Colour& colour, const Vec3& normal, float z, float eps) {
     // Local copies: the lanes' stores (memcpy) may alias anything, so members would be reloaded after each.
     const SurfacePlanes planes = surface_;
-    RowSpan* const spans = spans_;
     const Lanes lane = {0, 1, 2, 3};
     const Mask lane_index = {0, 1, 2, 3};
     for (int i = f.i0; i <= f.i1; i += kLanes) {
@@ -653,10 +656,10 @@ class BandRenderer {
                             wx * Positive(1.0f - dy * f.inv_ry), colour, normal, z, eps);
       }
     }
-    for (int j = f.j0; j <= f.j1; ++j) {
-      spans[j].first = std::min(spans[j].first, f.i0);
-      spans[j].last = std::max(spans[j].last, f.i1);
-    }
+    written_.x0 = std::min(written_.x0, f.i0);
+    written_.x1 = std::max(written_.x1, f.i1);
+    written_.y0 = std::min(written_.y0, f.j0);
+    written_.y1 = std::max(written_.y1, f.j1);
   }
 
   // Four pixels from `at` take a splat at depth z with weights w (lanes outside `inside` keep what they hold).
@@ -666,7 +669,7 @@ class BandRenderer {
     const Lanes zero{}, splat_z = zero + z;
     const Lanes pz = LoadLanes(p.z + at);
     const Mask pcore = LoadLanes(p.core + at);
-    const Mask nearer = splat_z < pz - eps, farther = splat_z > pz + eps;
+    const Mask nearer = splat_z + eps < pz, farther = splat_z - eps > pz;
     // A core splat replaces a pixel only widening reached, wherever it lies; widening never hides a core.
     // Branch-free: which case applies is data-dependent and mispredicts (measured: 25 % of a frame).
     const Mask replace = (core & (nearer | (farther & ~pcore))) | (inside & ~core & nearer & ~pcore);
@@ -733,7 +736,7 @@ class BandRenderer {
   const float band_lo_x_ = static_cast<float>(band_.x0 - 1), band_hi_x_ = static_cast<float>(band_.x1 + 1);
   const float band_lo_y_ = static_cast<float>(band_.y0 - 1), band_hi_y_ = static_cast<float>(band_.y1 + 1);
   const SurfacePlanes surface_;
-  RowSpan* spans_;
+  WrittenBox written_;
   LayerPixel* layers_;
   const int width_;
   const int depth_;
@@ -812,10 +815,10 @@ uint64_t ResolveLayerBand(const FrameSetup& setup, const Band& band, std::span<L
   return covered;
 }
 
-// Opaque: the columns splats wrote resolve to their surface (Phong-shaded when lit) and are cleaned for the next
-// frame; the rest of each row is background. Returns how many pixels the object covered.
+// Opaque: the pixels splats wrote resolve to their surface (Phong-shaded when lit) and are cleaned for the next
+// frame; the rest of the band is background. Returns how many pixels the object covered.
 uint64_t ResolveSurfaceBand(const FrameSetup& setup, const Band& band, const SurfacePlanes& surface,
-                            std::span<RowSpan> spans, Frame& frame) {
+                            const WrittenBox& written, Frame& frame) {
   const bool lit = setup.options.mode.lit;
   const std::array<float, 4> bg{static_cast<float>(setup.options.background[0]),
                                 static_cast<float>(setup.options.background[1]),
@@ -825,15 +828,14 @@ uint64_t ResolveSurfaceBand(const FrameSetup& setup, const Band& band, const Sur
   uint64_t covered = 0;
   for (int y = band.y0; y < band.y1; ++y) {
     const size_t row = static_cast<size_t>(y) * width, plane_row = static_cast<size_t>(y) * surface.stride;
-    const RowSpan span = spans[y];
-    spans[y] = RowSpan{};
     const auto background = [&](int x0, int x1) {
       for (int x = x0; x < x1; ++x) {
         std::copy(bg.begin(), bg.end(), &frame.rgba[(row + x) * 4]);
         frame.depth[row + x] = kInfinity;
       }
     };
-    const int first = std::min(span.first, width), last = std::max(span.last, first - 1);
+    const bool row_written = y >= written.y0 && y <= written.y1;
+    const int first = row_written ? written.x0 : width, last = row_written ? written.x1 : width - 1;
     background(0, first);
     for (int x = first; x <= last; ++x) {
       const size_t p = row + x, q = plane_row + x;
@@ -871,13 +873,12 @@ uint64_t ResolveSurfaceBand(const FrameSetup& setup, const Band& band, const Sur
 
 }  // namespace
 
-// Between frames the surface buffer and its row spans are clean (each band cleans what it wrote as it resolves
+// Between frames the surface buffer is clean (each band cleans what it wrote as it resolves
 // it), so an opaque frame needs no clearing pass.
 struct FrameRenderer::Buffers {
   size_t stride = 0;
   std::vector<float> r, g, b, w, z, nx, ny, nz;
   std::vector<int32_t> core;
-  std::vector<RowSpan> spans;
   std::vector<LayerPixel> layers;
 
   // Keeps what is there (clean) when the rows keep their stride; a new stride starts from clean planes.
@@ -928,7 +929,6 @@ Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& opti
   // The buffers keep their memory from frame to frame; each band clears its own rows.
   Buffers& b = *buffers_;
   const SurfacePlanes surface = transparent ? SurfacePlanes{} : b.Surface(width, height, lit);
-  b.spans.resize(transparent ? 0 : static_cast<size_t>(height));
   b.layers.resize(transparent ? pixels : 0);
   frame.width = options.camera.width;
   frame.height = options.camera.height;
@@ -952,13 +952,13 @@ Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& opti
                       static_cast<int>(int64_t{height} * (i + 1) / band_count)};
       const size_t first = static_cast<size_t>(band.y0) * width, last = static_cast<size_t>(band.y1) * width;
       if (transparent) std::fill(b.layers.begin() + first, b.layers.begin() + last, LayerPixel{});
-      BandRenderer renderer(setup, band, surface, b.spans.data(), b.layers.data());
+      BandRenderer renderer(setup, band, surface, b.layers.data());
       renderer.Run();
       thread_stats[t].nodes_visited += renderer.stats().nodes_visited;
       thread_stats[t].splats += renderer.stats().splats;
       thread_stats[t].occluded += renderer.stats().occluded;
       thread_stats[t].covered_pixels += transparent ? ResolveLayerBand(setup, band, b.layers, frame)
-                                                    : ResolveSurfaceBand(setup, band, surface, b.spans, frame);
+                                                    : ResolveSurfaceBand(setup, band, surface, renderer.written(), frame);
     }
   };
   if (threads == 1) {
