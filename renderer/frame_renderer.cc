@@ -45,6 +45,8 @@ inline void StoreLanes(int32_t* p, Mask v) { std::memcpy(p, &v, sizeof v); }
 inline Lanes Select(Mask m, Lanes a, Lanes b) {
   return reinterpret_cast<Lanes>((m & reinterpret_cast<Mask>(a)) | (~m & reinterpret_cast<Mask>(b)));
 }
+// Lane by lane m ? 0 : x.
+inline Lanes Cleared(Lanes x, Mask m) { return reinterpret_cast<Lanes>(reinterpret_cast<Mask>(x) & ~m); }
 inline Lanes AbsLanes(Lanes x) { return reinterpret_cast<Lanes>(reinterpret_cast<Mask>(x) & 0x7FFFFFFF); }
 #if defined(__SSE2__)
 inline bool AllLanes(Mask m) { return _mm_movemask_ps(reinterpret_cast<__m128>(m)) == 0xF; }
@@ -117,8 +119,6 @@ constexpr std::array<std::array<uint8_t, 256>, 16> kOccupiedPositions = [] {
   }
   return table;
 }();
-
-inline float Positive(float x) { return x > 0.0f ? x : 0.0f; }
 
 struct Colour {
   float r, g, b, a;
@@ -386,7 +386,11 @@ class BandRenderer {
     }
     if (node.level + 1 == depth_ && !transparent_ && px - ex - widen - 2 >= band_.x0 && px + ex + widen + 2 <= band_.x1 &&
         py - ey - widen - 2 >= band_.y0 && py + ey + widen + 2 <= band_.y1) {
-      DrawLeavesInside(node);
+      if (LeavesMayWiden(d)) {
+        DrawLeavesInside<true>(node);
+      } else {
+        DrawLeavesInside<false>(node);
+      }
       return;
     }
     VisitChildren(node, node.level + 1 == depth_);
@@ -469,6 +473,7 @@ class BandRenderer {
   // The voxels of an opaque frame's node one level above them that passed the near-plane, culling and occlusion
   // tests and whose splats all land inside the band (its widened box lies two pixels inside): the bulk of a
   // frame. SplatLeaves' work without the clipping at the band's edges.
+  template <bool kWidening>
   void DrawLeavesInside(const NodeRef& node) {
     const Vec3& v = node.voxel;
     const int key = s_.orthographic ? s_.far_mask_orthographic
@@ -493,7 +498,7 @@ class BandRenderer {
       if (f.i0 > f.i1 || f.j0 > f.j1) continue;
       const auto& ov = child_offsets_[depth_ - 1][child].first;
       const Vec3 voxel{v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]};
-      DrawSurface(first + kBitCount[mask & ((1u << child) - 1)], voxel, z, s_.leaf_eps, f);
+      DrawSurface<kWidening>(first + kBitCount[mask & ((1u << child) - 1)], voxel, z, s_.leaf_eps, f);
     }
   }
 
@@ -501,6 +506,7 @@ class BandRenderer {
   // (so its voxels lie in front of the near plane): each voxel is splatted straight away, the footprint's
   // clipping to the band doing the culling. (Each voxel needs its own footprint size under perspective: one
   // shared with its siblings opens cracks in close-ups.)
+  template <bool kWidening>
   void SplatLeaves(const NodeRef& node, int key, unsigned mask, uint64_t first) {
     const auto& offsets = child_offsets_[node.level];
     const LeafParent parent(node);
@@ -512,7 +518,7 @@ class BandRenderer {
       if (!ProjectLeaf(parent, child, px, py, z, f) || !PlaceFootprint(px, py, f)) continue;
       const auto& ov = offsets[child].first;
       const Vec3 voxel{node.voxel[0] + ov[0], node.voxel[1] + ov[1], node.voxel[2] + ov[2]};
-      Draw(first + kBitCount[mask & ((1u << child) - 1)], voxel, z, s_.leaf_eps, f);
+      Draw<kWidening>(first + kBitCount[mask & ((1u << child) - 1)], voxel, z, s_.leaf_eps, f);
     }
   }
 
@@ -525,7 +531,11 @@ class BandRenderer {
     const unsigned mask = m_.child_mask[node.id];
     const uint64_t first = m_.first_child[node.id];
     if (leaves_in_front) {
-      SplatLeaves(node, key, mask, first);
+      if (LeavesMayWiden(node.camera[2])) {
+        SplatLeaves<true>(node, key, mask, first);
+      } else {
+        SplatLeaves<false>(node, key, mask, first);
+      }
       return;
     }
     const auto& offsets = child_offsets_[node.level];
@@ -594,15 +604,25 @@ class BandRenderer {
   void Splat(const NodeRef& node, double size, double px, double py, double hx, double hy, double side_px) {
     Footprint f = FootprintShape(static_cast<float>(hx), static_cast<float>(hy), static_cast<float>(side_px));
     if (PlaceFootprint(px, py, f)) {
-      Draw(node.id, node.voxel, static_cast<float>(node.camera[2]),
+      Draw<true>(node.id, node.voxel, static_cast<float>(node.camera[2]),
            static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side), f);
     }
   }
 
+  // Whether a voxel of a node at depth d (one level above the voxels, beyond the near plane) may project wider
+  // than 2 pixels, its splat then widened (FootprintShape). (With a margin for the rounding of float.)
+  bool LeavesMayWiden(double d) const {
+    constexpr double kWidestUnwidened = 1.99;
+    return s_.orthographic ? s_.leaf_side > kWidestUnwidened
+                           : s_.leaf_side > kWidestUnwidened * (d - s_.half_extent[2]);
+  }
+
   // Colours node `id` (centre `voxel`) and draws it at depth z (tolerance eps) over the placed footprint.
+  // Not kWidening: the footprint is not widened (its every pixel is in the core).
+  template <bool kWidening>
   void Draw(uint64_t id, const Vec3& voxel, float z, float eps, const Footprint& f) {
     if (!transparent_) {
-      DrawSurface(id, voxel, z, eps, f);
+      DrawSurface<kWidening>(id, voxel, z, eps, f);
       return;
     }
     ++stats_.splats;
@@ -617,6 +637,7 @@ class BandRenderer {
   }
 
   // Opaque modes: node `id` (centre `voxel`) at depth z over the placed footprint, unless hidden there.
+  template <bool kWidening>
   [[gnu::always_inline]] void DrawSurface(uint64_t id, const Vec3& voxel, float z, float eps, const Footprint& f) {
     if (Hidden(f, z - eps)) {
       ++stats_.occluded;
@@ -625,9 +646,9 @@ class BandRenderer {
     ++stats_.splats;
     const Colour colour = NodeColour(id, voxel);
     if (lit_) {
-      SplatSurface<true>(f, colour, UnitFromInt16(m_.shade[id].normal), z, eps);
+      SplatSurface<true, kWidening>(f, colour, UnitFromInt16(m_.shade[id].normal), z, eps);
     } else {
-      SplatSurface<false>(f, colour, Vec3{}, z, eps);
+      SplatSurface<false, kWidening>(f, colour, Vec3{}, z, eps);
     }
   }
 
@@ -636,7 +657,9 @@ class BandRenderer {
   // update, and about half of a surface's voxels are hidden behind its front layer.
   bool Hidden(const Footprint& f, float limit) const { return AllNearer(f.i0, f.i1, f.j0, f.j1, limit); }
 
-  template <bool kLit>
+  // Not kWidened (the splats of voxels under 2 pixels): every pixel drawn is in the core, a simpler update
+  // (5 % fewer instructions per frame). The choice is made per node above the voxels, the same in every band.
+  template <bool kLit, bool kWidened>
   void SplatSurface(const Footprint& f, const Colour& colour, const Vec3& normal, float z, float eps) {
     // Local copies: the lanes' stores (memcpy) may alias anything, so members would be reloaded after each.
     const SurfacePlanes planes = surface_;
@@ -651,9 +674,10 @@ class BandRenderer {
       const Mask core_x = inside & (dx <= f.core_x);
       for (int j = f.j0; j <= f.j1; ++j) {
         const float dy = std::abs(static_cast<float>(j) - f.fpy);
-        const Mask core = dy <= f.core_y ? core_x : Mask{};
-        UpdateSurface<kLit>(planes, static_cast<size_t>(j) * planes.stride + i, inside, core,
-                            wx * Positive(1.0f - dy * f.inv_ry), colour, normal, z, eps);
+        const Mask core = !kWidened ? inside : dy <= f.core_y ? core_x : Mask{};
+        // (Rows within the footprint have dy <= ey <= ry + 0.5: a weight >= 0.)
+        UpdateSurface<kLit, kWidened>(planes, static_cast<size_t>(j) * planes.stride + i, inside, core,
+                                      wx * std::max(1.0f - dy * f.inv_ry, 0.0f), colour, normal, z, eps);
       }
     }
     written_.x0 = std::min(written_.x0, f.i0);
@@ -663,29 +687,38 @@ class BandRenderer {
   }
 
   // Four pixels from `at` take a splat at depth z with weights w (lanes outside `inside` keep what they hold).
-  template <bool kLit>
+  // Not kWidened: core == inside.
+  template <bool kLit, bool kWidened>
   static void UpdateSurface(const SurfacePlanes& p, size_t at, Mask inside, Mask core, Lanes w, const Colour& colour,
                             const Vec3& normal, float z, float eps) {
-    const Lanes zero{}, splat_z = zero + z;
+    const Lanes splat_z = Lanes{} + z;
     const Lanes pz = LoadLanes(p.z + at);
     const Mask pcore = LoadLanes(p.core + at);
     const Mask nearer = splat_z + eps < pz, farther = splat_z - eps > pz;
     // A core splat replaces a pixel only widening reached, wherever it lies; widening never hides a core.
     // Branch-free: which case applies is data-dependent and mispredicts (measured: 25 % of a frame).
-    const Mask replace = (core & (nearer | (farther & ~pcore))) | (inside & ~core & nearer & ~pcore);
     const Mask blend = inside & ~nearer & ~farther;
-    const Lanes keep = Select(replace, zero, zero + 1.0f);
-    const Lanes add = Select(replace | blend, w, zero);
-    StoreLanes(p.r + at, LoadLanes(p.r + at) * keep + add * colour.r);
-    StoreLanes(p.g + at, LoadLanes(p.g + at) * keep + add * colour.g);
-    StoreLanes(p.b + at, LoadLanes(p.b + at) * keep + add * colour.b);
-    StoreLanes(p.w + at, LoadLanes(p.w + at) * keep + add);
-    StoreLanes(p.z + at, Select(replace, splat_z, Select(blend & (splat_z < pz), splat_z, pz)));
-    StoreLanes(p.core + at, (replace & core) | (~replace & (pcore | (blend & core))));
+    Mask replace, new_core;
+    if constexpr (kWidened) {
+      replace = (core & (nearer | (farther & ~pcore))) | (inside & ~core & nearer & ~pcore);
+      new_core = (replace & core) | (~replace & (pcore | (blend & core)));
+    } else {
+      replace = inside & (nearer | (farther & ~pcore));
+      new_core = pcore | replace | blend;
+    }
+    // Replaced sums restart from zero; the splat adds its weighted share where it replaces or blends.
+    const auto restart = [&](const float* plane) { return Cleared(LoadLanes(plane + at), replace); };
+    const Lanes add = Cleared(w, ~(replace | blend));
+    StoreLanes(p.r + at, restart(p.r) + add * colour.r);
+    StoreLanes(p.g + at, restart(p.g) + add * colour.g);
+    StoreLanes(p.b + at, restart(p.b) + add * colour.b);
+    StoreLanes(p.w + at, restart(p.w) + add);
+    StoreLanes(p.z + at, Select(replace | (blend & (splat_z < pz)), splat_z, pz));
+    StoreLanes(p.core + at, new_core);
     if constexpr (kLit) {
-      StoreLanes(p.nx + at, LoadLanes(p.nx + at) * keep + add * static_cast<float>(normal[0]));
-      StoreLanes(p.ny + at, LoadLanes(p.ny + at) * keep + add * static_cast<float>(normal[1]));
-      StoreLanes(p.nz + at, LoadLanes(p.nz + at) * keep + add * static_cast<float>(normal[2]));
+      StoreLanes(p.nx + at, restart(p.nx) + add * static_cast<float>(normal[0]));
+      StoreLanes(p.ny + at, restart(p.ny) + add * static_cast<float>(normal[1]));
+      StoreLanes(p.nz + at, restart(p.nz) + add * static_cast<float>(normal[2]));
     }
   }
 
