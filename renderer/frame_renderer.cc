@@ -848,6 +848,40 @@ uint64_t ResolveLayerBand(const FrameSetup& setup, const Band& band, std::span<L
   return covered;
 }
 
+// Unlit opaque pixels [first, last] of a row, four at a time while four remain: what ResolveSurfaceBand does pixel
+// by pixel, to the same bits (a third of the resolve's instructions). `rgba` and `depth` are the frame row's.
+// Returns the first pixel left.
+int ResolveUnlitLanes(const SurfacePlanes& surface, size_t plane_row, int first, int last, const std::array<float, 4>& bg,
+                      float* rgba, float* depth, uint64_t& covered) {
+  const Lanes bg_r = Lanes{} + bg[0], bg_g = Lanes{} + bg[1], bg_b = Lanes{} + bg[2], bg_a = Lanes{} + bg[3];
+  const Lanes one = Lanes{} + 1.0f, infinity = Lanes{} + kInfinity;
+  int x = first;
+  for (; x + kLanes - 1 <= last; x += kLanes) {
+    const size_t q = plane_row + x;
+    const Lanes w = LoadLanes(surface.w + q);
+    const Mask drawn = (LoadLanes(surface.core + q) != 0) & (w > 0.0f);
+    const Lanes z = LoadLanes(surface.z + q);
+    StoreLanes(surface.z + q, infinity);
+    StoreLanes(surface.core + q, Mask{});
+    const Lanes inv = one / w;
+    const Lanes r = Select(drawn, LoadLanes(surface.r + q) * inv, bg_r);
+    const Lanes g = Select(drawn, LoadLanes(surface.g + q) * inv, bg_g);
+    const Lanes b = Select(drawn, LoadLanes(surface.b + q) * inv, bg_b);
+    const Lanes a = Select(drawn, one, bg_a);
+    // Planes to RGBA pixels (a 4 x 4 transpose).
+    const Lanes rg_low = __builtin_shufflevector(r, g, 0, 4, 1, 5), ba_low = __builtin_shufflevector(b, a, 0, 4, 1, 5);
+    const Lanes rg_high = __builtin_shufflevector(r, g, 2, 6, 3, 7), ba_high = __builtin_shufflevector(b, a, 2, 6, 3, 7);
+    float* out = rgba + static_cast<size_t>(x) * 4;
+    StoreLanes(out, __builtin_shufflevector(rg_low, ba_low, 0, 1, 4, 5));
+    StoreLanes(out + 4, __builtin_shufflevector(rg_low, ba_low, 2, 3, 6, 7));
+    StoreLanes(out + 8, __builtin_shufflevector(rg_high, ba_high, 0, 1, 4, 5));
+    StoreLanes(out + 12, __builtin_shufflevector(rg_high, ba_high, 2, 3, 6, 7));
+    StoreLanes(depth + x, Select(drawn, z, infinity));
+    for (int k = 0; k < kLanes; ++k) covered += drawn[k] != 0;
+  }
+  return x;
+}
+
 // Opaque: the pixels splats wrote resolve to their surface (Phong-shaded when lit) and are cleaned for the next
 // frame; the rest of the band is background. Returns how many pixels the object covered.
 uint64_t ResolveSurfaceBand(const FrameSetup& setup, const Band& band, const SurfacePlanes& surface,
@@ -870,7 +904,9 @@ uint64_t ResolveSurfaceBand(const FrameSetup& setup, const Band& band, const Sur
     const bool row_written = y >= written.y0 && y <= written.y1;
     const int first = row_written ? written.x0 : width, last = row_written ? written.x1 : width - 1;
     background(0, first);
-    for (int x = first; x <= last; ++x) {
+    int x = first;
+    if (!lit) x = ResolveUnlitLanes(surface, plane_row, first, last, bg, &frame.rgba[row * 4], &frame.depth[row], covered);
+    for (; x <= last; ++x) {
       const size_t p = row + x, q = plane_row + x;
       float* out = &frame.rgba[p * 4];
       const float w = surface.w[q], z = surface.z[q];
