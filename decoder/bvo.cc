@@ -216,8 +216,4 @@ Bvo Bvo::CutToLevel(int level) const {
   return cut;
 }
 
-int FarChildMask(double dx, double dy, double dz) {
-  return (dx > 0 ? 1 : 0) | (dy > 0 ? 2 : 0) | (dz > 0 ? 4 : 0);
-}
-
 }  // namespace oic

@@ -102,7 +102,9 @@ void RadixSortKeys(std::vector<uint64_t>& keys, int significant_bits);
 // the child farthest along d first. For a perspective camera pass the direction from the eye to the node's
 // centre. The 8 orders are i ^ far_mask for i = 0..7, with bit a of far_mask set when d points to +a:
 // every child comes after all children that are farther on every axis where they differ.
-int FarChildMask(double dx, double dy, double dz);
+constexpr int FarChildMask(double dx, double dy, double dz) {
+  return (dx > 0 ? 1 : 0) | (dy > 0 ? 2 : 0) | (dz > 0 ? 4 : 0);
+}
 constexpr std::array<uint8_t, 8> BackToFrontChildOrder(int far_mask) {
   std::array<uint8_t, 8> order{};
   for (int i = 0; i < 8; ++i) order[i] = static_cast<uint8_t>(i ^ (far_mask & 7));

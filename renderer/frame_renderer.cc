@@ -496,9 +496,15 @@ class BandRenderer {
       f.fpx = px - 0.5f;
       f.fpy = py - 0.5f;
       if (f.i0 > f.i1 || f.j0 > f.j1) continue;
-      const auto& ov = child_offsets_[depth_ - 1][child].first;
-      const Vec3 voxel{v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]};
-      DrawSurface<kWidening>(first + kBitCount[mask & ((1u << child) - 1)], voxel, z, s_.leaf_eps, f);
+      // The voxel's centre only matters to view-dependent colour: else the parent's stands in for it.
+      Vec3 centre;
+      const Vec3* voxel = &v;
+      if (view_dependent_) {
+        const auto& ov = child_offsets_[depth_ - 1][child].first;
+        centre = {v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]};
+        voxel = &centre;
+      }
+      DrawSurface<kWidening>(first + kBitCount[mask & ((1u << child) - 1)], *voxel, z, s_.leaf_eps, f);
     }
   }
 
