@@ -415,12 +415,13 @@ class BandRenderer {
   bool AllNearer(int i0, int i1, int j0, int j1, float limit) const {
     const Mask lane = {0, 1, 2, 3};
     const size_t stride = surface_.stride;
+    const float* const z = surface_.z;
+    const int32_t* const core = surface_.core;
     for (int i = i0; i <= i1; i += kLanes) {
       const Mask outside = (i + lane) > i1;  // the lanes past the box pass
-      const float* z = surface_.z + static_cast<size_t>(j0) * stride + i;
-      const int32_t* core = surface_.core + static_cast<size_t>(j0) * stride + i;
-      for (int j = j0; j <= j1; ++j, z += stride, core += stride) {
-        if (!AllLanes(outside | ((LoadLanes(z) < limit) & LoadLanes(core)))) return false;
+      const size_t end = static_cast<size_t>(j1) * stride + i;
+      for (size_t q = static_cast<size_t>(j0) * stride + i; q <= end; q += stride) {
+        if (!AllLanes(outside | ((LoadLanes(z + q) < limit) & LoadLanes(core + q)))) return false;
       }
     }
     return true;
