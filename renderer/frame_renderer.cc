@@ -441,11 +441,22 @@ class BandRenderer {
 
   // A node one level above the voxels, lying wholly beyond the near plane: its centre in camera coordinates in
   // float, from which its voxels are projected (ProjectLeaf).
+  // Unless its voxels may be widened, they share one footprint shape, the one at its centre's depth (under 2
+  // pixels, the few thousandths it differs from theirs do not show; 2 % fewer instructions per frame).
   struct LeafParent {
     float x, y, z;
-    explicit LeafParent(const NodeRef& node)
+    bool shared_shape;
+    Footprint shape;
+    LeafParent(const FrameSetup& s, const NodeRef& node, bool widening)
         : x(static_cast<float>(node.camera[0])), y(static_cast<float>(node.camera[1])),
-          z(static_cast<float>(node.camera[2])) {}
+          z(static_cast<float>(node.camera[2])), shared_shape(!widening || s.orthographic) {
+      if (s.orthographic) {
+        shape = s.leaf_shape_orthographic;
+      } else if (shared_shape) {
+        const float inv = 1.0f / z;
+        shape = FootprintShape(s.leaf_half_x * inv, s.leaf_half_y * inv, s.leaf_side * inv);
+      }
+    }
   };
 
   // A voxel's centre (px, py in pixels, z its depth) and footprint shape, in float: the per-voxel arithmetic is
@@ -458,13 +469,14 @@ class BandRenderer {
     z = parent.z + offset[2];
     if (s_.orthographic) {
       if (z < s_.near_plane_f || z > s_.far_plane_f) return false;
-      f = s_.leaf_shape_orthographic;
+      f = parent.shape;
       px = s_.half_width_f + x * s_.fx_f;
       py = s_.half_height_f - y * s_.fy_f;
     } else {
       if (z > s_.far_plane_f) return false;
       const float inv = 1.0f / z;
-      f = FootprintShape(s_.leaf_half_x * inv, s_.leaf_half_y * inv, s_.leaf_side * inv);
+      f = parent.shared_shape ? parent.shape
+                              : FootprintShape(s_.leaf_half_x * inv, s_.leaf_half_y * inv, s_.leaf_side * inv);
       px = s_.half_width_f + x * (s_.fx_f * inv);
       py = s_.half_height_f - y * (s_.fy_f * inv);
     }
@@ -481,7 +493,7 @@ class BandRenderer {
                                     : FarChildMask(v[0] - s_.eye_voxel[0], v[1] - s_.eye_voxel[1], v[2] - s_.eye_voxel[2]);
     const unsigned mask = m_.child_mask[node.id];
     const uint64_t first = m_.first_child[node.id];
-    const LeafParent parent(node);
+    const LeafParent parent(s_, node, kWidening);
     for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
       const int child = ChildAt(key, std::countr_zero(positions));
       ++stats_.nodes_visited;
@@ -516,7 +528,7 @@ class BandRenderer {
   template <bool kWidening>
   void SplatLeaves(const NodeRef& node, int key, unsigned mask, uint64_t first) {
     const auto& offsets = child_offsets_[node.level];
-    const LeafParent parent(node);
+    const LeafParent parent(s_, node, kWidening);
     for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
       const int child = ChildAt(key, std::countr_zero(positions));
       ++stats_.nodes_visited;
