@@ -370,8 +370,8 @@ class BandRenderer {
     // least half a side) and a pixel of rounding.
     const double widen = side_px > 2 ? 0.5 * side_px : 0.0;
     // (Written so that a NaN position, from an extreme camera, is culled too.)
-    if (!(px + ex + widen + 1 >= band_.x0 && px - ex - widen - 1 <= band_.x1 && py + ey + widen + 1 >= band_.y0 &&
-          py - ey - widen - 1 <= band_.y1)) {
+    if (!(px + ex + widen + 1 >= edge_x0_ && px - ex - widen - 1 <= edge_x1_ && py + ey + widen + 1 >= edge_y0_ &&
+          py - ey - widen - 1 <= edge_y1_)) {
       return;
     }
     if (leaf || side_px < s_.options.lod_pixels) {
@@ -384,8 +384,8 @@ class BandRenderer {
       ++stats_.occluded;
       return;
     }
-    if (node.level + 1 == depth_ && !transparent_ && px - ex - widen - 2 >= band_.x0 && px + ex + widen + 2 <= band_.x1 &&
-        py - ey - widen - 2 >= band_.y0 && py + ey + widen + 2 <= band_.y1) {
+    if (node.level + 1 == depth_ && !transparent_ && px - ex - widen - 2 >= edge_x0_ && px + ex + widen + 2 <= edge_x1_ &&
+        py - ey - widen - 2 >= edge_y0_ && py + ey + widen + 2 <= edge_y1_) {
       if (LeavesMayWiden(d)) {
         DrawLeavesInside<true>(node);
       } else {
@@ -407,7 +407,7 @@ class BandRenderer {
   // holding its centre, which lies in the box but may be the neighbour of the one a centre test would pick.
   // The skip is then exact (the image is the same as without it), so it cannot depend on the bands.
   bool Occluded(double px, double py, double ex, double ey, double nearest, float eps) const {
-    if (!(px - ex >= band_.x0 && px + ex < band_.x1 && py - ey >= band_.y0 && py + ey < band_.y1)) return false;
+    if (!(px - ex >= edge_x0_ && px + ex < edge_x1_ && py - ey >= edge_y0_ && py + ey < edge_y1_)) return false;
     return AllNearer(Floor(px - ex), Floor(px + ex), Floor(py - ey), Floor(py + ey), static_cast<float>(nearest) - eps);
   }
 
@@ -523,8 +523,8 @@ class BandRenderer {
 
   // The children of a node one level above the voxels, once the node passed the near-plane and culling tests
   // (so its voxels lie in front of the near plane): each voxel is splatted straight away, the footprint's
-  // clipping to the band doing the culling. (Each voxel needs its own footprint size under perspective: one
-  // shared with its siblings opens cracks in close-ups.)
+  // clipping to the band doing the culling. (Under perspective a voxel that may be widened needs its own
+  // footprint size: one shared with its siblings opens cracks in close-ups. Smaller ones share theirs.)
   template <bool kWidening>
   void SplatLeaves(const NodeRef& node, int key, unsigned mask, uint64_t first) {
     const auto& offsets = child_offsets_[node.level];
@@ -624,7 +624,7 @@ class BandRenderer {
     Footprint f = FootprintShape(static_cast<float>(hx), static_cast<float>(hy), static_cast<float>(side_px));
     if (PlaceFootprint(px, py, f)) {
       Draw<true>(node.id, node.voxel, static_cast<float>(node.camera[2]),
-           static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side), f);
+                 static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side), f);
     }
   }
 
@@ -787,6 +787,9 @@ class BandRenderer {
   // The band widened by a pixel, in float, for PlaceFootprint's quick rejection.
   const float band_lo_x_ = static_cast<float>(band_.x0 - 1), band_hi_x_ = static_cast<float>(band_.x1 + 1);
   const float band_lo_y_ = static_cast<float>(band_.y0 - 1), band_hi_y_ = static_cast<float>(band_.y1 + 1);
+  // Its edges in double, for Visit's tests (converting them node by node cost about 1 % of a frame's
+  // instructions).
+  const double edge_x0_ = band_.x0, edge_x1_ = band_.x1, edge_y0_ = band_.y0, edge_y1_ = band_.y1;
   const SurfacePlanes surface_;
   WrittenBox written_;
   LayerPixel* layers_;
@@ -961,8 +964,8 @@ uint64_t ResolveSurfaceBand(const FrameSetup& setup, const Band& band, const Sur
 
 }  // namespace
 
-// Between frames the surface buffer is clean (each band cleans what it wrote as it resolves
-// it), so an opaque frame needs no clearing pass.
+// Between frames the surface buffer is clean (each band cleans what it wrote as it resolves it), so an opaque
+// frame needs no clearing pass.
 struct FrameRenderer::Buffers {
   size_t stride = 0;
   std::vector<float> r, g, b, w, z, nx, ny, nz;
