@@ -408,7 +408,9 @@ class BandRenderer {
   // The skip is then exact (the image is the same as without it), so it cannot depend on the bands.
   bool Occluded(double px, double py, double ex, double ey, double nearest, float eps) const {
     if (!(px - ex >= edge_x0_ && px + ex < edge_x1_ && py - ey >= edge_y0_ && py + ey < edge_y1_)) return false;
-    return AllNearer(Floor(px - ex), Floor(px + ex), Floor(py - ey), Floor(py + ey), static_cast<float>(nearest) - eps);
+    // (Inside the band the ends are >= 0, so truncation is the floor.)
+    return AllNearer(static_cast<int>(px - ex), static_cast<int>(px + ex), static_cast<int>(py - ey),
+                     static_cast<int>(py + ey), static_cast<float>(nearest) - eps);
   }
 
   // Every pixel of [i0, i1] x [j0, j1] (inside the band) shows a core nearer than `limit`.
