@@ -179,7 +179,7 @@ struct FrameSetup {
   std::vector<Vec3> light_vectors;     // directional: unit vector towards the light
   static constexpr int kSpecularTableSize = 4096;
   std::vector<double> specular_table;  // (i / size)^shininess, lit frames only
-  // For the voxels (BandRenderer::DrawLeavesInside), in float: the camera offsets from their parent's centre,
+  // For the voxels (BandRenderer::ProjectLeaf), in float: the camera offsets from their parent's centre,
   // the projection, a voxel's half-extents and side in pixels (over depth under perspective), its depth
   // tolerance, and its footprint's shape in an orthographic frame.
   std::array<std::array<float, 3>, 8> leaf_offsets{};
@@ -352,7 +352,7 @@ class BandRenderer {
       if (d - radius <= s_.near_plane) {
         // The node reaches the near plane: its projection is unbounded, so look at its children instead.
         if (!leaf) {
-          VisitChildren(node);
+          VisitChildren(node, Children::kNodes);
         } else if (d > s_.near_plane) {
           ProjectPerspective(c, size, d, px, py, hx, hy, side_px);
           Splat(node, size, px, py, hx, hy, side_px);
@@ -384,16 +384,14 @@ class BandRenderer {
       ++stats_.occluded;
       return;
     }
-    if (node.level + 1 == depth_ && !transparent_ && px - ex - widen - 2 >= edge_x0_ && px + ex + widen + 2 <= edge_x1_ &&
-        py - ey - widen - 2 >= edge_y0_ && py + ey + widen + 2 <= edge_y1_) {
-      if (LeavesMayWiden(d)) {
-        DrawLeavesInside<true>(node);
-      } else {
-        DrawLeavesInside<false>(node);
-      }
-      return;
+    if (node.level + 1 < depth_) {
+      VisitChildren(node, Children::kNodes);
+    } else if (!transparent_ && px - ex - widen - 2 >= edge_x0_ && px + ex + widen + 2 <= edge_x1_ &&
+               py - ey - widen - 2 >= edge_y0_ && py + ey + widen + 2 <= edge_y1_) {
+      VisitChildren(node, Children::kVoxelsInsideBand);
+    } else {
+      VisitChildren(node, Children::kVoxels);
     }
-    VisitChildren(node, node.level + 1 == depth_);
   }
 
   // Front to back, a node is hidden when every pixel its splats could reach (its projected box, widened as
@@ -485,16 +483,14 @@ class BandRenderer {
     return true;
   }
 
-  // The voxels of an opaque frame's node one level above them that passed the near-plane, culling and occlusion
-  // tests and whose splats all land inside the band (its widened box lies two pixels inside): the bulk of a
-  // frame. SplatLeaves' work without the clipping at the band's edges.
-  template <bool kWidening>
-  void DrawLeavesInside(const NodeRef& node) {
+  // The voxels of a node one level above them, once the node passed the near-plane and culling tests (so its
+  // voxels lie in front of the near plane): each is splatted straight away, the footprint's clipping to the band
+  // doing the culling. kInsideBand: an opaque frame's node whose splats all land inside the band (its widened box
+  // lies two pixels inside), the bulk of a frame, whose footprints need no clipping. (Out of line: inlined into
+  // VisitChildren, the loop took 7 % more instructions per frame.)
+  template <bool kWidening, bool kInsideBand>
+  [[gnu::noinline]] void DrawLeaves(const NodeRef& node, int key, unsigned mask, uint64_t first) {
     const Vec3& v = node.voxel;
-    const int key = s_.orthographic ? s_.far_mask_orthographic
-                                    : FarChildMask(v[0] - s_.eye_voxel[0], v[1] - s_.eye_voxel[1], v[2] - s_.eye_voxel[2]);
-    const unsigned mask = m_.child_mask[node.id];
-    const uint64_t first = m_.first_child[node.id];
     const LeafParent parent(s_, node, kWidening);
     for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
       const int child = ChildAt(key, std::countr_zero(positions));
@@ -502,60 +498,52 @@ class BandRenderer {
       float px, py, z;
       Footprint f;
       if (!ProjectLeaf(parent, child, px, py, z, f)) continue;
-      // PlaceFootprint's clipping, which this footprint cannot need: the same pixels and weights. (The ends
-      // are positive here, so truncation is the floor.)
-      f.i0 = std::max(Ceil(px - f.ex - 0.5f), band_.x0);
-      f.i1 = std::min(static_cast<int>(px + f.ex - 0.5f), band_.x1 - 1);
-      f.j0 = std::max(Ceil(py - f.ey - 0.5f), band_.y0);
-      f.j1 = std::min(static_cast<int>(py + f.ey - 0.5f), band_.y1 - 1);
-      f.fpx = px - 0.5f;
-      f.fpy = py - 0.5f;
-      if (f.i0 > f.i1 || f.j0 > f.j1) continue;
-      // The voxel's centre only matters to view-dependent colour: else the parent's stands in for it.
+      if constexpr (kInsideBand) {
+        // PlaceFootprint's clipping, which this footprint cannot need: the same pixels and weights. (The ends
+        // are positive here, so truncation is the floor.)
+        f.i0 = std::max(Ceil(px - f.ex - 0.5f), band_.x0);
+        f.i1 = std::min(static_cast<int>(px + f.ex - 0.5f), band_.x1 - 1);
+        f.j0 = std::max(Ceil(py - f.ey - 0.5f), band_.y0);
+        f.j1 = std::min(static_cast<int>(py + f.ey - 0.5f), band_.y1 - 1);
+        f.fpx = px - 0.5f;
+        f.fpy = py - 0.5f;
+        if (f.i0 > f.i1 || f.j0 > f.j1) continue;
+      } else if (!PlaceFootprint(px, py, f)) {
+        continue;
+      }
+      // The voxel's centre is read by view-dependent colour and lit transparent shading only: else the
+      // parent's stands in for it.
       Vec3 centre;
       const Vec3* voxel = &v;
-      if (view_dependent_) {
+      if (view_dependent_ || (transparent_ && lit_)) {
         const auto& ov = child_offsets_[depth_ - 1][child].first;
         centre = {v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]};
         voxel = &centre;
       }
-      DrawSurface<kWidening>(first + kBitCount[mask & ((1u << child) - 1)], *voxel, z, s_.leaf_eps, f);
+      const uint64_t id = first + kBitCount[mask & ((1u << child) - 1)];
+      if constexpr (kInsideBand) {
+        DrawSurface<kWidening>(id, *voxel, z, s_.leaf_eps, f);
+      } else {
+        Draw<kWidening>(id, *voxel, z, s_.leaf_eps, f);
+      }
     }
   }
 
-  // The children of a node one level above the voxels, once the node passed the near-plane and culling tests
-  // (so its voxels lie in front of the near plane): each voxel is splatted straight away, the footprint's
-  // clipping to the band doing the culling. (Under perspective a voxel that may be widened needs its own
-  // footprint size: one shared with its siblings opens cracks in close-ups. Smaller ones share theirs.)
-  template <bool kWidening>
-  void SplatLeaves(const NodeRef& node, int key, unsigned mask, uint64_t first) {
-    const auto& offsets = child_offsets_[node.level];
-    const LeafParent parent(s_, node, kWidening);
-    for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
-      const int child = ChildAt(key, std::countr_zero(positions));
-      ++stats_.nodes_visited;
-      float px, py, z;
-      Footprint f;
-      if (!ProjectLeaf(parent, child, px, py, z, f) || !PlaceFootprint(px, py, f)) continue;
-      const auto& ov = offsets[child].first;
-      const Vec3 voxel{node.voxel[0] + ov[0], node.voxel[1] + ov[1], node.voxel[2] + ov[2]};
-      Draw<kWidening>(first + kBitCount[mask & ((1u << child) - 1)], voxel, z, s_.leaf_eps, f);
-    }
-  }
-
-  // leaves_in_front: the children are voxels, and the node lies wholly beyond the near plane.
-  void VisitChildren(const NodeRef& node, bool leaves_in_front = false) {
+  // kVoxels*: the children are voxels, and the node lies wholly beyond the near plane.
+  enum class Children { kNodes, kVoxels, kVoxelsInsideBand };
+  void VisitChildren(const NodeRef& node, Children children) {
     const Vec3& v = node.voxel;
     const int far_mask = s_.orthographic ? s_.far_mask_orthographic
                                          : FarChildMask(v[0] - s_.eye_voxel[0], v[1] - s_.eye_voxel[1], v[2] - s_.eye_voxel[2]);
     const int key = far_mask + (transparent_ ? 8 : 0);
     const unsigned mask = m_.child_mask[node.id];
     const uint64_t first = m_.first_child[node.id];
-    if (leaves_in_front) {
-      if (LeavesMayWiden(node.camera[2])) {
-        SplatLeaves<true>(node, key, mask, first);
+    if (children != Children::kNodes) {
+      const bool widening = LeavesMayWiden(node.camera[2]), inside = children == Children::kVoxelsInsideBand;
+      if (inside) {
+        widening ? DrawLeaves<true, true>(node, key, mask, first) : DrawLeaves<false, true>(node, key, mask, first);
       } else {
-        SplatLeaves<false>(node, key, mask, first);
+        widening ? DrawLeaves<true, false>(node, key, mask, first) : DrawLeaves<false, false>(node, key, mask, first);
       }
       return;
     }
