@@ -1018,13 +1018,12 @@ Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& opti
 
   const unsigned threads =
       options.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : std::min(options.threads, 64u);
-  // Bands of rows, handed out in order: several per thread so that an object covering part of the frame still
-  // keeps every thread busy, and about kBandRows high. Each band traverses the octree on its own, culling what
-  // falls outside it, so nodes across a band's edge are visited twice: on the 10^6-voxel bunny at 1024^2, 64-row
-  // bands visited 1.05 M nodes, 128-row ones 0.87 M (and were 12 % faster), 256-row ones 0.81 M but no faster
-  // (their pixels no longer stay in the cache while the traversal splats into them).
-  constexpr int kBandRows = 128;
-  const int band_count = std::min(height, std::max({1, static_cast<int>(threads) * 4, (height + kBandRows - 1) / kBandRows}));
+  // Bands of rows, handed out in order. Each band traverses the octree on its own, culling what falls outside
+  // it, so the nodes across a band's edge are visited twice: as few bands as keep the threads busy. On the
+  // 10^6-voxel bunny at 1024^2 diffuse, one thread: one band visits 0.67 M nodes in 35.8 ms, eight 0.84 M in
+  // 39.6 ms (the pixels a traversal splats into stay in the cache either way: it walks the surface in octree
+  // order); two threads: four bands took 23.0-23.7 ms, eight 23.9-25.9 ms, sixteen 26.5 ms.
+  const int band_count = std::min(height, threads == 1 ? 1 : static_cast<int>(threads) * 2);
   std::atomic<int> next_band{0};
   std::vector<RenderStats> thread_stats(threads);
   auto work = [&](unsigned t) {
