@@ -299,15 +299,29 @@ struct NodeRef {
   Vec3 camera;  // centre, camera coordinates (right, up, depth)
 };
 
-// Draws one band of rows: its own traversal, clipped to the band, writing only the band's pixels.
+// The layer's average colour and alpha go over the composite of what lies behind it.
+void FlushLayer(LayerPixel& p) {
+  if (!(p.w > 0)) return;
+  const float inv = 1.0f / p.w;
+  const float alpha = std::clamp(p.a * inv, 0.0f, 1.0f);
+  const float keep = 1.0f - alpha;
+  p.cr = p.r * inv * alpha + p.cr * keep;
+  p.cg = p.g * inv * alpha + p.cg * keep;
+  p.cb = p.b * inv * alpha + p.cb * keep;
+  p.ca = alpha + p.ca * keep;
+  p.r = p.g = p.b = p.a = p.w = 0;
+}
+
+// Draws one band of rows: its own traversal, clipped to the band, writing only the band's pixels. The modes are
+// template parameters: with the other modes' code compiled out of the voxel loop, a diffuse frame took 6.5 %
+// fewer instructions.
+template <bool kTransparent, bool kViewDependent, bool kLit>
 class BandRenderer {
  public:
   BandRenderer(const FrameSetup& setup, const Band& band, const SurfacePlanes& surface,
                LayerPixel* layers)
       : s_(setup), m_(setup.model), band_(band), surface_(surface), layers_(layers),
-        width_(static_cast<int>(setup.options.camera.width)), depth_(setup.model.depth),
-        transparent_(setup.options.mode.transparent), view_dependent_(setup.options.mode.view_dependent),
-        lit_(setup.options.mode.lit) {
+        width_(static_cast<int>(setup.options.camera.width)), depth_(setup.model.depth) {
     // Child centre = parent centre + a quarter of the parent's side on each axis, signed by the child's bits.
     child_offsets_.resize(static_cast<size_t>(depth_));
     for (int level = 0; level < depth_; ++level) {
@@ -378,7 +392,9 @@ class BandRenderer {
       Splat(node, size, px, py, hx, hy, side_px);
       return;
     }
-    if (!transparent_ && ex + widen <= kOcclusionTestPixels && ey + widen <= kOcclusionTestPixels &&
+    // (Not for the nodes just above the voxels: their voxels' own tests (Hidden) cost less than it saved.)
+    if (!kTransparent && node.level + 1 < depth_ && ex + widen <= kOcclusionTestPixels &&
+        ey + widen <= kOcclusionTestPixels &&
         Occluded(px, py, ex + widen, ey + widen, d - (s_.orthographic ? s_.half_extent[2] : s_.half_diagonal) * size,
                  static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side))) {
       ++stats_.occluded;
@@ -386,8 +402,13 @@ class BandRenderer {
     }
     if (node.level + 1 < depth_) {
       VisitChildren(node, Children::kNodes);
-    } else if (!transparent_ && px - ex - widen - 2 >= edge_x0_ && px + ex + widen + 2 <= edge_x1_ &&
-               py - ey - widen - 2 >= edge_y0_ && py + ey + widen + 2 <= edge_y1_) {
+      return;
+    }
+    // The pixels its voxels' splats may write: marked once here rather than by each splat (a pixel of margin
+    // for their rounding; marking a clean pixel only has it resolved to the background).
+    MarkWritten(px - ex - widen - 1, px + ex + widen + 1, py - ey - widen - 1, py + ey + widen + 1);
+    if (!kTransparent && px - ex - widen - 2 >= edge_x0_ && px + ex + widen + 2 <= edge_x1_ &&
+        py - ey - widen - 2 >= edge_y0_ && py + ey + widen + 2 <= edge_y1_) {
       VisitChildren(node, Children::kVoxelsInsideBand);
     } else {
       VisitChildren(node, Children::kVoxels);
@@ -515,7 +536,7 @@ class BandRenderer {
       // parent's stands in for it.
       Vec3 centre;
       const Vec3* voxel = &v;
-      if (view_dependent_ || (transparent_ && lit_)) {
+      if (kViewDependent || (kTransparent && kLit)) {
         const auto& ov = child_offsets_[depth_ - 1][child].first;
         centre = {v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]};
         voxel = &centre;
@@ -535,7 +556,7 @@ class BandRenderer {
     const Vec3& v = node.voxel;
     const int far_mask = s_.orthographic ? s_.far_mask_orthographic
                                          : FarChildMask(v[0] - s_.eye_voxel[0], v[1] - s_.eye_voxel[1], v[2] - s_.eye_voxel[2]);
-    const int key = far_mask + (transparent_ ? 8 : 0);
+    const int key = far_mask + (kTransparent ? 8 : 0);
     const unsigned mask = m_.child_mask[node.id];
     const uint64_t first = m_.first_child[node.id];
     if (children != Children::kNodes) {
@@ -567,7 +588,7 @@ class BandRenderer {
     const NodeShade& shade = m_.shade[id];
     constexpr float kInv255 = 1.0f / 255.0f;
     Colour colour{shade.rgba[0] * kInv255, shade.rgba[1] * kInv255, shade.rgba[2] * kInv255, shade.rgba[3] * kInv255};
-    if (!view_dependent_) return colour;
+    if (!kViewDependent) return colour;
     const uint64_t begin = m_.sample_begin[id], end = m_.sample_begin[id + 1];
     if (begin == end) return colour;
     const Vec3 v = DirectionToEye(voxel);
@@ -613,6 +634,7 @@ class BandRenderer {
   void Splat(const NodeRef& node, double size, double px, double py, double hx, double hy, double side_px) {
     Footprint f = FootprintShape(static_cast<float>(hx), static_cast<float>(hy), static_cast<float>(side_px));
     if (PlaceFootprint(px, py, f)) {
+      MarkWritten(f.i0, f.i1, f.j0, f.j1);
       Draw<true>(node.id, node.voxel, static_cast<float>(node.camera[2]),
                  static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side), f);
     }
@@ -630,13 +652,13 @@ class BandRenderer {
   // Not kWidening: the footprint is not widened (its every pixel is in the core).
   template <bool kWidening>
   void Draw(uint64_t id, const Vec3& voxel, float z, float eps, const Footprint& f) {
-    if (!transparent_) {
+    if constexpr (!kTransparent) {
       DrawSurface<kWidening>(id, voxel, z, eps, f);
       return;
     }
     ++stats_.splats;
     Colour colour = NodeColour(id, voxel);
-    if (lit_) {
+    if constexpr (kLit) {
       Vec3 normal = UnitFromInt16(m_.shade[id].normal);
       const Vec3 v = DirectionToEye(voxel);
       if (Dot(normal, normal) == 0) normal = v;
@@ -654,11 +676,7 @@ class BandRenderer {
     }
     ++stats_.splats;
     const Colour colour = NodeColour(id, voxel);
-    if (lit_) {
-      SplatSurface<true, kWidening>(f, colour, UnitFromInt16(m_.shade[id].normal), z, eps);
-    } else {
-      SplatSurface<false, kWidening>(f, colour, Vec3{}, z, eps);
-    }
+    SplatSurface<kWidening>(f, colour, kLit ? UnitFromInt16(m_.shade[id].normal) : Vec3{}, z, eps);
   }
 
   // True when every pixel of the footprint shows a core nearer than `limit`: each of them would drop the splat
@@ -668,7 +686,7 @@ class BandRenderer {
 
   // Not kWidened (the splats of voxels under 2 pixels): every pixel drawn is in the core, a simpler update
   // (5 % fewer instructions per frame). The choice is made per node above the voxels, the same in every band.
-  template <bool kLit, bool kWidened>
+  template <bool kWidened>
   void SplatSurface(const Footprint& f, const Colour& colour, const Vec3& normal, float z, float eps) {
     // Local copies: the lanes' stores (memcpy) may alias anything, so members would be reloaded after each.
     const SurfacePlanes planes = surface_;
@@ -685,19 +703,24 @@ class BandRenderer {
         const float dy = std::abs(static_cast<float>(j) - f.fpy);
         const Mask core = !kWidened ? inside : dy <= f.core_y ? core_x : Mask{};
         // (Rows within the footprint have dy <= ey <= ry + 0.5: a weight >= 0.)
-        UpdateSurface<kLit, kWidened>(planes, static_cast<size_t>(j) * planes.stride + i, inside, core,
+        UpdateSurface<kWidened>(planes, static_cast<size_t>(j) * planes.stride + i, inside, core,
                                       wx * std::max(1.0f - dy * f.inv_ry, 0.0f), colour, normal, z, eps);
       }
     }
-    written_.x0 = std::min(written_.x0, f.i0);
-    written_.x1 = std::max(written_.x1, f.i1);
-    written_.y0 = std::min(written_.y0, f.j0);
-    written_.y1 = std::max(written_.y1, f.j1);
+  }
+
+  // Extends the written box by the pixels [x0, x1] x [y0, y1] (those of the band, rounded outwards).
+  void MarkWritten(double x0, double x1, double y0, double y1) {
+    // Clamped to the band first, so that the conversions stay in range and truncation is the floor.
+    written_.x0 = std::min(written_.x0, static_cast<int>(std::max(x0, edge_x0_)));
+    written_.x1 = std::max(written_.x1, static_cast<int>(std::min(x1 + 1, edge_x1_ - 1)));
+    written_.y0 = std::min(written_.y0, static_cast<int>(std::max(y0, edge_y0_)));
+    written_.y1 = std::max(written_.y1, static_cast<int>(std::min(y1 + 1, edge_y1_ - 1)));
   }
 
   // Four pixels from `at` take a splat at depth z with weights w (lanes outside `inside` keep what they hold).
   // Not kWidened: core == inside.
-  template <bool kLit, bool kWidened>
+  template <bool kWidened>
   static void UpdateSurface(const SurfacePlanes& p, size_t at, Mask inside, Mask core, Lanes w, const Colour& colour,
                             const Vec3& normal, float z, float eps) {
     const Lanes splat_z = Lanes{} + z;
@@ -756,20 +779,6 @@ class BandRenderer {
     }
   }
 
- public:
-  // The layer's average colour and alpha go over the composite of what lies behind it.
-  static void FlushLayer(LayerPixel& p) {
-    if (!(p.w > 0)) return;
-    const float inv = 1.0f / p.w;
-    const float alpha = std::clamp(p.a * inv, 0.0f, 1.0f);
-    const float keep = 1.0f - alpha;
-    p.cr = p.r * inv * alpha + p.cr * keep;
-    p.cg = p.g * inv * alpha + p.cg * keep;
-    p.cb = p.b * inv * alpha + p.cb * keep;
-    p.ca = alpha + p.ca * keep;
-    p.r = p.g = p.b = p.a = p.w = 0;
-  }
-
  private:
   const FrameSetup& s_;
   const RenderModel& m_;
@@ -785,7 +794,6 @@ class BandRenderer {
   LayerPixel* layers_;
   const int width_;
   const int depth_;
-  const bool transparent_, view_dependent_, lit_;
   std::vector<std::array<std::pair<Vec3, Vec3>, 8>> child_offsets_;  // per level, per child: voxel, camera
   RenderStats stats_;
 };
@@ -844,7 +852,7 @@ uint64_t ResolveLayerBand(const FrameSetup& setup, const Band& band, std::span<L
       ++covered;
       frame.depth[p] = px.z;
     }
-    BandRenderer::FlushLayer(px);
+    FlushLayer(px);
     // The composite (premultiplied) over the background (straight alpha).
     const double keep = 1.0 - px.ca;
     const double a = px.ca + bg[3] * keep;
@@ -952,6 +960,24 @@ uint64_t ResolveSurfaceBand(const FrameSetup& setup, const Band& band, const Sur
   return covered;
 }
 
+// A band drawn (BandRenderer) in the frame's modes: what its traversal counted and the pixels it wrote.
+struct DrawnBand {
+  RenderStats stats;
+  WrittenBox written;
+};
+template <bool kTransparent, bool kViewDependent, bool kLit>
+DrawnBand DrawBand(const FrameSetup& setup, const Band& band, const SurfacePlanes& surface, LayerPixel* layers) {
+  BandRenderer<kTransparent, kViewDependent, kLit> renderer(setup, band, surface, layers);
+  renderer.Run();
+  return {renderer.stats(), renderer.written()};
+}
+using DrawBandFunction = DrawnBand (*)(const FrameSetup&, const Band&, const SurfacePlanes&, LayerPixel*);
+// By mode: transparent * 4 + view-dependent * 2 + lit.
+constexpr std::array<DrawBandFunction, 8> kDrawBand = {
+    DrawBand<false, false, false>, DrawBand<false, false, true>, DrawBand<false, true, false>,
+    DrawBand<false, true, true>,   DrawBand<true, false, false>, DrawBand<true, false, true>,
+    DrawBand<true, true, false>,   DrawBand<true, true, true>};
+
 }  // namespace
 
 // Between frames the surface buffer is clean (each band cleans what it wrote as it resolves it), so an opaque
@@ -1024,6 +1050,8 @@ Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& opti
   // 39.6 ms (the pixels a traversal splats into stay in the cache either way: it walks the surface in octree
   // order); two threads: four bands took 23.0-23.7 ms, eight 23.9-25.9 ms, sixteen 26.5 ms.
   const int band_count = std::min(height, threads == 1 ? 1 : static_cast<int>(threads) * 2);
+  const DrawBandFunction draw_band =
+      kDrawBand[(options.mode.transparent ? 4 : 0) + (options.mode.view_dependent ? 2 : 0) + (options.mode.lit ? 1 : 0)];
   std::atomic<int> next_band{0};
   std::vector<RenderStats> thread_stats(threads);
   auto work = [&](unsigned t) {
@@ -1032,13 +1060,12 @@ Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& opti
                       static_cast<int>(int64_t{height} * (i + 1) / band_count)};
       const size_t first = static_cast<size_t>(band.y0) * width, last = static_cast<size_t>(band.y1) * width;
       if (transparent) std::fill(b.layers.begin() + first, b.layers.begin() + last, LayerPixel{});
-      BandRenderer renderer(setup, band, surface, b.layers.data());
-      renderer.Run();
-      thread_stats[t].nodes_visited += renderer.stats().nodes_visited;
-      thread_stats[t].splats += renderer.stats().splats;
-      thread_stats[t].occluded += renderer.stats().occluded;
+      const DrawnBand drawn = draw_band(setup, band, surface, b.layers.data());
+      thread_stats[t].nodes_visited += drawn.stats.nodes_visited;
+      thread_stats[t].splats += drawn.stats.splats;
+      thread_stats[t].occluded += drawn.stats.occluded;
       thread_stats[t].covered_pixels += transparent ? ResolveLayerBand(setup, band, b.layers, frame)
-                                                    : ResolveSurfaceBand(setup, band, surface, renderer.written(), frame);
+                                                    : ResolveSurfaceBand(setup, band, surface, drawn.written, frame);
     }
   };
   if (threads == 1) {
