@@ -179,10 +179,11 @@ struct FrameSetup {
   std::vector<Vec3> light_vectors;     // directional: unit vector towards the light
   static constexpr int kSpecularTableSize = 4096;
   std::vector<double> specular_table;  // (i / size)^shininess, lit frames only
-  // For the voxels (BandRenderer::ProjectLeaf), in float: the camera offsets from their parent's centre,
+  // For the voxels (BandRenderer::ProjectLeaves), in float: the camera offsets from their parent's centre (by axis,
+  // then child),
   // the projection, a voxel's half-extents and side in pixels (over depth under perspective), its depth
   // tolerance, and its footprint's shape in an orthographic frame.
-  std::array<std::array<float, 3>, 8> leaf_offsets{};
+  std::array<std::array<float, 8>, 3> leaf_offsets{};
   float half_width_f, half_height_f, fx_f, fy_f, near_plane_f, far_plane_f, leaf_half_x, leaf_half_y, leaf_side,
       leaf_eps;
   Footprint leaf_shape_orthographic;
@@ -232,7 +233,7 @@ struct FrameSetup {
     for (int c = 0; c < 8; ++c) {
       // A voxel's centre lies half a voxel from its parent's on each axis.
       const Vec3 v{(c & 1) ? 0.5 : -0.5, (c & 2) ? 0.5 : -0.5, (c & 4) ? 0.5 : -0.5};
-      for (int k = 0; k < 3; ++k) leaf_offsets[c][k] = static_cast<float>(m[k][0] * v[0] + m[k][1] * v[1] + m[k][2] * v[2]);
+      for (int k = 0; k < 3; ++k) leaf_offsets[k][c] = static_cast<float>(m[k][0] * v[0] + m[k][1] * v[1] + m[k][2] * v[2]);
     }
     half_width_f = static_cast<float>(half_width);
     half_height_f = static_cast<float>(half_height);
@@ -461,7 +462,7 @@ class BandRenderer {
   }
 
   // A node one level above the voxels, lying wholly beyond the near plane: its centre in camera coordinates in
-  // float, from which its voxels are projected (ProjectLeaf).
+  // float, from which its voxels are projected (ProjectLeaves).
   // Unless its voxels may be widened, they share one footprint shape, the one at its centre's depth (under 2
   // pixels, the few thousandths it differs from theirs do not show; 2 % fewer instructions per frame).
   struct LeafParent {
@@ -480,28 +481,53 @@ class BandRenderer {
     }
   };
 
-  // A voxel's centre (px, py in pixels, z its depth) and footprint shape, in float: the per-voxel arithmetic is
-  // a good part of a frame, and pixel coordinates need no more. Every band projects a voxel this way, whether
-  // its footprint needs clipping or not, so the image does not depend on the bands. False: the voxel lies
-  // beyond the far plane (or, orthographic, before the near plane).
-  bool ProjectLeaf(const LeafParent& parent, int child, float& px, float& py, float& z, Footprint& f) const {
-    const auto& offset = s_.leaf_offsets[child];
-    const float x = parent.x + offset[0], y = parent.y + offset[1];
-    z = parent.z + offset[2];
-    if (s_.orthographic) {
-      if (z < s_.near_plane_f || z > s_.far_plane_f) return false;
-      f = parent.shape;
-      px = s_.half_width_f + x * s_.fx_f;
-      py = s_.half_height_f - y * s_.fy_f;
-    } else {
-      if (z > s_.far_plane_f) return false;
-      const float inv = 1.0f / z;
-      f = parent.shared_shape ? parent.shape
-                              : FootprintShape(s_.leaf_half_x * inv, s_.leaf_half_y * inv, s_.leaf_side * inv);
-      px = s_.half_width_f + x * (s_.fx_f * inv);
-      py = s_.half_height_f - y * (s_.fy_f * inv);
+  // A LeafParent's eight voxels, projected (ProjectLeaves), by child.
+  struct LeafProjections {
+    float px[8], py[8], z[8];  // centre in pixels, depth
+    float inv[8];              // 1 / depth (perspective), 1 (orthographic)
+    int32_t in_depth[8];       // non-zero: between the near and far planes
+    // The pixels a shared footprint shape covers (unclipped, for the nodes whose splats land inside the band).
+    int32_t i0[8], i1[8], j0[8], j1[8];
+  };
+
+  // The voxels' centres, in pixels, and depths, in float and four at a time: the per-voxel arithmetic is a good
+  // part of a frame, and pixel coordinates need no more. All eight children are projected, occupied or not,
+  // which costs less than projecting the occupied ones (about four) one by one, and spares each voxel its wait
+  // for a division. Every band projects a voxel this way, whether its footprint needs clipping or not, so the
+  // image does not depend on the bands. kRanges: also the pixels of the parent's shared footprint shape.
+  template <bool kRanges>
+  void ProjectLeaves(const LeafParent& parent, LeafProjections& out) const {
+    const auto& offsets = s_.leaf_offsets;
+    for (int c = 0; c < 8; c += kLanes) {
+      const Lanes x = parent.x + LoadLanes(&offsets[0][c]), y = parent.y + LoadLanes(&offsets[1][c]);
+      const Lanes z = parent.z + LoadLanes(&offsets[2][c]);
+      Lanes inv;
+      Mask in_depth;
+      if (s_.orthographic) {
+        inv = Lanes{} + 1.0f;
+        in_depth = (z >= s_.near_plane_f) & (z <= s_.far_plane_f);
+      } else {
+        inv = 1.0f / z;
+        in_depth = ~(z > s_.far_plane_f);  // (the node lies beyond the near plane)
+      }
+      const Lanes px = s_.half_width_f + x * (s_.fx_f * inv), py = s_.half_height_f - y * (s_.fy_f * inv);
+      StoreLanes(&out.px[c], px);
+      StoreLanes(&out.py[c], py);
+      StoreLanes(&out.z[c], z);
+      StoreLanes(&out.inv[c], inv);
+      StoreLanes(&out.in_depth[c], in_depth);
+      if constexpr (kRanges) {
+        // Pixel centres within the footprint: |i + 0.5 - px| <= ex. Inside the band the ends are positive, so
+        // truncation is the floor, and ceil(a) = trunc(a) + (a > trunc(a)).
+        const Footprint& f = parent.shape;
+        const Lanes left = px - f.ex - 0.5f, top = py - f.ey - 0.5f;
+        const Mask left_t = __builtin_convertvector(left, Mask), top_t = __builtin_convertvector(top, Mask);
+        StoreLanes(&out.i0[c], left_t - (left > __builtin_convertvector(left_t, Lanes)));
+        StoreLanes(&out.j0[c], top_t - (top > __builtin_convertvector(top_t, Lanes)));
+        StoreLanes(&out.i1[c], __builtin_convertvector(px + f.ex - 0.5f, Mask));
+        StoreLanes(&out.j1[c], __builtin_convertvector(py + f.ey - 0.5f, Mask));
+      }
     }
-    return true;
   }
 
   // The voxels of a node one level above them, once the node passed the near-plane and culling tests (so its
@@ -513,19 +539,32 @@ class BandRenderer {
   [[gnu::noinline]] void DrawLeaves(const NodeRef& node, int key, unsigned mask, uint64_t first) {
     const Vec3& v = node.voxel;
     const LeafParent parent(s_, node, kWidening);
+    // Inside the band, a shared shape's pixels come with the projections.
+    constexpr bool kRanges = kInsideBand && !kWidening;
+    LeafProjections leaves;
+    ProjectLeaves<kRanges>(parent, leaves);
     for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
       const int child = ChildAt(key, std::countr_zero(positions));
       ++stats_.nodes_visited;
-      float px, py, z;
-      Footprint f;
-      if (!ProjectLeaf(parent, child, px, py, z, f)) continue;
+      if (!leaves.in_depth[child]) continue;
+      const float px = leaves.px[child], py = leaves.py[child], z = leaves.z[child];
+      Footprint f = parent.shared_shape ? parent.shape
+                                        : FootprintShape(s_.leaf_half_x * leaves.inv[child],
+                                                         s_.leaf_half_y * leaves.inv[child], s_.leaf_side * leaves.inv[child]);
       if constexpr (kInsideBand) {
         // PlaceFootprint's clipping, which this footprint cannot need: the same pixels and weights. (The ends
         // are positive here, so truncation is the floor.)
-        f.i0 = std::max(Ceil(px - f.ex - 0.5f), band_.x0);
-        f.i1 = std::min(static_cast<int>(px + f.ex - 0.5f), band_.x1 - 1);
-        f.j0 = std::max(Ceil(py - f.ey - 0.5f), band_.y0);
-        f.j1 = std::min(static_cast<int>(py + f.ey - 0.5f), band_.y1 - 1);
+        if constexpr (kRanges) {
+          f.i0 = leaves.i0[child];
+          f.i1 = leaves.i1[child];
+          f.j0 = leaves.j0[child];
+          f.j1 = leaves.j1[child];
+        } else {
+          f.i0 = Ceil(px - f.ex - 0.5f);
+          f.i1 = static_cast<int>(px + f.ex - 0.5f);
+          f.j0 = Ceil(py - f.ey - 0.5f);
+          f.j1 = static_cast<int>(py + f.ey - 0.5f);
+        }
         f.fpx = px - 0.5f;
         f.fpy = py - 0.5f;
         if (f.i0 > f.i1 || f.j0 > f.j1) continue;
