@@ -187,6 +187,8 @@ struct FrameSetup {
   float half_width_f, half_height_f, fx_f, fy_f, near_plane_f, far_plane_f, leaf_half_x, leaf_half_y, leaf_side,
       leaf_eps;
   Footprint leaf_shape_orthographic;
+  double leaf_side_px;   // a voxel's side in pixels (over depth under perspective)
+  double lod_widening;   // the widest widening of a node drawn whole (under lod_pixels)
 
   FrameSetup(const RenderModel& m_, const RenderOptions& o)
       : model(m_), options(o), camera(o.camera), orthographic(o.camera.orthographic) {
@@ -246,6 +248,8 @@ struct FrameSetup {
     leaf_side = static_cast<float>(voxel_side * std::max(fx, fy));
     leaf_eps = static_cast<float>(o.depth_tolerance * voxel_side);
     leaf_shape_orthographic = FootprintShape(leaf_half_x, leaf_half_y, leaf_side);
+    leaf_side_px = voxel_side * std::max(fx, fy);
+    lod_widening = o.lod_pixels > 2 ? 0.5 * o.lod_pixels : 0.0;
   }
 
   Vec3 CameraCoordinates(double vx, double vy, double vz) const {
@@ -381,15 +385,21 @@ class BandRenderer {
       ex = s_.fx * scale * (s_.half_extent[0] + std::abs(c[0]) * reach);
       ey = s_.fy * scale * (s_.half_extent[1] + std::abs(c[1]) * reach);
     }
-    // Culling allows for the widest footprint Splat may draw: the widening (under half a side, as the box is at
-    // least half a side) and a pixel of rounding.
-    const double widen = side_px > 2 ? 0.5 * side_px : 0.0;
+    // Culling allows for the widest footprint the splats it stands for may draw: the widening (under half a
+    // side, as the box is at least half a side) and a pixel of rounding. Drawn whole, the node's own; else its
+    // descendants', which is none at all when they are under 2 pixels (the bulk of a zoomed-out frame: the
+    // occlusion test's boxes then shrink to the nodes' own).
+    const bool draw_whole = leaf || side_px < s_.options.lod_pixels;
+    const double own_widening = side_px > 2 ? 0.5 * side_px : 0.0;
+    const double widen =
+        draw_whole ? own_widening
+                   : std::min(own_widening, WideningBelow(s_.orthographic ? 1.0 : d - s_.half_diagonal * size));
     // (Written so that a NaN position, from an extreme camera, is culled too.)
     if (!(px + ex + widen + 1 >= edge_x0_ && px - ex - widen - 1 <= edge_x1_ && py + ey + widen + 1 >= edge_y0_ &&
           py - ey - widen - 1 <= edge_y1_)) {
       return;
     }
-    if (leaf || side_px < s_.options.lod_pixels) {
+    if (draw_whole) {
       Splat(node, size, px, py, hx, hy, side_px);
       return;
     }
@@ -414,6 +424,14 @@ class BandRenderer {
     } else {
       VisitChildren(node, Children::kVoxels);
     }
+  }
+
+  // The widest widening of the splats drawn below a node that the traversal descends into, whose nearest point
+  // lies at depth `nearest` (1 when orthographic): those of its voxels, at most as wide as at that depth, and
+  // of its descendants drawn whole, under lod_pixels wide.
+  double WideningBelow(double nearest) const {
+    const double voxel_side = s_.leaf_side_px / nearest;
+    return std::max(s_.lod_widening, voxel_side > 2 ? 0.5 * voxel_side : 0.0);
   }
 
   // Front to back, a node is hidden when every pixel its splats could reach (its projected box, widened as
