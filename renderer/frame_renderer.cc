@@ -561,6 +561,9 @@ class BandRenderer {
     constexpr bool kRanges = kInsideBand && !kWidening;
     LeafProjections leaves;
     ProjectLeaves<kRanges>(parent, leaves);
+    // The direction towards the eye from the node's centre stands in for its voxels' (they differ by under a
+    // voxel over the viewing distance: thousandths of a radian, where the direction kernel spans tenths).
+    const EyeDirection eye = TableDirection(v);
     for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
       const int child = ChildAt(key, std::countr_zero(positions));
       ++stats_.nodes_visited;
@@ -589,20 +592,19 @@ class BandRenderer {
       } else if (!PlaceFootprint(px, py, f)) {
         continue;
       }
-      // The voxel's centre is read by view-dependent colour and lit transparent shading only: else the
-      // parent's stands in for it.
+      // The voxel's centre is read by lit transparent shading only: else the parent's stands in for it.
       Vec3 centre;
       const Vec3* voxel = &v;
-      if (kViewDependent || (kTransparent && kLit)) {
+      if (kTransparent && kLit) {
         const auto& ov = child_offsets_[depth_ - 1][child].first;
         centre = {v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]};
         voxel = &centre;
       }
       const uint64_t id = first + kBitCount[mask & ((1u << child) - 1)];
       if constexpr (kInsideBand) {
-        DrawSurface<kWidening>(id, *voxel, z, s_.leaf_eps, f);
+        DrawSurface<kWidening>(id, eye, z, s_.leaf_eps, f);
       } else {
-        Draw<kWidening>(id, *voxel, z, s_.leaf_eps, f);
+        Draw<kWidening>(id, *voxel, eye, z, s_.leaf_eps, f);
       }
     }
   }
@@ -640,24 +642,31 @@ class BandRenderer {
     return Normalized({s_.eye_voxel[0] - v[0], s_.eye_voxel[1] - v[1], s_.eye_voxel[2] - v[2]});
   }
 
-  // `voxel`: the node's centre (read by view-dependent perspective frames only).
-  Colour NodeColour(uint64_t id, const Vec3& voxel) const {
+  // View-dependent colour: the unit direction towards the eye, in the direction table's units (cos(angle) =
+  // (sample direction . v) / 32767 -> table index (cos + 1) * size / 2).
+  struct EyeDirection {
+    float x = 0, y = 0, z = 0;
+  };
+  EyeDirection TableDirection(const Vec3& voxel) const {
+    if (!kViewDependent) return {};
+    const Vec3 v = DirectionToEye(voxel);
+    const float scale = static_cast<float>(kDirectionTableSize / 2.0 / 32767.0);
+    return {static_cast<float>(v[0]) * scale, static_cast<float>(v[1]) * scale, static_cast<float>(v[2]) * scale};
+  }
+
+  // `eye`: towards the eye from the node (read by view-dependent frames only).
+  Colour NodeColour(uint64_t id, const EyeDirection& eye) const {
     const NodeShade& shade = m_.shade[id];
     constexpr float kInv255 = 1.0f / 255.0f;
     Colour colour{shade.rgba[0] * kInv255, shade.rgba[1] * kInv255, shade.rgba[2] * kInv255, shade.rgba[3] * kInv255};
     if (!kViewDependent) return colour;
     const uint64_t begin = m_.sample_begin[id], end = m_.sample_begin[id + 1];
     if (begin == end) return colour;
-    const Vec3 v = DirectionToEye(voxel);
-    // cos(angle) = (dir . v) / 32767 -> table index (cos + 1) * size / 2.
-    const float scale = static_cast<float>(kDirectionTableSize / 2.0 / 32767.0);
-    const float vx_s = static_cast<float>(v[0]) * scale, vy_s = static_cast<float>(v[1]) * scale,
-                vz_s = static_cast<float>(v[2]) * scale;
     const float* table = s_.direction_table.data();
     float r = 0, g = 0, b = 0, sum = 0;
     for (uint64_t i = begin; i < end; ++i) {
       const ViewSample& sample = m_.samples[i];
-      const float index = sample.direction[0] * vx_s + sample.direction[1] * vy_s + sample.direction[2] * vz_s +
+      const float index = sample.direction[0] * eye.x + sample.direction[1] * eye.y + sample.direction[2] * eye.z +
                           kDirectionTableSize / 2.0f + 0.5f;
       const int k = std::clamp(static_cast<int>(index), 0, kDirectionTableSize);
       const float weight = sample.weight * table[k];
@@ -692,7 +701,7 @@ class BandRenderer {
     Footprint f = FootprintShape(static_cast<float>(hx), static_cast<float>(hy), static_cast<float>(side_px));
     if (PlaceFootprint(px, py, f)) {
       MarkWritten(f.i0, f.i1, f.j0, f.j1);
-      Draw<true>(node.id, node.voxel, static_cast<float>(node.camera[2]),
+      Draw<true>(node.id, node.voxel, TableDirection(node.voxel), static_cast<float>(node.camera[2]),
                  static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side), f);
     }
   }
@@ -705,16 +714,17 @@ class BandRenderer {
                            : s_.leaf_side > kWidestUnwidened * (d - s_.half_extent[2]);
   }
 
-  // Colours node `id` (centre `voxel`) and draws it at depth z (tolerance eps) over the placed footprint.
+  // Colours node `id` (centre `voxel`, read by lit transparent frames only; the eye towards `eye`) and draws it
+  // at depth z (tolerance eps) over the placed footprint.
   // Not kWidening: the footprint is not widened (its every pixel is in the core).
   template <bool kWidening>
-  void Draw(uint64_t id, const Vec3& voxel, float z, float eps, const Footprint& f) {
+  void Draw(uint64_t id, const Vec3& voxel, const EyeDirection& eye, float z, float eps, const Footprint& f) {
     if constexpr (!kTransparent) {
-      DrawSurface<kWidening>(id, voxel, z, eps, f);
+      DrawSurface<kWidening>(id, eye, z, eps, f);
       return;
     }
     ++stats_.splats;
-    Colour colour = NodeColour(id, voxel);
+    Colour colour = NodeColour(id, eye);
     if constexpr (kLit) {
       Vec3 normal = UnitFromInt16(m_.shade[id].normal);
       const Vec3 v = DirectionToEye(voxel);
@@ -724,15 +734,15 @@ class BandRenderer {
     SplatLayer(f, colour, z, eps);
   }
 
-  // Opaque modes: node `id` (centre `voxel`) at depth z over the placed footprint, unless hidden there.
+  // Opaque modes: node `id` at depth z over the placed footprint, unless hidden there.
   template <bool kWidening>
-  [[gnu::always_inline]] void DrawSurface(uint64_t id, const Vec3& voxel, float z, float eps, const Footprint& f) {
+  [[gnu::always_inline]] void DrawSurface(uint64_t id, const EyeDirection& eye, float z, float eps, const Footprint& f) {
     if (Hidden(f, z - eps)) {
       ++stats_.occluded;
       return;
     }
     ++stats_.splats;
-    const Colour colour = NodeColour(id, voxel);
+    const Colour colour = NodeColour(id, eye);
     SplatSurface<kWidening>(f, colour, kLit ? UnitFromInt16(m_.shade[id].normal) : Vec3{}, z, eps);
   }
 
