@@ -189,6 +189,9 @@ struct FrameSetup {
   Footprint leaf_shape_orthographic;
   double leaf_side_px;   // a voxel's side in pixels (over depth under perspective)
   double lod_widening;   // the widest widening of a node drawn whole (under lod_pixels)
+  // For the nodes just above the voxels (BandRenderer::VisitLeafParents), in float: half_extent, the radius of
+  // such a node, its projected half-extents when orthographic, lod_pixels and lod_widening.
+  float half_extent_f[3], leaf_parent_radius_f, leaf_parent_ex_f, leaf_parent_ey_f, lod_pixels_f, lod_widening_f;
 
   FrameSetup(const RenderModel& m_, const RenderOptions& o)
       : model(m_), options(o), camera(o.camera), orthographic(o.camera.orthographic) {
@@ -250,6 +253,12 @@ struct FrameSetup {
     leaf_shape_orthographic = FootprintShape(leaf_half_x, leaf_half_y, leaf_side);
     leaf_side_px = voxel_side * std::max(fx, fy);
     lod_widening = o.lod_pixels > 2 ? 0.5 * o.lod_pixels : 0.0;
+    for (int k = 0; k < 3; ++k) half_extent_f[k] = static_cast<float>(half_extent[k]);
+    leaf_parent_radius_f = static_cast<float>(2 * half_diagonal);
+    leaf_parent_ex_f = static_cast<float>(half_extent[0] * 2 * fx);
+    leaf_parent_ey_f = static_cast<float>(half_extent[1] * 2 * fy);
+    lod_pixels_f = static_cast<float>(std::min(o.lod_pixels, 1e30));
+    lod_widening_f = static_cast<float>(std::min(lod_widening, 1e30));
   }
 
   Vec3 CameraCoordinates(double vx, double vy, double vz) const {
@@ -338,6 +347,11 @@ class BandRenderer {
                                         s_.m[2][0] * v[0] + s_.m[2][1] * v[1] + s_.m[2][2] * v[2]}};
       }
     }
+    if (depth_ >= 2) {
+      for (int c = 0; c < 8; ++c) {
+        for (int k = 0; k < 3; ++k) leaf_parent_offsets_[k][c] = static_cast<float>(child_offsets_[depth_ - 2][c].second[k]);
+      }
+    }
   }
 
   void Run() {
@@ -411,6 +425,10 @@ class BandRenderer {
       ++stats_.occluded;
       return;
     }
+    if (node.level + 2 == depth_) {
+      VisitLeafParents(node);
+      return;
+    }
     if (node.level + 1 < depth_) {
       VisitChildren(node, Children::kNodes);
       return;
@@ -432,6 +450,93 @@ class BandRenderer {
   double WideningBelow(double nearest) const {
     const double voxel_side = s_.leaf_side_px / nearest;
     return std::max(s_.lod_widening, voxel_side > 2 ? 0.5 * voxel_side : 0.0);
+  }
+
+  // The children of a node two levels above the voxels (lying wholly beyond the near plane): Visit's tests for
+  // them, four at a time and in float. Their projected boxes, culling against the band and whether their
+  // splats all land inside it only choose how their voxels are drawn, with a pixel or more of margin, so
+  // float's rounding cannot change the picture; a child near the level-of-detail threshold takes Visit itself,
+  // which decides exactly. (Visit one by one, three divisions each: 215.2 M instructions per 10^6-voxel frame at
+  // 1024^2 against 204.7 M, and the divisions' waits.)
+  void VisitLeafParents(const NodeRef& node) {
+    const FrameSetup& s = s_;
+    alignas(16) int32_t cull[8], inside[8], exact[8];
+    alignas(16) float box_x0[8], box_x1[8], box_y0[8], box_y1[8];
+    const float gx = static_cast<float>(node.camera[0]), gy = static_cast<float>(node.camera[1]),
+                gz = static_cast<float>(node.camera[2]);
+    const Lanes band_x0 = Lanes{} + static_cast<float>(edge_x0_), band_x1 = Lanes{} + static_cast<float>(edge_x1_);
+    const Lanes band_y0 = Lanes{} + static_cast<float>(edge_y0_), band_y1 = Lanes{} + static_cast<float>(edge_y1_);
+    for (int c = 0; c < 8; c += kLanes) {
+      const Lanes x = gx + LoadLanes(&leaf_parent_offsets_[0][c]), y = gy + LoadLanes(&leaf_parent_offsets_[1][c]);
+      const Lanes z = gz + LoadLanes(&leaf_parent_offsets_[2][c]);
+      Lanes px, py, ex, ey, side_px, inv_nearest;
+      if (s.orthographic) {
+        px = s.half_width_f + x * s.fx_f;
+        py = s.half_height_f - y * s.fy_f;
+        ex = Lanes{} + s.leaf_parent_ex_f;
+        ey = Lanes{} + s.leaf_parent_ey_f;
+        side_px = Lanes{} + 2.0f * s.leaf_side;
+        inv_nearest = Lanes{} + 1.0f;
+      } else {
+        const Lanes inv = 1.0f / z;
+        px = s.half_width_f + x * (s.fx_f * inv);
+        py = s.half_height_f - y * (s.fy_f * inv);
+        side_px = (2.0f * s.leaf_side) * inv;
+        inv_nearest = 1.0f / (z - s.leaf_parent_radius_f);
+        const Lanes reach = s.half_extent_f[2] * inv;
+        ex = (2.0f * s.fx_f) * inv_nearest * (s.half_extent_f[0] + AbsLanes(x) * reach);
+        ey = (2.0f * s.fy_f) * inv_nearest * (s.half_extent_f[1] + AbsLanes(y) * reach);
+      }
+      // Visit's widening: the voxels' (none under 2 pixels) or that of descendants drawn whole.
+      const Lanes voxel_side = s.leaf_side * inv_nearest;
+      const Lanes below = Select(voxel_side > 2.0f, 0.5f * voxel_side, Lanes{});
+      const Lanes own = Select(side_px > 2.0f, 0.5f * side_px, Lanes{});
+      const Lanes lod_widening = Lanes{} + s.lod_widening_f;
+      const Lanes widest = Select(below > lod_widening, below, lod_widening);
+      const Lanes widen = Select(own < widest, own, widest);
+      const Lanes x0 = px - ex - widen, x1 = px + ex + widen, y0 = py - ey - widen, y1 = py + ey + widen;
+      // (Written so that NaN culls.)
+      StoreLanes(&cull[c], ~((x1 + 1.0f >= band_x0) & (x0 - 1.0f <= band_x1) & (y1 + 1.0f >= band_y0) &
+                             (y0 - 1.0f <= band_y1)));
+      StoreLanes(&inside[c], (x0 - 2.0f >= band_x0) & (x1 + 2.0f <= band_x1) & (y0 - 2.0f >= band_y0) &
+                                 (y1 + 2.0f <= band_y1));
+      // Near the level-of-detail threshold (drawn whole), Visit decides.
+      StoreLanes(&exact[c], side_px < s.lod_pixels_f * 1.001f + 1e-3f);
+      StoreLanes(&box_x0[c], x0 - 1.0f);
+      StoreLanes(&box_x1[c], x1 + 1.0f);
+      StoreLanes(&box_y0[c], y0 - 1.0f);
+      StoreLanes(&box_y1[c], y1 + 1.0f);
+    }
+    const Vec3& v = node.voxel;
+    const int far_mask = s.orthographic ? s.far_mask_orthographic
+                                        : FarChildMask(v[0] - s.eye_voxel[0], v[1] - s.eye_voxel[1], v[2] - s.eye_voxel[2]);
+    const int key = far_mask + (kTransparent ? 8 : 0);
+    const unsigned mask = m_.child_mask[node.id];
+    const uint64_t first = m_.first_child[node.id];
+    const auto& offsets = child_offsets_[node.level];
+    float written_x0 = kInfinity, written_x1 = -kInfinity, written_y0 = kInfinity, written_y1 = -kInfinity;
+    for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
+      const int child = ChildAt(key, std::countr_zero(positions));
+      if (cull[child]) {
+        ++stats_.nodes_visited;
+        continue;
+      }
+      const auto& [ov, oc] = offsets[child];
+      const NodeRef leaf_parent{first + kBitCount[mask & ((1u << child) - 1)], node.level + 1,
+                                {v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]},
+                                {node.camera[0] + oc[0], node.camera[1] + oc[1], node.camera[2] + oc[2]}};
+      if (exact[child]) {
+        Visit(leaf_parent);
+        continue;
+      }
+      ++stats_.nodes_visited;
+      written_x0 = std::min(written_x0, box_x0[child]);
+      written_x1 = std::max(written_x1, box_x1[child]);
+      written_y0 = std::min(written_y0, box_y0[child]);
+      written_y1 = std::max(written_y1, box_y1[child]);
+      VisitChildren(leaf_parent, !kTransparent && inside[child] ? Children::kVoxelsInsideBand : Children::kVoxels);
+    }
+    if (written_x0 <= written_x1) MarkWritten(written_x0, written_x1, written_y0, written_y1);
   }
 
   // Front to back, a node is hidden when every pixel its splats could reach (its projected box, widened as
@@ -862,6 +967,8 @@ class BandRenderer {
   const int width_;
   const int depth_;
   std::vector<std::array<std::pair<Vec3, Vec3>, 8>> child_offsets_;  // per level, per child: voxel, camera
+  // The camera offsets of the nodes just above the voxels from their parent's centre, in float, by axis.
+  std::array<std::array<float, 8>, 3> leaf_parent_offsets_{};
   RenderStats stats_;
 };
 
