@@ -1050,6 +1050,7 @@ int ResolveUnlitLanes(const SurfacePlanes& surface, size_t plane_row, int first,
   const Lanes bg_r = Lanes{} + bg[0], bg_g = Lanes{} + bg[1], bg_b = Lanes{} + bg[2], bg_a = Lanes{} + bg[3];
   const Lanes one = Lanes{} + 1.0f, infinity = Lanes{} + kInfinity;
   int x = first;
+  Mask drawn_lanes{};  // pixels drawn, by lane
   for (; x + kLanes - 1 <= last; x += kLanes) {
     const size_t q = plane_row + x;
     const Lanes w = LoadLanes(surface.w + q);
@@ -1071,8 +1072,9 @@ int ResolveUnlitLanes(const SurfacePlanes& surface, size_t plane_row, int first,
     StoreLanes(out + 8, __builtin_shufflevector(rg_high, ba_high, 0, 1, 4, 5));
     StoreLanes(out + 12, __builtin_shufflevector(rg_high, ba_high, 2, 3, 6, 7));
     StoreLanes(depth + x, Select(drawn, z, infinity));
-    for (int k = 0; k < kLanes; ++k) covered += drawn[k] != 0;
+    drawn_lanes -= drawn;  // (true is -1)
   }
+  for (int k = 0; k < kLanes; ++k) covered += static_cast<uint64_t>(drawn_lanes[k]);
   return x;
 }
 
@@ -1085,15 +1087,16 @@ uint64_t ResolveSurfaceBand(const FrameSetup& setup, const Band& band, const Sur
                                 static_cast<float>(setup.options.background[1]),
                                 static_cast<float>(setup.options.background[2]),
                                 static_cast<float>(setup.options.background[3])};
+  const Lanes bg_lanes = {bg[0], bg[1], bg[2], bg[3]};
   const int width = static_cast<int>(frame.width);
   uint64_t covered = 0;
   for (int y = band.y0; y < band.y1; ++y) {
     const size_t row = static_cast<size_t>(y) * width, plane_row = static_cast<size_t>(y) * surface.stride;
     const auto background = [&](int x0, int x1) {
-      for (int x = x0; x < x1; ++x) {
-        std::copy(bg.begin(), bg.end(), &frame.rgba[(row + x) * 4]);
-        frame.depth[row + x] = kInfinity;
-      }
+      float* const out = frame.rgba.data() + row * 4;
+      for (int x = x0; x < x1; ++x) StoreLanes(out + static_cast<size_t>(x) * 4, bg_lanes);
+      std::fill(frame.depth.begin() + static_cast<ptrdiff_t>(row + x0), frame.depth.begin() + static_cast<ptrdiff_t>(row + x1),
+                kInfinity);
     };
     const bool row_written = y >= written.y0 && y <= written.y1;
     const int first = row_written ? written.x0 : width, last = row_written ? written.x1 : width - 1;
