@@ -425,7 +425,8 @@ class BandRenderer {
       ++stats_.occluded;
       return;
     }
-    if (node.level + 2 == depth_) {
+    // (Where its children may be drawn whole, Visit decides for each.)
+    if (node.level + 2 == depth_ && side_px >= 2.2 * s_.options.lod_pixels) {
       VisitLeafParents(node);
       return;
     }
