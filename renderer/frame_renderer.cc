@@ -509,9 +509,7 @@ class BandRenderer {
       StoreLanes(&box_y1[c], y1 + 1.0f);
     }
     const Vec3& v = node.voxel;
-    const int far_mask = s.orthographic ? s.far_mask_orthographic
-                                        : FarChildMask(v[0] - s.eye_voxel[0], v[1] - s.eye_voxel[1], v[2] - s.eye_voxel[2]);
-    const int key = far_mask + (kTransparent ? 8 : 0);
+    const int key = ChildOrderKey(v);
     const unsigned mask = m_.child_mask[node.id];
     const uint64_t first = m_.first_child[node.id];
     const auto& offsets = child_offsets_[node.level];
@@ -715,13 +713,19 @@ class BandRenderer {
     }
   }
 
+  // The key of the order in which to visit the children of the node centred at voxel coordinates v
+  // (kChildOrder): front to back, or back to front when transparent.
+  int ChildOrderKey(const Vec3& v) const {
+    const int far_mask = s_.orthographic ? s_.far_mask_orthographic
+                                         : FarChildMask(v[0] - s_.eye_voxel[0], v[1] - s_.eye_voxel[1], v[2] - s_.eye_voxel[2]);
+    return far_mask + (kTransparent ? 8 : 0);
+  }
+
   // kVoxels*: the children are voxels, and the node lies wholly beyond the near plane.
   enum class Children { kNodes, kVoxels, kVoxelsInsideBand };
   void VisitChildren(const NodeRef& node, Children children) {
     const Vec3& v = node.voxel;
-    const int far_mask = s_.orthographic ? s_.far_mask_orthographic
-                                         : FarChildMask(v[0] - s_.eye_voxel[0], v[1] - s_.eye_voxel[1], v[2] - s_.eye_voxel[2]);
-    const int key = far_mask + (kTransparent ? 8 : 0);
+    const int key = ChildOrderKey(v);
     const unsigned mask = m_.child_mask[node.id];
     const uint64_t first = m_.first_child[node.id];
     if (children != Children::kNodes) {
