@@ -1,4 +1,4 @@
-// `afx` BVO entropy coding (codec/afx_bvo_encoder.h, decoder/afx_bvo_decoder.h): encode and decode
+// `afx` BVO entropy coding (codec/encoders/afx_bvo_encoder.h, decoder/afx_bvo_decoder.h): encode and decode
 // throughput, and beside it the machine-independent figures: achieved bits per occupied voxel (bpov), the KT
 // ideal of the same (final-stage) context model, the staged integer model's own cost, the range coder's
 // overhead, raw node bytes and zlib -9 of the raw node bytes. Run: build/bench/afx_bench   (figures in
@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "codec/afx_bvo_encoder.h"
-#include "codec/ingest.h"
+#include "codec/encoders/afx_bvo_encoder.h"
+#include "codec/ingest/ingest.h"
 #include "decoder/afx_bvo_decoder.h"
 #include "decoder/bvo.h"
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "codec/afx_bvo_encoder.h"
-#include "codec/ingest.h"
+#include "codec/encoders/afx_bvo_encoder.h"
+#include "codec/ingest/ingest.h"
 #include "decoder/afx_context_model.h"
 
 namespace {

@@ -8,9 +8,9 @@
 #include <map>
 #include <string>
 
-#include "codec/ingest.h"
-#include "codec/octree_image_builder.h"
-#include "codec/octree_image_encoder.h"
+#include "codec/encoders/octree_image_encoder.h"
+#include "codec/ingest/ingest.h"
+#include "codec/views/octree_image_builder.h"
 
 namespace {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "codec/ply_reader.h"
-#include "codec/ply_writer.h"
+#include "codec/ingest/ply_reader.h"
+#include "tools/ply_writer.h"
 
 namespace oic {
 namespace {

@@ -1,4 +1,4 @@
-// Reference-view rasterizer speed (codec/rasterizer.h): the bunny mesh at 512^2 and 1024^2 seen by the first
+// Reference-view rasterizer speed (codec/views/rasterizer.h): the bunny mesh at 512^2 and 1024^2 seen by the first
 // box6 camera (orthographic, +X) and the first sphere:24 camera (perspective), unlit and with specular; the
 // sarah9 point cloud with splats one lattice cell wide. Wall time per view in ms (the mesh rasterizer uses
 // two workers on large images); "covered" = pixels drawn. Run: build/bench/rasterizer_bench
@@ -8,12 +8,12 @@
 #include <map>
 #include <string>
 
-#include "codec/camera_rig.h"
-#include "codec/mesh_import.h"
-#include "codec/ply_reader.h"
-#include "codec/point_quantizer.h"
-#include "codec/rasterizer.h"
-#include "codec/voxelizer.h"
+#include "codec/ingest/mesh_import.h"
+#include "codec/ingest/ply_reader.h"
+#include "codec/ingest/point_quantizer.h"
+#include "codec/ingest/voxelizer.h"
+#include "codec/views/camera_rig.h"
+#include "codec/views/rasterizer.h"
 
 namespace {
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <thread>
 
-#include "codec/ingest.h"
-#include "codec/octree_image_builder.h"
+#include "codec/ingest/ingest.h"
+#include "codec/views/octree_image_builder.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/preprocess.h"
 #include "renderer/view_camera.h"

@@ -7,8 +7,8 @@
 #include <map>
 #include <string>
 
-#include "codec/mesh_import.h"
-#include "codec/voxelizer.h"
+#include "codec/ingest/mesh_import.h"
+#include "codec/ingest/voxelizer.h"
 
 namespace {
 

@@ -9,7 +9,7 @@ set(OIC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/oic)
 install(TARGETS oic EXPORT oicTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/decoder/include/oic/oic.h ${PROJECT_SOURCE_DIR}/decoder/include/oic/oic.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/oic)
-# Installed as oic::oic; the in-tree ALIAS targets (oic::decoder, oic::codec, oic::renderer) are not exported.
+# Installed as oic::oic; the in-tree ALIAS targets (oic::decoder, oic::encoders, oic::ingest, oic::views, oic::renderer) are not exported.
 install(EXPORT oicTargets NAMESPACE oic:: FILE oicTargets.cmake DESTINATION ${OIC_INSTALL_CMAKEDIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/oicConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/oicConfig.cmake INSTALL_DESTINATION ${OIC_INSTALL_CMAKEDIR})

@@ -10,7 +10,7 @@ function(oic_target_defaults target)
                                              $<$<BOOL:${OIC_WERROR}>:-Werror>)
   endif()
   # GCC 12's SLP vectorizer drops double -> float -> double roundings of adjacent array elements at -O2
-  # (wrong code: codec/compiler_sanity_test.cc reproduces it); keep every build type bit-identical.
+  # (wrong code: codec/encoders/compiler_sanity_test.cc reproduces it); keep every build type bit-identical.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     target_compile_options(${target} PRIVATE -fno-tree-slp-vectorize)
   endif()

@@ -1,12 +1,12 @@
-oic_sources(codec_sources codec_tests ${CMAKE_CURRENT_SOURCE_DIR})
-add_library(oic_codec ${codec_sources})
-add_library(oic::codec ALIAS oic_codec)
-oic_target_defaults(oic_codec)
-target_link_libraries(oic_codec PUBLIC oic::decoder PRIVATE glm::glm assimp::assimp PkgConfig::OIIO PNG::PNG PkgConfig::TURBOJPEG ZLIB::ZLIB
-                                                            nlohmann_json::nlohmann_json
-                                                            Threads::Threads)
-set_target_properties(oic_codec PROPERTIES OUTPUT_NAME oiccodec)
+# The encoder side, one folder per job (docs/architecture.md):
+#   encoders/  range, afx and TBVO coding, images, container, OctreeImage  -> oic::encoders (no assimp, OIIO, JSON)
+#   ingest/    real assets -> voxels: PLY, meshes, DIBR rigs, camera JSON    -> oic::ingest, oic::ingest_base
+#   views/     reference views: rasterizer, camera rigs, OctreeImage builder -> oic::views
+add_subdirectory(encoders)
+add_subdirectory(ingest)
+add_subdirectory(views)
 
-if(OIC_BUILD_TESTS)
-  oic_add_test_binary(codec_tests SOURCES ${codec_tests} LIBS oic::codec glm::glm ZLIB::ZLIB)
-endif()
+# Everything above, for benchmarks and tests that use the whole encoder.
+add_library(oic_codec INTERFACE)
+add_library(oic::codec ALIAS oic_codec)
+target_link_libraries(oic_codec INTERFACE oic::encoders oic::ingest oic::views)

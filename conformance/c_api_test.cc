@@ -15,9 +15,9 @@
 #include <regex>
 #include <string>
 
-#include "codec/ingest.h"
-#include "codec/octree_image_builder.h"
-#include "codec/octree_image_encoder.h"
+#include "codec/encoders/octree_image_encoder.h"
+#include "codec/ingest/ingest.h"
+#include "codec/views/octree_image_builder.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
 #include "oic/oic.h"

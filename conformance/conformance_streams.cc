@@ -15,13 +15,13 @@
 #include <random>
 #include <set>
 
-#include "codec/afx_bvo_encoder.h"
-#include "codec/byte_writer.h"
-#include "codec/container_writer.h"
-#include "codec/image_encoder.h"
-#include "codec/ingest.h"
-#include "codec/octree_image_encoder.h"
-#include "codec/tbvo_encoder.h"
+#include "codec/encoders/afx_bvo_encoder.h"
+#include "codec/encoders/byte_writer.h"
+#include "codec/encoders/container_writer.h"
+#include "codec/encoders/image_encoder.h"
+#include "codec/encoders/octree_image_encoder.h"
+#include "codec/encoders/tbvo_encoder.h"
+#include "codec/ingest/ingest.h"
 #include "conformance/sha256.h"
 #include "decoder/container.h"
 #include "decoder/morton.h"

@@ -18,7 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "codec/octree_image_encoder.h"
+#include "codec/encoders/octree_image_encoder.h"
 #include "conformance/conformance_streams.h"
 #include "conformance/sha256.h"
 #include "decoder/container.h"

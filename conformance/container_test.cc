@@ -3,9 +3,9 @@
 
 #include <random>
 
-#include "codec/byte_writer.h"
-#include "codec/container_writer.h"
-#include "codec/octree_image_encoder.h"
+#include "codec/encoders/byte_writer.h"
+#include "codec/encoders/container_writer.h"
+#include "codec/encoders/octree_image_encoder.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
 

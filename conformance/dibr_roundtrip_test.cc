@@ -4,12 +4,12 @@
 
 #include <algorithm>
 
-#include "codec/camera_rig.h"
-#include "codec/dibr_ingest.h"
-#include "codec/ingest.h"
-#include "codec/octree_image_builder.h"
-#include "codec/point_quantizer.h"
-#include "codec/rasterizer.h"
+#include "codec/ingest/dibr_ingest.h"
+#include "codec/ingest/ingest.h"
+#include "codec/ingest/point_quantizer.h"
+#include "codec/views/camera_rig.h"
+#include "codec/views/octree_image_builder.h"
+#include "codec/views/rasterizer.h"
 
 namespace oic {
 namespace {
@@ -53,7 +53,7 @@ TEST_P(DibrRoundTrip, VoxelsAgreeWithDirectVoxelization) {
   const std::vector<Camera> sphere = SphereRig(24, mapping.origin, side, 8 * kResolution);
   cameras.insert(cameras.end(), sphere.begin(), sphere.end());
 
-  // In memory: the 16-bit PNG depth files of a rig are tested in codec/dibr_ingest_test.cc and, through
+  // In memory: the 16-bit PNG depth files of a rig are tested in codec/ingest/dibr_ingest_test.cc and, through
   // oicenc --dibr, in tools_test.cc; here the question is only how well back-projection recovers the voxels.
   const DibrRig rig = RenderRig(scene, cameras);
   const VoxelSet dibr = QuantizePointCloud(BackProjectDibr(rig), kResolution, mapping, Placement::kFit).value();

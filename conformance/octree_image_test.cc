@@ -4,14 +4,14 @@
 
 #include <cmath>
 
-#include "codec/byte_writer.h"
-#include "codec/camera_rig.h"
-#include "codec/container_writer.h"
-#include "codec/image_encoder.h"
-#include "codec/octree_image_builder.h"
-#include "codec/octree_image_encoder.h"
-#include "codec/procedural.h"
-#include "codec/voxelizer.h"
+#include "codec/encoders/byte_writer.h"
+#include "codec/encoders/container_writer.h"
+#include "codec/encoders/image_encoder.h"
+#include "codec/encoders/octree_image_encoder.h"
+#include "codec/ingest/procedural.h"
+#include "codec/ingest/voxelizer.h"
+#include "codec/views/camera_rig.h"
+#include "codec/views/octree_image_builder.h"
 #include "decoder/octree_image_decoder.h"
 #include "decoder/voxel_views.h"
 

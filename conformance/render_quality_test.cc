@@ -9,14 +9,14 @@
 #include <cstdlib>
 #include <numbers>
 
-#include "codec/camera_rig.h"
-#include "codec/image_encoder.h"
-#include "codec/ingest.h"
-#include "codec/octree_image_builder.h"
-#include "codec/octree_image_encoder.h"
-#include "codec/procedural.h"
-#include "codec/rasterizer.h"
-#include "codec/voxelizer.h"
+#include "codec/encoders/image_encoder.h"
+#include "codec/encoders/octree_image_encoder.h"
+#include "codec/ingest/ingest.h"
+#include "codec/ingest/procedural.h"
+#include "codec/ingest/voxelizer.h"
+#include "codec/views/camera_rig.h"
+#include "codec/views/octree_image_builder.h"
+#include "codec/views/rasterizer.h"
 #include "decoder/octree_image_decoder.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/preprocess.h"

@@ -13,16 +13,16 @@
 #include <set>
 #include <sstream>
 
-#include "codec/camera_json.h"
-#include "codec/dibr_ingest.h"
-#include "codec/ingest.h"
-#include "codec/ply_reader.h"
-#include "codec/ply_writer.h"
-#include "codec/oiio.h"
+#include "codec/ingest/camera_json.h"
+#include "codec/ingest/dibr_ingest.h"
+#include "codec/ingest/ingest.h"
+#include "codec/ingest/oiio.h"
+#include "codec/ingest/ply_reader.h"
 #include "decoder/container.h"
 #include "decoder/image_decoder.h"
 #include "decoder/morton.h"
 #include "decoder/octree_image_decoder.h"
+#include "tools/ply_writer.h"
 
 #ifdef OIC_OICENC  // the tools are built (OIC_BUILD_TOOLS)
 namespace oic {

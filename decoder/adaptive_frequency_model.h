@@ -1,5 +1,5 @@
 // An adaptive frequency table over N symbols (256 byte values for the octree; fewer for TBVO), for the range coder (decoder/range_decoder.h,
-// codec/range_encoder.h). Integer only, so encoder and decoder stay bit-exact on every build.
+// codec/encoders/range_encoder.h). Integer only, so encoder and decoder stay bit-exact on every build.
 //
 // Every count starts at `initial_count`; coding symbol s adds `increment` to its count. When the total then
 // exceeds `limit`, every count c becomes (c + 1) / 2, so no count ever drops below 1 and every symbol stays

@@ -1,4 +1,4 @@
-// The staged context model of the `afx` BVO profile, shared by the encoder (codec/afx_bvo_encoder.h) and the
+// The staged context model of the `afx` BVO profile, shared by the encoder (codec/encoders/afx_bvo_encoder.h) and the
 // decoder (decoder/afx_bvo_decoder.h). Every constant of the profile is in this file; docs/afx-coding.md
 // gives the reason for each value and the measurements behind it.
 //

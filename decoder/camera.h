@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "decoder/limits.h"
-#include "decoder/vec3.h"
 #include "decoder/status.h"
+#include "decoder/vec3.h"
 
 namespace oic {
 

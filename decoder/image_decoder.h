@@ -1,5 +1,5 @@
 // Reference-image decoding (PNG, JPEG) behind one interface, so an embedder can supply its own codecs and the
-// rest of the decoder never sees libpng or libjpeg-turbo. The encoder half is codec/image_encoder.h.
+// rest of the decoder never sees libpng or libjpeg-turbo. The encoder half is codec/encoders/image_encoder.h.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// The range decoder of the `afx` profile (encoder: codec/range_encoder.h; docs/afx-coding.md).
+// The range decoder of the `afx` profile (encoder: codec/encoders/range_encoder.h; docs/afx-coding.md).
 //
 // A 32-bit range coder with byte-wise output and carry propagation (Schindler's scheme as used by LZMA):
 // range in (2^24, 2^32], renormalised a byte at a time whenever it falls below 2^24; a symbol with cumulative

@@ -1,5 +1,5 @@
 // Decoder of the TBVO stream: voxelImageIndex, which reference image colours each voxel (the scheme:
-// decoder/tbvo_model.h; the encoder: codec/tbvo_encoder.h).
+// decoder/tbvo_model.h; the encoder: codec/encoders/tbvo_encoder.h).
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// The context model of the TBVO stream (voxelImageIndex), shared by codec/tbvo_encoder.h and
+// The context model of the TBVO stream (voxelImageIndex), shared by codec/encoders/tbvo_encoder.h and
 // decoder/tbvo_decoder.h; the scheme and the reasons for its constants: docs/bitstream.md, "TBVO".
 //
 // Every node of the octree, voxels included, has an image index: a voxel's is the reference image that

@@ -8,7 +8,7 @@ foreach(src ${fuzz_sources})
   oic_target_defaults(${name})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(${name} PRIVATE oic::codec oic::decoder)
+  target_link_libraries(${name} PRIVATE oic::encoders oic::decoder)
 endforeach()
 
 # Splits streams into per-target seeds and encodes the streams with images the corpora need.

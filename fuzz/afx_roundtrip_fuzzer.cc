@@ -1,6 +1,6 @@
 // libFuzzer target: the encoder's octree path, encode -> decode: the input chooses a resolution and a voxel
 // set; building the octree (Bvo::FromVoxels), encoding it in both profiles through the whole container
-// (codec/octree_image_encoder.h) and decoding it must give back exactly the same octree. Each limit is then
+// (codec/encoders/octree_image_encoder.h) and decoding it must give back exactly the same octree. Each limit is then
 // set one below what this octree needs (nodes, voxels, memory, depth), and the decoder must refuse it with
 // LimitExceeded: the limits are what an embedder sets, so they must hold at their exact boundary.
 // (roundtrip_fuzzer is the other direction: decode -> encode -> decode of a stream.)
@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "codec/octree_image_encoder.h"
+#include "codec/encoders/octree_image_encoder.h"
 #include "decoder/octree_image_decoder.h"
 #include "fuzz/fuzz_common.h"
 

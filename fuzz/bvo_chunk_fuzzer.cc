@@ -5,7 +5,7 @@
 // payload (node_count:u64, voxel_count:u64, node data). Seeds: the BVO chunk of every bitstreams/**/*.oic and
 // of the streams fuzz/make_seeds writes, behind its header's profile and resolution.
 // Checks: a chunk that decodes passes oic::fuzz::CheckBvo (canonical node bytes, limits) and carries the
-// header's resolution and mapping; re-encoding it (codec/octree_image_encoder.h EncodeBvoChunk) decodes to
+// header's resolution and mapping; re-encoding it (codec/encoders/octree_image_encoder.h EncodeBvoChunk) decodes to
 // the same octree in both profiles; the input one byte shorter or longer does not decode; in raw the
 // re-encoded chunk is the input byte for byte (in afx the decoder may accept non-canonical streams, so only
 // the octree must match).
@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "codec/octree_image_encoder.h"
+#include "codec/encoders/octree_image_encoder.h"
 #include "fuzz/fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <vector>
 
-#include "codec/byte_writer.h"
+#include "codec/encoders/byte_writer.h"
 #include "decoder/container.h"
 
 namespace oic::fuzz {

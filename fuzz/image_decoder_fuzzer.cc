@@ -22,9 +22,9 @@
 #include <cstring>
 #include <vector>
 
-#include "codec/byte_writer.h"
-#include "codec/image_encoder.h"
-#include "codec/octree_image_encoder.h"
+#include "codec/encoders/byte_writer.h"
+#include "codec/encoders/image_encoder.h"
+#include "codec/encoders/octree_image_encoder.h"
 #include "decoder/container.h"
 #include "decoder/image_decoder.h"
 #include "fuzz/fuzz_common.h"

@@ -28,13 +28,13 @@
 #include <string>
 #include <vector>
 
-#include "codec/byte_writer.h"
-#include "codec/container_writer.h"
-#include "codec/image_encoder.h"
-#include "codec/ingest.h"
-#include "codec/octree_image_builder.h"
-#include "codec/octree_image_encoder.h"
-#include "codec/tbvo_encoder.h"
+#include "codec/encoders/byte_writer.h"
+#include "codec/encoders/container_writer.h"
+#include "codec/encoders/image_encoder.h"
+#include "codec/encoders/octree_image_encoder.h"
+#include "codec/encoders/tbvo_encoder.h"
+#include "codec/ingest/ingest.h"
+#include "codec/views/octree_image_builder.h"
 #include "decoder/byte_reader.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"

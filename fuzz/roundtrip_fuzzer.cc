@@ -19,7 +19,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "codec/octree_image_encoder.h"
+#include "codec/encoders/octree_image_encoder.h"
 #include "fuzz/chunk_mutator.h"
 #include "fuzz/fuzz_common.h"
 

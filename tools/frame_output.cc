@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "codec/image_encoder.h"
-#include "codec/oiio.h"
+#include "codec/encoders/image_encoder.h"
+#include "codec/ingest/oiio.h"
 
 namespace oic {
 

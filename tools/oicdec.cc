@@ -7,20 +7,19 @@
 #include <optional>
 #include <thread>
 
-#include "codec/camera_json.h"
-#include "codec/file_io.h"
-#include "codec/image_encoder.h"
-#include "codec/ply_writer.h"
-#include "codec/png_encoder.h"
-#include "codec/tbvo_encoder.h"
-#include "decoder/voxel_views.h"
+#include "codec/encoders/image_encoder.h"
+#include "codec/encoders/tbvo_encoder.h"
+#include "codec/ingest/camera_json.h"
+#include "codec/ingest/file_io.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
+#include "decoder/voxel_views.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/preprocess.h"
 #include "renderer/view_camera.h"
 #include "tools/command_line.h"
 #include "tools/frame_output.h"
+#include "tools/ply_writer.h"
 #include "tools/render_options.h"
 #include "tools/tool_support.h"
 

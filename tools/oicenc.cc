@@ -2,11 +2,11 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "codec/camera_json.h"
-#include "codec/file_io.h"
-#include "codec/ingest.h"
-#include "codec/octree_image_builder.h"
-#include "codec/octree_image_encoder.h"
+#include "codec/encoders/octree_image_encoder.h"
+#include "codec/ingest/camera_json.h"
+#include "codec/ingest/file_io.h"
+#include "codec/ingest/ingest.h"
+#include "codec/views/octree_image_builder.h"
 #include "tools/command_line.h"
 #include "tools/tool_support.h"
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "codec/oiio.h"
+#include "codec/ingest/oiio.h"
 #include "tools/frame_output.h"
 
 namespace oic {

@@ -1,6 +1,6 @@
 #include "tools/tool_support.h"
 
-#include "codec/file_io.h"
+#include "codec/ingest/file_io.h"
 
 #include <fcntl.h>
 #include <unistd.h>

@@ -1,0 +1,160 @@
+#include "codec/encoders/image_encoder.h"
+
+#include <png.h>
+#include <turbojpeg.h>
+#include <zlib.h>
+
+#include <csetjmp>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <new>
+
+namespace oic {
+namespace {
+
+// Checks the shape shared by both encoders; codec names the format in the message.
+Status CheckShape(const char* codec, uint32_t width, uint32_t height, int channels, size_t pixel_bytes) {
+  if (width == 0 || height == 0) return InvalidArgument(codec, ": zero-size image ", width, "x", height);
+  const uint64_t row_bytes = uint64_t{width} * static_cast<uint64_t>(channels);
+  // Division first: width * channels * height can overflow 64 bits, pixel_bytes cannot be that large.
+  if (row_bytes > pixel_bytes / height || row_bytes * height != pixel_bytes) {
+    return InvalidArgument(codec, ": ", pixel_bytes, " bytes for a ", width, "x", height, "x", channels, " image");
+  }
+  return Status::Ok();
+}
+
+// ---- PNG ----
+
+constexpr int kPngZlibLevel = 9;
+
+// Everything libpng's callbacks touch. Plain data only: a longjmp may pass over the frames that use it.
+struct PngWriteState {
+  std::vector<uint8_t>* out;
+  char message[200];
+};
+
+[[noreturn]] void PngError(png_structp png, png_const_charp message) {
+  auto* state = static_cast<PngWriteState*>(png_get_error_ptr(png));
+  std::snprintf(state->message, sizeof state->message, "%s", message);
+  png_longjmp(png, 1);
+}
+
+void PngWarning(png_structp, png_const_charp) {}
+
+void PngWrite(png_structp png, png_bytep data, size_t length) {
+  auto* state = static_cast<PngWriteState*>(png_get_io_ptr(png));
+  bool stored = true;
+  try {
+    state->out->insert(state->out->end(), data, data + length);
+  } catch (const std::bad_alloc&) {
+    stored = false;
+  }
+  if (!stored) png_error(png, "out of memory");  // outside the catch: png_error leaves by longjmp
+}
+
+void PngFlush(png_structp) {}
+
+struct PngImageRef {
+  uint32_t width, height;
+  int channels;
+  const uint8_t* pixels;
+};
+
+// C-style (no destructors): libpng may longjmp out of it.
+void WritePngBody(png_structp png, png_infop info, const PngImageRef* image) {
+  static constexpr int kColorTypes[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
+                                        PNG_COLOR_TYPE_RGB_ALPHA};
+  png_set_user_limits(png, PNG_UINT_31_MAX, PNG_UINT_31_MAX);
+  png_set_IHDR(png, info, image->width, image->height, 8, kColorTypes[image->channels - 1], PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, kPngZlibLevel);
+  png_set_compression_strategy(png, Z_FILTERED);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_ALL_FILTERS);
+  png_write_info(png, info);
+  const size_t row_bytes = size_t{image->width} * static_cast<size_t>(image->channels);
+  for (size_t y = 0; y < image->height; ++y) png_write_row(png, image->pixels + row_bytes * y);
+  png_write_end(png, nullptr);
+}
+
+bool WritePngGuarded(png_structp png, png_infop info, const PngImageRef* image) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  WritePngBody(png, info, image);
+  return true;
+}
+
+// ---- JPEG ----
+
+constexpr int kJpegMaxDimension = 65500;  // libjpeg's JPEG_MAX_DIMENSION
+constexpr int kJpegFullChromaQuality = 90;
+
+struct TjDestroyer {
+  void operator()(void* handle) const { tjDestroy(handle); }
+};
+
+struct TjFreer {
+  void operator()(unsigned char* buffer) const { tjFree(buffer); }
+};
+
+}  // namespace
+
+StatusOr<std::vector<uint8_t>> EncodePng(uint32_t width, uint32_t height, int channels,
+                                         std::span<const uint8_t> pixels) {
+  if (channels < 1 || channels > 4) return InvalidArgument("PNG: ", channels, " channels (1 to 4 allowed)");
+  OIC_RETURN_IF_ERROR(CheckShape("PNG", width, height, channels, pixels.size()));
+  if (width > PNG_UINT_31_MAX || height > PNG_UINT_31_MAX) {
+    return InvalidArgument("PNG: ", width, "x", height, " is larger than PNG allows");
+  }
+  std::vector<uint8_t> out;
+  PngWriteState state{&out, {}};
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &state, PngError, PngWarning);
+  if (!png) return InvalidArgument("PNG: cannot create the libpng writer");
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    return InvalidArgument("PNG: cannot create the libpng writer");
+  }
+  png_set_write_fn(png, &state, PngWrite, PngFlush);
+  const PngImageRef image{width, height, channels, pixels.data()};
+  const bool written = WritePngGuarded(png, info, &image);
+  png_destroy_write_struct(&png, &info);
+  if (!written) return InvalidArgument("PNG: libpng failed to encode the image: ", state.message);
+  return out;
+}
+
+StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int channels,
+                                          std::span<const uint8_t> pixels, int quality) {
+  if (channels != 1 && channels != 3) return InvalidArgument("JPEG: ", channels, " channels (1 or 3 allowed)");
+  if (quality < 1 || quality > 100) return InvalidArgument("JPEG: quality ", quality, " is outside 1..100");
+  OIC_RETURN_IF_ERROR(CheckShape("JPEG", width, height, channels, pixels.size()));
+  if (width > kJpegMaxDimension || height > kJpegMaxDimension) {
+    return InvalidArgument("JPEG: ", width, "x", height, " is larger than JPEG allows (", kJpegMaxDimension, ")");
+  }
+  std::unique_ptr<void, TjDestroyer> tj(tjInitCompress());
+  if (!tj) return InvalidArgument("JPEG: cannot create the TurboJPEG compressor");
+  const bool grey = channels == 1;
+  const int subsampling = grey ? TJSAMP_GRAY : quality < kJpegFullChromaQuality ? TJSAMP_420 : TJSAMP_444;
+  unsigned char* buffer = nullptr;
+  unsigned long size = 0;
+  const int failed = tjCompress2(tj.get(), pixels.data(), static_cast<int>(width), static_cast<int>(width) * channels,
+                                 static_cast<int>(height), grey ? TJPF_GRAY : TJPF_RGB, &buffer, &size, subsampling,
+                                 quality, TJFLAG_ACCURATEDCT);
+  const std::unique_ptr<unsigned char, TjFreer> owned(buffer);
+  if (failed != 0) return InvalidArgument("JPEG: TurboJPEG failed to encode the image: ", tjGetErrorStr2(tj.get()));
+  return std::vector<uint8_t>(buffer, buffer + size);
+}
+
+double Psnr(std::span<const uint8_t> a, std::span<const uint8_t> b) {
+  if (a.size() != b.size()) return std::numeric_limits<double>::quiet_NaN();
+  uint64_t squared_error = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const int d = int{a[i]} - int{b[i]};
+    squared_error += static_cast<uint64_t>(d * d);
+  }
+  if (squared_error == 0) return std::numeric_limits<double>::infinity();
+  const double mse = static_cast<double>(squared_error) / static_cast<double>(a.size());
+  return 10.0 * std::log10(255.0 * 255.0 / mse);
+}
+
+}  // namespace oic

@@ -1,0 +1,151 @@
+#include "codec/ingest/ingest.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include "codec/ingest/file_io.h"
+#include "codec/ingest/mesh.h"
+#include "codec/ingest/mesh_import.h"
+#include "codec/ingest/ply_reader.h"
+#include "codec/ingest/procedural.h"
+#include "codec/ingest/voxelizer.h"
+
+namespace oic {
+namespace {
+
+CubeMapping MappingFor(const std::array<std::array<double, 3>, 2>& bounds, const IngestOptions& options) {
+  return options.placement == Placement::kIntegerGrid ? CubeMapping::IntegerGrid()
+                                                      : FitCubeMapping(bounds, options.resolution);
+}
+
+StatusOr<Scene> FromPointCloud(PointCloud cloud, const IngestOptions& options, IngestReport* report) {
+  if (report) *report = {"point cloud", cloud.positions.size()};
+  Scene scene;
+  OIC_ASSIGN_OR_RETURN(scene.voxels, QuantizePointCloud(cloud, options.resolution, MappingFor(Bounds(cloud), options),
+                                                        options.placement));
+  scene.cloud = std::move(cloud);
+  return scene;
+}
+
+StatusOr<Scene> FromMesh(Mesh mesh, const IngestOptions& options, const char* kind, IngestReport* report) {
+  if (report) *report = {kind, mesh.triangles.size()};
+  Scene scene;
+  OIC_ASSIGN_OR_RETURN(scene.voxels, VoxelizeMesh(mesh, options.resolution, MappingFor(Bounds(mesh), options)));
+  scene.mesh = std::move(mesh);
+  return scene;
+}
+
+StatusOr<VoxelSet> VoxelsOf(StatusOr<Scene> scene) {
+  if (!scene.ok()) return scene.status();
+  return std::move(scene->voxels);
+}
+
+}  // namespace
+
+StatusOr<InputFormat> ParseInputFormat(const std::string& name) {
+  if (name == "auto") return InputFormat::kAuto;
+  if (name == "ply") return InputFormat::kPly;
+  if (name == "obj") return InputFormat::kObj;
+  if (name == "gltf") return InputFormat::kGltf;
+  if (name == "glb") return InputFormat::kGlb;
+  return InvalidArgument("unknown input format '", name, "' (expected auto, ply, obj, gltf or glb)");
+}
+
+const char* InputFormatName(InputFormat format) {
+  switch (format) {
+    case InputFormat::kAuto: return "auto";
+    case InputFormat::kPly: return "ply";
+    case InputFormat::kObj: return "obj";
+    case InputFormat::kGltf: return "gltf";
+    case InputFormat::kGlb: return "glb";
+  }
+  return "auto";
+}
+
+InputFormat FormatFromPath(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".ply") return InputFormat::kPly;
+  if (ext == ".obj") return InputFormat::kObj;
+  if (ext == ".gltf") return InputFormat::kGltf;
+  if (ext == ".glb") return InputFormat::kGlb;
+  return InputFormat::kAuto;
+}
+
+InputFormat SniffFormat(std::span<const uint8_t> bytes) {
+  auto starts_with = [&](std::string_view s) {
+    return bytes.size() >= s.size() && std::equal(s.begin(), s.end(), bytes.begin());
+  };
+  if (starts_with("ply\n") || starts_with("ply\r\n")) return InputFormat::kPly;
+  if (starts_with("glTF")) return InputFormat::kGlb;
+  for (uint8_t c : bytes) {
+    if (std::isspace(c)) continue;
+    return c == '{' ? InputFormat::kGltf : InputFormat::kObj;
+  }
+  return InputFormat::kObj;
+}
+
+StatusOr<Scene> LoadSceneFile(const std::string& path, const IngestOptions& options, IngestReport* report) {
+  const InputFormat by_name = FormatFromPath(path);
+  InputFormat format = options.format != InputFormat::kAuto ? options.format : by_name;
+  std::vector<uint8_t> bytes;
+  if (format == InputFormat::kAuto || format == InputFormat::kPly) {
+    OIC_ASSIGN_OR_RETURN(bytes, ReadFileBytes(path));
+    if (format == InputFormat::kAuto) format = SniffFormat(bytes);
+    if (format == InputFormat::kPly) {
+      auto header = ParsePlyHeader(bytes);
+      if (!header.ok()) return header.status().WithContext(StrCat("'", path, "': "));
+      if (!header->HasFaces()) {
+        auto cloud = ReadPlyPointCloud(bytes);
+        if (!cloud.ok()) return cloud.status().WithContext(StrCat("'", path, "': "));
+        return FromPointCloud(std::move(cloud).value(), options, report);
+      }
+    }
+  }
+  if (format == by_name) {
+    // By path, so side files (.mtl, textures, .bin buffers) resolve; its errors name the file.
+    OIC_ASSIGN_OR_RETURN(Mesh mesh, ImportMeshFile(path));
+    return FromMesh(std::move(mesh), options, "mesh", report);
+  }
+  // The name does not say the format (or says another): import the bytes with the format as a hint.
+  if (bytes.empty()) {
+    OIC_ASSIGN_OR_RETURN(bytes, ReadFileBytes(path));
+  }
+  auto mesh = ImportMeshFromMemory(bytes, InputFormatName(format));
+  if (!mesh.ok()) return mesh.status().WithContext(StrCat("'", path, "': "));
+  return FromMesh(std::move(mesh).value(), options, "mesh", report);
+}
+
+StatusOr<Scene> LoadSceneBytes(std::span<const uint8_t> bytes, const IngestOptions& options, IngestReport* report) {
+  const InputFormat format = options.format != InputFormat::kAuto ? options.format : SniffFormat(bytes);
+  if (format == InputFormat::kPly) {
+    OIC_ASSIGN_OR_RETURN(const PlyHeader header, ParsePlyHeader(bytes));
+    if (!header.HasFaces()) {
+      OIC_ASSIGN_OR_RETURN(PointCloud cloud, ReadPlyPointCloud(bytes));
+      return FromPointCloud(std::move(cloud), options, report);
+    }
+  }
+  OIC_ASSIGN_OR_RETURN(Mesh mesh, ImportMeshFromMemory(bytes, InputFormatName(format)));
+  return FromMesh(std::move(mesh), options, "mesh", report);
+}
+
+StatusOr<Scene> LoadProceduralScene(const std::string& name, const IngestOptions& options, IngestReport* report) {
+  OIC_ASSIGN_OR_RETURN(Mesh mesh, MakeProceduralModel(name));
+  return FromMesh(std::move(mesh), options, "procedural mesh", report);
+}
+
+StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& options, IngestReport* report) {
+  return VoxelsOf(LoadSceneFile(path, options, report));
+}
+
+StatusOr<VoxelSet> IngestBytes(std::span<const uint8_t> bytes, const IngestOptions& options, IngestReport* report) {
+  return VoxelsOf(LoadSceneBytes(bytes, options, report));
+}
+
+StatusOr<VoxelSet> IngestProceduralModel(const std::string& name, const IngestOptions& options,
+                                         IngestReport* report) {
+  return VoxelsOf(LoadProceduralScene(name, options, report));
+}
+
+}  // namespace oic

@@ -1,0 +1,61 @@
+// Real assets -> voxel set: the encoder's first stage. Point clouds (PLY without faces) are quantized;
+// meshes (OBJ, PLY with faces, glTF/GLB through assimp) are surface-voxelized; procedural models are built in.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+
+#include "codec/encoders/voxel_set.h"
+#include "codec/ingest/mesh.h"
+#include "codec/ingest/point_cloud.h"
+#include "codec/ingest/point_quantizer.h"
+#include "decoder/status.h"
+
+namespace oic {
+
+enum class InputFormat { kAuto, kPly, kObj, kGltf, kGlb };
+StatusOr<InputFormat> ParseInputFormat(const std::string& name);
+const char* InputFormatName(InputFormat format);
+
+// From the file name's extension; kAuto when it says nothing.
+InputFormat FormatFromPath(const std::string& path);
+// From the first bytes: "ply" line, "glTF" magic, a JSON object, else OBJ text.
+InputFormat SniffFormat(std::span<const uint8_t> bytes);
+
+struct IngestOptions {
+  uint32_t resolution = 1024;
+  Placement placement = Placement::kFit;
+  InputFormat format = InputFormat::kAuto;
+};
+
+struct IngestReport {
+  std::string kind;         // "point cloud", "mesh" or "procedural mesh"
+  uint64_t input_elements = 0;  // points, or triangles
+};
+
+// What ingest read, kept for rendering the reference views: the voxels and the surface they came from.
+struct Scene {
+  VoxelSet voxels;
+  Mesh mesh;         // the input surface when it was a mesh; empty otherwise
+  PointCloud cloud;  // the input points when it was a point cloud; empty otherwise
+};
+
+// The same three entry points as below, keeping the model.
+StatusOr<Scene> LoadSceneFile(const std::string& path, const IngestOptions& options, IngestReport* report = nullptr);
+StatusOr<Scene> LoadSceneBytes(std::span<const uint8_t> bytes, const IngestOptions& options,
+                               IngestReport* report = nullptr);
+StatusOr<Scene> LoadProceduralScene(const std::string& name, const IngestOptions& options,
+                                    IngestReport* report = nullptr);
+
+// A file on disk (mesh side files such as .mtl and textures are found next to it).
+StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& options, IngestReport* report = nullptr);
+// Bytes already in memory (standard input); the format comes from options or is sniffed.
+StatusOr<VoxelSet> IngestBytes(std::span<const uint8_t> bytes, const IngestOptions& options,
+                               IngestReport* report = nullptr);
+// One of ProceduralModelNames().
+StatusOr<VoxelSet> IngestProceduralModel(const std::string& name, const IngestOptions& options,
+                                         IngestReport* report = nullptr);
+
+}  // namespace oic
