@@ -47,8 +47,15 @@ if(oic_interface_link_libraries)
     string(APPEND OIC_PC_LIBS_EXTRA " -l${library}")
   endforeach()
 endif()
+# The README's recipe (`cc decode.c $(pkg-config --cflags --libs oic)`) must give a program that starts: outside
+# /usr the loader does not search the prefix's libdir, so the link records it (the .pc file's own libdir, wherever
+# the prefix was installed).
+if(NOT CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  string(APPEND OIC_PC_LIBS_EXTRA " -Wl,-rpath,\${libdir}")
+endif()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/oic.pc.in ${PROJECT_BINARY_DIR}/oic.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/oic.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # ctest package_install_and_consume: installs this build into a temporary prefix and builds examples/ against
 # it through find_package and through pkg-config (cmake/package_test.sh). The expected voxel count of the

@@ -43,7 +43,7 @@ expected=(
   "include/oic/oic.h" "include/oic/oic.hpp"
   "$libdir/liboic.so.$version" "$libdir/liboic.so.${version%%.*}" "$libdir/liboic.so"
   "$libdir/cmake/oic/oicConfig.cmake" "$libdir/cmake/oic/oicConfigVersion.cmake" "$libdir/cmake/oic/oicTargets.cmake"
-  "$libdir/pkgconfig/oic.pc"
+  "$libdir/pkgconfig/oic.pc" "share/doc/oic/LICENSE"
 )
 if [ "$tools" = 1 ]; then expected+=("bin/oicenc" "bin/oicdec"); fi
 for f in "${expected[@]}"; do
@@ -72,15 +72,15 @@ export PKG_CONFIG_PATH=$prefix/$libdir/pkgconfig
 # shellcheck disable=SC2046,SC2086 # pkg-config's output and cflags are lists of words
 "$cc" -std=c11 $cflags "$source/examples/decode.c" -o "$tmp/decode-pc" $(pkg-config --cflags --libs oic) ||
   fail "building examples/decode.c with pkg-config's flags: $(pkg-config --cflags --libs oic)"
-# No rpath from pkg-config: the loader is told where the prefix's library is.
-pc_decode() { LD_LIBRARY_PATH="$prefix/$libdir${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" "$tmp/decode-pc" "$@"; }
+# As the README has it: no LD_LIBRARY_PATH, the flags from pkg-config make a program that finds liboic.
+pc_decode() { env -u LD_LIBRARY_PATH "$tmp/decode-pc" "$@"; }
 
 echo "== the C++ header compiles from the prefix alone"
 echo '#include <oic/oic.hpp>
 int main() { return oic::api::DefaultLimits().max_depth == 16 ? 0 : 1; }' >"$tmp/hpp.cc"
 # shellcheck disable=SC2046,SC2086
 "$cxx" -std=c++20 $cflags "$tmp/hpp.cc" -o "$tmp/hpp" $(pkg-config --cflags --libs oic) || fail "oic.hpp"
-LD_LIBRARY_PATH="$prefix/$libdir" "$tmp/hpp" || fail "oic::api::DefaultLimits().max_depth is not 16"
+env -u LD_LIBRARY_PATH "$tmp/hpp" || fail "oic::api::DefaultLimits().max_depth is not 16"
 
 run_both() {  # run_both NAME ARGS...: each binary's stdout in $tmp/NAME.{cmake,pc}.out, stderr in .err
   local name=$1
