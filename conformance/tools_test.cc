@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "codec/encoders/image_encoder.h"
 #include "codec/ingest/camera_json.h"
 #include "codec/ingest/dibr_ingest.h"
 #include "codec/ingest/ingest.h"
@@ -675,12 +676,136 @@ TEST_F(ToolsTest, EncodesADibrRig) {
 
   ExpectOneLineError(Run(enc_ + " --dibr " + Path("rig/none.json") + " -o " + Path("x.oic")), "none.json");
   ExpectOneLineError(Run(enc_ + " --dibr " + Path("rig/rig.json") + " --no-images -o " + Path("x.oic")),
-                     "do not apply");
+                     "--no-images does not apply");
   ExpectOneLineError(Run(enc_ + " --example torus --cameras ring:3 -o " + Path("x.oic")), "ring:3");
   ExpectOneLineError(Run(enc_ + " --example torus --tbvo --no-images -o " + Path("x.oic")), "--no-images");
   ExpectOneLineError(Run(enc_ + " --example torus --dibr " + Path("rig/rig.json") + " -o " + Path("x.oic")),
                      "exactly one");
   EXPECT_FALSE(fs::exists(Path("x.oic")));
+}
+
+// Issue 14, items 2 and 3: --info goes with the other outputs, and --index-property with --no-colour.
+TEST_F(ToolsTest, InfoAndIndexPropertyGoWithTheOtherOutputs) {
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 16 --image-size 16 --tbvo -q -o " + Path("s.oic")).exit_code, 0);
+  RunResult info = Run(dec_ + " " + Path("s.oic") + " --info -o " + Path("x.ply") + " --render " + Path("r.png") +
+                       " --size 32 -q");
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("\nvoxels: "), std::string::npos) << info.out;
+  ASSERT_TRUE(fs::exists(Path("x.ply")));
+  ASSERT_TRUE(fs::exists(Path("r.png")));
+  EXPECT_EQ(ReadPlyPointCloud(ReadBytes(Path("x.ply"))).value().positions.size(),
+            DecodeOctreeImage(ReadBytes(Path("s.oic"))).value().bvo.voxel_count());
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --info -o -"), "--info and -o - would both write");
+
+  // The index without colours: property image_index and no colour properties.
+  ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " -o " + Path("i.ply") + " --ascii --index-property --no-colour -q")
+                .exit_code,
+            0);
+  const std::string text = ReadText(Path("i.ply"));
+  EXPECT_NE(text.find("property int image_index"), std::string::npos) << text.substr(0, 300);
+  EXPECT_EQ(text.find("property uchar red"), std::string::npos) << text.substr(0, 300);
+  // A stream without images has no index to write.
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 16 --no-images -q -o " + Path("g.oic")).exit_code, 0);
+  ExpectOneLineError(Run(dec_ + " " + Path("g.oic") + " -o " + Path("g.ply") + " --index-property"),
+                     "--index-property: '" + Path("g.oic") + "' has no reference images");
+  ExpectOnlyFiles({"s.oic", "x.ply", "r.png", "i.ply", "g.oic"});
+}
+
+// Issue 14, item 11: an output's name says its format; what the tool cannot write is refused.
+TEST_F(ToolsTest, OutputNamesSayTheFormat) {
+  ASSERT_EQ(Run(enc_ + " --example torus -r 32 --image-size 32 -q -o " + Path("t.oic")).exit_code, 0);
+  ASSERT_EQ(Run(dec_ + " " + Path("t.oic") + " --render " + Path("t.png") + " --size 64 --background 20,40,60 -q")
+                .exit_code,
+            0);
+  RunResult jpeg = Run(dec_ + " " + Path("t.oic") + " --render " + Path("t.JPG") + " --size 64 --background 20,40,60");
+  ASSERT_EQ(jpeg.exit_code, 0) << jpeg.err;
+  const std::vector<uint8_t> jpg = ReadBytes(Path("t.JPG"));
+  ASSERT_GT(jpg.size(), 3u);
+  EXPECT_EQ(jpg[0], 0xFF);
+  EXPECT_EQ(jpg[1], 0xD8);
+  // The JPEG is the PNG's picture (here opaque: an opaque background), within JPEG's loss.
+  const DecodedImage from_jpeg = DefaultImageDecoder().Decode(ImageCodec::kJpeg, jpg, uint64_t{1} << 26).value();
+  const RgbaImage from_png = DecodeRgbaPng(ReadBytes(Path("t.png")));
+  ASSERT_EQ(from_jpeg.width, 64u);
+  std::vector<uint8_t> png_rgb, jpeg_rgb;
+  for (size_t p = 0; p < size_t{64} * 64; ++p) {
+    for (int k = 0; k < 3; ++k) {
+      png_rgb.push_back(from_png.rgba[4 * p + k]);
+      jpeg_rgb.push_back(from_jpeg.pixels[from_jpeg.channels * p + k]);
+    }
+  }
+  EXPECT_GT(Psnr(png_rgb, jpeg_rgb), 30.0);
+
+  // No extension: the tool's own format.
+  ASSERT_EQ(Run(dec_ + " " + Path("t.oic") + " -o " + Path("voxels") + " -q").exit_code, 0);
+  EXPECT_TRUE(ReadPlyPointCloud(ReadBytes(Path("voxels"))).ok());
+  ASSERT_EQ(Run(dec_ + " " + Path("t.oic") + " -o " + Path("v.PLY") + " -q").exit_code, 0);
+  ExpectOneLineError(Run(dec_ + " " + Path("t.oic") + " -o " + Path("dec.obj")),
+                     "-o '" + Path("dec.obj") + "': oicdec writes the voxels as PLY; expected a name ending in .ply");
+  ExpectOneLineError(Run(dec_ + " " + Path("t.oic") + " --render " + Path("a.gif")), "expected a name ending in .png");
+  ExpectOneLineError(Run(dec_ + " " + Path("t.oic") + " --cameras-json " + Path("c.txt")), ".json");
+  ExpectOneLineError(Run(dec_ + " " + Path("t.oic") + " --render " + Path("a.jpg") + " --depth"), ".exr");
+  ExpectOneLineError(Run(enc_ + " --example torus -r 16 -o " + Path("box.ply")),
+                     "-o '" + Path("box.ply") + "': oicenc writes .oic bitstreams");
+  ExpectOnlyFiles({"t.oic", "t.png", "t.JPG", "voxels", "v.PLY"});
+}
+
+// Issue 14, item 13: usage errors name the option, the value as given, and what was expected.
+TEST_F(ToolsTest, UsageErrorsNameTheOptionAndWhatWasExpected) {
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 16 --no-images -q -o " + Path("s.oic")).exit_code, 0);
+  const std::string torus = enc_ + " --example torus -o " + Path("x.oic");
+  const std::pair<std::string, std::string> cases[] = {
+      {torus + " -r abc", "invalid argument: --resolution 'abc': expected an integer from 1 to 65536"},
+      {torus + " -r 0", "invalid argument: --resolution '0': expected an integer from 1 to 65536"},
+      {torus + " --quality 101", "--quality '101': expected an integer from 1 to 100"},
+      {torus + " --profile zz", "--profile 'zz': expected afx or raw"},
+      {torus + " --opacity 2", "--opacity '2': expected a number in (0, 1]"},
+      {torus + " --cameras ring:3", "--cameras 'ring:3': expected box6, sphere:N"},
+      {torus + " --bogus", "unexpected argument '--bogus'"},
+      {dec_ + " " + Path("s.oic") + " --render x.png --background red",
+       "--background 'red': expected R,G,B[,A] (integers 0 to 255) or #rrggbb[aa]"},
+      {dec_ + " " + Path("s.oic") + " --render x.png --fov abc", "--fov 'abc': expected a number in (0, 180)"},
+      {dec_ + " " + Path("s.oic") + " -o x.ply --level 20", "--level '20': expected an integer from 0 to 16"},
+      {dec_ + " " + Path("s.oic") + " --render x.png --threads -1", "--threads '-1': expected an integer from 0 to 256"},
+      // Files: "cannot open 'NAME': the system's reason", from either tool.
+      {dec_ + " " + Path("none.oic") + " --info", "cannot open '" + Path("none.oic") + "': No such file or directory"},
+      {enc_ + " " + Path("none.ply") + " -o " + Path("x.oic"),
+       "cannot open '" + Path("none.ply") + "': No such file or directory"},
+      {enc_ + " --example torus --cameras " + Path("none.json") + " -o " + Path("x.oic"),
+       "cannot open '" + Path("none.json") + "': No such file or directory"},
+  };
+  for (const auto& [command, message] : cases) {
+    SCOPED_TRACE(command);
+    ExpectOneLineError(Run(command), message);
+  }
+  ExpectOnlyFiles({"s.oic"});
+}
+
+// Issue 14, item 14: options that cannot apply are refused; a frame that shows nothing is a warning.
+TEST_F(ToolsTest, InapplicableOptionsAreRefusedAndEmptyFramesWarned) {
+  const std::string torus = enc_ + " --example torus -r 16 -o " + Path("x.oic");
+  ExpectOneLineError(Run(torus + " --no-images --specular"), "--no-images writes no reference images: --specular");
+  ExpectOneLineError(Run(torus + " --no-images --cameras sphere:4 --quality 50"),
+                     "--cameras and --quality do not apply");
+  ExpectOneLineError(Run(torus + " --image-format png --quality 50"), "--image-format png is lossless");
+  ExpectOneLineError(Run(torus + " --input-format obj"), "--input-format");
+  ExpectOnlyFiles({});
+
+  RunResult coarse = Run(enc_ + " --example torus -r 1 -o " + Path("one.oic"));
+  ASSERT_EQ(coarse.exit_code, 0) << coarse.err;
+  EXPECT_NE(coarse.err.find("oicenc: warning: --resolution 1 leaves 1 voxel"), std::string::npos) << coarse.err;
+  EXPECT_NE(coarse.err.find("-> 1 voxel at R=1"), std::string::npos) << coarse.err;
+  EXPECT_NE(coarse.err.find("geometry 256.000 bits/voxel"), std::string::npos) << coarse.err;
+
+  ASSERT_EQ(Run(enc_ + " --example torus -r 16 --image-size 16 -q -o " + Path("t.oic")).exit_code, 0);
+  RunResult missed = Run(dec_ + " " + Path("t.oic") + " --render " + Path("m.png") + " --size 32 " +
+                         "--view camera:40,0,4,0,0,1,0");  // looks down -Z from far off to the side
+  ASSERT_EQ(missed.exit_code, 0) << missed.err;
+  EXPECT_NE(missed.err.find("oicdec: warning: frame '" + Path("m.png") + "' shows nothing"), std::string::npos)
+      << missed.err;
+  RunResult seen = Run(dec_ + " " + Path("t.oic") + " --render " + Path("s.png") + " --size 32");
+  ASSERT_EQ(seen.exit_code, 0) << seen.err;
+  EXPECT_EQ(seen.err.find("warning"), std::string::npos) << seen.err;
 }
 
 }  // namespace

@@ -10,7 +10,7 @@ target_link_libraries(oic_tool_support PUBLIC oic::decoder PRIVATE oic::ingest_b
 # oicdec --render: the option specs and the frame files (PNG, EXR through OpenImageIO).
 add_library(oic_render_tool STATIC render_options.cc frame_output.cc)
 oic_target_defaults(oic_render_tool)
-target_link_libraries(oic_render_tool PUBLIC oic::renderer oic::decoder PRIVATE oic::encoders PkgConfig::OIIO)
+target_link_libraries(oic_render_tool PUBLIC oic::renderer oic::decoder PRIVATE oic_tool_support oic::encoders PkgConfig::OIIO)
 
 if(OIC_BUILD_TESTS)
   oic_add_test_binary(tools_tests SOURCES render_options_test.cc LIBS oic_render_tool oic::encoders PkgConfig::OIIO)

@@ -3,13 +3,83 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <new>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace oic {
+
+// Every usage error reads like the tools' other errors (README, "Errors"): the option, the value as given, and
+// what was expected: "oicenc: error: invalid argument: --resolution 'abc': expected an integer from 1 to 65536".
+// The validators below say "'VALUE': expected ..."; CLI11 puts the option's name and ": " in front.
+
+// An integer in [lo, hi].
+inline CLI::Validator IntegerIn(long long lo, long long hi) {
+  const std::string expected = "expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi);
+  return CLI::Validator(
+      [lo, hi, expected](std::string& text) -> std::string {
+        long long value = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data() + (!text.empty() && text[0] == '+'), end, value);
+        if (text.empty() || ec != std::errc() || ptr != end || value < lo || value > hi) {
+          return "'" + text + "': " + expected;
+        }
+        return {};
+      },
+      "INT in " + std::to_string(lo) + ".." + std::to_string(hi), "IntegerIn");
+}
+
+// A finite number with lo < x < hi (open ends) or lo <= x <= hi, as `interval` names it: "(0, 1]", "(0, 180)".
+inline CLI::Validator NumberIn(double lo, double hi, bool lo_open, bool hi_open) {
+  char interval[96];
+  std::snprintf(interval, sizeof interval, "%c%g, %g%c", lo_open ? '(' : '[', lo, hi, hi_open ? ')' : ']');
+  const std::string expected = std::string("expected a number in ") + interval;
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = text.empty() ? 0 : std::strtod(text.c_str(), &end);
+        const bool above = lo_open ? value > lo : value >= lo;
+        const bool below = hi_open ? value < hi : value <= hi;
+        if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(value) || !above || !below) {
+          return "'" + text + "': " + expected;
+        }
+        return {};
+      },
+      std::string("NUMBER in ") + interval, "NumberIn");
+}
+
+// One of `names`, spelt exactly.
+inline CLI::Validator OneOf(std::vector<std::string> names) {
+  std::string list;
+  for (size_t i = 0; i < names.size(); ++i) list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return CLI::Validator(
+      [names, list](std::string& text) -> std::string {
+        if (std::find(names.begin(), names.end(), text) != names.end()) return {};
+        return "'" + text + "': expected " + list;
+      },
+      "{" + list + "}", "OneOf");
+}
+
+// CLI11's own messages in that form: "--resolution: 'abc': ..." loses its first colon, the rest are prefixed.
+inline std::string UsageMessage(const CLI::ParseError& e) {
+  std::string message = e.what();
+  if (const size_t quote = message.find(": '"); quote != std::string::npos && message.rfind("--", 0) == 0) {
+    message.erase(quote, 1);
+  }
+  if (const std::string extra = "The following argument was not expected: "; message.rfind(extra, 0) == 0) {
+    message = "unexpected argument '" + message.substr(extra.size()) + "'";
+  } else if (const std::string extras = "The following arguments were not expected: "; message.rfind(extras, 0) == 0) {
+    message = "unexpected arguments: " + message.substr(extras.size());
+  }
+  return "invalid argument: " + message;
+}
 
 // nullopt when the tool should go on; otherwise the exit code to return.
 inline std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv, const char* tool) {
@@ -17,7 +87,7 @@ inline std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv,
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
-    std::fprintf(stderr, "%s: error: %s (see --help)\n", tool, e.what());
+    std::fprintf(stderr, "%s: error: %s (see --help)\n", tool, UsageMessage(e).c_str());
     return 2;
   }
   return std::nullopt;

@@ -1,20 +1,20 @@
 #include "tools/frame_output.h"
 
 #include <algorithm>
-#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "codec/encoders/image_encoder.h"
+#include "tools/tool_support.h"
 #include "codec/ingest/oiio.h"
 
 namespace oic {
 
-bool IsExrName(const std::string& path) {
-  if (path.size() < 4) return false;
-  std::string ext = path.substr(path.size() - 4);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".exr";
+StatusOr<FrameFormat> FrameFormatFromName(const std::string& path) {
+  OIC_RETURN_IF_ERROR(CheckOutputName("--render", path, {".png", ".jpg", ".jpeg", ".exr"}, "frames are PNG, JPEG or EXR"));
+  const std::string ext = LowerExtension(path);
+  return ext == ".exr" ? FrameFormat::kExr : ext == ".jpg" || ext == ".jpeg" ? FrameFormat::kJpeg : FrameFormat::kPng;
 }
 
 StatusOr<std::vector<std::string>> FrameFileNames(const std::string& pattern, size_t count) {
@@ -60,6 +60,20 @@ StatusOr<std::vector<std::string>> FrameFileNames(const std::string& pattern, si
 StatusOr<std::vector<uint8_t>> EncodeFramePng(const Frame& frame) {
   const RgbaImage image = FrameToRgba8(frame);
   return EncodePng(image.width, image.height, 4, image.rgba);
+}
+
+StatusOr<std::vector<uint8_t>> EncodeFrameJpeg(const Frame& frame, std::array<double, 3> background, int quality) {
+  const size_t pixels = size_t{frame.width} * frame.height;
+  std::vector<uint8_t> rgb(3 * pixels);
+  for (size_t p = 0; p < pixels; ++p) {
+    const float* in = &frame.rgba[4 * p];
+    const double alpha = std::clamp(in[3], 0.0f, 1.0f);
+    for (int k = 0; k < 3; ++k) {
+      const double c = std::clamp(static_cast<double>(in[k]), 0.0, 1.0) * alpha + background[k] * (1 - alpha);
+      rgb[3 * p + k] = static_cast<uint8_t>(std::lround(std::clamp(c, 0.0, 1.0) * 255.0));
+    }
+  }
+  return EncodeJpeg(frame.width, frame.height, 3, rgb, quality);
 }
 
 StatusOr<std::vector<uint8_t>> EncodeFrameExr(const Frame& frame, bool depth) {

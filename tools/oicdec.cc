@@ -10,7 +10,6 @@
 #include "codec/encoders/image_encoder.h"
 #include "codec/encoders/tbvo_encoder.h"
 #include "codec/ingest/camera_json.h"
-#include "codec/ingest/file_io.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
 #include "decoder/voxel_views.h"
@@ -26,6 +25,7 @@
 namespace {
 
 constexpr const char* kTool = "oicdec";
+constexpr int kFrameJpegQuality = 95;  // frames for looking at: no visible ringing on silhouettes
 
 struct Options {
   std::string input;
@@ -149,28 +149,17 @@ struct RenderPlan {
   std::optional<oic::RenderMode> mode;  // unset: the default for the stream
   oic::RenderOptions render;            // all but the camera and the mode
   std::vector<std::string> outputs;     // one per frame
-  bool exr = false;
+  oic::FrameFormat format = oic::FrameFormat::kPng;
 };
 
 oic::StatusOr<oic::Camera> CameraFromFile(const oic::ViewSpec& view) {
   using namespace oic;
-  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> text, ReadFileBytes(view.path));
-  // A camera list (oicdec --cameras-json), or a DIBR rig whose images are not needed here.
-  CameraJsonExtension rig_members;
-  rig_members.string_keys = {{"colour", "color"}, {"depth"}};
-  rig_members.strings_required = false;
-  OIC_ASSIGN_OR_RETURN(const std::vector<CameraJsonEntry> entries,
-                       ParseCameraEntriesJson(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()),
-                                              view.path, rig_members));
-  if (view.index >= entries.size()) {
-    return InvalidArgument("--view '", view.path, "#", view.index, "': the file has ", entries.size(), " camera",
-                           entries.size() == 1 ? "" : "s");
+  OIC_ASSIGN_OR_RETURN(const std::vector<Camera> cameras, ReadCameraFile(view.path));
+  if (view.index >= cameras.size()) {
+    return InvalidArgument("--view '", view.path, "#", view.index, "': the file has ", cameras.size(), " camera",
+                           cameras.size() == 1 ? "" : "s");
   }
-  const Camera& camera = entries[view.index].camera;
-  if (const Status valid = CheckCamera(camera); !valid.ok()) {
-    return InvalidArgument(view.path, ": camera ", view.index, ": ", valid.message());
-  }
-  return camera;
+  return cameras[view.index];
 }
 
 oic::StatusOr<RenderPlan> PlanRender(const Options& options) {
@@ -179,9 +168,6 @@ oic::StatusOr<RenderPlan> PlanRender(const Options& options) {
   OIC_ASSIGN_OR_RETURN(plan.view, ParseViewSpec(options.view));
   OIC_ASSIGN_OR_RETURN(plan.size, ParseImageSize(options.size));
   plan.orthographic = options.projection == "orthographic";
-  if (!plan.orthographic && !(options.fov > 0 && options.fov < 180)) {
-    return InvalidArgument("--fov ", options.fov, ": the field of view is in degrees, in (0, 180)");
-  }
   if (!options.mode.empty()) {
     OIC_ASSIGN_OR_RETURN(plan.mode, ParseRenderMode(options.mode));
   }
@@ -200,19 +186,19 @@ oic::StatusOr<RenderPlan> PlanRender(const Options& options) {
   }
   OIC_ASSIGN_OR_RETURN(plan.render.background, ParseBackground(options.background));
   plan.render.threads = options.threads;
-  plan.exr = IsExrName(options.render);
-  if (options.depth && !plan.exr) {
-    return InvalidArgument("--depth needs an .exr output (PNG has no depth channel)");
+  OIC_ASSIGN_OR_RETURN(plan.format, FrameFormatFromName(options.render));
+  if (options.depth && plan.format != FrameFormat::kExr) {
+    return InvalidArgument("--depth needs an .exr output (PNG and JPEG have no depth channel)");
   }
   if (plan.view.kind == ViewSpec::Kind::kFile) {
     if (options.projection_given || options.fov_given) {
-      return InvalidArgument("--view ", options.view, " takes its projection and field of view from the file; "
+      return InvalidArgument("--view '", options.view, "' takes its projection and field of view from the file; "
                              "--projection and --fov do not apply");
     }
     OIC_ASSIGN_OR_RETURN(const Camera camera, CameraFromFile(plan.view));
     plan.file_camera = WithImageSize(camera, plan.size[0], plan.size[1]);
     if (const Status valid = CheckCamera(*plan.file_camera); !valid.ok()) {
-      return InvalidArgument("--view ", options.view, " at --size ", options.size, ": ", valid.message());
+      return InvalidArgument("--view '", options.view, "' at --size ", options.size, ": ", valid.message());
     }
   }
   if (options.turntable > 0) {
@@ -242,14 +228,14 @@ oic::StatusOr<oic::Camera> FrameCamera(const RenderPlan& plan, const oic::Object
       orbit.width = plan.size[0];
       orbit.height = plan.size[1];
       if (const Status valid = CheckOrbitView(orbit); !valid.ok()) {
-        return InvalidArgument("--view ", options.view, ": ", valid.message());
+        return InvalidArgument("--view '", options.view, "': ", valid.message());
       }
       return OrbitCamera(bounds, orbit);
     }
     case ViewSpec::Kind::kCamera: {
       auto camera = PosedCamera(plan.view.position, plan.view.orientation, bounds, options.fov, plan.orthographic,
                                 plan.size[0], plan.size[1]);
-      if (!camera.ok()) return camera.status().WithContext(StrCat("--view ", options.view, ": "));
+      if (!camera.ok()) return camera.status().WithContext(StrCat("--view '", options.view, "': "));
       return camera;
     }
     case ViewSpec::Kind::kFile: return *plan.file_camera;
@@ -278,7 +264,8 @@ double MillisecondsSince(std::chrono::steady_clock::time_point start) {
 // returns the summary line.
 oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const RenderPlan& plan, const Options& options,
                                         oic::ProgressBar& progress,
-                                        std::vector<std::pair<std::string, std::vector<uint8_t>>>& outputs) {
+                                        std::vector<std::pair<std::string, std::vector<uint8_t>>>& outputs,
+                                        std::vector<std::string>& warnings) {
   using namespace oic;
   const ObjectBounds bounds = BoundsOf(object.bvo);
   std::vector<Camera> cameras;
@@ -287,7 +274,7 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
     // Checked before the (expensive) preprocessing: the frame's pixel count, and fields a view can push out of
     // float range (a huge orbit distance, a field of view that rounds to 180 degrees).
     if (const Status valid = CheckCamera(camera); !valid.ok()) {
-      return InvalidArgument("--view ", options.view, " at --size ", plan.size[0], "x", plan.size[1],
+      return InvalidArgument("--view '", options.view, "' at --size ", plan.size[0], "x", plan.size[1],
                              " gives an unusable camera: ", valid.message());
     }
     cameras.push_back(camera);
@@ -325,12 +312,24 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
       const auto start = std::chrono::steady_clock::now();
       OIC_RETURN_IF_ERROR(renderer.Render(*model, render, frames[i], &stats));
       render_ms += MillisecondsSince(start);
+      if (stats.covered_pixels == 0) {
+        const std::string& name = plan.outputs[first + i];
+        warnings.push_back(StrCat(name == "-" ? std::string("the frame") : StrCat("frame '", name, "'"),
+                                  " shows nothing: the view (--view ", options.view, ") misses the object"));
+      }
       total.splats += stats.splats;
       total.covered_pixels += stats.covered_pixels;
     }
     std::vector<StatusOr<std::vector<uint8_t>>> encoded(count, Status::Ok());
     auto encode = [&](size_t i) {
-      encoded[i] = plan.exr ? EncodeFrameExr(frames[i], options.depth) : EncodeFramePng(frames[i]);
+      switch (plan.format) {
+        case FrameFormat::kPng: encoded[i] = EncodeFramePng(frames[i]); break;
+        case FrameFormat::kJpeg:
+          encoded[i] = EncodeFrameJpeg(frames[i], {render.background[0], render.background[1], render.background[2]},
+                                       kFrameJpegQuality);
+          break;
+        case FrameFormat::kExr: encoded[i] = EncodeFrameExr(frames[i], options.depth); break;
+      }
     };
     std::vector<std::thread> helpers;
     for (size_t i = 1; i < count; ++i) helpers.emplace_back(encode, i);
@@ -358,26 +357,48 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
                 " -> ", where);
 }
 
-int Run(const Options& options) {
+// Which outputs would write standard output; more than one of them cannot.
+oic::Status CheckStandardOutput(const Options& options) {
+  std::vector<std::string> users;
+  if (options.info) users.push_back("--info");
+  if (options.output == "-") users.push_back("-o -");
+  if (options.render == "-") users.push_back("--render -");
+  if (options.cameras_json == "-") users.push_back("--cameras-json -");
+  if (users.size() < 2) return oic::Status::Ok();
+  std::string list;
+  for (size_t i = 0; i < users.size(); ++i) list += (i == 0 ? "" : i + 1 == users.size() ? " and " : ", ") + users[i];
+  return oic::InvalidArgument(list, users.size() == 2 ? " would both" : " would all", " write standard output");
+}
+
+// What the command line asks for, checked before the stream is read.
+oic::Status CheckRequest(const Options& options) {
   using namespace oic;
   if (!options.info && options.output.empty() && options.render.empty() && options.images_dir.empty() &&
       options.cameras_json.empty()) {
-    return ReportError(kTool, InvalidArgument("give -o OUTPUT.ply, --render IMAGE.png, --images DIR, --cameras-json "
-                                              "FILE or --info (see --help)"));
+    return InvalidArgument("give -o OUTPUT.ply, --render IMAGE.png, --images DIR, --cameras-json FILE or --info "
+                           "(see --help)");
   }
-  if (options.output == "-" && options.cameras_json == "-") {
-    return ReportError(kTool, InvalidArgument("-o - and --cameras-json - would both write standard output"));
+  OIC_RETURN_IF_ERROR(CheckStandardOutput(options));
+  if (!options.output.empty()) {
+    OIC_RETURN_IF_ERROR(CheckOutputName("-o", options.output, {".ply"}, "oicdec writes the voxels as PLY"));
   }
-  if (options.output == "-" && options.render == "-") {
-    return ReportError(kTool, InvalidArgument("-o - and --render - would both write standard output"));
+  if (!options.cameras_json.empty()) {
+    OIC_RETURN_IF_ERROR(CheckOutputName("--cameras-json", options.cameras_json, {".json"}, "cameras are JSON"));
   }
+  return Status::Ok();
+}
+
+int Run(const Options& options) {
+  using namespace oic;
+  if (const Status request = CheckRequest(options); !request.ok()) return ReportError(kTool, request);
   std::optional<RenderPlan> plan;
   if (!options.render.empty()) {
     auto planned = PlanRender(options);
     if (!planned.ok()) return ReportError(kTool, planned.status());
     plan = std::move(planned).value();
   }
-  ProgressBar progress(plan ? 5 : 3, options.quiet || options.info);
+  const bool writes = !options.output.empty() || plan || !options.images_dir.empty() || !options.cameras_json.empty();
+  ProgressBar progress(plan ? 5 : 3, options.quiet || !writes);
   // Errors are reported after the bar is gone, so the one line stands alone.
   auto fail = [&](const Status& status) {
     progress.Done();
@@ -389,22 +410,27 @@ int Run(const Options& options) {
   progress.Stage("decoding");
   auto image = DecodeOctreeImage(*file);
   if (!image.ok()) return fail(image.status().WithContext(StrCat("'", options.input, "': ")));
+  if (options.index_property && image->cameras.empty()) {
+    return fail(InvalidArgument("--index-property: '", options.input, "' has no reference images, so no voxel has "
+                                "an image index"));
+  }
   if (options.info) {
-    progress.Done();
     auto container = ParseContainer(*file, DecodeLimits{});
     PrintInfo(options.input, *file, *container, *image);
-    return 0;
+    if (!writes) {
+      progress.Done();
+      return 0;
+    }
   }
 
   // Every output is produced in memory first and written only when all of them are ready, so an error (a
   // work limit, a level too deep) leaves no output behind; each file is then written atomically.
   std::vector<std::pair<std::string, std::vector<uint8_t>>> outputs;
-  std::vector<std::string> messages;
+  std::vector<std::string> messages, warnings;
   Bvo bvo = image->bvo;
   if (options.level >= 0) {
     if (options.level > bvo.depth()) {
-      return fail(InvalidArgument("--level ", options.level, " is deeper than the octree (depth ",
-                                                bvo.depth(), ")"));
+      return fail(InvalidArgument("--level ", options.level, " is deeper than the octree (depth ", bvo.depth(), ")"));
     }
     bvo = bvo.CutToLevel(options.level);
   }
@@ -425,30 +451,36 @@ int Run(const Options& options) {
     ply.coords = options.double_precision ? PlyCoordType::kDouble : PlyCoordType::kFloat;
     ply.comment = "voxel centres decoded by oicdec " OIC_VERSION;
     std::vector<Rgba8> colours;
-    std::vector<int32_t> chosen;
-    if (!image->cameras.empty() && !options.no_colour) {
+    const bool colour = !image->cameras.empty() && !options.no_colour;
+    if (colour || options.index_property) {
       if (image->voxel_image_index.empty() && voxels.size() > kMaxViewPairs / image->cameras.size()) {
         return fail(InvalidArgument("colouring ", voxels.size(), " voxels from ", image->cameras.size(),
                                     " cameras without a TBVO is over the limit of ", kMaxViewPairs,
                                     " (voxel, camera) pairs; use --no-colour, or --level to colour a coarser cut"));
       }
-      chosen = ImagePerVoxel(*image, voxels, bvo.mapping(), options.level);
-      const std::vector<uint8_t> rgba = ColourVoxelsFromImages(voxels, bvo.mapping(), image->cameras, image->images, chosen);
-      colours.resize(voxels.size());
-      for (size_t i = 0; i < voxels.size(); ++i) colours[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]};
-      ply.write_alpha = std::any_of(image->images.begin(), image->images.end(),
-                                    [](const ReferenceImage& r) { return r.has_alpha; });
-      if (options.index_property) ply.image_index = chosen;
+      std::vector<int32_t> chosen = ImagePerVoxel(*image, voxels, bvo.mapping(), options.level);
+      if (colour) {
+        const std::vector<uint8_t> rgba =
+            ColourVoxelsFromImages(voxels, bvo.mapping(), image->cameras, image->images, chosen);
+        colours.resize(voxels.size());
+        for (size_t i = 0; i < voxels.size(); ++i) {
+          colours[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]};
+        }
+        ply.write_alpha = std::any_of(image->images.begin(), image->images.end(),
+                                      [](const ReferenceImage& r) { return r.has_alpha; });
+      }
+      if (options.index_property) ply.image_index = std::move(chosen);
     }
     outputs.emplace_back(options.output, WritePly(centres, colours, ply));
-    messages.push_back(StrCat(kTool, ": ", WithThousands(voxels.size()), " voxels at R=", bvo.resolution(), " -> ",
+    messages.push_back(StrCat(kTool, ": ", WithThousands(voxels.size()), " voxel", voxels.size() == 1 ? "" : "s",
+                              " at R=", bvo.resolution(), " -> ",
                               options.output == "-" ? "standard output" : options.output));
   }
   if (plan) {
     // Last, so the octree (or its --level cut) can move into the object rendered; no TBVO goes with a cut.
     if (options.level >= 0) image->voxel_image_index.clear();
     image->bvo = std::move(bvo);
-    auto message = RenderFrames(*image, *plan, options, progress, outputs);
+    auto message = RenderFrames(*image, *plan, options, progress, outputs, warnings);
     if (!message.ok()) return fail(message.status());
     messages.push_back(std::move(message).value());
   }
@@ -464,6 +496,7 @@ int Run(const Options& options) {
     if (!written.ok()) return fail(written);
   }
   progress.Done();
+  for (const std::string& w : warnings) ReportWarning(kTool, w);
   if (!options.quiet) {
     for (const std::string& m : messages) std::fprintf(stderr, "%s\n", m.c_str());
   }
@@ -479,23 +512,31 @@ int main(int argc, char** argv) {
                "stream holds.",
                kTool};
   app.add_option("input", options.input, "Input .oic file; '-' reads standard input")->required();
-  app.add_option("-o,--output", options.output,
-                 "Output PLY of voxel centres, coloured from the reference images; '-' writes standard output");
+  CLI::Option* output =
+      app.add_option("-o,--output", options.output,
+                     "Output PLY (.ply) of voxel centres, coloured from the reference images; '-' writes standard "
+                     "output");
   app.add_option("--images", options.images_dir, "Write the decoded reference images as DIR/image_NNN.png");
   app.add_option("--cameras-json", options.cameras_json,
                  "Write the reference cameras as JSON (docs/dibr-rig.md); '-' writes standard output");
   app.add_flag("--index-property", options.index_property,
-               "Add each voxel's image index (TBVO, or the best camera) to the PLY as property int image_index");
-  app.add_flag("--no-colour", options.no_colour, "Write voxel centres only, without colours");
-  app.add_flag("--info", options.info, "Print the header, each chunk with its size, nodes per level and voxels");
+               "Add each voxel's image index (TBVO, or the best camera) to the PLY as property int image_index "
+               "(also with --no-colour)")
+      ->needs(output);
+  app.add_flag("--no-colour", options.no_colour, "Write voxel centres only, without colours")->needs(output);
+  app.add_flag("--info", options.info,
+               "Print the header, each chunk with its size, nodes per level and voxels (on standard output; with other "
+               "outputs, before they are written)");
   app.add_option("--level", options.level, "Decode the level-of-detail cut at this octree level")
-      ->check(CLI::Range(0, 16));
-  app.add_flag("--ascii", options.ascii, "Write ASCII PLY (default: binary little endian)");
-  app.add_flag("--double", options.double_precision, "Write double-precision coordinates (default: float)");
+      ->check(oic::IntegerIn(0, 16));
+  app.add_flag("--ascii", options.ascii, "Write ASCII PLY (default: binary little endian)")->needs(output);
+  app.add_flag("--double", options.double_precision, "Write double-precision coordinates (default: float)")
+      ->needs(output);
   CLI::Option* render =
       app.add_option("--render", options.render,
-                     "Render the object to this image: PNG (8-bit RGBA), or .exr (float RGBA, colour premultiplied); "
-                     "'-' writes PNG to standard output (docs/rendering.md)")
+                     "Render the object to this image, its format from the name: .png (8-bit RGBA; also a name "
+                     "without extension), .jpg/.jpeg (RGB over the background colour, quality 95) or .exr (float "
+                     "RGBA, colour premultiplied); '-' writes PNG to standard output (docs/rendering.md)")
           ->type_name("IMAGE");
   auto needs_render = [&](CLI::Option* option) { option->needs(render)->group("Rendering (with --render)"); };
   needs_render(app.add_option("--view", options.view,
@@ -507,7 +548,7 @@ int main(int argc, char** argv) {
                    ->capture_default_str());
   CLI::Option* projection =
       app.add_option("--projection", options.projection, "perspective or orthographic (orbit and camera: views)")
-          ->check(CLI::IsMember({"perspective", "orthographic"}))
+          ->check(oic::OneOf({"perspective", "orthographic"}))
           ->type_name("KIND")
           ->capture_default_str();
   needs_render(projection);
@@ -515,6 +556,7 @@ int main(int argc, char** argv) {
                                     "Perspective field of view in degrees across the smaller image side (camera: "
                                     "views; orbit views fit the object unless --fov is given)")
                          ->type_name("DEG")
+                         ->check(oic::NumberIn(0, 180, true, true))
                          ->capture_default_str();
   needs_render(fov);
   needs_render(app.add_option("--mode", options.mode,
@@ -556,11 +598,11 @@ int main(int argc, char** argv) {
                               "Render N frames, the orbit's azimuth stepping by 360/N; names from a %d or %0Nd in the "
                               "output name, else _0000, _0001, ... before its extension")
                    ->type_name("N")
-                   ->check(CLI::Range(1, 3600)));
+                   ->check(oic::IntegerIn(1, 3600)));
   needs_render(app.add_flag("--depth", options.depth, "Add a Z channel (depth along the viewing axis) to .exr output"));
   needs_render(app.add_option("--threads", options.threads, "Threads for preprocessing and rendering; 0: all cores")
                    ->type_name("N")
-                   ->check(CLI::Range(0u, 256u))
+                   ->check(oic::IntegerIn(0, 256))
                    ->capture_default_str());
   oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;

@@ -1,10 +1,13 @@
 // oicenc: a mesh, point cloud or built-in model -> an OctreeImage bitstream (.oic).
 #include <algorithm>
 #include <cstdio>
+#include <initializer_list>
+#include <set>
+#include <string>
+#include <vector>
 
 #include "codec/encoders/octree_image_encoder.h"
 #include "codec/ingest/camera_json.h"
-#include "codec/ingest/file_io.h"
 #include "codec/ingest/ingest.h"
 #include "codec/views/octree_image_builder.h"
 #include "tools/command_line.h"
@@ -13,6 +16,8 @@
 namespace {
 
 constexpr const char* kTool = "oicenc";
+// Fewer voxels than this from a fitted model: warn that the resolution is too coarse for its shape.
+constexpr uint64_t kFewVoxels = 64;
 
 struct Options {
   std::string input;
@@ -32,7 +37,53 @@ struct Options {
   bool no_images = false;
   double opacity = 1;
   bool quiet = false;
+  std::set<std::string> given;  // the options on the command line, by their long names
 };
+
+// "--a does not apply", "--a, --b and --c do not apply" of those of `names` that were given; "" when none was.
+std::string GivenAmong(const Options& options, std::initializer_list<const char*> names) {
+  std::vector<std::string> found;
+  for (const char* name : names) {
+    if (options.given.count(name) > 0) found.push_back(name);
+  }
+  std::string list;
+  for (size_t i = 0; i < found.size(); ++i) list += (i == 0 ? "" : i + 1 == found.size() ? " and " : ", ") + found[i];
+  return found.empty() ? "" : list + (found.size() == 1 ? " does not apply" : " do not apply");
+}
+
+// Options that cannot apply to what else was asked are refused rather than ignored.
+oic::Status CheckCombinations(const Options& options) {
+  using namespace oic;
+  const int sources = !options.example.empty() + !options.input.empty() + !options.dibr.empty();
+  if (sources != 1) {
+    return InvalidArgument("give exactly one of an INPUT file, --example NAME or --dibr RIG.json (see --help)");
+  }
+  if (!options.dibr.empty()) {
+    if (const std::string list =
+            GivenAmong(options, {"--cameras", "--image-size", "--specular", "--no-images", "--integer-grid",
+                                 "--opacity", "--input-format"});
+        !list.empty()) {
+      return InvalidArgument("--dibr takes its cameras and images from the rig: ", list);
+    }
+  }
+  if (options.no_images) {
+    if (const std::string list = GivenAmong(options, {"--cameras", "--image-size", "--image-format", "--quality",
+                                                      "--specular", "--tbvo", "--opacity"});
+        !list.empty()) {
+      return InvalidArgument("--no-images writes no reference images: ", list);
+    }
+  }
+  if (options.image_format == "png" && options.given.count("--quality") > 0) {
+    return InvalidArgument("--quality sets JPEG's quality; --image-format png is lossless");
+  }
+  if (!options.example.empty() && options.given.count("--input-format") > 0) {
+    return InvalidArgument("--input-format names the format of an INPUT file; --example builds its model");
+  }
+  if (options.output != "-") {
+    OIC_RETURN_IF_ERROR(CheckOutputName("-o", options.output, {".oic"}, "oicenc writes .oic bitstreams"));
+  }
+  return Status::Ok();
+}
 
 // The reference views the options ask for: a rig spec, and the cameras of a camera file.
 oic::StatusOr<oic::ViewOptions> ViewOptionsFor(const Options& options) {
@@ -40,19 +91,7 @@ oic::StatusOr<oic::ViewOptions> ViewOptionsFor(const Options& options) {
   ViewOptions views;
   OIC_ASSIGN_OR_RETURN(views.rig, ParseRigSpec(options.cameras));
   if (views.rig.kind == RigSpec::Kind::kFile) {
-    OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> text, ReadFileBytes(views.rig.path));
-    // A camera list, or a DIBR rig whose images are not needed here.
-    CameraJsonExtension rig_members;
-    rig_members.string_keys = {{"colour", "color"}, {"depth"}};
-    rig_members.strings_required = false;
-    OIC_ASSIGN_OR_RETURN(const std::vector<CameraJsonEntry> entries,
-                         ParseCameraEntriesJson(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()),
-                                                views.rig.path, rig_members));
-    for (size_t i = 0; i < entries.size(); ++i) {
-      const Status valid = CheckCamera(entries[i].camera);
-      if (!valid.ok()) return InvalidArgument(views.rig.path, ": camera ", i, ": ", valid.message());
-      views.cameras.push_back(entries[i].camera);
-    }
+    OIC_ASSIGN_OR_RETURN(views.cameras, ReadCameraFile(views.rig.path));
   }
   views.image_size = options.image_size;
   views.shading.specular = options.specular;
@@ -68,25 +107,8 @@ int Run(const Options& options) {
   if (!profile.ok()) return ReportError(kTool, profile.status());
   auto format = ParseInputFormat(options.input_format);
   if (!format.ok()) return ReportError(kTool, format.status());
-  const int sources = !options.example.empty() + !options.input.empty() + !options.dibr.empty();
-  if (sources != 1) {
-    return ReportError(kTool, InvalidArgument("give exactly one of an INPUT file, --example NAME or --dibr RIG.json "
-                                              "(see --help)"));
-  }
-  if (!options.dibr.empty() && (options.no_images || options.specular || options.image_size != 0 ||
-                                 options.cameras != "box6" || options.integer_grid)) {
-    return ReportError(kTool, InvalidArgument("--dibr takes its cameras and images from the rig: --cameras, "
-                                              "--image-size, --specular, --no-images and --integer-grid do not apply"));
-  }
-  if (options.opacity != 1 && (options.no_images || !options.dibr.empty())) {
-    return ReportError(kTool, InvalidArgument("--opacity scales the alpha of rendered reference views; it cannot go "
-                                              "with --no-images or --dibr"));
-  }
-  if (!(options.opacity > 0 && options.opacity <= 1)) {
-    return ReportError(kTool, InvalidArgument("--opacity ", options.opacity, " is not in (0, 1]"));
-  }
-  if (options.tbvo && options.no_images) {
-    return ReportError(kTool, InvalidArgument("--tbvo needs reference images; it cannot go with --no-images"));
+  if (const Status combination = CheckCombinations(options); !combination.ok()) {
+    return ReportError(kTool, combination);
   }
   auto views = ViewOptionsFor(options);
   if (!views.ok()) return ReportError(kTool, views.status());
@@ -144,21 +166,26 @@ int Run(const Options& options) {
   progress.Done();
   if (!written.ok()) return fail(written);
 
+  const Bvo& bvo = image->bvo;
+  if (bvo.voxel_count() < kFewVoxels && options.dibr.empty() && !options.integer_grid) {
+    ReportWarning(kTool, StrCat("--resolution ", options.resolution, " leaves ", bvo.voxel_count(), " voxel",
+                                bvo.voxel_count() == 1 ? "" : "s", ": too few to show the shape (try 256 or more)"));
+  }
   if (!options.quiet) {
-    const Bvo& bvo = image->bvo;
     const double voxels = static_cast<double>(std::max<uint64_t>(bvo.voxel_count(), 1));
     const char* unit = report.kind == "point cloud" ? "points" : report.kind == "DIBR rig" ? "cameras" : "triangles";
     const std::string source = !options.example.empty() ? options.example : !options.dibr.empty() ? options.dibr : options.input;
-    std::fprintf(stderr, "%s: %s, %s %s -> %s voxels at R=%u (%s nodes); %s bytes, profile %s, %.3f bits/voxel\n",
+    // The rate per voxel is the geometry's: with images the file's bytes say little about the octree.
+    std::fprintf(stderr, "%s: %s, %s %s -> %s voxel%s at R=%u (%s nodes); %s bytes, profile %s, geometry %.3f "
+                 "bits/voxel\n",
                  kTool, source.c_str(), WithThousands(report.input_elements).c_str(), unit,
-                 WithThousands(bvo.voxel_count()).c_str(), bvo.resolution(), WithThousands(bvo.node_count()).c_str(),
-                 WithThousands(stream->size()).c_str(), ProfileName(*profile),
-                 8.0 * static_cast<double>(stream->size()) / voxels);
+                 WithThousands(bvo.voxel_count()).c_str(), bvo.voxel_count() == 1 ? "" : "s", bvo.resolution(),
+                 WithThousands(bvo.node_count()).c_str(), WithThousands(stream->size()).c_str(), ProfileName(*profile),
+                 8.0 * static_cast<double>(stats.bvo_bytes) / voxels);
     if (!image->cameras.empty()) {
-      std::fprintf(stderr, "%s: BVO %s bytes (%.3f bits/voxel), TBVO %s, %zu %s images %s (alpha %s), other %s\n",
-                   kTool, WithThousands(stats.bvo_bytes).c_str(), 8.0 * static_cast<double>(stats.bvo_bytes) / voxels,
-                   WithThousands(stats.tbvo_bytes).c_str(), image->cameras.size(),
-                   ImageCodecName(encode.image_codec), WithThousands(stats.image_bytes).c_str(),
+      std::fprintf(stderr, "%s: BVO %s bytes, TBVO %s, %zu %s images %s (alpha %s), other %s\n", kTool,
+                   WithThousands(stats.bvo_bytes).c_str(), WithThousands(stats.tbvo_bytes).c_str(),
+                   image->cameras.size(), ImageCodecName(encode.image_codec), WithThousands(stats.image_bytes).c_str(),
                    WithThousands(stats.alpha_bytes).c_str(), WithThousands(stats.header_bytes).c_str());
     }
   }
@@ -174,20 +201,22 @@ int main(int argc, char** argv) {
                kTool};
   app.add_option("input", options.input,
                  "Mesh (.obj, .ply with faces, .gltf, .glb) or point cloud (.ply); '-' reads standard input");
-  app.add_option("-o,--output", options.output, "Output .oic file; '-' writes standard output")->required();
+  app.add_option("-o,--output", options.output, "Output .oic file (.oic, or a name without extension); '-' writes "
+                 "standard output")
+      ->required();
   app.add_option("-r,--resolution", options.resolution, "octreeResolution R: voxels along the cube's side")
-      ->check(CLI::Range(1u, 65536u))
+      ->check(oic::IntegerIn(1, 65536))
       ->capture_default_str();
   app.add_flag("--integer-grid", options.integer_grid,
                "Input coordinates already are voxel indices in [0, R): no fitting, lossless for integer input");
   app.add_option("--profile", options.profile, "BVO coding: afx (context-modelled range coding) or raw")
-      ->check(CLI::IsMember({"afx", "raw"}))
+      ->check(oic::OneOf({"afx", "raw"}))
       ->capture_default_str();
   app.add_option("--input-format", options.input_format, "Input format when the name or content can't tell")
-      ->check(CLI::IsMember({"auto", "ply", "obj", "gltf", "glb"}))
+      ->check(oic::OneOf({"auto", "ply", "obj", "gltf", "glb"}))
       ->capture_default_str();
   app.add_option("--example", options.example, "Encode a built-in procedural model instead of INPUT")
-      ->check(CLI::IsMember({"sphere", "torus", "box"}));
+      ->check(oic::OneOf({"sphere", "torus", "box"}));
   app.add_option("--dibr", options.dibr,
                  "Encode a DIBR rig instead of INPUT: cameras with colour and depth images (docs/dibr-rig.md)");
   app.add_option("--cameras", options.cameras,
@@ -197,11 +226,11 @@ int main(int argc, char** argv) {
   app.add_option("--image-size", options.image_size,
                  "Width and height of each rendered reference view (default: R, clamped to 64..512, about a pixel "
                  "per voxel)")
-      ->check(CLI::Range(1u, 8192u));
+      ->check(oic::IntegerIn(1, 8192));
   app.add_option("--image-format", options.image_format, "Reference image colour coding; alpha is always lossless")
-      ->check(CLI::IsMember({"jpeg", "png"}))
+      ->check(oic::OneOf({"jpeg", "png"}))
       ->capture_default_str();
-  app.add_option("--quality", options.quality, "JPEG quality")->check(CLI::Range(1, 100))->capture_default_str();
+  app.add_option("--quality", options.quality, "JPEG quality")->check(oic::IntegerIn(1, 100))->capture_default_str();
   app.add_flag("--specular", options.specular,
                "Render the reference views with Phong highlights from a fixed light (view-dependent colour)");
   app.add_flag("--tbvo", options.tbvo, "Also code voxelImageIndex: the reference image that colours each voxel");
@@ -210,8 +239,12 @@ int main(int argc, char** argv) {
                  "Multiply the alpha of every rendered reference view by A, 0 < A <= 1: a semi-transparent object "
                  "(for oicdec --render --mode transparent)")
       ->type_name("A")
+      ->check(oic::NumberIn(0, 1, true, false))
       ->capture_default_str();
   oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
+  for (const CLI::Option* option : app.get_options()) {
+    if (option->count() > 0) options.given.insert(option->get_name());
+  }
   return oic::RunReportingExceptions(kTool, [&] { return Run(options); });
 }

@@ -9,9 +9,10 @@
 namespace oic {
 namespace {
 
-// Comma-separated finite numbers; `count` from min_count to max_count.
+// Comma-separated finite numbers; `count` from min_count to max_count. `form` is what the option expects, for
+// the message: "--background 'red': expected R,G,B[,A] ...; 'red' is not a number".
 StatusOr<std::vector<double>> Numbers(std::string_view text, size_t min_count, size_t max_count,
-                                      const std::string& what) {
+                                      const std::string& what, const char* form) {
   std::vector<double> values;
   size_t start = 0;
   while (true) {
@@ -23,7 +24,7 @@ StatusOr<std::vector<double>> Numbers(std::string_view text, size_t min_count, s
     const auto [ptr, ec] = std::from_chars(item.data() + plus, end, v);
     if (item.empty() || (plus && item.size() > 1 && item[1] == '-') || ec != std::errc() || ptr != end ||
         !std::isfinite(v)) {
-      return InvalidArgument(what, ": '", std::string(item), "' is not a finite number");
+      return InvalidArgument(what, ": expected ", form, "; '", std::string(item), "' is not a finite number");
     }
     values.push_back(v);
     if (comma == std::string_view::npos) break;
@@ -38,6 +39,9 @@ StatusOr<std::vector<double>> Numbers(std::string_view text, size_t min_count, s
   }
   return values;
 }
+
+constexpr const char* kViewForms = "orbit:AZ,EL[,DIST], camera:PX,PY,PZ,AX,AY,AZ,ANGLE or FILE.json[#K]";
+constexpr const char* kBackgroundForms = "R,G,B[,A] (integers 0 to 255) or #rrggbb[aa]";
 
 std::string Quoted(const char* option, std::string_view text) { return StrCat(option, " '", std::string(text), "'"); }
 
@@ -56,7 +60,7 @@ StatusOr<ViewSpec> ParseViewSpec(std::string_view text) {
   const std::string what = Quoted("--view", text);
   ViewSpec spec;
   if (StartsWith(text, "orbit:")) {
-    OIC_ASSIGN_OR_RETURN(const std::vector<double> v, Numbers(text.substr(6), 2, 3, what));
+    OIC_ASSIGN_OR_RETURN(const std::vector<double> v, Numbers(text.substr(6), 2, 3, what, kViewForms));
     spec.azimuth_deg = v[0];
     spec.elevation_deg = v[1];
     if (v.size() == 3) spec.distance = v[2];
@@ -66,7 +70,7 @@ StatusOr<ViewSpec> ParseViewSpec(std::string_view text) {
     return spec;
   }
   if (StartsWith(text, "camera:")) {
-    OIC_ASSIGN_OR_RETURN(const std::vector<double> v, Numbers(text.substr(7), 7, 7, what));
+    OIC_ASSIGN_OR_RETURN(const std::vector<double> v, Numbers(text.substr(7), 7, 7, what, kViewForms));
     spec.kind = ViewSpec::Kind::kCamera;
     spec.position = {v[0], v[1], v[2]};
     spec.orientation = {v[3], v[4], v[5], v[6]};
@@ -88,7 +92,7 @@ StatusOr<ViewSpec> ParseViewSpec(std::string_view text) {
     }
   }
   if (!IsJsonName(spec.path)) {
-    return InvalidArgument(what, ": expected orbit:AZ,EL[,DIST], camera:PX,PY,PZ,AX,AY,AZ,ANGLE or FILE.json[#K]");
+    return InvalidArgument(what, ": expected ", kViewForms);
   }
   return spec;
 }
@@ -147,7 +151,7 @@ StatusOr<Light> ParseLight(std::string_view text) {
   } else {
     return InvalidArgument(what, ": expected dir:X,Y,Z[,R,G,B] or point:X,Y,Z[,R,G,B]");
   }
-  OIC_ASSIGN_OR_RETURN(const std::vector<double> v, Numbers(rest, 3, 6, what));
+  OIC_ASSIGN_OR_RETURN(const std::vector<double> v, Numbers(rest, 3, 6, what, "dir:X,Y,Z[,R,G,B] or point:X,Y,Z[,R,G,B]"));
   if (v.size() != 3 && v.size() != 6) return InvalidArgument(what, ": expected 3 or 6 numbers, got ", v.size());
   light.vector = {v[0], v[1], v[2]};
   if (!light.point && Dot(light.vector, light.vector) == 0) {
@@ -164,7 +168,7 @@ StatusOr<Light> ParseLight(std::string_view text) {
 
 StatusOr<Material> ParseMaterial(std::string_view text) {
   const std::string what = Quoted("--material", text);
-  OIC_ASSIGN_OR_RETURN(const std::vector<double> v, Numbers(text, 4, 4, what));
+  OIC_ASSIGN_OR_RETURN(const std::vector<double> v, Numbers(text, 4, 4, what, "KA,KD,KS,SHININESS"));
   for (double c : v) {
     if (c < 0) return InvalidArgument(what, ": ambient, diffuse, specular and shininess must be >= 0");
   }
@@ -173,7 +177,7 @@ StatusOr<Material> ParseMaterial(std::string_view text) {
 
 StatusOr<Kernel> ParseKernel(std::string_view text) {
   const std::string what = Quoted("--kernel", text);
-  OIC_ASSIGN_OR_RETURN(const std::vector<double> v, Numbers(text, 3, 3, what));
+  OIC_ASSIGN_OR_RETURN(const std::vector<double> v, Numbers(text, 3, 3, what, "A,B,C"));
   const Kernel kernel{v[0], v[1], v[2]};
   if (!kernel.valid()) return InvalidArgument(what, ": a, b and c must be > 0");
   return kernel;
@@ -200,7 +204,7 @@ StatusOr<std::array<double, 4>> ParseBackground(std::string_view text) {
   std::array<double, 4> rgba = {0, 0, 0, 1};
   if (StartsWith(text, "#")) {
     const std::string_view hex = text.substr(1);
-    if (hex.size() != 6 && hex.size() != 8) return InvalidArgument(what, ": expected #rrggbb or #rrggbbaa");
+    if (hex.size() != 6 && hex.size() != 8) return InvalidArgument(what, ": expected ", kBackgroundForms);
     for (size_t i = 0; i < hex.size() / 2; ++i) {
       unsigned v = 0;
       const auto [ptr, ec] = std::from_chars(hex.data() + 2 * i, hex.data() + 2 * i + 2, v, 16);
@@ -211,10 +215,10 @@ StatusOr<std::array<double, 4>> ParseBackground(std::string_view text) {
     }
     return rgba;
   }
-  OIC_ASSIGN_OR_RETURN(const std::vector<double> v, Numbers(text, 3, 4, what));
+  OIC_ASSIGN_OR_RETURN(const std::vector<double> v, Numbers(text, 3, 4, what, kBackgroundForms));
   for (size_t i = 0; i < v.size(); ++i) {
     if (v[i] < 0 || v[i] > 255 || v[i] != std::floor(v[i])) {
-      return InvalidArgument(what, ": components are integers 0 to 255");
+      return InvalidArgument(what, ": expected ", kBackgroundForms, "; components are integers 0 to 255");
     }
     rgba[i] = v[i] / 255.0;
   }

@@ -107,9 +107,18 @@ TEST(FrameOutput, Names) {
   for (const char* bad : {"f%s.png", "f%d%d.png", "f%.png", "f%0d.png", "100%.png", "f%5d.png"}) {
     EXPECT_FALSE(FrameFileNames(bad, 2).ok()) << bad;
   }
-  EXPECT_TRUE(IsExrName("x.EXR"));
-  EXPECT_FALSE(IsExrName("x.png"));
-  EXPECT_FALSE(IsExrName("exr"));
+  EXPECT_EQ(FrameFormatFromName("x.EXR").value(), FrameFormat::kExr);
+  EXPECT_EQ(FrameFormatFromName("x.png").value(), FrameFormat::kPng);
+  EXPECT_EQ(FrameFormatFromName("a.b/x.Jpeg").value(), FrameFormat::kJpeg);
+  EXPECT_EQ(FrameFormatFromName("x.jpg").value(), FrameFormat::kJpeg);
+  EXPECT_EQ(FrameFormatFromName("exr").value(), FrameFormat::kPng);  // no extension
+  EXPECT_EQ(FrameFormatFromName("-").value(), FrameFormat::kPng);
+  for (const char* bad : {"x.gif", "x.tif", "x.png.bak", "x.ply"}) {
+    const auto format = FrameFormatFromName(bad);
+    ASSERT_FALSE(format.ok()) << bad;
+    EXPECT_NE(format.status().message().find(std::string("--render '") + bad + "'"), std::string::npos)
+        << format.status().message();
+  }
 }
 
 TEST(FrameOutput, ExrHoldsPremultipliedColourAndDepth) {

@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -69,6 +70,29 @@ Status WriteOutputAtomically(const std::string& path, std::span<const uint8_t> b
 int ReportError(const char* tool, const Status& status) {
   std::fprintf(stderr, "%s: error: %s\n", tool, status.ToString().c_str());
   return 1;
+}
+
+void ReportWarning(const char* tool, const std::string& message) {
+  std::fprintf(stderr, "%s: warning: %s\n", tool, message.c_str());
+}
+
+std::string LowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).filename().extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+Status CheckOutputName(const std::string& option, const std::string& path, std::initializer_list<const char*> extensions,
+                       const std::string& what) {
+  const std::string ext = LowerExtension(path);
+  if (path == "-" || ext.empty()) return Status::Ok();
+  std::string names;
+  for (const char* e : extensions) {
+    if (ext == e) return Status::Ok();
+    names += names.empty() ? "" : e == *(extensions.end() - 1) ? " or " : ", ";
+    names += e;
+  }
+  return InvalidArgument(option, " '", path, "': ", what, "; expected a name ending in ", names);
 }
 
 std::string WithThousands(uint64_t value) {

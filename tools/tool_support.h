@@ -6,6 +6,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <initializer_list>
 #include <mutex>
 #include <span>
 #include <string>
@@ -24,6 +25,18 @@ Status WriteOutputAtomically(const std::string& path, std::span<const uint8_t> b
 
 // "oicenc: error: corrupt: ..." on stderr; returns the exit code to use.
 int ReportError(const char* tool, const Status& status);
+
+// "oicenc: warning: ..." on stderr.
+void ReportWarning(const char* tool, const std::string& message);
+
+// The extension of a file name, lower case, with its dot ("" when there is none): "a/B.PLY" -> ".ply".
+std::string LowerExtension(const std::string& path);
+
+// An output name must say what is written in it: `path` ends in one of `extensions` (any case), or has no
+// extension at all, or is '-'. Otherwise InvalidArgument: "-o 'dec.obj': oicdec writes PLY point clouds;
+// expected a name ending in .ply".
+Status CheckOutputName(const std::string& option, const std::string& path, std::initializer_list<const char*> extensions,
+                       const std::string& what);
 
 // 1234567 -> "1,234,567".
 std::string WithThousands(uint64_t value);

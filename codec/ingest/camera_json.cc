@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 #pragma GCC diagnostic pop
 
+#include "codec/ingest/file_io.h"
+
 namespace oic {
 namespace {
 
@@ -261,6 +263,26 @@ StatusOr<std::vector<Camera>> ParseCamerasJson(std::string_view text, const std:
       // CheckMembers already caught what CheckCamera reports as corrupt; what is left is the pixel limit.
       return Status(status.code() == StatusCode::kCorrupt ? StatusCode::kInvalidArgument : status.code(),
                     StrCat(source_name, ": camera ", i, ": ", status.message()));
+    }
+    cameras.push_back(entries[i].camera);
+  }
+  return cameras;
+}
+
+StatusOr<std::vector<Camera>> ReadCameraFile(const std::string& path) {
+  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> text, ReadFileBytes(path));
+  CameraJsonExtension rig_members;
+  rig_members.string_keys = {{"colour", "color"}, {"depth"}};
+  rig_members.strings_required = false;
+  const std::string name = StrCat("'", path, "'");
+  OIC_ASSIGN_OR_RETURN(const std::vector<CameraJsonEntry> entries,
+                       ParseCameraEntriesJson(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()),
+                                              name, rig_members));
+  std::vector<Camera> cameras;
+  cameras.reserve(entries.size());
+  for (size_t i = 0; i < entries.size(); ++i) {
+    if (const Status valid = CheckCamera(entries[i].camera); !valid.ok()) {
+      return InvalidArgument(name, ": camera ", i, ": ", valid.message());
     }
     cameras.push_back(entries[i].camera);
   }

@@ -44,6 +44,10 @@ struct CameraJsonEntry {
 StatusOr<std::vector<CameraJsonEntry>> ParseCameraEntriesJson(std::string_view text,
                                                               const std::string& source_name,
                                                               const CameraJsonExtension& extension);
+// The cameras of a camera file on disk: a camera list, or a DIBR rig (docs/dibr-rig.md) whose image names are
+// not needed. Every camera passes CheckCamera; errors name the file in quotes: "'rig.json': camera 3: ...".
+StatusOr<std::vector<Camera>> ReadCameraFile(const std::string& path);
+
 // Canonical text as CamerasToJson, with the extra strings after "height" under their first spelling.
 std::string CameraEntriesToJson(const std::vector<CameraJsonEntry>& entries,
                                 const CameraJsonExtension& extension);
