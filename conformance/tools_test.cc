@@ -808,6 +808,99 @@ TEST_F(ToolsTest, InapplicableOptionsAreRefusedAndEmptyFramesWarned) {
   EXPECT_EQ(seen.err.find("warning"), std::string::npos) << seen.err;
 }
 
+// An OBJ box from lo to hi, no material: a mesh without colour.
+std::string BoxObj(const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+  std::ostringstream obj;
+  for (int i = 0; i < 8; ++i) {
+    obj << "v " << (i & 1 ? hi : lo)[0] << " " << (i & 2 ? hi : lo)[1] << " " << (i & 4 ? hi : lo)[2] << "\n";
+  }
+  // Two triangles per face, vertex numbers from 1.
+  for (const char* face : {"1 3 4 2", "5 6 8 7", "1 2 6 5", "3 7 8 4", "1 5 7 3", "2 4 8 6"}) {
+    int a, b, c, d;
+    std::sscanf(face, "%d %d %d %d", &a, &b, &c, &d);
+    obj << "f " << a << " " << b << " " << c << "\nf " << a << " " << c << " " << d << "\n";
+  }
+  return obj.str();
+}
+
+// The covered pixels' box in a decoded RGBA frame: {width, height} in pixels.
+std::array<uint32_t, 2> CoveredBox(const RgbaImage& image) {
+  uint32_t x0 = image.width, x1 = 0, y0 = image.height, y1 = 0;
+  for (uint32_t y = 0; y < image.height; ++y) {
+    for (uint32_t x = 0; x < image.width; ++x) {
+      if (image.at(x, y)[3] == 0) continue;
+      x0 = std::min(x0, x), x1 = std::max(x1, x + 1), y0 = std::min(y0, y), y1 = std::max(y1, y + 1);
+    }
+  }
+  return {x1 > x0 ? x1 - x0 : 0, y1 > y0 ? y1 - y0 : 0};
+}
+
+// Issue 14, items 8 and 10: a colourless mesh renders shaded by default, and --up stands a Z-up object upright.
+TEST_F(ToolsTest, DefaultRenderShowsTheShapeAndUpTurnsTheOrbit) {
+  const std::string obj = BoxObj({0, 0, 0}, {1, 1, 4});  // a post along z
+  WriteFile(Path("post.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
+  ASSERT_EQ(Run(enc_ + " " + Path("post.obj") + " -r 64 --image-size 64 -q -o " + Path("p.oic")).exit_code, 0);
+  RunResult info = Run(dec_ + " " + Path("p.oic") + " --info");
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("longest along z: the up axis if it stands"), std::string::npos) << info.out;
+
+  RunResult plain = Run(dec_ + " " + Path("p.oic") + " --render " + Path("plain.png") + " --size 96");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_NE(plain.err.find("96x96 lit"), std::string::npos) << plain.err;
+  EXPECT_NE(plain.err.find("carry no colour"), std::string::npos) << plain.err;
+  EXPECT_NE(plain.err.find("--up +z"), std::string::npos) << plain.err;
+  // Shaded: the box's faces differ in brightness (a flat silhouette would have one grey).
+  const RgbaImage shaded = DecodeRgbaPng(ReadBytes(Path("plain.png")));
+  std::set<int> greys;
+  for (size_t p = 0; p < shaded.rgba.size(); p += 4) {
+    if (shaded.rgba[p + 3] == 255) greys.insert(shaded.rgba[p] / 16);
+  }
+  EXPECT_GE(greys.size(), 3u);
+  EXPECT_EQ(shaded.rgba[3], 0);  // the background stays transparent
+  const std::array<uint32_t, 2> lying = CoveredBox(shaded);
+  EXPECT_GT(lying[0], lying[1]);  // about +Y, the post lies across the frame
+
+  RunResult upright = Run(dec_ + " " + Path("p.oic") + " --render " + Path("up.png") + " --size 96 --up +z");
+  ASSERT_EQ(upright.exit_code, 0) << upright.err;
+  EXPECT_EQ(upright.err.find("--up +z"), std::string::npos) << upright.err;
+  const std::array<uint32_t, 2> standing = CoveredBox(DecodeRgbaPng(ReadBytes(Path("up.png"))));
+  EXPECT_GT(standing[1], 2 * standing[0]);
+  ExpectOneLineError(Run(dec_ + " " + Path("p.oic") + " --render x.png --up w"), "--up 'w': expected +x, -x");
+  ExpectOneLineError(Run(dec_ + " " + Path("p.oic") + " --render x.png --up +z --view camera:0,0,9,0,0,1,0"),
+                     "--up turns orbit views");
+
+  // A coloured model keeps diffuse as its default.
+  ASSERT_EQ(Run(enc_ + " --example torus -r 32 --image-size 32 -q -o " + Path("t.oic")).exit_code, 0);
+  RunResult coloured = Run(dec_ + " " + Path("t.oic") + " --render " + Path("t.png") + " --size 32");
+  EXPECT_NE(coloured.err.find("32x32 diffuse"), std::string::npos) << coloured.err;
+}
+
+// Issue 14, item 9: one stray voxel far away does not shrink or shift the fitted view.
+TEST_F(ToolsTest, StrayVoxelsDoNotMoveTheFraming) {
+  std::vector<std::array<double, 3>> blob;
+  for (int z = 150; z < 190; ++z) {
+    for (int y = 150; y < 250; ++y) {
+      for (int x = 150; x < 190; ++x) {
+        if (x == 150 || x == 189 || y == 150 || y == 249 || z == 150 || z == 189) blob.push_back({1.0 * x, 1.0 * y, 1.0 * z});
+      }
+    }
+  }
+  WriteFile(Path("blob.ply"), WritePly(blob, {}, PlyWriteOptions{}));
+  blob.push_back({170, 0, 170});
+  WriteFile(Path("stray.ply"), WritePly(blob, {}, PlyWriteOptions{}));
+  std::array<std::array<uint32_t, 2>, 2> boxes;
+  for (int k = 0; k < 2; ++k) {
+    const std::string name = k == 0 ? "blob" : "stray";
+    ASSERT_EQ(Run(enc_ + " " + Path(name + ".ply") + " --integer-grid -r 256 --no-images -q -o " + Path(name + ".oic"))
+                  .exit_code,
+              0);
+    ASSERT_EQ(Run(dec_ + " " + Path(name + ".oic") + " --render " + Path(name + ".png") + " --size 128 -q").exit_code, 0);
+    boxes[k] = CoveredBox(DecodeRgbaPng(ReadBytes(Path(name + ".png"))));
+  }
+  EXPECT_GT(boxes[0][1], 64u);  // the blob fills the frame
+  EXPECT_EQ(boxes[1], boxes[0]);
+}
+
 }  // namespace
 }  // namespace oic
 #endif  // OIC_OICENC

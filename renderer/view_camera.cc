@@ -5,12 +5,18 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <vector>
 
 namespace oic {
 namespace {
 
 constexpr int kBoundsLevel = 7;
+
+struct CellVoxels {
+  std::array<uint32_t, 3> corner;
+  uint64_t voxels;
+};
 constexpr double kPlaneMargin = 1.05;  // near and far sit this many radii from the centre
 
 double Radians(double degrees) { return degrees * std::numbers::pi / 180; }
@@ -37,28 +43,137 @@ double FittingAngle(double distance) {
   return 2 * std::atan(s / std::sqrt(1 - s * s) / kFitFill);
 }
 
+// The occupied cells of level `level` of a breadth-first octree (minimum corners, in cells of that level) and
+// the voxels below each. `masks(k)` gives the child masks of level k's nodes, in order.
+template <class LevelMasks>
+std::vector<CellVoxels> OccupiedCells(int depth, int level, const LevelMasks& masks) {
+  std::vector<std::array<uint32_t, 3>> corners = {{0, 0, 0}};
+  for (int k = 0; k < level; ++k) {
+    const std::span<const uint8_t> bytes = masks(k);
+    std::vector<std::array<uint32_t, 3>> next;
+    for (size_t i = 0; i < bytes.size(); ++i) {
+      for (unsigned c = 0; c < 8; ++c) {
+        if (bytes[i] & (1u << c)) {
+          next.push_back({2 * corners[i][0] + (c & 1), 2 * corners[i][1] + ((c >> 1) & 1), 2 * corners[i][2] + (c >> 2)});
+        }
+      }
+    }
+    corners = std::move(next);
+  }
+  // Voxels below each node, from the bottom level up: a node's children are the next run of its level's nodes.
+  std::vector<uint64_t> below(corners.size(), 1);
+  if (level < depth) {
+    std::span<const uint8_t> bytes = masks(depth - 1);
+    below.assign(bytes.size(), 0);
+    for (size_t i = 0; i < bytes.size(); ++i) below[i] = static_cast<uint64_t>(std::popcount(bytes[i]));
+    for (int k = depth - 2; k >= level; --k) {
+      bytes = masks(k);
+      std::vector<uint64_t> up(bytes.size(), 0);
+      size_t child = 0;
+      for (size_t i = 0; i < bytes.size(); ++i) {
+        for (int n = std::popcount(bytes[i]); n > 0; --n) up[i] += below[child++];
+      }
+      below = std::move(up);
+    }
+  }
+  std::vector<CellVoxels> cells(corners.size());
+  for (size_t i = 0; i < cells.size(); ++i) cells[i] = {corners[i], below[i]};
+  return cells;
+}
+
+// Stray parts leave the framing: the cells are grouped into parts that touch (26-neighbours one level coarser,
+// so a gap of a cell does not split a part), and parts that each hold under kStrayShare of the voxels are
+// dropped, as long as all that is dropped holds no more than kStrayShare of them together. An object made of
+// many small parts (a sparse scan) thus keeps them all; a body with a few stray voxels loses only those.
+constexpr double kStrayShare = 0.01;
+
+std::vector<CellVoxels> WithoutStrayParts(std::vector<CellVoxels> cells, int level) {
+  const int grid_level = std::max(level - 1, 0);
+  const uint32_t side = uint32_t{1} << grid_level;
+  const int shift = level - grid_level;
+  auto index = [&](const std::array<uint32_t, 3>& g) { return (size_t{g[2]} * side + g[1]) * side + g[0]; };
+  // part[g]: 0 empty, kUnlabelled occupied, else 1 + the part's number.
+  constexpr uint32_t kUnlabelled = UINT32_MAX;
+  std::vector<uint32_t> part(size_t{side} * side * side, 0);
+  std::vector<uint64_t> voxels_at(part.size(), 0);
+  uint64_t total = 0;
+  for (const CellVoxels& c : cells) {
+    const size_t g = index({c.corner[0] >> shift, c.corner[1] >> shift, c.corner[2] >> shift});
+    part[g] = kUnlabelled;
+    voxels_at[g] += c.voxels;
+    total += c.voxels;
+  }
+  std::vector<uint64_t> part_voxels;
+  std::vector<size_t> stack;
+  for (size_t start = 0; start < part.size(); ++start) {
+    if (part[start] != kUnlabelled) continue;
+    const uint32_t label = static_cast<uint32_t>(part_voxels.size()) + 1;
+    part_voxels.push_back(0);
+    part[start] = label;
+    stack.push_back(start);
+    while (!stack.empty()) {
+      const size_t g = stack.back();
+      stack.pop_back();
+      part_voxels.back() += voxels_at[g];
+      const int x = static_cast<int>(g % side), y = static_cast<int>(g / side % side), z = static_cast<int>(g / side / side);
+      for (int dz = -1; dz <= 1; ++dz) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = x + dx, ny = y + dy, nz = z + dz, n = static_cast<int>(side);
+            if (nx < 0 || ny < 0 || nz < 0 || nx >= n || ny >= n || nz >= n) continue;
+            const size_t h = index({static_cast<uint32_t>(nx), static_cast<uint32_t>(ny), static_cast<uint32_t>(nz)});
+            if (part[h] == kUnlabelled) {
+              part[h] = label;
+              stack.push_back(h);
+            }
+          }
+        }
+      }
+    }
+  }
+  const double limit = kStrayShare * static_cast<double>(total);
+  std::vector<bool> stray(part_voxels.size() + 1, false);
+  double dropped = 0;
+  for (size_t k = 0; k < part_voxels.size(); ++k) {
+    if (static_cast<double>(part_voxels[k]) < limit) {
+      stray[k + 1] = true;
+      dropped += static_cast<double>(part_voxels[k]);
+    }
+  }
+  if (dropped > limit || dropped == static_cast<double>(total)) return cells;
+  std::erase_if(cells, [&](const CellVoxels& c) {
+    return stray[part[index({c.corner[0] >> shift, c.corner[1] >> shift, c.corner[2] >> shift})]];
+  });
+  return cells;
+}
+
 // The bounds of occupied cells (minimum corners, in cells of `cell` voxels; the grid ends at `resolution`
-// voxels): centred on their box, with the radius of the farthest cell corner, which for most shapes is well
-// inside the box's half diagonal.
-ObjectBounds CellBounds(const std::vector<std::array<uint32_t, 3>>& cells, double cell, uint32_t resolution,
+// voxels), stray parts left out: centred on their box, with the radius of the farthest cell corner, which for
+// most shapes is well inside the box's half diagonal.
+ObjectBounds CellBounds(const std::vector<CellVoxels>& all_cells, int level, double cell, uint32_t resolution,
                         const CubeMapping& mapping) {
+  const std::vector<CellVoxels> cells = WithoutStrayParts(all_cells, level);
   auto world = [&](uint32_t c, int a) {
     return mapping.origin[a] + std::min(c * cell, static_cast<double>(resolution)) * mapping.scale;
   };
   std::array<uint32_t, 3> lo = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, hi = {0, 0, 0};
-  for (const auto& c : cells) {
+  for (const CellVoxels& c : cells) {
     for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], c[a]);
-      hi[a] = std::max(hi[a], c[a] + 1);
+      lo[a] = std::min(lo[a], c.corner[a]);
+      hi[a] = std::max(hi[a], c.corner[a] + 1);
     }
   }
   ObjectBounds bounds;
-  for (int a = 0; a < 3; ++a) bounds.centre[a] = 0.5 * (world(lo[a], a) + world(hi[a], a));
+  for (int a = 0; a < 3; ++a) {
+    bounds.centre[a] = 0.5 * (world(lo[a], a) + world(hi[a], a));
+    bounds.extent[a] = world(hi[a], a) - world(lo[a], a);
+  }
   double radius2 = 0;
-  for (const auto& c : cells) {
+  for (const CellVoxels& c : cells) {
     double d2 = 0;
     for (int a = 0; a < 3; ++a) {
-      const double d = std::max(std::abs(world(c[a], a) - bounds.centre[a]), std::abs(world(c[a] + 1, a) - bounds.centre[a]));
+      const double d = std::max(std::abs(world(c.corner[a], a) - bounds.centre[a]),
+                                std::abs(world(c.corner[a] + 1, a) - bounds.centre[a]));
       d2 += d * d;
     }
     radius2 = std::max(radius2, d2);
@@ -72,39 +187,19 @@ ObjectBounds CellBounds(const std::vector<std::array<uint32_t, 3>>& cells, doubl
 ObjectBounds BoundsOf(const Bvo& bvo) {
   if (bvo.empty()) return {};
   const int level = std::min(bvo.depth(), kBoundsLevel);
-  std::vector<std::array<uint32_t, 3>> cells;
-  for (const Voxel& v : bvo.CutToLevel(level).ToVoxels()) cells.push_back({v.x, v.y, v.z});
-  return CellBounds(cells, static_cast<double>(uint64_t{1} << (bvo.depth() - level)), bvo.resolution(), bvo.mapping());
+  const auto cells = OccupiedCells(bvo.depth(), level, [&](int k) { return bvo.LevelBytes(k); });
+  return CellBounds(cells, level, static_cast<double>(uint64_t{1} << (bvo.depth() - level)), bvo.resolution(),
+                    bvo.mapping());
 }
 
 ObjectBounds BoundsOf(const RenderModel& model) {
   if (model.empty()) return {};
-  // Depth-first to the coarse level, keeping each node's minimum corner in cells of that level.
   const int level = std::min(model.depth, kBoundsLevel);
-  std::vector<std::array<uint32_t, 3>> cells;
-  struct Node {
-    uint64_t id;
-    int level;
-    std::array<uint32_t, 3> corner;
-  };
-  std::vector<Node> stack = {{0, 0, {0, 0, 0}}};
-  while (!stack.empty()) {
-    const Node node = stack.back();
-    stack.pop_back();
-    if (node.level == level) {
-      cells.push_back(node.corner);
-      continue;
-    }
-    const unsigned mask = model.child_mask[node.id];
-    uint64_t child = model.first_child[node.id];
-    for (unsigned c = 0; c < 8; ++c) {
-      if (!(mask & (1u << c))) continue;
-      stack.push_back({child++, node.level + 1,
-                       {2 * node.corner[0] + (c & 1), 2 * node.corner[1] + ((c >> 1) & 1),
-                        2 * node.corner[2] + ((c >> 2) & 1)}});
-    }
-  }
-  return CellBounds(cells, static_cast<double>(uint64_t{1} << (model.depth - level)), model.resolution,
+  const auto cells = OccupiedCells(model.depth, level, [&](int k) {
+    return std::span<const uint8_t>(model.child_mask).subspan(model.level_begin[k],
+                                                              model.level_begin[k + 1] - model.level_begin[k]);
+  });
+  return CellBounds(cells, level, static_cast<double>(uint64_t{1} << (model.depth - level)), model.resolution,
                     model.mapping);
 }
 
@@ -122,10 +217,33 @@ Status CheckOrbitView(const OrbitView& view) {
   return Status::Ok();
 }
 
+// The frame (right, up, front) of an up axis: +Y's is (+X, +Y, +Z), the others that frame turned (OrbitView).
+std::array<Vec3, 3> UpFrame(const UpAxis& up) {
+  const double s = up.negative ? -1 : 1;
+  switch (up.axis) {
+    case 0: return {{{0, -s, 0}, {s, 0, 0}, {0, 0, 1}}};
+    case 2: return {{{1, 0, 0}, {0, 0, s}, {0, -s, 0}}};
+    default: return {{{1, 0, 0}, {0, s, 0}, {0, 0, s}}};
+  }
+}
+
+int LongestAxis(const ObjectBounds& bounds) {
+  const Vec3& e = bounds.extent;
+  for (int a = 0; a < 3; ++a) {
+    if (e[a] >= 1.25 * e[(a + 1) % 3] && e[a] >= 1.25 * e[(a + 2) % 3]) return a;
+  }
+  return -1;
+}
+
 Camera OrbitCamera(const ObjectBounds& bounds, const OrbitView& view) {
   const double az = Radians(view.azimuth_deg), el = Radians(view.elevation_deg);
-  const Vec3 out = {std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az)};
-  const Vec3 up = {-std::sin(el) * std::sin(az), std::cos(el), -std::sin(el) * std::cos(az)};
+  const auto [right, axis, front] = UpFrame(view.up);
+  Vec3 out, up;
+  for (int a = 0; a < 3; ++a) {
+    const double level = std::sin(az) * right[a] + std::cos(az) * front[a];
+    out[a] = std::cos(el) * level + std::sin(el) * axis[a];
+    up[a] = -std::sin(el) * level + std::cos(el) * axis[a];
+  }
   const double r = bounds.radius, d = view.distance * r;
   Camera camera;
   for (int a = 0; a < 3; ++a) camera.position[a] = static_cast<float>(bounds.centre[a] + d * out[a]);

@@ -17,12 +17,16 @@ namespace oic {
 struct ObjectBounds {
   Vec3 centre = {0, 0, 0};
   double radius = 1;
+  Vec3 extent = {2, 2, 2};  // the sides of the box of the cells, world units
 };
 
 // A bounding sphere of the occupied cells at a coarse level of the octree (at most 2^7 cells across the cube, so
 // cells are at most 1/128 of the cube's side): centred on their box, its radius the distance to the farthest
 // corner of an occupied cell (no more than the box's half diagonal, and less for most shapes), in world
-// coordinates. An empty model gives the unit sphere at the origin.
+// coordinates. Stray parts are left out, so a few outliers do not shrink and shift the framing: cells are
+// grouped into parts that touch (26-neighbours at the next coarser level), and the parts that each hold under
+// 1 % of the voxels are dropped when together they hold no more than 1 %. An empty model gives the unit sphere
+// at the origin.
 ObjectBounds BoundsOf(const RenderModel& model);
 // The same bounds from the octree alone, before preprocessing (so a tool can place its camera and refuse a bad
 // view before the expensive step).
@@ -31,9 +35,25 @@ ObjectBounds BoundsOf(const Bvo& bvo);
 // The sphere's image fills this fraction of the smaller image side when the lens is fitted to it.
 inline constexpr double kFitFill = 1 / 1.05;
 
+// An axis of the world, signed: which way is up for an orbit view.
+struct UpAxis {
+  int axis = 1;  // 0 x, 1 y, 2 z
+  bool negative = false;
+  friend bool operator==(const UpAxis&, const UpAxis&) = default;
+};
+
+// The axis along which the bounds are longest, when it is at least 1.25 times as long as each other (a
+// standing figure, a tower), else -1: the up axis the object's extent suggests, without its sign.
+int LongestAxis(const ObjectBounds& bounds);
+
+// Azimuth and elevation are taken about the up axis: for +Y (the default) azimuth turns about +Y from +Z
+// towards +X and elevation rises above the XZ plane; another up axis is the same frame turned so that +Y goes
+// to it: +Z up turns +Z to -Y (azimuth 0 looks from -Y, the front of a Z-up scan), -Y up turns +Z to -Z, -Z
+// up turns +Z to +Y, and +X / -X up keep +Z (azimuth 90 looks from -Y / +Y).
 struct OrbitView {
-  double azimuth_deg = 30;    // about +Y, from +Z towards +X
-  double elevation_deg = 20;  // above the XZ plane
+  double azimuth_deg = 30;    // about the up axis, from its front towards its right
+  double elevation_deg = 20;  // above the plane across the up axis
+  UpAxis up;
   double distance = 2.6;      // from the centre, in bounding radii; > 1
   // Perspective: the full angle across the smaller image side, or 0 to fit the sphere (kFitFill of that side).
   // The other side's angle follows from the aspect, so pixels are square.
@@ -46,9 +66,10 @@ struct OrbitView {
 // at least 1x1.
 Status CheckOrbitView(const OrbitView& view);
 
-// The camera at centre + distance * radius * (cos el sin az, sin el, cos el cos az), looking at the centre with
-// the orbit's tangent towards +elevation as up (+Y at elevation 0; never parallel to the view, so elevation ±90
-// is well defined), near and far bracketing the sphere. Expects CheckOrbitView to pass.
+// The camera at centre + distance * radius * (cos el sin az right + sin el up + cos el cos az front), with the
+// up axis's frame (right, up, front) as OrbitView says ((+X, +Y, +Z) for +Y up), looking at the centre with the
+// orbit's tangent towards +elevation as up (the up axis at elevation 0; never parallel to the view, so
+// elevation ±90 is well defined), near and far bracketing the sphere. Expects CheckOrbitView to pass.
 Camera OrbitCamera(const ObjectBounds& bounds, const OrbitView& view);
 
 // A camera at `position` with a VRML `orientation` (axis, angle in radians): perspective with fov_deg across

@@ -144,6 +144,91 @@ TEST(ViewCamera, BoundsHugRoundShapes) {
   EXPECT_EQ(m.radius, b.radius);
 }
 
+// Issue 14, item 9: a stray voxel far from the object does not move the framing; many small parts all count.
+TEST(ViewCamera, StrayVoxelsLeaveTheFraming) {
+  const CubeMapping mapping{{0, 0, 0}, 1};
+  Bvo body = BoxOfVoxels(512, {200, 150, 200}, {300, 480, 260}, mapping);
+  std::vector<Voxel> with_stray = body.ToVoxels();
+  with_stray.push_back({250, 0, 230});  // one voxel at y = 0, the rest above 150
+  with_stray.push_back({10, 10, 500});
+  Bvo scan = Bvo::FromVoxels(512, with_stray).value();
+  scan.set_mapping(mapping);
+  const ObjectBounds clean = BoundsOf(body), stray = BoundsOf(scan);
+  EXPECT_EQ(stray.centre, clean.centre);
+  EXPECT_EQ(stray.radius, clean.radius);
+  EXPECT_EQ(stray.extent, clean.extent);
+  const ObjectBounds from_model = BoundsOf(StructureOf(scan));
+  EXPECT_EQ(from_model.centre, stray.centre);
+  EXPECT_EQ(from_model.radius, stray.radius);
+
+  // A cloud of isolated voxels: each is a part of its own, but together they are the object.
+  std::vector<Voxel> sparse;
+  for (uint32_t i = 0; i < 400; ++i) sparse.push_back({(i * 37) % 500, (i * 91) % 500, (i * 53) % 500});
+  Bvo cloud = Bvo::FromVoxels(512, sparse).value();
+  cloud.set_mapping(mapping);
+  const ObjectBounds b = BoundsOf(cloud);
+  for (const Voxel& v : sparse) {
+    const Vec3 p = {v.x + 0.5, v.y + 0.5, v.z + 0.5};
+    EXPECT_LE(std::sqrt(Dot(Sub(p, b.centre), Sub(p, b.centre))), b.radius);
+  }
+  // Two bodies of the same size far apart are both kept.
+  std::vector<Voxel> pair = BoxOfVoxels(512, {10, 10, 10}, {40, 40, 40}, mapping).ToVoxels();
+  for (const Voxel& v : BoxOfVoxels(512, {400, 400, 400}, {430, 430, 430}, mapping).ToVoxels()) pair.push_back(v);
+  Bvo two = Bvo::FromVoxels(512, pair).value();
+  two.set_mapping(mapping);
+  EXPECT_NEAR(BoundsOf(two).extent[0], 424, 8);
+}
+
+TEST(ViewCamera, LongestAxisSuggestsUp) {
+  ObjectBounds b;
+  b.extent = {1, 1, 3};
+  EXPECT_EQ(LongestAxis(b), 2);
+  b.extent = {0.5, 2, 0.6};
+  EXPECT_EQ(LongestAxis(b), 1);
+  b.extent = {1, 1.1, 1.2};
+  EXPECT_EQ(LongestAxis(b), -1);
+}
+
+// Issue 14, item 8: an orbit about any signed axis keeps that axis up in the picture.
+TEST(ViewCamera, OrbitKeepsTheUpAxisUp) {
+  const ObjectBounds bounds{{1, -2, 3}, 2, {4, 4, 4}};
+  for (int axis = 0; axis < 3; ++axis) {
+    for (bool negative : {false, true}) {
+      SCOPED_TRACE(testing::Message() << "axis " << axis << (negative ? " -" : " +"));
+      Vec3 up = {0, 0, 0};
+      up[axis] = negative ? -1 : 1;
+      for (double az : {0.0, 30.0, 135.0, 290.0}) {
+        for (double el : {-60.0, 0.0, 20.0, 80.0}) {
+          OrbitView view;
+          view.azimuth_deg = az;
+          view.elevation_deg = el;
+          view.up = {axis, negative};
+          const Camera camera = OrbitCamera(bounds, view);
+          ExpectSphereFits(camera, bounds);
+          const CameraModel model(camera);
+          // A point above the centre along the up axis is drawn above it; the elevation is the angle above the
+          // plane across the axis.
+          const auto centre = model.Project(bounds.centre);
+          Vec3 top = bounds.centre;
+          for (int a = 0; a < 3; ++a) top[a] += 0.5 * bounds.radius * up[a];
+          const auto above = model.Project(top);
+          ASSERT_TRUE(centre && above);
+          EXPECT_LT(above->y, centre->y - 1);
+          const Vec3 out = Sub(model.position(), bounds.centre);
+          EXPECT_NEAR(std::asin(Dot(out, up) / std::sqrt(Dot(out, out))) * 180 / std::numbers::pi, el, 1e-4);
+        }
+      }
+    }
+  }
+  // The default frame is +Y's: azimuth 0, elevation 0 looks from +Z; +Z up looks from -Y there.
+  OrbitView view;
+  view.azimuth_deg = 0;
+  view.elevation_deg = 0;
+  EXPECT_GT(CameraModel(OrbitCamera(bounds, view)).position()[2], 3 + 2);
+  view.up = {2, false};
+  EXPECT_LT(CameraModel(OrbitCamera(bounds, view)).position()[1], -2 - 2);
+}
+
 TEST(ViewCamera, OrbitFramesTheSphere) {
   const ObjectBounds bounds{{3, -2, 7}, 1.7};
   for (bool orthographic : {false, true}) {

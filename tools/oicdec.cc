@@ -39,6 +39,8 @@ struct Options {
   std::string render;
   std::string size = "512x512";
   std::string view = "orbit:30,20,2.6";
+  std::string up = "+y";
+  bool up_given = false;
   std::string projection = "perspective";
   double fov = 45;
   bool fov_given = false, projection_given = false;
@@ -132,6 +134,17 @@ void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic
     std::printf("  %2d: %s\n", level, std::to_string(bvo.LevelNodeCount(level)).c_str());
   }
   std::printf("nodes: %s\n", std::to_string(bvo.node_count()).c_str());
+  if (!bvo.empty()) {
+    const ObjectBounds bounds = BoundsOf(bvo);
+    const int longest = LongestAxis(bounds);
+    std::printf("extent: %.6g x %.6g x %.6g model units (x, y, z; stray parts left out)", bounds.extent[0],
+                bounds.extent[1], bounds.extent[2]);
+    if (longest >= 0) {
+      const char axis = static_cast<char>('x' + longest);
+      std::printf(", longest along %c: the up axis if it stands (render with --up +%c or -%c)", axis, axis, axis);
+    }
+    std::printf("\n");
+  }
   std::printf("voxels: %s\n", std::to_string(bvo.voxel_count()).c_str());
   if (bvo.voxel_count() > 0) {
     std::printf("bpov: %.4f (whole file), %.4f (raw node bytes)\n",
@@ -150,7 +163,45 @@ struct RenderPlan {
   oic::RenderOptions render;            // all but the camera and the mode
   std::vector<std::string> outputs;     // one per frame
   oic::FrameFormat format = oic::FrameFormat::kPng;
+  oic::UpAxis up;
 };
+
+// Whether the reference images show colour at all: not when nearly every pixel they cover (alpha > 0) has one
+// colour, as the views of a mesh without colour or texture do (JPEG's ringing at silhouettes aside).
+bool ImagesCarryColour(const oic::OctreeImage& object) {
+  using namespace oic;
+  std::array<std::array<uint64_t, 256>, 3> histogram{};
+  uint64_t covered = 0;
+  for (const ReferenceImage& r : object.images) {
+    const std::vector<uint8_t>& p = r.pixels.rgba;
+    for (size_t i = 0; i + 3 < p.size(); i += 4) {
+      if (p[i + 3] == 0) continue;
+      ++covered;
+      for (int k = 0; k < 3; ++k) ++histogram[k][p[i + k]];
+    }
+  }
+  if (covered == 0) return false;
+  std::array<int, 3> median{};
+  for (int k = 0; k < 3; ++k) {
+    uint64_t seen = 0;
+    while (seen + histogram[k][median[k]] <= covered / 2) seen += histogram[k][median[k]++];
+  }
+  constexpr int kTolerance = 12;
+  uint64_t other = 0;
+  for (const ReferenceImage& r : object.images) {
+    const std::vector<uint8_t>& p = r.pixels.rgba;
+    for (size_t i = 0; i + 3 < p.size(); i += 4) {
+      if (p[i + 3] == 0) continue;
+      for (int k = 0; k < 3; ++k) {
+        if (std::abs(p[i + k] - median[k]) > kTolerance) {
+          ++other;
+          break;
+        }
+      }
+    }
+  }
+  return other * 100 > covered;  // more than 1 % of another colour
+}
 
 oic::StatusOr<oic::Camera> CameraFromFile(const oic::ViewSpec& view) {
   using namespace oic;
@@ -201,6 +252,12 @@ oic::StatusOr<RenderPlan> PlanRender(const Options& options) {
       return InvalidArgument("--view '", options.view, "' at --size ", options.size, ": ", valid.message());
     }
   }
+  if (options.up_given) {
+    OIC_ASSIGN_OR_RETURN(plan.up, ParseUpAxis(options.up));
+    if (plan.view.kind != ViewSpec::Kind::kOrbit) {
+      return InvalidArgument("--up turns orbit views; --view '", options.view, "' places its camera itself");
+    }
+  }
   if (options.turntable > 0) {
     if (plan.view.kind != ViewSpec::Kind::kOrbit) {
       return InvalidArgument("--turntable needs an orbit view (--view orbit:AZ,EL[,DIST]), not '", options.view, "'");
@@ -223,6 +280,7 @@ oic::StatusOr<oic::Camera> FrameCamera(const RenderPlan& plan, const oic::Object
       orbit.azimuth_deg = plan.view.azimuth_deg + 360.0 * static_cast<double>(k) / std::max(options.turntable, 1);
       orbit.elevation_deg = plan.view.elevation_deg;
       orbit.distance = plan.view.distance;
+      orbit.up = plan.up;
       orbit.fov_deg = options.fov_given ? options.fov : 0;
       orbit.orthographic = plan.orthographic;
       orbit.width = plan.size[0];
@@ -280,7 +338,9 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
     cameras.push_back(camera);
   }
   RenderOptions render = plan.render;
-  render.mode = plan.mode.value_or(object.cameras.empty() ? RenderMode{false, false, true} : RenderMode{});
+  // By default the shape shows: lit when there is no colour to show (no images, or images of one colour).
+  const bool colourless = object.cameras.empty() || !ImagesCarryColour(object);
+  render.mode = plan.mode.value_or(colourless ? RenderMode{false, false, true} : RenderMode{});
 
   progress.Stage("preprocessing");
   const auto preprocess_start = std::chrono::steady_clock::now();
@@ -351,10 +411,21 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
     std::snprintf(timing, sizeof timing, "preprocessing %.0f ms, %llu frames %.0f ms (%.1f ms each)", preprocess_ms,
                   static_cast<unsigned long long>(n), render_ms, render_ms / static_cast<double>(n));
   }
+  std::string notes;
+  if (!plan.mode && colourless && !object.cameras.empty()) {
+    notes += StrCat("\n", kTool, ": the reference views carry no colour, so the default mode is lit (shaded); "
+                    "--mode diffuse draws their flat colour");
+  }
+  if (const int longest = LongestAxis(bounds); !options.up_given && plan.view.kind == ViewSpec::Kind::kOrbit &&
+                                               longest >= 0 && longest != 1) {
+    const char axis = static_cast<char>('x' + longest);
+    notes += StrCat("\n", kTool, ": the object is longest along ", axis, "; if it stands on that axis, --up +", axis,
+                    " (or -", axis, ") shows it upright");
+  }
   return StrCat(kTool, ": rendered ", n == 1 ? "" : StrCat(n, " frames "), size, " ", RenderModeName(render.mode),
                 " from ", object.cameras.size(), " reference views (", WithThousands(total.splats / n), " splats, ",
                 WithThousands(total.covered_pixels / n), " pixels covered", n == 1 ? "" : " per frame", "); ", timing,
-                " -> ", where);
+                " -> ", where, notes);
 }
 
 // Which outputs would write standard output; more than one of them cannot.
@@ -540,12 +611,19 @@ int main(int argc, char** argv) {
           ->type_name("IMAGE");
   auto needs_render = [&](CLI::Option* option) { option->needs(render)->group("Rendering (with --render)"); };
   needs_render(app.add_option("--view", options.view,
-                              "Viewing camera: orbit:AZ,EL[,DIST] (degrees about +Y from +Z towards +X, above the "
-                              "XZ plane; DIST in bounding radii from the centre, > 1), camera:PX,PY,PZ,AX,AY,AZ,ANGLE "
+                              "Viewing camera: orbit:AZ,EL[,DIST] (degrees about the up axis, +Y from +Z towards +X "
+                              "by default (--up); EL above the plane across it; DIST in bounding radii from the "
+                              "centre, > 1), camera:PX,PY,PZ,AX,AY,AZ,ANGLE "
                               "(VRML position and orientation axis + angle in radians), or FILE.json[#K] (camera K, "
                               "default 0, of a camera file as --cameras-json writes it, resized to --size)")
                    ->type_name("SPEC")
                    ->capture_default_str());
+  CLI::Option* up =
+      app.add_option("--up", options.up,
+                     "Up axis of orbit views: +x, -x, +y, -y, +z or -z (a Z-up scan: +z; a Kinect scene: -y)")
+          ->type_name("AXIS")
+          ->capture_default_str();
+  needs_render(up);
   CLI::Option* projection =
       app.add_option("--projection", options.projection, "perspective or orthographic (orbit and camera: views)")
           ->check(oic::OneOf({"perspective", "orthographic"}))
@@ -607,6 +685,7 @@ int main(int argc, char** argv) {
   oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
   options.fov_given = fov->count() > 0;
+  options.up_given = up->count() > 0;
   options.projection_given = projection->count() > 0;
   return oic::RunReportingExceptions(kTool, [&] { return Run(options); });
 }

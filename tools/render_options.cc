@@ -225,4 +225,15 @@ StatusOr<std::array<double, 4>> ParseBackground(std::string_view text) {
   return rgba;
 }
 
+StatusOr<UpAxis> ParseUpAxis(std::string_view text) {
+  std::string_view axis = text;
+  const bool negative = !axis.empty() && axis[0] == '-';
+  if (!axis.empty() && (axis[0] == '-' || axis[0] == '+')) axis.remove_prefix(1);
+  const char c = axis.size() == 1 ? static_cast<char>(std::tolower(static_cast<unsigned char>(axis[0]))) : '?';
+  if (c < 'x' || c > 'z') return InvalidArgument(Quoted("--up", text), ": expected +x, -x, +y, -y, +z or -z");
+  return UpAxis{c - 'x', negative};
+}
+
+std::string UpAxisName(const UpAxis& up) { return StrCat(up.negative ? "-" : "+", static_cast<char>('x' + up.axis)); }
+
 }  // namespace oic

@@ -54,4 +54,10 @@ StatusOr<std::array<uint32_t, 2>> ParseImageSize(std::string_view text);
 // Returned in [0, 1].
 StatusOr<std::array<double, 4>> ParseBackground(std::string_view text);
 
+// --up: +x, -x, +y, -y, +z or -z (the sign may be left out for +), any case.
+StatusOr<UpAxis> ParseUpAxis(std::string_view text);
+
+// "+z", "-y": the spelling ParseUpAxis reads.
+std::string UpAxisName(const UpAxis& up);
+
 }  // namespace oic
