@@ -172,32 +172,71 @@ std::span<const uint8_t> Bvo::LevelBytes(int level) const {
   return std::span<const uint8_t>(nodes_).subspan(offset, level_counts_[level]);
 }
 
-std::vector<uint64_t> Bvo::ToMortonCodes() const {
-  std::vector<uint64_t> prefixes;
-  if (empty()) return prefixes;
-  prefixes.reserve(voxel_count());
-  prefixes.push_back(0);
-  std::vector<uint64_t> next;
-  next.reserve(voxel_count());
+namespace {
+
+// Expands the octree level by level down to level `depth`: each node's value becomes its children's,
+// child(parent, c) for each set bit c of its byte, in order. The levels' sizes are known, so every array is
+// written by index; a set-bit loop instead of a test per child keeps the branches predictable.
+template <class T, class Child>
+std::vector<T> ExpandLevels(std::span<const uint8_t> nodes, std::span<const uint64_t> level_counts, int depth,
+                            T root, Child child) {
+  std::vector<T> current = {root}, next;
   size_t offset = 0;
-  for (int level = 0; level < depth_; ++level) {
-    next.clear();
-    for (uint64_t prefix : prefixes) {
-      const uint8_t byte = nodes_[offset++];
-      for (int c = 0; c < 8; ++c) {
-        if (byte & (1u << c)) next.push_back((prefix << 3) | static_cast<uint64_t>(c));
+  for (int level = 0; level < depth; ++level) {
+    next.resize(level_counts[static_cast<size_t>(level) + 1]);
+    size_t j = 0;
+    for (const T& parent : current) {
+      for (unsigned mask = nodes[offset++]; mask != 0; mask &= mask - 1) {
+        next[j++] = child(parent, static_cast<unsigned>(std::countr_zero(mask)));
       }
     }
-    prefixes.swap(next);
+    current.swap(next);
   }
-  return prefixes;
+  return current;
 }
 
+}  // namespace
+
+std::vector<uint64_t> Bvo::ToMortonCodes() const {
+  if (empty()) return {};
+  return ExpandLevels<uint64_t>(nodes_, level_counts_, depth_, 0,
+                                [](uint64_t prefix, unsigned c) { return (prefix << 3) | c; });
+}
+
+namespace {
+
+Voxel ChildVoxel(const Voxel& v, unsigned c) { return {2 * v.x + (c & 1), 2 * v.y + ((c >> 1) & 1), 2 * v.z + (c >> 2)}; }
+
+}  // namespace
+
 std::vector<Voxel> Bvo::ToVoxels() const {
-  const std::vector<uint64_t> codes = ToMortonCodes();
-  std::vector<Voxel> voxels(codes.size());
-  for (size_t i = 0; i < codes.size(); ++i) MortonDecode(codes[i], voxels[i].x, voxels[i].y, voxels[i].z);
-  return voxels;
+  if (empty()) return {};
+  return ExpandLevels<Voxel>(nodes_, level_counts_, depth_, Voxel{}, ChildVoxel);
+}
+
+void Bvo::ForEachVoxelChunk(size_t chunk, const std::function<void(std::span<const Voxel>)>& visit) const {
+  if (empty()) return;
+  if (depth_ == 0) {
+    const Voxel root{};
+    visit(std::span<const Voxel>(&root, 1));
+    return;
+  }
+  // The last level's parents, then their children a chunk at a time.
+  const std::vector<Voxel> parents = ExpandLevels<Voxel>(nodes_, level_counts_, depth_ - 1, Voxel{}, ChildVoxel);
+  const std::span<const uint8_t> bytes = LevelBytes(depth_ - 1);
+  chunk = std::max<size_t>(chunk, 8);
+  std::vector<Voxel> out(chunk);
+  size_t used = 0;
+  for (size_t i = 0; i < parents.size(); ++i) {
+    if (chunk - used < 8) {
+      visit(std::span<const Voxel>(out.data(), used));
+      used = 0;
+    }
+    for (unsigned mask = bytes[i]; mask != 0; mask &= mask - 1) {
+      out[used++] = ChildVoxel(parents[i], static_cast<unsigned>(std::countr_zero(mask)));
+    }
+  }
+  if (used > 0) visit(std::span<const Voxel>(out.data(), used));
 }
 
 Bvo Bvo::CutToLevel(int level) const {

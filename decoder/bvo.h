@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -77,6 +78,9 @@ class Bvo {
   // Occupied voxels as sorted Morton codes, and as coordinates in the same (Morton) order.
   std::vector<uint64_t> ToMortonCodes() const;
   std::vector<Voxel> ToVoxels() const;
+  // The voxels of ToVoxels, in the same order, handed to `visit` at most max(chunk, 8) at a time: a caller that
+  // writes them out holds the last level's parents and one chunk, never every voxel at once.
+  void ForEachVoxelChunk(size_t chunk, const std::function<void(std::span<const Voxel>)>& visit) const;
 
   // Level-of-detail cut: the octree of the nodes at level l in [0, L], each now one voxel of a grid of side
   // ceil(R / 2^(L - l)); the cube mapping's scale grows by 2^(L - l) so the cut covers the same space.

@@ -58,6 +58,16 @@ void ExpectRoundTrip(uint32_t resolution, const std::vector<Voxel>& voxels) {
   for (size_t i = 0; i < decoded.size(); ++i) {
     EXPECT_EQ(MortonEncode(decoded[i].x, decoded[i].y, decoded[i].z), expected[i]);
   }
+  // In chunks: the same voxels in the same order, no chunk over its bound (at least 8).
+  for (size_t chunk : {size_t{1}, size_t{8}, size_t{13}, size_t{1000}}) {
+    std::vector<Voxel> chunked;
+    bvo->ForEachVoxelChunk(chunk, [&](std::span<const Voxel> part) {
+      EXPECT_FALSE(part.empty());
+      EXPECT_LE(part.size(), std::max<size_t>(chunk, 8));
+      chunked.insert(chunked.end(), part.begin(), part.end());
+    });
+    EXPECT_EQ(chunked, decoded) << "chunk " << chunk;
+  }
 }
 
 TEST(BvoDepth, CeilLog2OfResolution) {

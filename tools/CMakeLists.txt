@@ -13,7 +13,8 @@ oic_target_defaults(oic_render_tool)
 target_link_libraries(oic_render_tool PUBLIC oic::renderer oic::decoder PRIVATE oic_tool_support oic::encoders PkgConfig::OIIO)
 
 if(OIC_BUILD_TESTS)
-  oic_add_test_binary(tools_tests SOURCES render_options_test.cc LIBS oic_render_tool oic::encoders PkgConfig::OIIO)
+  oic_add_test_binary(tools_tests SOURCES render_options_test.cc tool_support_test.cc LIBS oic_render_tool
+                      oic_tool_support oic::encoders PkgConfig::OIIO)
 endif()
 
 if(NOT OIC_BUILD_TOOLS)

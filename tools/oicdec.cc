@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <thread>
+#include <utility>
 
 #include "codec/encoders/image_encoder.h"
 #include "codec/encoders/tbvo_encoder.h"
@@ -428,6 +429,67 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
                 " -> ", where, notes);
 }
 
+// The voxel centres of `bvo` (the octree or its --level cut) as PLY, coloured from the reference images unless
+// --no-colour, with the image index when asked, streamed into a staged output that the caller commits.
+oic::StatusOr<oic::StagedOutput> WriteVoxelPly(const oic::OctreeImage& image, const oic::Bvo& bvo,
+                                               const Options& options) {
+  using namespace oic;
+  PlyWriteOptions ply;
+  ply.ascii = options.ascii;
+  ply.coords = options.double_precision ? PlyCoordType::kDouble : PlyCoordType::kFloat;
+  ply.comment = "voxel centres decoded by oicdec " OIC_VERSION;
+  const bool colour = !image.cameras.empty() && !options.no_colour;
+  ply.write_alpha = colour && std::any_of(image.images.begin(), image.images.end(),
+                                          [](const ReferenceImage& r) { return r.has_alpha; });
+  const PlyVertexWriter writer(bvo.voxel_count(), colour, options.index_property, ply);
+  OIC_ASSIGN_OR_RETURN(StagedOutput file, StagedOutput::Create(options.output));
+  OIC_RETURN_IF_ERROR(
+      file.Write(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(writer.header().data()), writer.header().size())));
+
+  // Records a chunk at a time, so that only the chunk's bytes are held.
+  constexpr size_t kChunk = size_t{1} << 16;
+  std::vector<std::array<double, 3>> centres;
+  std::vector<uint8_t> bytes;
+  auto write_chunk = [&](std::span<const Voxel> voxels, std::span<const Rgba8> colours,
+                         std::span<const int32_t> index) -> Status {
+    centres.resize(voxels.size());
+    for (size_t i = 0; i < voxels.size(); ++i) centres[i] = bvo.mapping().VoxelCentre(voxels[i]);
+    bytes.clear();
+    writer.Append(centres, colours, index, bytes);
+    return file.Write(bytes);
+  };
+  if (!colour && !options.index_property) {
+    Status status = Status::Ok();
+    bvo.ForEachVoxelChunk(kChunk, [&](std::span<const Voxel> voxels) {
+      if (status.ok()) status = write_chunk(voxels, {}, {});
+    });
+    OIC_RETURN_IF_ERROR(status);
+    return file;
+  }
+  // Colours and image indices need every voxel at once (the best view of each).
+  const std::vector<Voxel> voxels = bvo.ToVoxels();
+  if (image.voxel_image_index.empty() && voxels.size() > kMaxViewPairs / image.cameras.size()) {
+    return InvalidArgument("colouring ", voxels.size(), " voxels from ", image.cameras.size(),
+                           " cameras without a TBVO is over the limit of ", kMaxViewPairs,
+                           " (voxel, camera) pairs; use --no-colour, or --level to colour a coarser cut");
+  }
+  const std::vector<int32_t> chosen = ImagePerVoxel(image, voxels, bvo.mapping(), options.level);
+  std::vector<Rgba8> colours;
+  if (colour) {
+    const std::vector<uint8_t> rgba = ColourVoxelsFromImages(voxels, bvo.mapping(), image.cameras, image.images, chosen);
+    colours.resize(voxels.size());
+    for (size_t i = 0; i < voxels.size(); ++i) colours[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]};
+  }
+  for (size_t first = 0; first < voxels.size(); first += kChunk) {
+    const size_t n = std::min(kChunk, voxels.size() - first);
+    OIC_RETURN_IF_ERROR(write_chunk(std::span<const Voxel>(voxels).subspan(first, n),
+                                    colour ? std::span<const Rgba8>(colours).subspan(first, n) : std::span<const Rgba8>(),
+                                    options.index_property ? std::span<const int32_t>(chosen).subspan(first, n)
+                                                           : std::span<const int32_t>()));
+  }
+  return file;
+}
+
 // Which outputs would write standard output; more than one of them cannot.
 oic::Status CheckStandardOutput(const Options& options) {
   std::vector<std::string> users;
@@ -513,47 +575,28 @@ int Run(const Options& options) {
     const std::string json = CamerasToJson(image->cameras);
     outputs.emplace_back(options.cameras_json, std::vector<uint8_t>(json.begin(), json.end()));
   }
-  if (!options.output.empty()) {
-    const std::vector<Voxel> voxels = bvo.ToVoxels();
-    std::vector<std::array<double, 3>> centres(voxels.size());
-    for (size_t i = 0; i < voxels.size(); ++i) centres[i] = bvo.mapping().VoxelCentre(voxels[i]);
-    PlyWriteOptions ply;
-    ply.ascii = options.ascii;
-    ply.coords = options.double_precision ? PlyCoordType::kDouble : PlyCoordType::kFloat;
-    ply.comment = "voxel centres decoded by oicdec " OIC_VERSION;
-    std::vector<Rgba8> colours;
-    const bool colour = !image->cameras.empty() && !options.no_colour;
-    if (colour || options.index_property) {
-      if (image->voxel_image_index.empty() && voxels.size() > kMaxViewPairs / image->cameras.size()) {
-        return fail(InvalidArgument("colouring ", voxels.size(), " voxels from ", image->cameras.size(),
-                                    " cameras without a TBVO is over the limit of ", kMaxViewPairs,
-                                    " (voxel, camera) pairs; use --no-colour, or --level to colour a coarser cut"));
-      }
-      std::vector<int32_t> chosen = ImagePerVoxel(*image, voxels, bvo.mapping(), options.level);
-      if (colour) {
-        const std::vector<uint8_t> rgba =
-            ColourVoxelsFromImages(voxels, bvo.mapping(), image->cameras, image->images, chosen);
-        colours.resize(voxels.size());
-        for (size_t i = 0; i < voxels.size(); ++i) {
-          colours[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]};
-        }
-        ply.write_alpha = std::any_of(image->images.begin(), image->images.end(),
-                                      [](const ReferenceImage& r) { return r.has_alpha; });
-      }
-      if (options.index_property) ply.image_index = std::move(chosen);
-    }
-    outputs.emplace_back(options.output, WritePly(centres, colours, ply));
-    messages.push_back(StrCat(kTool, ": ", WithThousands(voxels.size()), " voxel", voxels.size() == 1 ? "" : "s",
-                              " at R=", bvo.resolution(), " -> ",
-                              options.output == "-" ? "standard output" : options.output));
-  }
   if (plan) {
-    // Last, so the octree (or its --level cut) can move into the object rendered; no TBVO goes with a cut.
-    if (options.level >= 0) image->voxel_image_index.clear();
-    image->bvo = std::move(bvo);
+    // The object rendered holds the octree (or its --level cut) and, with a cut, no TBVO; both come back for
+    // the PLY below.
+    Bvo full = std::exchange(image->bvo, options.output.empty() ? std::move(bvo) : bvo);
+    std::vector<uint8_t> tbvo;
+    if (options.level >= 0) tbvo = std::exchange(image->voxel_image_index, {});
     auto message = RenderFrames(*image, *plan, options, progress, outputs, warnings);
     if (!message.ok()) return fail(message.status());
     messages.push_back(std::move(message).value());
+    if (!options.output.empty()) image->bvo = std::move(full);
+    if (options.level >= 0) image->voxel_image_index = std::move(tbvo);
+  }
+  // The PLY is written as it is made (it can be far larger than the stream), last, into a staged file
+  // committed with the other outputs.
+  std::optional<StagedOutput> ply_file;
+  if (!options.output.empty()) {
+    auto written = WriteVoxelPly(*image, bvo, options);
+    if (!written.ok()) return fail(written.status());
+    ply_file.emplace(std::move(written).value());
+    messages.push_back(StrCat(kTool, ": ", WithThousands(bvo.voxel_count()), " voxel", bvo.voxel_count() == 1 ? "" : "s",
+                              " at R=", bvo.resolution(), " -> ",
+                              options.output == "-" ? "standard output" : options.output));
   }
   progress.Stage("writing");
 
@@ -565,6 +608,9 @@ int Run(const Options& options) {
   for (const auto& [path, bytes] : outputs) {
     const Status written = WriteOutputAtomically(path, bytes);
     if (!written.ok()) return fail(written);
+  }
+  if (ply_file) {
+    if (const Status committed = ply_file->Commit(); !committed.ok()) return fail(committed);
   }
   progress.Done();
   for (const std::string& w : warnings) ReportWarning(kTool, w);

@@ -40,17 +40,13 @@ char* PutNumber(char* out, T value, char separator) {
 
 }  // namespace
 
-std::vector<uint8_t> WritePly(std::span<const std::array<double, 3>> positions,
-                              std::span<const Rgba8> colours, const PlyWriteOptions& options) {
-  const bool with_colour = !colours.empty() && colours.size() == positions.size();
-  const bool with_alpha = with_colour && options.write_alpha;
-  const bool as_double = options.coords == PlyCoordType::kDouble;
-  const bool with_index = !options.image_index.empty() && options.image_index.size() == positions.size();
-
-  // The header is built as a string and the body written through a pointer: GCC 12 reports false
-  // -Wstringop-overflow for small vector<uint8_t>::insert calls.
-  std::string header = "ply\n";
-  header += options.ascii ? "format ascii 1.0\n" : "format binary_little_endian 1.0\n";
+PlyVertexWriter::PlyVertexWriter(uint64_t count, bool colours, bool image_index, const PlyWriteOptions& options)
+    : ascii_(options.ascii),
+      as_double_(options.coords == PlyCoordType::kDouble),
+      index_(image_index),
+      channels_(colours ? (options.write_alpha ? 4 : 3) : 0) {
+  header_ = "ply\n";
+  header_ += options.ascii ? "format ascii 1.0\n" : "format binary_little_endian 1.0\n";
   // A newline in the comment would end the header line early, so each line of it is its own comment.
   size_t start = 0;
   const std::string_view comment = options.comment;
@@ -59,58 +55,69 @@ std::vector<uint8_t> WritePly(std::span<const std::array<double, 3>> positions,
     if (end == std::string_view::npos) end = comment.size();
     std::string_view line = comment.substr(start, end - start);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    header += "comment ";
-    header += line;
-    header += "\n";
+    header_ += "comment ";
+    header_ += line;
+    header_ += "\n";
     start = end + 1;
   }
-  header += "element vertex " + std::to_string(positions.size()) + "\n";
-  const std::string coord_type = as_double ? "double" : "float";
-  for (const char* axis : {"x", "y", "z"}) header += "property " + coord_type + " " + axis + "\n";
-  if (with_colour) header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-  if (with_alpha) header += "property uchar alpha\n";
-  if (with_index) header += "property int image_index\n";
-  header += "end_header\n";
+  header_ += "element vertex " + std::to_string(count) + "\n";
+  const std::string coord_type = as_double_ ? "double" : "float";
+  for (const char* axis : {"x", "y", "z"}) header_ += "property " + coord_type + " " + axis + "\n";
+  if (channels_ > 0) header_ += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  if (channels_ == 4) header_ += "property uchar alpha\n";
+  if (index_) header_ += "property int image_index\n";
+  header_ += "end_header\n";
+}
 
-  const size_t channels = with_alpha ? 4 : with_colour ? 3 : 0;
-  std::vector<uint8_t> out;
-  if (options.ascii) {
+void PlyVertexWriter::Append(std::span<const std::array<double, 3>> positions, std::span<const Rgba8> colours,
+                             std::span<const int32_t> index, std::vector<uint8_t>& out) const {
+  // The body is written through a pointer: GCC 12 reports false -Wstringop-overflow for small
+  // vector<uint8_t>::insert calls.
+  size_t used = out.size();
+  if (ascii_) {
     constexpr size_t kMaxLine = 4 * (kMaxNumber + 1) + 4 * 4;
     // A guess at the size, grown when a line might not fit, trimmed at the end.
-    out.resize(header.size() + positions.size() * (as_double ? 48 : 32) + kMaxLine);
-    std::memcpy(out.data(), header.data(), header.size());
-    size_t used = header.size();
+    out.resize(used + positions.size() * (as_double_ ? 48 : 32) + kMaxLine);
     for (size_t i = 0; i < positions.size(); ++i) {
       if (out.size() - used < kMaxLine) out.resize(2 * out.size());
       char* w = reinterpret_cast<char*>(out.data()) + used;
       const std::array<double, 3>& p = positions[i];
       for (int a = 0; a < 3; ++a) {
-        const char separator = a < 2 || channels > 0 || with_index ? ' ' : '\n';
-        w = as_double ? PutNumber(w, p[a], separator) : PutNumber(w, ToFloat(p[a]), separator);
+        const char separator = a < 2 || channels_ > 0 || index_ ? ' ' : '\n';
+        w = as_double_ ? PutNumber(w, p[a], separator) : PutNumber(w, ToFloat(p[a]), separator);
       }
-      for (size_t c = 0; c < channels; ++c)
-        w = PutNumber(w, int{colours[i][c]}, c + 1 < channels || with_index ? ' ' : '\n');
-      if (with_index) w = PutNumber(w, options.image_index[i], '\n');
+      for (size_t c = 0; c < channels_; ++c) {
+        w = PutNumber(w, int{colours[i][c]}, c + 1 < channels_ || index_ ? ' ' : '\n');
+      }
+      if (index_) w = PutNumber(w, index[i], '\n');
       used = static_cast<size_t>(reinterpret_cast<uint8_t*>(w) - out.data());
     }
     out.resize(used);
-    return out;
+    return;
   }
-
-  const size_t record = 3 * (as_double ? 8 : 4) + channels + (with_index ? 4 : 0);
-  out.resize(header.size() + positions.size() * record);
-  std::memcpy(out.data(), header.data(), header.size());
-  uint8_t* w = out.data() + header.size();
+  const size_t record = 3 * (as_double_ ? 8 : 4) + channels_ + (index_ ? 4 : 0);
+  out.resize(used + positions.size() * record);
+  uint8_t* w = out.data() + used;
   for (size_t i = 0; i < positions.size(); ++i) {
     const std::array<double, 3>& p = positions[i];
-    if (as_double) {
+    if (as_double_) {
       for (int a = 0; a < 3; ++a) w = StoreLittleEndian(w, p[a]);
     } else {
       for (int a = 0; a < 3; ++a) w = StoreLittleEndian(w, ToFloat(p[a]));
     }
-    for (size_t c = 0; c < channels; ++c) *w++ = colours[i][c];
-    if (with_index) w = StoreLittleEndian(w, options.image_index[i]);
+    for (size_t c = 0; c < channels_; ++c) *w++ = colours[i][c];
+    if (index_) w = StoreLittleEndian(w, index[i]);
   }
+}
+
+std::vector<uint8_t> WritePly(std::span<const std::array<double, 3>> positions,
+                              std::span<const Rgba8> colours, const PlyWriteOptions& options) {
+  const bool with_colour = !colours.empty() && colours.size() == positions.size();
+  const bool with_index = !options.image_index.empty() && options.image_index.size() == positions.size();
+  const PlyVertexWriter writer(positions.size(), with_colour, with_index, options);
+  std::vector<uint8_t> out(writer.header().begin(), writer.header().end());
+  writer.Append(positions, with_colour ? colours : std::span<const Rgba8>(),
+                with_index ? options.image_index : std::span<const int32_t>(), out);
   return out;
 }
 

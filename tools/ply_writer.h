@@ -23,6 +23,24 @@ struct PlyWriteOptions {
   std::span<const int32_t> image_index;
 };
 
+// The PLY file of WritePly in pieces, for outputs too large to hold at once: the header for `count` vertices
+// (with colours and/or an image index when asked), then the records, a chunk of vertices at a time.
+// options.image_index is not read: each chunk brings its own.
+class PlyVertexWriter {
+ public:
+  PlyVertexWriter(uint64_t count, bool colours, bool image_index, const PlyWriteOptions& options);
+  const std::string& header() const { return header_; }
+  // Appends the records of these vertices to `out`; colours and index are parallel to positions (each may be
+  // empty only when the writer was made without it).
+  void Append(std::span<const std::array<double, 3>> positions, std::span<const Rgba8> colours,
+              std::span<const int32_t> index, std::vector<uint8_t>& out) const;
+
+ private:
+  std::string header_;
+  bool ascii_, as_double_, index_;
+  size_t channels_;
+};
+
 // A PLY file with one "vertex" element: x y z, then uchar red green blue [alpha] when colours is not empty,
 // then int image_index when options.image_index is not empty.
 // colours must be empty or parallel to positions; if its size differs the colours are left out rather than

@@ -18,12 +18,10 @@ StatusOr<std::vector<uint8_t>> ReadInput(const std::string& path) {
   return path == "-" ? ReadStreamBytes(stdin, "standard input") : ReadFileBytes(path);
 }
 
-Status WriteOutputAtomically(const std::string& path, std::span<const uint8_t> bytes) {
+StatusOr<StagedOutput> StagedOutput::Create(const std::string& path) {
   if (path == "-") {
-    if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() || std::fflush(stdout) != 0) {
-      return IoError("cannot write standard output: ", std::strerror(errno));
-    }
-    return Status::Ok();
+    std::fflush(stdout);  // what stdio holds goes first
+    return StagedOutput(path, "", STDOUT_FILENO);
   }
   const std::filesystem::path target(path);
   // A fresh name beside the target (same file system, so the rename is atomic), created exclusively so a
@@ -38,33 +36,69 @@ Status WriteOutputAtomically(const std::string& path, std::span<const uint8_t> b
     if (fd < 0 && errno != EEXIST) break;
   }
   if (fd < 0) return IoError("cannot create a temporary file beside '", path, "': ", std::strerror(errno));
+  return StagedOutput(path, temp.string(), fd);
+}
+
+StagedOutput::StagedOutput(StagedOutput&& other) noexcept
+    : path_(std::move(other.path_)), temp_(std::move(other.temp_)), fd_(other.fd_), committed_(other.committed_) {
+  other.fd_ = -1;
+  other.temp_.clear();
+  other.committed_ = true;
+}
+
+StagedOutput::~StagedOutput() {
+  if (!committed_) Discard();
+}
+
+void StagedOutput::Discard() {
+  if (temp_.empty()) return;  // standard output: what went out stays out
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
   std::error_code ignored;
+  std::filesystem::remove(temp_, ignored);
+  temp_.clear();
+}
+
+Status StagedOutput::Write(std::span<const uint8_t> bytes) {
+  const std::string name = temp_.empty() ? "standard output" : "'" + path_ + "'";
   const uint8_t* data = bytes.data();
   size_t left = bytes.size();
   while (left > 0) {
-    const ssize_t n = ::write(fd, data, left);
+    const ssize_t n = ::write(fd_, data, left);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int error = errno;
-      ::close(fd);
-      std::filesystem::remove(temp, ignored);
-      return IoError("cannot write '", path, "': ", std::strerror(error));
-    }
+    if (n <= 0) return IoError("cannot write ", name, ": ", std::strerror(n < 0 ? errno : EIO));
     data += n;
     left -= static_cast<size_t>(n);
   }
+  return Status::Ok();
+}
+
+Status StagedOutput::Commit() {
+  committed_ = true;
+  if (temp_.empty()) return Status::Ok();
+  const int fd = fd_;
+  fd_ = -1;
   if (::close(fd) != 0) {
     const int error = errno;
-    std::filesystem::remove(temp, ignored);
-    return IoError("cannot write '", path, "': ", std::strerror(error));
+    committed_ = false;
+    Discard();
+    return IoError("cannot write '", path_, "': ", std::strerror(error));
   }
   std::error_code ec;
-  std::filesystem::rename(temp, target, ec);
+  std::filesystem::rename(temp_, path_, ec);
   if (ec) {
-    std::filesystem::remove(temp, ignored);
-    return IoError("cannot rename the temporary file to '", path, "': ", ec.message());
+    committed_ = false;
+    Discard();
+    return IoError("cannot rename the temporary file to '", path_, "': ", ec.message());
   }
+  temp_.clear();
   return Status::Ok();
+}
+
+Status WriteOutputAtomically(const std::string& path, std::span<const uint8_t> bytes) {
+  OIC_ASSIGN_OR_RETURN(StagedOutput output, StagedOutput::Create(path));
+  OIC_RETURN_IF_ERROR(output.Write(bytes));
+  return output.Commit();
 }
 
 int ReportError(const char* tool, const Status& status) {

@@ -779,5 +779,40 @@ TEST(PlyMalformed, EveryBinaryPrefixFails) {
   }
 }
 
+// The streaming writer's pieces add up to WritePly's file, in every layout.
+TEST(PlyWriter, ChunksMakeTheSameFile) {
+  std::vector<std::array<double, 3>> points;
+  std::vector<Rgba8> colours;
+  std::vector<int32_t> index;
+  for (int i = 0; i < 1000; ++i) {
+    points.push_back({i * 0.37 - 100, 1e-3 * i, -i * 2.5});
+    colours.push_back({static_cast<uint8_t>(i), static_cast<uint8_t>(3 * i), 7, static_cast<uint8_t>(255 - i % 256)});
+    index.push_back(i % 7 - 1);
+  }
+  for (bool ascii : {false, true}) {
+    for (bool with_colour : {false, true}) {
+      for (bool with_index : {false, true}) {
+        SCOPED_TRACE(testing::Message() << ascii << with_colour << with_index);
+        PlyWriteOptions options;
+        options.ascii = ascii;
+        options.write_alpha = true;
+        options.comment = "two\nlines";
+        if (with_index) options.image_index = index;
+        const std::vector<uint8_t> whole = WritePly(points, with_colour ? colours : std::vector<Rgba8>(), options);
+        const PlyVertexWriter writer(points.size(), with_colour, with_index, options);
+        std::vector<uint8_t> pieces(writer.header().begin(), writer.header().end());
+        for (size_t first = 0; first < points.size(); first += 333) {
+          const size_t n = std::min<size_t>(333, points.size() - first);
+          writer.Append(std::span(points).subspan(first, n),
+                        with_colour ? std::span<const Rgba8>(colours).subspan(first, n) : std::span<const Rgba8>(),
+                        with_index ? std::span<const int32_t>(index).subspan(first, n) : std::span<const int32_t>(),
+                        pieces);
+        }
+        EXPECT_EQ(pieces, whole);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace oic
