@@ -13,7 +13,7 @@
 #include <optional>
 #include <utility>
 
-#include "codec/ingest/file_io.h"
+#include "codec/ingest/reader_support.h"
 
 namespace oic {
 
@@ -90,21 +90,6 @@ bool PlyHeader::HasFaces() const {
 
 namespace {
 
-// \r too: files written on Windows end their lines in "\r\n".
-bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-std::vector<std::string_view> SplitWords(std::string_view line) {
-  std::vector<std::string_view> words;
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && IsBlank(line[i])) ++i;
-    const size_t start = i;
-    while (i < line.size() && !IsBlank(line[i])) ++i;
-    if (i > start) words.push_back(line.substr(start, i - start));
-  }
-  return words;
-}
-
 std::optional<PlyType> ParseTypeName(std::string_view name) {
   static constexpr std::pair<std::string_view, PlyType> kNames[] = {
       {"char", PlyType::kInt8},       {"int8", PlyType::kInt8},       {"uchar", PlyType::kUint8},
@@ -118,12 +103,6 @@ std::optional<PlyType> ParseTypeName(std::string_view name) {
     if (n == name) return t;
   }
   return std::nullopt;
-}
-
-template <class T>
-bool ParseWhole(std::string_view s, T* value) {
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), *value);
-  return ec == std::errc() && ptr == s.data() + s.size();
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -212,53 +191,8 @@ bool StoreVertex(const double* values, const VertexLayout& layout, size_t i, Poi
   return std::isfinite(values[kX]) && std::isfinite(values[kY]) && std::isfinite(values[kZ]);
 }
 
-std::string DescribeXyz(const double* values) {
-  return StrCat("(", values[kX], ", ", values[kY], ", ", values[kZ], ")");
-}
-
 // ---------------------------------------------------------------------------------------------------------------
 // Binary body.
-
-template <class T, bool kSwap>
-T Load(const uint8_t* p) {
-  if constexpr (sizeof(T) == 1) {
-    return static_cast<T>(p[0]);
-  } else {
-    using U =
-        std::conditional_t<sizeof(T) == 2, uint16_t, std::conditional_t<sizeof(T) == 4, uint32_t, uint64_t>>;
-    U u;
-    std::memcpy(&u, p, sizeof(U));
-    if constexpr (kSwap) {
-      if constexpr (sizeof(U) == 2) u = __builtin_bswap16(u);
-      if constexpr (sizeof(U) == 4) u = __builtin_bswap32(u);
-      if constexpr (sizeof(U) == 8) u = __builtin_bswap64(u);
-    }
-    return std::bit_cast<T>(u);
-  }
-}
-
-template <bool kSwap>
-double LoadAsDouble(const uint8_t* p, PlyType type) {
-  switch (type) {
-    case PlyType::kInt8:
-      return Load<int8_t, kSwap>(p);
-    case PlyType::kUint8:
-      return p[0];
-    case PlyType::kInt16:
-      return Load<int16_t, kSwap>(p);
-    case PlyType::kUint16:
-      return Load<uint16_t, kSwap>(p);
-    case PlyType::kInt32:
-      return Load<int32_t, kSwap>(p);
-    case PlyType::kUint32:
-      return Load<uint32_t, kSwap>(p);
-    case PlyType::kFloat32:
-      return Load<float, kSwap>(p);
-    case PlyType::kFloat64:
-      return Load<double, kSwap>(p);
-  }
-  return 0.0;
-}
 
 // A list's length: count types are integers (checked in the header), so the double is exact; negative is an
 // error the caller reports.
@@ -488,16 +422,7 @@ class AsciiBody {
   }
 
  private:
-  void SkipBlankLines() {
-    while (p_ != end_) {
-      if (*p_ == '\n') {
-        ++line_;
-      } else if (!IsBlank(*p_)) {
-        break;
-      }
-      ++p_;
-    }
-  }
+  void SkipBlankLines() { p_ = oic::SkipBlankLines(p_, end_, &line_); }
 
   Status ParseValue(const PlyElement& e, uint64_t i, const PlyProperty& prop, PlyType type, double* out) {
     while (p_ != end_ && IsBlank(*p_)) ++p_;
@@ -505,59 +430,13 @@ class AsciiBody {
       return Corrupt("line ", line_, ": too few values for ", e.name, " ", i, " (property ", prop.name,
                      " missing)");
     }
-    const char* start = p_;
-    if (*start == '+') ++start;  // from_chars does not take a leading '+', some writers emit one
-    bool ok = false;
-    const char* stop = start;
-    if (PlyTypeIsInteger(type)) {
-      int64_t v = 0;
-      const auto [ptr, ec] = std::from_chars(start, end_, v);
-      stop = ptr;
-      ok = ec == std::errc() && InRange(v, type);
-      *out = static_cast<double>(v);
-    } else {
-      double v = 0.0;
-      const auto [ptr, ec] = std::from_chars(start, end_, v);
-      stop = ptr;
-      ok = ec == std::errc();
-      if (type == PlyType::kFloat32) {
-        // Rounded to float so an ascii file reads the same as the binary file of the same data.
-        // Beyond float's range the cast is undefined, so such a value is an error rather than infinity.
-        ok &= !(std::isfinite(v) && std::fabs(v) > std::numeric_limits<float>::max());
-        if (ok) v = static_cast<float>(v);
-      }
-      *out = v;
-    }
-    if (!ok || (stop != end_ && !IsBlank(*stop) && *stop != '\n')) {
-      const char* token_end = p_;
-      while (token_end != end_ && !IsBlank(*token_end) && *token_end != '\n' && token_end - p_ < 40) {
-        ++token_end;
-      }
-      return Corrupt("line ", line_, ": '", std::string_view(p_, static_cast<size_t>(token_end - p_)),
-                     "' is not a valid ", PlyTypeName(type), " (property ", prop.name, " of ", e.name, " ", i,
-                     ")");
+    const char* stop = ParseNumber(p_, end_, type, out);
+    if (stop == nullptr || (stop != end_ && !IsBlank(*stop) && *stop != '\n')) {
+      return Corrupt("line ", line_, ": '", TokenAt(p_, end_), "' is not a valid ", PlyTypeName(type),
+                     " (property ", prop.name, " of ", e.name, " ", i, ")");
     }
     p_ = stop;
     return Status::Ok();
-  }
-
-  static bool InRange(int64_t v, PlyType type) {
-    switch (type) {
-      case PlyType::kInt8:
-        return v >= INT8_MIN && v <= INT8_MAX;
-      case PlyType::kUint8:
-        return v >= 0 && v <= UINT8_MAX;
-      case PlyType::kInt16:
-        return v >= INT16_MIN && v <= INT16_MAX;
-      case PlyType::kUint16:
-        return v >= 0 && v <= UINT16_MAX;
-      case PlyType::kInt32:
-        return v >= INT32_MIN && v <= INT32_MAX;
-      case PlyType::kUint32:
-        return v >= 0 && v <= UINT32_MAX;
-      default:
-        return true;
-    }
   }
 
   const char* p_;
@@ -583,15 +462,10 @@ StatusOr<PlyHeader> ParseHeader(std::span<const uint8_t> bytes) {
   }
   PlyHeader header;
   bool have_format = false;
-  size_t pos = 0;
-  size_t line_number = 0;
-  while (pos < size) {
-    const void* newline = std::memchr(data + pos, '\n', size - pos);
-    const size_t line_end =
-        newline != nullptr ? static_cast<size_t>(static_cast<const char*>(newline) - data) : size;
-    const std::string_view line(data + pos, line_end - pos);
-    pos = newline != nullptr ? line_end + 1 : size;
-    ++line_number;
+  HeaderLines lines(bytes);
+  std::string_view line;
+  while (lines.Next(&line)) {
+    const size_t line_number = lines.line_number();
     if (line_number == 1) continue;  // the magic, checked above
 
     const std::vector<std::string_view> words = SplitWords(line);
@@ -599,7 +473,7 @@ StatusOr<PlyHeader> ParseHeader(std::span<const uint8_t> bytes) {
     const std::string_view keyword = words[0];
     if (keyword == "end_header") {
       if (!have_format) return Corrupt("header line ", line_number, ": end_header before any format line");
-      header.data_offset = pos;
+      header.data_offset = lines.next_offset();
       header.data_line = line_number + 1;
       return header;
     }
@@ -677,7 +551,7 @@ StatusOr<PlyHeader> ParseHeader(std::span<const uint8_t> bytes) {
       return Corrupt("header line ", line_number, ": unknown keyword '", keyword, "'");
     }
   }
-  return Corrupt("header: no end_header line (the file ends at line ", line_number, ")");
+  return Corrupt("header: no end_header line (the file ends at line ", lines.line_number(), ")");
 }
 
 StatusOr<PointCloud> ReadPointCloud(std::span<const uint8_t> bytes) {
@@ -712,25 +586,16 @@ StatusOr<PointCloud> ReadPointCloud(std::span<const uint8_t> bytes) {
 
 }  // namespace
 
-// The messages inside name only the place ("line 12: ..."); these entry points say which file it is.
 StatusOr<PlyHeader> ParsePlyHeader(std::span<const uint8_t> bytes) {
-  StatusOr<PlyHeader> header = ParseHeader(bytes);
-  if (!header.ok()) return header.status().WithContext("PLY: ");
-  return header;
+  return InContext(ParseHeader(bytes), "PLY: ");
 }
 
 StatusOr<PointCloud> ReadPlyPointCloud(std::span<const uint8_t> bytes) {
-  StatusOr<PointCloud> cloud = ReadPointCloud(bytes);
-  if (!cloud.ok()) return cloud.status().WithContext("PLY: ");
-  return cloud;
+  return InContext(ReadPointCloud(bytes), "PLY: ");
 }
 
 StatusOr<PointCloud> ReadPlyPointCloudFile(const std::string& path) {
-  auto bytes = ReadFileBytes(path);
-  if (!bytes.ok()) return bytes.status().WithContext("PLY file: ");
-  StatusOr<PointCloud> cloud = ReadPointCloud(*bytes);
-  if (!cloud.ok()) return cloud.status().WithContext(StrCat("PLY file ", path, ": "));
-  return cloud;
+  return ReadWholeFile(path, "PLY", [](std::span<const uint8_t> bytes) { return ReadPointCloud(bytes); });
 }
 
 }  // namespace oic
