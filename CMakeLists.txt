@@ -34,6 +34,8 @@ find_package(assimp CONFIG REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
+# PCD's binary_compressed data (codec/ingest). Debian's liblzf-dev ships a CMake config: liblzf::liblzf.
+find_package(liblzf CONFIG REQUIRED)
 
 if(OIC_BUILD_TESTS)
   enable_testing()

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -17,6 +18,7 @@
 #include "codec/ingest/dibr_ingest.h"
 #include "codec/ingest/ingest.h"
 #include "codec/ingest/oiio.h"
+#include "codec/ingest/pcd_test_writer.h"
 #include "codec/ingest/ply_reader.h"
 #include "decoder/container.h"
 #include "decoder/image_decoder.h"
@@ -681,6 +683,39 @@ TEST_F(ToolsTest, EncodesADibrRig) {
   ExpectOneLineError(Run(enc_ + " --example torus --dibr " + Path("rig/rig.json") + " -o " + Path("x.oic")),
                      "exactly one");
   EXPECT_FALSE(fs::exists(Path("x.oic")));
+}
+
+TEST_F(ToolsTest, EncodesAnOrganizedPcdCloud) {
+  // A 4 x 3 organized cloud of voxel indices as PCL writes it (PointXYZRGB), two pixels without depth (NaN).
+  PcdRecords records = PcdCloud(PclPoint::kXYZRGB, 4, 3);
+  std::set<std::array<double, 3>> expected;
+  for (uint32_t i = 0; i < 12; ++i) {
+    const bool hole = i == 2 || i == 7;
+    const double column = i % 4, row = i / 4;
+    const double xyz[3] = {hole ? NAN : column, hole ? NAN : row, 1};
+    uint8_t* point = records.data.data() + i * records.point_step;
+    for (int a = 0; a < 3; ++a) StorePcdValue(records.fields[a], point + records.fields[a].offset, xyz[a]);
+    const uint32_t rgb = 0xFF000000u | i * 20u << 16;
+    std::memcpy(point + records.fields[3].offset, &rgb, 4);
+    if (!hole) expected.insert({xyz[0], xyz[1], xyz[2]});
+  }
+  for (const PcdData data : {PcdData::kAscii, PcdData::kBinary, PcdData::kBinaryCompressed}) {
+    SCOPED_TRACE(PcdDataName(data));
+    WriteFile(Path("in.pcd"), WritePcd(records, data));
+    RunResult enc = Run(enc_ + " " + Path("in.pcd") + " --integer-grid -r 4 --no-images -o " + Path("x.oic"));
+    ASSERT_EQ(enc.exit_code, 0) << enc.err;
+    EXPECT_NE(enc.err.find("in.pcd, 10 points (2 NaN skipped) -> 10 voxels at R=4"), std::string::npos)
+        << enc.err;
+    RunResult piped = Run("cat " + Path("in.pcd") + " | " + enc_ + " - -o - --integer-grid -r 4 -q | " +
+                          dec_ + " - -o - -q");
+    ASSERT_EQ(piped.exit_code, 0) << piped.err;
+    auto decoded = ReadPlyPointCloud(std::vector<uint8_t>(piped.out.begin(), piped.out.end()));
+    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+    const std::set<std::array<double, 3>> got(decoded->positions.begin(), decoded->positions.end());
+    EXPECT_EQ(got, expected);
+  }
+  WriteFile(Path("bad.pcd"), std::vector<uint8_t>{'F', 'I', 'E', 'L', 'D', 'S', ' ', 'x', '\n'});
+  ExpectOneLineError(Run(enc_ + " " + Path("bad.pcd") + " -o " + Path("x.oic")), "bad.pcd': PCD: header");
 }
 
 }  // namespace

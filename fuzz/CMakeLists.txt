@@ -10,8 +10,10 @@ foreach(src ${fuzz_sources})
   target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(${name} PRIVATE oic::encoders oic::decoder)
 endforeach()
+# The PCD reader lives in ingest; its target writes PCD files too (codec/ingest/pcd_test_writer.h, LZF).
+target_link_libraries(pcd_reader_fuzzer PRIVATE oic::ingest liblzf::liblzf)
 
 # Splits streams into per-target seeds and encodes the streams with images the corpora need.
 add_executable(oic_fuzz_seeds make_seeds.cc fuzz_common.cc)
 oic_target_defaults(oic_fuzz_seeds)
-target_link_libraries(oic_fuzz_seeds PRIVATE oic::codec oic::decoder PNG::PNG PkgConfig::TURBOJPEG)
+target_link_libraries(oic_fuzz_seeds PRIVATE oic::codec oic::decoder PNG::PNG PkgConfig::TURBOJPEG liblzf::liblzf)

@@ -12,6 +12,7 @@
 //   afx_roundtrip_fuzzer   the resolution and up to 1024 of the octree's voxels
 //   image_decoder_fuzzer   every IMAG payload with its camera's size, its colour and alpha streams alone, and
 //                          small PNGs and JPEGs of every layout the adapter handles
+// and, from no stream, pcd_reader_fuzzer gets small PCD files of PCL's point types in every encoding.
 // Malformed streams are split leniently (CRCs ignored), so their chunks seed the targets too.
 #include <png.h>
 #include <turbojpeg.h>
@@ -21,6 +22,7 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -34,6 +36,7 @@
 #include "codec/encoders/octree_image_encoder.h"
 #include "codec/encoders/tbvo_encoder.h"
 #include "codec/ingest/ingest.h"
+#include "codec/ingest/pcd_test_writer.h"
 #include "codec/views/octree_image_builder.h"
 #include "decoder/byte_reader.h"
 #include "decoder/container.h"
@@ -341,6 +344,63 @@ void WriteImageSeeds(SeedWriter& seeds) {
   seeds.Write(target, "jpeg_422_progressive", Tagged(2, ProgressiveJpeg(19, 11)));
 }
 
+// ---- PCD files ----
+
+// A w x h organized cloud of PCL's point type on a wavy sheet, every seventh point a NaN hole; the other
+// fields (normals, curvature, an fpfh) get values from the point's index, packed colours bits from it.
+oic::PcdRecords PcdSheet(oic::PcdRecords records) {
+  const uint64_t w = records.width;
+  for (uint64_t i = 0; i < w * records.height; ++i) {
+    uint8_t* point = records.data.data() + i * records.point_step;
+    const double xyz[3] = {0.25 * static_cast<double>(i % w), 0.25 * static_cast<double>(i / w),
+                           std::sin(static_cast<double>(i))};
+    for (const oic::PcdWriteField& f : records.fields) {
+      for (uint32_t c = 0; c < f.count; ++c) {
+        const int axis = f.name == "x" ? 0 : f.name == "y" ? 1 : f.name == "z" ? 2 : -1;
+        const bool hole = i % 7 == 3 && f.type == 'F';  // a NaN converted to an integer is undefined
+        const double v = axis < 0 ? static_cast<double>(i * 7 + c) : hole ? NAN : xyz[axis];
+        oic::StorePcdValue(f, point + f.offset + c * f.size, v);
+      }
+      if (f.name == "rgb" || f.name == "rgba") {
+        const uint32_t bits = static_cast<uint32_t>(i * 0x9E3779B9u) | (f.name == "rgb" ? 0xFF000000u : 0);
+        std::memcpy(point + f.offset, &bits, sizeof bits);
+      }
+    }
+  }
+  return records;
+}
+
+void WritePcdSeeds(SeedWriter& seeds) {
+  const std::string target = "pcd_reader_fuzzer";
+  // A point with a 33-float fpfh signature, a label and a 64-bit timestamp between its coordinates.
+  const std::vector<oic::PcdWriteField> rich = {{"x", 'F', 4, 1, 0},      {"fpfh", 'F', 4, 33, 4},
+                                                {"y", 'F', 8, 1, 136},    {"label", 'U', 4, 1, 144},
+                                                {"time", 'U', 8, 1, 152}, {"z", 'I', 2, 1, 160}};
+  const std::pair<const char*, oic::PcdRecords> clouds[] = {
+      {"xyz", PcdSheet(oic::PcdCloud(oic::PclPoint::kXYZ, 5, 3))},
+      {"xyzrgb", PcdSheet(oic::PcdCloud(oic::PclPoint::kXYZRGB, 4, 4))},
+      {"xyzrgba", PcdSheet(oic::PcdCloud(oic::PclPoint::kXYZRGBA, 9))},
+      {"xyzrgbnormal", PcdSheet(oic::PcdCloud(oic::PclPoint::kXYZRGBNormal, 3, 2))},
+      {"fpfh", PcdSheet(oic::PcdCloud(rich, 168, 2))},
+      {"empty", oic::PcdCloud(oic::PclPoint::kXYZRGB, 0)}};
+  oic::PcdWriteOptions packed;
+  packed.padding_fields = false;
+  oic::PcdWriteOptions old_rgb;
+  old_rgb.old_pcl_rgb = true;
+  const std::pair<const char*, std::pair<oic::PcdData, oic::PcdWriteOptions>> encodings[] = {
+      {"ascii", {oic::PcdData::kAscii, {}}},
+      {"ascii_old_rgb", {oic::PcdData::kAscii, old_rgb}},
+      {"binary", {oic::PcdData::kBinary, {}}},
+      {"binary_packed", {oic::PcdData::kBinary, packed}},
+      {"binary_compressed", {oic::PcdData::kBinaryCompressed, {}}}};
+  for (const auto& [cloud_name, records] : clouds) {
+    for (const auto& [encoding_name, encoding] : encodings) {
+      seeds.Write(target, std::string(cloud_name) + "_" + encoding_name + ".pcd",
+                  oic::WritePcd(records, encoding.first, encoding.second));
+    }
+  }
+}
+
 // ---- Splitting streams ----
 
 void PutU16Le(Bytes& out, uint32_t v) {
@@ -486,6 +546,7 @@ int main(int argc, char** argv) {
   }
   for (const Generated& g : GenerateStreams()) SplitStream(seeds, g.name, g.file);
   WriteImageSeeds(seeds);
+  WritePcdSeeds(seeds);
   std::cout << "make_seeds: " << seeds.written() << " seeds in " << argv[1] << "\n";
   return 0;
 }

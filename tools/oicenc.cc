@@ -148,9 +148,10 @@ int Run(const Options& options) {
     const Bvo& bvo = image->bvo;
     const double voxels = static_cast<double>(std::max<uint64_t>(bvo.voxel_count(), 1));
     const char* unit = report.kind == "point cloud" ? "points" : report.kind == "DIBR rig" ? "cameras" : "triangles";
+    const std::string nan = report.nan_points_skipped ? " (" + WithThousands(report.nan_points_skipped) + " NaN skipped)" : "";
     const std::string source = !options.example.empty() ? options.example : !options.dibr.empty() ? options.dibr : options.input;
-    std::fprintf(stderr, "%s: %s, %s %s -> %s voxels at R=%u (%s nodes); %s bytes, profile %s, %.3f bits/voxel\n",
-                 kTool, source.c_str(), WithThousands(report.input_elements).c_str(), unit,
+    std::fprintf(stderr, "%s: %s, %s %s%s -> %s voxels at R=%u (%s nodes); %s bytes, profile %s, %.3f bits/voxel\n",
+                 kTool, source.c_str(), WithThousands(report.input_elements).c_str(), unit, nan.c_str(),
                  WithThousands(bvo.voxel_count()).c_str(), bvo.resolution(), WithThousands(bvo.node_count()).c_str(),
                  WithThousands(stream->size()).c_str(), ProfileName(*profile),
                  8.0 * static_cast<double>(stream->size()) / voxels);
@@ -169,11 +170,11 @@ int Run(const Options& options) {
 
 int main(int argc, char** argv) {
   Options options;
-  CLI::App app{"Encodes a mesh (OBJ, PLY, glTF/GLB), a point cloud (PLY) or a built-in model into an MPEG-4 AFX "
+  CLI::App app{"Encodes a mesh (OBJ, PLY, glTF/GLB), a point cloud (PLY, PCD) or a built-in model into an MPEG-4 AFX "
                "OctreeImage bitstream (.oic).",
                kTool};
   app.add_option("input", options.input,
-                 "Mesh (.obj, .ply with faces, .gltf, .glb) or point cloud (.ply); '-' reads standard input");
+                 "Mesh (.obj, .ply with faces, .gltf, .glb) or point cloud (.ply, .pcd); '-' reads standard input");
   app.add_option("-o,--output", options.output, "Output .oic file; '-' writes standard output")->required();
   app.add_option("-r,--resolution", options.resolution, "octreeResolution R: voxels along the cube's side")
       ->check(CLI::Range(1u, 65536u))
@@ -184,7 +185,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"afx", "raw"}))
       ->capture_default_str();
   app.add_option("--input-format", options.input_format, "Input format when the name or content can't tell")
-      ->check(CLI::IsMember({"auto", "ply", "obj", "gltf", "glb"}))
+      ->check(CLI::IsMember({"auto", "ply", "pcd", "obj", "gltf", "glb"}))
       ->capture_default_str();
   app.add_option("--example", options.example, "Encode a built-in procedural model instead of INPUT")
       ->check(CLI::IsMember({"sphere", "torus", "box"}));

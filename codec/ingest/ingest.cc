@@ -7,6 +7,7 @@
 #include "codec/ingest/file_io.h"
 #include "codec/ingest/mesh.h"
 #include "codec/ingest/mesh_import.h"
+#include "codec/ingest/pcd_reader.h"
 #include "codec/ingest/ply_reader.h"
 #include "codec/ingest/procedural.h"
 #include "codec/ingest/voxelizer.h"
@@ -20,7 +21,7 @@ CubeMapping MappingFor(const std::array<std::array<double, 3>, 2>& bounds, const
 }
 
 StatusOr<Scene> FromPointCloud(PointCloud cloud, const IngestOptions& options, IngestReport* report) {
-  if (report) *report = {"point cloud", cloud.positions.size()};
+  if (report) *report = {"point cloud", cloud.positions.size(), cloud.nan_points_skipped};
   Scene scene;
   OIC_ASSIGN_OR_RETURN(scene.voxels, QuantizePointCloud(cloud, options.resolution, MappingFor(Bounds(cloud), options),
                                                         options.placement));
@@ -46,16 +47,18 @@ StatusOr<VoxelSet> VoxelsOf(StatusOr<Scene> scene) {
 StatusOr<InputFormat> ParseInputFormat(const std::string& name) {
   if (name == "auto") return InputFormat::kAuto;
   if (name == "ply") return InputFormat::kPly;
+  if (name == "pcd") return InputFormat::kPcd;
   if (name == "obj") return InputFormat::kObj;
   if (name == "gltf") return InputFormat::kGltf;
   if (name == "glb") return InputFormat::kGlb;
-  return InvalidArgument("unknown input format '", name, "' (expected auto, ply, obj, gltf or glb)");
+  return InvalidArgument("unknown input format '", name, "' (expected auto, ply, pcd, obj, gltf or glb)");
 }
 
 const char* InputFormatName(InputFormat format) {
   switch (format) {
     case InputFormat::kAuto: return "auto";
     case InputFormat::kPly: return "ply";
+    case InputFormat::kPcd: return "pcd";
     case InputFormat::kObj: return "obj";
     case InputFormat::kGltf: return "gltf";
     case InputFormat::kGlb: return "glb";
@@ -67,6 +70,7 @@ InputFormat FormatFromPath(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   if (ext == ".ply") return InputFormat::kPly;
+  if (ext == ".pcd") return InputFormat::kPcd;
   if (ext == ".obj") return InputFormat::kObj;
   if (ext == ".gltf") return InputFormat::kGltf;
   if (ext == ".glb") return InputFormat::kGlb;
@@ -79,6 +83,7 @@ InputFormat SniffFormat(std::span<const uint8_t> bytes) {
   };
   if (starts_with("ply\n") || starts_with("ply\r\n")) return InputFormat::kPly;
   if (starts_with("glTF")) return InputFormat::kGlb;
+  if (LooksLikePcd(bytes)) return InputFormat::kPcd;
   for (uint8_t c : bytes) {
     if (std::isspace(c)) continue;
     return c == '{' ? InputFormat::kGltf : InputFormat::kObj;
@@ -90,9 +95,14 @@ StatusOr<Scene> LoadSceneFile(const std::string& path, const IngestOptions& opti
   const InputFormat by_name = FormatFromPath(path);
   InputFormat format = options.format != InputFormat::kAuto ? options.format : by_name;
   std::vector<uint8_t> bytes;
-  if (format == InputFormat::kAuto || format == InputFormat::kPly) {
+  if (format == InputFormat::kAuto || format == InputFormat::kPly || format == InputFormat::kPcd) {
     OIC_ASSIGN_OR_RETURN(bytes, ReadFileBytes(path));
     if (format == InputFormat::kAuto) format = SniffFormat(bytes);
+    if (format == InputFormat::kPcd) {
+      auto cloud = ReadPcdPointCloud(bytes);
+      if (!cloud.ok()) return cloud.status().WithContext(StrCat("'", path, "': "));
+      return FromPointCloud(std::move(cloud).value(), options, report);
+    }
     if (format == InputFormat::kPly) {
       auto header = ParsePlyHeader(bytes);
       if (!header.ok()) return header.status().WithContext(StrCat("'", path, "': "));
@@ -119,6 +129,10 @@ StatusOr<Scene> LoadSceneFile(const std::string& path, const IngestOptions& opti
 
 StatusOr<Scene> LoadSceneBytes(std::span<const uint8_t> bytes, const IngestOptions& options, IngestReport* report) {
   const InputFormat format = options.format != InputFormat::kAuto ? options.format : SniffFormat(bytes);
+  if (format == InputFormat::kPcd) {
+    OIC_ASSIGN_OR_RETURN(PointCloud cloud, ReadPcdPointCloud(bytes));
+    return FromPointCloud(std::move(cloud), options, report);
+  }
   if (format == InputFormat::kPly) {
     OIC_ASSIGN_OR_RETURN(const PlyHeader header, ParsePlyHeader(bytes));
     if (!header.HasFaces()) {

@@ -1,4 +1,4 @@
-// Real assets -> voxel set: the encoder's first stage. Point clouds (PLY without faces) are quantized;
+// Real assets -> voxel set: the encoder's first stage. Point clouds (PLY without faces, PCD) are quantized;
 // meshes (OBJ, PLY with faces, glTF/GLB through assimp) are surface-voxelized; procedural models are built in.
 #pragma once
 
@@ -15,13 +15,13 @@
 
 namespace oic {
 
-enum class InputFormat { kAuto, kPly, kObj, kGltf, kGlb };
+enum class InputFormat { kAuto, kPly, kPcd, kObj, kGltf, kGlb };
 StatusOr<InputFormat> ParseInputFormat(const std::string& name);
 const char* InputFormatName(InputFormat format);
 
 // From the file name's extension; kAuto when it says nothing.
 InputFormat FormatFromPath(const std::string& path);
-// From the first bytes: "ply" line, "glTF" magic, a JSON object, else OBJ text.
+// From the first bytes: "ply" line, "glTF" magic, a PCD header (LooksLikePcd), a JSON object, else OBJ text.
 InputFormat SniffFormat(std::span<const uint8_t> bytes);
 
 struct IngestOptions {
@@ -33,6 +33,7 @@ struct IngestOptions {
 struct IngestReport {
   std::string kind;         // "point cloud", "mesh" or "procedural mesh"
   uint64_t input_elements = 0;  // points, or triangles
+  uint64_t nan_points_skipped = 0;  // input points left out for a NaN coordinate (organized PCD clouds)
 };
 
 // What ingest read, kept for rendering the reference views: the voxels and the surface they came from.

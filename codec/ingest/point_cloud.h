@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "codec/encoders/voxel_set.h"
@@ -12,6 +13,8 @@ struct PointCloud {
   std::vector<std::array<double, 3>> positions;
   std::vector<Rgba8> colours;  // parallel to positions, or empty when the input had no colour
   bool has_alpha = false;      // false: the input had rgb only and every alpha is 255
+  // Points of the file left out for a NaN coordinate: the holes of an organized PCD cloud.
+  uint64_t nan_points_skipped = 0;
 };
 
 }  // namespace oic
