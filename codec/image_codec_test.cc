@@ -311,6 +311,19 @@ TEST(ImagePng, LowBitPaletteWithoutTransparencyExpandsToRgb) {
   ExpectDecodesTo(MakePng(spec), 7, 2, 3, expected);
 }
 
+// docs/bitstream.md §5: what libpng would only warn about, or decode as black, is an error.
+TEST(ImagePng, InvalidPalettesAreCorrupt) {
+  PngSpec past = Spec(4, 2, 2, 3, true);
+  past.samples = {0, 1, 0, 1, 1, 0, 2, 0};  // index 2 of a 2-entry palette
+  past.plte = {1, 2, 3, 4, 5, 6};
+  EXPECT_EQ(Decode(ImageCodec::kPng, MakePng(past)).status().code(), StatusCode::kCorrupt);
+  past.samples[6] = 1;
+  ExpectDecodesTo(MakePng(past), 4, 2, 3, {1, 2, 3, 4, 5, 6, 1, 2, 3, 4, 5, 6, 4, 5, 6, 1, 2, 3, 4, 5, 6, 1, 2, 3});
+  PngSpec long_trns = past;
+  long_trns.trns = {1, 2, 3};  // more entries than the palette
+  EXPECT_EQ(Decode(ImageCodec::kPng, MakePng(long_trns)).status().code(), StatusCode::kCorrupt);
+}
+
 TEST(ImagePng, LowBitGreyScalesToEightBits) {
   for (int bit_depth : {1, 2, 4}) {
     SCOPED_TRACE(bit_depth);
@@ -614,7 +627,7 @@ TEST(ImageJpeg, HugeHeaderIsRefusedBeforeAllocating) {
   EXPECT_LT(g_largest_allocation.load(), size_t{1} << 16);
 }
 
-TEST(ImageJpeg, CmykIsUnsupported) {
+TEST(ImageJpeg, CmykIsCorrupt) {
   std::vector<uint8_t> cmyk(8 * 8 * 4);
   for (size_t i = 0; i < cmyk.size(); ++i) cmyk[i] = static_cast<uint8_t>(i * 7);
   tjhandle tj = tjInitCompress();
@@ -626,7 +639,7 @@ TEST(ImageJpeg, CmykIsUnsupported) {
   tjFree(buffer);
   tjDestroy(tj);
   auto decoded = Decode(ImageCodec::kJpeg, jpeg);
-  EXPECT_EQ(decoded.status().code(), StatusCode::kUnsupported) << decoded.status().ToString();
+  EXPECT_EQ(decoded.status().code(), StatusCode::kCorrupt) << decoded.status().ToString();
 }
 
 // ---- both codecs ----

@@ -2,7 +2,8 @@
 # manifests, shared by the generator and the tests.
 add_library(oic_conformance STATIC conformance_streams.cc sha256.cc)
 oic_target_defaults(oic_conformance)
-target_link_libraries(oic_conformance PUBLIC oic::codec oic::decoder nlohmann_json::nlohmann_json)
+target_link_libraries(oic_conformance PUBLIC oic::codec oic::decoder nlohmann_json::nlohmann_json
+                      PRIVATE PkgConfig::TURBOJPEG)  # a CMYK JPEG for the malformed corpus
 
 # make_conformance --out bitstreams rebuilds the suite (a deliberate format change only); --check compares.
 add_executable(make_conformance make_conformance.cc)

@@ -15,6 +15,8 @@
 #include <random>
 #include <set>
 
+#include <turbojpeg.h>  // only to make a CMYK JPEG, which EncodeJpeg rightly cannot
+
 #include "codec/afx_bvo_encoder.h"
 #include "codec/byte_writer.h"
 #include "codec/container_writer.h"
@@ -320,7 +322,9 @@ uint64_t GetLe(const std::vector<uint8_t>& bytes, size_t offset, int size) {
 constexpr size_t kHeaderResolution = 4, kHeaderProfile = 40, kHeaderImageCount = 44;
 constexpr size_t kBvoNodeCount = 0, kBvoVoxelCount = 8, kBvoData = 16;
 constexpr size_t kCameraWidth = 48, kCameraHeight = 52, kCameraOrthographic = 44, kCameraFov = 28;
-constexpr size_t kImageCodec = 4, kImageAlphaMode = 5, kImageColourBytes = 8, kImageColour = 12;
+constexpr size_t kCameraOrientation = 12;
+constexpr size_t kImageCodec = 4, kImageAlphaMode = 5, kImageReserved = 6, kImageColourBytes = 8,
+                 kImageColour = 12;
 size_t CameraRecord(int k) { return 4 + kCameraRecordSize * static_cast<size_t>(k); }
 
 // An IMAG payload's parts.
@@ -372,6 +376,39 @@ size_t JpegMarker(const std::vector<uint8_t>& jpeg, uint8_t marker) {
     if (jpeg[i] == 0xFF && jpeg[i + 1] == marker) return i;
   }
   return 0;
+}
+
+// The PNG stream with a chunk inserted before its first IDAT; its CRC right, or off by one bit.
+std::vector<uint8_t> WithPngChunk(const std::vector<uint8_t>& png, const char (&type)[5],
+                                  const std::vector<uint8_t>& data, bool bad_crc) {
+  std::vector<uint8_t> chunk(12 + data.size());
+  PutBe32(chunk, 0, static_cast<uint32_t>(data.size()));
+  std::memcpy(&chunk[4], type, 4);
+  std::copy(data.begin(), data.end(), chunk.begin() + 8);
+  const uint32_t crc = Crc32(std::span<const uint8_t>(chunk).subspan(4, 4 + data.size()));
+  PutBe32(chunk, 8 + data.size(), bad_crc ? crc ^ 1u : crc);
+  std::vector<uint8_t> out = png;
+  const size_t idat = PngChunkData(png, "IDAT") - 8;
+  out.insert(out.begin() + static_cast<std::ptrdiff_t>(idat), chunk.begin(), chunk.end());
+  return out;
+}
+
+// A four-component (CMYK, Adobe marker) JPEG of a fixed pattern.
+StatusOr<std::vector<uint8_t>> CmykJpeg(uint32_t width, uint32_t height) {
+  std::vector<uint8_t> cmyk(size_t{width} * height * 4);
+  for (size_t i = 0; i < cmyk.size(); ++i) cmyk[i] = static_cast<uint8_t>(i * 7);
+  tjhandle tj = tjInitCompress();
+  if (tj == nullptr) return InvalidArgument("TurboJPEG: no compressor");
+  unsigned char* buffer = nullptr;
+  unsigned long size = 0;
+  const int failed = tjCompress2(tj, cmyk.data(), static_cast<int>(width), static_cast<int>(4 * width),
+                                 static_cast<int>(height), TJPF_CMYK, &buffer, &size, TJSAMP_444, 90, 0);
+  std::vector<uint8_t> jpeg;
+  if (failed == 0) jpeg.assign(buffer, buffer + size);
+  tjFree(buffer);
+  tjDestroy(tj);
+  if (failed != 0) return InvalidArgument("TurboJPEG: cannot make a CMYK JPEG");
+  return jpeg;
 }
 
 std::vector<uint8_t> Grey(const RgbaImage& image) {
@@ -669,7 +706,9 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
   const std::vector<uint8_t>* png_ptr = base("torus_r32_box6_png_alpha_tbvo.oic");
   const std::vector<uint8_t>* jpeg_ptr = base("shell_r48_persp4_jpeg_alpha_raw.oic");
   const std::vector<uint8_t>* clipped_ptr = base("box_r33_raw.oic");
-  if (!afx_ptr || !raw_ptr || !png_ptr || !jpeg_ptr || !clipped_ptr) {
+  const std::vector<uint8_t>* opaque_ptr = base("block_r16_box6_png_opaque_tbvo_raw.oic");
+  const std::vector<uint8_t>* empty_ptr = base("empty_r8_png_images.oic");
+  if (!afx_ptr || !raw_ptr || !png_ptr || !jpeg_ptr || !clipped_ptr || !opaque_ptr || !empty_ptr) {
     return InvalidArgument("the malformed streams' base streams are missing from the valid suite");
   }
   const std::vector<uint8_t>& afx = *afx_ptr;
@@ -681,6 +720,9 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
   // 4 perspective cameras, JPEG with alpha planes, raw.
   OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> jpeg_chunks, Split(*jpeg_ptr));
   OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> clipped_chunks, Split(*clipped_ptr));
+  // 6 orthographic cameras, opaque RGB PNGs, raw; and an empty octree with 2 opaque PNG views.
+  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> opaque_chunks, Split(*opaque_ptr));
+  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> empty_chunks, Split(*empty_ptr));
 
   std::vector<MalformedStream> suite;
   auto add = [&](const std::string& name, const std::string& category, const std::string& breaks,
@@ -693,6 +735,15 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
   auto edited = [](std::vector<Chunk> chunks, const std::function<void(std::vector<Chunk>&)>& edit) {
     edit(chunks);
     return Assemble(chunks);
+  };
+  // The same for image k's colour stream alone (colour_bytes follows it).
+  auto colour_edited = [&edited](const std::vector<Chunk>& chunks, int k,
+                                 const std::function<void(std::vector<uint8_t>&)>& edit) {
+    return edited(chunks, [k, &edit](std::vector<Chunk>& c) {
+      ImageParts p = SplitImage(Payload(c, kChunkImage, k));
+      edit(p.colour);
+      Payload(c, kChunkImage, k) = JoinImage(p);
+    });
   };
   auto cut = [](const std::vector<uint8_t>& file, size_t size) {
     return std::vector<uint8_t>(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(size));
@@ -771,21 +822,11 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
       edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkCameras).pop_back(); }), kTruncated,
       "CAMS chunk at byte offset");
   add("truncated_png_stream.oic", "truncation", "image 2's PNG cut to half, colour_bytes and CRC matching",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               ImageParts p = SplitImage(Payload(c, kChunkImage, 2));
-               p.colour.resize(p.colour.size() / 2);
-               Payload(c, kChunkImage, 2) = JoinImage(p);
-             }),
+      colour_edited(png_chunks, 2, [](std::vector<uint8_t>& colour) { colour.resize(colour.size() / 2); }),
       kTruncated, "PNG: the data ends early");
   add("truncated_jpeg_stream.oic", "truncation",
       "image 1's JPEG cut to half (its alpha plane kept), sizes and CRC matching",
-      edited(jpeg_chunks,
-             [](std::vector<Chunk>& c) {
-               ImageParts p = SplitImage(Payload(c, kChunkImage, 1));
-               p.colour.resize(p.colour.size() / 2);
-               Payload(c, kChunkImage, 1) = JoinImage(p);
-             }),
+      colour_edited(jpeg_chunks, 1, [](std::vector<uint8_t>& colour) { colour.resize(colour.size() / 2); }),
       kTruncated, "colour: JPEG: ");
   add("truncated_alpha_plane.oic", "truncation", "image 0's alpha-plane PNG 10 bytes short, CRC right",
       edited(jpeg_chunks,
@@ -806,9 +847,19 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
       flipped(png, ChunkOffset(png_chunks, kChunkImage, 4) + 8 + 60, 5), kCorrupt, "'IMAG' at byte offset");
   add("crc_flip_in_crc.oic", "bad_crc", "a flipped bit in the OEND chunk's CRC field",
       flipped(png, png.size() - 1, 0), kCorrupt, "'OEND' at byte offset");
+  add("png_ancillary_crc.oic", "bad_crc",
+      "image 0's PNG gains a tEXt chunk whose CRC is wrong (a PNG decoder only warns of it), IMAG CRC right",
+      colour_edited(png_chunks, 0,
+                    [](std::vector<uint8_t>& colour) {
+                      const std::string text("Comment\0oic", 11);  // keyword, separator, text
+                      colour = WithPngChunk(colour, "tEXt", {text.begin(), text.end()}, true);
+                    }),
+      kCorrupt, "colour: PNG: tEXt: CRC error");
 
   // -- Flipped bits with the CRC recomputed: the payload parsers must catch them.
-  // Three flips in the afx stream, one for each way the decoder notices (every flip tried was noticed).
+  // Three flips in the afx stream, one for each way the decoder notices (every flip tried was noticed). Most
+  // flips now end at a level boundary (a level larger than the nodes left); byte 64 bit 3 is the first from
+  // byte 61 on that still leads the range decoder outside its interval first.
   auto afx_flip = [&](size_t at, int bit) {
     return edited(afx_chunks, [at, bit](std::vector<Chunk>& c) {
       std::vector<uint8_t>& p = Payload(c, kChunkBvo);
@@ -821,7 +872,7 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
   add("flip_afx_outside_interval.oic", "flipped_bits",
       "a flipped bit in the afx-coded node bytes that leads the range decoder outside its interval, CRC "
       "recomputed",
-      afx_flip(61, 0), kCorrupt, "a code value outside the coding interval");
+      afx_flip(64, 3), kCorrupt, "a code value outside the coding interval");
   add("flip_afx_runs_out.oic", "flipped_bits",
       "a flipped bit in the middle of the afx-coded node bytes: the decoder wants more bytes than the chunk "
       "has "
@@ -912,23 +963,33 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
                Payload(c, kChunkCameras)[CameraRecord(1) + kCameraOrthographic] = 3;
              }),
       kCorrupt, "orthographic is not 0 or 1");
-  add("flip_png_idat.oic", "flipped_bits",
-      "a flipped bit in image 1's PNG IDAT data (the PNG's own CRC wrong), IMAG CRC recomputed",
+  add("flip_orthographic_flag_giant_image.oic", "flipped_bits",
+      "camera 0's orthographic byte 1 -> 2 and its image 65536 x 65536: the record's bytes are checked "
+      "before its values, CRC recomputed",
       edited(png_chunks,
              [](std::vector<Chunk>& c) {
-               ImageParts p = SplitImage(Payload(c, kChunkImage, 1));
-               p.colour[PngChunkData(p.colour, "IDAT") + 10] ^= 0x08;
-               Payload(c, kChunkImage, 1) = JoinImage(p);
+               std::vector<uint8_t>& p = Payload(c, kChunkCameras);
+               p[CameraRecord(0) + kCameraOrthographic] = 2;
+               PutLe(p, CameraRecord(0) + kCameraWidth, 65536, 4);
+               PutLe(p, CameraRecord(0) + kCameraHeight, 65536, 4);
              }),
+      kCorrupt, "camera 0 at byte offset 80: orthographic is not 0 or 1");
+  add("flip_camera_zero_axis.oic", "flipped_bits",
+      "camera 1's rotation axis (0, 1, 0) made (0, 0, 0), its angle of -pi/2 kept, CRC recomputed",
+      edited(png_chunks,
+             [](std::vector<Chunk>& c) {
+               PutLe(Payload(c, kChunkCameras), CameraRecord(1) + kCameraOrientation + 4, 0, 4);
+             }),
+      kCorrupt, "about a zero axis");
+  add("flip_png_idat.oic", "flipped_bits",
+      "a flipped bit in image 1's PNG IDAT data (the PNG's own CRC wrong), IMAG CRC recomputed",
+      colour_edited(png_chunks, 1,
+                    [](std::vector<uint8_t>& colour) { colour[PngChunkData(colour, "IDAT") + 10] ^= 0x08; }),
       kCorrupt, "colour: PNG: IDAT");
   add("flip_jpeg_marker.oic", "flipped_bits",
       "image 2's JPEG start-of-frame marker C0 -> C8 (reserved), IMAG CRC recomputed",
-      edited(jpeg_chunks,
-             [](std::vector<Chunk>& c) {
-               ImageParts p = SplitImage(Payload(c, kChunkImage, 2));
-               p.colour[JpegMarker(p.colour, 0xC0) + 1] ^= 0x08;
-               Payload(c, kChunkImage, 2) = JoinImage(p);
-             }),
+      colour_edited(jpeg_chunks, 2,
+                    [](std::vector<uint8_t>& colour) { colour[JpegMarker(colour, 0xC0) + 1] ^= 0x08; }),
       kCorrupt, "colour: JPEG: Unsupported JPEG process");
   add("flip_tbvo_stream.oic", "flipped_bits", "a flipped bit in the TBVO range-coded stream, CRC recomputed",
       edited(png_chunks,
@@ -945,7 +1006,7 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
                auto& p = Payload(c, kChunkBvo);
                PutLe(p, kBvoNodeCount, GetLe(p, kBvoNodeCount, 8) + 1, 8);
              }),
-      kCorrupt, "node bytes, header says");
+      kTruncated, "node bytes, header says");
   add("lie_voxel_count.oic", "lying_count", "the afx BVO claims one voxel fewer than its node bytes mark",
       edited(png_chunks,
              [](std::vector<Chunk>& c) {
@@ -964,6 +1025,10 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
   add("lie_camera_count.oic", "lying_count", "the CAMS chunk counts 5 cameras for 6 images",
       edited(png_chunks, [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkCameras), 0, 5, 4); }), kCorrupt,
       "5 cameras, the header says 6");
+  add("lie_camera_count_more.oic", "lying_count",
+      "the CAMS chunk counts 7 cameras for 6 images and holds 6: the count is checked before the length",
+      edited(png_chunks, [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkCameras), 0, 7, 4); }), kCorrupt,
+      "7 cameras, the header says 6");
   add("lie_chunk_length.oic", "lying_count", "the BVO chunk's length runs 16 MiB past the end of the file",
       patched(png, ChunkOffset(png_chunks, kChunkBvo), 0x01000000, 4), kTruncated,
       "declares 16777216 payload bytes");
@@ -1046,29 +1111,25 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
   }
   add("giant_png_dimensions.oic", "giant",
       "image 0's PNG header claims 8192 x 8192 for a 24 x 24 camera (PNG CRC fixed)",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               ImageParts p = SplitImage(Payload(c, kChunkImage, 0));
-               const size_t ihdr = PngChunkData(p.colour, "IHDR");
-               PutBe32(p.colour, ihdr, 8192);      // width
-               PutBe32(p.colour, ihdr + 4, 8192);  // height
-               const uint32_t crc = Crc32(std::span<const uint8_t>(p.colour).subspan(ihdr - 4, 17));
-               PutBe32(p.colour, ihdr + 13, crc);
-               Payload(c, kChunkImage, 0) = JoinImage(p);
-             }),
+      colour_edited(png_chunks, 0,
+                    [](std::vector<uint8_t>& colour) {
+                      const size_t ihdr = PngChunkData(colour, "IHDR");
+                      PutBe32(colour, ihdr, 8192);      // width
+                      PutBe32(colour, ihdr + 4, 8192);  // height
+                      const uint32_t crc = Crc32(std::span<const uint8_t>(colour).subspan(ihdr - 4, 17));
+                      PutBe32(colour, ihdr + 13, crc);
+                    }),
       kCorrupt, "larger than its camera's 24x24");
   add("giant_jpeg_dimensions.oic", "giant",
       "image 3's JPEG frame header claims 60000 x 60000 for a 32 x 32 camera",
-      edited(jpeg_chunks,
-             [](std::vector<Chunk>& c) {
-               ImageParts p = SplitImage(Payload(c, kChunkImage, 3));
-               const size_t sof = JpegMarker(p.colour, 0xC0);
-               for (size_t k : {sof + 5, sof + 7}) {  // height, width: 60000, big endian
-                 p.colour[k] = 0xEA;
-                 p.colour[k + 1] = 0x60;
-               }
-               Payload(c, kChunkImage, 3) = JoinImage(p);
-             }),
+      colour_edited(jpeg_chunks, 3,
+                    [](std::vector<uint8_t>& colour) {
+                      const size_t sof = JpegMarker(colour, 0xC0);
+                      for (size_t k : {sof + 5, sof + 7}) {  // height, width: 60000, big endian
+                        colour[k] = 0xEA;
+                        colour[k + 1] = 0x60;
+                      }
+                    }),
       kCorrupt, "larger than its camera's 32x32");
 
   // -- Versions and profiles.
@@ -1093,6 +1154,9 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
   add("unknown_alpha_mode.oic", "version", "image 1's alpha mode 9",
       edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkImage, 1)[kImageAlphaMode] = 9; }),
       kUnsupported, "unknown alpha mode 9");
+  add("imag_reserved_nonzero.oic", "version", "image 1's reserved field 1",
+      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkImage, 1)[kImageReserved] = 1; }),
+      kUnsupported, "reserved field 1, not 0");
   add("header_longer_same_minor.oic", "version", "a 52-byte OHDR in a version 1.0 stream",
       edited(png_chunks,
              [](std::vector<Chunk>& c) {
@@ -1115,24 +1179,50 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
              }),
       kCorrupt, "3 bytes after the colour stream");
   add("trailing_after_png_iend.oic", "trailing", "3 bytes after image 5's PNG IEND, inside colour_bytes",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               ImageParts p = SplitImage(Payload(c, kChunkImage, 5));
-               p.colour.insert(p.colour.end(), {1, 2, 3});
-               Payload(c, kChunkImage, 5) = JoinImage(p);
-             }),
+      colour_edited(png_chunks, 5,
+                    [](std::vector<uint8_t>& colour) {
+                      colour.insert(colour.end(), {1, 2, 3});
+                    }),
       kCorrupt, "PNG: 3 bytes after the IEND chunk");
   add("trailing_after_jpeg_eoi.oic", "trailing", "2 bytes after image 0's JPEG EOI, inside colour_bytes",
-      edited(jpeg_chunks,
-             [](std::vector<Chunk>& c) {
-               ImageParts p = SplitImage(Payload(c, kChunkImage, 0));
-               p.colour.insert(p.colour.end(), {0x12, 0x34});
-               Payload(c, kChunkImage, 0) = JoinImage(p);
-             }),
-      kCorrupt, "JPEG: bytes follow the EOI marker");
+      colour_edited(jpeg_chunks, 0,
+                    [](std::vector<uint8_t>& colour) {
+                      colour.insert(colour.end(), {0x12, 0x34});
+                    }),
+      kCorrupt, "JPEG: 2 bytes follow the EOI marker");
+  add("trailing_after_jpeg_eoi_ending_in_eoi.oic", "trailing",
+      "3 bytes after image 1's JPEG EOI, inside colour_bytes, the last two another EOI (FF D9)",
+      colour_edited(jpeg_chunks, 1,
+                    [](std::vector<uint8_t>& colour) {
+                      colour.insert(colour.end(), {0x00, 0xFF, 0xD9});
+                    }),
+      kCorrupt, "JPEG: 3 bytes follow the EOI marker");
   add("trailing_tbvo_byte.oic", "trailing", "a byte after the TBVO range-coded stream",
       edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkTbvo).push_back(0x5A); }), kCorrupt,
       "TBVO: range-coded stream: 1 trailing bytes");
+  add("trailing_tbvo_empty_octree.oic", "trailing",
+      "an empty octree's TBVO with the 4 bytes of a flushed range coder (its stream is empty)",
+      edited(empty_chunks,
+             [](std::vector<Chunk>& c) {
+               c.insert(c.begin() + static_cast<std::ptrdiff_t>(Locate(c, kChunkEnd)),
+                        Chunk{kChunkTbvo, std::vector<uint8_t>(kTbvoChunkHeaderSize + 4, 0)});
+             }),
+      kCorrupt, "TBVO: 4 bytes for an empty octree");
+
+  // -- Colour streams outside the forms docs/bitstream.md §5 allows.
+  {
+    OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> cmyk, CmykJpeg(32, 32));
+    add("jpeg_cmyk.oic", "image_forms", "image 0's colour stream a 32 x 32 CMYK JPEG (its alpha plane kept)",
+        colour_edited(jpeg_chunks, 0, [&cmyk](std::vector<uint8_t>& colour) { colour = cmyk; }), kCorrupt,
+        "colour: JPEG: a CMYK or YCCK image");
+  }
+  add("png_trns_in_opaque_image.oic", "image_forms",
+      "image 0's RGB PNG (alpha mode 0) gains a tRNS chunk: it decodes to RGBA, which mode 0 does not allow",
+      colour_edited(opaque_chunks, 0,
+                    [](std::vector<uint8_t>& colour) {
+                      colour = WithPngChunk(colour, "tRNS", {0, 24, 0, 32, 0, 48}, false);
+                    }),
+      kCorrupt, "the colour stream has 4 channels, alpha mode 0");
 
   // -- Missing and duplicate chunks.
   auto drop = [](uint32_t type, int ordinal = 0) {
@@ -1230,10 +1320,8 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
       kTruncated, "cannot be coded in 4 bytes");
   {
     // A real afx stream of 2^22 0xFF node bytes (a full octree through level 7 and into level 8), which the
-    // counts call a whole depth-16 octree of 2^22 nodes and 2^18 voxels: the decoder does 2^22 symbols' work
-    // (what the counts allow) and refuses it when level 8 runs past the node count. (Level 7 already outgrows
-    // the voxel count; a decoder that checked that while decoding would stop sooner, so the fragment is
-    // loose.)
+    // counts call a whole depth-16 octree of 2^22 nodes and 2^18 voxels: at the boundary of level 7, whose
+    // 2^21 nodes outgrow the 2^18 voxels, the decoder stops, after the 299,593 symbols of levels 0 to 6.
     const std::vector<uint8_t> ff(uint64_t{1} << 22, 0xFF);
     const std::vector<uint8_t> stream = EncodeAfxBvo(ff, 16);
     add("bomb_afx_full_tree.oic", "bomb",
@@ -1242,7 +1330,7 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
         Assemble({{kChunkHeader, deep_header(Profile::kAfx)},
                   {kChunkBvo, bvo_payload(ff.size(), uint64_t{1} << 18, stream)},
                   {kChunkEnd, {}}}),
-        kCorrupt, "afx BVO: level ");
+        kCorrupt, "afx BVO: level 7 has 2097152 nodes, more than the 262144 voxels the stream declares");
   }
   {
     // A raw full octree through level 4 (4681 node bytes of 0xFF, 4096 nodes at level 5) claiming only 586
@@ -1254,6 +1342,21 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
                   {kChunkBvo, bvo_payload(ff.size(), 586, ff)},
                   {kChunkEnd, {}}}),
         kCorrupt, "more than the 586 voxels the stream declares");
+  }
+  {
+    // R = 16 afx: a real stream of 73 0xFF node bytes (full through level 2) under the counts of a full
+    // depth-4 tree with 147 voxels. Level 3's 512 nodes outgrow them at its boundary: corrupt, before the
+    // decoder would run out of bytes in level 3 (which a check at the end reports as truncated).
+    std::vector<uint8_t> header = Payload(afx_chunks, kChunkHeader);
+    PutLe(header, kHeaderResolution, 16, 4);
+    const std::vector<uint8_t> ff(1 + 8 + 64, 0xFF);
+    add("lie_afx_levels_outgrow_voxels.oic", "lying_count",
+        "R = 16 afx: 73 coded node bytes of 0xFF under the counts of a full depth-4 tree (585 nodes) with "
+        "147 voxels",
+        Assemble({{kChunkHeader, header},
+                  {kChunkBvo, bvo_payload(1 + 8 + 64 + 512, 147, EncodeAfxBvo(ff, 3))},
+                  {kChunkEnd, {}}}),
+        kCorrupt, "afx BVO: level 3 has 512 nodes, more than the 147 voxels the stream declares");
   }
   {
     const std::vector<uint8_t> text = {'h', 'e', 'l', 'l', 'o'};
@@ -1434,7 +1537,7 @@ StatusOr<json> ValidManifest(const std::vector<ValidStream>& streams) {
   json manifest;
   manifest["description"] =
       "The valid conformance streams and what decoding each must give; canonical forms in "
-      "bitstreams/README.md";
+      "docs/bitstream.md section 8";
   manifest["hash"] = "SHA-256, lower-case hex";
   manifest["streams"] = json::array();
   for (const ValidStream& s : streams) {

@@ -55,7 +55,7 @@ struct MalformedStream {
 StatusOr<std::vector<ValidStream>> DefineValidStreams();
 StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<ValidStream>& valid);
 
-// ---- Canonical forms of decoded output (bitstreams/README.md, "Canonical forms") ----
+// ---- Canonical forms of decoded output (docs/bitstream.md §8, "Canonical forms") ----
 
 // x, y, z of every voxel in Morton order (the order of Bvo::ToVoxels and oic_voxels), each a u32 little
 // endian.

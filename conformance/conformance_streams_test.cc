@@ -1,4 +1,4 @@
-// The suite's canonical forms (bitstreams/README.md) against hand-worked values, and its definitions' own
+// The suite's canonical forms (docs/bitstream.md §8) against hand-worked values, and its definitions' own
 // invariants: deterministic, distinct, small.
 #include "conformance/conformance_streams.h"
 

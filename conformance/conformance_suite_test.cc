@@ -366,7 +366,7 @@ TEST(ConformanceSuite, ReencodingTheDecodedNodeGivesTheSameStream) {
 TEST(ConformanceSuite, MalformedStreamsFailWithTheirCodes) {
   const json entries = MalformedEntries();
   ASSERT_GE(entries.size(), 30u);
-  // "Quickly": the slowest (bomb_afx_full_tree, 2^22 symbols) takes about 0.1 s optimised.
+  // "Quickly": the slowest takes a few hundredths of a second optimised.
 #ifdef NDEBUG
   constexpr double kBudgetSeconds = 2;
 #else

@@ -299,7 +299,10 @@ TEST(Container, RejectsInconsistentBvoChunks) {
     return w.Finish();
   };
   const std::vector<uint8_t> nodes(bvo.nodes().begin(), bvo.nodes().end());
-  ExpectError(with_payload(BvoPayload(bvo.node_count() + 1, bvo.voxel_count(), nodes)), StatusCode::kCorrupt,
+  // Raw node bytes fewer than the count: the payload ends before them (truncated); more: corrupt.
+  ExpectError(with_payload(BvoPayload(bvo.node_count() + 1, bvo.voxel_count(), nodes)),
+              StatusCode::kTruncated, "node bytes, header says");
+  ExpectError(with_payload(BvoPayload(bvo.node_count() - 1, bvo.voxel_count(), nodes)), StatusCode::kCorrupt,
               "node bytes, header says");
   ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count() + 1, nodes)), StatusCode::kCorrupt,
               "the stream says");

@@ -259,6 +259,30 @@ TEST(OctreeImageTest, RejectsMalformedCameraAndTbvoChunks) {
   }
 }
 
+// docs/bitstream.md §6: the TBVO of an empty octree is its voxel count (0) alone, with no range-coded stream;
+// the encoder writes none, but a reader accepts it, and refuses the 4 bytes an empty afx BVO would have.
+TEST(OctreeImageTest, TbvoOfAnEmptyOctreeIsItsVoxelCountAlone) {
+  OctreeImage image;
+  image.bvo = Bvo::FromVoxels(8, std::vector<Voxel>{}).value();
+  Camera camera;
+  camera.width = camera.height = 4;
+  image.cameras = {camera};
+  ReferenceImage view;
+  view.pixels = RgbaImage(4, 4);
+  std::fill(view.pixels.rgba.begin(), view.pixels.rgba.end(), uint8_t{255});
+  image.images = {view};
+  EncodeOptions png;
+  png.image_codec = ImageCodec::kPng;
+  Parts parts = SampleParts(image, png);
+  ASSERT_TRUE(parts.tbvo.empty());
+  parts.tbvo.assign(kTbvoChunkHeaderSize, 0);
+  const auto decoded = DecodeOctreeImage(parts.Assemble());
+  ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+  EXPECT_TRUE(decoded->voxel_image_index.empty());
+  parts.tbvo.resize(kTbvoChunkHeaderSize + 4, 0);
+  ExpectError(parts, StatusCode::kCorrupt, "TBVO: 4 bytes for an empty octree");
+}
+
 TEST(OctreeImageTest, RejectsMalformedImageChunks) {
   const OctreeImage image = SampleImage();
   EncodeOptions jpeg;
@@ -273,6 +297,9 @@ TEST(OctreeImageTest, RejectsMalformedImageChunks) {
   p = good;
   p.images[1][5] = 9;  // alpha mode
   ExpectError(p, StatusCode::kUnsupported, "unknown alpha mode 9");
+  p = good;
+  p.images[1][6] = 2;  // reserved
+  ExpectError(p, StatusCode::kUnsupported, "reserved field 2, not 0");
   p = good;
   p.images[1][5] = 1;  // alpha "in colour" for a JPEG
   ExpectError(p, StatusCode::kCorrupt, "alpha inside a JPEG");

@@ -1,4 +1,6 @@
 #include "decoder/adaptive_frequency_model.h"
+#include "decoder/afx_context_model.h"
+#include "decoder/tbvo_model.h"
 #include "decoder/test_rng.h"
 
 #include <gtest/gtest.h>
@@ -90,6 +92,30 @@ TEST(AdaptiveFrequencyModelTest, FindSymbolAtEveryBoundary) {
     EXPECT_EQ(cum, lo);
     EXPECT_EQ(m.FindSymbol(hi, &cum), s);
   }
+}
+
+// The rescale rule at its edge (docs/afx-coding.md §2): a table rescales when its total exceeds the limit,
+// not when it reaches it, and then every count c becomes (c + 1) / 2. The afx and TBVO index tables reach
+// their limits exactly (256 + 252 * 64 = 16384, 256 + 248 * 32 = 8192); the TBVO flag table steps over its
+// own.
+template <int N>
+void ExpectRescaleAtTheLimit(const FrequencyModelParams& params, int updates_to_limit,
+                             uint32_t total_at_limit, uint32_t count_after, uint32_t total_after) {
+  BasicAdaptiveFrequencyModel<N> m(params);
+  for (int k = 0; k < updates_to_limit; ++k) m.Update(0);
+  EXPECT_EQ(m.total(), total_at_limit);
+  EXPECT_EQ(m.Frequency(0), 1u + static_cast<uint32_t>(updates_to_limit) * params.increment)
+      << "not rescaled";
+  m.Update(0);
+  EXPECT_EQ(m.Frequency(0), count_after);
+  EXPECT_EQ(m.Frequency(N - 1), 1u);  // (1 + 1) / 2
+  EXPECT_EQ(m.total(), total_after);
+}
+
+TEST(AdaptiveFrequencyModelTest, RescalesOnlyWhenTheTotalExceedsTheLimit) {
+  ExpectRescaleAtTheLimit<256>(kAfxModelConfig.frequency, 252, 16384, (16193 + 1) / 2, 8097 + 255);
+  ExpectRescaleAtTheLimit<256>(kTbvoIndexParams, 248, 8192, (7969 + 1) / 2, 3985 + 255);
+  ExpectRescaleAtTheLimit<2>(kTbvoFlagParams, 63, 1010, (1025 + 1) / 2, 513 + 1);
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ uint64_t AfxMaxSymbolsForStreamBytes(uint64_t stream_bytes) {
 }
 
 StatusOr<std::vector<uint8_t>> DecodeAfxBvo(std::span<const uint8_t> stream, int depth, uint64_t node_count,
-                                            const DecodeLimits& limits) {
+                                            const DecodeLimits& limits, uint64_t voxel_count) {
   if (depth < 0 || depth > kMaxDepth) {
     return InvalidArgument("afx BVO: depth ", depth, " is outside [0, ", kMaxDepth, "]");
   }
@@ -58,14 +58,22 @@ StatusOr<std::vector<uint8_t>> DecodeAfxBvo(std::span<const uint8_t> stream, int
     size_t level_begin = 0;
     size_t level_end = 1;
     for (int level = 0; level + 1 < depth; ++level) {
+      // At the level boundary, before any of the next level is decoded: its size is known, and it can hold
+      // neither more nodes than the voxels declared (levels never shrink) nor more than the nodes left.
+      uint64_t next = 0;
+      for (size_t j = level_begin; j < level_end; ++j) next += static_cast<uint64_t>(std::popcount(nodes[j]));
+      if (next > voxel_count) {
+        return fail(Corrupt("afx BVO: level ", level + 1, " has ", next, " nodes, more than the ",
+                            voxel_count, " voxels the stream declares"));
+      }
+      if (next > node_count - nodes.size()) {
+        return fail(Corrupt("afx BVO: level ", level + 1, " has ", next, " nodes, more than the ",
+                            node_count - nodes.size(), " left of the ", node_count, " the stream holds"));
+      }
       for (size_t j = level_begin; j < level_end; ++j) {
         if (decoder.failed()) return decoder.Close();  // stop early on garbage, once per parent
         const uint8_t parent = nodes[j];
         for (unsigned bits = parent; bits != 0; bits &= bits - 1) {
-          if (nodes.size() == node_count) {
-            return fail(Corrupt("afx BVO: level ", level + 1, " needs more nodes than the ", node_count,
-                                " the stream holds"));
-          }
           const ChildFrame& frame = model.Frame(parent, std::countr_zero(bits));
           AdaptiveFrequencyModel& table = model.NextTable(frame);
           const int symbol = decoder.DecodeSymbol(table);

@@ -19,14 +19,17 @@ namespace oic {
 uint64_t AfxMaxSymbolsForStreamBytes(uint64_t stream_bytes);
 
 // Decodes the payload of EncodeAfxBvo back into exactly node_count node bytes, breadth first, for an octree
-// of the given depth in [0, 16]. Checks, before allocating: node_count <= limits.max_nodes (LimitExceeded),
-// <= the nodes a tree of this depth can have (Corrupt), <= AfxMaxSymbolsForStreamBytes(stream size)
-// (Truncated: the stream is too short to hold them). While
-// decoding: no node byte is zero, and the levels imply exactly node_count nodes (Corrupt, with the node
-// index); then the range decoder's close check: a stream ending early is Truncated, bytes left over are
-// Corrupt. Clipping to a resolution that is not a power of two is the caller's check
-// (oic::ValidateNodeBytes).
+// of the given depth in [0, 16] (docs/afx-coding.md §5 gives the order of the checks). Before allocating:
+// node_count <= limits.max_nodes (LimitExceeded), <= the nodes a tree of this depth can have (Corrupt),
+// <= AfxMaxSymbolsForStreamBytes(stream size) (Truncated: the stream is too short to hold them). At each
+// level boundary, before the next level is decoded: it has no more nodes than voxel_count (the BVO chunk's
+// declared voxels; levels never shrink) nor than the nodes left of node_count (Corrupt). While decoding: no
+// node byte is zero (Corrupt, with the node index); at the end the levels hold exactly node_count nodes
+// (Corrupt); then the range decoder's close check: a stream ending early is Truncated, bytes left over are
+// Corrupt. A structural error found after the stream has run out is the Truncated it stems from. Clipping to
+// a resolution that is not a power of two is the caller's check (oic::ValidateNodeBytes). The default
+// voxel_count leaves only node_count to bound the levels, for callers without a BVO chunk.
 StatusOr<std::vector<uint8_t>> DecodeAfxBvo(std::span<const uint8_t> stream, int depth, uint64_t node_count,
-                                            const DecodeLimits& limits);
+                                            const DecodeLimits& limits, uint64_t voxel_count = UINT64_MAX);
 
 }  // namespace oic

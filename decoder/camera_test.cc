@@ -1,7 +1,9 @@
 #include "decoder/camera.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -138,6 +140,60 @@ TEST(CameraTest, CheckCameraRejectsBadFields) {
   EXPECT_EQ(CheckCamera(c).code(), StatusCode::kCorrupt);
   c = Camera{};
   c.width = c.height = 1u << 16;
+  EXPECT_EQ(CheckCamera(c).code(), StatusCode::kLimitExceeded);
+}
+
+// docs/bitstream.md §4: the checks in their order (the first that fails is reported), the zero-axis rule and
+// the float bound of a perspective field of view.
+TEST(CameraTest, CheckCameraOrderAndEdges) {
+  auto message = [](const Camera& c) { return CheckCamera(c).message(); };
+  auto has = [](const std::string& text, const char* fragment) {
+    return text.find(fragment) != std::string::npos;
+  };
+  Camera c;
+  // A zero axis is the identity when the angle is 0 (or -0); any other angle about it is corrupt.
+  c.orientation = {0, 0, 0, 0};
+  EXPECT_TRUE(CheckCamera(c).ok());
+  c.orientation = {0, 0, 0, -0.0f};
+  EXPECT_TRUE(CheckCamera(c).ok());
+  c.orientation = {0, 0, 0, std::numeric_limits<float>::denorm_min()};
+  EXPECT_TRUE(has(message(c), "zero axis"));
+  c.orientation = {std::numeric_limits<float>::denorm_min(), 0, 0, 1};  // tiny but not zero: an axis
+  EXPECT_TRUE(CheckCamera(c).ok());
+
+  // Perspective angles are below pi as a float32: 3.14159274 is refused, the float below it accepted.
+  c = Camera{};
+  c.orthographic = false;
+  c.near_plane = 1;
+  c.field_of_view = {std::numbers::pi_v<float>, 1};
+  EXPECT_EQ(CheckCamera(c).code(), StatusCode::kCorrupt);
+  c.field_of_view[0] = std::nextafter(std::numbers::pi_v<float>, 0.0f);
+  EXPECT_TRUE(CheckCamera(c).ok());
+  c.near_plane = -0.0f;  // perspective needs near > 0
+  EXPECT_EQ(CheckCamera(c).code(), StatusCode::kCorrupt);
+  c = Camera{};
+  c.near_plane = -0.0f;  // orthographic allows near = 0
+  c.field_of_view = {1e30f, 1e30f};
+  EXPECT_TRUE(CheckCamera(c).ok());
+
+  // The order: finite fields, the axis, fieldOfView, the planes, the image size, then the pixel limit.
+  c = Camera{};
+  c.far_plane = std::numeric_limits<float>::infinity();
+  c.orientation = {0, 0, 0, 1};
+  EXPECT_TRUE(has(message(c), "not finite"));
+  c.far_plane = 100;
+  c.field_of_view[0] = 0;
+  EXPECT_TRUE(has(message(c), "zero axis"));
+  c.orientation = {0, 0, 1, 0};
+  c.near_plane = 200;
+  EXPECT_TRUE(has(message(c), "fieldOfView"));
+  c.field_of_view[0] = 1;
+  c.width = 0;
+  EXPECT_TRUE(has(message(c), "planes"));
+  c.near_plane = 10;
+  c.height = 1u << 30;
+  EXPECT_EQ(CheckCamera(c).code(), StatusCode::kCorrupt) << "a zero width before the pixel limit";
+  c.width = 1u << 30;
   EXPECT_EQ(CheckCamera(c).code(), StatusCode::kLimitExceeded);
 }
 

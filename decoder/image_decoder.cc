@@ -23,6 +23,7 @@ struct PngReadState {
   size_t size;
   size_t position;
   bool truncated;
+  bool warned;
   char message[200];
 };
 
@@ -32,7 +33,13 @@ struct PngReadState {
   png_longjmp(png, 1);
 }
 
-void PngWarning(png_structp, png_const_charp) {}
+// Strict, as for JPEG: what libpng only warns about (a CRC error in an ancillary chunk, which would silently
+// drop a tRNS and with it the alpha channel) fails the decode once libpng returns (PngFailure).
+void PngWarning(png_structp png, png_const_charp message) {
+  auto* state = static_cast<PngReadState*>(png_get_error_ptr(png));
+  if (!state->warned) std::snprintf(state->message, sizeof state->message, "%s", message);
+  state->warned = true;
+}
 
 // Reads only inside the caller's span; running off its end is reported as truncation.
 void PngRead(png_structp png, png_bytep out, size_t length) {
@@ -63,6 +70,9 @@ struct PngHeader {
 void ReadPngHeader(png_structp png, png_infop info, void* context) {
   // Our max_pixels check replaces libpng's 1M-per-side default, so the two never disagree.
   png_set_user_limits(png, PNG_UINT_31_MAX, PNG_UINT_31_MAX);
+  // libpng's "benign" errors (too much image data, a tRNS the colour type does not allow, a PLTE in a grey
+  // image) are errors: such a stream is not a valid PNG, and its pixels would be libpng's guess.
+  png_set_benign_errors(png, 0);
   // Only IHDR, PLTE, tRNS, IDAT and IEND matter; skipping the rest (text, ICC, gamma) shrinks the attack surface.
   png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, nullptr, -1);
   png_read_info(png, info);
@@ -79,20 +89,51 @@ struct PngPixelJob {
   png_bytepp rows;
 };
 
+// Palette indices (one byte each, at the start of every row) to RGB or RGBA in place, from the row's end so
+// that no index is overwritten before it is read. libpng's own expansion turns an index past the PLTE into
+// black, although the PNG specification (11.3.2) makes it an error; here it is one.
+void ExpandPalette(png_structp png, png_infop info, const PngPixelJob& job) {
+  png_colorp palette = nullptr;
+  int palette_size = 0;
+  if (png_get_PLTE(png, info, &palette, &palette_size) == 0) png_error(png, "no PLTE");
+  png_bytep alpha = nullptr;
+  int alpha_size = 0;
+  if (job.header->has_trns) png_get_tRNS(png, info, &alpha, &alpha_size, nullptr);
+  for (png_uint_32 y = 0; y < job.header->height; ++y) {
+    png_bytep row = job.rows[y];
+    for (png_uint_32 x = job.header->width; x-- > 0;) {
+      const int index = row[x];
+      if (index >= palette_size) png_error(png, "a palette index past the PLTE");
+      png_bytep out = row + size_t{x} * job.channels;
+      if (job.channels == 4) out[3] = index < alpha_size ? alpha[index] : 255;
+      out[0] = palette[index].red;
+      out[1] = palette[index].green;
+      out[2] = palette[index].blue;
+    }
+  }
+}
+
 void ReadPngPixels(png_structp png, png_infop info, void* context) {
   const auto* job = static_cast<const PngPixelJob*>(context);
   const PngHeader& header = *job->header;
-  if (header.color_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
-  if ((header.color_type & PNG_COLOR_MASK_COLOR) == 0 && header.bit_depth < 8) png_set_expand_gray_1_2_4_to_8(png);
-  if (header.has_trns) png_set_tRNS_to_alpha(png);
-  if (header.bit_depth == 16) png_set_strip_16(png);
+  const bool palette = header.color_type == PNG_COLOR_TYPE_PALETTE;
+  if (palette) {
+    if (header.bit_depth < 8) png_set_packing(png);  // one index a byte; ExpandPalette does the rest
+  } else {
+    if ((header.color_type & PNG_COLOR_MASK_COLOR) == 0 && header.bit_depth < 8)
+      png_set_expand_gray_1_2_4_to_8(png);
+    if (header.has_trns) png_set_tRNS_to_alpha(png);
+    if (header.bit_depth == 16) png_set_strip_16(png);
+  }
   png_set_interlace_handling(png);
   png_read_update_info(png, info);
-  if (png_get_bit_depth(png, info) != 8 || png_get_channels(png, info) != job->channels ||
-      png_get_rowbytes(png, info) != job->row_bytes) {
+  const size_t expected_row = palette ? job->row_bytes / job->channels : job->row_bytes;
+  if (png_get_bit_depth(png, info) != 8 || png_get_channels(png, info) != (palette ? 1 : job->channels) ||
+      png_get_rowbytes(png, info) != expected_row) {
     png_error(png, "unexpected pixel layout after the transforms");
   }
   png_read_image(png, job->rows);
+  if (palette) ExpandPalette(png, info, *job);
   png_read_end(png, nullptr);  // insists on a well-formed tail up to IEND
 }
 
@@ -127,11 +168,11 @@ StatusOr<DecodedImage> DecodePng(std::span<const uint8_t> bytes, uint64_t max_pi
   if (std::memcmp(bytes.data(), kPngSignature, signature_bytes) != 0) return Corrupt("PNG: no PNG signature");
   if (bytes.size() < sizeof kPngSignature) return Truncated("PNG: the data ends inside the signature");
 
-  PngReadState state{bytes.data(), bytes.size(), 0, false, {}};
+  PngReadState state{bytes.data(), bytes.size(), 0, false, false, {}};
   PngReader reader(&state);
   if (!reader.ok()) return LimitExceeded("PNG: out of memory creating the libpng reader");
   PngHeader header{};
-  if (!reader.Run(ReadPngHeader, &header)) return PngFailure(state);
+  if (!reader.Run(ReadPngHeader, &header) || state.warned) return PngFailure(state);
 
   if (header.width == 0 || header.height == 0) return Corrupt("PNG: zero-size image");
   const uint64_t pixel_count = uint64_t{header.width} * header.height;
@@ -153,7 +194,7 @@ StatusOr<DecodedImage> DecodePng(std::span<const uint8_t> bytes, uint64_t max_pi
   for (size_t y = 0; y < rows.size(); ++y) rows[y] = image.pixels.data() + row_bytes * y;
 
   PngPixelJob job{&header, channels, row_bytes, rows.data()};
-  if (!reader.Run(ReadPngPixels, &job)) return PngFailure(state);
+  if (!reader.Run(ReadPngPixels, &job) || state.warned) return PngFailure(state);
   if (state.position != state.size) {
     return Corrupt("PNG: ", state.size - state.position, " bytes after the IEND chunk");
   }
@@ -169,6 +210,34 @@ using TjHandle = std::unique_ptr<void, TjDestroyer>;
 
 bool EndsWithEoi(std::span<const uint8_t> bytes) {
   return bytes.size() >= 2 && bytes[bytes.size() - 2] == 0xFF && bytes.back() == 0xD9;
+}
+
+// Where the image of a stream libjpeg decoded ends: just after the EOI marker a walk over its marker segments
+// and entropy-coded data reaches (libjpeg stops there and does not say). Past the data when there is none.
+size_t JpegImageEnd(std::span<const uint8_t> bytes) {
+  size_t at = 2;  // after SOI
+  while (at + 1 < bytes.size()) {
+    if (bytes[at] != 0xFF) return bytes.size();  // not a marker: libjpeg would not have decoded it
+    const uint8_t marker = bytes[at + 1];
+    if (marker == 0xFF) {  // fill byte
+      ++at;
+      continue;
+    }
+    if (marker == 0xD9) return at + 2;
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) {  // TEM, RSTn: no length
+      at += 2;
+      continue;
+    }
+    if (at + 3 >= bytes.size()) return bytes.size();
+    at += 2 + ((size_t{bytes[at + 2]} << 8) | bytes[at + 3]);
+    if (marker != 0xDA) continue;
+    // Entropy-coded data after SOS: a 0xFF in it is followed by 0x00 (a stuffed byte) or RSTn.
+    while (at + 1 < bytes.size() && !(bytes[at] == 0xFF && bytes[at + 1] != 0x00 &&
+                                      !(bytes[at + 1] >= 0xD0 && bytes[at + 1] <= 0xD7))) {
+      ++at;
+    }
+  }
+  return bytes.size();
 }
 
 // libjpeg meets the end of a cut stream with a fake EOI marker, so a truncated header surfaces as a structure
@@ -197,7 +266,10 @@ StatusOr<DecodedImage> DecodeJpeg(std::span<const uint8_t> bytes, uint64_t max_p
     if (!EndsWithEoi(bytes)) return Truncated("JPEG: the data ends before the frame header");
     return Corrupt("JPEG: no frame header (a tables-only stream or a zero-size image)");
   }
-  if (colorspace == TJCS_CMYK || colorspace == TJCS_YCCK) return Unsupported("JPEG: CMYK images are not supported");
+  // A colour stream is grey or colour (docs/bitstream.md §5); four components are not an .oic image.
+  if (colorspace == TJCS_CMYK || colorspace == TJCS_YCCK) {
+    return Corrupt("JPEG: a CMYK or YCCK image (4 components); a colour stream has 1 or 3");
+  }
   const uint64_t pixel_count = uint64_t(width) * uint64_t(height);
   if (pixel_count > max_pixels) {
     return LimitExceeded("JPEG: ", width, "x", height, " image exceeds the limit of ", max_pixels, " pixels");
@@ -218,7 +290,9 @@ StatusOr<DecodedImage> DecodeJpeg(std::span<const uint8_t> bytes, uint64_t max_p
     return JpegFailure(tj.get(), bytes);
   }
   // libjpeg stops reading at EOI; like PNG after IEND, nothing may follow it.
-  if (!EndsWithEoi(bytes)) return Corrupt("JPEG: bytes follow the EOI marker");
+  if (const size_t end = JpegImageEnd(bytes); end != bytes.size()) {
+    return Corrupt("JPEG: ", bytes.size() - end, " bytes follow the EOI marker");
+  }
   return image;
 }
 

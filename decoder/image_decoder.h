@@ -33,11 +33,13 @@ class ImageDecoder {
 };
 
 // libpng + libjpeg-turbo (TurboJPEG API). Stateless and thread-safe.
-//  PNG: palette expanded to RGB, tRNS turned into an alpha channel, 16-bit samples cut to their high byte, low
-//       bit depths scaled to 8, interlacing undone; grey stays 1 channel, grey+alpha 2, RGB 3, RGBA 4. Ancillary
-//       chunks other than tRNS (gamma, ICC, text) are ignored.
+//  PNG: palette expanded to RGB (an index past the PLTE is Corrupt), tRNS turned into an alpha channel, 16-bit
+//       samples cut to their high byte, low bit depths scaled to 8, interlacing undone; grey stays 1 channel,
+//       grey+alpha 2, RGB 3, RGBA 4. Ancillary chunks other than tRNS (gamma, ICC, text) are ignored, but their
+//       CRCs are checked; every libpng warning and "benign" error is an error (Corrupt).
 //  JPEG: grey -> 1 channel, colour -> 3 (RGB), accurate IDCT; every libjpeg warning (premature end of data,
-//        corrupt entropy data) is an error; CMYK/YCCK is Unsupported; progressive scans are limited.
+//        corrupt entropy data) is an error; CMYK/YCCK is Corrupt (not a form docs/bitstream.md §5 allows);
+//        progressive scans are limited.
 // Both are strict about the ends: a cut stream is Truncated, and bytes after IEND / EOI are Corrupt.
 // Error messages start with "PNG: " or "JPEG: ".
 const ImageDecoder& DefaultImageDecoder();

@@ -112,12 +112,13 @@ StatusOr<std::vector<Camera>> DecodeCamerasChunk(std::span<const uint8_t> payloa
     FieldReader reader{in};
     VisitCameraFields(reader, record);
     const uint64_t at = payload_offset + 4 + kCameraRecordSize * i;
-    const Status valid = CheckCamera(record.camera, limits);
-    if (!valid.ok()) return valid.WithContext(StrCat("CAMS chunk: camera ", i, " at byte offset ", at, ": "));
+    // The record's own bytes first: the value checks read `orthographic`, so it must be 0 or 1.
     if (reader.bad_flag || record.reserved8 != 0 || record.reserved16 != 0) {
       return Corrupt("CAMS chunk: camera ", i, " at byte offset ", at,
                      ": orthographic is not 0 or 1, or reserved bytes are not 0");
     }
+    const Status valid = CheckCamera(record.camera, limits);
+    if (!valid.ok()) return valid.WithContext(StrCat("CAMS chunk: camera ", i, " at byte offset ", at, ": "));
     cameras.push_back(record.camera);
   }
   return cameras;
@@ -137,9 +138,11 @@ StatusOr<ReferenceImage> DecodeImageChunk(std::span<const uint8_t> payload, uint
       h.colour_codec != static_cast<uint8_t>(ImageCodec::kJpeg)) {
     return Unsupported(where, ": unknown image codec ", int{h.colour_codec});
   }
-  if (h.alpha_mode > static_cast<uint8_t>(AlphaMode::kSeparatePng) || h.reserved != 0) {
-    return Unsupported(where, ": unknown alpha mode ", int{h.alpha_mode}, " or reserved bits set");
+  if (h.alpha_mode > static_cast<uint8_t>(AlphaMode::kSeparatePng)) {
+    return Unsupported(where, ": unknown alpha mode ", int{h.alpha_mode});
   }
+  // Like an unknown codec or alpha mode: bits a later version may give a meaning that changes the image.
+  if (h.reserved != 0) return Unsupported(where, ": reserved field ", h.reserved, ", not 0");
   const ImageCodec codec = static_cast<ImageCodec>(h.colour_codec);
   const AlphaMode alpha = static_cast<AlphaMode>(h.alpha_mode);
   if (alpha == AlphaMode::kInColour && codec != ImageCodec::kPng) {
@@ -213,14 +216,19 @@ StatusOr<Bvo> DecodeBvoChunk(std::span<const uint8_t> payload, const Header& hea
   std::vector<uint8_t> nodes;
   switch (static_cast<Profile>(header.profile)) {
     case Profile::kRaw:
-      if (data.size() != h.node_count) {
+      // Fewer bytes than the count: the payload ends before its node bytes do.
+      if (data.size() < h.node_count) {
+        return Truncated("BVO chunk (raw) at byte offset ", data_offset, ": ", data.size(),
+                         " node bytes, header says ", h.node_count);
+      }
+      if (data.size() > h.node_count) {
         return Corrupt("BVO chunk (raw) at byte offset ", data_offset, ": ", data.size(), " node bytes, header says ",
                        h.node_count);
       }
       nodes.assign(data.begin(), data.end());
       break;
     case Profile::kAfx: {
-      auto decoded = DecodeAfxBvo(data, depth, h.node_count, limits);
+      auto decoded = DecodeAfxBvo(data, depth, h.node_count, limits, h.voxel_count);
       if (!decoded.ok()) return decoded.status().WithContext(StrCat("BVO chunk (afx) at byte offset ", data_offset, ": "));
       nodes = std::move(decoded).value();
       break;

@@ -2,13 +2,15 @@
 // decoder/tbvo_decoder.h; the scheme and the reasons for its constants: docs/bitstream.md, "TBVO".
 //
 // Every node of the octree, voxels included, has an image index: a voxel's is the reference image that
-// colours it; an internal node's is the most common index below it (its children's indices weighted by their
-// voxel counts, the smaller index on a tie), so a level-of-detail cut has an image for every node. An internal
-// node is *uniform* when every voxel below it has its index. Breadth first from the root:
-//   the root:                  index with the root context, then (if it is internal) its uniform flag;
+// colours it; an internal node's is the index among its children's whose children hold the most voxels (the
+// smaller index on a tie; not always the most common index of the voxels below), so a level-of-detail cut has
+// an image for every node. An internal node is *uniform* when every voxel below it has its index. Breadth
+// first from the root:
+//   the root:                  index with the root context, then (if it is internal) its uniform flag, in
+//                              Uniform(0, false), which no other flag uses;
 //   each child of a node P that is not uniform:
 //                              index with context = P's index, then (if internal) its uniform flag with
-//                              context (level, whether its index equals P's).
+//                              context (level, whether its index equals P's). Flag 1 is uniform.
 // Children of a uniform node are not coded: they inherit its index. So a subtree seen by one image costs one
 // index and one flag, which is the octree-like "one index or subdivide" coding of the spec notes, with the
 // subdivided node still naming its majority image to serve as its children's context.
