@@ -1,6 +1,10 @@
 // oicenc and oicdec end to end, as a user runs them: exit codes, one-line errors, no partial outputs,
 // '-' for standard streams, and the voxel sets they recover.
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -15,6 +19,7 @@
 #include <sstream>
 
 #include "codec/encoders/image_encoder.h"
+#include "codec/encoders/octree_image_encoder.h"
 #include "codec/ingest/camera_json.h"
 #include "codec/ingest/dibr_ingest.h"
 #include "codec/ingest/ingest.h"
@@ -934,6 +939,113 @@ TEST_F(ToolsTest, EncodesAnOrganizedPcdCloud) {
   }
   WriteFile(Path("bad.pcd"), std::vector<uint8_t>{'F', 'I', 'E', 'L', 'D', 'S', ' ', 'x', '\n'});
   ExpectOneLineError(Run(enc_ + " " + Path("bad.pcd") + " -o " + Path("x.oic")), "bad.pcd': PCD: header");
+}
+
+// Issue 15, item 1: what exists and is not a regular file is written, not replaced.
+TEST_F(ToolsTest, DevicesAndFifosAreWrittenNotReplaced) {
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 16 --no-images -q -o " + Path("s.oic")).exit_code, 0);
+  ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " -q -o " + Path("plain.ply")).exit_code, 0);
+  // A FIFO: the reader gets the PLY; the FIFO stays a FIFO.
+  ASSERT_EQ(::mkfifo(Path("pipe").c_str(), 0600), 0);
+  RunResult piped = Run("cat '" + Path("pipe") + "' > '" + Path("got.ply") + "' & " + dec_ + " " + Path("s.oic") +
+                        " -q -o " + Path("pipe") + "; status=$?; wait; exit $status");
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_EQ(ReadText(Path("got.ply")), ReadText(Path("plain.ply")));
+  struct stat st {};
+  ASSERT_EQ(::stat(Path("pipe").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  if (::geteuid() != 0) GTEST_SKIP() << "device nodes need root (mknod)";
+  // Nodes like /dev/null (1, 3) and /dev/full (1, 7), made here, never the real ones.
+  ASSERT_EQ(::mknod(Path("null").c_str(), S_IFCHR | 0666, makedev(1, 3)), 0);
+  ASSERT_EQ(::mknod(Path("full").c_str(), S_IFCHR | 0666, makedev(1, 7)), 0);
+  ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " -q -o " + Path("null")).exit_code, 0);
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 16 --no-images -q -o " + Path("null")).exit_code, 0);
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " -q -o " + Path("full")),
+                     "cannot write '" + Path("full") + "': No space left on device");
+  ExpectOneLineError(Run(enc_ + " --example sphere -r 16 --no-images -q -o " + Path("full")),
+                     "No space left on device");
+  for (const char* node : {"null", "full"}) {
+    ASSERT_EQ(::stat(Path(node).c_str(), &st), 0);
+    EXPECT_TRUE(S_ISCHR(st.st_mode)) << node;
+  }
+  ExpectOnlyFiles({"s.oic", "plain.ply", "pipe", "got.ply", "null", "full"});
+}
+
+// Issue 15, item 2: a run that fails changes nothing, whichever of its outputs fails.
+TEST_F(ToolsTest, AFailingRunLeavesEveryOutputAsItWas) {
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 16 --image-size 16 -q -o " + Path("s.oic")).exit_code, 0);
+  WriteFile(Path("keep.ply"), {'k', 'e', 'e', 'p'});
+  // A destination that cannot be written is found before anything is written.
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " -o " + Path("keep.ply") + " --render /nonexist/x.png"),
+                     "--render '/nonexist/x.png': folder '/nonexist' does not exist");
+  EXPECT_EQ(ReadText(Path("keep.ply")), "keep");
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " -o " + Path("keep.ply") + " --images " + Path("keep.ply") +
+                         "/views"),
+                     "is not a folder");
+  ExpectOneLineError(Run(enc_ + " --example sphere -r 16 -o /nonexist/x.oic"), "folder '/nonexist' does not exist");
+  EXPECT_EQ(ReadText(Path("keep.ply")), "keep");
+  ExpectOnlyFiles({"s.oic", "keep.ply"});
+  if (::geteuid() != 0) GTEST_SKIP() << "the failing device needs root (mknod)";
+  // A device that fails at the end (like /dev/full): the files renamed into place before it are put back.
+  ASSERT_EQ(::mknod(Path("full").c_str(), S_IFCHR | 0666, makedev(1, 7)), 0);
+  WriteFile(Path("old.json"), {'o', 'l', 'd'});
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " -o " + Path("keep.ply") + " --images " + Path("views") +
+                         " --cameras-json " + Path("old.json") + " --render " + Path("full")),
+                     "No space left on device");
+  EXPECT_EQ(ReadText(Path("keep.ply")), "keep");
+  EXPECT_EQ(ReadText(Path("old.json")), "old");
+  ASSERT_TRUE(fs::is_directory(Path("views")));  // the folder may stay, the images do not
+  EXPECT_TRUE(fs::is_empty(Path("views")));
+  ExpectOnlyFiles({"s.oic", "keep.ply", "full", "old.json", "views"});
+}
+
+// A geometry-only stream of the full 2^depth cube: a few KB that decode to 8^depth voxels.
+std::vector<uint8_t> FullCubeStream(int depth) {
+  std::vector<uint8_t> nodes;
+  for (int level = 0; level < depth; ++level) nodes.insert(nodes.end(), size_t{1} << (3 * level), 0xFF);
+  const Bvo bvo = Bvo::FromNodeBytes(uint32_t{1} << depth, nodes, uint64_t{1} << (3 * depth)).value();
+  return EncodeOctreeImage(bvo, EncodeOptions{}).value();
+}
+
+// Issue 15, item 3: an interrupted run removes its temporary file; a killed run's leftovers go on the next run.
+TEST_F(ToolsTest, InterruptedRunsLeaveNoTemporaries) {
+  WriteFile(Path("full.oic"), FullCubeStream(8));  // a 201 MB PLY: long enough to be caught writing it
+  const std::string command = dec_ + " " + Path("full.oic") + " -q -o " + Path("big.ply");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  auto temporaries = [&] {
+    int n = 0;
+    for (const auto& entry : fs::directory_iterator(dir_)) n += entry.path().filename().string().find(".tmp.") != std::string::npos;
+    return n;
+  };
+  bool seen = false;
+  for (int i = 0; i < 20000 && !seen; ++i) {
+    seen = temporaries() > 0;
+    if (!seen) ::usleep(500);
+  }
+  ASSERT_TRUE(seen) << "the temporary file never showed";
+  ::kill(child, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  if (WIFSIGNALED(status)) {  // caught while writing: it died of the signal, after removing its temporary
+    EXPECT_EQ(WTERMSIG(status), SIGTERM);
+    EXPECT_FALSE(fs::exists(Path("big.ply")));
+  }
+  EXPECT_EQ(temporaries(), 0);
+
+  // What a run killed outright (SIGKILL) leaves is removed by the next run beside the same target; a live
+  // process's temporary and other names stay.
+  const std::string dead = "out.ply.tmp.2147483000.17", alive = "out.ply.tmp." + std::to_string(::getpid()) + ".5";
+  for (const std::string& name : {dead, alive, std::string("out.ply.tmp.notes")}) WriteFile(Path(name), {'x'});
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 8 --no-images -q -o " + Path("s.oic")).exit_code, 0);
+  ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " -q -o " + Path("out.ply")).exit_code, 0);
+  EXPECT_FALSE(fs::exists(Path(dead)));
+  EXPECT_TRUE(fs::exists(Path(alive)));
+  EXPECT_TRUE(fs::exists(Path("out.ply.tmp.notes")));
 }
 
 }  // namespace

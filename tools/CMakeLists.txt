@@ -3,7 +3,7 @@ add_library(oic_ply_writer STATIC ply_writer.cc)
 oic_target_defaults(oic_ply_writer)
 target_link_libraries(oic_ply_writer PUBLIC oic::encoders oic::decoder)
 
-add_library(oic_tool_support STATIC tool_support.cc)
+add_library(oic_tool_support STATIC tool_support.cc output_files.cc)
 oic_target_defaults(oic_tool_support)
 target_link_libraries(oic_tool_support PUBLIC oic::decoder PRIVATE oic::ingest_base)
 

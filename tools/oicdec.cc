@@ -490,6 +490,28 @@ oic::StatusOr<oic::StagedOutput> WriteVoxelPly(const oic::OctreeImage& image, co
   return file;
 }
 
+// Every output's destination can be written, checked before any work (a folder named by --images may be
+// created: its nearest existing ancestor is checked).
+oic::Status CheckDestinations(const Options& options, const std::optional<RenderPlan>& plan) {
+  using namespace oic;
+  if (!options.output.empty()) OIC_RETURN_IF_ERROR(CheckOutputDestination("-o", options.output));
+  if (!options.cameras_json.empty()) OIC_RETURN_IF_ERROR(CheckOutputDestination("--cameras-json", options.cameras_json));
+  if (plan) {
+    for (const std::string& frame : plan->outputs) OIC_RETURN_IF_ERROR(CheckOutputDestination("--render", frame));
+  }
+  if (!options.images_dir.empty()) {
+    std::filesystem::path folder = options.images_dir;
+    std::error_code error;
+    while (!folder.empty() && !std::filesystem::exists(folder, error)) folder = folder.parent_path();
+    const std::string existing = folder.empty() ? "." : folder.string();
+    if (!std::filesystem::is_directory(existing, error)) {
+      return IoError("--images '", options.images_dir, "': '", existing, "' is not a folder");
+    }
+    OIC_RETURN_IF_ERROR(CheckOutputDestination("--images", (std::filesystem::path(existing) / "image_000.png").string()));
+  }
+  return Status::Ok();
+}
+
 // Which outputs would write standard output; more than one of them cannot.
 oic::Status CheckStandardOutput(const Options& options) {
   std::vector<std::string> users;
@@ -529,6 +551,9 @@ int Run(const Options& options) {
     auto planned = PlanRender(options);
     if (!planned.ok()) return ReportError(kTool, planned.status());
     plan = std::move(planned).value();
+  }
+  if (const Status destinations = CheckDestinations(options, plan); !destinations.ok()) {
+    return ReportError(kTool, destinations);
   }
   const bool writes = !options.output.empty() || plan || !options.images_dir.empty() || !options.cameras_json.empty();
   ProgressBar progress(plan ? 5 : 3, options.quiet || !writes);
@@ -605,13 +630,20 @@ int Run(const Options& options) {
     std::filesystem::create_directories(options.images_dir, error);
     if (error) return fail(IoError("cannot create folder '", options.images_dir, "': ", error.message()));
   }
-  for (const auto& [path, bytes] : outputs) {
-    const Status written = WriteOutputAtomically(path, bytes);
-    if (!written.ok()) return fail(written);
+  // Each output staged (one descriptor open at a time), then all committed together: a failure leaves
+  // every target as it was.
+  std::vector<StagedOutput> staged;
+  staged.reserve(outputs.size() + 1);
+  for (auto& [path, bytes] : outputs) {
+    auto output = StagedOutput::Create(path);
+    if (!output.ok()) return fail(output.status());
+    if (const Status written = output->Write(bytes); !written.ok()) return fail(written);
+    if (const Status closed = output->Close(); !closed.ok()) return fail(closed);
+    staged.push_back(std::move(output).value());
+    std::vector<uint8_t>().swap(bytes);
   }
-  if (ply_file) {
-    if (const Status committed = ply_file->Commit(); !committed.ok()) return fail(committed);
-  }
+  if (ply_file) staged.push_back(std::move(*ply_file));
+  if (const Status committed = CommitOutputs(staged); !committed.ok()) return fail(committed);
   progress.Done();
   for (const std::string& w : warnings) ReportWarning(kTool, w);
   if (!options.quiet) {
@@ -730,6 +762,7 @@ int main(int argc, char** argv) {
                    ->capture_default_str());
   oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
+  oic::InstallOutputCleanup();
   options.fov_given = fov->count() > 0;
   options.up_given = up->count() > 0;
   options.projection_given = projection->count() > 0;

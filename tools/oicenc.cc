@@ -110,6 +110,9 @@ int Run(const Options& options) {
   if (const Status combination = CheckCombinations(options); !combination.ok()) {
     return ReportError(kTool, combination);
   }
+  if (const Status destination = CheckOutputDestination("-o", options.output); !destination.ok()) {
+    return ReportError(kTool, destination);
+  }
   auto views = ViewOptionsFor(options);
   if (!views.ok()) return ReportError(kTool, views.status());
   EncodeOptions encode;
@@ -244,6 +247,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
+  oic::InstallOutputCleanup();
   for (const CLI::Option* option : app.get_options()) {
     if (option->count() > 0) options.given.insert(option->get_name());
   }

@@ -15,36 +15,11 @@
 #include <vector>
 
 #include "decoder/status.h"
+#include "tools/output_files.h"
 
 namespace oic {
 
 StatusOr<std::vector<uint8_t>> ReadInput(const std::string& path);
-
-// An output written in pieces: a temporary file beside `path` (created exclusively, on the same file system),
-// renamed over `path` by Commit, and removed if the object goes before it is committed, so readers never see a
-// partial file and an error leaves nothing behind. '-' writes standard output as the pieces come.
-class StagedOutput {
- public:
-  static StatusOr<StagedOutput> Create(const std::string& path);
-  StagedOutput(StagedOutput&& other) noexcept;
-  StagedOutput& operator=(StagedOutput&&) = delete;
-  StagedOutput(const StagedOutput&) = delete;
-  ~StagedOutput();
-
-  Status Write(std::span<const uint8_t> bytes);
-  Status Commit();
-
- private:
-  StagedOutput(std::string path, std::string temp, int fd) : path_(std::move(path)), temp_(std::move(temp)), fd_(fd) {}
-  void Discard();
-
-  std::string path_, temp_;  // temp_ empty: standard output
-  int fd_ = -1;
-  bool committed_ = false;
-};
-
-// StagedOutput in one piece.
-Status WriteOutputAtomically(const std::string& path, std::span<const uint8_t> bytes);
 
 // "oicenc: error: corrupt: ..." on stderr; returns the exit code to use.
 int ReportError(const char* tool, const Status& status);
