@@ -4,6 +4,7 @@
 #include <turbojpeg.h>
 
 #include <algorithm>
+#include <bit>
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
@@ -75,6 +76,7 @@ void ReadPngHeader(png_structp png, png_infop info, void* context) {
 struct PngPixelJob {
   const PngHeader* header;
   png_byte channels;
+  png_byte bit_depth;  // of the output: 8, or 16 when the file's 16-bit samples are kept
   size_t row_bytes;
   png_bytepp rows;
 };
@@ -85,10 +87,12 @@ void ReadPngPixels(png_structp png, png_infop info, void* context) {
   if (header.color_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
   if ((header.color_type & PNG_COLOR_MASK_COLOR) == 0 && header.bit_depth < 8) png_set_expand_gray_1_2_4_to_8(png);
   if (header.has_trns) png_set_tRNS_to_alpha(png);
-  if (header.bit_depth == 16) png_set_strip_16(png);
+  if (header.bit_depth == 16 && job->bit_depth == 8) png_set_strip_16(png);
+  // PNG stores 16-bit samples big-endian; DecodedImage holds them in host order.
+  if (job->bit_depth == 16 && std::endian::native == std::endian::little) png_set_swap(png);
   png_set_interlace_handling(png);
   png_read_update_info(png, info);
-  if (png_get_bit_depth(png, info) != 8 || png_get_channels(png, info) != job->channels ||
+  if (png_get_bit_depth(png, info) != job->bit_depth || png_get_channels(png, info) != job->channels ||
       png_get_rowbytes(png, info) != job->row_bytes) {
     png_error(png, "unexpected pixel layout after the transforms");
   }
@@ -121,7 +125,8 @@ Status PngFailure(const PngReadState& state) {
   return Corrupt("PNG: ", state.message);
 }
 
-StatusOr<DecodedImage> DecodePng(std::span<const uint8_t> bytes, uint64_t max_pixels) {
+StatusOr<DecodedImage> DecodePng(std::span<const uint8_t> bytes, uint64_t max_pixels,
+                                 const ImageFileOptions& options) {
   if (bytes.empty()) return Truncated("PNG: no bytes");
   const size_t signature_bytes = std::min(bytes.size(), sizeof kPngSignature);
   if (std::memcmp(bytes.data(), kPngSignature, signature_bytes) != 0) return Corrupt("PNG: no PNG signature");
@@ -147,14 +152,16 @@ StatusOr<DecodedImage> DecodePng(std::span<const uint8_t> bytes, uint64_t max_pi
   image.width = header.width;
   image.height = header.height;
   image.channels = channels;
-  const size_t row_bytes = size_t{header.width} * channels;
+  image.bits = header.bit_depth == 16 && options.keep_16_bit ? 16 : 8;
+  if (options.header_only) return image;
+  const size_t row_bytes = size_t{header.width} * channels * (image.bits / 8u);
   image.pixels.resize(row_bytes * header.height);
   std::vector<png_bytep> rows(header.height);
   for (size_t y = 0; y < rows.size(); ++y) rows[y] = image.pixels.data() + row_bytes * y;
 
-  PngPixelJob job{&header, channels, row_bytes, rows.data()};
+  PngPixelJob job{&header, channels, image.bits, row_bytes, rows.data()};
   if (!reader.Run(ReadPngPixels, &job)) return PngFailure(state);
-  if (state.position != state.size) {
+  if (state.position != state.size && !options.allow_trailing_bytes) {
     return Corrupt("PNG: ", state.size - state.position, " bytes after the IEND chunk");
   }
   return image;
@@ -182,7 +189,8 @@ Status JpegFailure(tjhandle tj, std::span<const uint8_t> bytes) {
   return Corrupt("JPEG: ", message);
 }
 
-StatusOr<DecodedImage> DecodeJpeg(std::span<const uint8_t> bytes, uint64_t max_pixels) {
+StatusOr<DecodedImage> DecodeJpeg(std::span<const uint8_t> bytes, uint64_t max_pixels,
+                                  const ImageFileOptions& options) {
   if (bytes.size() < 2) return Truncated("JPEG: the data ends before the SOI marker");
   if (bytes[0] != 0xFF || bytes[1] != 0xD8) return Corrupt("JPEG: no SOI marker");
   TjHandle tj(tjInitDecompress());
@@ -207,6 +215,7 @@ StatusOr<DecodedImage> DecodeJpeg(std::span<const uint8_t> bytes, uint64_t max_p
   image.width = static_cast<uint32_t>(width);
   image.height = static_cast<uint32_t>(height);
   image.channels = grey ? 1 : 3;
+  if (options.header_only) return image;
   const size_t row_bytes = size_t(width) * image.channels;
   image.pixels.resize(row_bytes * size_t(height));
   // Strict: after a warning (premature end, corrupt entropy data) the picture holds grey filler. tjDecompress2
@@ -218,7 +227,7 @@ StatusOr<DecodedImage> DecodeJpeg(std::span<const uint8_t> bytes, uint64_t max_p
     return JpegFailure(tj.get(), bytes);
   }
   // libjpeg stops reading at EOI; like PNG after IEND, nothing may follow it.
-  if (!EndsWithEoi(bytes)) return Corrupt("JPEG: bytes follow the EOI marker");
+  if (!EndsWithEoi(bytes) && !options.allow_trailing_bytes) return Corrupt("JPEG: bytes follow the EOI marker");
   return image;
 }
 
@@ -226,15 +235,20 @@ class LibImageDecoder final : public ImageDecoder {
  public:
   StatusOr<DecodedImage> Decode(ImageCodec codec, std::span<const uint8_t> bytes,
                                 uint64_t max_pixels) const override {
-    switch (codec) {
-      case ImageCodec::kPng: return DecodePng(bytes, max_pixels);
-      case ImageCodec::kJpeg: return DecodeJpeg(bytes, max_pixels);
-    }
-    return Unsupported("image codec ", static_cast<int>(codec), " is not known");
+    return DecodeImageFile(codec, bytes, max_pixels, {});
   }
 };
 
 }  // namespace
+
+StatusOr<DecodedImage> DecodeImageFile(ImageCodec codec, std::span<const uint8_t> bytes, uint64_t max_pixels,
+                                       const ImageFileOptions& options) {
+  switch (codec) {
+    case ImageCodec::kPng: return DecodePng(bytes, max_pixels, options);
+    case ImageCodec::kJpeg: return DecodeJpeg(bytes, max_pixels, options);
+  }
+  return Unsupported("image codec ", static_cast<int>(codec), " is not known");
+}
 
 const char* ImageCodecName(ImageCodec codec) {
   switch (codec) {

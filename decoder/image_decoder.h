@@ -18,8 +18,9 @@ const char* ImageCodecName(ImageCodec codec);
 
 struct DecodedImage {
   uint32_t width = 0, height = 0;
-  uint8_t channels = 0;         // 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA; 8 bits per sample
-  std::vector<uint8_t> pixels;  // rows top to bottom, width * channels bytes each, no padding
+  uint8_t channels = 0;         // 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA
+  uint8_t bits = 8;             // per sample: 8, or 16 (DecodeImageFile with keep_16_bit; two bytes, host order)
+  std::vector<uint8_t> pixels;  // rows top to bottom, width * channels samples each, no padding
 };
 
 // The embedder's seam: the decoder reaches image codecs only through this interface. An implementation must be
@@ -41,5 +42,16 @@ class ImageDecoder {
 // Both are strict about the ends: a cut stream is Truncated, and bytes after IEND / EOI are Corrupt.
 // Error messages start with "PNG: " or "JPEG: ".
 const ImageDecoder& DefaultImageDecoder();
+
+// Image files for the encoder's ingest (mesh textures, DIBR colour and depth), through the same libpng and
+// libjpeg-turbo code with the choices reference-image chunks do not allow. Default options decode exactly as
+// DefaultImageDecoder does.
+struct ImageFileOptions {
+  bool keep_16_bit = false;  // PNG: 16-bit samples stay 16-bit (DecodedImage::bits 16) instead of their high byte
+  bool allow_trailing_bytes = false;  // bytes after IEND / EOI are ignored (files carry such appendices)
+  bool header_only = false;  // stop after the header and the max_pixels check: everything but the pixels
+};
+StatusOr<DecodedImage> DecodeImageFile(ImageCodec codec, std::span<const uint8_t> bytes, uint64_t max_pixels,
+                                       const ImageFileOptions& options);
 
 }  // namespace oic

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <new>
@@ -219,6 +220,19 @@ void ExpectEveryTruncationFails(ImageCodec codec, const std::vector<uint8_t>& by
   EXPECT_EQ(Decode(codec, longer).status().code(), StatusCode::kCorrupt);
 }
 
+// Host-order 16-bit samples out of DecodedImage::pixels.
+std::vector<uint16_t> Samples16(const DecodedImage& image) {
+  std::vector<uint16_t> samples(image.pixels.size() / 2);
+  std::memcpy(samples.data(), image.pixels.data(), samples.size() * 2);
+  return samples;
+}
+
+ImageFileOptions Keep16() {
+  ImageFileOptions options;
+  options.keep_16_bit = true;
+  return options;
+}
+
 // ---- PNG round trips ----
 
 TEST(ImagePng, ExactRoundTripEveryChannelCountAndSize) {
@@ -323,7 +337,8 @@ TEST(ImagePng, LowBitGreyScalesToEightBits) {
   }
 }
 
-TEST(ImagePng, SixteenBitKeepsTheHighByte) {
+// The reference-image decoder keeps the high byte; ingest's DecodeImageFile every bit when asked.
+TEST(ImagePng, SixteenBitKeepsTheHighByteOrEverySample) {
   for (int color_type : {0, 2, 4, 6}) {
     SCOPED_TRACE(color_type);
     const int spp = SamplesPerPixel(color_type);
@@ -332,6 +347,18 @@ TEST(ImagePng, SixteenBitKeepsTheHighByte) {
     std::vector<uint8_t> expected;
     for (uint16_t v : spec.samples) expected.push_back(static_cast<uint8_t>(v >> 8));
     ExpectDecodesTo(MakePng(spec), 6, 4, spp, expected);
+    auto decoded = DecodeImageFile(ImageCodec::kPng, MakePng(spec), kManyPixels, Keep16());
+    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+    EXPECT_EQ(decoded->bits, 16);
+    EXPECT_EQ(decoded->channels, spp);
+    EXPECT_EQ(Samples16(*decoded), spec.samples);
+    // An 8-bit file stays 8-bit with the option.
+    PngSpec eight = Spec(6, 4, 8, color_type);
+    eight.samples = SampleRamp(size_t{24} * spp, 256, 37);
+    auto narrow = DecodeImageFile(ImageCodec::kPng, MakePng(eight), kManyPixels, Keep16());
+    ASSERT_TRUE(narrow.ok());
+    EXPECT_EQ(narrow->bits, 8);
+    EXPECT_EQ(narrow->pixels, std::vector<uint8_t>(eight.samples.begin(), eight.samples.end()));
   }
 }
 
@@ -627,6 +654,82 @@ TEST(ImageJpeg, CmykIsUnsupported) {
   tjDestroy(tj);
   auto decoded = Decode(ImageCodec::kJpeg, jpeg);
   EXPECT_EQ(decoded.status().code(), StatusCode::kUnsupported) << decoded.status().ToString();
+}
+
+// ---- image files for ingest: DecodeImageFile, EncodePng16 ----
+
+TEST(ImageFile, SixteenBitTransparencyBecomesSixteenBitAlpha) {
+  PngSpec grey = Spec(4, 2, 16, 0);
+  grey.samples = {0, 1000, 65535, 1000, 7, 1000, 1001, 999};
+  grey.trns = {0x03, 0xE8};  // grey 1000 is transparent
+  auto decoded = DecodeImageFile(ImageCodec::kPng, MakePng(grey), kManyPixels, Keep16());
+  ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+  EXPECT_EQ(decoded->channels, 2);
+  std::vector<uint16_t> expected;
+  for (uint16_t v : grey.samples) expected.insert(expected.end(), {v, uint16_t(v == 1000 ? 0 : 65535)});
+  EXPECT_EQ(Samples16(*decoded), expected);
+}
+
+TEST(ImageFile, EncodePng16RoundTripsEveryChannelCount) {
+  for (int channels = 1; channels <= 4; ++channels) {
+    SCOPED_TRACE(channels);
+    const std::vector<uint16_t> samples = SampleRamp(size_t{5} * 3 * channels, 65536, 40503);
+    auto png = EncodePng16(5, 3, channels, samples);
+    ASSERT_TRUE(png.ok()) << png.status().ToString();
+    auto decoded = DecodeImageFile(ImageCodec::kPng, *png, kManyPixels, Keep16());
+    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+    EXPECT_EQ(decoded->width, 5u);
+    EXPECT_EQ(decoded->height, 3u);
+    EXPECT_EQ(decoded->channels, channels);
+    EXPECT_EQ(Samples16(*decoded), samples);
+    // The reference-image decoder reads the same file as its high bytes.
+    auto high = Decode(ImageCodec::kPng, *png);
+    ASSERT_TRUE(high.ok());
+    for (size_t i = 0; i < samples.size(); ++i) ASSERT_EQ(high->pixels[i], samples[i] >> 8) << i;
+  }
+  const std::vector<uint16_t> six(6);
+  EXPECT_EQ(EncodePng16(2, 2, 1, six).status().message(), "PNG: 6 16-bit samples for a 2x2x1 image");
+  EXPECT_EQ(EncodePng16(1, 1, 5, six).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(EncodePng16(0, 6, 1, six).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(ImageFile, HeaderOnlyStopsBeforeThePixels) {
+  PngSpec spec = Spec(7, 5, 16, 6);
+  spec.samples = SampleRamp(size_t{35} * 4, 65536, 11);
+  ImageFileOptions options = Keep16();
+  options.header_only = true;
+  auto png = DecodeImageFile(ImageCodec::kPng, MakePng(spec), kManyPixels, options);
+  ASSERT_TRUE(png.ok()) << png.status().ToString();
+  EXPECT_EQ(png->width, 7u);
+  EXPECT_EQ(png->height, 5u);
+  EXPECT_EQ(png->channels, 4);
+  EXPECT_EQ(png->bits, 16);
+  EXPECT_TRUE(png->pixels.empty());
+  EXPECT_EQ(DecodeImageFile(ImageCodec::kPng, MakePng(spec), 34, options).status().code(),
+            StatusCode::kLimitExceeded);
+  auto jpeg = DecodeImageFile(ImageCodec::kJpeg, EncodeJpeg(9, 4, 1, SmoothPixels(9, 4, 1), 80).value(),
+                              kManyPixels, options);
+  ASSERT_TRUE(jpeg.ok()) << jpeg.status().ToString();
+  EXPECT_EQ(jpeg->width, 9u);
+  EXPECT_EQ(jpeg->channels, 1);
+  EXPECT_TRUE(jpeg->pixels.empty());
+}
+
+TEST(ImageFile, TrailingBytesAreAllowedOnlyWhenAsked) {
+  ImageFileOptions lenient;
+  lenient.allow_trailing_bytes = true;
+  const std::vector<uint8_t> pixels = SmoothPixels(16, 8, 3);
+  for (ImageCodec codec : {ImageCodec::kPng, ImageCodec::kJpeg}) {
+    SCOPED_TRACE(ImageCodecName(codec));
+    std::vector<uint8_t> bytes =
+        codec == ImageCodec::kPng ? EncodePng(16, 8, 3, pixels).value() : EncodeJpeg(16, 8, 3, pixels, 90).value();
+    const std::vector<uint8_t> clean = Decode(codec, bytes).value().pixels;
+    bytes.insert(bytes.end(), {'m', 'o', 'r', 'e', 0, 1, 2});
+    EXPECT_EQ(DecodeImageFile(codec, bytes, kManyPixels, {}).status().code(), StatusCode::kCorrupt);
+    auto decoded = DecodeImageFile(codec, bytes, kManyPixels, lenient);
+    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+    EXPECT_EQ(decoded->pixels, clean);
+  }
 }
 
 // ---- both codecs ----

@@ -4,8 +4,9 @@
 #include <turbojpeg.h>
 #include <zlib.h>
 
-#include <csetjmp>
+#include <bit>
 #include <cmath>
+#include <csetjmp>
 #include <cstdio>
 #include <limits>
 #include <memory>
@@ -14,13 +15,15 @@
 namespace oic {
 namespace {
 
-// Checks the shape shared by both encoders; codec names the format in the message.
-Status CheckShape(const char* codec, uint32_t width, uint32_t height, int channels, size_t pixel_bytes) {
+// Checks the shape shared by both encoders; codec names the format in the message, unit the samples
+// ("bytes", or "16-bit samples").
+Status CheckShape(const char* codec, uint32_t width, uint32_t height, int channels, size_t samples,
+                  const char* unit = "bytes") {
   if (width == 0 || height == 0) return InvalidArgument(codec, ": zero-size image ", width, "x", height);
-  const uint64_t row_bytes = uint64_t{width} * static_cast<uint64_t>(channels);
-  // Division first: width * channels * height can overflow 64 bits, pixel_bytes cannot be that large.
-  if (row_bytes > pixel_bytes / height || row_bytes * height != pixel_bytes) {
-    return InvalidArgument(codec, ": ", pixel_bytes, " bytes for a ", width, "x", height, "x", channels, " image");
+  const uint64_t row_samples = uint64_t{width} * static_cast<uint64_t>(channels);
+  // Division first: width * channels * height can overflow 64 bits, samples cannot be that large.
+  if (row_samples > samples / height || row_samples * height != samples) {
+    return InvalidArgument(codec, ": ", samples, " ", unit, " for a ", width, "x", height, "x", channels, " image");
   }
   return Status::Ok();
 }
@@ -59,7 +62,8 @@ void PngFlush(png_structp) {}
 struct PngImageRef {
   uint32_t width, height;
   int channels;
-  const uint8_t* pixels;
+  int bit_depth;          // 8 or 16
+  const uint8_t* pixels;  // 16-bit samples in host order
 };
 
 // C-style (no destructors): libpng may longjmp out of it.
@@ -67,13 +71,15 @@ void WritePngBody(png_structp png, png_infop info, const PngImageRef* image) {
   static constexpr int kColorTypes[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA, PNG_COLOR_TYPE_RGB,
                                         PNG_COLOR_TYPE_RGB_ALPHA};
   png_set_user_limits(png, PNG_UINT_31_MAX, PNG_UINT_31_MAX);
-  png_set_IHDR(png, info, image->width, image->height, 8, kColorTypes[image->channels - 1], PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, image->width, image->height, image->bit_depth, kColorTypes[image->channels - 1],
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_compression_level(png, kPngZlibLevel);
   png_set_compression_strategy(png, Z_FILTERED);
   png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_ALL_FILTERS);
   png_write_info(png, info);
-  const size_t row_bytes = size_t{image->width} * static_cast<size_t>(image->channels);
+  // PNG stores 16-bit samples big-endian.
+  if (image->bit_depth == 16 && std::endian::native == std::endian::little) png_set_swap(png);
+  const size_t row_bytes = size_t{image->width} * static_cast<size_t>(image->channels * image->bit_depth / 8);
   for (size_t y = 0; y < image->height; ++y) png_write_row(png, image->pixels + row_bytes * y);
   png_write_end(png, nullptr);
 }
@@ -82,6 +88,33 @@ bool WritePngGuarded(png_structp png, png_infop info, const PngImageRef* image) 
   if (setjmp(png_jmpbuf(png))) return false;
   WritePngBody(png, info, image);
   return true;
+}
+
+// Either bit depth, the shape already checked (CheckPngShape).
+StatusOr<std::vector<uint8_t>> WritePng(const PngImageRef& image) {
+  std::vector<uint8_t> out;
+  PngWriteState state{&out, {}};
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &state, PngError, PngWarning);
+  if (!png) return InvalidArgument("PNG: cannot create the libpng writer");
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    return InvalidArgument("PNG: cannot create the libpng writer");
+  }
+  png_set_write_fn(png, &state, PngWrite, PngFlush);
+  const bool written = WritePngGuarded(png, info, &image);
+  png_destroy_write_struct(&png, &info);
+  if (!written) return InvalidArgument("PNG: libpng failed to encode the image: ", state.message);
+  return out;
+}
+
+Status CheckPngShape(uint32_t width, uint32_t height, int channels, size_t samples, const char* unit) {
+  if (channels < 1 || channels > 4) return InvalidArgument("PNG: ", channels, " channels (1 to 4 allowed)");
+  OIC_RETURN_IF_ERROR(CheckShape("PNG", width, height, channels, samples, unit));
+  if (width > PNG_UINT_31_MAX || height > PNG_UINT_31_MAX) {
+    return InvalidArgument("PNG: ", width, "x", height, " is larger than PNG allows");
+  }
+  return Status::Ok();
 }
 
 // ---- JPEG ----
@@ -101,26 +134,14 @@ struct TjFreer {
 
 StatusOr<std::vector<uint8_t>> EncodePng(uint32_t width, uint32_t height, int channels,
                                          std::span<const uint8_t> pixels) {
-  if (channels < 1 || channels > 4) return InvalidArgument("PNG: ", channels, " channels (1 to 4 allowed)");
-  OIC_RETURN_IF_ERROR(CheckShape("PNG", width, height, channels, pixels.size()));
-  if (width > PNG_UINT_31_MAX || height > PNG_UINT_31_MAX) {
-    return InvalidArgument("PNG: ", width, "x", height, " is larger than PNG allows");
-  }
-  std::vector<uint8_t> out;
-  PngWriteState state{&out, {}};
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &state, PngError, PngWarning);
-  if (!png) return InvalidArgument("PNG: cannot create the libpng writer");
-  png_infop info = png_create_info_struct(png);
-  if (!info) {
-    png_destroy_write_struct(&png, nullptr);
-    return InvalidArgument("PNG: cannot create the libpng writer");
-  }
-  png_set_write_fn(png, &state, PngWrite, PngFlush);
-  const PngImageRef image{width, height, channels, pixels.data()};
-  const bool written = WritePngGuarded(png, info, &image);
-  png_destroy_write_struct(&png, &info);
-  if (!written) return InvalidArgument("PNG: libpng failed to encode the image: ", state.message);
-  return out;
+  OIC_RETURN_IF_ERROR(CheckPngShape(width, height, channels, pixels.size(), "bytes"));
+  return WritePng({width, height, channels, 8, pixels.data()});
+}
+
+StatusOr<std::vector<uint8_t>> EncodePng16(uint32_t width, uint32_t height, int channels,
+                                           std::span<const uint16_t> samples) {
+  OIC_RETURN_IF_ERROR(CheckPngShape(width, height, channels, samples.size(), "16-bit samples"));
+  return WritePng({width, height, channels, 16, reinterpret_cast<const uint8_t*>(samples.data())});
 }
 
 StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int channels,

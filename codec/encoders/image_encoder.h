@@ -1,5 +1,6 @@
 // Reference-image encoding (PNG via libpng, JPEG via libjpeg-turbo's TurboJPEG API): the encoder half of
-// decoder/image_decoder.h. Pixels are 8 bits per sample, rows top to bottom, width * channels bytes each.
+// decoder/image_decoder.h. Pixels are 8 bits per sample (EncodePng16: 16), rows top to bottom, width * channels
+// samples each.
 // Both encoders are deterministic: the same pixels give the same bytes on every run (with the same library
 // builds). Bad arguments (zero size, wrong byte count, channels or quality out of range) are InvalidArgument.
 #pragma once
@@ -17,6 +18,9 @@ namespace oic {
 // time, gamma or text). width and height up to 2^31 - 1.
 StatusOr<std::vector<uint8_t>> EncodePng(uint32_t width, uint32_t height, int channels,
                                          std::span<const uint8_t> pixels);
+// The same with 16 bits per sample (host order in `samples`): DIBR depth images (docs/dibr-rig.md).
+StatusOr<std::vector<uint8_t>> EncodePng16(uint32_t width, uint32_t height, int channels,
+                                           std::span<const uint16_t> samples);
 
 // channels: 1 grey or 3 RGB; quality 1..100 (the IJG scale). Baseline JPEG, accurate integer DCT, standard
 // Huffman tables. Chroma subsampling: 4:2:0 below quality 90, 4:4:4 from 90 up (at high quality the halved
