@@ -18,6 +18,11 @@ set(OIC_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefin
 
 include(cmake/oic_target_defaults.cmake)
 include(GNUInstallDirs)
+# oic_oiio.so: beside oicenc and oicdec in the build tree (where the tools look first, then tests through the
+# OIC_OIIO_MODULE environment variable), in LIBDIR/oic when installed.
+set(OIC_OIIO_MODULE_BUILD_DIR ${PROJECT_BINARY_DIR}/tools)
+set(OIC_OIIO_MODULE_PATH ${OIC_OIIO_MODULE_BUILD_DIR}/oic_oiio.so)
+set(OIC_OIIO_MODULE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/oic)
 if(OIC_ENABLE_FUZZERS)
   # Coverage instrumentation for the libraries the fuzzers drive.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
@@ -30,8 +35,11 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 find_package(glm CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
-# Debian 12's OpenImageIO CMake config names /usr/include/opencv4; its pkg-config module works as is.
+# Debian 12's OpenImageIO CMake config names /usr/include/opencv4; its pkg-config module works as is. Only the
+# run-time module oic_oiio.so and tests link it (codec/ingest/image_reader.h).
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# EXR through OpenEXRCore, the C library: the C++ Imf libraries would cost the tools start-up (docs/performance.md).
+find_package(OpenEXR CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 

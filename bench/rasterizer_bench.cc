@@ -57,7 +57,8 @@ size_t Covered(const oic::RenderedView& view) {
 
 // Args: {image size, rig (0 box6, 1 sphere), specular}.
 void BM_RenderMesh(benchmark::State& state, const std::string& file) {
-  const oic::Mesh* mesh = LoadOnce<oic::Mesh>(file, state, oic::ImportMeshFile);
+  const oic::Mesh* mesh =
+      LoadOnce<oic::Mesh>(file, state, [](const std::string& path) { return oic::ImportMeshFile(path); });
   if (mesh == nullptr) return;
   const oic::Camera camera = FirstCamera(oic::Bounds(*mesh), static_cast<int>(state.range(1)),
                                          static_cast<uint32_t>(state.range(0)));

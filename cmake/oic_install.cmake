@@ -9,6 +9,11 @@ set(OIC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/oic)
 install(TARGETS oic EXPORT oicTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/decoder/include/oic/oic.h ${PROJECT_SOURCE_DIR}/decoder/include/oic/oic.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/oic)
+# With the tools, the OpenImageIO module they load at run time (codec/ingest/image_reader.h); they find it
+# relative to their own folder.
+if(OIC_BUILD_TOOLS)
+  install(TARGETS oic_oiio LIBRARY DESTINATION ${OIC_OIIO_MODULE_INSTALL_DIR})
+endif()
 # Installed as oic::oic; the in-tree ALIAS targets (oic::decoder, oic::encoders, oic::ingest, oic::views, oic::renderer) are not exported.
 install(EXPORT oicTargets NAMESPACE oic:: FILE oicTargets.cmake DESTINATION ${OIC_INSTALL_CMAKEDIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/oicConfig.cmake.in

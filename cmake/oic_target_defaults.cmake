@@ -43,5 +43,7 @@ function(oic_add_test_binary name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE OIC_SHARED_MODELS_DIR="${OIC_SHARED_MODELS_DIR}"
                                              OIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # Test binaries live outside build/tools, so they find oic_oiio.so through the variable.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT "OIC_OIIO_MODULE=${OIC_OIIO_MODULE_PATH}")
 endfunction()

@@ -45,7 +45,7 @@ expected=(
   "$libdir/cmake/oic/oicConfig.cmake" "$libdir/cmake/oic/oicConfigVersion.cmake" "$libdir/cmake/oic/oicTargets.cmake"
   "$libdir/pkgconfig/oic.pc"
 )
-if [ "$tools" = 1 ]; then expected+=("bin/oicenc" "bin/oicdec"); fi
+if [ "$tools" = 1 ]; then expected+=("bin/oicenc" "bin/oicdec" "$libdir/oic/oic_oiio.so"); fi
 for f in "${expected[@]}"; do
   [ -e "$prefix/$f" ] || fail "cmake --install did not install $f"
 done
@@ -142,5 +142,14 @@ if [ "$tools" = 1 ]; then
   tool_voxels=$(sed -n 's/^voxels: \([0-9][0-9]*\)$/\1/p' "$tmp/info.out")
   [ -n "$tool_voxels" ] || fail "no voxel count in oicdec --info: $(cat "$tmp/info.out")"
   grep -qx "voxels: $tool_voxels" "$out" || fail "oicdec --info says $tool_voxels voxels; the example: $(grep voxels "$out")"
+
+  echo "== the installed oicenc reads a TGA texture through the installed OpenImageIO module"
+  printf 'mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl t\nf 1/1 2/2 3/3 4/4\n' \
+    >"$tmp/quad.obj"
+  printf 'newmtl t\nKd 1 1 1\nmap_Kd tex.tga\n' >"$tmp/quad.mtl"
+  # 2x1, uncompressed true colour, 24-bit, top-left origin: a red and a blue texel (BGR).
+  printf '\0\0\2\0\0\0\0\0\0\0\0\0\2\0\1\0\30\40\0\0\377\377\0\0' >"$tmp/tex.tga"
+  env -u OIC_OIIO_MODULE "$prefix/bin/oicenc" "$tmp/quad.obj" -r 16 --image-size 8 -q -o "$tmp/quad.oic" \
+    2>"$tmp/quad.err" || fail "the installed oicenc with a TGA texture: $(cat "$tmp/quad.err")"
 fi
 echo "package_test: OK"

@@ -11,9 +11,9 @@ target_link_libraries(make_conformance PRIVATE oic_conformance)
 add_test(NAME make_conformance_check COMMAND make_conformance --check "${PROJECT_SOURCE_DIR}/bitstreams")
 
 file(GLOB conformance_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc")
-# c_api_check.c is plain C: it proves oic/oic.h compiles as C.
+# c_api_check.c is plain C: it proves oic/oic.h compiles as C. OpenImageIO reads the tools' EXR frames back.
 oic_add_test_binary(conformance_tests SOURCES ${conformance_tests} c_api_check.c LIBS oic_conformance oic::codec oic_ply_writer
-                    oic::decoder oic::renderer nlohmann_json::nlohmann_json)
+                    oic::decoder oic::renderer nlohmann_json::nlohmann_json PkgConfig::OIIO)
 if(TARGET conformance_tests AND OIC_BUILD_TOOLS)
   add_dependencies(conformance_tests oicenc oicdec)
   target_compile_definitions(conformance_tests PRIVATE OIC_OICENC="$<TARGET_FILE:oicenc>"

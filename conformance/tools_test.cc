@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "codec/encoders/image_encoder.h"
 #include "codec/ingest/camera_json.h"
 #include "codec/ingest/dibr_ingest.h"
 #include "codec/ingest/ingest.h"
@@ -284,6 +285,56 @@ TEST_F(ToolsTest, ErrorsAreOneLineAndLeaveNoOutput) {
   ExpectOneLineError(Run(dec_ + " " + Path("s.oic")), "--info");
   ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " -o - --render -"), "both write standard output");
   ExpectOnlyFiles({"bad.ply", "big.ply", "junk.oic", "s.oic", "cut.oic", "out.ply"});
+}
+
+// Issue 14 item 4: an OBJ whose material library cannot be found is encoded (white), with a warning. And a texture
+// in a format only OpenImageIO reads needs its module, found beside oicenc or named by OIC_OIIO_MODULE; PNG never
+// does.
+TEST_F(ToolsTest, MissingMaterialLibraryWarnsAndTexturesFindTheModule) {
+  const std::string obj = "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+                          "usemtl textured\nf 1/1 2/2 3/3 4/4\n";
+  WriteFile(Path("quad.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
+  const std::string undefined =
+      "oicenc: warning: material 'textured' is defined in no material library that was read: white (the default "
+      "colour) instead\n";
+  const RunResult piped = Run(enc_ + " - -r 16 --no-images -o " + Path("a.oic") + " < " + Path("quad.obj"));
+  EXPECT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_TRUE(piped.err.starts_with("oicenc: warning: material library 'quad.mtl' (mtllib) cannot be opened: an OBJ "
+                                    "read from standard input or memory has no folder to find it in\n" +
+                                    undefined))
+      << piped.err;
+  const RunResult file = Run(enc_ + " " + Path("quad.obj") + " -r 16 --no-images -o " + Path("b.oic"));
+  EXPECT_EQ(file.exit_code, 0) << file.err;
+  EXPECT_TRUE(file.err.starts_with("oicenc: warning: material library '" + Path("quad.mtl") +
+                                   "' (mtllib) cannot be found\n" + undefined))
+      << file.err;
+  const RunResult quiet = Run(enc_ + " " + Path("quad.obj") + " -r 16 --no-images -q -o " + Path("c.oic"));
+  EXPECT_EQ(quiet.exit_code, 0);
+  EXPECT_EQ(quiet.err, "");
+
+  // A 2x1 uncompressed TGA (image type 2, 24-bit, top-left origin), then the same texels as PNG.
+  const std::vector<uint8_t> tga = {0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 1, 0, 24, 0x20, 0, 0, 255, 255, 0, 0};
+  WriteFile(Path("tex.tga"), tga);
+  const std::string mtl = "newmtl textured\nKd 1 1 1\nmap_Kd tex.tga\n";
+  WriteFile(Path("quad.mtl"), std::vector<uint8_t>(mtl.begin(), mtl.end()));
+  // Built with += : GCC 12 warns falsely (-Wrestrict) on a chain of + that starts with a literal.
+  std::string encode = " ";
+  encode += Path("quad.obj");
+  encode += " -r 16 --image-size 8 -q -o ";
+  encode += Path("t.oic");
+  const RunResult beside = Run("env -u OIC_OIIO_MODULE " + enc_ + encode);
+  EXPECT_EQ(beside.exit_code, 0) << beside.err;
+  EXPECT_EQ(beside.err, "");
+  const std::string nowhere = std::string("env OIC_OIIO_MODULE=") + Path("nowhere/oic_oiio.so") + " ";
+  const RunResult missing = Run(nowhere + enc_ + encode);
+  ExpectOneLineError(missing, "texture " + Path("tex.tga") + ": reading 'tex.tga' needs OpenImageIO: cannot load "
+                              "oic_oiio.so (" + Path("nowhere/oic_oiio.so") + ": cannot open shared object file");
+  const std::vector<uint8_t> red_blue = {255, 0, 0, 0, 0, 255};
+  WriteFile(Path("tex.png"), EncodePng(2, 1, 3, red_blue).value());
+  const std::string png_mtl = "newmtl textured\nKd 1 1 1\nmap_Kd tex.png\n";
+  WriteFile(Path("quad.mtl"), std::vector<uint8_t>(png_mtl.begin(), png_mtl.end()));
+  const RunResult png = Run(nowhere + enc_ + encode);
+  EXPECT_EQ(png.exit_code, 0) << png.err;
 }
 
 TEST_F(ToolsTest, RendersAPng) {

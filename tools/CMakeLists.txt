@@ -7,13 +7,15 @@ add_library(oic_tool_support STATIC tool_support.cc)
 oic_target_defaults(oic_tool_support)
 target_link_libraries(oic_tool_support PUBLIC oic::decoder PRIVATE oic::ingest_base)
 
-# oicdec --render: the option specs and the frame files (PNG, EXR through OpenImageIO).
+# oicdec --render: the option specs and the frame files (PNG, EXR through OpenEXRCore).
 add_library(oic_render_tool STATIC render_options.cc frame_output.cc)
 oic_target_defaults(oic_render_tool)
-target_link_libraries(oic_render_tool PUBLIC oic::renderer oic::decoder PRIVATE oic::encoders PkgConfig::OIIO)
+target_link_libraries(oic_render_tool PUBLIC oic::renderer oic::decoder PRIVATE oic::encoders OpenEXR::OpenEXRCore)
 
 if(OIC_BUILD_TESTS)
-  oic_add_test_binary(tools_tests SOURCES render_options_test.cc LIBS oic_render_tool oic::encoders PkgConfig::OIIO)
+  # Frames are read back with OpenImageIO, an independent reader, and with ingest's own OpenEXRCore reader.
+  oic_add_test_binary(tools_tests SOURCES render_options_test.cc
+                      LIBS oic_render_tool oic::encoders oic::ingest PkgConfig::OIIO)
 endif()
 
 if(NOT OIC_BUILD_TOOLS)
@@ -25,6 +27,7 @@ add_executable(oicenc oicenc.cc)
 oic_target_defaults(oicenc)
 target_link_libraries(oicenc PRIVATE oic::views oic::ingest oic::encoders oic_tool_support CLI11::CLI11)
 target_compile_definitions(oicenc PRIVATE OIC_VERSION="${PROJECT_VERSION}")
+add_dependencies(oicenc oic_oiio)  # textures beyond PNG, JPEG and OpenEXR, loaded beside oicenc
 
 # No ingest library here: oicdec starts without assimp (docs/performance.md, start-up).
 add_executable(oicdec oicdec.cc)
@@ -34,3 +37,17 @@ target_link_libraries(oicdec PRIVATE oic::decoder oic::encoders oic::ingest_base
 target_compile_definitions(oicdec PRIVATE OIC_VERSION="${PROJECT_VERSION}")
 
 install(TARGETS oicenc oicdec RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(OIC_BUILD_TESTS)
+  # ctest tools_dependencies: what the tools and the format libraries need at start-up (DT_NEEDED): neither tool
+  # OpenImageIO or OpenEXR's C++ libraries, oicdec no assimp either, and the probe, which links oic::encoders
+  # (and so oic::decoder) alone, none of them.
+  add_executable(link_probe ${PROJECT_SOURCE_DIR}/conformance/link_probe.cc)
+  oic_target_defaults(link_probe)
+  target_link_libraries(link_probe PRIVATE oic::encoders oic::decoder)
+  target_link_options(link_probe PRIVATE "LINKER:--no-as-needed")
+  add_test(NAME tools_dependencies
+           COMMAND ${CMAKE_COMMAND} -DREADELF=${CMAKE_READELF} -DOICDEC=$<TARGET_FILE:oicdec>
+                   -DOICENC=$<TARGET_FILE:oicenc> -DPROBE=$<TARGET_FILE:link_probe>
+                   -P ${PROJECT_SOURCE_DIR}/cmake/check_dependencies.cmake)
+endif()

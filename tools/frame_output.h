@@ -1,5 +1,5 @@
 // Rendered frames as files: 8-bit RGBA PNG, or float RGBA OpenEXR (with an optional Z channel) through
-// OpenImageIO, both encoded in memory so that WriteOutputAtomically (tools/tool_support.h) can write them;
+// OpenEXRCore, both encoded in memory so that WriteOutputAtomically (tools/tool_support.h) can write them;
 // and the file names of a sequence of frames.
 #pragma once
 

@@ -131,6 +131,9 @@ int Run(const Options& options) {
       scene = LoadSceneFile(options.input, ingest, &report);
     }
     if (!scene.ok()) return fail(scene.status());
+    if (!options.quiet) {
+      for (const std::string& warning : report.warnings) progress.Print(StrCat(kTool, ": warning: ", warning));
+    }
     progress.Stage(views->images ? "rendering the reference views" : "building the octree");
     image = BuildOctreeImage(*scene, *views);
   }

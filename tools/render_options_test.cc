@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "codec/ingest/image_reader.h"
 #include "codec/ingest/oiio.h"
 #include "tools/frame_output.h"
 
@@ -143,6 +144,40 @@ TEST(FrameOutput, ExrHoldsPremultipliedColourAndDepth) {
   }
   const std::vector<uint8_t> png = EncodeFramePng(frame).value();
   EXPECT_EQ(png[1], 'P');
+}
+
+// The same frames read back through OpenEXRCore by ingest's reader: float channels R, G, B, A (+ Z), ZIP.
+TEST(FrameOutput, ExrReadsBackThroughOpenExrCore) {
+  Frame frame;
+  frame.width = 40;  // 3 ZIP chunks of 16 lines, the last one short
+  frame.height = 37;
+  const size_t pixels = size_t{frame.width} * frame.height;
+  for (size_t p = 0; p < pixels; ++p) {
+    const float a = static_cast<float>(p % 5) / 4;
+    frame.rgba.insert(frame.rgba.end(), {static_cast<float>(p) / static_cast<float>(pixels), 0.5f, 1.0f, a});
+    frame.depth.push_back(p % 7 == 0 ? std::numeric_limits<float>::infinity() : 1.0f + static_cast<float>(p));
+  }
+  for (bool depth : {false, true}) {
+    const std::vector<uint8_t> bytes = EncodeFrameExr(frame, depth).value();
+    const auto image = ReadImageFromMemory(bytes, "exr", pixels);
+    ASSERT_TRUE(image.ok()) << image.status().ToString();
+    EXPECT_EQ(image->width, frame.width);
+    EXPECT_EQ(image->height, frame.height);
+    EXPECT_EQ(image->channels, depth ? (std::vector<std::string>{"R", "G", "B", "A", "Z"})
+                                     : (std::vector<std::string>{"R", "G", "B", "A"}));
+    EXPECT_EQ(image->alpha_channel, 3);
+    ASSERT_EQ(image->type, SampleType::kF32);
+    const std::vector<float>& samples = std::get<std::vector<float>>(image->samples);
+    const size_t n = image->channels.size();
+    for (size_t p = 0; p < pixels; ++p) {
+      const float* in = &frame.rgba[4 * p];
+      for (int k = 0; k < 3; ++k) ASSERT_EQ(samples[p * n + k], in[k] * in[3]) << p;
+      ASSERT_EQ(samples[p * n + 3], in[3]) << p;
+      if (depth) {
+        ASSERT_EQ(samples[p * n + 4], frame.depth[p]) << p;
+      }
+    }
+  }
 }
 
 }  // namespace

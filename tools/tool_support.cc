@@ -93,6 +93,12 @@ void ProgressBar::Stage(const std::string& name) {
   name_ = name;
 }
 
+void ProgressBar::Print(const std::string& line) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // The bar is drawn again at its next tick.
+  std::fprintf(stderr, "%s%s\n", drawn_ ? "\r\033[K" : "", line.c_str());
+}
+
 void ProgressBar::Done() {
   {
     std::lock_guard<std::mutex> lock(mutex_);

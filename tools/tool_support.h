@@ -38,6 +38,8 @@ class ProgressBar {
   ProgressBar& operator=(const ProgressBar&) = delete;
 
   void Stage(const std::string& name);
+  // One line on stderr, on a line of its own even while the bar is drawn.
+  void Print(const std::string& line);
   void Done();
 
  private:

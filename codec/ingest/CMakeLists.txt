@@ -1,5 +1,6 @@
 # Real assets -> voxels. oic::ingest_base (whole-file reading, camera JSON) depends on nothing heavy, so oicdec
-# links it; oic::ingest (PLY, meshes through assimp, DIBR rigs, voxelizer) is the only library that links assimp.
+# links it; oic::ingest (PLY, meshes through assimp, DIBR rigs, image files, voxelizer) is the only library that
+# links assimp. OpenImageIO is linked by none: only by oic_oiio.so, which image_reader.cc loads at run time.
 oic_sources(ingest_sources ingest_tests ${CMAKE_CURRENT_SOURCE_DIR})
 set(ingest_base_sources ${CMAKE_CURRENT_SOURCE_DIR}/file_io.cc ${CMAKE_CURRENT_SOURCE_DIR}/camera_json.cc)
 list(REMOVE_ITEM ingest_sources ${ingest_base_sources})
@@ -14,12 +15,24 @@ add_library(oic_ingest ${ingest_sources})
 add_library(oic::ingest ALIAS oic_ingest)
 oic_target_defaults(oic_ingest)
 target_link_libraries(oic_ingest PUBLIC oic::ingest_base oic::encoders oic::decoder
-                                 PRIVATE glm::glm assimp::assimp PkgConfig::OIIO PNG::PNG PkgConfig::TURBOJPEG
-                                         ZLIB::ZLIB Threads::Threads)
+                                 PRIVATE glm::glm assimp::assimp OpenEXR::OpenEXRCore ZLIB::ZLIB Threads::Threads
+                                         ${CMAKE_DL_LIBS})
 set_target_properties(oic_ingest PROPERTIES OUTPUT_NAME oicingest)
+# Where an installed program finds oic_oiio.so: relative to its own folder, so an install can move.
+file(RELATIVE_PATH oic_oiio_module_relative_dir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/oic)
+set_property(SOURCE image_reader.cc APPEND PROPERTY COMPILE_DEFINITIONS
+             OIC_OIIO_MODULE_RELATIVE_DIR="${oic_oiio_module_relative_dir}")
+
+# oic_oiio.so: every image format image_reader does not read itself, through OpenImageIO (oiio_module.h).
+add_library(oic_oiio MODULE oiio_module/oic_oiio.cc)
+oic_target_defaults(oic_oiio)
+target_link_libraries(oic_oiio PRIVATE PkgConfig::OIIO)
+set_target_properties(oic_oiio PROPERTIES PREFIX "" SUFFIX ".so" LIBRARY_OUTPUT_DIRECTORY ${OIC_OIIO_MODULE_BUILD_DIR}
+                                          CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 
 if(OIC_BUILD_TESTS)
   # The PLY reader's tests write their files with the tools' PLY writer.
   oic_add_test_binary(ingest_tests SOURCES ${ingest_tests} LIBS oic::ingest oic_ply_writer PkgConfig::OIIO
-                      glm::glm ZLIB::ZLIB)
+                      PkgConfig::TURBOJPEG glm::glm ZLIB::ZLIB)
+  add_dependencies(ingest_tests oic_oiio)  # formats beyond PNG, JPEG and OpenEXR
 endif()

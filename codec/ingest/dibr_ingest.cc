@@ -12,14 +12,15 @@
 #include <memory>
 #include <span>
 #include <string_view>
+#include <type_traits>
+#include <variant>
 
 #include "codec/encoders/image_encoder.h"
 #include "codec/ingest/camera_json.h"
 #include "codec/ingest/file_io.h"
-#include "codec/ingest/oiio.h"
+#include "codec/ingest/image_reader.h"
 #include "codec/ingest/point_quantizer.h"
 #include "codec/ingest/voxelizer.h"
-
 
 namespace oic {
 namespace {
@@ -37,142 +38,76 @@ CameraJsonExtension RigExtension() {
   return extension;
 }
 
-bool IsFloatType(OIIO::TypeDesc type) {
-  return type.basetype == OIIO::TypeDesc::HALF || type.basetype == OIIO::TypeDesc::FLOAT ||
-         type.basetype == OIIO::TypeDesc::DOUBLE;
-}
-
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
 
-// An image opened and its header checked, no pixel read yet. `what` names it in every message.
+// An image's header, read and checked, no pixel read yet. `what` names it in every message.
 struct OpenedImage {
-  std::unique_ptr<OIIO::ImageInput> in;
-  uint32_t width = 0, height = 0;
+  std::string path;
+  ImageHeader header;
   std::string what;
-
-  const OIIO::ImageSpec& spec() const { return in->spec(); }
-  Status ReadError() const {
-    const std::string error = in->geterror();
-    return IoError(what, ": cannot decode image: ", error.empty() ? "unknown error" : error);
-  }
 };
 
 StatusOr<OpenedImage> OpenImage(const std::string& path, std::string what, const DecodeLimits& limits) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return IoError(what, ": no such file");
-  // Colour and alpha exactly as stored: OIIO would otherwise premultiply PNG and TIFF colour by alpha.
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  OpenedImage image;
-  image.in = OIIO::ImageInput::open(path, &config);
-  if (!image.in) {
-    const std::string error = OIIO::geterror();
-    return IoError(what, ": cannot read image: ", error.empty() ? "unknown error" : error);
-  }
-  const OIIO::ImageSpec& spec = image.in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1) {
-    return InvalidArgument(what, ": image has size ", spec.width, "x", spec.height, "x", spec.depth, " with ",
-                           spec.nchannels, " channels");
-  }
-  image.width = static_cast<uint32_t>(spec.width);
-  image.height = static_cast<uint32_t>(spec.height);
-  if (uint64_t{image.width} * image.height > limits.max_image_pixels) {
-    return LimitExceeded(what, ": image of ", image.width, "x", image.height, " pixels exceeds the limit of ",
+  StatusOr<ImageHeader> header = ReadImageHeader(path);
+  if (!header.ok()) return header.status().WithContext(what + ": ");
+  if (uint64_t{header->width} * header->height > limits.max_image_pixels) {
+    return LimitExceeded(what, ": image of ", header->width, "x", header->height, " pixels exceeds the limit of ",
                          limits.max_image_pixels);
   }
-  image.what = std::move(what);
-  return image;
+  return OpenedImage{path, std::move(header).value(), std::move(what)};
 }
 
-uint8_t FloatToByte(float f) {
-  if (!(f > 0)) return 0;  // NaN too
-  if (!(f < 1)) return 255;
-  return static_cast<uint8_t>(std::lround(f * 255.0));
-}
-
-// Grey, grey + alpha, RGB, RGBA (alpha where the file says it is), to 8-bit RGBA; float samples clamped.
-StatusOr<RgbaImage> ReadColour(OpenedImage& image) {
-  const OIIO::ImageSpec& spec = image.spec();
-  const int n = spec.nchannels;
-  const bool grey = n < 3;
-  const int alpha =
-      spec.alpha_channel >= 0 && spec.alpha_channel < n ? spec.alpha_channel : (n == 2 ? 1 : -1);
-  const int colour_channels = grey ? 1 : 3;
-  const bool has_alpha = alpha >= colour_channels;
-  const int end = has_alpha ? alpha + 1 : colour_channels;
-  bool is_float = false;
-  for (int c = 0; c < end; ++c) is_float = is_float || IsFloatType(spec.channelformat(c));
-
-  const size_t count = size_t{image.width} * image.height;
-  const size_t stride = static_cast<size_t>(end);
-  std::vector<uint8_t> bytes;
-  if (is_float) {
-    std::vector<float> data(count * stride);
-    if (!image.in->read_image(0, 0, 0, end, OIIO::TypeFloat, data.data())) return image.ReadError();
-    bytes.resize(data.size());
-    std::transform(data.begin(), data.end(), bytes.begin(), FloatToByte);
-  } else {
-    bytes.resize(count * stride);
-    if (!image.in->read_image(0, 0, 0, end, OIIO::TypeUInt8, bytes.data())) return image.ReadError();
+StatusOr<SampleImage> ReadPixels(const OpenedImage& image, const DecodeLimits& limits) {
+  StatusOr<SampleImage> pixels = ReadImage(image.path, limits.max_image_pixels);
+  if (!pixels.ok()) return pixels.status().WithContext(image.what + ": ");
+  // The file may have changed since its header was read.
+  if (pixels->width != image.header.width || pixels->height != image.header.height) {
+    return IoError(image.what, ": changed while it was read");
   }
-  RgbaImage out(image.width, image.height);
-  for (size_t i = 0; i < count; ++i) {
-    const uint8_t* p = &bytes[i * stride];
-    uint8_t* q = &out.rgba[i * 4];
-    q[0] = p[0];
-    q[1] = grey ? p[0] : p[1];
-    q[2] = grey ? p[0] : p[2];
-    q[3] = has_alpha ? p[alpha] : uint8_t{255};
-  }
-  return out;
+  return pixels;
 }
 
 // The channel named Z or depth (any case), else the first.
-int DepthChannel(const OIIO::ImageSpec& spec) {
-  if (spec.z_channel >= 0 && spec.z_channel < spec.nchannels) return spec.z_channel;
-  for (int c = 0; c < spec.nchannels && c < static_cast<int>(spec.channelnames.size()); ++c) {
-    const std::string name = Lower(spec.channelnames[static_cast<size_t>(c)]);
+size_t DepthChannel(const ImageHeader& header) {
+  for (size_t c = 0; c < header.channels.size(); ++c) {
+    const std::string name = Lower(header.channels[c]);
     if (name == "z" || name == "depth") return c;
   }
   return 0;
 }
 
-StatusOr<std::vector<float>> ReadDepth(OpenedImage& image, const Camera& camera) {
-  const OIIO::ImageSpec& spec = image.spec();
-  const int channel = DepthChannel(spec);
-  const OIIO::TypeDesc type = spec.channelformat(channel);
-  const size_t count = size_t{image.width} * image.height;
-  std::vector<float> depths(count);
-  if (IsFloatType(type)) {
-    if (!image.in->read_image(0, 0, channel, channel + 1, OIIO::TypeFloat, depths.data()))
-      return image.ReadError();
-    for (float& d : depths) {
-      if (!IsSurfaceDepth(camera, d)) d = kNoSurface;
-    }
-    return depths;
+Status CheckDepthType(const OpenedImage& image) {
+  if (image.header.type == SampleType::kU32) {
+    return InvalidArgument(image.what, ": has ", SampleTypeName(image.header.type), " samples; depth needs 8- or ",
+                           "16-bit unsigned integers or floats");
   }
+  return Status::Ok();
+}
+
+// Float depths as they are (no surface: +inf); 8- and 16-bit values v map to near + (far - near) v / vmax, 0 to
+// no surface (docs/dibr-rig.md).
+std::vector<float> Depths(const SampleImage& image, const Camera& camera) {
+  const size_t channel = DepthChannel(image), n = image.channels.size();
   const double near = camera.near_plane, range = static_cast<double>(camera.far_plane) - near;
-  auto convert = [&](auto sample, double vmax) -> Status {
-    std::vector<decltype(sample)> data(count);
-    const OIIO::TypeDesc as = sizeof(sample) == 1 ? OIIO::TypeUInt8 : OIIO::TypeUInt16;
-    if (!image.in->read_image(0, 0, channel, channel + 1, as, data.data())) return image.ReadError();
-    for (size_t i = 0; i < count; ++i) {
-      // Rounding to float is monotone and near, far are floats: the result stays inside [near, far].
-      depths[i] = data[i] == 0 ? kNoSurface : static_cast<float>(near + range * (data[i] / vmax));
-    }
-    return Status::Ok();
-  };
-  if (type.basetype == OIIO::TypeDesc::UINT8) {
-    OIC_RETURN_IF_ERROR(convert(uint8_t{}, 255.0));
-  } else if (type.basetype == OIIO::TypeDesc::UINT16) {
-    OIC_RETURN_IF_ERROR(convert(uint16_t{}, 65535.0));
-  } else {
-    return InvalidArgument(image.what, ": has ", type.c_str(), " samples; depth needs 8- or 16-bit unsigned ",
-                           "integers or floats");
-  }
+  std::vector<float> depths(size_t{image.width} * image.height, kNoSurface);
+  std::visit(
+      [&](const auto& samples) {
+        using T = std::decay_t<decltype(samples[0])>;
+        for (size_t i = 0; i < depths.size() && i * n + channel < samples.size(); ++i) {
+          const T v = samples[i * n + channel];
+          if constexpr (std::is_floating_point_v<T>) {
+            depths[i] = IsSurfaceDepth(camera, v) ? v : kNoSurface;
+          } else {
+            // Rounding to float is monotone and near, far are floats: the result stays inside [near, far].
+            const double vmax = static_cast<double>(std::numeric_limits<T>::max());
+            if (v != 0) depths[i] = static_cast<float>(near + range * (static_cast<double>(v) / vmax));
+          }
+        }
+      },
+      image.samples);
   return depths;
 }
 
@@ -208,18 +143,19 @@ StatusOr<DibrRig> LoadRigUnguarded(const std::string& rig_path, const DecodeLimi
                          OpenImage(colour_path, StrCat(prefix, "colour image '", colour_path, "'"), limits));
     OIC_ASSIGN_OR_RETURN(OpenedImage depth,
                          OpenImage(depth_path, StrCat(prefix, "depth image '", depth_path, "'"), limits));
-    if ((camera.width != 0 && camera.width != colour.width) ||
-        (camera.height != 0 && camera.height != colour.height)) {
-      return InvalidArgument(colour.what, ": is ", colour.width, "x", colour.height, " but the camera says ",
+    const ImageHeader& c = colour.header;
+    const ImageHeader& d = depth.header;
+    if ((camera.width != 0 && camera.width != c.width) || (camera.height != 0 && camera.height != c.height)) {
+      return InvalidArgument(colour.what, ": is ", c.width, "x", c.height, " but the camera says ",
                              camera.width ? StrCat(camera.width) : "?", "x",
                              camera.height ? StrCat(camera.height) : "?");
     }
-    if (depth.width != colour.width || depth.height != colour.height) {
-      return InvalidArgument(depth.what, ": is ", depth.width, "x", depth.height, " but the colour image is ",
-                             colour.width, "x", colour.height);
+    if (d.width != c.width || d.height != c.height) {
+      return InvalidArgument(depth.what, ": is ", d.width, "x", d.height, " but the colour image is ", c.width, "x",
+                             c.height);
     }
-    camera.width = colour.width;
-    camera.height = colour.height;
+    camera.width = c.width;
+    camera.height = c.height;
     const Status camera_status = CheckCamera(camera, limits);
     if (!camera_status.ok()) return CameraError(camera_status, prefix);
     memory += uint64_t{camera.width} * camera.height * kBytesPerPixel;
@@ -227,11 +163,12 @@ StatusOr<DibrRig> LoadRigUnguarded(const std::string& rig_path, const DecodeLimi
       return LimitExceeded(prefix, "the rig's images need more than the memory limit of ",
                            limits.max_memory_bytes, " bytes");
     }
-    OIC_ASSIGN_OR_RETURN(RgbaImage colour_pixels, ReadColour(colour));
-    OIC_ASSIGN_OR_RETURN(std::vector<float> depth_values, ReadDepth(depth, camera));
+    OIC_RETURN_IF_ERROR(CheckDepthType(depth));
+    OIC_ASSIGN_OR_RETURN(const SampleImage colour_pixels, ReadPixels(colour, limits));
+    OIC_ASSIGN_OR_RETURN(const SampleImage depth_pixels, ReadPixels(depth, limits));
     rig.cameras.push_back(camera);
-    rig.colours.push_back(std::move(colour_pixels));
-    rig.depths.push_back(std::move(depth_values));
+    rig.colours.push_back(ToRgba8(colour_pixels));
+    rig.depths.push_back(Depths(depth_pixels, camera));
   }
   return rig;
 }
@@ -262,14 +199,8 @@ Status WriteDepthPng(const std::string& path, const Camera& camera, const std::v
     const double v = std::round((depths[i] - near) / range * 65535.0);
     values[i] = static_cast<uint16_t>(std::clamp(v, 1.0, 65535.0));
   }
-  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(path);
-  if (!out) return IoError("cannot write '", path, "': ", OIIO::geterror());
-  const OIIO::ImageSpec spec(static_cast<int>(camera.width), static_cast<int>(camera.height), 1,
-                             OIIO::TypeUInt16);
-  if (!out->open(path, spec) || !out->write_image(OIIO::TypeUInt16, values.data()) || !out->close()) {
-    return IoError("cannot write '", path, "': ", out->geterror());
-  }
-  return Status::Ok();
+  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> png, EncodePng16(camera.width, camera.height, 1, values));
+  return WriteBytes(path, png);
 }
 
 Status WriteRigUnguarded(const std::string& folder, const DibrRig& rig) {
@@ -308,8 +239,7 @@ Status WriteRigUnguarded(const std::string& folder, const DibrRig& rig) {
                     std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
 }
 
-// OIIO and std::filesystem report errors by return value but may still throw (bad_alloc, their own
-// exceptions).
+// std::filesystem and the allocations may still throw (bad_alloc, filesystem_error).
 template <class F>
 auto Guarded(F&& f, const std::string& context) -> decltype(f()) {
   try {

@@ -28,8 +28,9 @@ StatusOr<Scene> FromPointCloud(PointCloud cloud, const IngestOptions& options, I
   return scene;
 }
 
-StatusOr<Scene> FromMesh(Mesh mesh, const IngestOptions& options, const char* kind, IngestReport* report) {
-  if (report) *report = {kind, mesh.triangles.size()};
+StatusOr<Scene> FromMesh(Mesh mesh, const IngestOptions& options, const char* kind, IngestReport* report,
+                         std::vector<std::string> warnings = {}) {
+  if (report) *report = {kind, mesh.triangles.size(), std::move(warnings)};
   Scene scene;
   OIC_ASSIGN_OR_RETURN(scene.voxels, VoxelizeMesh(mesh, options.resolution, MappingFor(Bounds(mesh), options)));
   scene.mesh = std::move(mesh);
@@ -105,16 +106,18 @@ StatusOr<Scene> LoadSceneFile(const std::string& path, const IngestOptions& opti
   }
   if (format == by_name) {
     // By path, so side files (.mtl, textures, .bin buffers) resolve; its errors name the file.
-    OIC_ASSIGN_OR_RETURN(Mesh mesh, ImportMeshFile(path));
-    return FromMesh(std::move(mesh), options, "mesh", report);
+    std::vector<std::string> warnings;
+    OIC_ASSIGN_OR_RETURN(Mesh mesh, ImportMeshFile(path, &warnings));
+    return FromMesh(std::move(mesh), options, "mesh", report, std::move(warnings));
   }
   // The name does not say the format (or says another): import the bytes with the format as a hint.
   if (bytes.empty()) {
     OIC_ASSIGN_OR_RETURN(bytes, ReadFileBytes(path));
   }
-  auto mesh = ImportMeshFromMemory(bytes, InputFormatName(format));
+  std::vector<std::string> warnings;
+  auto mesh = ImportMeshFromMemory(bytes, InputFormatName(format), &warnings);
   if (!mesh.ok()) return mesh.status().WithContext(StrCat("'", path, "': "));
-  return FromMesh(std::move(mesh).value(), options, "mesh", report);
+  return FromMesh(std::move(mesh).value(), options, "mesh", report, std::move(warnings));
 }
 
 StatusOr<Scene> LoadSceneBytes(std::span<const uint8_t> bytes, const IngestOptions& options, IngestReport* report) {
@@ -126,8 +129,9 @@ StatusOr<Scene> LoadSceneBytes(std::span<const uint8_t> bytes, const IngestOptio
       return FromPointCloud(std::move(cloud), options, report);
     }
   }
-  OIC_ASSIGN_OR_RETURN(Mesh mesh, ImportMeshFromMemory(bytes, InputFormatName(format)));
-  return FromMesh(std::move(mesh), options, "mesh", report);
+  std::vector<std::string> warnings;
+  OIC_ASSIGN_OR_RETURN(Mesh mesh, ImportMeshFromMemory(bytes, InputFormatName(format), &warnings));
+  return FromMesh(std::move(mesh), options, "mesh", report, std::move(warnings));
 }
 
 StatusOr<Scene> LoadProceduralScene(const std::string& name, const IngestOptions& options, IngestReport* report) {

@@ -6,6 +6,7 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "codec/encoders/voxel_set.h"
 #include "codec/ingest/mesh.h"
@@ -33,6 +34,9 @@ struct IngestOptions {
 struct IngestReport {
   std::string kind;         // "point cloud", "mesh" or "procedural mesh"
   uint64_t input_elements = 0;  // points, or triangles
+  // What the input lacked that ingest went on without (a missing material library: codec/ingest/mesh_import.h),
+  // one line each without a tool prefix; the tools print them as warnings.
+  std::vector<std::string> warnings = {};
 };
 
 // What ingest read, kept for rendering the reference views: the voxels and the surface they came from.

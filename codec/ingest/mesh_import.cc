@@ -10,12 +10,15 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
+#include <string_view>
 #include <vector>
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wconversion"
 #pragma GCC diagnostic ignored "-Wshadow"
 #pragma GCC diagnostic ignored "-Wpedantic"
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/config.h>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
@@ -23,7 +26,8 @@
 #include <assimp/Importer.hpp>
 #pragma GCC diagnostic pop
 
-#include "codec/ingest/oiio.h"
+#include "codec/ingest/file_io.h"
+#include "codec/ingest/image_reader.h"
 
 namespace oic {
 namespace {
@@ -43,61 +47,18 @@ std::string Lower(std::string s) {
   return s;
 }
 
-// Converts 8-bit pixels of 1 to 4+ channels (grey, grey + alpha, RGB, RGBA, extra channels ignored) to RGBA.
-Texture ToTexture(int width, int height, int channels, const std::vector<uint8_t>& data) {
+Texture ToTexture(const SampleImage& image) {
+  static_assert(sizeof(Rgba8) == 4);
+  const RgbaImage rgba = ToRgba8(image);
   Texture texture;
-  texture.width = width;
-  texture.height = height;
-  const size_t count = static_cast<size_t>(width) * static_cast<size_t>(height);
-  const size_t n = static_cast<size_t>(channels);
-  texture.pixels.resize(count);
-  for (size_t i = 0; i < count; ++i) {
-    const uint8_t* p = &data[i * n];
-    Rgba8& out = texture.pixels[i];
-    if (n == 1) {
-      out = {p[0], p[0], p[0], 255};
-    } else if (n == 2) {
-      out = {p[0], p[0], p[0], p[1]};
-    } else {
-      out = {p[0], p[1], p[2], n >= 4 ? p[3] : uint8_t{255}};
-    }
-  }
+  texture.width = static_cast<int>(rgba.width);
+  texture.height = static_cast<int>(rgba.height);
+  texture.pixels.resize(rgba.pixel_count());
+  std::memcpy(texture.pixels.data(), rgba.rgba.data(), rgba.rgba.size());
   return texture;
 }
 
-// Reads an image through OpenImageIO, from `name` on disk or, with a proxy, from memory (name then only
-// selects the format by its extension).
-StatusOr<Texture> ReadImage(const std::string& name, OIIO::Filesystem::IOProxy* proxy,
-                            const std::string& what) {
-  // OIIO premultiplies colour by alpha on read unless asked not to; a texture keeps its colour under any alpha.
-  OIIO::ImageSpec config;
-  config.attribute("oiio:UnassociatedAlpha", 1);
-  // With a config, OIIO 2.4 takes the proxy from it rather than from the third argument.
-  if (proxy != nullptr) config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(name, &config, proxy);
-  if (!in) {
-    const std::string error = OIIO::geterror();
-    if (proxy == nullptr && !fs::exists(name)) return IoError(what, ": no such file");
-    return IoError(what, ": cannot read image: ", error.empty() ? "unknown error" : error);
-  }
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
-    return Corrupt(what, ": image has size ", spec.width, "x", spec.height, "x", spec.nchannels);
-  }
-  if (uint64_t{static_cast<uint32_t>(spec.width)} * static_cast<uint32_t>(spec.height) > kMaxTexturePixels) {
-    return LimitExceeded(what, ": image of ", spec.width, "x", spec.height, " pixels is too large");
-  }
-  const int channels = std::min(spec.nchannels, 4);
-  std::vector<uint8_t> data(static_cast<size_t>(spec.width) * static_cast<size_t>(spec.height) *
-                            static_cast<size_t>(channels));
-  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, data.data())) {
-    return IoError(what, ": cannot decode image: ", in->geterror());
-  }
-  in->close();
-  return ToTexture(spec.width, spec.height, channels, data);
-}
-
-// The file extension OIIO should assume for compressed embedded image bytes.
+// The file extension compressed embedded image bytes would have (it matters only for formats OpenImageIO reads).
 std::string EmbeddedExtension(const aiTexture& texture) {
   std::string hint =
       Lower(std::string(texture.achFormatHint, strnlen(texture.achFormatHint, HINTMAXTEXTURELEN)));
@@ -116,8 +77,10 @@ StatusOr<Texture> DecodeEmbedded(const aiTexture& texture, const std::string& wh
     return Corrupt(what, ": embedded texture has no data");
   if (texture.mHeight == 0) {
     // Compressed (PNG, JPEG, ...): mWidth is the byte count.
-    OIIO::Filesystem::IOMemReader proxy(texture.pcData, texture.mWidth);
-    return ReadImage(StrCat("embedded.", EmbeddedExtension(texture)), &proxy, what);
+    const std::span<const uint8_t> bytes(reinterpret_cast<const uint8_t*>(texture.pcData), texture.mWidth);
+    StatusOr<SampleImage> image = ReadImageFromMemory(bytes, EmbeddedExtension(texture), kMaxTexturePixels);
+    if (!image.ok()) return image.status().WithContext(what + ": ");
+    return ToTexture(*image);
   }
   if (uint64_t{texture.mWidth} * texture.mHeight > kMaxTexturePixels) {
     return LimitExceeded(what, ": embedded texture of ", texture.mWidth, "x", texture.mHeight,
@@ -140,11 +103,17 @@ struct Submesh {
   int32_t texture;               // index into Mesh::textures, -1 for none
 };
 
-std::array<double, 4> MaterialColour(const aiMaterial& material) {
+std::string MaterialName(const aiMaterial& material) {
   aiString name;
-  if (material.Get(AI_MATKEY_NAME, name) == AI_SUCCESS &&
-      std::strcmp(name.C_Str(), AI_DEFAULT_MATERIAL_NAME) == 0) {
-    return {1, 1, 1, 1};  // assimp's stand-in for "no material" (0.6 grey), not the file's colour
+  return material.Get(AI_MATKEY_NAME, name) == AI_SUCCESS ? std::string(name.C_Str()) : std::string();
+}
+
+// undefined: the OBJ materials no library defined (ObjMaterialCheck).
+std::array<double, 4> MaterialColour(const aiMaterial& material, const std::set<std::string>& undefined) {
+  const std::string name = MaterialName(material);
+  if (name == AI_DEFAULT_MATERIAL_NAME || undefined.count(name) != 0) {
+    // assimp's stand-ins (0.6 grey) for "no material" and for a material it could not find: the default colour.
+    return {1, 1, 1, 1};
   }
   aiColor4D c(1, 1, 1, 1);
   if (material.Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS) return {c.r, c.g, c.b, c.a};
@@ -158,9 +127,10 @@ std::array<double, 4> MaterialColour(const aiMaterial& material) {
 
 class SceneConverter {
  public:
-  // folder: where external textures are looked up; nullopt when importing from memory.
-  SceneConverter(const aiScene& scene, std::optional<fs::path> folder)
-      : scene_(scene), folder_(std::move(folder)) {}
+  // folder: where external textures are looked up; nullopt when importing from memory. undefined: materials
+  // that take the default colour (ObjMaterialCheck).
+  SceneConverter(const aiScene& scene, std::optional<fs::path> folder, const std::set<std::string>& undefined)
+      : scene_(scene), folder_(std::move(folder)), undefined_(undefined) {}
 
   StatusOr<Mesh> Convert() {
     std::vector<Submesh> parts;
@@ -174,7 +144,7 @@ class SceneConverter {
       Submesh part{mesh, {1, 1, 1, 1}, -1};
       if (mesh->mMaterialIndex < scene_.mNumMaterials && scene_.mMaterials[mesh->mMaterialIndex] != nullptr) {
         const aiMaterial& material = *scene_.mMaterials[mesh->mMaterialIndex];
-        part.colour = MaterialColour(material);
+        part.colour = MaterialColour(material, undefined_);
         if (mesh->HasTextureCoords(0)) {
           OIC_ASSIGN_OR_RETURN(part.texture, TextureOf(material));
         }
@@ -285,7 +255,9 @@ class SceneConverter {
     if (embedded != nullptr) {
       OIC_ASSIGN_OR_RETURN(texture, DecodeEmbedded(*embedded, StrCat("embedded texture '", name, "'")));
     } else {
-      OIC_ASSIGN_OR_RETURN(texture, ReadImage(file.string(), nullptr, StrCat("texture ", file.string())));
+      StatusOr<SampleImage> image = ReadImage(file.string(), kMaxTexturePixels);
+      if (!image.ok()) return image.status().WithContext(StrCat("texture ", file.string(), ": "));
+      texture = ToTexture(*image);
     }
     const int32_t index = static_cast<int32_t>(mesh_.textures.size());
     mesh_.textures.push_back(std::move(texture));
@@ -295,17 +267,111 @@ class SceneConverter {
 
   const aiScene& scene_;
   std::optional<fs::path> folder_;
+  const std::set<std::string>& undefined_;
   Mesh mesh_;
   std::map<std::string, int32_t> textures_;
 };
+
+// Opens the side files assimp asks for as its default IOSystem does (for an import from memory: none at all, not
+// even from the working folder) and remembers which it opened and which it could not.
+class SideFiles : public Assimp::DefaultIOSystem {
+ public:
+  explicit SideFiles(bool from_disk) : from_disk_(from_disk) {}
+
+  bool Exists(const char* file) const override { return from_disk_ && DefaultIOSystem::Exists(file); }
+  Assimp::IOStream* Open(const char* file, const char* mode = "rb") override {
+    Assimp::IOStream* stream = from_disk_ ? DefaultIOSystem::Open(file, mode) : nullptr;
+    (stream != nullptr ? opened_ : missing_).emplace_back(file);
+    return stream;
+  }
+  const std::vector<std::string>& opened() const { return opened_; }
+  const std::vector<std::string>& missing() const { return missing_; }
+
+ private:
+  const bool from_disk_;
+  std::vector<std::string> opened_, missing_;
+};
+
+bool IsMtl(const std::string& path) { return Lower(fs::path(path).extension().string()) == ".mtl"; }
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
+// The names an MTL file's "newmtl" lines define, read as assimp reads them (the rest of the line, trimmed).
+void AddDefinedMaterials(const std::string& path, std::set<std::string>& names) {
+  const StatusOr<std::vector<uint8_t>> bytes = ReadFileBytes(path);
+  if (!bytes.ok()) return;
+  std::string_view text(reinterpret_cast<const char*>(bytes->data()), bytes->size());
+  while (!text.empty()) {
+    const size_t end = std::min(text.find('\n'), text.size());
+    const std::string_view line = Trim(text.substr(0, end));
+    text.remove_prefix(std::min(end + 1, text.size()));
+    if (line.size() > 6 && line.starts_with("newmtl") && std::isspace(static_cast<unsigned char>(line[6]))) {
+      names.emplace(Trim(line.substr(6)));
+    }
+  }
+}
+
+std::string QuotedList(const std::set<std::string>& names) {
+  std::string out;
+  for (const std::string& name : names) out += StrCat(out.empty() ? "" : ", ", "'", name, "'");
+  return out;
+}
+
+// What an OBJ's materials lack. Assimp goes on without a material library it cannot open, and makes up a 0.6
+// grey material for every name no library defines; those materials take the default colour instead, white (as a
+// file without materials does, and the neutral factor of the colour model: codec/ingest/mesh.h), with a warning.
+struct ObjMaterialCheck {
+  std::set<std::string> undefined;
+  std::vector<std::string> warnings;
+};
+
+// obj_path: the file assimp read, empty for an import from memory.
+ObjMaterialCheck CheckObjMaterials(const aiScene& scene, const SideFiles& files, const std::string& obj_path) {
+  ObjMaterialCheck check;
+  // When a named library is missing assimp also tries <the OBJ's name>.mtl; that attempt is not the file's.
+  const std::string fallback = obj_path.size() >= 3 ? obj_path.substr(0, obj_path.size() - 3) + "mtl" : "";
+  std::set<std::string> missing;
+  for (const std::string& path : files.missing()) {
+    if (IsMtl(path)) missing.insert(path);
+  }
+  if (missing.size() > 1) missing.erase(fallback);
+  for (const std::string& path : missing) {
+    check.warnings.push_back(obj_path.empty() ? StrCat("material library '", path,
+                                                       "' (mtllib) cannot be opened: an OBJ read from standard "
+                                                       "input or memory has no folder to find it in")
+                                              : StrCat("material library '", path, "' (mtllib) cannot be found"));
+  }
+  std::set<std::string> defined;
+  for (const std::string& path : files.opened()) {
+    if (IsMtl(path)) AddDefinedMaterials(path, defined);
+  }
+  for (unsigned m = 0; m < scene.mNumMaterials; ++m) {
+    if (scene.mMaterials[m] == nullptr) continue;
+    const std::string name = MaterialName(*scene.mMaterials[m]);
+    if (name != AI_DEFAULT_MATERIAL_NAME && defined.count(name) == 0) check.undefined.insert(name);
+  }
+  if (!check.undefined.empty()) {
+    check.warnings.push_back(StrCat(check.undefined.size() == 1 ? "material " : "materials ",
+                                    QuotedList(check.undefined), check.undefined.size() == 1 ? " is" : " are",
+                                    " defined in no material library that was read: white (the default colour) "
+                                    "instead"));
+  }
+  return check;
+}
 
 void ConfigureImporter(Assimp::Importer& importer) {
   // SortByPType then drops the point and line primitives entirely.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
 }
 
-StatusOr<Mesh> ConvertImported(const aiScene* scene, Assimp::Importer& importer,
-                               std::optional<fs::path> folder) {
+// files: the importer's IOSystem; obj_path: the OBJ file read, empty from memory, nullopt for other formats.
+StatusOr<Mesh> ConvertImported(const aiScene* scene, Assimp::Importer& importer, std::optional<fs::path> folder,
+                               const SideFiles& files, const std::optional<std::string>& obj_path,
+                               std::vector<std::string>* warnings) {
   if (scene == nullptr) {
     const std::string error = importer.GetErrorString();
     return Corrupt("assimp cannot import it: ", error.empty() ? "unknown error" : error);
@@ -313,11 +379,17 @@ StatusOr<Mesh> ConvertImported(const aiScene* scene, Assimp::Importer& importer,
   if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
     return Corrupt("assimp imported an incomplete scene (no meshes?)");
   }
-  SceneConverter converter(*scene, std::move(folder));
-  return converter.Convert();
+  ObjMaterialCheck materials;
+  if (obj_path) materials = CheckObjMaterials(*scene, files, *obj_path);
+  SceneConverter converter(*scene, std::move(folder), materials.undefined);
+  StatusOr<Mesh> mesh = converter.Convert();
+  if (mesh.ok() && warnings != nullptr) {
+    warnings->insert(warnings->end(), materials.warnings.begin(), materials.warnings.end());
+  }
+  return mesh;
 }
 
-StatusOr<Mesh> ImportFileUnguarded(const std::string& path) {
+StatusOr<Mesh> ImportFileUnguarded(const std::string& path, std::vector<std::string>* warnings) {
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) return IoError("cannot open: no such file");
@@ -328,13 +400,17 @@ StatusOr<Mesh> ImportFileUnguarded(const std::string& path) {
   if (extension.empty() || !importer.IsExtensionSupported(extension)) {
     return Unsupported("no mesh importer for extension '", extension, "'");
   }
+  auto* files = new SideFiles(true);
+  importer.SetIOHandler(files);  // the importer owns it
   const aiScene* scene = importer.ReadFile(path, kImportFlags);
   fs::path folder = fs::path(path).parent_path();
   if (folder.empty()) folder = ".";
-  return ConvertImported(scene, importer, folder);
+  return ConvertImported(scene, importer, folder, *files,
+                         extension == ".obj" ? std::optional<std::string>(path) : std::nullopt, warnings);
 }
 
-StatusOr<Mesh> ImportMemoryUnguarded(std::span<const uint8_t> bytes, const std::string& format_hint) {
+StatusOr<Mesh> ImportMemoryUnguarded(std::span<const uint8_t> bytes, const std::string& format_hint,
+                                     std::vector<std::string>* warnings) {
   if (bytes.empty()) return Corrupt("no bytes");
   Assimp::Importer importer;
   ConfigureImporter(importer);
@@ -342,11 +418,14 @@ StatusOr<Mesh> ImportMemoryUnguarded(std::span<const uint8_t> bytes, const std::
   if (!hint.empty() && !importer.IsExtensionSupported(StrCat(".", hint))) {
     return Unsupported("no mesh importer for format '", format_hint, "'");
   }
+  auto* files = new SideFiles(false);
+  importer.SetIOHandler(files);  // the importer owns it
   const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportFlags, hint.c_str());
-  return ConvertImported(scene, importer, std::nullopt);
+  return ConvertImported(scene, importer, std::nullopt, *files,
+                         hint == "obj" ? std::optional<std::string>("") : std::nullopt, warnings);
 }
 
-// Assimp and OIIO report errors by return value but may still throw (bad_alloc, their own exceptions).
+// Assimp reports errors by return value but may still throw (bad_alloc, its own exceptions).
 template <class F>
 StatusOr<Mesh> Guarded(F&& f, const std::string& context) {
   try {
@@ -362,12 +441,13 @@ StatusOr<Mesh> Guarded(F&& f, const std::string& context) {
 
 }  // namespace
 
-StatusOr<Mesh> ImportMeshFile(const std::string& path) {
-  return Guarded([&] { return ImportFileUnguarded(path); }, StrCat("mesh file ", path, ": "));
+StatusOr<Mesh> ImportMeshFile(const std::string& path, std::vector<std::string>* warnings) {
+  return Guarded([&] { return ImportFileUnguarded(path, warnings); }, StrCat("mesh file ", path, ": "));
 }
 
-StatusOr<Mesh> ImportMeshFromMemory(std::span<const uint8_t> bytes, const std::string& format_hint) {
-  return Guarded([&] { return ImportMemoryUnguarded(bytes, format_hint); },
+StatusOr<Mesh> ImportMeshFromMemory(std::span<const uint8_t> bytes, const std::string& format_hint,
+                                    std::vector<std::string>* warnings) {
+  return Guarded([&] { return ImportMemoryUnguarded(bytes, format_hint, warnings); },
                  StrCat("mesh (", format_hint.empty() ? "unknown format" : format_hint, ", ", bytes.size(),
                         " bytes in memory): "));
 }

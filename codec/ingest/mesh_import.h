@@ -3,32 +3,38 @@
 // All submeshes are merged, node transforms applied. Colour (see codec/ingest/mesh.h for the model):
 // - vertex colours: the first colour set of each submesh;
 // - material colour: the base colour factor (glTF), else the diffuse colour with the opacity as alpha (OBJ
-// Kd/d);
-//   assimp's stand-in "DefaultMaterial" of files without materials counts as white. When all submeshes share
-//   one material colour it becomes Mesh::base_colour, otherwise it is baked into the vertex colours;
-// - texture: the material's base-colour texture, else its diffuse texture, one Mesh::textures entry per
-// distinct
+//   Kd/d). A file without materials is white, and so is an OBJ material that no material library defines (its
+//   .mtl named but absent, or not openable because the OBJ came from memory): the one default colour, with a
+//   warning. When all submeshes share one material colour it becomes Mesh::base_colour, otherwise it is baked
+//   into the vertex colours;
+// - texture: the material's base-colour texture, else its diffuse texture, one Mesh::textures entry per distinct
 //   image, sampled with the submesh's first uv set. Embedded images (GLB, data URIs) are decoded from memory,
-//   external ones read relative to the model's folder; both through OpenImageIO. A texture that cannot be
-//   read is an error (naming the file), not a silent white.
+//   external ones read relative to the model's folder; both through codec/ingest/image_reader.h (PNG, JPEG and
+//   OpenEXR natively, other formats through OpenImageIO's run-time module). A texture that cannot be read is an
+//   error (naming the file), not a silent white.
+// An import from memory opens no side file at all (not even from the working folder).
 // Points and lines are dropped. Errors: IoError (file missing or unreadable, texture unreadable), Unsupported
-// (format assimp does not know), Corrupt (assimp's parse error, quoted; a non-finite vertex), InvalidArgument
-// (no triangles). Nothing throws.
+// (format assimp does not know, a texture format that needs OpenImageIO when its module cannot be loaded),
+// Corrupt (assimp's parse error, quoted; a non-finite vertex), InvalidArgument (no triangles). Nothing throws.
 #pragma once
 
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "codec/ingest/mesh.h"
 #include "decoder/status.h"
 
 namespace oic {
 
-StatusOr<Mesh> ImportMeshFile(const std::string& path);
+// warnings, when given, receives one line (no tool prefix) per thing the file lacks that import went on without:
+// a material library that cannot be found or opened, materials no library defines.
+StatusOr<Mesh> ImportMeshFile(const std::string& path, std::vector<std::string>* warnings = nullptr);
 
 // format_hint is the file extension the bytes would have: "obj", "ply", "gltf", "glb", ... External files
 // (MTL libraries, glTF buffers, texture images) cannot be resolved from memory; embedded data works.
-StatusOr<Mesh> ImportMeshFromMemory(std::span<const uint8_t> bytes, const std::string& format_hint);
+StatusOr<Mesh> ImportMeshFromMemory(std::span<const uint8_t> bytes, const std::string& format_hint,
+                                    std::vector<std::string>* warnings = nullptr);
 
 }  // namespace oic

@@ -12,7 +12,9 @@
 #include <string>
 #include <vector>
 
+#include "codec/encoders/image_encoder.h"
 #include "codec/ingest/mesh.h"
+#include "codec/ingest/oiio.h"
 
 namespace oic {
 namespace {
@@ -221,13 +223,94 @@ usemtl textured
 f 1/1 2/2 3/3 4/4
 )";
 
+// Two triangles of two materials from two.mtl: "red" (x < 5) and `second` (x >= 10).
+std::string TwoTriangleObj(const std::string& second) {
+  return "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 10 0 0\nv 11 0 0\nv 10 1 0\nusemtl red\nf 1 2 3\nusemtl " +
+         second + "\nf 4 5 6\n";
+}
+
 TEST_F(MeshImportTest, ObjWithMtlAndPngTexture) {
   Write("quad.mtl", "newmtl textured\nKd 1 1 1\nmap_Kd tex.png\n");
   Write("tex.png", RedOverBluePng());
-  StatusOr<Mesh> mesh = ImportMeshFile(Write("quad.obj", kQuadObj));
+  std::vector<std::string> warnings;
+  StatusOr<Mesh> mesh = ImportMeshFile(Write("quad.obj", kQuadObj), &warnings);
   ASSERT_TRUE(mesh.ok()) << mesh.status().ToString();
   ExpectRedOverBlueQuad(*mesh);
   EXPECT_EQ(mesh->base_colour, (Rgba8{255, 255, 255, 255}));
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+}
+
+// The same quad with a JPEG texture (read natively), and with a TGA one (through OpenImageIO's module).
+TEST_F(MeshImportTest, ObjWithJpegAndTgaTextures) {
+  std::vector<uint8_t> rgb;
+  for (int i = 0; i < 16; ++i) rgb.insert(rgb.end(), {uint8_t(i < 8 ? 250 : 5), 5, uint8_t(i < 8 ? 5 : 250)});
+  Write("quad.mtl", "newmtl textured\nKd 1 1 1\nmap_Kd tex.jpg\n");
+  Write("tex.jpg", oic::EncodeJpeg(2, 8, 3, rgb, 100).value());
+  StatusOr<Mesh> jpeg = ImportMeshFile(Write("quad.obj", kQuadObj));
+  ASSERT_TRUE(jpeg.ok()) << jpeg.status().ToString();
+  ASSERT_EQ(jpeg->textures.size(), 1u);
+  EXPECT_NEAR(jpeg->textures[0].pixels.front()[0], 250, 6);
+  EXPECT_NEAR(jpeg->textures[0].pixels.back()[2], 250, 6);
+
+  Write("quad.mtl", "newmtl textured\nKd 1 1 1\nmap_Kd tex.tga\n");
+  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create((dir_ / "tex.tga").string());
+  ASSERT_TRUE(out);
+  const OIIO::ImageSpec spec(2, 8, 3, OIIO::TypeUInt8);
+  ASSERT_TRUE(out->open((dir_ / "tex.tga").string(), spec) && out->write_image(OIIO::TypeUInt8, rgb.data()) &&
+              out->close());
+  StatusOr<Mesh> tga = ImportMeshFile((dir_ / "quad.obj").string());
+  ASSERT_TRUE(tga.ok()) << tga.status().ToString();
+  ASSERT_EQ(tga->textures.size(), 1u);
+  EXPECT_EQ(tga->textures[0].pixels.front(), (Rgba8{250, 5, 5, 255}));
+  EXPECT_EQ(tga->textures[0].pixels.back(), (Rgba8{5, 5, 250, 255}));
+}
+
+// Item 4 of issue 14: a material library that cannot be found used to leave assimp's 0.6 grey (153) without a
+// word, while a file without materials is white. Now both are white, with a warning.
+TEST_F(MeshImportTest, ObjWithMissingMtlWarnsAndIsWhite) {
+  std::vector<std::string> warnings;
+  StatusOr<Mesh> mesh = ImportMeshFile(Write("quad.obj", kQuadObj), &warnings);
+  ASSERT_TRUE(mesh.ok()) << mesh.status().ToString();
+  EXPECT_EQ(mesh->base_colour, (Rgba8{255, 255, 255, 255}));
+  EXPECT_TRUE(mesh->textures.empty());
+  EXPECT_EQ(SurfaceColour(*mesh, 0, {1.0f / 3, 1.0f / 3, 1.0f / 3}), (Rgba8{255, 255, 255, 255}));
+  EXPECT_EQ(warnings, (std::vector<std::string>{
+                          "material library '" + (dir_ / "quad.mtl").string() + "' (mtllib) cannot be found",
+                          "material 'textured' is defined in no material library that was read: white (the "
+                          "default colour) instead"}));
+}
+
+TEST_F(MeshImportTest, ObjFromMemoryOpensNoSideFileWarnsAndIsWhite) {
+  // A library of that name in the working folder must not be picked up either.
+  Write("quad.mtl", "newmtl textured\nKd 1 0 0\n");
+  const fs::path previous = fs::current_path();
+  fs::current_path(dir_);
+  std::vector<std::string> warnings;
+  StatusOr<Mesh> mesh = ImportMeshFromMemory(Bytes(kQuadObj), "obj", &warnings);
+  fs::current_path(previous);
+  ASSERT_TRUE(mesh.ok()) << mesh.status().ToString();
+  EXPECT_EQ(mesh->base_colour, (Rgba8{255, 255, 255, 255}));
+  EXPECT_TRUE(mesh->vertex_colours.empty());
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_EQ(warnings[0],
+            "material library 'quad.mtl' (mtllib) cannot be opened: an OBJ read from standard input or memory has "
+            "no folder to find it in");
+  EXPECT_EQ(warnings[1], "material 'textured' is defined in no material library that was read: white (the "
+                         "default colour) instead");
+}
+
+TEST_F(MeshImportTest, ObjMaterialNoLibraryDefinesIsWhiteBesideDefinedOnes) {
+  Write("two.mtl", "newmtl red\nKd 1 0 0\n");
+  std::vector<std::string> warnings;
+  StatusOr<Mesh> mesh = ImportMeshFile(Write("two.obj", TwoTriangleObj("nowhere")), &warnings);
+  ASSERT_TRUE(mesh.ok()) << mesh.status().ToString();
+  ASSERT_EQ(mesh->vertex_colours.size(), 6u);
+  for (size_t i = 0; i < 6; ++i) {
+    const Rgba8 expected = mesh->positions[i][0] < 5 ? Rgba8{255, 0, 0, 255} : Rgba8{255, 255, 255, 255};
+    EXPECT_EQ(mesh->vertex_colours[i], expected) << "vertex " << i;
+  }
+  EXPECT_EQ(warnings, (std::vector<std::string>{"material 'nowhere' is defined in no material library that was "
+                                                "read: white (the default colour) instead"}));
 }
 
 // A half-transparent texel keeps its colour: OIIO would premultiply it by alpha unless told not to.
@@ -250,18 +333,7 @@ TEST_F(MeshImportTest, ObjMissingTextureIsAnError) {
 
 TEST_F(MeshImportTest, ObjMaterialsBakeIntoVertexColours) {
   Write("two.mtl", "newmtl red\nKd 1 0 0\nnewmtl green\nKd 0 1 0\n");
-  StatusOr<Mesh> mesh = ImportMeshFile(Write("two.obj", R"(mtllib two.mtl
-v 0 0 0
-v 1 0 0
-v 0 1 0
-v 10 0 0
-v 11 0 0
-v 10 1 0
-usemtl red
-f 1 2 3
-usemtl green
-f 4 5 6
-)"));
+  StatusOr<Mesh> mesh = ImportMeshFile(Write("two.obj", TwoTriangleObj("green")));
   ASSERT_TRUE(mesh.ok()) << mesh.status().ToString();
   ASSERT_EQ(mesh->positions.size(), 6u);
   ASSERT_EQ(mesh->triangles.size(), 2u);

@@ -1,5 +1,6 @@
 // OpenImageIO's headers, with the warnings our flags (-Wconversion, -Wshadow, -Wpedantic) would raise inside
-// them silenced: they are not our code. Tool-side only; decoder/ never includes this.
+// them silenced: they are not our code. Only the run-time module oic_oiio.so (oiio_module/) and tests include
+// it: no library or tool links OpenImageIO (codec/ingest/image_reader.h).
 #pragma once
 
 #pragma GCC diagnostic push
