@@ -1,4 +1,6 @@
 file(GLOB bench_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc")
+# startup_bench runs the tools as programs: it needs their paths, not the libraries (below).
+list(REMOVE_ITEM bench_sources "${CMAKE_CURRENT_SOURCE_DIR}/startup_bench.cc")
 foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -6,3 +8,20 @@ foreach(src ${bench_sources})
   target_link_libraries(${name} PRIVATE oic::codec oic_ply_writer oic::decoder oic::renderer benchmark::benchmark ZLIB::ZLIB)
   target_compile_definitions(${name} PRIVATE OIC_SHARED_MODELS_DIR="${OIC_SHARED_MODELS_DIR}")
 endforeach()
+
+# Static and tiny, so that its children's peak RSS is their own (startup_probe.c).
+add_executable(startup_probe startup_probe.c)
+target_compile_options(startup_probe PRIVATE -Wall -Wextra $<$<BOOL:${OIC_WERROR}>:-Werror>)
+target_link_options(startup_probe PRIVATE -static)
+add_executable(startup_bench startup_bench.cc)
+oic_target_defaults(startup_bench)
+target_link_libraries(startup_bench PRIVATE oic::encoders)
+add_dependencies(startup_bench startup_probe)
+target_compile_definitions(startup_bench PRIVATE OIC_BENCH_PROBE="$<TARGET_FILE:startup_probe>")
+if(OIC_BUILD_TOOLS)
+  add_dependencies(startup_bench oicenc oicdec)
+  target_compile_definitions(startup_bench PRIVATE OIC_BENCH_OICDEC="$<TARGET_FILE:oicdec>"
+                                                   OIC_BENCH_OICENC="$<TARGET_FILE:oicenc>")
+else()
+  target_compile_definitions(startup_bench PRIVATE OIC_BENCH_OICDEC="" OIC_BENCH_OICENC="")
+endif()

@@ -2,7 +2,8 @@
 # DT_NEEDED entries) leave out the expensive ones (docs/performance.md, start-up). OpenImageIO (some 260 libraries
 # with it on Debian 12) only ever comes through the run-time module oic_oiio.so; OpenEXR only as its C library
 # OpenEXRCore, not the C++ Imf/Iex/IlmThread/Imath ones; assimp only in oicenc.
-#   cmake -DREADELF=readelf -DOICDEC=oicdec -DOICENC=oicenc -DPROBE=link_probe -P check_dependencies.cmake
+#   cmake -DREADELF=readelf -DOICDEC=oicdec -DOICENC=oicenc -DPROBE=link_probe [-DOICDEC_STATIC_LIBSTDCXX=ON]
+#         -P check_dependencies.cmake
 # PROBE is a program that links oic::encoders and oic::decoder alone (conformance/link_probe.cc).
 cmake_minimum_required(VERSION 3.25)
 foreach(var READELF OICDEC OICENC PROBE)
@@ -40,6 +41,17 @@ foreach(i RANGE 0 ${last} 2)
   list(JOIN names " " joined)
   message(STATUS "${program}: ${joined}")
 endforeach()
+# oicdec with libstdc++ linked in must not load the shared one through any library: two C++ runtimes in one
+# process. The loader's view (ldd) covers what the libraries need in turn.
+if(OICDEC_STATIC_LIBSTDCXX)
+  execute_process(COMMAND ldd ${OICDEC} OUTPUT_VARIABLE closure RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "check_dependencies: ldd ${OICDEC} failed (${rc})")
+  endif()
+  if(closure MATCHES "libstdc\\+\\+")
+    string(APPEND failures "\n  ${OICDEC} links libstdc++ statically but loads the shared one:\n${closure}")
+  endif()
+endif()
 if(failures)
   message(FATAL_ERROR "check_dependencies: a start-up dependency that must not be there:${failures}")
 endif()

@@ -146,8 +146,13 @@ void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping, 
 
 VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mapping, std::span<const Camera> cameras,
                          std::span<const ReferenceImage> images, const VoxelViewOptions& options) {
-  // Cameras are split over threads; merging by (slope, camera index) gives exactly the one-thread result.
-  const size_t threads = std::clamp<size_t>(std::min<size_t>(options.threads, cameras.size()), 1, 16);
+  // Cameras are split over threads; merging by (slope, camera index) gives exactly the one-thread result. A
+  // thread takes a share of at least kPairsPerThread (voxel, camera) pairs, about 3 ms of work: below that its
+  // start and its own memory arena cost more than it saves (a small stream decodes on one thread).
+  constexpr uint64_t kPairsPerThread = uint64_t{1} << 17;
+  const uint64_t pairs = uint64_t{voxels.size()} * cameras.size();
+  const size_t threads = std::clamp<size_t>(
+      std::min<uint64_t>({options.threads, cameras.size(), 1 + pairs / kPairsPerThread}), 1, 16);
   std::vector<PartialViews> parts(threads);
   std::vector<std::thread> workers;
   for (size_t t = 1; t < threads; ++t) {

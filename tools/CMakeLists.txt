@@ -35,13 +35,24 @@ oic_target_defaults(oicdec)
 target_link_libraries(oicdec PRIVATE oic::decoder oic::encoders oic::ingest_base oic::renderer oic_render_tool
                                      oic_ply_writer oic_tool_support CLI11::CLI11)
 target_compile_definitions(oicdec PRIVATE OIC_VERSION="${PROJECT_VERSION}")
+# libstdc++ linked in, and only the parts used (its archive has a section per function): the shared library
+# costs oicdec about 1 MiB of start-up memory and a fifth of its start-up time (docs/performance.md). Safe
+# because oicdec loads no C++ shared library (OpenEXRCore, libpng, libjpeg-turbo and zlib are C), so one C++
+# runtime is in the process; ctest tools_dependencies checks that. Not with sanitizers, whose runtimes expect
+# the shared one.
+set(OIC_OICDEC_STATIC_LIBSTDCXX OFF)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT OIC_SANITIZE AND NOT OIC_ENABLE_FUZZERS)
+  set(OIC_OICDEC_STATIC_LIBSTDCXX ON)
+  target_link_options(oicdec PRIVATE -static-libstdc++ -static-libgcc "LINKER:--gc-sections")
+endif()
 
 install(TARGETS oicenc oicdec RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(OIC_BUILD_TESTS)
   # ctest tools_dependencies: what the tools and the format libraries need at start-up (DT_NEEDED): neither tool
-  # OpenImageIO or OpenEXR's C++ libraries, oicdec no assimp either, and the probe, which links oic::encoders
-  # (and so oic::decoder) alone, none of them.
+  # OpenImageIO or OpenEXR's C++ libraries, oicdec no assimp either (nor, with libstdc++ linked in, any library
+  # that brings the shared libstdc++), and the probe, which links oic::encoders (and so oic::decoder) alone, none
+  # of them.
   add_executable(link_probe ${PROJECT_SOURCE_DIR}/conformance/link_probe.cc)
   oic_target_defaults(link_probe)
   target_link_libraries(link_probe PRIVATE oic::encoders oic::decoder)
@@ -49,5 +60,6 @@ if(OIC_BUILD_TESTS)
   add_test(NAME tools_dependencies
            COMMAND ${CMAKE_COMMAND} -DREADELF=${CMAKE_READELF} -DOICDEC=$<TARGET_FILE:oicdec>
                    -DOICENC=$<TARGET_FILE:oicenc> -DPROBE=$<TARGET_FILE:link_probe>
+                   -DOICDEC_STATIC_LIBSTDCXX=${OIC_OICDEC_STATIC_LIBSTDCXX}
                    -P ${PROJECT_SOURCE_DIR}/cmake/check_dependencies.cmake)
 endif()

@@ -18,7 +18,9 @@ StatusOr<std::vector<uint8_t>> ReadStreamBytes(std::FILE* file, const std::strin
   constexpr size_t kChunk = size_t{1} << 20;
   while (true) {
     const size_t old_size = bytes.size();
-    const size_t want = std::max(kChunk, bytes.capacity() - old_size);
+    // What is reserved, else another megabyte: resize touches every byte, and a small file must not cost a
+    // megabyte of memory (start-up, docs/performance.md).
+    const size_t want = bytes.capacity() > old_size ? bytes.capacity() - old_size : kChunk;
     bytes.resize(old_size + want);
     const size_t got = std::fread(bytes.data() + old_size, 1, want, file);
     bytes.resize(old_size + got);
