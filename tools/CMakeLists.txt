@@ -10,12 +10,13 @@ target_link_libraries(oic_tool_support PUBLIC oic::decoder PRIVATE oic::ingest_b
 # oicdec --render: the option specs and the frame files (PNG, EXR through OpenEXRCore).
 add_library(oic_render_tool STATIC render_options.cc frame_output.cc)
 oic_target_defaults(oic_render_tool)
-target_link_libraries(oic_render_tool PUBLIC oic::renderer oic::decoder PRIVATE oic::encoders OpenEXR::OpenEXRCore)
+target_link_libraries(oic_render_tool PUBLIC oic::renderer oic::decoder
+                                      PRIVATE oic_tool_support oic::encoders OpenEXR::OpenEXRCore)
 
 if(OIC_BUILD_TESTS)
   # Frames are read back with OpenImageIO, an independent reader, and with ingest's own OpenEXRCore reader.
-  oic_add_test_binary(tools_tests SOURCES render_options_test.cc
-                      LIBS oic_render_tool oic::encoders oic::ingest PkgConfig::OIIO)
+  oic_add_test_binary(tools_tests SOURCES render_options_test.cc tool_support_test.cc LIBS oic_render_tool
+                      oic_tool_support oic::encoders oic::ingest PkgConfig::OIIO)
 endif()
 
 if(NOT OIC_BUILD_TOOLS)
