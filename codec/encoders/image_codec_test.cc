@@ -1,7 +1,6 @@
 // Reference-image codecs: codec/encoders/image_encoder.h against decoder/image_decoder.h, hand-built PNGs for the decoder's
 // transforms, and hostile input (truncation sweeps, garbage, oversized headers, wrong codec tags).
 #include <gtest/gtest.h>
-#include <turbojpeg.h>  // only to make a CMYK JPEG, which EncodeJpeg rightly cannot
 #include <zlib.h>
 
 #include <algorithm>
@@ -18,6 +17,7 @@
 #include <vector>
 
 #include "codec/encoders/image_encoder.h"
+#include "codec/encoders/test_cmyk_jpeg.h"
 #include "decoder/image_decoder.h"
 
 // The largest single operator-new request while g_track_allocations is set: proves that an oversized header is
@@ -642,16 +642,8 @@ TEST(ImageJpeg, HugeHeaderIsRefusedBeforeAllocating) {
 }
 
 TEST(ImageJpeg, CmykIsUnsupported) {
-  std::vector<uint8_t> cmyk(8 * 8 * 4);
-  for (size_t i = 0; i < cmyk.size(); ++i) cmyk[i] = static_cast<uint8_t>(i * 7);
-  tjhandle tj = tjInitCompress();
-  ASSERT_NE(tj, nullptr);
-  unsigned char* buffer = nullptr;
-  unsigned long size = 0;
-  ASSERT_EQ(tjCompress2(tj, cmyk.data(), 8, 32, 8, TJPF_CMYK, &buffer, &size, TJSAMP_444, 90, 0), 0);
-  const std::vector<uint8_t> jpeg(buffer, buffer + size);
-  tjFree(buffer);
-  tjDestroy(tj);
+  const std::vector<uint8_t> jpeg = TestCmykJpeg(7);
+  ASSERT_FALSE(jpeg.empty());
   auto decoded = Decode(ImageCodec::kJpeg, jpeg);
   EXPECT_EQ(decoded.status().code(), StatusCode::kUnsupported) << decoded.status().ToString();
 }

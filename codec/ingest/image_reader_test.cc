@@ -1,7 +1,6 @@
 #include "codec/ingest/image_reader.h"
 
 #include <gtest/gtest.h>
-#include <turbojpeg.h>  // only to make a CMYK JPEG, which EncodeJpeg rightly cannot
 #include <unistd.h>
 
 #include <cmath>
@@ -13,6 +12,7 @@
 #include <vector>
 
 #include "codec/encoders/image_encoder.h"
+#include "codec/encoders/test_cmyk_jpeg.h"
 #include "codec/ingest/oiio.h"
 
 namespace oic {
@@ -269,15 +269,8 @@ TEST_F(ImageReaderTest, OtherFormatsGoThroughTheModule) {
 
 // libjpeg-turbo refuses CMYK as unsupported; OpenImageIO converts it to RGB.
 TEST_F(ImageReaderTest, CmykJpegGoesToTheModule) {
-  std::vector<uint8_t> cmyk(8 * 8 * 4, 0);  // one colour everywhere
-  tjhandle tj = tjInitCompress();
-  ASSERT_NE(tj, nullptr);
-  unsigned char* buffer = nullptr;
-  unsigned long size = 0;
-  ASSERT_EQ(tjCompress2(tj, cmyk.data(), 8, 32, 8, TJPF_CMYK, &buffer, &size, TJSAMP_444, 95, 0), 0);
-  const std::vector<uint8_t> jpeg(buffer, buffer + size);
-  tjFree(buffer);
-  tjDestroy(tj);
+  const std::vector<uint8_t> jpeg = TestCmykJpeg(0);  // one colour everywhere
+  ASSERT_FALSE(jpeg.empty());
   const auto image = ReadImage(Write("cmyk.jpg", jpeg), kMany);
   ASSERT_TRUE(image.ok()) << image.status().ToString();
   EXPECT_EQ(image->width, 8u);
