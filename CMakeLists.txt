@@ -42,6 +42,8 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
+# PCD's binary_compressed data (codec/ingest). Debian's liblzf-dev ships a CMake config: liblzf::liblzf.
+find_package(liblzf CONFIG REQUIRED)
 
 if(OIC_BUILD_TESTS)
   enable_testing()
