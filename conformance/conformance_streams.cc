@@ -15,13 +15,12 @@
 #include <random>
 #include <set>
 
-#include <turbojpeg.h>  // only to make a CMYK JPEG, which EncodeJpeg rightly cannot
-
 #include "codec/encoders/afx_bvo_encoder.h"
 #include "codec/encoders/byte_writer.h"
 #include "codec/encoders/container_writer.h"
 #include "codec/encoders/image_encoder.h"
 #include "codec/encoders/octree_image_encoder.h"
+#include "codec/encoders/test_cmyk_jpeg.h"
 #include "codec/encoders/tbvo_encoder.h"
 #include "codec/ingest/ingest.h"
 #include "conformance/sha256.h"
@@ -395,19 +394,8 @@ std::vector<uint8_t> WithPngChunk(const std::vector<uint8_t>& png, const char (&
 
 // A four-component (CMYK, Adobe marker) JPEG of a fixed pattern.
 StatusOr<std::vector<uint8_t>> CmykJpeg(uint32_t width, uint32_t height) {
-  std::vector<uint8_t> cmyk(size_t{width} * height * 4);
-  for (size_t i = 0; i < cmyk.size(); ++i) cmyk[i] = static_cast<uint8_t>(i * 7);
-  tjhandle tj = tjInitCompress();
-  if (tj == nullptr) return InvalidArgument("TurboJPEG: no compressor");
-  unsigned char* buffer = nullptr;
-  unsigned long size = 0;
-  const int failed = tjCompress2(tj, cmyk.data(), static_cast<int>(width), static_cast<int>(4 * width),
-                                 static_cast<int>(height), TJPF_CMYK, &buffer, &size, TJSAMP_444, 90, 0);
-  std::vector<uint8_t> jpeg;
-  if (failed == 0) jpeg.assign(buffer, buffer + size);
-  tjFree(buffer);
-  tjDestroy(tj);
-  if (failed != 0) return InvalidArgument("TurboJPEG: cannot make a CMYK JPEG");
+  std::vector<uint8_t> jpeg = TestCmykJpeg(7, width, height);
+  if (jpeg.empty()) return InvalidArgument("TurboJPEG: cannot make a CMYK JPEG");
   return jpeg;
 }
 
