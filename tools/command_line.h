@@ -95,7 +95,7 @@ inline std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv,
 
 // The flags every tool has: -q and --version.
 inline void AddCommonFlags(CLI::App& app, const char* tool, const char* version, bool* quiet) {
-  app.add_flag("-q,--quiet", *quiet, "No summary line and no progress bar");
+  app.add_flag("-q,--quiet", *quiet, "No summary line, no warnings and no progress bar (errors still print)");
   app.set_version_flag("--version", std::string(tool) + " " + version);
 }
 

@@ -645,7 +645,9 @@ int Run(const Options& options) {
   if (ply_file) staged.push_back(std::move(*ply_file));
   if (const Status committed = CommitOutputs(staged); !committed.ok()) return fail(committed);
   progress.Done();
-  for (const std::string& w : warnings) ReportWarning(kTool, w);
+  if (!options.quiet) {
+    for (const std::string& w : warnings) ReportWarning(kTool, w);
+  }
   if (!options.quiet) {
     for (const std::string& m : messages) std::fprintf(stderr, "%s\n", m.c_str());
   }

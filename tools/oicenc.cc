@@ -173,7 +173,7 @@ int Run(const Options& options) {
   if (!written.ok()) return fail(written);
 
   const Bvo& bvo = image->bvo;
-  if (bvo.voxel_count() < kFewVoxels && options.dibr.empty() && !options.integer_grid) {
+  if (bvo.voxel_count() < kFewVoxels && options.dibr.empty() && !options.integer_grid && !options.quiet) {
     ReportWarning(kTool, StrCat("--resolution ", options.resolution, " leaves ", bvo.voxel_count(), " voxel",
                                 bvo.voxel_count() == 1 ? "" : "s", ": too few to show the shape (try 256 or more)"));
   }
