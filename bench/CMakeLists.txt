@@ -17,7 +17,8 @@ add_executable(startup_bench startup_bench.cc)
 oic_target_defaults(startup_bench)
 target_link_libraries(startup_bench PRIVATE oic::encoders)
 add_dependencies(startup_bench startup_probe)
-target_compile_definitions(startup_bench PRIVATE OIC_BENCH_PROBE="$<TARGET_FILE:startup_probe>")
+target_compile_definitions(startup_bench PRIVATE OIC_BENCH_PROBE="$<TARGET_FILE:startup_probe>"
+                                             OIC_SHARED_MODELS_DIR="${OIC_SHARED_MODELS_DIR}")
 if(OIC_BUILD_TOOLS)
   add_dependencies(startup_bench oicenc oicdec)
   target_compile_definitions(startup_bench PRIVATE OIC_BENCH_OICDEC="$<TARGET_FILE:oicdec>"

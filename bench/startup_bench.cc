@@ -142,7 +142,9 @@ int main(int argc, char** argv) {
       {"/bin/true (baseline)", {"/bin/true"}, 0, 0},
       {"oicdec --version", {oicdec, "--version"}, 10, 5},
       {"oicdec --info small.oic", {oicdec, "--info", small}, 10, 5},
-      {"oicdec small.oic -o x.ply", {oicdec, small, "-o", out + ".ply", "-q"}, 10, 5},
+      {"oicdec small.oic -o x.ply --no-colour", {oicdec, small, "-o", out + ".ply", "--no-colour", "-q"}, 10, 5},
+      // With colour the voxels' best views are found first: work, not start-up; no target.
+      {"oicdec small.oic -o x.ply (coloured from the 6 views)", {oicdec, small, "-o", out + ".ply", "-q"}, 0, 0},
       {"oicenc --version", {oicenc, "--version"}, 20, 0},
       {"oicenc small.ply -o x.oic --no-images",
        {oicenc, (dir / "small.ply").string(), "-o", out + ".oic", "--no-images", "-q"},
@@ -153,12 +155,23 @@ int main(int argc, char** argv) {
        20,
        0},
   };
+  // Issue 14 item 6: the whole decode of a large geometry-only stream to a binary PLY.
+  const fs::path bunny10 = fs::path(OIC_SHARED_MODELS_DIR) / ".." / "voxelized" / "bunny10.oic";
+  std::vector<Row> all_rows = rows;
+  if (fs::exists(bunny10)) {
+    all_rows.push_back({"oicdec bunny10.oic -o x.ply (3,231,367 voxels, 38.8 MB PLY)",
+                        {oicdec, bunny10.string(), "-o", out + "b.ply", "-q"},
+                        150,
+                        0});
+  } else {
+    std::printf("(no %s: the bunny10 row is skipped)\n", bunny10.string().c_str());
+  }
   std::printf("| command | wall median ms | wall min ms | CPU median ms | wall ratio to baseline | peak RSS MiB | "
               "target | met (min wall, RSS) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   double baseline = 0;
   bool all_met = true;
-  for (const Row& row : rows) {
+  for (const Row& row : all_rows) {
     const Result r = Measure(OIC_BENCH_PROBE, row.argv, runs);
     if (baseline == 0) baseline = r.median_ms;
     const double mib = static_cast<double>(r.max_rss_kib) / 1024.0;

@@ -221,20 +221,45 @@ void Bvo::ForEachVoxelChunk(size_t chunk, const std::function<void(std::span<con
     visit(std::span<const Voxel>(&root, 1));
     return;
   }
-  // The last level's parents, then their children a chunk at a time.
-  const std::vector<Voxel> parents = ExpandLevels<Voxel>(nodes_, level_counts_, depth_ - 1, Voxel{}, ChildVoxel);
-  const std::span<const uint8_t> bytes = LevelBytes(depth_ - 1);
+  // Depth first, which meets every level's nodes in their breadth-first order (both are Morton order): the
+  // children of the next node met at level k start at next[k + 1] in level k + 1. Memory: the chunk and a
+  // few words a level, whatever the size of the octree.
+  std::array<size_t, 17> level_start{}, next{};
+  for (int k = 1; k < depth_; ++k) level_start[k] = level_start[k - 1] + level_counts_[k - 1];
+  struct Node {
+    Voxel corner;
+    int level;
+    size_t index;  // in its level
+  };
+  std::array<Node, 16 * 8> stack;  // at most 8 siblings waiting per level
+  size_t top = 0;
+  stack[top++] = {Voxel{}, 0, 0};
   chunk = std::max<size_t>(chunk, 8);
   std::vector<Voxel> out(chunk);
   size_t used = 0;
-  for (size_t i = 0; i < parents.size(); ++i) {
-    if (chunk - used < 8) {
-      visit(std::span<const Voxel>(out.data(), used));
-      used = 0;
+  while (top > 0) {
+    const Node node = stack[--top];
+    const uint8_t byte = nodes_[level_start[node.level] + node.index];
+    if (node.level + 1 == depth_) {
+      if (chunk - used < 8) {
+        visit(std::span<const Voxel>(out.data(), used));
+        used = 0;
+      }
+      for (unsigned mask = byte; mask != 0; mask &= mask - 1) {
+        out[used++] = ChildVoxel(node.corner, static_cast<unsigned>(std::countr_zero(mask)));
+      }
+      continue;
     }
-    for (unsigned mask = bytes[i]; mask != 0; mask &= mask - 1) {
-      out[used++] = ChildVoxel(parents[i], static_cast<unsigned>(std::countr_zero(mask)));
+    // The children go on the stack last first, so that they come off in order.
+    const size_t first = next[node.level + 1];
+    const int count = std::popcount(byte);
+    next[node.level + 1] += static_cast<size_t>(count);
+    size_t i = 0;
+    for (unsigned mask = byte; mask != 0; mask &= mask - 1, ++i) {
+      const unsigned c = static_cast<unsigned>(std::countr_zero(mask));
+      stack[top + static_cast<size_t>(count) - 1 - i] = {ChildVoxel(node.corner, c), node.level + 1, first + i};
     }
+    top += static_cast<size_t>(count);
   }
   if (used > 0) visit(std::span<const Voxel>(out.data(), used));
 }

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace oic {
@@ -15,7 +16,7 @@ constexpr int kBoundsLevel = 7;
 
 struct CellVoxels {
   std::array<uint32_t, 3> corner;
-  uint64_t voxels;
+  uint32_t voxels;  // at most 2^27: a level-7 cell of a 16-level octree
 };
 constexpr double kPlaneMargin = 1.05;  // near and far sit this many radii from the centre
 
@@ -47,37 +48,39 @@ double FittingAngle(double distance) {
 // the voxels below each. `masks(k)` gives the child masks of level k's nodes, in order.
 template <class LevelMasks>
 std::vector<CellVoxels> OccupiedCells(int depth, int level, const LevelMasks& masks) {
-  std::vector<std::array<uint32_t, 3>> corners = {{0, 0, 0}};
+  std::vector<CellVoxels> cells = {{{0, 0, 0}, 1}}, next;
   for (int k = 0; k < level; ++k) {
     const std::span<const uint8_t> bytes = masks(k);
-    std::vector<std::array<uint32_t, 3>> next;
+    size_t children = 0;
+    for (uint8_t b : bytes) children += static_cast<size_t>(std::popcount(b));
+    next.clear();
+    next.reserve(children);
     for (size_t i = 0; i < bytes.size(); ++i) {
-      for (unsigned c = 0; c < 8; ++c) {
-        if (bytes[i] & (1u << c)) {
-          next.push_back({2 * corners[i][0] + (c & 1), 2 * corners[i][1] + ((c >> 1) & 1), 2 * corners[i][2] + (c >> 2)});
-        }
+      const std::array<uint32_t, 3>& c = cells[i].corner;
+      for (unsigned mask = bytes[i]; mask != 0; mask &= mask - 1) {
+        const unsigned child = static_cast<unsigned>(std::countr_zero(mask));
+        next.push_back({{2 * c[0] + (child & 1), 2 * c[1] + ((child >> 1) & 1), 2 * c[2] + (child >> 2)}, 1});
       }
     }
-    corners = std::move(next);
+    cells.swap(next);
   }
+  std::vector<CellVoxels>().swap(next);
   // Voxels below each node, from the bottom level up: a node's children are the next run of its level's nodes.
-  std::vector<uint64_t> below(corners.size(), 1);
   if (level < depth) {
     std::span<const uint8_t> bytes = masks(depth - 1);
-    below.assign(bytes.size(), 0);
-    for (size_t i = 0; i < bytes.size(); ++i) below[i] = static_cast<uint64_t>(std::popcount(bytes[i]));
+    std::vector<uint32_t> below(bytes.size());
+    for (size_t i = 0; i < bytes.size(); ++i) below[i] = static_cast<uint32_t>(std::popcount(bytes[i]));
     for (int k = depth - 2; k >= level; --k) {
       bytes = masks(k);
-      std::vector<uint64_t> up(bytes.size(), 0);
+      std::vector<uint32_t> up(bytes.size(), 0);
       size_t child = 0;
       for (size_t i = 0; i < bytes.size(); ++i) {
         for (int n = std::popcount(bytes[i]); n > 0; --n) up[i] += below[child++];
       }
       below = std::move(up);
     }
+    for (size_t i = 0; i < cells.size(); ++i) cells[i].voxels = below[i];
   }
-  std::vector<CellVoxels> cells(corners.size());
-  for (size_t i = 0; i < cells.size(); ++i) cells[i] = {corners[i], below[i]};
   return cells;
 }
 
@@ -89,42 +92,61 @@ constexpr double kStrayShare = 0.01;
 
 std::vector<CellVoxels> WithoutStrayParts(std::vector<CellVoxels> cells, int level) {
   const int grid_level = std::max(level - 1, 0);
-  const uint32_t side = uint32_t{1} << grid_level;
+  const uint32_t side = uint32_t{1} << grid_level;  // at most 64: one bit a cell in a row's word
   const int shift = level - grid_level;
-  auto index = [&](const std::array<uint32_t, 3>& g) { return (size_t{g[2]} * side + g[1]) * side + g[0]; };
-  // part[g]: 0 empty, kUnlabelled occupied, else 1 + the part's number.
-  constexpr uint32_t kUnlabelled = UINT32_MAX;
-  std::vector<uint32_t> part(size_t{side} * side * side, 0);
-  std::vector<uint64_t> voxels_at(part.size(), 0);
+  // The coarse grid as one occupancy word per row (z, y), and each occupied cell's index in row order: the
+  // rows' popcounts before it, plus the cells before it in its row. Memory as the rows and the occupied cells.
+  std::vector<uint64_t> rows(size_t{side} * side, 0);
+  for (const CellVoxels& c : cells) {
+    rows[size_t{c.corner[2] >> shift} * side + (c.corner[1] >> shift)] |= uint64_t{1} << (c.corner[0] >> shift);
+  }
+  std::vector<uint32_t> row_begin(rows.size() + 1, 0);
+  for (size_t r = 0; r < rows.size(); ++r) row_begin[r + 1] = row_begin[r] + static_cast<uint32_t>(std::popcount(rows[r]));
+  auto index = [&](uint32_t x, uint32_t y, uint32_t z) -> size_t {
+    const size_t r = size_t{z} * side + y;
+    const uint64_t bit = uint64_t{1} << x;
+    if ((rows[r] & bit) == 0) return SIZE_MAX;
+    return row_begin[r] + static_cast<size_t>(std::popcount(rows[r] & (bit - 1)));
+  };
+  auto index_of = [&](const CellVoxels& c) {
+    return index(c.corner[0] >> shift, c.corner[1] >> shift, c.corner[2] >> shift);
+  };
+  std::vector<uint64_t> voxels_at(row_begin.back(), 0);
   uint64_t total = 0;
   for (const CellVoxels& c : cells) {
-    const size_t g = index({c.corner[0] >> shift, c.corner[1] >> shift, c.corner[2] >> shift});
-    part[g] = kUnlabelled;
-    voxels_at[g] += c.voxels;
+    voxels_at[index_of(c)] += c.voxels;
     total += c.voxels;
   }
+  // Parts by flood fill over 26-neighbours; part[i] is 1 + the part's number.
+  std::vector<uint32_t> part(voxels_at.size(), 0);
   std::vector<uint64_t> part_voxels;
-  std::vector<size_t> stack;
-  for (size_t start = 0; start < part.size(); ++start) {
-    if (part[start] != kUnlabelled) continue;
-    const uint32_t label = static_cast<uint32_t>(part_voxels.size()) + 1;
-    part_voxels.push_back(0);
-    part[start] = label;
-    stack.push_back(start);
-    while (!stack.empty()) {
-      const size_t g = stack.back();
-      stack.pop_back();
-      part_voxels.back() += voxels_at[g];
-      const int x = static_cast<int>(g % side), y = static_cast<int>(g / side % side), z = static_cast<int>(g / side / side);
-      for (int dz = -1; dz <= 1; ++dz) {
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int nx = x + dx, ny = y + dy, nz = z + dz, n = static_cast<int>(side);
-            if (nx < 0 || ny < 0 || nz < 0 || nx >= n || ny >= n || nz >= n) continue;
-            const size_t h = index({static_cast<uint32_t>(nx), static_cast<uint32_t>(ny), static_cast<uint32_t>(nz)});
-            if (part[h] == kUnlabelled) {
-              part[h] = label;
-              stack.push_back(h);
+  std::vector<std::array<uint32_t, 3>> stack;
+  const int n = static_cast<int>(side);
+  for (size_t r = 0; r < rows.size(); ++r) {
+    for (uint64_t bits = rows[r]; bits != 0; bits &= bits - 1) {
+      const std::array<uint32_t, 3> start = {static_cast<uint32_t>(std::countr_zero(bits)),
+                                             static_cast<uint32_t>(r % side), static_cast<uint32_t>(r / side)};
+      const size_t first = index(start[0], start[1], start[2]);
+      if (part[first] != 0) continue;
+      const uint32_t label = static_cast<uint32_t>(part_voxels.size()) + 1;
+      part_voxels.push_back(0);
+      part[first] = label;
+      stack.push_back(start);
+      while (!stack.empty()) {
+        const std::array<uint32_t, 3> g = stack.back();
+        stack.pop_back();
+        part_voxels.back() += voxels_at[index(g[0], g[1], g[2])];
+        for (int dz = -1; dz <= 1; ++dz) {
+          for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int nx = static_cast<int>(g[0]) + dx, ny = static_cast<int>(g[1]) + dy, nz = static_cast<int>(g[2]) + dz;
+              if (nx < 0 || ny < 0 || nz < 0 || nx >= n || ny >= n || nz >= n) continue;
+              const std::array<uint32_t, 3> h = {static_cast<uint32_t>(nx), static_cast<uint32_t>(ny), static_cast<uint32_t>(nz)};
+              const size_t k = index(h[0], h[1], h[2]);
+              if (k != SIZE_MAX && part[k] == 0) {
+                part[k] = label;
+                stack.push_back(h);
+              }
             }
           }
         }
@@ -141,18 +163,16 @@ std::vector<CellVoxels> WithoutStrayParts(std::vector<CellVoxels> cells, int lev
     }
   }
   if (dropped > limit || dropped == static_cast<double>(total)) return cells;
-  std::erase_if(cells, [&](const CellVoxels& c) {
-    return stray[part[index({c.corner[0] >> shift, c.corner[1] >> shift, c.corner[2] >> shift})]];
-  });
+  std::erase_if(cells, [&](const CellVoxels& c) { return stray[part[index_of(c)]]; });
   return cells;
 }
 
 // The bounds of occupied cells (minimum corners, in cells of `cell` voxels; the grid ends at `resolution`
 // voxels), stray parts left out: centred on their box, with the radius of the farthest cell corner, which for
 // most shapes is well inside the box's half diagonal.
-ObjectBounds CellBounds(const std::vector<CellVoxels>& all_cells, int level, double cell, uint32_t resolution,
+ObjectBounds CellBounds(std::vector<CellVoxels> all_cells, int level, double cell, uint32_t resolution,
                         const CubeMapping& mapping) {
-  const std::vector<CellVoxels> cells = WithoutStrayParts(all_cells, level);
+  const std::vector<CellVoxels> cells = WithoutStrayParts(std::move(all_cells), level);
   auto world = [&](uint32_t c, int a) {
     return mapping.origin[a] + std::min(c * cell, static_cast<double>(resolution)) * mapping.scale;
   };
@@ -187,19 +207,19 @@ ObjectBounds CellBounds(const std::vector<CellVoxels>& all_cells, int level, dou
 ObjectBounds BoundsOf(const Bvo& bvo) {
   if (bvo.empty()) return {};
   const int level = std::min(bvo.depth(), kBoundsLevel);
-  const auto cells = OccupiedCells(bvo.depth(), level, [&](int k) { return bvo.LevelBytes(k); });
-  return CellBounds(cells, level, static_cast<double>(uint64_t{1} << (bvo.depth() - level)), bvo.resolution(),
+  auto cells = OccupiedCells(bvo.depth(), level, [&](int k) { return bvo.LevelBytes(k); });
+  return CellBounds(std::move(cells), level, static_cast<double>(uint64_t{1} << (bvo.depth() - level)), bvo.resolution(),
                     bvo.mapping());
 }
 
 ObjectBounds BoundsOf(const RenderModel& model) {
   if (model.empty()) return {};
   const int level = std::min(model.depth, kBoundsLevel);
-  const auto cells = OccupiedCells(model.depth, level, [&](int k) {
+  auto cells = OccupiedCells(model.depth, level, [&](int k) {
     return std::span<const uint8_t>(model.child_mask).subspan(model.level_begin[k],
                                                               model.level_begin[k + 1] - model.level_begin[k]);
   });
-  return CellBounds(cells, level, static_cast<double>(uint64_t{1} << (model.depth - level)), model.resolution,
+  return CellBounds(std::move(cells), level, static_cast<double>(uint64_t{1} << (model.depth - level)), model.resolution,
                     model.mapping);
 }
 

@@ -447,7 +447,7 @@ oic::StatusOr<oic::StagedOutput> WriteVoxelPly(const oic::OctreeImage& image, co
       file.Write(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(writer.header().data()), writer.header().size())));
 
   // Records a chunk at a time, so that only the chunk's bytes are held.
-  constexpr size_t kChunk = size_t{1} << 16;
+  constexpr size_t kChunk = size_t{1} << 13;  // small enough that its buffers cost few page faults
   std::vector<std::array<double, 3>> centres;
   std::vector<uint8_t> bytes;
   auto write_chunk = [&](std::span<const Voxel> voxels, std::span<const Rgba8> colours,
