@@ -234,6 +234,25 @@ TEST(Container, RejectsBadHeaderFields) {
   ExpectError(short_header(h, 4), StatusCode::kUnsupported, "format version 2.0");
 }
 
+// Issue 15 item 6 (docs/bitstream.md §2): OHDR's flags and reserved are ignored on purpose: any value in them
+// decodes exactly as zeros do.
+TEST(Container, HeaderFlagsAndReservedAreIgnored) {
+  const Bvo bvo = SampleBvo();
+  const auto reference = DecodeOctreeImage(Encode(bvo, Profile::kAfx));
+  ASSERT_TRUE(reference.ok());
+  for (const auto& [flags, reserved] : {std::pair<uint8_t, uint16_t>{0xFF, 0}, {0, 0xFFFF}, {0x5A, 0x1234}}) {
+    Header h = HeaderFor(bvo, Profile::kAfx);
+    h.flags = flags;
+    h.reserved = reserved;
+    ContainerWriter w(h);
+    w.AddChunk(kChunkBvo, EncodeBvoChunk(bvo, Profile::kAfx));
+    const auto decoded = DecodeOctreeImage(w.Finish());
+    ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+    EXPECT_EQ(decoded->bvo, reference->bvo);
+    EXPECT_EQ(decoded->profile, reference->profile);
+  }
+}
+
 TEST(Container, RejectsMisplacedAndMalformedFramingChunks) {
   const Bvo bvo = SampleBvo();
   const std::vector<uint8_t> payload = BvoPayload(bvo.node_count(), bvo.voxel_count(), bvo.nodes());
