@@ -198,8 +198,10 @@ void ForEachCandidateCell(const std::array<Vec3d, 3>& g, const CellBox& clamp, V
   }
 }
 
-// About how many cells of `clamp` the triangle touches: its bounding box's cross-section across the dominant
-// normal axis (a small overestimate for typical triangles), so that hit buffers are allocated once.
+// About how many cells of `clamp` the triangle touches, so that hit buffers are allocated once: its area
+// projected across the dominant normal axis plus a band along its edges (a small overestimate for every shape),
+// never more than its bounding box's cross-section. The cross-section alone would count a long sliver across
+// the grid as R^2 cells where it touches about R: 10^7 such triangles once asked for terabytes.
 size_t EstimateHits(const std::array<Vec3d, 3>& g, const CellBox& clamp) {
   std::array<double, 3> extent;
   for (int k = 0; k < 3; ++k) {
@@ -212,14 +214,50 @@ size_t EstimateHits(const std::array<Vec3d, 3>& g, const CellBox& clamp) {
   const Vec3d n = {std::abs(e1[1] * e2[2] - e1[2] * e2[1]), std::abs(e1[2] * e2[0] - e1[0] * e2[2]),
                    std::abs(e1[0] * e2[1] - e1[1] * e2[0])};
   const int d = n[0] >= n[1] && n[0] >= n[2] ? 0 : (n[1] >= n[2] ? 1 : 2);
-  return static_cast<size_t>(extent[(d + 1) % 3] * extent[(d + 2) % 3]);
+  double edges = 0;  // the perimeter in cells, by each edge's longest axis
+  for (int i = 0; i < 3; ++i) {
+    const Vec3d e = Sub(g[(i + 1) % 3], g[i]);
+    edges += std::max({std::abs(e[0]), std::abs(e[1]), std::abs(e[2])});
+  }
+  const double cross_section = extent[(d + 1) % 3] * extent[(d + 2) % 3];
+  return static_cast<size_t>(std::min(cross_section, 0.5 * n[d] + 2 * edges + 4));
 }
 
 struct TaskStats {
   uint64_t candidates = 0, hits = 0;
 };
 
+// The cells of task `task`: the block of Morton code `task` at the top split levels.
+CellBox BlockOf(size_t task, int shift, int64_t r) {
+  uint32_t bx, by, bz;
+  MortonDecode(task, bx, by, bz);
+  CellBox block;
+  const std::array<uint32_t, 3> b = {bx, by, bz};
+  for (int k = 0; k < 3; ++k) {
+    block.lo[k] = int64_t{b[k]} << shift;
+    block.hi[k] = std::min(((int64_t{b[k]} + 1) << shift) - 1, r - 1);
+  }
+  return block;
+}
+
+Status OutOfMemoryFor(const std::string& need) {
+  return LimitExceeded("voxelize: out of memory: the system refused an allocation; the mesh needs ", need);
+}
+
 }  // namespace
+
+VoxelizeMemory EstimateVoxelizeMemory(size_t vertices, size_t triangle_block_pairs, size_t hits,
+                                      std::span<const size_t> task_hits, size_t threads) {
+  VoxelizeMemory memory;
+  memory.hits = hits;
+  std::vector<size_t> largest(task_hits.begin(), task_hits.end());
+  std::sort(largest.begin(), largest.end(), std::greater<>());
+  uint64_t running = 0;
+  for (size_t i = 0; i < largest.size() && i < std::max<size_t>(threads, 1); ++i) running += largest[i];
+  running = std::min<uint64_t>(running, hits);
+  memory.peak_bytes = 24 * uint64_t{vertices} + 4 * uint64_t{triangle_block_pairs} + 32 * running + 24 * uint64_t{hits};
+  return memory;
+}
 
 CubeMapping FitCubeMapping(const std::array<std::array<double, 3>, 2>& bounds, uint32_t resolution) {
   const double r = std::max<uint32_t>(resolution, 1);
@@ -377,25 +415,39 @@ StatusOr<VoxelSet> VoxelizeMeshUnguarded(const Mesh& mesh, uint32_t resolution, 
     }
   }
 
+  // The hits each task will collect, and from them the peak memory (voxelizer.h): refused up front when it is
+  // over the caller's limit, named when the system refuses it anyway.
+  CellBox whole;
+  for (int k = 0; k < 3; ++k) whole.lo[k] = 0, whole.hi[k] = r - 1;
+  size_t hits = 0;  // each triangle once: a block's share of a triangle is estimated from all of it
+  for (const std::array<uint32_t, 3>& tri : mesh.triangles) hits += EstimateHits({grid[tri[0]], grid[tri[1]], grid[tri[2]]}, whole);
+  std::vector<size_t> task_hits(task_count, 0);
+  for (size_t task = 0; task < task_count; ++task) {
+    CellBox block = BlockOf(task, shift, r);
+    for (size_t i = bucket_start[task]; i < bucket_start[task + 1]; ++i) {
+      const std::array<uint32_t, 3>& tri = mesh.triangles[bucket_items[i]];
+      task_hits[task] += EstimateHits({grid[tri[0]], grid[tri[1]], grid[tri[2]]}, block);
+    }
+  }
+  size_t threads = options.threads > 0 ? static_cast<size_t>(options.threads)
+                                       : std::max<size_t>(1, std::thread::hardware_concurrency());
+  const VoxelizeMemory memory = EstimateVoxelizeMemory(vertex_count, bucket_items.size(), hits, task_hits, threads);
+  total.estimate = memory;
+  const std::string need = StrCat("about ", memory.peak_bytes >> 20, " MiB (", mesh.triangles.size(),
+                                  " triangles at R = ", resolution, ", about ", memory.hits,
+                                  " triangle-voxel contacts)");
+  if (options.max_memory_bytes > 0 && memory.peak_bytes > options.max_memory_bytes) {
+    return LimitExceeded("voxelize: the mesh needs ", need, ", over the memory limit of ",
+                         options.max_memory_bytes >> 20, " MiB");
+  }
+
   const bool uniform = HasUniformColour(mesh);
   std::vector<VoxelSet> results(task_count);
   std::vector<TaskStats> task_stats(task_count);
   auto run_task = [&](size_t task) {
-    uint32_t bx, by, bz;
-    MortonDecode(task, bx, by, bz);
-    CellBox block;
-    const std::array<uint32_t, 3> b = {bx, by, bz};
-    for (int k = 0; k < 3; ++k) {
-      block.lo[k] = int64_t{b[k]} << shift;
-      block.hi[k] = std::min(((int64_t{b[k]} + 1) << shift) - 1, r - 1);
-    }
+    const CellBox block = BlockOf(task, shift, r);
     VoxelSetBuilder builder(resolution, mapping);
-    size_t estimate = 0;
-    for (size_t i = bucket_start[task]; i < bucket_start[task + 1]; ++i) {
-      const std::array<uint32_t, 3>& tri = mesh.triangles[bucket_items[i]];
-      estimate += EstimateHits({grid[tri[0]], grid[tri[1]], grid[tri[2]]}, block);
-    }
-    builder.Reserve(estimate);
+    builder.Reserve(std::min(task_hits[task], hits));
     TaskStats& ts = task_stats[task];
     for (size_t i = bucket_start[task]; i < bucket_start[task + 1]; ++i) {
       const uint32_t t = bucket_items[i];
@@ -425,8 +477,6 @@ StatusOr<VoxelSet> VoxelizeMeshUnguarded(const Mesh& mesh, uint32_t resolution, 
   std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) {
     return bucket_start[x + 1] - bucket_start[x] > bucket_start[y + 1] - bucket_start[y];
   });
-  size_t threads = options.threads > 0 ? static_cast<size_t>(options.threads)
-                                       : std::max<size_t>(1, std::thread::hardware_concurrency());
   threads = std::min(threads, order.size());
   std::atomic<size_t> next{0};
   std::atomic<bool> out_of_memory{false};
@@ -448,7 +498,7 @@ StatusOr<VoxelSet> VoxelizeMeshUnguarded(const Mesh& mesh, uint32_t resolution, 
     }
   }
 
-  if (out_of_memory) return LimitExceeded("voxelize: out of memory");
+  if (out_of_memory) return OutOfMemoryFor(need);
 
   VoxelSet set;
   set.resolution = resolution;
@@ -475,7 +525,8 @@ StatusOr<VoxelSet> VoxelizeMesh(const Mesh& mesh, uint32_t resolution, const Cub
   try {
     return VoxelizeMeshUnguarded(mesh, resolution, mapping, options, stats);
   } catch (const std::bad_alloc&) {
-    return LimitExceeded("voxelize: out of memory");
+    return LimitExceeded("voxelize: out of memory: the system refused an allocation for ", mesh.triangles.size(),
+                         " triangles and ", mesh.positions.size(), " vertices at R = ", resolution);
   }
 }
 

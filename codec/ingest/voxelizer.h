@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include "codec/encoders/voxel_set.h"
 #include "codec/ingest/mesh.h"
@@ -22,7 +23,26 @@ CubeMapping FitCubeMapping(const std::array<std::array<double, 3>, 2>& bounds, u
 
 struct VoxelizeOptions {
   int threads = 0;  // worker threads; 0 = one per hardware thread. The result does not depend on it.
+  // Refuse, before the work, a mesh whose estimated peak memory (EstimateVoxelizeMemory) is above this; 0: no
+  // limit.
+  uint64_t max_memory_bytes = 0;
 };
+
+// The voxelizer's memory beyond the mesh, from what is known before the work: the vertices, the (triangle,
+// block) pairs of its 64 work blocks, the estimated triangle-voxel contacts (hits: per triangle, its area
+// across its dominant axis in voxels, plus twice its perimeter, plus 4, at most its bounding box's
+// cross-section) in all and per block. Peak = 24 B per vertex (grid coordinates) + 4 B per (triangle, block)
+// pair + 32 B per hit of the `threads` largest blocks (their hits and the sort's scratch, at once; at most the
+// hits in all) + 24 B per hit in all (the blocks' voxel sets, then the merged set; each voxel is at least one
+// hit). For a closed surface of area A
+// voxels² made of T triangles that is about 24 (V) + 4 T + (32 threads / 64 + 24) (A + 2 P + 4 T) bytes,
+// with P the total perimeter in voxels; so it grows with the resolution squared and with the face count.
+struct VoxelizeMemory {
+  uint64_t hits = 0;
+  uint64_t peak_bytes = 0;
+};
+VoxelizeMemory EstimateVoxelizeMemory(size_t vertices, size_t triangle_block_pairs, size_t hits,
+                                      std::span<const size_t> task_hits, size_t threads);
 
 struct VoxelizeStats {
   uint64_t triangles = 0;             // triangles in the mesh
@@ -31,6 +51,7 @@ struct VoxelizeStats {
       0;                    // triangles with some point strictly outside [0, R]^3; those parts are lost
   uint64_t candidates = 0;  // cells the exact overlap test ran on
   uint64_t hits = 0;        // triangle-voxel contacts inside the grid (before merging per voxel)
+  VoxelizeMemory estimate;  // what was expected before the work (hits and peak bytes)
 };
 
 // Voxelizes the surface of the mesh on the grid of side `resolution` placed by `mapping`: a point p of the
@@ -40,7 +61,9 @@ struct VoxelizeStats {
 // rounded mean over the triangles touching it of SurfaceColour (codec/ingest/mesh.h) at the triangle's point nearest
 // the voxel centre; white when the mesh has no colour. Work is proportional to the surface area in voxels,
 // not to the volume, and spread over threads; the result is deterministic. Errors: InvalidArgument for a bad
-// resolution or mapping, out-of-range indices, mismatched attribute arrays, or a non-finite position.
+// resolution or mapping, out-of-range indices, mismatched attribute arrays, or a non-finite position;
+// LimitExceeded naming the memory needed when it is over options.max_memory_bytes, or when the system refuses
+// an allocation.
 StatusOr<VoxelSet> VoxelizeMesh(const Mesh& mesh, uint32_t resolution, const CubeMapping& mapping);
 StatusOr<VoxelSet> VoxelizeMesh(const Mesh& mesh, uint32_t resolution, const CubeMapping& mapping,
                                 const VoxelizeOptions& options, VoxelizeStats* stats);

@@ -415,6 +415,44 @@ TEST(VoxelizeTest, EveryVertexVoxelIsOccupiedAndTheCostIsSurfaceNotVolume) {
   EXPECT_LT(stats.candidates, 3 * stats.hits);
 }
 
+// Issue 15 item 5: the memory is estimated before the work, close to what is used, and a limit refuses it with
+// the figures. Long slivers across the grid once reserved their bounding boxes' cross-sections (R^2 each).
+TEST(VoxelizeTest, MemoryIsEstimatedAndLimited) {
+  const uint32_t r = 4096;
+  Mesh slivers;
+  for (uint32_t i = 0; i < 64; ++i) {
+    const float t = static_cast<float>(i) / 64;
+    const uint32_t base = static_cast<uint32_t>(slivers.positions.size());
+    slivers.positions.push_back({0, t, 0});
+    slivers.positions.push_back({1, t + 0.0001f, 1});
+    slivers.positions.push_back({1, t, 0.9999f});
+    slivers.triangles.push_back({base, base + 1, base + 2});
+  }
+  const Mesh sphere = MakeSphereMesh(64, 1.0f);
+  for (const auto& [mesh, resolution] : {std::pair<const Mesh*, uint32_t>{&slivers, r}, {&sphere, 256u}}) {
+    const CubeMapping m = FitCubeMapping({{{-1, -1, -1}, {1.5f, 1.5f, 1.5f}}}, resolution);
+    VoxelizeStats stats;
+    const VoxelSet set = MustVoxelize(*mesh, resolution, m, 2, &stats);
+    SCOPED_TRACE(testing::Message() << "R=" << resolution << " hits " << stats.hits << " estimated "
+                                    << stats.estimate.hits);
+    EXPECT_GE(stats.estimate.hits, stats.hits / 2);
+    EXPECT_LE(stats.estimate.hits, 4 * stats.hits + 64 * 8);
+    EXPECT_GE(stats.estimate.peak_bytes, 24 * set.codes.size());
+
+    VoxelizeOptions tight;
+    tight.max_memory_bytes = stats.estimate.peak_bytes - 1;
+    const auto refused = VoxelizeMesh(*mesh, resolution, m, tight, nullptr);
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.status().code(), StatusCode::kLimitExceeded);
+    EXPECT_NE(refused.status().message().find(StrCat("triangles at R = ", resolution)), std::string::npos)
+        << refused.status().message();
+    EXPECT_NE(refused.status().message().find("over the memory limit of"), std::string::npos);
+    VoxelizeOptions enough;
+    enough.max_memory_bytes = stats.estimate.peak_bytes;
+    EXPECT_TRUE(VoxelizeMesh(*mesh, resolution, m, enough, nullptr).ok());
+  }
+}
+
 // ---- colour ---------------------------------------------------------------------------------------------
 
 TEST(VoxelizeTest, GradientBoxColoursFollowPosition) {
