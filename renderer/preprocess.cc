@@ -5,10 +5,12 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <thread>
 
 #include "decoder/voxel_views.h"
 #include "renderer/parallel_for.h"
+#include "renderer/voxel_geometry.h"
 
 namespace oic {
 namespace {
@@ -22,6 +24,20 @@ constexpr double kEdgeSpacings = 3.0;
 // Significance of a view whose gradient is unknown (an isolated pixel, a slope steeper than an edge) or
 // practically grazing: the sample stays (weights are > 0) but counts next to nothing beside a frontal one.
 constexpr double kMinSignificance = 1e-3;
+// Step 3's thresholds. The exterior probes tell a voxel's outer side unless they nearly tie (exterior <
+// kProbesTie: an open sheet seen from both sides), which the reference cameras then break. The cameras'
+// normal is trusted from a view 70 degrees off the plane's normal (not at all) to 45 (fully), and only as far
+// as it agrees with the plane's: fully within 10 degrees, not at all beyond 25, so that the views refine the
+// plane where both are right and neither a crease seen through a neighbouring face nor a grazing view's
+// staircase can pull it away.
+constexpr double kProbesTie = 0.1;
+const double kGrazingCos = std::cos(70 * std::numbers::pi / 180),
+             kFrontalCos = std::cos(45 * std::numbers::pi / 180);
+const double kDisagreeingCos = std::cos(25 * std::numbers::pi / 180),
+             kAgreeingCos = std::cos(10 * std::numbers::pi / 180);
+// What a child's normal counts for in its parent's besides its samples' weights: next to nothing, but a node
+// no camera sees still gets the mean of its children's (geometric) normals.
+constexpr double kUnseenNormalWeight = 1e-6;
 // The colour of a node when no camera sees any part of the octree.
 constexpr std::array<uint8_t, 4> kUnseenColour = {128, 128, 128, 255};
 // Work units: fixed sizes, so that the split (and with it every floating-point sum) never depends on the
@@ -39,6 +55,9 @@ int32_t RoundClamped(double v, double limit) {
 }
 uint8_t RoundByte(double v) { return static_cast<uint8_t>(RoundClamped(std::max(v, 0.0), 255.0)); }
 int16_t RoundUnit(double v) { return static_cast<int16_t>(RoundClamped(v * 32767.0, 32767.0)); }
+
+// A quantized normal of (0, 0, 0): unknown (std::array's == calls memcmp, costly per sample).
+bool IsZero(const std::array<int16_t, 3>& v) { return (v[0] | v[1] | v[2]) == 0; }
 
 std::array<int16_t, 3> QuantizeUnit(const Vec3& v) {
   const Vec3 n = Normalized(v);
@@ -258,11 +277,43 @@ void FindViews(const Vec3& centre, std::span<const CameraView> views, const Cube
   }
 }
 
+// What the cameras that see a voxel from one side of its geometric plane say about its normal.
+struct SideViews {
+  Vec3 normal = {0, 0, 0};  // the sum of their pixel normals (each weighted by 1 / (2 + |g|))
+  double best_cos = 0;      // the largest cos between the plane's normal and the direction to one of them
+  double vote = 0;          // Σ weight * cos over them
+};
+
+// The unit normal of a voxel's plane (0 when it has none), to the quantization's 2^-15.
+Vec3 PlaneNormal(const SurfaceNormal& geometry) {
+  return {geometry.normal[0] / kUnitScale, geometry.normal[1] / kUnitScale, geometry.normal[2] / kUnitScale};
+}
+
+// 0 at or below `from`, 1 at or above `to`, linear between.
+double Ramp(double x, double from, double to) { return std::clamp((x - from) / (to - from), 0.0, 1.0); }
+
+// Step 3's rule for a voxel with a geometric plane: the plane's normal on the side the exterior probes vote
+// for or, where they nearly tie, the side the reference cameras see more of; blended towards the normal the
+// cameras on that side give, by how frontally one of them sees the plane and how well the two normals agree.
+Vec3 BlendNormal(const SurfaceNormal& geometry, const Vec3& plane, const SideViews& front,
+                 const SideViews& back) {
+  const bool flip = geometry.exterior < kProbesTie * kUnitScale && back.vote > front.vote;
+  const SideViews& side = flip ? back : front;
+  const Vec3 g = flip ? Vec3{-plane[0], -plane[1], -plane[2]} : plane;
+  const Vec3 v = Normalized(side.normal);
+  const double t =
+      Ramp(side.best_cos, kGrazingCos, kFrontalCos) * Ramp(Dot(v, g), kDisagreeingCos, kAgreeingCos);
+  return {t * v[0] + (1 - t) * g[0], t * v[1] + (1 - t) * g[1], t * v[2] + (1 - t) * g[2]};
+}
+
 // The voxel's samples from the cameras FindViews found, written from `out` on, and its shade.
-void FillVoxel(const Vec3& centre, std::span<const CameraView> views, std::span<const uint16_t> seen,
-               const CubeMapping& mapping, const Kernel& kernel, ViewSample* out, NodeShade& shade) {
+void FillVoxel(const Vec3& centre, const SurfaceNormal& geometry, std::span<const CameraView> views,
+               std::span<const uint16_t> seen, const CubeMapping& mapping, const Kernel& kernel,
+               ViewSample* out, NodeShade& shade) {
   double weight_sum = 0, colour[4] = {0, 0, 0, 0};
   Vec3 normal = {0, 0, 0};
+  SideViews sides[2];  // the cameras on the side the geometric normal points to, and the others
+  const Vec3 g = PlaneNormal(geometry);
   for (const uint16_t c : seen) {
     const CameraView& view = views[c];
     const PixelHit hit = HitOf(centre, view, mapping);  // the same computation that found the camera
@@ -276,13 +327,32 @@ void FillVoxel(const Vec3& centre, std::span<const CameraView> views, std::span<
     weight_sum += weight;
     for (int a = 0; a < 4; ++a) colour[a] += weight * px.rgba[a];
     for (int a = 0; a < 3; ++a) normal[a] += px.normal[a];
+    const double cos = Dot(direction, g);
+    SideViews& side = sides[cos >= 0 ? 0 : 1];
+    side.vote += weight * std::abs(cos);
+    if (!IsZero(px.normal)) {
+      for (int a = 0; a < 3; ++a) side.normal[a] += px.normal[a];
+      side.best_cos = std::max(side.best_cos, std::abs(cos));
+    }
   }
   shade = NodeShade{};
   if (weight_sum > 0) {
     shade.flags = kShadeSeen;
     for (int a = 0; a < 4; ++a) shade.rgba[a] = RoundByte(colour[a] / weight_sum);
-    shade.normal = QuantizeUnit(normal);
   }
+  if (Dot(g, g) == 0) {
+    shade.normal = QuantizeUnit(normal);
+  } else if (geometry.exterior > 0 || sides[0].vote > 0 || sides[1].vote > 0) {
+    shade.normal = QuantizeUnit(BlendNormal(geometry, g, sides[0], sides[1]));
+  }  // else nothing tells the plane's outer side: the top-down pass turns it towards the parent's normal
+}
+
+// The normal of a voxel that nothing orients: its plane's normal (if it has one) turned towards its parent's.
+std::array<int16_t, 3> OrientTowards(const SurfaceNormal& geometry, const std::array<int16_t, 3>& parent) {
+  const Vec3 g = PlaneNormal(geometry);
+  if (Dot(g, g) == 0) return parent;
+  const double side = g[0] * parent[0] + g[1] * parent[1] + g[2] * parent[2];
+  return QuantizeUnit(side < 0 ? Vec3{-g[0], -g[1], -g[2]} : g);
 }
 
 // An inner node: its children's samples merged per camera, its shade blended from theirs.
@@ -328,13 +398,14 @@ void FillInner(uint8_t mask, uint64_t first_child, const LevelSamples& children,
   if (weight_sum > 0) {
     shade.flags = kShadeSeen;
     for (int a = 0; a < 4; ++a) shade.rgba[a] = RoundByte(colour_sum[a] / weight_sum);
-    Vec3 normal = {0, 0, 0};
-    for (int c = 0; c < count; ++c) {
-      const NodeShade& s = child_shade[first_child + c];
-      for (int a = 0; a < 3; ++a) normal[a] += child_weight[c] * s.normal[a];
-    }
-    shade.normal = QuantizeUnit(normal);
   }
+  Vec3 normal = {0, 0, 0};
+  for (int c = 0; c < count; ++c) {
+    const NodeShade& s = child_shade[first_child + c];
+    const double weight = child_weight[c] + kUnseenNormalWeight;
+    for (int a = 0; a < 3; ++a) normal[a] += weight * s.normal[a];
+  }
+  shade.normal = QuantizeUnit(normal);
 }
 
 // The voxels in Bvo::ToVoxels (Morton) order, expanded level by level from the node bytes.
@@ -485,6 +556,7 @@ StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const Pre
   // Steps 1 and 3 per camera: the visibility splat, its smoothed copy, normals and significance per pixel.
   const std::vector<Voxel> voxels = ExpandVoxels(bvo);
   const CubeMapping& mapping = bvo.mapping();
+  const std::vector<SurfaceNormal> geometry = GeometricNormals(voxels, mapping, bvo.resolution(), threads);
   const size_t camera_count = object.cameras.size();
   std::vector<CameraView> views;
   views.reserve(camera_count);
@@ -530,8 +602,8 @@ StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const Pre
     const uint16_t* cameras = seen[chunk].data();
     for (size_t i = begin; i < end; ++i) {
       const uint64_t first = i == 0 ? 0 : voxel_ends[i - 1], count = voxel_ends[i] - first;
-      FillVoxel(mapping.VoxelCentre(voxels[i]), views, {cameras, count}, mapping, options.position_kernel,
-                model.samples.data() + first, voxel_shade[i]);
+      FillVoxel(mapping.VoxelCentre(voxels[i]), geometry[i], views, {cameras, count}, mapping,
+                options.position_kernel, model.samples.data() + first, voxel_shade[i]);
       cameras += count;
     }
     std::vector<uint16_t>().swap(seen[chunk]);
@@ -557,7 +629,8 @@ StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const Pre
   }
 
   // Top down: a node no camera saw takes the colour of its nearest seen ancestor, and any node without a
-  // normal takes its nearest ancestor's.
+  // normal takes its nearest ancestor's (a voxel with a plane nothing orients: that plane's normal turned
+  // towards it).
   NodeShade& root = model.shade[0];
   if (!(root.flags & kShadeSeen)) root.rgba = kUnseenColour;
   for (uint64_t id = 0; id < inner; ++id) {
@@ -567,7 +640,9 @@ StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const Pre
     for (uint64_t c = first; c < first + count; ++c) {
       NodeShade& child = model.shade[c];
       if (!(child.flags & kShadeSeen)) child.rgba = parent.rgba;
-      if (child.normal == std::array<int16_t, 3>{0, 0, 0}) child.normal = parent.normal;
+      if (!IsZero(child.normal)) continue;
+      child.normal =
+          c >= voxel_begin ? OrientTowards(geometry[c - voxel_begin], parent.normal) : parent.normal;
     }
   }
 

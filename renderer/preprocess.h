@@ -12,17 +12,33 @@
 //    discontinuity) k = 10^-3.
 // 3. Normals: each D_i adaptively smoothed (the voxel staircase goes, real depth discontinuities stay),
 //    central differences of the unprojected points (one-sided at silhouettes and discontinuities), their
-//    cross product turned towards the camera; each camera's unit normal weighted by 1 / (2 + |g|), summed in
-//    world space over the cameras that have a sample of v, normalised.
+//    cross product turned towards the camera: a pixel normal per camera, weighted by 1 / (2 + |g|). The
+//    octree's own geometry (renderer/voxel_geometry.h) gives every voxel a plane, the least-squares plane
+//    through the occupied voxels within 2.5 voxel sides (refitted to one side where they bend, at creases),
+//    its normal turned to the side from which 32 exterior probes (orthographic z-buffers of the octree, on a
+//    grid of at most 128 cells, from directions all around) see the voxel or, where its own probes are
+//    split, its neighbours. Where the probes nearly tie (an open sheet seen from both sides) the reference
+//    cameras that see v break the tie, by their weights times the cosine of their direction to either side
+//    of the plane. v's normal is the plane's normal n blended towards the normalised sum of the pixel
+//    normals of the cameras on n's side, by t = ramp(cos of the smallest angle between n and the direction
+//    to one of them: 70 degrees 0, 45 degrees 1) * ramp(agreement of that sum with n: 25 degrees 0, 10
+//    degrees 1). So the views refine the plane where both agree, and a voxel no camera sees, or sees only at
+//    a grazing angle, from both sides of a thin shell or through a hole, still has its plane's normal, as
+//    does one beside a crease that a camera sees through the neighbouring face. A voxel whose
+//    neighbourhood fits no plane (a solid's inside, a line of voxels) takes the normalised sum of all its
+//    cameras' pixel normals; one that nothing orients (no probe and no camera sees it) its plane's normal
+//    turned towards its parent's.
 // 4. Inner nodes: samples merged per camera (weights summed, colour and direction weight-averaged), sorted by
 //    camera. Colour and alpha are Σ w f / Σ w over all the samples below (children count by their
-//    sample-weight sums), the normal the children's unit normals weighted by their sample-weight sums. Unseen
-//    children add nothing: they take the node's own colour (below), so counting them would not change it. A
+//    sample-weight sums), the normal the children's unit normals weighted by their sample-weight sums plus
+//    10^-6 (so that a node no camera sees has the mean of its children's geometric normals). Unseen
+//    children add no colour: they take the node's own (below), so counting them would not change it. A
 //    level-of-detail cut thus draws the average of what it covers. Nodes no camera sees (flags 0) take the
-//    colour and normal of their nearest seen ancestor (grey 128,128,128,255 and no normal when nothing is
-//    seen); a seen node without a normal takes its nearest ancestor's.
+//    colour of their nearest seen ancestor (grey 128,128,128,255 when nothing is seen); a node left without
+//    a normal takes its nearest ancestor's.
 // The result does not depend on the number of threads. Memory beyond the model while it is built: 16 bytes
-// per reference pixel, 12 per pixel of the largest image per thread, 12 per voxel.
+// per reference pixel, 12 per pixel of the largest image per thread, 20 per voxel (their coordinates and
+// geometric normals), and while those are computed 80 per occupied block of 8^3 voxels.
 #pragma once
 
 #include <cstdint>

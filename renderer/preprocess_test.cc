@@ -271,7 +271,8 @@ TEST(PreprocessTest, NormalsOfAVoxelizedSphereAreRadial) {
     const RenderModel rough = PreprocessOctreeImage(object, raw).value();
     double rough_mean = 0, rough_worst = 0;
     SphereNormalErrors(rough, object.bvo.ToVoxels(), r, &rough_mean, &rough_worst, &seen);
-    EXPECT_GT(rough_mean, mean * 4) << rough_mean / kDegree;  // measured 9.2 and 13.9 deg
+    // Measured 7.2 and 7.2 deg: the plane fit stands in for the roughest view normals, but not for all.
+    EXPECT_GT(rough_mean, mean * 2.5) << rough_mean / kDegree;
   }
 }
 
@@ -449,9 +450,13 @@ TEST(PreprocessTest, InnerNodesMergeTheirChildren) {
     EXPECT_NEAR(m.shade[0].rgba[a], colour[a] / total, 0.51);  // rounding, and float weights
   EXPECT_EQ(m.shade[0].flags, kShadeSeen);
 
-  // Unseen voxels: flags 0, the colour and normal of the nearest seen ancestor.
+  // Unseen voxels: flags 0, the colour of the nearest seen ancestor, and a normal of their own where their
+  // neighbourhood is flat (the shell's inner wall: turned the way of their parents, outwards), else the
+  // nearest seen ancestor's.
   const std::vector<uint64_t> parent = Parents(m);
-  size_t unseen = 0;
+  const std::vector<Voxel> voxels = object.bvo.ToVoxels();
+  size_t unseen = 0, own = 0;
+  double worst_cos = 1;
   for (uint64_t id = m.voxel_begin(); id < m.node_count(); ++id) {
     const NodeShade& s = m.shade[id];
     if (s.flags & kShadeSeen) continue;
@@ -461,9 +466,14 @@ TEST(PreprocessTest, InnerNodesMergeTheirChildren) {
     while (a != 0 && !(m.shade[a].flags & kShadeSeen)) a = parent[a];
     ASSERT_TRUE(m.shade[a].flags & kShadeSeen);
     EXPECT_EQ(s.rgba, m.shade[a].rgba);
-    EXPECT_EQ(s.normal, m.shade[a].normal);
+    own += s.normal != m.shade[a].normal;
+    const Voxel& v = voxels[id - m.voxel_begin()];
+    worst_cos = std::min(worst_cos,
+                         Dot(Unit(s.normal), Normalized({v.x + 0.5 - 32, v.y + 0.5 - 32, v.z + 0.5 - 32})));
   }
   EXPECT_GT(unseen, 1000u);
+  EXPECT_GT(own, 1000u);                         // measured 5,736 of 26,320
+  EXPECT_GT(worst_cos, std::cos(25 * kDegree));  // measured 15.6 degrees off the radial direction
   // The seen nodes of level 3 (blocks of 8^3 voxels) have normals pointing away from the sphere's centre too.
   const std::vector<Voxel> level3 = object.bvo.CutToLevel(3).ToVoxels();
   ASSERT_EQ(level3.size(), m.level_begin[4] - m.level_begin[3]);
