@@ -284,8 +284,8 @@ void CheckMeshNormals(const std::string& file, const Bounds3& voxels, const Boun
 }
 
 // Measured (box6 / sphere:24 / no images): voxels median 2.64 / 3.49 / 2.65, p99 15.4 / 16.9 / 15.4 deg,
-// 0.029 / 0.046 / 0.029 % inwards; level L-1 median 1.74 / 2.07 / 1.74, p99 9.5 / 10.6 / 9.5, 0.007 / 0.036 /
-// 0.007 % inwards. Before: voxels p99 25.3 / 30.0 / 25.3, 0.49 / 0.13 / 0.48 % inwards.
+// 0.034 / 0.055 / 0.034 % inwards; level L-1 median 1.74 / 2.07 / 1.74, p99 9.5 / 10.6 / 9.5, 0.021 / 0.036 /
+// 0.021 % inwards. Before: voxels p99 25.3 / 30.0 / 25.3, 0.49 / 0.13 / 0.48 % inwards.
 TEST(NormalAccuracy, BunnyMatchesTheMesh) {
   CheckMeshNormals("stanford-bunny.obj", {5, 22, 0.001}, {5, 15, 0.001});
 }

@@ -24,13 +24,15 @@ constexpr double kEdgeSpacings = 3.0;
 // Significance of a view whose gradient is unknown (an isolated pixel, a slope steeper than an edge) or
 // practically grazing: the sample stays (weights are > 0) but counts next to nothing beside a frontal one.
 constexpr double kMinSignificance = 1e-3;
-// Step 3's thresholds. The exterior probes tell a voxel's outer side unless they nearly tie (exterior <
-// kProbesTie: an open sheet seen from both sides), which the reference cameras then break. The cameras'
-// normal is trusted from a view 70 degrees off the plane's normal (not at all) to 45 (fully), and only as far
-// as it agrees with the plane's: fully within 10 degrees, not at all beyond 25, so that the views refine the
-// plane where both are right and neither a crease seen through a neighbouring face nor a grazing view's
-// staircase can pull it away.
-constexpr double kProbesTie = 0.1;
+// Step 3's thresholds. The exterior probes tell a voxel's outer side where they are clear (exterior >=
+// kClearExterior); where they are not (often on a captured point cloud's noisy shell), the reference cameras
+// overrule them if they see the voxel from the other side kCamerasOneSided times more (by weight), and where
+// the probes nearly tie (exterior < kProbesTie: an open sheet seen from both sides) if they see it from there
+// more at all. The cameras' normal is trusted from a view 70 degrees off the plane's normal (not at all) to
+// 45 (fully), and only as far as it agrees with the plane's: fully within 10 degrees, not at all beyond 25,
+// so that the views refine the plane where both are right and neither a crease seen through a neighbouring
+// face nor a grazing view's staircase can pull it away.
+constexpr double kProbesTie = 0.1, kCamerasOneSided = 4;
 const double kGrazingCos = std::cos(70 * std::numbers::pi / 180),
              kFrontalCos = std::cos(45 * std::numbers::pi / 180);
 const double kDisagreeingCos = std::cos(25 * std::numbers::pi / 180),
@@ -293,11 +295,14 @@ Vec3 PlaneNormal(const SurfaceNormal& geometry) {
 double Ramp(double x, double from, double to) { return std::clamp((x - from) / (to - from), 0.0, 1.0); }
 
 // Step 3's rule for a voxel with a geometric plane: the plane's normal on the side the exterior probes vote
-// for or, where they nearly tie, the side the reference cameras see more of; blended towards the normal the
-// cameras on that side give, by how frontally one of them sees the plane and how well the two normals agree.
+// for, unless they are unclear and the reference cameras see the other side (far) more; blended towards the
+// normal the cameras on that side give, by how frontally one of them sees the plane and how well the two
+// normals agree.
 Vec3 BlendNormal(const SurfaceNormal& geometry, const Vec3& plane, const SideViews& front,
                  const SideViews& back) {
-  const bool flip = geometry.exterior < kProbesTie * kUnitScale && back.vote > front.vote;
+  const double exterior = geometry.exterior / kUnitScale;
+  const bool flip = (exterior < kProbesTie && back.vote > front.vote) ||
+                    (exterior < kClearExterior && back.vote > kCamerasOneSided * front.vote);
   const SideViews& side = flip ? back : front;
   const Vec3 g = flip ? Vec3{-plane[0], -plane[1], -plane[2]} : plane;
   const Vec3 v = Normalized(side.normal);

@@ -17,9 +17,10 @@
 //    through the occupied voxels within 2.5 voxel sides (refitted to one side where they bend, at creases),
 //    its normal turned to the side from which 32 exterior probes (orthographic z-buffers of the octree, on a
 //    grid of at most 128 cells, from directions all around) see the voxel or, where its own probes are
-//    split, its neighbours. Where the probes nearly tie (an open sheet seen from both sides) the reference
-//    cameras that see v break the tie, by their weights times the cosine of their direction to either side
-//    of the plane. v's normal is the plane's normal n blended towards the normalised sum of the pixel
+//    split, its neighbours. Where the probes are unclear (|Σ a·n| < Σ |a·n| / 2) the reference cameras
+//    that see v overrule them if they see the other side 4 times more (by their weights times the cosine
+//    of their direction to that side), and where the probes nearly tie (an open sheet seen from both sides,
+//    under a tenth) if they see it more at all. v's normal is the plane's normal n blended towards the normalised sum of the pixel
 //    normals of the cameras on n's side, by t = ramp(cos of the smallest angle between n and the direction
 //    to one of them: 70 degrees 0, 45 degrees 1) * ramp(agreement of that sum with n: 25 degrees 0, 10
 //    degrees 1). So the views refine the plane where both agree, and a voxel no camera sees, or sees only at
