@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -1096,6 +1097,70 @@ TEST_F(ToolsTest, InterruptedRunsLeaveNoTemporaries) {
   EXPECT_FALSE(fs::exists(Path(dead)));
   EXPECT_TRUE(fs::exists(Path(alive)));
   EXPECT_TRUE(fs::exists(Path("out.ply.tmp.notes")));
+}
+
+// A command run through the shell (which execs the tool), with the tool's peak RSS.
+struct MeasuredRun {
+  int exit_code = -1;
+  long max_rss_kib = 0;
+};
+MeasuredRun RunMeasured(const std::string& command) {
+  MeasuredRun result;
+  const pid_t child = ::fork();
+  if (child < 0) return result;
+  if (child == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int status = 0;
+  struct rusage usage {};
+  if (::wait4(child, &status, 0, &usage) == child) {
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.max_rss_kib = usage.ru_maxrss;
+  }
+  return result;
+}
+
+// Issue 15 item 4: a 75 KB stream of the full 512^3 octree never takes oicdec past 1 GiB: what streams
+// streams, what cannot fit is refused up front with the size it would need.
+TEST_F(ToolsTest, MemoryStaysBoundedOnAFullOctree) {
+  WriteFile(Path("full.oic"), FullCubeStream(9));
+  EXPECT_LT(fs::file_size(Path("full.oic")), 100000u);
+  const std::string err = Path("err.txt");
+  // Rendering the full cube would need a render model of some 14 GiB: refused before any of it is made.
+  const MeasuredRun render = RunMeasured(dec_ + " " + Path("full.oic") + " --render " + Path("f.png") + " 2> " + err);
+  EXPECT_EQ(render.exit_code, 1);
+  EXPECT_LT(render.max_rss_kib, 1L << 20);
+  const std::string message = ReadText(err);
+  EXPECT_NE(message.find("limit exceeded: this run needs about "), std::string::npos) << message;
+  EXPECT_NE(message.find("the render model"), std::string::npos) << message;
+  EXPECT_NE(message.find("over the memory limit of 4.0 GiB (--memory-limit 4G)"), std::string::npos) << message;
+  // The PLY of its level-8 cut (16.7 M voxels, 201 MB) streams in a few tens of MiB.
+  const MeasuredRun ply = RunMeasured(dec_ + " " + Path("full.oic") + " --level 8 -q -o " + Path("cut.ply"));
+  EXPECT_EQ(ply.exit_code, 0);
+  EXPECT_LT(ply.max_rss_kib, 256L << 10);
+  EXPECT_EQ(fs::file_size(Path("cut.ply")), ReadText(Path("cut.ply")).find("end_header\n") + 11 + (size_t{12} << 24));
+  fs::remove(Path("cut.ply"));
+  // A smaller limit is the user's to set; a nonsense one is refused as usage.
+  WriteFile(Path("full64.oic"), FullCubeStream(6));
+  ExpectOneLineError(Run(dec_ + " " + Path("full64.oic") + " --render " + Path("f.png") + " --memory-limit 8M"),
+                     "over the memory limit of 8 MiB (--memory-limit 8M)");
+  EXPECT_EQ(Run(dec_ + " " + Path("full64.oic") + " --render " + Path("f.png") + " --size 64 -q --memory-limit 1G")
+                .exit_code,
+            0);
+  ExpectOneLineError(Run(dec_ + " " + Path("full.oic") + " --info --memory-limit lots"),
+                     "--memory-limit 'lots': expected a size such as 4G");
+  // oicenc: the voxelizer's estimate is refused the same way, naming it.
+  std::string obj;
+  for (int i = 0; i < 64; ++i) {
+    const double t = i / 64.0;
+    obj += "v 0 " + std::to_string(t) + " 0\nv 1 " + std::to_string(t + 1e-4) + " 1\nv 1 " + std::to_string(t) + " 0.9999\n";
+    obj += "f " + std::to_string(3 * i + 1) + " " + std::to_string(3 * i + 2) + " " + std::to_string(3 * i + 3) + "\n";
+  }
+  WriteFile(Path("slivers.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
+  ExpectOneLineError(Run(enc_ + " " + Path("slivers.obj") + " -r 4096 --no-images --memory-limit 1M -o " + Path("s.oic")),
+                     "triangles at R = 4096");
+  EXPECT_EQ(Run(enc_ + " " + Path("slivers.obj") + " -r 4096 --no-images -q -o " + Path("s.oic")).exit_code, 0);
 }
 
 }  // namespace

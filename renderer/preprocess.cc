@@ -523,6 +523,27 @@ OctreeImage WithFaceCameras(const OctreeImage& object) {
 
 }  // namespace
 
+uint64_t EstimatePreprocessBytes(const OctreeImage& object, unsigned threads) {
+  const Bvo& bvo = object.bvo;
+  if (bvo.empty()) return 0;
+  const uint64_t voxels = bvo.voxel_count(), inner = bvo.node_count();
+  uint64_t cameras = object.cameras.size(), pixels = 0, largest = 0;
+  for (const Camera& c : object.cameras) {
+    pixels += uint64_t{c.width} * c.height;
+    largest = std::max(largest, uint64_t{c.width} * c.height);
+  }
+  if (cameras == 0) {  // WithFaceCameras
+    const uint64_t side = std::clamp<uint32_t>(bvo.resolution(), 64, 512);
+    cameras = 6;
+    largest = side * side;
+    pixels = 6 * largest;
+  }
+  const uint64_t seen = std::max<uint64_t>(1, cameras / 2);
+  const uint64_t samples = voxels * seen + voxels * seen / 3;
+  const uint64_t workers = std::min<uint64_t>(std::max(threads, 1u), cameras);
+  return 20 * (inner + voxels) + 9 * inner + 20 * voxels + 18 * samples + 16 * pixels + 12 * largest * workers;
+}
+
 StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const PreprocessOptions& options) {
   if (object.cameras.empty() && object.images.empty() && !object.bvo.empty()) {
     return PreprocessOctreeImage(WithFaceCameras(object), options);

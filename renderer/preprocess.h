@@ -83,4 +83,13 @@ void SmoothDepthMapAdaptively(DepthMap& map, double step, int iterations);
 // sample_begin = {0}).
 StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const PreprocessOptions& options = {});
 
+// An estimate, from the octree and the cameras alone, of the memory PreprocessOctreeImage holds at its peak, for
+// callers that refuse work up front (oicdec --memory-limit): per node 20 bytes (shade, sample index) and per
+// inner node 9 more (mask, first child); per voxel 20 (the expanded voxels and their geometric normals) and
+// the samples, 2 + 16 bytes per camera that sees it, taken as half the cameras (at least one; an object is
+// seen from about half the directions), and 1/3 as many again for the inner nodes'; per reference pixel 16,
+// and 12 per pixel of the largest image per thread. A stream without cameras counts its six stand-in face
+// cameras (PreprocessOctreeImage).
+uint64_t EstimatePreprocessBytes(const OctreeImage& object, unsigned threads);
+
 }  // namespace oic

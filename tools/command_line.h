@@ -7,6 +7,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cctype>
+#include <cstdint>
 #include <cstdlib>
 #include <exception>
 #include <new>
@@ -66,6 +68,41 @@ inline CLI::Validator OneOf(std::vector<std::string> names) {
       },
       "{" + list + "}", "OneOf");
 }
+
+// A memory size: a number with an optional binary unit K, M, G or T (any case, with or without "iB" or "B"):
+// "4G", "512MiB", "1.5g", "1000000". nullopt when it is not one, or is below 1 MiB or above 2^50 bytes.
+inline std::optional<uint64_t> ParseMemorySize(const std::string& text) {
+  char* end = nullptr;
+  const double number = text.empty() ? -1 : std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || !std::isfinite(number) || number <= 0) return std::nullopt;
+  std::string unit(end);
+  for (char& c : unit) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (unit.size() > 1 && unit.back() == 'B') unit.pop_back();
+  if (unit.size() == 2 && unit.back() == 'I') unit.pop_back();
+  const std::string units = "KMGT";
+  double scale = 1;
+  if (!unit.empty()) {
+    const size_t k = units.find(unit[0]);
+    if (unit.size() != 1 || k == std::string::npos) return std::nullopt;
+    scale = static_cast<double>(uint64_t{1} << (10 * (k + 1)));
+  }
+  const double bytes = number * scale;
+  if (bytes < static_cast<double>(uint64_t{1} << 20) || bytes > static_cast<double>(uint64_t{1} << 50)) return std::nullopt;
+  return static_cast<uint64_t>(bytes);
+}
+
+inline CLI::Validator MemorySize() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (ParseMemorySize(text)) return {};
+        return "'" + text + "': expected a size such as 4G, 512M or 2.5GiB (1 MiB to 1 PiB)";
+      },
+      "SIZE", "MemorySize");
+}
+
+// The memory every run of a tool stays within unless told otherwise: well below a machine of today, well above
+// what ordinary inputs need.
+inline constexpr const char* kDefaultMemoryLimit = "4G";
 
 // CLI11's own messages in that form: "--resolution: 'abc': ..." loses its first colon, the rest are prefixed.
 inline std::string UsageMessage(const CLI::ParseError& e) {

@@ -57,6 +57,8 @@ struct Options {
   std::string cameras_json;
   bool index_property = false;
   bool no_colour = false;
+  std::string memory_limit = oic::kDefaultMemoryLimit;
+  uint64_t memory_limit_bytes = 0;  // parsed from memory_limit
 };
 
 // Which image colours each voxel of `bvo` (the octree, or its cut at `level`): the TBVO's choice when the
@@ -76,9 +78,19 @@ std::vector<int32_t> ImagePerVoxel(const oic::OctreeImage& image, std::span<cons
   return best;
 }
 
-// Every decoded reference image as DIR/image_NNN.png (RGBA when it has alpha), appended to `outputs`.
+// An output whose bytes are all made: written to its staged file now (so that what the run holds stays small),
+// committed with the others at the end.
+oic::Status Stage(const std::string& path, std::span<const uint8_t> bytes, std::vector<oic::StagedOutput>& staged) {
+  OIC_ASSIGN_OR_RETURN(oic::StagedOutput output, oic::StagedOutput::Create(path));
+  OIC_RETURN_IF_ERROR(output.Write(bytes));
+  OIC_RETURN_IF_ERROR(output.Close());
+  staged.push_back(std::move(output));
+  return oic::Status::Ok();
+}
+
+// Every decoded reference image as DIR/image_NNN.png (RGBA when it has alpha), staged.
 oic::Status EncodeImages(const std::string& dir, const oic::OctreeImage& image,
-                         std::vector<std::pair<std::string, std::vector<uint8_t>>>& outputs) {
+                         std::vector<oic::StagedOutput>& staged) {
   using namespace oic;
   for (size_t i = 0; i < image.images.size(); ++i) {
     const ReferenceImage& r = image.images[i];
@@ -92,7 +104,7 @@ oic::Status EncodeImages(const std::string& dir, const oic::OctreeImage& image,
                                    r.has_alpha ? std::span<const uint8_t>(r.pixels.rgba) : std::span<const uint8_t>(rgb)));
     char name[32];
     std::snprintf(name, sizeof name, "image_%03zu.png", i);
-    outputs.emplace_back((std::filesystem::path(dir) / name).string(), std::move(png));
+    OIC_RETURN_IF_ERROR(Stage((std::filesystem::path(dir) / name).string(), png, staged));
   }
   return Status::Ok();
 }
@@ -302,6 +314,23 @@ oic::StatusOr<oic::Camera> FrameCamera(const RenderPlan& plan, const oic::Object
   return InvalidArgument("unknown view");
 }
 
+// Every frame's camera, checked before the (expensive) preprocessing: the frame's pixel count, and fields a view
+// can push out of float range (a huge orbit distance, a field of view that rounds to 180 degrees).
+oic::StatusOr<std::vector<oic::Camera>> FrameCameras(const RenderPlan& plan, const oic::ObjectBounds& bounds,
+                                                     const Options& options) {
+  using namespace oic;
+  std::vector<Camera> cameras;
+  for (size_t k = 0; k < plan.outputs.size(); ++k) {
+    OIC_ASSIGN_OR_RETURN(Camera camera, FrameCamera(plan, bounds, options, k));
+    if (const Status valid = CheckCamera(camera); !valid.ok()) {
+      return InvalidArgument("--view '", options.view, "' at --size ", plan.size[0], "x", plan.size[1],
+                             " gives an unusable camera: ", valid.message());
+    }
+    cameras.push_back(camera);
+  }
+  return cameras;
+}
+
 // "0.4,0.8,0.45": defaults for --help.
 template <class Values>
 std::string Numbers(const Values& values) {
@@ -319,25 +348,76 @@ double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Preprocesses the object and renders every frame of the plan into `outputs` (encoded, not yet written);
+unsigned ThreadCount(const Options& options) {
+  return options.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : options.threads;
+}
+
+// A frame being drawn (FrameRenderer's planes) and one waiting for its encoder (the frame and the encoder's
+// buffers), bytes per pixel (docs/rendering.md).
+constexpr uint64_t kDrawnFrameBytesPerPixel = 65, kEncodedFrameBytesPerPixel = 40;
+
+// How many frames are encoded at once: one per thread, at most 16, within a quarter of the memory limit.
+size_t FrameBatch(const RenderPlan& plan, const Options& options, uint64_t memory_limit) {
+  const uint64_t frame_bytes = uint64_t{plan.size[0]} * plan.size[1] * kEncodedFrameBytesPerPixel;
+  return std::clamp<size_t>(std::min<uint64_t>(ThreadCount(options), memory_limit / 4 / std::max<uint64_t>(frame_bytes, 1)),
+                            1, 16);
+}
+
+std::string Mebibytes(uint64_t bytes) {
+  char text[32];
+  if (bytes >= (uint64_t{1} << 30)) {
+    std::snprintf(text, sizeof text, "%.1f GiB", static_cast<double>(bytes) / static_cast<double>(uint64_t{1} << 30));
+  } else {
+    std::snprintf(text, sizeof text, "%.0f MiB", static_cast<double>(bytes) / static_cast<double>(uint64_t{1} << 20));
+  }
+  return text;
+}
+
+// What the run will hold at its peak, estimated before the work from the decoded object: the object itself,
+// the voxels' colours for the PLY (none when it streams without them), the render model and the frames being
+// made. Refused, naming the parts, when it is over --memory-limit.
+oic::Status CheckRunMemory(const oic::OctreeImage& image, const oic::Bvo& bvo, const Options& options,
+                           const std::optional<RenderPlan>& plan) {
+  using namespace oic;
+  std::vector<std::pair<std::string, uint64_t>> parts;
+  uint64_t object = image.bvo.node_count() + bvo.node_count() + image.voxel_image_index.size();
+  for (const ReferenceImage& r : image.images) object += r.pixels.rgba.size();
+  parts.emplace_back("the decoded stream", object);
+  if (!options.output.empty() && ((!image.cameras.empty() && !options.no_colour) || options.index_property)) {
+    // The voxels, their image indices, colours both ways, and the best-view search's depth buffers.
+    uint64_t pixels = 0;
+    for (const Camera& c : image.cameras) pixels += uint64_t{c.width} * c.height;
+    parts.emplace_back("the PLY's colours", bvo.voxel_count() * 24 + pixels * 8);
+  }
+  if (plan) {
+    OctreeImage rendered;
+    rendered.bvo = bvo;
+    rendered.cameras = image.cameras;
+    parts.emplace_back("the render model", EstimatePreprocessBytes(rendered, ThreadCount(options)));
+    const uint64_t pixels = uint64_t{plan->size[0]} * plan->size[1];
+    const size_t batch = std::min(FrameBatch(*plan, options, options.memory_limit_bytes), plan->outputs.size());
+    parts.emplace_back("the frames", pixels * (kDrawnFrameBytesPerPixel + batch * kEncodedFrameBytesPerPixel));
+  }
+  uint64_t total = 0;
+  for (const auto& part : parts) total += part.second;
+  if (total <= options.memory_limit_bytes) return Status::Ok();
+  std::string list;
+  for (const auto& [name, bytes] : parts) list += StrCat(list.empty() ? "" : ", ", name, " ", Mebibytes(bytes));
+  return LimitExceeded("this run needs about ", Mebibytes(total), " (", list, "), over the memory limit of ",
+                       Mebibytes(options.memory_limit_bytes), " (--memory-limit ", options.memory_limit, ")",
+                       plan ? "; --level renders a coarser cut" : "",
+                       !options.output.empty() && !options.no_colour ? "; -o with --no-colour streams the PLY" : "");
+}
+
+// Preprocesses the object and renders every frame of the plan into staged outputs (encoded, not committed);
 // returns the summary line.
 oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const RenderPlan& plan, const Options& options,
                                         oic::ProgressBar& progress,
-                                        std::vector<std::pair<std::string, std::vector<uint8_t>>>& outputs,
+                                        uint64_t memory_limit, std::vector<oic::StagedOutput>& staged,
                                         std::vector<std::string>& warnings) {
   using namespace oic;
   const ObjectBounds bounds = BoundsOf(object.bvo);
-  std::vector<Camera> cameras;
-  for (size_t k = 0; k < plan.outputs.size(); ++k) {
-    OIC_ASSIGN_OR_RETURN(Camera camera, FrameCamera(plan, bounds, options, k));
-    // Checked before the (expensive) preprocessing: the frame's pixel count, and fields a view can push out of
-    // float range (a huge orbit distance, a field of view that rounds to 180 degrees).
-    if (const Status valid = CheckCamera(camera); !valid.ok()) {
-      return InvalidArgument("--view '", options.view, "' at --size ", plan.size[0], "x", plan.size[1],
-                             " gives an unusable camera: ", valid.message());
-    }
-    cameras.push_back(camera);
-  }
+  OIC_ASSIGN_OR_RETURN(const std::vector<Camera> cameras, FrameCameras(plan, bounds, options));
   RenderOptions render = plan.render;
   // By default the shape shows: lit when there is no colour to show (no images, or images of one colour).
   const bool colourless = object.cameras.empty() || !ImagesCarryColour(object);
@@ -353,14 +433,8 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
 
   progress.Stage("rendering");
   // Frames are rendered one after the other (each on all threads), then encoded in parallel batches: PNG's
-  // deflate costs more than the frame itself. A batch's frames and their encoders' buffers (about 40 bytes a
-  // pixel) stay within 1 GiB; the encoded files are all kept until the end (so that nothing is written if a
-  // frame fails).
-  const uint64_t frame_bytes = uint64_t{plan.size[0]} * plan.size[1] * 40;
-  const size_t batch = std::clamp<size_t>(
-      std::min<uint64_t>(options.threads == 0 ? std::thread::hardware_concurrency() : options.threads,
-                         (uint64_t{1} << 30) / std::max<uint64_t>(frame_bytes, 1)),
-      1, 16);
+  // deflate costs more than the frame itself. Each encoded frame goes to its staged file at once.
+  const size_t batch = FrameBatch(plan, options, memory_limit);
   FrameRenderer renderer;
   std::vector<Frame> frames(std::min(batch, cameras.size()));
   RenderStats total;
@@ -398,7 +472,7 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
     for (std::thread& helper : helpers) helper.join();
     for (size_t i = 0; i < count; ++i) {
       if (!encoded[i].ok()) return encoded[i].status();
-      outputs.emplace_back(plan.outputs[first + i], std::move(encoded[i]).value());
+      OIC_RETURN_IF_ERROR(Stage(plan.outputs[first + i], encoded[i].value(), staged));
     }
   }
   const uint64_t n = cameras.size();
@@ -566,7 +640,9 @@ int Run(const Options& options) {
   auto file = ReadInput(options.input);
   if (!file.ok()) return fail(file.status());
   progress.Stage("decoding");
-  auto image = DecodeOctreeImage(*file);
+  DecodeLimits limits;
+  limits.max_memory_bytes = options.memory_limit_bytes;
+  auto image = DecodeOctreeImage(*file, limits);
   if (!image.ok()) return fail(image.status().WithContext(StrCat("'", options.input, "': ")));
   if (options.index_property && image->cameras.empty()) {
     return fail(InvalidArgument("--index-property: '", options.input, "' has no reference images, so no voxel has "
@@ -583,7 +659,9 @@ int Run(const Options& options) {
 
   // Every output is produced in memory first and written only when all of them are ready, so an error (a
   // work limit, a level too deep) leaves no output behind; each file is then written atomically.
-  std::vector<std::pair<std::string, std::vector<uint8_t>>> outputs;
+  // Every output goes to its staged file as soon as it is made; all are committed together at the end, so an
+  // error (a work limit, a level too deep) leaves every target as it was.
+  std::vector<StagedOutput> staged;
   std::vector<std::string> messages, warnings;
   Bvo bvo = image->bvo;
   if (options.level >= 0) {
@@ -592,13 +670,22 @@ int Run(const Options& options) {
     }
     bvo = bvo.CutToLevel(options.level);
   }
+  if (plan) {  // the views first: a bad one is a clearer error than the memory it would take
+    if (auto cameras = FrameCameras(*plan, BoundsOf(bvo), options); !cameras.ok()) return fail(cameras.status());
+  }
+  if (const Status memory = CheckRunMemory(*image, bvo, options, plan); !memory.ok()) return fail(memory);
   if (!options.images_dir.empty()) {
-    const Status encoded = EncodeImages(options.images_dir, *image, outputs);
+    // The one folder a run may create (and leave, empty, when it fails).
+    std::error_code error;
+    std::filesystem::create_directories(options.images_dir, error);
+    if (error) return fail(IoError("cannot create folder '", options.images_dir, "': ", error.message()));
+    const Status encoded = EncodeImages(options.images_dir, *image, staged);
     if (!encoded.ok()) return fail(encoded);
   }
   if (!options.cameras_json.empty()) {
     const std::string json = CamerasToJson(image->cameras);
-    outputs.emplace_back(options.cameras_json, std::vector<uint8_t>(json.begin(), json.end()));
+    const Status written = Stage(options.cameras_json, std::span(reinterpret_cast<const uint8_t*>(json.data()), json.size()), staged);
+    if (!written.ok()) return fail(written);
   }
   if (plan) {
     // The object rendered holds the octree (or its --level cut) and, with a cut, no TBVO; both come back for
@@ -606,43 +693,22 @@ int Run(const Options& options) {
     Bvo full = std::exchange(image->bvo, options.output.empty() ? std::move(bvo) : bvo);
     std::vector<uint8_t> tbvo;
     if (options.level >= 0) tbvo = std::exchange(image->voxel_image_index, {});
-    auto message = RenderFrames(*image, *plan, options, progress, outputs, warnings);
+    auto message = RenderFrames(*image, *plan, options, progress, options.memory_limit_bytes, staged, warnings);
     if (!message.ok()) return fail(message.status());
     messages.push_back(std::move(message).value());
     if (!options.output.empty()) image->bvo = std::move(full);
     if (options.level >= 0) image->voxel_image_index = std::move(tbvo);
   }
-  // The PLY is written as it is made (it can be far larger than the stream), last, into a staged file
-  // committed with the other outputs.
-  std::optional<StagedOutput> ply_file;
+  // The PLY is written as it is made (it can be far larger than the stream), last.
   if (!options.output.empty()) {
     auto written = WriteVoxelPly(*image, bvo, options);
     if (!written.ok()) return fail(written.status());
-    ply_file.emplace(std::move(written).value());
+    staged.push_back(std::move(written).value());
     messages.push_back(StrCat(kTool, ": ", WithThousands(bvo.voxel_count()), " voxel", bvo.voxel_count() == 1 ? "" : "s",
                               " at R=", bvo.resolution(), " -> ",
                               options.output == "-" ? "standard output" : options.output));
   }
   progress.Stage("writing");
-
-  if (!options.images_dir.empty()) {
-    std::error_code error;
-    std::filesystem::create_directories(options.images_dir, error);
-    if (error) return fail(IoError("cannot create folder '", options.images_dir, "': ", error.message()));
-  }
-  // Each output staged (one descriptor open at a time), then all committed together: a failure leaves
-  // every target as it was.
-  std::vector<StagedOutput> staged;
-  staged.reserve(outputs.size() + 1);
-  for (auto& [path, bytes] : outputs) {
-    auto output = StagedOutput::Create(path);
-    if (!output.ok()) return fail(output.status());
-    if (const Status written = output->Write(bytes); !written.ok()) return fail(written);
-    if (const Status closed = output->Close(); !closed.ok()) return fail(closed);
-    staged.push_back(std::move(output).value());
-    std::vector<uint8_t>().swap(bytes);
-  }
-  if (ply_file) staged.push_back(std::move(*ply_file));
   if (const Status committed = CommitOutputs(staged); !committed.ok()) return fail(committed);
   progress.Done();
   if (!options.quiet) {
@@ -762,9 +828,16 @@ int main(int argc, char** argv) {
                    ->type_name("N")
                    ->check(oic::IntegerIn(0, 256))
                    ->capture_default_str());
+  app.add_option("--memory-limit", options.memory_limit,
+                 "The most memory the run may hold, outputs included (K, M, G, T units); a run that would need "
+                 "more is refused before it starts, naming what it would need")
+      ->check(oic::MemorySize())
+      ->type_name("SIZE")
+      ->capture_default_str();
   oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
   oic::InstallOutputCleanup();
+  options.memory_limit_bytes = oic::ParseMemorySize(options.memory_limit).value_or(0);
   options.fov_given = fov->count() > 0;
   options.up_given = up->count() > 0;
   options.projection_given = projection->count() > 0;

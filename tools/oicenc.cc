@@ -36,6 +36,7 @@ struct Options {
   bool tbvo = false;
   bool no_images = false;
   double opacity = 1;
+  std::string memory_limit = oic::kDefaultMemoryLimit;
   bool quiet = false;
   std::set<std::string> given;  // the options on the command line, by their long names
 };
@@ -124,6 +125,7 @@ int Run(const Options& options) {
   ingest.resolution = options.resolution;
   ingest.placement = options.integer_grid ? Placement::kIntegerGrid : Placement::kFit;
   ingest.format = *format;
+  ingest.max_memory_bytes = ParseMemorySize(options.memory_limit).value_or(0);
 
   ProgressBar progress(options.input == "-" ? 5 : 4, options.quiet);  // stdin reads as a stage of its own
   // Errors are reported after the bar is gone, so the one line stands alone.
@@ -247,6 +249,12 @@ int main(int argc, char** argv) {
                  "(for oicdec --render --mode transparent)")
       ->type_name("A")
       ->check(oic::NumberIn(0, 1, true, false))
+      ->capture_default_str();
+  app.add_option("--memory-limit", options.memory_limit,
+                 "The most memory the voxelizer may take (K, M, G, T units); a mesh that would need more is refused "
+                 "before it is voxelized, naming what it would need")
+      ->check(oic::MemorySize())
+      ->type_name("SIZE")
       ->capture_default_str();
   oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;

@@ -33,7 +33,10 @@ StatusOr<Scene> FromMesh(Mesh mesh, const IngestOptions& options, const char* ki
                          std::vector<std::string> warnings = {}) {
   if (report) *report = {kind, mesh.triangles.size(), 0, std::move(warnings)};
   Scene scene;
-  OIC_ASSIGN_OR_RETURN(scene.voxels, VoxelizeMesh(mesh, options.resolution, MappingFor(Bounds(mesh), options)));
+  VoxelizeOptions voxelize;
+  voxelize.max_memory_bytes = options.max_memory_bytes;
+  OIC_ASSIGN_OR_RETURN(scene.voxels,
+                       VoxelizeMesh(mesh, options.resolution, MappingFor(Bounds(mesh), options), voxelize, nullptr));
   scene.mesh = std::move(mesh);
   return scene;
 }

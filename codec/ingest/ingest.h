@@ -29,6 +29,7 @@ struct IngestOptions {
   uint32_t resolution = 1024;
   Placement placement = Placement::kFit;
   InputFormat format = InputFormat::kAuto;
+  uint64_t max_memory_bytes = 0;  // the voxelizer's limit (VoxelizeOptions); 0: none
 };
 
 struct IngestReport {
