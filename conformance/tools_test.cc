@@ -829,6 +829,10 @@ TEST_F(ToolsTest, UsageErrorsNameTheOptionAndWhatWasExpected) {
       {dec_ + " " + Path("none.oic") + " --info", "cannot open '" + Path("none.oic") + "': No such file or directory"},
       {enc_ + " " + Path("none.ply") + " -o " + Path("x.oic"),
        "cannot open '" + Path("none.ply") + "': No such file or directory"},
+      {enc_ + " " + Path("none.obj") + " -o " + Path("x.oic"),
+       "cannot open '" + Path("none.obj") + "': No such file or directory"},
+      {enc_ + " --dibr " + Path("none.json") + " -o " + Path("x.oic"),
+       "cannot open '" + Path("none.json") + "': No such file or directory"},
       {enc_ + " --example torus --cameras " + Path("none.json") + " -o " + Path("x.oic"),
        "cannot open '" + Path("none.json") + "': No such file or directory"},
   };

@@ -125,18 +125,19 @@ std::string ResolvePath(const fs::path& folder, const std::string& path) {
 StatusOr<DibrRig> LoadRigUnguarded(const std::string& rig_path, const DecodeLimits& limits) {
   OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> bytes, ReadFileBytes(rig_path));
   const std::string_view text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  const std::string name = StrCat("'", rig_path, "'");  // messages name the file as the tools do
   OIC_ASSIGN_OR_RETURN(std::vector<CameraJsonEntry> entries,
-                       ParseCameraEntriesJson(text, rig_path, RigExtension()));
-  if (entries.empty()) return InvalidArgument(rig_path, ": the rig has no cameras");
+                       ParseCameraEntriesJson(text, name, RigExtension()));
+  if (entries.empty()) return InvalidArgument(name, ": the rig has no cameras");
   if (entries.size() > limits.max_images) {
-    return LimitExceeded(rig_path, ": ", entries.size(), " cameras exceed the limit of ", limits.max_images);
+    return LimitExceeded(name, ": ", entries.size(), " cameras exceed the limit of ", limits.max_images);
   }
   const fs::path folder = fs::path(rig_path).parent_path();
   DibrRig rig;
   uint64_t memory = 0;
   for (size_t i = 0; i < entries.size(); ++i) {
     Camera& camera = entries[i].camera;
-    const std::string prefix = StrCat(rig_path, ": camera ", i, ": ");
+    const std::string prefix = StrCat(name, ": camera ", i, ": ");
     const std::string colour_path = ResolvePath(folder, entries[i].strings[0]);
     const std::string depth_path = ResolvePath(folder, entries[i].strings[1]);
     OIC_ASSIGN_OR_RETURN(OpenedImage colour,

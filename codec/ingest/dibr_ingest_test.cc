@@ -464,47 +464,47 @@ TEST(DibrTest, LoadErrorsNameTheFile) {
   const std::string path = rig.folder / "rig.json";
   const std::string c_png = rig.folder / "c.png", d_png = rig.folder / "d.png";
   expect(LoadDibrRig(rig.Rig(R"("colour": "x.png", "depth": "d.png")")), StatusCode::kIoError,
-         path + ": camera 0: colour image '" + (rig.folder / "x.png") + "': no such file");
+         "'" + path + "': camera 0: colour image '" + (rig.folder / "x.png") + "': no such file");
   expect(LoadDibrRig(rig.Rig(R"("colour": "c.png")")), StatusCode::kInvalidArgument,
-         path + ": camera 0: missing depth");
+         "'" + path + "': camera 0: missing depth");
   expect(LoadDibrRig(rig.Rig(R"("colour": "c.png", "depth": "d.png", "width": 4)")),
          StatusCode::kInvalidArgument,
-         path + ": camera 0: colour image '" + c_png + "': is 3x2 but the camera says 4x?");
+         "'" + path + "': camera 0: colour image '" + c_png + "': is 3x2 but the camera says 4x?");
   expect(LoadDibrRig(rig.Rig(R"("colour": "c.png", "depth": "d.png")", R"("nearPlane": 3, "farPlane": 2)")),
-         StatusCode::kInvalidArgument, path + ": camera 0: nearPlane 3 must be less than farPlane 2");
+         StatusCode::kInvalidArgument, "'" + path + "': camera 0: nearPlane 3 must be less than farPlane 2");
 
   WriteText(rig.folder / "junk.png", "this is not a PNG");
   const auto junk = LoadDibrRig(rig.Rig(R"("colour": "c.png", "depth": "junk.png")"));
   ASSERT_FALSE(junk.ok());
   EXPECT_EQ(junk.status().code(), StatusCode::kIoError);
-  EXPECT_TRUE(junk.status().message().starts_with(path + ": camera 0: depth image '" +
+  EXPECT_TRUE(junk.status().message().starts_with("'" + path + "': camera 0: depth image '" +
                                                   (rig.folder / "junk.png") + "': cannot read image: "))
       << junk.status().message();
 
   const uint16_t wide[8] = {};
   WriteImage(rig.folder / "wide.png", 4, 2, {"Y"}, OIIO::TypeUInt16, wide);
   expect(LoadDibrRig(rig.Rig(R"("colour": "c.png", "depth": "wide.png")")), StatusCode::kInvalidArgument,
-         path + ": camera 0: depth image '" + (rig.folder / "wide.png") +
+         "'" + path + "': camera 0: depth image '" + (rig.folder / "wide.png") +
              "': is 4x2 but the colour image is 3x2");
 
   const uint32_t u32[6] = {};
   WriteImage(rig.folder / "d32.tif", 3, 2, {"Y"}, OIIO::TypeDesc::UINT32, u32);
   expect(LoadDibrRig(rig.Rig(R"("colour": "c.png", "depth": "d32.tif")")), StatusCode::kInvalidArgument,
-         path + ": camera 0: depth image '" + (rig.folder / "d32.tif") +
+         "'" + path + "': camera 0: depth image '" + (rig.folder / "d32.tif") +
              "': has uint samples; depth needs 8- or 16-bit unsigned integers or floats");
 
   rig.Rig(R"("colour": "c.png", "depth": "d.png")");  // `ok` again
   DecodeLimits limits;
   limits.max_image_pixels = 5;
   expect(LoadDibrRig(ok, limits), StatusCode::kLimitExceeded,
-         path + ": camera 0: colour image '" + c_png + "': image of 3x2 pixels exceeds the limit of 5");
+         "'" + path + "': camera 0: colour image '" + c_png + "': image of 3x2 pixels exceeds the limit of 5");
   limits = {};
   limits.max_images = 0;
-  expect(LoadDibrRig(ok, limits), StatusCode::kLimitExceeded, path + ": 1 cameras exceed the limit of 0");
+  expect(LoadDibrRig(ok, limits), StatusCode::kLimitExceeded, "'" + path + "': 1 cameras exceed the limit of 0");
   limits = {};
   limits.max_memory_bytes = 47;
   expect(LoadDibrRig(ok, limits), StatusCode::kLimitExceeded,
-         path + ": camera 0: the rig's images need more than the memory limit of 47 bytes");
+         "'" + path + "': camera 0: the rig's images need more than the memory limit of 47 bytes");
   limits.max_memory_bytes = 48;  // 6 pixels at 8 bytes
   EXPECT_TRUE(LoadDibrRig(ok, limits).ok());
 
@@ -512,10 +512,10 @@ TEST(DibrTest, LoadErrorsNameTheFile) {
   const auto malformed = LoadDibrRig(path);
   ASSERT_FALSE(malformed.ok());
   EXPECT_EQ(malformed.status().code(), StatusCode::kInvalidArgument);
-  EXPECT_TRUE(malformed.status().message().starts_with(path + ": malformed JSON: "))
+  EXPECT_TRUE(malformed.status().message().starts_with("'" + path + "': malformed JSON: "))
       << malformed.status().message();
   WriteText(path, "{\"cameras\": []}");
-  expect(LoadDibrRig(path), StatusCode::kInvalidArgument, path + ": the rig has no cameras");
+  expect(LoadDibrRig(path), StatusCode::kInvalidArgument, "'" + path + "': the rig has no cameras");
 }
 
 TEST(DibrTest, ImagePathsResolveAgainstTheRigFolder) {

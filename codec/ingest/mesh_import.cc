@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstdio>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -390,10 +392,6 @@ StatusOr<Mesh> ConvertImported(const aiScene* scene, Assimp::Importer& importer,
 }
 
 StatusOr<Mesh> ImportFileUnguarded(const std::string& path, std::vector<std::string>* warnings) {
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) return IoError("cannot open: no such file");
-  if (!fs::is_regular_file(st)) return IoError("cannot open: not a regular file");
   const std::string extension = Lower(fs::path(path).extension().string());
   Assimp::Importer importer;
   ConfigureImporter(importer);
@@ -442,7 +440,13 @@ StatusOr<Mesh> Guarded(F&& f, const std::string& context) {
 }  // namespace
 
 StatusOr<Mesh> ImportMeshFile(const std::string& path, std::vector<std::string>* warnings) {
-  return Guarded([&] { return ImportFileUnguarded(path, warnings); }, StrCat("mesh file ", path, ": "));
+  // Worded as every other file the tools cannot open: "cannot open 'PATH': the system's reason".
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!file) return IoError("cannot open '", path, "': ", std::strerror(errno));
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return IoError("cannot open '", path, "': not a regular file");
+  file.reset();
+  return Guarded([&] { return ImportFileUnguarded(path, warnings); }, StrCat("'", path, "': "));
 }
 
 StatusOr<Mesh> ImportMeshFromMemory(std::span<const uint8_t> bytes, const std::string& format_hint,
