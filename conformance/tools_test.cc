@@ -1139,8 +1139,10 @@ TEST_F(ToolsTest, MemoryStaysBoundedOnAFullOctree) {
   EXPECT_NE(message.find("limit exceeded: this run needs about "), std::string::npos) << message;
   EXPECT_NE(message.find("the render model"), std::string::npos) << message;
   EXPECT_NE(message.find("over the memory limit of 4.0 GiB (--memory-limit 4G)"), std::string::npos) << message;
-  // The PLY of its level-8 cut (16.7 M voxels, 201 MB) streams in a few tens of MiB.
-  const MeasuredRun ply = RunMeasured(dec_ + " " + Path("full.oic") + " --level 8 -q -o " + Path("cut.ply"));
+  // A PLY of 16.7 M voxels (201 MB, the full 256^3 cube: the same walk as the 512^3 one's, an eighth as long)
+  // streams in a few tens of MiB.
+  WriteFile(Path("full256.oic"), FullCubeStream(8));
+  const MeasuredRun ply = RunMeasured(dec_ + " " + Path("full256.oic") + " -q -o " + Path("cut.ply"));
   EXPECT_EQ(ply.exit_code, 0);
   EXPECT_LT(ply.max_rss_kib, 256L << 10);
   EXPECT_EQ(fs::file_size(Path("cut.ply")), ReadText(Path("cut.ply")).find("end_header\n") + 11 + (size_t{12} << 24));
