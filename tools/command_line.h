@@ -104,6 +104,16 @@ inline CLI::Validator MemorySize() {
 // what ordinary inputs need.
 inline constexpr const char* kDefaultMemoryLimit = "4G";
 
+// --memory-limit SIZE into *limit (default kDefaultMemoryLimit); `what` says what it bounds.
+inline void AddMemoryLimitOption(CLI::App& app, std::string* limit, const std::string& what) {
+  app.add_option("--memory-limit", *limit,
+                 what + " (K, M, G, T units); work that would need more is refused before it starts, naming what "
+                        "it would need")
+      ->check(MemorySize())
+      ->type_name("SIZE")
+      ->capture_default_str();
+}
+
 // CLI11's own messages in that form: "--resolution: 'abc': ..." loses its first colon, the rest are prefixed.
 inline std::string UsageMessage(const CLI::ParseError& e) {
   std::string message = e.what();

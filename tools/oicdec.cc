@@ -828,12 +828,7 @@ int main(int argc, char** argv) {
                    ->type_name("N")
                    ->check(oic::IntegerIn(0, 256))
                    ->capture_default_str());
-  app.add_option("--memory-limit", options.memory_limit,
-                 "The most memory the run may hold, outputs included (K, M, G, T units); a run that would need "
-                 "more is refused before it starts, naming what it would need")
-      ->check(oic::MemorySize())
-      ->type_name("SIZE")
-      ->capture_default_str();
+  oic::AddMemoryLimitOption(app, &options.memory_limit, "The most memory the run may hold, outputs included");
   oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
   oic::InstallOutputCleanup();

@@ -250,12 +250,7 @@ int main(int argc, char** argv) {
       ->type_name("A")
       ->check(oic::NumberIn(0, 1, true, false))
       ->capture_default_str();
-  app.add_option("--memory-limit", options.memory_limit,
-                 "The most memory the voxelizer may take (K, M, G, T units); a mesh that would need more is refused "
-                 "before it is voxelized, naming what it would need")
-      ->check(oic::MemorySize())
-      ->type_name("SIZE")
-      ->capture_default_str();
+  oic::AddMemoryLimitOption(app, &options.memory_limit, "The most memory the voxelizer may take");
   oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;
   oic::InstallOutputCleanup();
