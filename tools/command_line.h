@@ -97,7 +97,7 @@ inline CLI::Validator MemorySize() {
         if (ParseMemorySize(text)) return {};
         return "'" + text + "': expected a size such as 4G, 512M or 2.5GiB (1 MiB to 1 PiB)";
       },
-      "SIZE", "MemorySize");
+      "", "MemorySize");
 }
 
 // The memory every run of a tool stays within unless told otherwise: well below a machine of today, well above
