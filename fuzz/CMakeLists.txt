@@ -12,6 +12,8 @@ foreach(src ${fuzz_sources})
 endforeach()
 # The PCD reader lives in ingest; its target writes PCD files too (codec/ingest/pcd_test_writer.h, LZF).
 target_link_libraries(pcd_reader_fuzzer PRIVATE oic::ingest liblzf::liblzf)
+# So does the OBJ reader.
+target_link_libraries(obj_reader_fuzzer PRIVATE oic::ingest)
 
 # Splits streams into per-target seeds and encodes the streams with images the corpora need.
 add_executable(oic_fuzz_seeds make_seeds.cc fuzz_common.cc)

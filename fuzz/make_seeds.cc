@@ -12,8 +12,9 @@
 //   afx_roundtrip_fuzzer   the resolution and up to 1024 of the octree's voxels
 //   image_decoder_fuzzer   every IMAG payload with its camera's size, its colour and alpha streams alone, and
 //                          small PNGs and JPEGs of every layout the adapter handles
-// and, from no stream, pcd_reader_fuzzer gets small PCD files of PCL's point types in every encoding.
-// Malformed streams are split leniently (CRCs ignored), so their chunks seed the targets too.
+// and, from no stream, pcd_reader_fuzzer gets small PCD files of PCL's point types in every encoding, and
+// obj_reader_fuzzer OBJ files (each with its material library after a NUL byte) of every feature the reader
+// takes. Malformed streams are split leniently (CRCs ignored), so their chunks seed the targets too.
 #include <png.h>
 #include <turbojpeg.h>
 
@@ -37,6 +38,7 @@
 #include "codec/encoders/tbvo_encoder.h"
 #include "codec/ingest/ingest.h"
 #include "codec/ingest/pcd_test_writer.h"
+#include "codec/ingest/procedural.h"
 #include "codec/views/octree_image_builder.h"
 #include "decoder/byte_reader.h"
 #include "decoder/container.h"
@@ -401,6 +403,63 @@ void WritePcdSeeds(SeedWriter& seeds) {
   }
 }
 
+// ---- OBJ files ----
+
+// OBJ text, a NUL byte and the library text that obj_reader_fuzzer opens for every mtllib.
+Bytes ObjSeed(const std::string& obj, const std::string& mtl) {
+  Bytes out(obj.begin(), obj.end());
+  if (!mtl.empty()) {
+    out.push_back(0);
+    out.insert(out.end(), mtl.begin(), mtl.end());
+  }
+  return out;
+}
+
+void WriteObjSeeds(SeedWriter& seeds) {
+  const std::string target = "obj_reader_fuzzer";
+  const std::string quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n";
+  const std::pair<const char*, std::pair<std::string, std::string>> files[] = {
+      {"textured_quad",
+       {"mtllib quad.mtl\n" + quad + "usemtl t\nf 1/1 2/2 3/3 4/4\n",
+        "newmtl t\nKd 1 1 1\nd 0.5\nmap_Kd -s 1 1 1 -o 0 0 -bm 0.5 -clamp on tex ture.png\n"}},
+      {"materials",
+       {"mtllib m.mtl\n" + quad + "usemtl red\nf 1 2 3\nusemtl grey\nf 1 3 4\nusemtl none\nf 2 3 4\n",
+        "newmtl red\nKd 1 0 0\nTr 0.25\nnewmtl grey\nKd 0.5\nnewmtl tex\nmap_Kd a.png\n"}},
+      {"vertex_colours", {"v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nv 1 1 1\nf 1 2 3\nf 2 4 3\n", ""}},
+      {"polygons",
+       {"v 0 0 0\nv 2 0 0\nv 3 1 0\nv 1 3 0\nv -1 1 0\nv 10 0 0\nv 14 0 0\nv 14 1 0\nv 11 1 0\n"
+        "v 11 4 0\nv 10 4 0\nv 20 0 0\nv 24 2 0\nv 20 4 0\nv 21 2 0\n"
+        "f 1 2 3 4 5\nf 6 7 8 9 10 11\nf 12 13 14 15\nf 11 10 9 8 7 6\n",
+        ""}},
+      {"corner_forms",
+       {"vn 0 0 1\nf 4/1/1 5/2/1 6/3/1\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 5 2\nv 6 5 5\nv 5 6 5\n"
+        "vt 0 0\nvt 1 0\nvt 0 1\nf -6//-1 -5//1 -4//1\nf 1/-3 2/-2 3/-1\n",
+        ""}},
+      {"odd_lines",
+       {"# comment\r\no thing\r\ng group\r\ns 1\r\nv 0 0 0\r\nv 1 0 \\\r\n 0\r\nv 0 1 0 # c\r\n"
+        "p 1\r\nl 1 2\r\nf 1 \\\n 2 3\r\n",
+        ""}},
+  };
+  for (const auto& [name, texts] : files) {
+    seeds.Write(target, std::string(name) + ".obj", ObjSeed(texts.first, texts.second));
+  }
+  // A procedural torus: a closed mesh of 288 triangles with vertex colours.
+  const oic::Mesh torus = oic::MakeTorusMesh(16, 9, 1.0f, 0.35f);
+  std::string obj;
+  for (size_t i = 0; i < torus.positions.size(); ++i) {
+    const auto& p = torus.positions[i];
+    const oic::Rgba8& c = torus.vertex_colours[i];
+    obj += "v " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + " " +
+           std::to_string(c[0] / 255.0) + " " + std::to_string(c[1] / 255.0) + " " +
+           std::to_string(c[2] / 255.0) + "\n";
+  }
+  for (const auto& t : torus.triangles) {
+    obj += "f " + std::to_string(t[0] + 1) + " " + std::to_string(t[1] + 1) + " " + std::to_string(t[2] + 1) +
+           "\n";
+  }
+  seeds.Write(target, "torus.obj", ObjSeed(obj, ""));
+}
+
 // ---- Splitting streams ----
 
 void PutU16Le(Bytes& out, uint32_t v) {
@@ -547,6 +606,7 @@ int main(int argc, char** argv) {
   for (const Generated& g : GenerateStreams()) SplitStream(seeds, g.name, g.file);
   WriteImageSeeds(seeds);
   WritePcdSeeds(seeds);
+  WriteObjSeeds(seeds);
   std::cout << "make_seeds: " << seeds.written() << " seeds in " << argv[1] << "\n";
   return 0;
 }

@@ -1,5 +1,5 @@
 # Real assets -> voxels. oic::ingest_base (whole-file reading, camera JSON) depends on nothing heavy, so oicdec
-# links it; oic::ingest (PLY, PCD, meshes through assimp, DIBR rigs, image files, voxelizer) is the only
+# links it; oic::ingest (PLY, PCD, OBJ, other meshes through assimp, DIBR rigs, image files, voxelizer) is the only
 # library that links assimp, and liblzf (PCD's binary_compressed). OpenImageIO is linked by none: only by
 # oic_oiio.so, which image_reader.cc loads at run time.
 oic_sources(ingest_sources ingest_tests ${CMAKE_CURRENT_SOURCE_DIR})

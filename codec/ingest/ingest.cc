@@ -7,6 +7,7 @@
 #include "codec/ingest/file_io.h"
 #include "codec/ingest/mesh.h"
 #include "codec/ingest/mesh_import.h"
+#include "codec/ingest/obj_reader.h"
 #include "codec/ingest/pcd_reader.h"
 #include "codec/ingest/ply_reader.h"
 #include "codec/ingest/procedural.h"
@@ -96,8 +97,10 @@ StatusOr<Scene> LoadSceneFile(const std::string& path, const IngestOptions& opti
   const InputFormat by_name = FormatFromPath(path);
   InputFormat format = options.format != InputFormat::kAuto ? options.format : by_name;
   std::vector<uint8_t> bytes;
+  bool read = false;
   if (format == InputFormat::kAuto || format == InputFormat::kPly || format == InputFormat::kPcd) {
     OIC_ASSIGN_OR_RETURN(bytes, ReadFileBytes(path));
+    read = true;
     if (format == InputFormat::kAuto) format = SniffFormat(bytes);
     if (format == InputFormat::kPcd) {
       auto cloud = ReadPcdPointCloud(bytes);
@@ -114,17 +117,22 @@ StatusOr<Scene> LoadSceneFile(const std::string& path, const IngestOptions& opti
       }
     }
   }
+  std::vector<std::string> warnings;
+  if (format == InputFormat::kObj) {
+    // By path whatever its name, so that its material libraries and textures are found beside it.
+    OIC_ASSIGN_OR_RETURN(
+        Mesh mesh, read ? ReadObj(bytes, path, ObjFilesOnDisk(), &warnings) : ReadObjFile(path, &warnings));
+    return FromMesh(std::move(mesh), options, "mesh", report, std::move(warnings));
+  }
   if (format == by_name) {
-    // By path, so side files (.mtl, textures, .bin buffers) resolve; its errors name the file.
-    std::vector<std::string> warnings;
+    // By path, so side files (textures, .bin buffers) resolve; its errors name the file.
     OIC_ASSIGN_OR_RETURN(Mesh mesh, ImportMeshFile(path, &warnings));
     return FromMesh(std::move(mesh), options, "mesh", report, std::move(warnings));
   }
   // The name does not say the format (or says another): import the bytes with the format as a hint.
-  if (bytes.empty()) {
+  if (!read) {
     OIC_ASSIGN_OR_RETURN(bytes, ReadFileBytes(path));
   }
-  std::vector<std::string> warnings;
   auto mesh = ImportMeshFromMemory(bytes, InputFormatName(format), &warnings);
   if (!mesh.ok()) return mesh.status().WithContext(StrCat("'", path, "': "));
   return FromMesh(std::move(mesh).value(), options, "mesh", report, std::move(warnings));

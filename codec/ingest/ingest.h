@@ -1,5 +1,6 @@
 // Real assets -> voxel set: the encoder's first stage. Point clouds (PLY without faces, PCD) are quantized;
-// meshes (OBJ, PLY with faces, glTF/GLB through assimp) are surface-voxelized; procedural models are built in.
+// meshes (OBJ by codec/ingest/obj_reader.h; PLY with faces, glTF/GLB through assimp) are surface-voxelized;
+// procedural models are built in.
 #pragma once
 
 #include <cstdint>

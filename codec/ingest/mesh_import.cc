@@ -10,8 +10,6 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <set>
-#include <string_view>
 #include <vector>
 
 #pragma GCC diagnostic push
@@ -26,8 +24,9 @@
 #include <assimp/Importer.hpp>
 #pragma GCC diagnostic pop
 
-#include "codec/ingest/file_io.h"
 #include "codec/ingest/image_reader.h"
+#include "codec/ingest/mesh_texture.h"
+#include "codec/ingest/obj_reader.h"
 
 namespace oic {
 namespace {
@@ -37,25 +36,10 @@ namespace fs = std::filesystem;
 constexpr unsigned kImportFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                   aiProcess_PreTransformVertices | aiProcess_SortByPType |
                                   aiProcess_ValidateDataStructure;
-// Textures larger than this are refused rather than allocated (16 k x 16 k).
-constexpr uint64_t kMaxTexturePixels = uint64_t{1} << 28;
-
-uint8_t ToByte(double f) { return static_cast<uint8_t>(std::clamp(f, 0.0, 1.0) * 255.0 + 0.5); }
 
 std::string Lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
-}
-
-Texture ToTexture(const SampleImage& image) {
-  static_assert(sizeof(Rgba8) == 4);
-  const RgbaImage rgba = ToRgba8(image);
-  Texture texture;
-  texture.width = static_cast<int>(rgba.width);
-  texture.height = static_cast<int>(rgba.height);
-  texture.pixels.resize(rgba.pixel_count());
-  std::memcpy(texture.pixels.data(), rgba.rgba.data(), rgba.rgba.size());
-  return texture;
 }
 
 // The file extension compressed embedded image bytes would have (it matters only for formats OpenImageIO reads).
@@ -108,13 +92,9 @@ std::string MaterialName(const aiMaterial& material) {
   return material.Get(AI_MATKEY_NAME, name) == AI_SUCCESS ? std::string(name.C_Str()) : std::string();
 }
 
-// undefined: the OBJ materials no library defined (ObjMaterialCheck).
-std::array<double, 4> MaterialColour(const aiMaterial& material, const std::set<std::string>& undefined) {
-  const std::string name = MaterialName(material);
-  if (name == AI_DEFAULT_MATERIAL_NAME || undefined.count(name) != 0) {
-    // assimp's stand-ins (0.6 grey) for "no material" and for a material it could not find: the default colour.
-    return {1, 1, 1, 1};
-  }
+std::array<double, 4> MaterialColour(const aiMaterial& material) {
+  // assimp's stand-in (0.6 grey) for "no material": the default colour.
+  if (MaterialName(material) == AI_DEFAULT_MATERIAL_NAME) return {1, 1, 1, 1};
   aiColor4D c(1, 1, 1, 1);
   if (material.Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS) return {c.r, c.g, c.b, c.a};
   if (material.Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) {
@@ -127,10 +107,9 @@ std::array<double, 4> MaterialColour(const aiMaterial& material, const std::set<
 
 class SceneConverter {
  public:
-  // folder: where external textures are looked up; nullopt when importing from memory. undefined: materials
-  // that take the default colour (ObjMaterialCheck).
-  SceneConverter(const aiScene& scene, std::optional<fs::path> folder, const std::set<std::string>& undefined)
-      : scene_(scene), folder_(std::move(folder)), undefined_(undefined) {}
+  // folder: where external textures are looked up; nullopt when importing from memory.
+  SceneConverter(const aiScene& scene, std::optional<fs::path> folder)
+      : scene_(scene), folder_(std::move(folder)) {}
 
   StatusOr<Mesh> Convert() {
     std::vector<Submesh> parts;
@@ -144,7 +123,7 @@ class SceneConverter {
       Submesh part{mesh, {1, 1, 1, 1}, -1};
       if (mesh->mMaterialIndex < scene_.mNumMaterials && scene_.mMaterials[mesh->mMaterialIndex] != nullptr) {
         const aiMaterial& material = *scene_.mMaterials[mesh->mMaterialIndex];
-        part.colour = MaterialColour(material, undefined_);
+        part.colour = MaterialColour(material);
         if (mesh->HasTextureCoords(0)) {
           OIC_ASSIGN_OR_RETURN(part.texture, TextureOf(material));
         }
@@ -164,7 +143,7 @@ class SceneConverter {
     const bool any_texture = !mesh_.textures.empty();
     const bool bake = !same_colour || any_vertex_colours;
     if (!parts.empty() && same_colour) {
-      for (int k = 0; k < 4; ++k) mesh_.base_colour[k] = ToByte(parts.front().colour[k]);
+      for (int k = 0; k < 4; ++k) mesh_.base_colour[k] = UnitToByte(parts.front().colour[k]);
     }
 
     std::vector<int32_t> triangle_textures;
@@ -186,7 +165,7 @@ class SceneConverter {
             c = {v.r, v.g, v.b, v.a};
           }
           Rgba8 out;
-          for (int k = 0; k < 4; ++k) out[k] = ToByte(c[k] * (same_colour ? 1.0 : part.colour[k]));
+          for (int k = 0; k < 4; ++k) out[k] = UnitToByte(c[k] * (same_colour ? 1.0 : part.colour[k]));
           mesh_.vertex_colours.push_back(out);
         }
         if (any_texture) {
@@ -255,9 +234,7 @@ class SceneConverter {
     if (embedded != nullptr) {
       OIC_ASSIGN_OR_RETURN(texture, DecodeEmbedded(*embedded, StrCat("embedded texture '", name, "'")));
     } else {
-      StatusOr<SampleImage> image = ReadImage(file.string(), kMaxTexturePixels);
-      if (!image.ok()) return image.status().WithContext(StrCat("texture ", file.string(), ": "));
-      texture = ToTexture(*image);
+      OIC_ASSIGN_OR_RETURN(texture, ReadTextureFile(file.string()));
     }
     const int32_t index = static_cast<int32_t>(mesh_.textures.size());
     mesh_.textures.push_back(std::move(texture));
@@ -267,111 +244,32 @@ class SceneConverter {
 
   const aiScene& scene_;
   std::optional<fs::path> folder_;
-  const std::set<std::string>& undefined_;
   Mesh mesh_;
   std::map<std::string, int32_t> textures_;
 };
 
-// Opens the side files assimp asks for as its default IOSystem does (for an import from memory: none at all, not
-// even from the working folder) and remembers which it opened and which it could not.
+// Opens the side files assimp asks for as its default IOSystem does; for an import from memory none at all,
+// not even from the working folder.
 class SideFiles : public Assimp::DefaultIOSystem {
  public:
   explicit SideFiles(bool from_disk) : from_disk_(from_disk) {}
 
   bool Exists(const char* file) const override { return from_disk_ && DefaultIOSystem::Exists(file); }
   Assimp::IOStream* Open(const char* file, const char* mode = "rb") override {
-    Assimp::IOStream* stream = from_disk_ ? DefaultIOSystem::Open(file, mode) : nullptr;
-    (stream != nullptr ? opened_ : missing_).emplace_back(file);
-    return stream;
+    return from_disk_ ? DefaultIOSystem::Open(file, mode) : nullptr;
   }
-  const std::vector<std::string>& opened() const { return opened_; }
-  const std::vector<std::string>& missing() const { return missing_; }
 
  private:
   const bool from_disk_;
-  std::vector<std::string> opened_, missing_;
 };
-
-bool IsMtl(const std::string& path) { return Lower(fs::path(path).extension().string()) == ".mtl"; }
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-  return s;
-}
-
-// The names an MTL file's "newmtl" lines define, read as assimp reads them (the rest of the line, trimmed).
-void AddDefinedMaterials(const std::string& path, std::set<std::string>& names) {
-  const StatusOr<std::vector<uint8_t>> bytes = ReadFileBytes(path);
-  if (!bytes.ok()) return;
-  std::string_view text(reinterpret_cast<const char*>(bytes->data()), bytes->size());
-  while (!text.empty()) {
-    const size_t end = std::min(text.find('\n'), text.size());
-    const std::string_view line = Trim(text.substr(0, end));
-    text.remove_prefix(std::min(end + 1, text.size()));
-    if (line.size() > 6 && line.starts_with("newmtl") && std::isspace(static_cast<unsigned char>(line[6]))) {
-      names.emplace(Trim(line.substr(6)));
-    }
-  }
-}
-
-std::string QuotedList(const std::set<std::string>& names) {
-  std::string out;
-  for (const std::string& name : names) out += StrCat(out.empty() ? "" : ", ", "'", name, "'");
-  return out;
-}
-
-// What an OBJ's materials lack. Assimp goes on without a material library it cannot open, and makes up a 0.6
-// grey material for every name no library defines; those materials take the default colour instead, white (as a
-// file without materials does, and the neutral factor of the colour model: codec/ingest/mesh.h), with a warning.
-struct ObjMaterialCheck {
-  std::set<std::string> undefined;
-  std::vector<std::string> warnings;
-};
-
-// obj_path: the file assimp read, empty for an import from memory.
-ObjMaterialCheck CheckObjMaterials(const aiScene& scene, const SideFiles& files, const std::string& obj_path) {
-  ObjMaterialCheck check;
-  // When a named library is missing assimp also tries <the OBJ's name>.mtl; that attempt is not the file's.
-  const std::string fallback = obj_path.size() >= 3 ? obj_path.substr(0, obj_path.size() - 3) + "mtl" : "";
-  std::set<std::string> missing;
-  for (const std::string& path : files.missing()) {
-    if (IsMtl(path)) missing.insert(path);
-  }
-  if (missing.size() > 1) missing.erase(fallback);
-  for (const std::string& path : missing) {
-    check.warnings.push_back(obj_path.empty() ? StrCat("material library '", path,
-                                                       "' (mtllib) cannot be opened: an OBJ read from standard "
-                                                       "input or memory has no folder to find it in")
-                                              : StrCat("material library '", path, "' (mtllib) cannot be found"));
-  }
-  std::set<std::string> defined;
-  for (const std::string& path : files.opened()) {
-    if (IsMtl(path)) AddDefinedMaterials(path, defined);
-  }
-  for (unsigned m = 0; m < scene.mNumMaterials; ++m) {
-    if (scene.mMaterials[m] == nullptr) continue;
-    const std::string name = MaterialName(*scene.mMaterials[m]);
-    if (name != AI_DEFAULT_MATERIAL_NAME && defined.count(name) == 0) check.undefined.insert(name);
-  }
-  if (!check.undefined.empty()) {
-    check.warnings.push_back(StrCat(check.undefined.size() == 1 ? "material " : "materials ",
-                                    QuotedList(check.undefined), check.undefined.size() == 1 ? " is" : " are",
-                                    " defined in no material library that was read: white (the default colour) "
-                                    "instead"));
-  }
-  return check;
-}
 
 void ConfigureImporter(Assimp::Importer& importer) {
   // SortByPType then drops the point and line primitives entirely.
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
 }
 
-// files: the importer's IOSystem; obj_path: the OBJ file read, empty from memory, nullopt for other formats.
-StatusOr<Mesh> ConvertImported(const aiScene* scene, Assimp::Importer& importer, std::optional<fs::path> folder,
-                               const SideFiles& files, const std::optional<std::string>& obj_path,
-                               std::vector<std::string>* warnings) {
+StatusOr<Mesh> ConvertImported(const aiScene* scene, Assimp::Importer& importer,
+                               std::optional<fs::path> folder) {
   if (scene == nullptr) {
     const std::string error = importer.GetErrorString();
     return Corrupt("assimp cannot import it: ", error.empty() ? "unknown error" : error);
@@ -379,17 +277,10 @@ StatusOr<Mesh> ConvertImported(const aiScene* scene, Assimp::Importer& importer,
   if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
     return Corrupt("assimp imported an incomplete scene (no meshes?)");
   }
-  ObjMaterialCheck materials;
-  if (obj_path) materials = CheckObjMaterials(*scene, files, *obj_path);
-  SceneConverter converter(*scene, std::move(folder), materials.undefined);
-  StatusOr<Mesh> mesh = converter.Convert();
-  if (mesh.ok() && warnings != nullptr) {
-    warnings->insert(warnings->end(), materials.warnings.begin(), materials.warnings.end());
-  }
-  return mesh;
+  return SceneConverter(*scene, std::move(folder)).Convert();
 }
 
-StatusOr<Mesh> ImportFileUnguarded(const std::string& path, std::vector<std::string>* warnings) {
+StatusOr<Mesh> ImportFileUnguarded(const std::string& path) {
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) return IoError("cannot open: no such file");
@@ -400,17 +291,14 @@ StatusOr<Mesh> ImportFileUnguarded(const std::string& path, std::vector<std::str
   if (extension.empty() || !importer.IsExtensionSupported(extension)) {
     return Unsupported("no mesh importer for extension '", extension, "'");
   }
-  auto* files = new SideFiles(true);
-  importer.SetIOHandler(files);  // the importer owns it
+  importer.SetIOHandler(new SideFiles(true));  // the importer owns it
   const aiScene* scene = importer.ReadFile(path, kImportFlags);
   fs::path folder = fs::path(path).parent_path();
   if (folder.empty()) folder = ".";
-  return ConvertImported(scene, importer, folder, *files,
-                         extension == ".obj" ? std::optional<std::string>(path) : std::nullopt, warnings);
+  return ConvertImported(scene, importer, folder);
 }
 
-StatusOr<Mesh> ImportMemoryUnguarded(std::span<const uint8_t> bytes, const std::string& format_hint,
-                                     std::vector<std::string>* warnings) {
+StatusOr<Mesh> ImportMemoryUnguarded(std::span<const uint8_t> bytes, const std::string& format_hint) {
   if (bytes.empty()) return Corrupt("no bytes");
   Assimp::Importer importer;
   ConfigureImporter(importer);
@@ -418,11 +306,9 @@ StatusOr<Mesh> ImportMemoryUnguarded(std::span<const uint8_t> bytes, const std::
   if (!hint.empty() && !importer.IsExtensionSupported(StrCat(".", hint))) {
     return Unsupported("no mesh importer for format '", format_hint, "'");
   }
-  auto* files = new SideFiles(false);
-  importer.SetIOHandler(files);  // the importer owns it
+  importer.SetIOHandler(new SideFiles(false));  // the importer owns it
   const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kImportFlags, hint.c_str());
-  return ConvertImported(scene, importer, std::nullopt, *files,
-                         hint == "obj" ? std::optional<std::string>("") : std::nullopt, warnings);
+  return ConvertImported(scene, importer, std::nullopt);
 }
 
 // Assimp reports errors by return value but may still throw (bad_alloc, its own exceptions).
@@ -442,14 +328,20 @@ StatusOr<Mesh> Guarded(F&& f, const std::string& context) {
 }  // namespace
 
 StatusOr<Mesh> ImportMeshFile(const std::string& path, std::vector<std::string>* warnings) {
-  return Guarded([&] { return ImportFileUnguarded(path, warnings); }, StrCat("mesh file ", path, ": "));
+  if (Lower(fs::path(path).extension().string()) == ".obj") return ReadObjFile(path, warnings);
+  return ImportMeshFileWithAssimp(path);
 }
 
 StatusOr<Mesh> ImportMeshFromMemory(std::span<const uint8_t> bytes, const std::string& format_hint,
                                     std::vector<std::string>* warnings) {
-  return Guarded([&] { return ImportMemoryUnguarded(bytes, format_hint, warnings); },
+  if (Lower(format_hint) == "obj") return ReadObjFromMemory(bytes, warnings);
+  return Guarded([&] { return ImportMemoryUnguarded(bytes, format_hint); },
                  StrCat("mesh (", format_hint.empty() ? "unknown format" : format_hint, ", ", bytes.size(),
                         " bytes in memory): "));
+}
+
+StatusOr<Mesh> ImportMeshFileWithAssimp(const std::string& path) {
+  return Guarded([&] { return ImportFileUnguarded(path); }, StrCat("mesh file ", path, ": "));
 }
 
 }  // namespace oic
