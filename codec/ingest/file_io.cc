@@ -1,5 +1,7 @@
 #include "codec/ingest/file_io.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
@@ -9,8 +11,12 @@ namespace oic {
 
 StatusOr<std::vector<uint8_t>> ReadStreamBytes(std::FILE* file, const std::string& name) {
   std::vector<uint8_t> bytes;
-  // The size is only a hint (it fails on pipes); the read loop is what counts.
-  if (std::fseek(file, 0, SEEK_END) == 0) {
+  struct stat status {};
+  const bool known = fstat(fileno(file), &status) == 0;
+  // fopen opens a folder, whose end (on ext4 2^63 - 1) is no size to reserve.
+  if (known && S_ISDIR(status.st_mode)) return IoError("cannot read '", name, "': ", std::strerror(EISDIR));
+  // The size is only a hint (a pipe has none); the read loop is what counts.
+  if (known && S_ISREG(status.st_mode) && std::fseek(file, 0, SEEK_END) == 0) {
     const long size = std::ftell(file);
     if (size > 0) bytes.reserve(static_cast<size_t>(size) + 1);  // + 1: the first read then sees the end
     std::rewind(file);

@@ -441,6 +441,11 @@ TEST_F(ObjReaderTest, MalformedFilesNameTheLine) {
   EXPECT_EQ(absent.status().code(), StatusCode::kIoError);
   EXPECT_EQ(absent.status().message(),
             "OBJ file: cannot open '" + Path("absent.obj") + "': No such file or directory");
+  // A folder opens (fopen), but is no file: once a vector::reserve of ext4's 2^63 - 1 for its end.
+  fs::create_directories(Path("folder.obj"));
+  const StatusOr<Mesh> folder = ReadObjFile(Path("folder.obj"));
+  EXPECT_EQ(folder.status().code(), StatusCode::kIoError);
+  EXPECT_EQ(folder.status().message(), "OBJ file: cannot read '" + Path("folder.obj") + "': Is a directory");
 }
 
 TEST_F(ObjReaderTest, MalformedLibrariesNameTheirFileAndLine) {
