@@ -450,7 +450,7 @@ TEST(PlyReader, FileErrorsNameThePath) {
   const StatusOr<PointCloud> broken = ReadPlyPointCloudFile(bad);
   ASSERT_FALSE(broken.ok());
   EXPECT_EQ(broken.status().code(), StatusCode::kCorrupt);
-  EXPECT_EQ(broken.status().message().rfind("PLY file " + bad + ": line 8: too few values", 0), 0u)
+  EXPECT_EQ(broken.status().message().rfind(std::string("'").append(bad).append("': PLY: line 8: too few values"), 0), 0u)
       << broken.status().ToString();
   std::filesystem::remove(bad);
 }

@@ -206,13 +206,14 @@ StatusOr<T> InContext(StatusOr<T> result, const std::string& context) {
   return result;
 }
 
-// read(the whole file's bytes); errors start with "<format> file <path>: ".
+// read(the whole file's bytes), worded as the tools word every file: "cannot open 'PATH': the system's
+// reason" when it cannot be read, else the reader's errors after "'PATH': <format>: ".
 template <class Read>
 auto ReadWholeFile(const std::string& path, std::string_view format, Read read) {
   using Result = decltype(read(std::span<const uint8_t>()));
   StatusOr<std::vector<uint8_t>> bytes = ReadFileBytes(path);
-  if (!bytes.ok()) return Result(bytes.status().WithContext(StrCat(format, " file: ")));
-  return InContext(read(std::span<const uint8_t>(*bytes)), StrCat(format, " file ", path, ": "));
+  if (!bytes.ok()) return Result(bytes.status());
+  return InContext(read(std::span<const uint8_t>(*bytes)), StrCat("'", path, "': ", format, ": "));
 }
 
 }  // namespace oic
