@@ -44,44 +44,52 @@ double FittingAngle(double distance) {
   return 2 * std::atan(s / std::sqrt(1 - s * s) / kFitFill);
 }
 
-// The occupied cells of level `level` of a breadth-first octree (minimum corners, in cells of that level) and
-// the voxels below each. `masks(k)` gives the child masks of level k's nodes, in order.
-template <class LevelMasks>
-std::vector<CellVoxels> OccupiedCells(int depth, int level, const LevelMasks& masks) {
-  std::vector<CellVoxels> cells = {{{0, 0, 0}, 1}}, next;
-  for (int k = 0; k < level; ++k) {
-    const std::span<const uint8_t> bytes = masks(k);
-    size_t children = 0;
-    for (uint8_t b : bytes) children += static_cast<size_t>(std::popcount(b));
-    next.clear();
-    next.reserve(children);
-    for (size_t i = 0; i < bytes.size(); ++i) {
-      const std::array<uint32_t, 3>& c = cells[i].corner;
-      for (unsigned mask = bytes[i]; mask != 0; mask &= mask - 1) {
-        const unsigned child = static_cast<unsigned>(std::countr_zero(mask));
-        next.push_back({{2 * c[0] + (child & 1), 2 * c[1] + ((child >> 1) & 1), 2 * c[2] + (child >> 2)}, 1});
-      }
+// Calls visit(cell) for every occupied cell of level `level` of a breadth-first octree (its minimum corner, in
+// cells of that level, and the voxels below it), in Morton order. `masks(k)` gives the child masks of level k's
+// nodes, in order. Depth first, which meets every level's nodes in their breadth-first order: the children of
+// the next node met at level k start at next[k + 1]. Memory: a few words a level.
+template <class LevelMasks, class Visit>
+void ForEachOccupiedCell(int depth, int level, const LevelMasks& masks, Visit&& visit) {
+  struct Node {
+    std::array<uint32_t, 3> corner;
+    int level;
+    size_t index;  // in its level
+  };
+  std::array<size_t, 18> next{};
+  std::array<Node, 17 * 8> stack;  // at most 8 siblings waiting per level
+  size_t top = 0;
+  stack[top++] = {{0, 0, 0}, 0, 0};
+  CellVoxels cell{};
+  bool open = false;
+  while (top > 0) {
+    const Node node = stack[--top];
+    if (node.level == level) {
+      if (open) visit(cell);
+      cell = {node.corner, 0};
+      open = true;
     }
-    cells.swap(next);
-  }
-  std::vector<CellVoxels>().swap(next);
-  // Voxels below each node, from the bottom level up: a node's children are the next run of its level's nodes.
-  if (level < depth) {
-    std::span<const uint8_t> bytes = masks(depth - 1);
-    std::vector<uint32_t> below(bytes.size());
-    for (size_t i = 0; i < bytes.size(); ++i) below[i] = static_cast<uint32_t>(std::popcount(bytes[i]));
-    for (int k = depth - 2; k >= level; --k) {
-      bytes = masks(k);
-      std::vector<uint32_t> up(bytes.size(), 0);
-      size_t child = 0;
-      for (size_t i = 0; i < bytes.size(); ++i) {
-        for (int n = std::popcount(bytes[i]); n > 0; --n) up[i] += below[child++];
-      }
-      below = std::move(up);
+    if (node.level == depth) {  // a voxel, and its own cell when level == depth
+      ++cell.voxels;
+      continue;
     }
-    for (size_t i = 0; i < cells.size(); ++i) cells[i].voxels = below[i];
+    const uint8_t byte = masks(node.level)[node.index];
+    if (node.level + 1 == depth && level < depth) {  // the children are voxels of this cell
+      cell.voxels += static_cast<uint32_t>(std::popcount(byte));
+      continue;
+    }
+    const int count = std::popcount(byte);
+    const size_t first = next[static_cast<size_t>(node.level) + 1];
+    next[static_cast<size_t>(node.level) + 1] += static_cast<size_t>(count);
+    size_t i = 0;
+    for (unsigned mask = byte; mask != 0; mask &= mask - 1, ++i) {
+      const unsigned c = static_cast<unsigned>(std::countr_zero(mask));
+      const std::array<uint32_t, 3>& p = node.corner;
+      stack[top + static_cast<size_t>(count) - 1 - i] = {
+          {2 * p[0] + (c & 1), 2 * p[1] + ((c >> 1) & 1), 2 * p[2] + (c >> 2)}, node.level + 1, first + i};
+    }
+    top += static_cast<size_t>(count);
   }
-  return cells;
+  if (open) visit(cell);
 }
 
 // Stray parts leave the framing: the cells are grouped into parts that touch (26-neighbours one level coarser,
@@ -90,61 +98,71 @@ std::vector<CellVoxels> OccupiedCells(int depth, int level, const LevelMasks& ma
 // many small parts (a sparse scan) thus keeps them all; a body with a few stray voxels loses only those.
 constexpr double kStrayShare = 0.01;
 
-std::vector<CellVoxels> WithoutStrayParts(std::vector<CellVoxels> cells, int level) {
-  const int grid_level = std::max(level - 1, 0);
-  const uint32_t side = uint32_t{1} << grid_level;  // at most 64: one bit a cell in a row's word
-  const int shift = level - grid_level;
-  // The coarse grid as one occupancy word per row (z, y), and each occupied cell's index in row order: the
-  // rows' popcounts before it, plus the cells before it in its row. Memory as the rows and the occupied cells.
-  std::vector<uint64_t> rows(size_t{side} * side, 0);
-  for (const CellVoxels& c : cells) {
-    rows[size_t{c.corner[2] >> shift} * side + (c.corner[1] >> shift)] |= uint64_t{1} << (c.corner[0] >> shift);
+// The coarse grid (level - 1, at most 64 cells a side) of an octree's occupied cells: which coarse cells are
+// stray. One occupancy word per row (z, y), each occupied cell's index in row order (the rows' popcounts before
+// it, plus the cells before it in its row), and per occupied cell its voxels and part. Memory as the rows and
+// the occupied coarse cells, never as the grid.
+class StrayParts {
+ public:
+  template <class ForEachCoarseCell>
+  StrayParts(int level, ForEachCoarseCell for_each)
+      : side_(uint32_t{1} << std::max(level - 1, 0)), shift_(level > 0 ? 1 : 0), rows_(size_t{side_} * side_, 0) {
+    std::vector<CellVoxels> coarse;
+    for_each([&](const CellVoxels& c) { coarse.push_back(c); });
+    for (const CellVoxels& c : coarse) rows_[size_t{c.corner[2]} * side_ + c.corner[1]] |= uint64_t{1} << c.corner[0];
+    row_begin_.assign(rows_.size() + 1, 0);
+    for (size_t r = 0; r < rows_.size(); ++r) {
+      row_begin_[r + 1] = row_begin_[r] + static_cast<uint32_t>(std::popcount(rows_[r]));
+    }
+    std::vector<uint64_t> voxels_at(coarse.size(), 0);
+    uint64_t total = 0;
+    for (const CellVoxels& c : coarse) {
+      voxels_at[Index(c.corner[0], c.corner[1], c.corner[2])] += c.voxels;
+      total += c.voxels;
+    }
+    Label(coarse, voxels_at, total);
   }
-  std::vector<uint32_t> row_begin(rows.size() + 1, 0);
-  for (size_t r = 0; r < rows.size(); ++r) row_begin[r + 1] = row_begin[r] + static_cast<uint32_t>(std::popcount(rows[r]));
-  auto index = [&](uint32_t x, uint32_t y, uint32_t z) -> size_t {
-    const size_t r = size_t{z} * side + y;
+
+  // Whether the cell of the octree's level (not the coarse one) lies in a stray part.
+  bool Stray(const std::array<uint32_t, 3>& corner) const {
+    if (!any_stray_) return false;
+    return stray_[part_[Index(corner[0] >> shift_, corner[1] >> shift_, corner[2] >> shift_)]];
+  }
+
+ private:
+  size_t Index(uint32_t x, uint32_t y, uint32_t z) const {
+    const size_t r = size_t{z} * side_ + y;
     const uint64_t bit = uint64_t{1} << x;
-    if ((rows[r] & bit) == 0) return SIZE_MAX;
-    return row_begin[r] + static_cast<size_t>(std::popcount(rows[r] & (bit - 1)));
-  };
-  auto index_of = [&](const CellVoxels& c) {
-    return index(c.corner[0] >> shift, c.corner[1] >> shift, c.corner[2] >> shift);
-  };
-  std::vector<uint64_t> voxels_at(row_begin.back(), 0);
-  uint64_t total = 0;
-  for (const CellVoxels& c : cells) {
-    voxels_at[index_of(c)] += c.voxels;
-    total += c.voxels;
+    if ((rows_[r] & bit) == 0) return SIZE_MAX;
+    return row_begin_[r] + static_cast<size_t>(std::popcount(rows_[r] & (bit - 1)));
   }
-  // Parts by flood fill over 26-neighbours; part[i] is 1 + the part's number.
-  std::vector<uint32_t> part(voxels_at.size(), 0);
-  std::vector<uint64_t> part_voxels;
-  std::vector<std::array<uint32_t, 3>> stack;
-  const int n = static_cast<int>(side);
-  for (size_t r = 0; r < rows.size(); ++r) {
-    for (uint64_t bits = rows[r]; bits != 0; bits &= bits - 1) {
-      const std::array<uint32_t, 3> start = {static_cast<uint32_t>(std::countr_zero(bits)),
-                                             static_cast<uint32_t>(r % side), static_cast<uint32_t>(r / side)};
-      const size_t first = index(start[0], start[1], start[2]);
-      if (part[first] != 0) continue;
+
+  // Parts by flood fill over 26-neighbours (part_[i] is 1 + the part's number), then which are stray.
+  void Label(const std::vector<CellVoxels>& coarse, const std::vector<uint64_t>& voxels_at, uint64_t total) {
+    part_.assign(coarse.size(), 0);
+    std::vector<uint64_t> part_voxels;
+    std::vector<std::array<uint32_t, 3>> stack;
+    const int n = static_cast<int>(side_);
+    for (const CellVoxels& c : coarse) {
+      const size_t first = Index(c.corner[0], c.corner[1], c.corner[2]);
+      if (part_[first] != 0) continue;
       const uint32_t label = static_cast<uint32_t>(part_voxels.size()) + 1;
       part_voxels.push_back(0);
-      part[first] = label;
-      stack.push_back(start);
+      part_[first] = label;
+      stack.push_back(c.corner);
       while (!stack.empty()) {
         const std::array<uint32_t, 3> g = stack.back();
         stack.pop_back();
-        part_voxels.back() += voxels_at[index(g[0], g[1], g[2])];
+        part_voxels.back() += voxels_at[Index(g[0], g[1], g[2])];
         for (int dz = -1; dz <= 1; ++dz) {
           for (int dy = -1; dy <= 1; ++dy) {
             for (int dx = -1; dx <= 1; ++dx) {
               const int nx = static_cast<int>(g[0]) + dx, ny = static_cast<int>(g[1]) + dy, nz = static_cast<int>(g[2]) + dz;
               if (nx < 0 || ny < 0 || nz < 0 || nx >= n || ny >= n || nz >= n) continue;
               const std::array<uint32_t, 3> h = {static_cast<uint32_t>(nx), static_cast<uint32_t>(ny), static_cast<uint32_t>(nz)};
-              const size_t k = index(h[0], h[1], h[2]);
-              if (k != SIZE_MAX && part[k] == 0) {
-                part[k] = label;
+              const size_t k = Index(h[0], h[1], h[2]);
+              if (k != SIZE_MAX && part_[k] == 0) {
+                part_[k] = label;
                 stack.push_back(h);
               }
             }
@@ -152,44 +170,57 @@ std::vector<CellVoxels> WithoutStrayParts(std::vector<CellVoxels> cells, int lev
         }
       }
     }
-  }
-  const double limit = kStrayShare * static_cast<double>(total);
-  std::vector<bool> stray(part_voxels.size() + 1, false);
-  double dropped = 0;
-  for (size_t k = 0; k < part_voxels.size(); ++k) {
-    if (static_cast<double>(part_voxels[k]) < limit) {
-      stray[k + 1] = true;
-      dropped += static_cast<double>(part_voxels[k]);
+    const double limit = kStrayShare * static_cast<double>(total);
+    stray_.assign(part_voxels.size() + 1, false);
+    double dropped = 0;
+    for (size_t k = 0; k < part_voxels.size(); ++k) {
+      if (static_cast<double>(part_voxels[k]) < limit) {
+        stray_[k + 1] = true;
+        dropped += static_cast<double>(part_voxels[k]);
+      }
     }
+    any_stray_ = dropped > 0 && dropped <= limit && dropped < static_cast<double>(total);
   }
-  if (dropped > limit || dropped == static_cast<double>(total)) return cells;
-  std::erase_if(cells, [&](const CellVoxels& c) { return stray[part[index_of(c)]]; });
-  return cells;
-}
 
-// The bounds of occupied cells (minimum corners, in cells of `cell` voxels; the grid ends at `resolution`
-// voxels), stray parts left out: centred on their box, with the radius of the farthest cell corner, which for
-// most shapes is well inside the box's half diagonal.
-ObjectBounds CellBounds(std::vector<CellVoxels> all_cells, int level, double cell, uint32_t resolution,
-                        const CubeMapping& mapping) {
-  const std::vector<CellVoxels> cells = WithoutStrayParts(std::move(all_cells), level);
+  uint32_t side_;
+  int shift_;
+  std::vector<uint64_t> rows_;
+  std::vector<uint32_t> row_begin_, part_;
+  std::vector<bool> stray_;
+  bool any_stray_ = false;
+};
+
+// The bounds of an octree's occupied cells of level `level` (minimum corners, in cells of `cell` voxels; the
+// grid ends at `resolution` voxels), stray parts left out: centred on their box, with the radius of the farthest
+// cell corner, which for most shapes is well inside the box's half diagonal. Three walks over the octree (the
+// coarse cells, the box, the radius) instead of holding its cells.
+template <class LevelMasks>
+ObjectBounds TreeBounds(int depth, const LevelMasks& level_masks, uint32_t resolution, const CubeMapping& mapping) {
+  std::array<std::span<const uint8_t>, 17> spans;  // each level's masks found once, not per node
+  for (int k = 0; k < depth; ++k) spans[static_cast<size_t>(k)] = level_masks(k);
+  auto masks = [&](int k) { return spans[static_cast<size_t>(k)]; };
+  const int level = std::min(depth, kBoundsLevel);
+  const double cell = static_cast<double>(uint64_t{1} << (depth - level));
+  const StrayParts stray(level, [&](auto&& add) { ForEachOccupiedCell(depth, std::max(level - 1, 0), masks, add); });
   auto world = [&](uint32_t c, int a) {
     return mapping.origin[a] + std::min(c * cell, static_cast<double>(resolution)) * mapping.scale;
   };
   std::array<uint32_t, 3> lo = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, hi = {0, 0, 0};
-  for (const CellVoxels& c : cells) {
+  ForEachOccupiedCell(depth, level, masks, [&](const CellVoxels& c) {
+    if (stray.Stray(c.corner)) return;
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], c.corner[a]);
       hi[a] = std::max(hi[a], c.corner[a] + 1);
     }
-  }
+  });
   ObjectBounds bounds;
   for (int a = 0; a < 3; ++a) {
     bounds.centre[a] = 0.5 * (world(lo[a], a) + world(hi[a], a));
     bounds.extent[a] = world(hi[a], a) - world(lo[a], a);
   }
   double radius2 = 0;
-  for (const CellVoxels& c : cells) {
+  ForEachOccupiedCell(depth, level, masks, [&](const CellVoxels& c) {
+    if (stray.Stray(c.corner)) return;
     double d2 = 0;
     for (int a = 0; a < 3; ++a) {
       const double d = std::max(std::abs(world(c.corner[a], a) - bounds.centre[a]),
@@ -197,7 +228,7 @@ ObjectBounds CellBounds(std::vector<CellVoxels> all_cells, int level, double cel
       d2 += d * d;
     }
     radius2 = std::max(radius2, d2);
-  }
+  });
   bounds.radius = std::sqrt(radius2);
   return bounds;
 }
@@ -206,21 +237,18 @@ ObjectBounds CellBounds(std::vector<CellVoxels> all_cells, int level, double cel
 
 ObjectBounds BoundsOf(const Bvo& bvo) {
   if (bvo.empty()) return {};
-  const int level = std::min(bvo.depth(), kBoundsLevel);
-  auto cells = OccupiedCells(bvo.depth(), level, [&](int k) { return bvo.LevelBytes(k); });
-  return CellBounds(std::move(cells), level, static_cast<double>(uint64_t{1} << (bvo.depth() - level)), bvo.resolution(),
-                    bvo.mapping());
+  return TreeBounds(bvo.depth(), [&](int k) { return bvo.LevelBytes(k); }, bvo.resolution(), bvo.mapping());
 }
 
 ObjectBounds BoundsOf(const RenderModel& model) {
   if (model.empty()) return {};
-  const int level = std::min(model.depth, kBoundsLevel);
-  auto cells = OccupiedCells(model.depth, level, [&](int k) {
-    return std::span<const uint8_t>(model.child_mask).subspan(model.level_begin[k],
-                                                              model.level_begin[k + 1] - model.level_begin[k]);
-  });
-  return CellBounds(std::move(cells), level, static_cast<double>(uint64_t{1} << (model.depth - level)), model.resolution,
-                    model.mapping);
+  return TreeBounds(
+      model.depth,
+      [&](int k) {
+        return std::span<const uint8_t>(model.child_mask)
+            .subspan(model.level_begin[k], model.level_begin[k + 1] - model.level_begin[k]);
+      },
+      model.resolution, model.mapping);
 }
 
 Status CheckOrbitView(const OrbitView& view) {
