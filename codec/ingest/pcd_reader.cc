@@ -420,7 +420,10 @@ Status ReadCompressed(std::span<const uint8_t> bytes, const PcdHeader& header, c
     return Truncated("binary_compressed data of ", compressed, " bytes at byte offset ", at + 8,
                      " ends at byte offset ", at + 8 + compressed, ", file has ", bytes.size(), " bytes");
   }
-  if (expected == 0) return Status::Ok();
+  if (expected == 0) {  // no points: the cloud still says what it would hold (alpha)
+    StartCloud(0, layout, cloud);
+    return Status::Ok();
+  }
   // Before allocating: LZF cannot expand the compressed bytes that far (and needs at least one).
   if (expected > kLzfMaxExpansion * compressed) {
     return Corrupt("binary_compressed data of ", compressed, " bytes cannot decompress to ", expected,

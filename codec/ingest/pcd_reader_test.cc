@@ -503,12 +503,17 @@ TEST(PcdReader, AsciiByHand) {
 }
 
 TEST(PcdReader, EmptyCloudsInEveryEncoding) {
-  const Cloud cloud(PcdCloud(PclPoint::kXYZRGB, 0));
-  for (const Encoding& e : AllEncodings()) {
-    SCOPED_TRACE(e.name);
-    const PointCloud read = ReadOk(cloud.Write(e.data, e.options));
-    EXPECT_TRUE(read.positions.empty());
-    EXPECT_TRUE(read.colours.empty());
+  // An empty cloud still says whether it has alpha, whatever the encoding (binary_compressed once did not:
+  // found by the fuzzer, fuzz/regressions/pcd_reader_fuzzer/empty_compressed_rgba.pcd).
+  for (const PclPoint type : {PclPoint::kXYZRGB, PclPoint::kXYZRGBA}) {
+    const Cloud cloud(PcdCloud(type, 0));
+    for (const Encoding& e : AllEncodings()) {
+      SCOPED_TRACE(e.name);
+      const PointCloud read = ReadOk(cloud.Write(e.data, e.options));
+      EXPECT_TRUE(read.positions.empty());
+      EXPECT_TRUE(read.colours.empty());
+      EXPECT_EQ(read.has_alpha, type == PclPoint::kXYZRGBA);
+    }
   }
 }
 
