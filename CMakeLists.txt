@@ -57,6 +57,8 @@ add_subdirectory(renderer)
 add_subdirectory(tools)  # its libraries always; oicenc and oicdec with OIC_BUILD_TOOLS
 if(OIC_BUILD_TESTS)
   add_subdirectory(conformance)
+  # Every source as .clang-format has it (clang-format 14): CI fails on a formatting difference.
+  add_test(NAME source_format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)
 endif()
 if(OIC_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)

@@ -155,7 +155,7 @@ void BM_AfxDecode(benchmark::State& state, int id) {
   SetCounters(state, d);
 }
 
-#define OIC_AFX_BENCHMARKS(name, id)                                              \
+#define OIC_AFX_BENCHMARKS(name, id)                                        \
   BENCHMARK_CAPTURE(BM_AfxEncode, name, id)->Unit(benchmark::kMillisecond); \
   BENCHMARK_CAPTURE(BM_AfxDecode, name, id)->Unit(benchmark::kMillisecond)
 OIC_AFX_BENCHMARKS(shell_R256, 0);

@@ -64,30 +64,33 @@ int main() {
     std::fprintf(stderr, "no models in %s\n", OIC_SHARED_MODELS_DIR);
     return 1;
   }
-  std::printf("Increment x rescale limit (stages %llu / %llu, initial count %d), bits per occupied voxel:\n\n",
-              static_cast<unsigned long long>(oic::kAfxStage1End), static_cast<unsigned long long>(oic::kAfxStage2End),
-              oic::kAfxInitialCount);
+  std::printf(
+      "Increment x rescale limit (stages %llu / %llu, initial count %d), bits per occupied voxel:\n\n",
+      static_cast<unsigned long long>(oic::kAfxStage1End),
+      static_cast<unsigned long long>(oic::kAfxStage2End), oic::kAfxInitialCount);
   Header("increment / limit", data);
   for (const uint16_t increment : std::initializer_list<uint16_t>{16, 32, 64, 128}) {
     for (const uint16_t limit : std::initializer_list<uint16_t>{4096, 8192, 16384, 32768}) {
       oic::AfxModelConfig config = oic::kAfxModelConfig;
       config.frequency.increment = increment;
       config.frequency.limit = limit;
-      const std::string label = std::to_string(increment) + " / " + std::to_string(limit) +
-                                (increment == oic::kAfxIncrement && limit == oic::kAfxRescaleLimit ? " (chosen)" : "");
+      const std::string label =
+          std::to_string(increment) + " / " + std::to_string(limit) +
+          (increment == oic::kAfxIncrement && limit == oic::kAfxRescaleLimit ? " (chosen)" : "");
       Row(label.c_str(), config, data);
     }
   }
   std::printf("\nStage schedule (increment %d, limit %d):\n\n", oic::kAfxIncrement, oic::kAfxRescaleLimit);
   Header("stage 1 / stage 2 end", data);
-  const std::pair<uint64_t, uint64_t> schedules[] = {{1, 1}, {256, 1024}, {512, 512}, {512, 2560}, {1024, 5120},
-                                                     {2048, 10240}};
+  const std::pair<uint64_t, uint64_t> schedules[] = {{1, 1},      {256, 1024},  {512, 512},
+                                                     {512, 2560}, {1024, 5120}, {2048, 10240}};
   for (const auto& [stage1, stage2] : schedules) {
     oic::AfxModelConfig config = oic::kAfxModelConfig;
     config.stage1_end = stage1;
     config.stage2_end = stage2;
-    const std::string label = std::to_string(stage1) + " / " + std::to_string(stage2) +
-                              (stage1 == oic::kAfxStage1End && stage2 == oic::kAfxStage2End ? " (chosen)" : "");
+    const std::string label =
+        std::to_string(stage1) + " / " + std::to_string(stage2) +
+        (stage1 == oic::kAfxStage1End && stage2 == oic::kAfxStage2End ? " (chosen)" : "");
     Row(label.c_str(), config, data);
   }
   return 0;

@@ -24,7 +24,8 @@ std::vector<oic::Voxel> ShellVoxels(size_t count) {
     x = 2048 + radius * x / len;
     y = 2048 + radius * y / len;
     z = 2048 + radius * z / len;
-    voxels.push_back({static_cast<uint32_t>(x) % r, static_cast<uint32_t>(y) % r, static_cast<uint32_t>(z) % r});
+    voxels.push_back(
+        {static_cast<uint32_t>(x) % r, static_cast<uint32_t>(y) % r, static_cast<uint32_t>(z) % r});
   }
   return voxels;
 }
@@ -49,10 +50,11 @@ void BM_BvoToVoxels(benchmark::State& state) {
     auto voxels = bvo.ToVoxels();
     benchmark::DoNotOptimize(voxels.data());
   }
-  state.counters["voxels/s"] =
-      benchmark::Counter(static_cast<double>(bvo.voxel_count()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["voxels/s"] = benchmark::Counter(static_cast<double>(bvo.voxel_count()),
+                                                  benchmark::Counter::kIsIterationInvariantRate);
   state.counters["nodes"] = static_cast<double>(bvo.node_count());
-  state.counters["raw_bpov"] = 8.0 * static_cast<double>(bvo.node_count()) / static_cast<double>(bvo.voxel_count());
+  state.counters["raw_bpov"] =
+      8.0 * static_cast<double>(bvo.node_count()) / static_cast<double>(bvo.voxel_count());
 }
 BENCHMARK(BM_BvoToVoxels)->Arg(1 << 20)->Arg(4 << 20)->Unit(benchmark::kMillisecond);
 
@@ -62,8 +64,8 @@ void BM_ValidateNodeBytes(benchmark::State& state) {
     auto counts = oic::ValidateNodeBytes(4096, bvo.nodes());
     benchmark::DoNotOptimize(counts);
   }
-  state.counters["nodes/s"] =
-      benchmark::Counter(static_cast<double>(bvo.node_count()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["nodes/s"] = benchmark::Counter(static_cast<double>(bvo.node_count()),
+                                                 benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_ValidateNodeBytes)->Arg(4 << 20)->Unit(benchmark::kMillisecond);
 

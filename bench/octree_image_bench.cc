@@ -1,6 +1,6 @@
 // The whole OctreeImage stream of the shared models: where the bytes go (BVO, TBVO, images, alpha planes) for
-// the box6 and sphere:24 rigs at two JPEG qualities, and how long building (render + TBVO choice) and encoding
-// take. Every configuration is what `oicenc MODEL -r R --cameras RIG --quality Q --tbvo` writes.
+// the box6 and sphere:24 rigs at two JPEG qualities, and how long building (render + TBVO choice) and
+// encoding take. Every configuration is what `oicenc MODEL -r R --cameras RIG --quality Q --tbvo` writes.
 // Run: build/bench/octree_image_bench   (figures in docs/performance.md)
 #include <benchmark/benchmark.h>
 
@@ -99,8 +99,10 @@ OIC_STREAM(fandisk_R1024_sphere24_q90, "fandisk.obj", 1024, oic::Placement::kFit
 OIC_STREAM(fandisk_R1024_sphere24_q75, "fandisk.obj", 1024, oic::Placement::kFit, "sphere:24", 75);
 OIC_STREAM(sarah9_R512_box6_q90, "sarah9_frame0000_cwi9.ply", 512, oic::Placement::kIntegerGrid, "box6", 90);
 OIC_STREAM(sarah9_R512_box6_q75, "sarah9_frame0000_cwi9.ply", 512, oic::Placement::kIntegerGrid, "box6", 75);
-OIC_STREAM(sarah9_R512_sphere24_q90, "sarah9_frame0000_cwi9.ply", 512, oic::Placement::kIntegerGrid, "sphere:24", 90);
-OIC_STREAM(sarah9_R512_sphere24_q75, "sarah9_frame0000_cwi9.ply", 512, oic::Placement::kIntegerGrid, "sphere:24", 75);
+OIC_STREAM(sarah9_R512_sphere24_q90, "sarah9_frame0000_cwi9.ply", 512, oic::Placement::kIntegerGrid,
+           "sphere:24", 90);
+OIC_STREAM(sarah9_R512_sphere24_q75, "sarah9_frame0000_cwi9.ply", 512, oic::Placement::kIntegerGrid,
+           "sphere:24", 75);
 
 }  // namespace
 

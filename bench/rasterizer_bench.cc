@@ -1,7 +1,7 @@
-// Reference-view rasterizer speed (codec/views/rasterizer.h): the bunny mesh at 512^2 and 1024^2 seen by the first
-// box6 camera (orthographic, +X) and the first sphere:24 camera (perspective), unlit and with specular; the
-// sarah9 point cloud with splats one lattice cell wide. Wall time per view in ms (the mesh rasterizer uses
-// two workers on large images); "covered" = pixels drawn. Run: build/bench/rasterizer_bench
+// Reference-view rasterizer speed (codec/views/rasterizer.h): the bunny mesh at 512^2 and 1024^2 seen by the
+// first box6 camera (orthographic, +X) and the first sphere:24 camera (perspective), unlit and with specular;
+// the sarah9 point cloud with splats one lattice cell wide. Wall time per view in ms (the mesh rasterizer
+// uses two workers on large images); "covered" = pixels drawn. Run: build/bench/rasterizer_bench
 #include <benchmark/benchmark.h>
 
 #include <filesystem>

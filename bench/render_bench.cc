@@ -80,7 +80,8 @@ void BM_Preprocess(benchmark::State& state, uint32_t resolution, unsigned thread
       static_cast<double>(p.model.samples.size()) / static_cast<double>(p.model.node_count());
 }
 
-void BM_Frame(benchmark::State& state, uint32_t resolution, uint32_t size, oic::RenderMode mode, unsigned threads) {
+void BM_Frame(benchmark::State& state, uint32_t resolution, uint32_t size, oic::RenderMode mode,
+              unsigned threads) {
   const Prepared& p = GetPrepared(resolution);
   if (!p.error.empty()) {
     state.SkipWithError(p.error.c_str());
@@ -93,8 +94,8 @@ void BM_Frame(benchmark::State& state, uint32_t resolution, uint32_t size, oic::
   options.mode = mode;
   options.threads = threads;
   oic::RenderStats stats;
-  // One renderer for all the frames, as an animation or a turntable draws them: its buffers are allocated (and
-  // their pages touched) once, which on this VM costs about 3 ms per MB.
+  // One renderer for all the frames, as an animation or a turntable draws them: its buffers are allocated
+  // (and their pages touched) once, which on this VM costs about 3 ms per MB.
   oic::FrameRenderer renderer;
   oic::Frame frame;
   for (auto _ : state) {
@@ -105,7 +106,8 @@ void BM_Frame(benchmark::State& state, uint32_t resolution, uint32_t size, oic::
     }
     benchmark::DoNotOptimize(frame.rgba.data());
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["voxels"] = static_cast<double>(p.image.bvo.voxel_count());
   state.counters["splats"] = static_cast<double>(stats.splats);
   state.counters["covered"] = static_cast<double>(stats.covered_pixels);
@@ -126,8 +128,9 @@ const int kRegistered = [] {
                              {"transparent", {false, true, false}}};
   for (uint32_t r : {180u, 560u, 1800u}) {
     for (unsigned threads : {1u, all}) {
-      benchmark::RegisterBenchmark(("BM_Preprocess/R" + std::to_string(r) + "/threads:" + std::to_string(threads)).c_str(),
-                                   BM_Preprocess, r, threads)
+      benchmark::RegisterBenchmark(
+          ("BM_Preprocess/R" + std::to_string(r) + "/threads:" + std::to_string(threads)).c_str(),
+          BM_Preprocess, r, threads)
           ->Unit(benchmark::kMillisecond)
           ->Iterations(r > 1000 ? 1 : 3)
           ->UseRealTime();
@@ -135,8 +138,8 @@ const int kRegistered = [] {
     for (uint32_t size : {512u, 1024u}) {
       for (const NamedMode& m : modes) {
         for (unsigned threads : {1u, all}) {
-          const std::string name = "BM_Frame/R" + std::to_string(r) + "/" + std::to_string(size) + "/" + m.name +
-                                   "/threads:" + std::to_string(threads);
+          const std::string name = "BM_Frame/R" + std::to_string(r) + "/" + std::to_string(size) + "/" +
+                                   m.name + "/threads:" + std::to_string(threads);
           benchmark::RegisterBenchmark(name.c_str(), BM_Frame, r, size, m.mode, threads)
               ->Unit(benchmark::kMillisecond)
               ->UseRealTime();

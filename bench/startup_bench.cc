@@ -1,13 +1,14 @@
 // startup_bench: what an oicdec or oicenc run costs before it does any real work (issue 14, item 5). Runs the
 // built tools as child processes on tiny inputs made here (through bench/startup_probe.c, which measures each
 // run) and reports, per command, the wall time (median and minimum of the runs), the CPU time (user + system,
-// median) and the peak resident set (wait4's ru_maxrss), against the targets: oicdec under 10 ms and 5 MiB for
-// --version, --info and decoding to PLY; oicenc under 20 ms. A bare /bin/true run the same way is the baseline
-// (the ratio column), since absolute times on a shared machine move.
+// median) and the peak resident set (wait4's ru_maxrss), against the targets: oicdec under 10 ms and 5 MiB
+// for
+// --version, --info and decoding to PLY; oicenc under 20 ms. A bare /bin/true run the same way is the
+// baseline (the ratio column), since absolute times on a shared machine move.
 //
 //   build/bench/startup_bench [--runs N]
-// The tools are the build's (paths from CMake); the environment variables OIC_OICDEC and OIC_OICENC name others
-// (another build, for a before/after comparison). A tool that is absent is skipped with a note.
+// The tools are the build's (paths from CMake); the environment variables OIC_OICDEC and OIC_OICENC name
+// others (another build, for a before/after comparison). A tool that is absent is skipped with a note.
 #include <unistd.h>
 
 #include <algorithm>
@@ -83,12 +84,15 @@ std::string ToolPath(const char* variable, const char* built) {
   return named != nullptr && named[0] != '\0' ? named : built;
 }
 
-void WriteText(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+void WriteText(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
 
 // The inputs: a 1,000-point cloud, a textured quad (OBJ + MTL + 16x16 PNG).
 void MakeInputs(const fs::path& dir) {
-  std::string ply = "ply\nformat ascii 1.0\nelement vertex 1000\nproperty float x\nproperty float y\n"
-                    "property float z\nend_header\n";
+  std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 1000\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n";
   for (int i = 0; i < 1000; ++i) {
     ply += std::to_string(i % 10) + " " + std::to_string(i / 10 % 10) + " " + std::to_string(i / 100) + "\n";
   }
@@ -107,8 +111,8 @@ void MakeInputs(const fs::path& dir) {
 struct Row {
   std::string label;
   std::vector<std::string> argv;
-  double target_ms;    // 0: none
-  double target_mib;   // 0: none
+  double target_ms;   // 0: none
+  double target_mib;  // 0: none
 };
 
 }  // namespace
@@ -134,17 +138,24 @@ int main(int argc, char** argv) {
     std::printf("startup_bench: %s cannot make %s\n", oicenc.c_str(), small.c_str());
     return 1;
   }
-  std::printf("oicdec %s\noicenc %s\nsmall.oic: %ju bytes; %d runs each (after one warm-up), wall time median and "
-              "minimum, peak RSS the largest of the runs\n\n",
-              oicdec.c_str(), oicenc.c_str(), static_cast<uintmax_t>(fs::file_size(small)), runs);
+  std::printf(
+      "oicdec %s\noicenc %s\nsmall.oic: %ju bytes; %d runs each (after one warm-up), wall time median and "
+      "minimum, peak RSS the largest of the runs\n\n",
+      oicdec.c_str(), oicenc.c_str(), static_cast<uintmax_t>(fs::file_size(small)), runs);
   const std::string out = (dir / "x").string();
   const std::vector<Row> rows = {
       {"/bin/true (baseline)", {"/bin/true"}, 0, 0},
       {"oicdec --version", {oicdec, "--version"}, 10, 5},
       {"oicdec --info small.oic", {oicdec, "--info", small}, 10, 5},
-      {"oicdec small.oic -o x.ply --no-colour", {oicdec, small, "-o", out + ".ply", "--no-colour", "-q"}, 10, 5},
+      {"oicdec small.oic -o x.ply --no-colour",
+       {oicdec, small, "-o", out + ".ply", "--no-colour", "-q"},
+       10,
+       5},
       // With colour the voxels' best views are found first: work, not start-up; no target.
-      {"oicdec small.oic -o x.ply (coloured from the 6 views)", {oicdec, small, "-o", out + ".ply", "-q"}, 0, 0},
+      {"oicdec small.oic -o x.ply (coloured from the 6 views)",
+       {oicdec, small, "-o", out + ".ply", "-q"},
+       0,
+       0},
       {"oicenc --version", {oicenc, "--version"}, 20, 0},
       {"oicenc small.ply -o x.oic --no-images",
        {oicenc, (dir / "small.ply").string(), "-o", out + ".oic", "--no-images", "-q"},
@@ -166,8 +177,9 @@ int main(int argc, char** argv) {
   } else {
     std::printf("(no %s: the bunny10 row is skipped)\n", bunny10.string().c_str());
   }
-  std::printf("| command | wall median ms | wall min ms | CPU median ms | wall ratio to baseline | peak RSS MiB | "
-              "target | met (min wall, RSS) |\n");
+  std::printf(
+      "| command | wall median ms | wall min ms | CPU median ms | wall ratio to baseline | peak RSS MiB | "
+      "target | met (min wall, RSS) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   double baseline = 0;
   bool all_met = true;
@@ -187,8 +199,8 @@ int main(int argc, char** argv) {
       met = !r.ok ? "FAILED (exit status)" : ok ? "yes" : "no";
       all_met = all_met && ok && r.ok;
     }
-    std::printf("| `%s` | %.2f | %.2f | %.2f | %.1f | %.2f | %s | %s |\n", row.label.c_str(), r.median_ms, r.min_ms,
-                r.cpu_ms, r.median_ms / baseline, mib, target.c_str(), met.c_str());
+    std::printf("| `%s` | %.2f | %.2f | %.2f | %.1f | %.2f | %s | %s |\n", row.label.c_str(), r.median_ms,
+                r.min_ms, r.cpu_ms, r.median_ms / baseline, mib, target.c_str(), met.c_str());
   }
   std::printf("\n%s\n", all_met ? "every target met" : "some target missed");
   std::error_code ec;

@@ -1,9 +1,9 @@
-/* startup_probe: runs one command (stdout and stderr to /dev/null) and prints its wall time in nanoseconds, its
- * user + system CPU time in nanoseconds, its peak resident set in KiB and its exit status, on one line. For
- * bench/startup_bench.cc, which could not measure the peak itself: Linux carries a process's peak RSS across
- * fork and exec, so a child of the (larger) benchmark would start at the benchmark's peak. This program is linked
- * statically and tiny, so the command's figure is its own.
- *   startup_probe COMMAND [ARGS...] */
+/* startup_probe: runs one command (stdout and stderr to /dev/null) and prints its wall time in nanoseconds,
+ * its user + system CPU time in nanoseconds, its peak resident set in KiB and its exit status, on one line.
+ * For bench/startup_bench.cc, which could not measure the peak itself: Linux carries a process's peak RSS
+ * across fork and exec, so a child of the (larger) benchmark would start at the benchmark's peak. This
+ * program is linked statically and tiny, so the command's figure is its own. startup_probe COMMAND [ARGS...]
+ */
 #include <fcntl.h>
 #include <stdio.h>
 #include <sys/resource.h>
@@ -11,7 +11,9 @@
 #include <time.h>
 #include <unistd.h>
 
-static long long Nanoseconds(const struct timespec* t) { return (long long)t->tv_sec * 1000000000LL + t->tv_nsec; }
+static long long Nanoseconds(const struct timespec* t) {
+  return (long long)t->tv_sec * 1000000000LL + t->tv_nsec;
+}
 
 static long long CpuNanoseconds(const struct rusage* u) {
   return ((long long)u->ru_utime.tv_sec + u->ru_stime.tv_sec) * 1000000000LL +
@@ -46,7 +48,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   clock_gettime(CLOCK_MONOTONIC, &end);
-  printf("%lld %lld %ld %d\n", Nanoseconds(&end) - Nanoseconds(&start), CpuNanoseconds(&usage), usage.ru_maxrss,
-         WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+  printf("%lld %lld %ld %d\n", Nanoseconds(&end) - Nanoseconds(&start), CpuNanoseconds(&usage),
+         usage.ru_maxrss, WIFEXITED(status) ? WEXITSTATUS(status) : -1);
   return 0;
 }

@@ -1,5 +1,5 @@
-/* Compiled as C: proves oic/oic.h is a C header, and exercises the API from C. c_api_test.cc compares what these
- * functions compute with the C++ decoder's results. */
+/* Compiled as C: proves oic/oic.h is a C header, and exercises the API from C. c_api_test.cc compares what
+ * these functions compute with the C++ decoder's results. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -91,17 +91,18 @@ static int summarize(const oic_object* object, oic_c_summary* s) {
 int oic_c_summarize(const uint8_t* data, size_t size, const char* path, oic_c_summary* out) {
   memset(out, 0, sizeof *out);
   oic_object* object = NULL;
-  out->status = path ? oic_decode_file(path, NULL, &object, NULL, 0) : oic_decode(data, size, NULL, &object, NULL, 0);
+  out->status =
+      path ? oic_decode_file(path, NULL, &object, NULL, 0) : oic_decode(data, size, NULL, &object, NULL, 0);
   if (out->status != OIC_OK) return out->status;
   out->status = summarize(object, out);
   oic_object_destroy(object);
   return out->status;
 }
 
-/* The argument checks, from C: 0 when every one holds, else the line of the first that does not. data must be a
- * valid stream with at least one voxel and one image. */
-#define CHECK(condition) \
-  do {                   \
+/* The argument checks, from C: 0 when every one holds, else the line of the first that does not. data must be
+ * a valid stream with at least one voxel and one image. */
+#define CHECK(condition)               \
+  do {                                 \
     if (!(condition)) return __LINE__; \
   } while (0)
 int oic_c_argument_checks(const uint8_t* data, size_t size) {
@@ -131,7 +132,8 @@ int oic_c_argument_checks(const uint8_t* data, size_t size) {
   /* A NULL object. */
   CHECK(oic_resolution(NULL) == 0 && oic_depth(NULL) == 0 && oic_voxel_count(NULL) == 0);
   CHECK(oic_node_count(NULL) == 0 && oic_node_bytes(NULL) == NULL && oic_image_count(NULL) == 0);
-  CHECK(oic_camera_count(NULL) == 0 && oic_has_voxel_image_index(NULL) == 0 && oic_voxel_image_index(NULL) == NULL);
+  CHECK(oic_camera_count(NULL) == 0 && oic_has_voxel_image_index(NULL) == 0 &&
+        oic_voxel_image_index(NULL) == NULL);
   CHECK(oic_object_profile(NULL) == OIC_PROFILE_RAW && oic_image_rgba(NULL, 0) == NULL);
   CHECK(oic_format_version(NULL, NULL, NULL) == OIC_ERROR_INVALID_ARGUMENT);
   CHECK(oic_level_counts(NULL, counts, 17) == OIC_ERROR_INVALID_ARGUMENT);
@@ -149,12 +151,14 @@ int oic_c_argument_checks(const uint8_t* data, size_t size) {
   CHECK(oic_limits_init(&limits, sizeof limits) == OIC_OK && limits.struct_size == sizeof limits);
   limits.max_depth = depth - 1;
   char error[256];
-  CHECK(oic_decode(data, size, &limits, &object, error, sizeof error) == OIC_ERROR_LIMIT_EXCEEDED && object == NULL);
+  CHECK(oic_decode(data, size, &limits, &object, error, sizeof error) == OIC_ERROR_LIMIT_EXCEEDED &&
+        object == NULL);
   CHECK(strstr(error, "octree levels") != NULL);
   limits.max_depth = depth;
   CHECK(oic_decode(data, size, &limits, &object, error, sizeof error) == OIC_OK);
   oic_object_destroy(object);
-  CHECK(oic_decode_file(NULL, NULL, &object, error, sizeof error) == OIC_ERROR_INVALID_ARGUMENT && object == NULL);
+  CHECK(oic_decode_file(NULL, NULL, &object, error, sizeof error) == OIC_ERROR_INVALID_ARGUMENT &&
+        object == NULL);
   CHECK(oic_decode_file("/nonexistent/oic/file.oic", NULL, NULL, NULL, 0) == OIC_ERROR_INVALID_ARGUMENT);
   CHECK(oic_decode_file("/nonexistent/oic/file.oic", NULL, &object, error, sizeof error) == OIC_ERROR_IO);
   CHECK(strstr(error, "'/nonexistent/oic/file.oic'") != NULL);

@@ -51,7 +51,9 @@ namespace fs = std::filesystem;
 Bvo Sample() {
   std::mt19937 rng(9);
   std::vector<Voxel> voxels(400);
-  for (Voxel& v : voxels) v = {static_cast<uint32_t>(rng() % 77), static_cast<uint32_t>(rng() % 77), static_cast<uint32_t>(rng() % 77)};
+  for (Voxel& v : voxels)
+    v = {static_cast<uint32_t>(rng() % 77), static_cast<uint32_t>(rng() % 77),
+         static_cast<uint32_t>(rng() % 77)};
   Bvo bvo = Bvo::FromVoxels(77, voxels).value();
   bvo.set_mapping(CubeMapping{{1, 2, 3}, 0.5});
   return bvo;
@@ -97,8 +99,8 @@ class TempDir {
   ~TempDir() { fs::remove_all(path_); }
   std::string Write(const std::string& name, const std::vector<uint8_t>& bytes) const {
     const fs::path file = path_ / name;
-    std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                                static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(file, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     return file.string();
   }
   const fs::path& path() const { return path_; }
@@ -220,7 +222,8 @@ oic_c_summary Summarize(const OctreeImage& image) {
   s.node_count = image.bvo.node_count();
   for (int level = 0; level <= image.bvo.depth(); ++level) {
     s.level_counts[level] = image.bvo.LevelNodeCount(level);
-    for (const Voxel& v : image.bvo.CutToLevel(level).ToVoxels()) s.level_coordinate_sums[level] += v.x + v.y + v.z;
+    for (const Voxel& v : image.bvo.CutToLevel(level).ToVoxels())
+      s.level_coordinate_sums[level] += v.x + v.y + v.z;
   }
   for (size_t i = 0; i < image.cameras.size(); ++i) {
     const Camera& c = image.cameras[i];
@@ -233,7 +236,8 @@ oic_c_summary Summarize(const OctreeImage& image) {
     s.alpha_images += r.has_alpha ? 1 : 0;
     s.jpeg_images += r.codec == ImageCodec::kJpeg ? 1 : 0;
   }
-  for (size_t i = 0; i < image.voxel_image_index.size(); ++i) s.tbvo_sum += image.voxel_image_index[i] * (i % 5 + 1);
+  for (size_t i = 0; i < image.voxel_image_index.size(); ++i)
+    s.tbvo_sum += image.voxel_image_index[i] * (i % 5 + 1);
   return s;
 }
 
@@ -391,10 +395,12 @@ TEST(CApi, CommittedStreamsMatchTheCppDecoder) {
       EXPECT_EQ(from_file.status, from_memory.status) << name;
       EXPECT_EQ(from_file.object, nullptr) << name;
       // The same message, with the file named in front.
-      EXPECT_EQ(std::string(from_file.error),
-                StrCat(StatusCodeName(want.status().code()), ": '", entry.path().string(), "': ",
-                       want.status().message()).substr(0, sizeof from_file.error - 1)) << name;
-      EXPECT_EQ(std::string(from_memory.error), want.status().ToString().substr(0, sizeof from_memory.error - 1));
+      EXPECT_EQ(std::string(from_file.error), StrCat(StatusCodeName(want.status().code()), ": '",
+                                                     entry.path().string(), "': ", want.status().message())
+                                                  .substr(0, sizeof from_file.error - 1))
+          << name;
+      EXPECT_EQ(std::string(from_memory.error),
+                want.status().ToString().substr(0, sizeof from_memory.error - 1));
       continue;
     }
     ++decoded;
@@ -405,7 +411,8 @@ TEST(CApi, CommittedStreamsMatchTheCppDecoder) {
     oic_c_summary c;
     oic_c_summarize(nullptr, 0, entry.path().string().c_str(), &c);
     oic_c_summary want_summary = Summarize(*want);
-    want_summary.version_minor = ParseContainer(bytes, DecodeLimits{}).value().header.version_minor;  // 1.1 too
+    want_summary.version_minor =
+        ParseContainer(bytes, DecodeLimits{}).value().header.version_minor;  // 1.1 too
     ExpectSameSummary(c, want_summary);
     if (want->bvo.empty()) {
       EXPECT_EQ(oic_voxels(from_file.object, nullptr, 0), OIC_OK) << name;
@@ -510,7 +517,8 @@ TEST(CApi, ReportsErrorsWithCodesAndMessages) {
   const std::vector<uint8_t> file = EncodeOctreeImage(Sample(), EncodeOptions{Profile::kRaw}).value();
   oic_object* object = reinterpret_cast<oic_object*>(0x1);
   char error[256];
-  EXPECT_EQ(oic_decode(file.data(), file.size() - 1, nullptr, &object, error, sizeof error), OIC_ERROR_TRUNCATED);
+  EXPECT_EQ(oic_decode(file.data(), file.size() - 1, nullptr, &object, error, sizeof error),
+            OIC_ERROR_TRUNCATED);
   EXPECT_EQ(object, nullptr);
   EXPECT_NE(std::string(error).find("truncated"), std::string::npos) << error;
   std::vector<uint8_t> bad = file;
@@ -535,11 +543,13 @@ TEST(CApi, ReportsErrorsWithCodesAndMessages) {
   oic_default_limits(&limits);
   EXPECT_GT(limits.max_nodes, 0u);
   limits.max_voxels = 10;
-  EXPECT_EQ(oic_decode(file.data(), file.size(), &limits, &object, error, sizeof error), OIC_ERROR_LIMIT_EXCEEDED);
+  EXPECT_EQ(oic_decode(file.data(), file.size(), &limits, &object, error, sizeof error),
+            OIC_ERROR_LIMIT_EXCEEDED);
   EXPECT_STREQ(oic_status_string(OIC_ERROR_LIMIT_EXCEEDED), "limit exceeded");
   EXPECT_STREQ(oic_status_string(OIC_ERROR_IO), "i/o error");
   EXPECT_STREQ(oic_status_string(OIC_ERROR_OUT_OF_MEMORY), "out of memory");
-  EXPECT_TRUE(std::regex_match(oic_version_string(), std::regex("[0-9]+\\.[0-9]+\\.[0-9]+"))) << oic_version_string();
+  EXPECT_TRUE(std::regex_match(oic_version_string(), std::regex("[0-9]+\\.[0-9]+\\.[0-9]+")))
+      << oic_version_string();
 #ifdef OIC_TEST_VERSION
   EXPECT_STREQ(oic_version_string(), OIC_TEST_VERSION);
 #endif
@@ -591,7 +601,8 @@ TEST(CApi, DecodesFiles) {
   }
 }
 
-// A file is refused by its size, before it is read; a stream without a size (a device) once it passes the limit.
+// A file is refused by its size, before it is read; a stream without a size (a device) once it passes the
+// limit.
 TEST(CApi, FileSizeIsBoundedByTheMemoryLimit) {
   const TempDir dir;
   const std::vector<uint8_t>& stream = ViewsStream();
@@ -602,8 +613,9 @@ TEST(CApi, FileSizeIsBoundedByTheMemoryLimit) {
   {
     const Decoded d(path, &limits);
     EXPECT_EQ(d.status, OIC_ERROR_LIMIT_EXCEEDED);
-    EXPECT_EQ(std::string(d.error), StrCat("limit exceeded: file '", path, "' is ", stream.size(),
-                                           " bytes, more than the memory limit of ", stream.size() - 1, " bytes"));
+    EXPECT_EQ(std::string(d.error),
+              StrCat("limit exceeded: file '", path, "' is ", stream.size(),
+                     " bytes, more than the memory limit of ", stream.size() - 1, " bytes"));
   }
   // A sparse 64 GiB file under the default 4 GiB: refused at once, not read (that would take minutes and the
   // memory of the machine).
@@ -612,9 +624,9 @@ TEST(CApi, FileSizeIsBoundedByTheMemoryLimit) {
   {
     const Decoded d(huge);
     EXPECT_EQ(d.status, OIC_ERROR_LIMIT_EXCEEDED);
-    EXPECT_EQ(std::string(d.error), StrCat("limit exceeded: file '", huge, "' is ", uint64_t{64} << 30,
-                                           " bytes, more than the memory limit of ", DecodeLimits{}.max_memory_bytes,
-                                           " bytes"));
+    EXPECT_EQ(std::string(d.error),
+              StrCat("limit exceeded: file '", huge, "' is ", uint64_t{64} << 30,
+                     " bytes, more than the memory limit of ", DecodeLimits{}.max_memory_bytes, " bytes"));
   }
   limits.max_memory_bytes = 1000;
   {
@@ -671,22 +683,28 @@ TEST(CApi, Limits) {
     const char* message;
   };
   const Case cases[] = {
-      {"max_depth", [](oic_limits& l) { l.max_depth = 4; }, [](oic_limits& l) { l.max_depth = 5; }, "needs 5 octree levels"},
-      {"max_images", [](oic_limits& l) { l.max_images = 5; }, [](oic_limits& l) { l.max_images = 6; }, "reference images exceed"},
-      {"max_image_pixels", [](oic_limits& l) { l.max_image_pixels = 255; }, [](oic_limits& l) { l.max_image_pixels = 256; },
-       "CAMS"},
-      {"max_voxels", [](oic_limits& l) { l.max_voxels = 10; }, [](oic_limits& l) { l.max_voxels = 1u << 20; }, "voxels exceed"},
-      {"max_nodes", [](oic_limits& l) { l.max_nodes = 10; }, [](oic_limits& l) { l.max_nodes = 1u << 20; }, "nodes exceed"},
+      {"max_depth", [](oic_limits& l) { l.max_depth = 4; }, [](oic_limits& l) { l.max_depth = 5; },
+       "needs 5 octree levels"},
+      {"max_images", [](oic_limits& l) { l.max_images = 5; }, [](oic_limits& l) { l.max_images = 6; },
+       "reference images exceed"},
+      {"max_image_pixels", [](oic_limits& l) { l.max_image_pixels = 255; },
+       [](oic_limits& l) { l.max_image_pixels = 256; }, "CAMS"},
+      {"max_voxels", [](oic_limits& l) { l.max_voxels = 10; }, [](oic_limits& l) { l.max_voxels = 1u << 20; },
+       "voxels exceed"},
+      {"max_nodes", [](oic_limits& l) { l.max_nodes = 10; }, [](oic_limits& l) { l.max_nodes = 1u << 20; },
+       "nodes exceed"},
   };
   for (const Case& c : cases) {
     oic_limits l;
     oic_default_limits(&l);
     c.lower(l);
     for (const bool from_file : {false, true}) {
-      const auto refused = from_file ? std::make_unique<Decoded>(path, &l) : std::make_unique<Decoded>(stream, &l);
+      const auto refused =
+          from_file ? std::make_unique<Decoded>(path, &l) : std::make_unique<Decoded>(stream, &l);
       EXPECT_EQ(refused->status, OIC_ERROR_LIMIT_EXCEEDED) << c.what << ": " << refused->error;
       EXPECT_EQ(refused->object, nullptr);
-      EXPECT_NE(std::string(refused->error).find(c.message), std::string::npos) << c.what << ": " << refused->error;
+      EXPECT_NE(std::string(refused->error).find(c.message), std::string::npos)
+          << c.what << ": " << refused->error;
     }
     c.meet(l);
     const Decoded fits(stream, &l);
@@ -700,7 +718,8 @@ TEST(CApi, Limits) {
   EXPECT_EQ(sparse.status, OIC_OK) << sparse.error;
   EXPECT_EQ(oic_depth(sparse.object), 16u);
   deep.max_depth = 0;
-  const Decoded one_voxel((fs::path(OIC_SOURCE_DIR) / "bitstreams/valid/one_voxel_r1_afx.oic").string(), &deep);
+  const Decoded one_voxel((fs::path(OIC_SOURCE_DIR) / "bitstreams/valid/one_voxel_r1_afx.oic").string(),
+                          &deep);
   EXPECT_EQ(one_voxel.status, OIC_OK) << one_voxel.error;
   const Decoded too_deep(stream, &deep);
   EXPECT_EQ(too_deep.status, OIC_ERROR_LIMIT_EXCEEDED);
@@ -777,7 +796,8 @@ TEST(CxxApi, ReadsWhatTheCApiReads) {
   const std::vector<api::Voxel> voxels = object.voxels();
   const std::vector<Voxel> want_voxels = want.bvo.ToVoxels();
   ASSERT_EQ(voxels.size(), want_voxels.size());
-  for (size_t i = 0; i < voxels.size(); ++i) ASSERT_EQ((Voxel{voxels[i].x, voxels[i].y, voxels[i].z}), want_voxels[i]);
+  for (size_t i = 0; i < voxels.size(); ++i)
+    ASSERT_EQ((Voxel{voxels[i].x, voxels[i].y, voxels[i].z}), want_voxels[i]);
   ASSERT_EQ(object.camera_count(), 6u);
   ASSERT_EQ(object.image_count(), 6u);
   const std::vector<oic_camera> cameras = object.cameras();
@@ -824,7 +844,8 @@ TEST(CxxApi, ErrorsAreExceptionsWithTheStatus) {
     EXPECT_EQ(e.status(), OIC_ERROR_LIMIT_EXCEEDED);
   }
   const api::Object object = api::Object::Decode(ViewsStream());
-  for (auto query : {+[](const api::Object& o) { (void)o.camera(6); }, +[](const api::Object& o) { (void)o.image_info(6); },
+  for (auto query : {+[](const api::Object& o) { (void)o.camera(6); },
+                     +[](const api::Object& o) { (void)o.image_info(6); },
                      +[](const api::Object& o) { (void)o.image_rgba(99); },
                      +[](const api::Object& o) { (void)o.voxels_at_level(6); }}) {
     try {
@@ -838,7 +859,8 @@ TEST(CxxApi, ErrorsAreExceptionsWithTheStatus) {
 
 TEST(CxxApi, ObjectIsAMoveOnlyOwner) {
   static_assert(!std::is_copy_constructible_v<api::Object> && !std::is_copy_assignable_v<api::Object>);
-  static_assert(std::is_nothrow_move_constructible_v<api::Object> && std::is_nothrow_move_assignable_v<api::Object>);
+  static_assert(std::is_nothrow_move_constructible_v<api::Object> &&
+                std::is_nothrow_move_assignable_v<api::Object>);
   const TempDir dir;
   const std::string path = dir.Write("views.oic", ViewsStream());
   api::Object a = api::Object::DecodeFile(path);
@@ -863,7 +885,8 @@ TEST(CxxApi, ObjectIsAMoveOnlyOwner) {
   const api::Object empty;
   EXPECT_THROW((void)empty.depth(), api::Error);
   // An empty octree: empty vectors, no exception.
-  const api::Object none = api::Object::DecodeFile(std::string(OIC_SOURCE_DIR) + "/bitstreams/valid/empty_r256_afx.oic");
+  const api::Object none =
+      api::Object::DecodeFile(std::string(OIC_SOURCE_DIR) + "/bitstreams/valid/empty_r256_afx.oic");
   EXPECT_TRUE(none.voxels().empty());
   EXPECT_TRUE(none.voxels_at_level(3).empty());
   EXPECT_TRUE(none.node_bytes().empty());

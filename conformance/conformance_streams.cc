@@ -20,8 +20,8 @@
 #include "codec/encoders/container_writer.h"
 #include "codec/encoders/image_encoder.h"
 #include "codec/encoders/octree_image_encoder.h"
-#include "codec/encoders/test_cmyk_jpeg.h"
 #include "codec/encoders/tbvo_encoder.h"
+#include "codec/encoders/test_cmyk_jpeg.h"
 #include "codec/ingest/ingest.h"
 #include "conformance/sha256.h"
 #include "decoder/container.h"
@@ -1348,8 +1348,8 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
   }
   {
     const std::vector<uint8_t> text = {'h', 'e', 'l', 'l', 'o'};
-    add("short_not_magic.oic", "magic", "a 5-byte text file: not an .oic file, and no prefix of one", text, kCorrupt,
-        "bad magic");
+    add("short_not_magic.oic", "magic", "a 5-byte text file: not an .oic file, and no prefix of one", text,
+        kCorrupt, "bad magic");
   }
   return suite;
 }

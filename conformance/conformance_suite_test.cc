@@ -279,13 +279,15 @@ TEST(ConformanceSuite, ValidStreamsDecodeThroughTheCApi) {
       const uint8_t* rgba = oic_image_rgba(object, i);
       ASSERT_NE(rgba, nullptr);
       EXPECT_EQ(Sha256Hex(std::span<const uint8_t>(rgba, size_t{width} * height * 4)),
-                want["rgba_sha256"].get<std::string>()) << i;
+                want["rgba_sha256"].get<std::string>())
+          << i;
     }
     EXPECT_EQ(oic_has_voxel_image_index(object) != 0, e["tbvo"].get<bool>());
     if (e["tbvo"].get<bool>()) {
       const uint8_t* index = oic_voxel_image_index(object);
       ASSERT_TRUE(index != nullptr || voxels == 0);
-      EXPECT_EQ(Sha256Hex(std::span<const uint8_t>(index, voxels)), e["voxel_image_index_sha256"].get<std::string>());
+      EXPECT_EQ(Sha256Hex(std::span<const uint8_t>(index, voxels)),
+                e["voxel_image_index_sha256"].get<std::string>());
     }
     oic_object_destroy(object);
   }

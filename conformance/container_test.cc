@@ -349,8 +349,9 @@ TEST(Container, RejectsInconsistentBvoChunks) {
     const uint64_t declared = (full.node_count() + 5) / 6;  // the fewest voxels 6 levels of nodes can hold
     ContainerWriter w(HeaderFor(full));
     w.AddChunk(kChunkBvo, BvoPayload(full.node_count(), declared, full.nodes()));
-    ExpectError(w.Finish(), StatusCode::kCorrupt, "level 5 has " + std::to_string(full.LevelNodeCount(5)) +
-                                                      " nodes, more than the " + std::to_string(declared));
+    ExpectError(w.Finish(), StatusCode::kCorrupt,
+                "level 5 has " + std::to_string(full.LevelNodeCount(5)) + " nodes, more than the " +
+                    std::to_string(declared));
   }
   // A node count no octree of that many voxels can have is refused before anything is allocated.
   ExpectError(with_payload(BvoPayload(uint64_t{1} << 27, 2, {})), StatusCode::kCorrupt,

@@ -1,5 +1,5 @@
-// DIBR input end to end: render depth + colour views of a procedural scene, back-project them, and compare the
-// voxels with direct voxelization of the same scene at the same R and cube.
+// DIBR input end to end: render depth + colour views of a procedural scene, back-project them, and compare
+// the voxels with direct voxelization of the same scene at the same R and cube.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -48,15 +48,18 @@ TEST_P(DibrRoundTrip, VoxelsAgreeWithDirectVoxelization) {
   const CubeMapping& mapping = scene.voxels.mapping;
   const double side = kResolution * mapping.scale;
   // Views of 8 pixels per voxel: a voxel the surface only clips at a corner is hit by a pixel ray only when
-  // the rays are dense (2 pixels per voxel found 86 % of the sphere's voxels at R = 128; 8 find 97 % at R = 64).
+  // the rays are dense (2 pixels per voxel found 86 % of the sphere's voxels at R = 128; 8 find 97 % at R =
+  // 64).
   std::vector<Camera> cameras = Box6Rig(mapping.origin, side, 8 * kResolution);
   const std::vector<Camera> sphere = SphereRig(24, mapping.origin, side, 8 * kResolution);
   cameras.insert(cameras.end(), sphere.begin(), sphere.end());
 
-  // In memory: the 16-bit PNG depth files of a rig are tested in codec/ingest/dibr_ingest_test.cc and, through
-  // oicenc --dibr, in tools_test.cc; here the question is only how well back-projection recovers the voxels.
+  // In memory: the 16-bit PNG depth files of a rig are tested in codec/ingest/dibr_ingest_test.cc and,
+  // through oicenc --dibr, in tools_test.cc; here the question is only how well back-projection recovers the
+  // voxels.
   const DibrRig rig = RenderRig(scene, cameras);
-  const VoxelSet dibr = QuantizePointCloud(BackProjectDibr(rig), kResolution, mapping, Placement::kFit).value();
+  const VoxelSet dibr =
+      QuantizePointCloud(BackProjectDibr(rig), kResolution, mapping, Placement::kFit).value();
   const Agreement a = Compare(dibr.codes, scene.voxels.codes);
   RecordProperty("precision", std::to_string(a.precision));
   RecordProperty("recall", std::to_string(a.recall));

@@ -1,6 +1,6 @@
-// link_probe: a program that links oic::encoders (and through it oic::decoder) and nothing else, so that ctest
-// tools_dependencies can read from its DT_NEEDED entries what those libraries bring to every program that uses
-// them (cmake/check_dependencies.cmake).
+// link_probe: a program that links oic::encoders (and through it oic::decoder) and nothing else, so that
+// ctest tools_dependencies can read from its DT_NEEDED entries what those libraries bring to every program
+// that uses them (cmake/check_dependencies.cmake).
 #include <cstdio>
 
 #include "codec/encoders/image_encoder.h"

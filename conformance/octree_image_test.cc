@@ -71,8 +71,8 @@ TEST(OctreeImageTest, PngRoundTripIsExact) {
 TEST(OctreeImageTest, JpegKeepsAlphaExactAndColourAboveAFloor) {
   const OctreeImage source = SampleImage();
   double previous = 0;
-  // Floors a little under the measured masked PSNR of the worst of the six views (31.8 / 33.3 / 41.4 dB at these
-  // qualities: 64 x 64 views of a torus are mostly edges).
+  // Floors a little under the measured masked PSNR of the worst of the six views (31.8 / 33.3 / 41.4 dB at
+  // these qualities: 64 x 64 views of a torus are mostly edges).
   for (const auto& [quality, floor] : {std::pair{50, 30.5}, std::pair{75, 32.0}, std::pair{95, 40.0}}) {
     EncodeOptions options;
     options.image_codec = ImageCodec::kJpeg;
@@ -85,7 +85,8 @@ TEST(OctreeImageTest, JpegKeepsAlphaExactAndColourAboveAFloor) {
       const RgbaImage& a = source.images[i].pixels;
       const RgbaImage& b = decoded.images[i].pixels;
       ASSERT_EQ(a.width, b.width);
-      for (size_t p = 0; p < a.pixel_count(); ++p) ASSERT_EQ(a.rgba[4 * p + 3], b.rgba[4 * p + 3]) << i << " " << p;
+      for (size_t p = 0; p < a.pixel_count(); ++p)
+        ASSERT_EQ(a.rgba[4 * p + 3], b.rgba[4 * p + 3]) << i << " " << p;
       worst = std::min(worst, MaskedPsnr(a, b));
       EXPECT_EQ(decoded.images[i].codec, ImageCodec::kJpeg);
     }
@@ -130,18 +131,22 @@ TEST(OctreeImageTest, VoxelColoursFromImagesMatchTheSurface) {
   const OctreeImage decoded = DecodeOctreeImage(EncodeOctreeImage(source, options).value()).value();
   const std::vector<Voxel> voxels = decoded.bvo.ToVoxels();
   std::vector<int32_t> tbvo(decoded.voxel_image_index.begin(), decoded.voxel_image_index.end());
-  std::vector<int32_t> best = FindBestViews(voxels, decoded.bvo.mapping(), decoded.cameras, decoded.images).best_camera;
+  std::vector<int32_t> best =
+      FindBestViews(voxels, decoded.bvo.mapping(), decoded.cameras, decoded.images).best_camera;
   FillUnseenFromNeighbours(best);
   for (const auto* chosen : {&tbvo, &best}) {
-    const std::vector<uint8_t> rgba = ColourVoxelsFromImages(voxels, decoded.bvo.mapping(), decoded.cameras, decoded.images, *chosen);
+    const std::vector<uint8_t> rgba =
+        ColourVoxelsFromImages(voxels, decoded.bvo.mapping(), decoded.cameras, decoded.images, *chosen);
     ASSERT_EQ(rgba.size(), 4 * truth.size());
     double error = 0;
     for (size_t i = 0; i < truth.size(); ++i) {
       for (int c = 0; c < 3; ++c) error += std::abs(static_cast<double>(rgba[4 * i + c]) - truth[i][c]);
     }
     error /= 3.0 * static_cast<double>(truth.size());
-    RecordProperty(chosen == &tbvo ? "tbvo_mean_abs_error" : "best_view_mean_abs_error", std::to_string(error));
-    std::printf("%s: mean absolute colour error %.2f of 255\n", chosen == &tbvo ? "TBVO" : "best view", error);
+    RecordProperty(chosen == &tbvo ? "tbvo_mean_abs_error" : "best_view_mean_abs_error",
+                   std::to_string(error));
+    std::printf("%s: mean absolute colour error %.2f of 255\n", chosen == &tbvo ? "TBVO" : "best view",
+                error);
     EXPECT_LT(error, 4.0);
   }
 }
@@ -347,7 +352,8 @@ TEST(OctreeImageTest, RejectsMalformedImageChunks) {
 // A caller's depth limit refuses a deeper octree at the header, before any chunk is read; the stream's own
 // depth passes.
 TEST(OctreeImageTest, DepthLimitIsCheckedAtTheHeader) {
-  const std::vector<uint8_t> stream = EncodeOctreeImage(SampleImage(), EncodeOptions{}).value();  // R = 64: depth 6
+  const std::vector<uint8_t> stream =
+      EncodeOctreeImage(SampleImage(), EncodeOptions{}).value();  // R = 64: depth 6
   DecodeLimits limits;
   limits.max_depth = 5;
   const auto refused = DecodeOctreeImage(stream, limits);

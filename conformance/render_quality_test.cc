@@ -25,7 +25,7 @@ namespace oic {
 namespace {
 
 constexpr uint32_t kResolution = 128;
-constexpr uint32_t kImageSize = 160;  // reference views: a little over a pixel per voxel
+constexpr uint32_t kImageSize = 160;                       // reference views: a little over a pixel per voxel
 const CubeMapping kCube{{-1, -1, -1}, 2.0 / kResolution};  // the grid spans [-1, 1]^3
 
 // Voxelizes the mesh on kCube, renders the reference views from `cameras` with `shading`, and sends the whole
@@ -39,7 +39,8 @@ T ValueOrDie(StatusOr<T> s) {
   return std::move(s).value();
 }
 
-RenderModel EncodeDecodePreprocess(const Mesh& mesh, const std::vector<Camera>& cameras, const Shading& shading) {
+RenderModel EncodeDecodePreprocess(const Mesh& mesh, const std::vector<Camera>& cameras,
+                                   const Shading& shading) {
   Scene scene;
   scene.voxels = ValueOrDie(VoxelizeMesh(mesh, kResolution, kCube));
   scene.mesh = mesh;
@@ -70,7 +71,9 @@ std::vector<Camera> RigWithout(int count, int left_out, uint32_t size = kImageSi
   rig.erase(rig.begin() + left_out);
   return rig;
 }
-Camera RigCamera(int count, int index, uint32_t size) { return SphereRig(count, kCube.origin, 2.0, size)[index]; }
+Camera RigCamera(int count, int index, uint32_t size) {
+  return SphereRig(count, kCube.origin, 2.0, size)[index];
+}
 
 // PSNR of the colour over the pixels `truth` covers (alpha > 0); pixels the render leaves empty count with
 // the render's background (black).
@@ -80,7 +83,8 @@ double MaskedPsnr(const RgbaImage& truth, const RgbaImage& render) {
   for (size_t p = 0; p < truth.pixel_count(); ++p) {
     if (truth.rgba[p * 4 + 3] == 0) continue;
     for (int c = 0; c < 3; ++c) {
-      squared += std::pow(static_cast<double>(truth.rgba[p * 4 + c]) - static_cast<double>(render.rgba[p * 4 + c]), 2);
+      squared += std::pow(
+          static_cast<double>(truth.rgba[p * 4 + c]) - static_cast<double>(render.rgba[p * 4 + c]), 2);
       ++count;
     }
   }
@@ -89,7 +93,8 @@ double MaskedPsnr(const RgbaImage& truth, const RgbaImage& render) {
   return mse == 0 ? 99.0 : 10 * std::log10(255.0 * 255.0 / mse);
 }
 
-RgbaImage Render(const RenderModel& model, const Camera& camera, RenderMode mode, RenderOptions options = {}) {
+RgbaImage Render(const RenderModel& model, const Camera& camera, RenderMode mode,
+                 RenderOptions options = {}) {
   options.camera = camera;
   options.mode = mode;
   return FrameToRgba8(RenderFrame(model, options).value());
@@ -139,7 +144,8 @@ TEST(RenderQuality, DiffuseTexturedBoxFromAnUnseenView) {
   const double psnr = MaskedPsnr(truth, render);
   RecordProperty("psnr_diffuse", std::to_string(psnr));
   std::printf("checkered box, diffuse: %.2f dB\n", psnr);
-  EXPECT_GT(psnr, 19.0);  // measured 20.01 dB: the error is at the checks' hard edges, a pixel off here and there
+  EXPECT_GT(psnr,
+            19.0);  // measured 20.01 dB: the error is at the checks' hard edges, a pixel off here and there
 }
 
 // A red sphere with a broad white Phong highlight (shininess 8) that moves with the viewer, seen by 99
@@ -166,13 +172,15 @@ TEST(RenderQuality, SpecularSphereViewDependentBeatsDiffuse) {
     const RenderModel model = EncodeDecodePreprocess(sphere, RigWithout(100, left_out), shading);
     const Camera view = RigCamera(100, left_out, kImageSize);
     const RgbaImage truth = RenderMesh(sphere, view, shading).colour;
-    const RgbaImage diffuse_image = Render(model, view, {}), view_image = Render(model, view, {true, false, false});
+    const RgbaImage diffuse_image = Render(model, view, {}),
+                    view_image = Render(model, view, {true, false, false});
     MaybeWrite("specular_truth_" + std::to_string(left_out), truth);
     MaybeWrite("specular_diffuse_" + std::to_string(left_out), diffuse_image);
     MaybeWrite("specular_view_" + std::to_string(left_out), view_image);
     const double diffuse = MaskedPsnr(truth, diffuse_image);
     const double view_dependent = MaskedPsnr(truth, view_image);
-    std::printf("specular sphere, view %d left out: diffuse %.2f dB, view %.2f dB\n", left_out, diffuse, view_dependent);
+    std::printf("specular sphere, view %d left out: diffuse %.2f dB, view %.2f dB\n", left_out, diffuse,
+                view_dependent);
     // Measured: diffuse 18.72 / 18.67 / 20.51 dB, view 25.16 / 24.60 / 24.28 dB.
     EXPECT_GT(view_dependent, diffuse + 3.0) << "left out " << left_out;
     diffuse_sum += diffuse;
@@ -205,7 +213,8 @@ TEST(RenderQuality, LitSphereMatchesAnalyticPhong) {
   const RenderModel model = EncodeDecodePreprocess(sphere, RigWithout(25, 5), Shading{});
   const Camera view = RigCamera(25, 5, kImageSize);
   RenderOptions options;
-  options.lights = {Light{false, {-0.3, 0.7, 0.6}, {1, 1, 1}}, Light{true, {2.5, -1.0, 2.0}, {0.4, 0.3, 0.2}}};
+  options.lights = {Light{false, {-0.3, 0.7, 0.6}, {1, 1, 1}},
+                    Light{true, {2.5, -1.0, 2.0}, {0.4, 0.3, 0.2}}};
   options.material = {0.2, 0.7, 0.4, 24};
   const RgbaImage render = Render(model, view, {false, false, true}, options);
   // The analytic image: the ray through each pixel centre against the true sphere, Phong at the hit point.
@@ -230,11 +239,14 @@ TEST(RenderQuality, LitSphereMatchesAnalyticPhong) {
         const double nl = Dot(n, l);
         if (nl <= 0) continue;
         const double rv = 2 * nl * Dot(n, v) - Dot(l, v);
-        const double spec = rv > 0 ? options.material.specular * std::pow(rv, options.material.shininess) : 0.0;
-        for (int k = 0; k < 3; ++k) rgb[k] += (options.material.diffuse * nl * albedo[k] + spec) * light.colour[k];
+        const double spec =
+            rv > 0 ? options.material.specular * std::pow(rv, options.material.shininess) : 0.0;
+        for (int k = 0; k < 3; ++k)
+          rgb[k] += (options.material.diffuse * nl * albedo[k] + spec) * light.colour[k];
       }
       uint8_t* out = truth.at(x, y);
-      for (int k = 0; k < 3; ++k) out[k] = static_cast<uint8_t>(std::lround(std::clamp(rgb[k], 0.0, 1.0) * 255));
+      for (int k = 0; k < 3; ++k)
+        out[k] = static_cast<uint8_t>(std::lround(std::clamp(rgb[k], 0.0, 1.0) * 255));
       out[3] = 255;
     }
   }
@@ -245,18 +257,22 @@ TEST(RenderQuality, LitSphereMatchesAnalyticPhong) {
 }
 
 // Two nested half-transparent spheres: the outer one red on the half facing the test view and green on the
-// other, the inner one blue. Reference views: 12 cameras outside, and 6 orthographic ones in the gap between the shells looking
-// inwards (the only way a camera sees the inner sphere). The render from an unseen outside view must match
-// the analytic back-to-front composite of the four layers along each ray, and not the front-to-back one.
+// other, the inner one blue. Reference views: 12 cameras outside, and 6 orthographic ones in the gap between
+// the shells looking inwards (the only way a camera sees the inner sphere). The render from an unseen outside
+// view must match the analytic back-to-front composite of the four layers along each ray, and not the
+// front-to-back one.
 TEST(RenderQuality, NestedTransparentShellsCompositeInBackToFrontOrder) {
   const float outer = 0.85f, inner = 0.4f;
   const Camera view = RigCamera(13, 4, kImageSize);
   const Vec3 towards_view = Normalized({view.position[0], view.position[1], view.position[2]});
-  auto front = [&](double x, double y, double z) { return x * towards_view[0] + y * towards_view[1] + z * towards_view[2] > 0; };
+  auto front = [&](double x, double y, double z) {
+    return x * towards_view[0] + y * towards_view[1] + z * towards_view[2] > 0;
+  };
   Mesh mesh = MakeSphereMesh(96, outer);
   mesh.vertex_colours.clear();
   for (const auto& p : mesh.positions) {
-    mesh.vertex_colours.push_back(front(p[0], p[1], p[2]) ? Rgba8{230, 40, 40, 128} : Rgba8{40, 220, 60, 128});
+    mesh.vertex_colours.push_back(front(p[0], p[1], p[2]) ? Rgba8{230, 40, 40, 128}
+                                                          : Rgba8{40, 220, 60, 128});
   }
   const Mesh inner_mesh = MakeSphereMesh(64, inner);
   const uint32_t base = static_cast<uint32_t>(mesh.positions.size());
@@ -264,14 +280,18 @@ TEST(RenderQuality, NestedTransparentShellsCompositeInBackToFrontOrder) {
     mesh.positions.push_back(p);
     mesh.vertex_colours.push_back(Rgba8{40, 60, 230, 128});
   }
-  for (const auto& t : inner_mesh.triangles) mesh.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  for (const auto& t : inner_mesh.triangles)
+    mesh.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
 
   std::vector<Camera> cameras = RigWithout(13, 4);
   const double gap = 0.6;  // between the shells
-  for (const Vec3& d : {Vec3{1, 0, 0}, Vec3{-1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, -1, 0}, Vec3{0, 0, 1}, Vec3{0, 0, -1}}) {
+  for (const Vec3& d :
+       {Vec3{1, 0, 0}, Vec3{-1, 0, 0}, Vec3{0, 1, 0}, Vec3{0, -1, 0}, Vec3{0, 0, 1}, Vec3{0, 0, -1}}) {
     Camera camera;
-    camera.position = {static_cast<float>(d[0] * gap), static_cast<float>(d[1] * gap), static_cast<float>(d[2] * gap)};
-    camera.orientation = OrientationLookingAlong({-d[0], -d[1], -d[2]}, std::abs(d[1]) > 0.5 ? Vec3{0, 0, 1} : Vec3{0, 1, 0});
+    camera.position = {static_cast<float>(d[0] * gap), static_cast<float>(d[1] * gap),
+                       static_cast<float>(d[2] * gap)};
+    camera.orientation =
+        OrientationLookingAlong({-d[0], -d[1], -d[2]}, std::abs(d[1]) > 0.5 ? Vec3{0, 0, 1} : Vec3{0, 1, 0});
     camera.orthographic = true;
     camera.field_of_view = {0.84f, 0.84f};
     camera.near_plane = 0.0f;
@@ -297,7 +317,7 @@ TEST(RenderQuality, NestedTransparentShellsCompositeInBackToFrontOrder) {
         if (disc <= 0) continue;
         for (double t : {-b - std::sqrt(disc), -b + std::sqrt(disc)}) {
           const bool near_half = front(eye[0] + t * dir[0], eye[1] + t * dir[1], eye[2] + t * dir[2]);
-          std::array<double, 3> colour = r == inner   ? std::array<double, 3>{40, 60, 230}
+          std::array<double, 3> colour = r == inner  ? std::array<double, 3>{40, 60, 230}
                                          : near_half ? std::array<double, 3>{230, 40, 40}
                                                      : std::array<double, 3>{40, 220, 60};
           layers.push_back({t, colour});
@@ -308,7 +328,8 @@ TEST(RenderQuality, NestedTransparentShellsCompositeInBackToFrontOrder) {
       auto composite = [&](bool reverse, RgbaImage& out) {
         double c[3] = {0, 0, 0}, alpha = 0;
         for (size_t i = 0; i < layers.size(); ++i) {
-          const auto& colour = layers[reverse ? i : layers.size() - 1 - i].second;  // back first, unless reversed
+          const auto& colour =
+              layers[reverse ? i : layers.size() - 1 - i].second;  // back first, unless reversed
           for (int k = 0; k < 3; ++k) c[k] = colour[k] * a + c[k] * (1 - a);
           alpha = a + alpha * (1 - a);
         }
@@ -328,10 +349,11 @@ TEST(RenderQuality, NestedTransparentShellsCompositeInBackToFrontOrder) {
   RecordProperty("psnr_front_to_back", std::to_string(wrong));
   SCOPED_TRACE(testing::Message() << "back to front " << right << " dB, front to back " << wrong << " dB");
   std::printf("nested shells: against back to front %.2f dB, against front to back %.2f dB\n", right, wrong);
-  EXPECT_GT(right, 24.0);  // measured 26.20 dB (the error sits on the silhouette's rim)
+  EXPECT_GT(right, 24.0);          // measured 26.20 dB (the error sits on the silhouette's rim)
   EXPECT_GT(right, wrong + 10.0);  // measured 12.87 dB against the front-to-back composite
   // Alpha: four layers of 128 where the ray crosses both shells (the centre of the frame).
-  EXPECT_NEAR(render.at(view.width / 2, view.height / 2)[3], back_to_front.at(view.width / 2, view.height / 2)[3], 6);
+  EXPECT_NEAR(render.at(view.width / 2, view.height / 2)[3],
+              back_to_front.at(view.width / 2, view.height / 2)[3], 6);
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
 // oicenc and oicdec end to end, as a user runs them: exit codes, one-line errors, no partial outputs,
 // '-' for standard streams, and the voxel sets they recover.
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -47,9 +47,8 @@ struct RunResult {
 class ToolsTest : public testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("oic_tools_" + std::to_string(::getpid()) + "_" +
-            testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("oic_tools_" + std::to_string(::getpid()) + "_" +
+                                        testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -72,8 +71,8 @@ class ToolsTest : public testing::Test {
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   }
   void WriteFile(const std::string& path, const std::vector<uint8_t>& bytes) const {
-    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
-                                                static_cast<std::streamsize>(bytes.size()));
+    std::ofstream(path, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   }
   std::vector<uint8_t> ReadBytes(const std::string& path) const {
     const std::string text = ReadText(path);
@@ -98,7 +97,8 @@ class ToolsTest : public testing::Test {
   const std::string enc_ = OIC_OICENC, dec_ = OIC_OICDEC;
 };
 
-std::vector<std::array<double, 3>> RandomPoints(size_t count, double lo, double hi, bool integers, uint32_t seed) {
+std::vector<std::array<double, 3>> RandomPoints(size_t count, double lo, double hi, bool integers,
+                                                uint32_t seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(lo, hi);
   std::vector<std::array<double, 3>> points(count);
@@ -128,8 +128,8 @@ TEST_F(ToolsTest, IntegerGridRecoversTheVoxelSetExactly) {
   WriteFile(Path("in.ply"), WritePly(points, {}, PlyWriteOptions{}));
   for (const std::string profile : {"raw", "afx"}) {
     SCOPED_TRACE(profile);
-    RunResult enc = Run(enc_ + " " + Path("in.ply") + " -o " + Path("x.oic") + " --integer-grid -r 300 --profile " +
-                        profile);
+    RunResult enc = Run(enc_ + " " + Path("in.ply") + " -o " + Path("x.oic") +
+                        " --integer-grid -r 300 --profile " + profile);
     ASSERT_EQ(enc.exit_code, 0) << enc.err;
     RunResult dec = Run(dec_ + " " + Path("x.oic") + " -o " + Path("out.ply"));
     ASSERT_EQ(dec.exit_code, 0) << dec.err;
@@ -170,7 +170,8 @@ TEST_F(ToolsTest, FittingKeepsEveryPointWithinHalfAVoxel) {
   std::map<std::array<int64_t, 3>, std::array<double, 3>> centres;
   for (const auto& c : decoded->positions) {
     std::array<int64_t, 3> key;
-    for (int a = 0; a < 3; ++a) key[a] = static_cast<int64_t>(std::floor((c[a] - bvo.mapping().origin[a]) / s));
+    for (int a = 0; a < 3; ++a)
+      key[a] = static_cast<int64_t>(std::floor((c[a] - bvo.mapping().origin[a]) / s));
     centres[key] = c;
   }
   EXPECT_EQ(centres.size(), decoded->positions.size());
@@ -179,7 +180,8 @@ TEST_F(ToolsTest, FittingKeepsEveryPointWithinHalfAVoxel) {
     // The decoded centre nearest p on every axis must be within half a voxel.
     std::array<int64_t, 3> key;
     for (int a = 0; a < 3; ++a) {
-      key[a] = std::clamp<int64_t>(static_cast<int64_t>(std::floor((p[a] - bvo.mapping().origin[a]) / s)), 0, 63);
+      key[a] =
+          std::clamp<int64_t>(static_cast<int64_t>(std::floor((p[a] - bvo.mapping().origin[a]) / s)), 0, 63);
     }
     auto it = centres.find(key);
     ASSERT_NE(it, centres.end());
@@ -192,8 +194,8 @@ TEST_F(ToolsTest, FittingKeepsEveryPointWithinHalfAVoxel) {
 TEST_F(ToolsTest, StandardInputAndOutput) {
   const auto points = RandomPoints(3000, 0, 100, true, 3);
   WriteFile(Path("in.ply"), WritePly(points, {}, PlyWriteOptions{}));
-  RunResult piped = Run("cat " + Path("in.ply") + " | " + enc_ + " - -o - --integer-grid -r 100 -q | " + dec_ +
-                        " - -o - -q");
+  RunResult piped = Run("cat " + Path("in.ply") + " | " + enc_ + " - -o - --integer-grid -r 100 -q | " +
+                        dec_ + " - -o - -q");
   ASSERT_EQ(piped.exit_code, 0) << piped.err;
   EXPECT_TRUE(piped.err.empty()) << piped.err;
   auto decoded = ReadPlyPointCloud(std::vector<uint8_t>(piped.out.begin(), piped.out.end()));
@@ -230,7 +232,8 @@ TEST_F(ToolsTest, ToolMatchesTheLibraryOnAMesh) {
   // An OBJ box, voxelized by the tool and by the library with the same options.
   const std::string obj =
       "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
-      "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+      "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf "
+      "4 5 8\n";
   WriteFile(Path("box.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
   RunResult enc = Run(enc_ + " " + Path("box.obj") + " -r 40 -o " + Path("box.oic"));
   ASSERT_EQ(enc.exit_code, 0) << enc.err;
@@ -255,7 +258,8 @@ TEST_F(ToolsTest, FormatFromContentOrFlagWhenTheNameDoesNotTell) {
   EXPECT_EQ(ReadBytes(Path("b.oic")), ReadBytes(Path("a.oic")));
   EXPECT_EQ(ReadBytes(Path("c.oic")), ReadBytes(Path("a.oic")));
   // The flag wins over the content: this OBJ text is no PLY.
-  ExpectOneLineError(Run(enc_ + " --input-format ply " + Path("tri.dat") + " -r 16 -o " + Path("d.oic")), "PLY");
+  ExpectOneLineError(Run(enc_ + " --input-format ply " + Path("tri.dat") + " -r 16 -o " + Path("d.oic")),
+                     "PLY");
 }
 
 TEST_F(ToolsTest, ErrorsAreOneLineAndLeaveNoOutput) {
@@ -295,21 +299,24 @@ TEST_F(ToolsTest, ErrorsAreOneLineAndLeaveNoOutput) {
   ExpectOnlyFiles({"bad.ply", "big.ply", "junk.oic", "s.oic", "cut.oic", "out.ply"});
 }
 
-// Issue 14 item 4: an OBJ whose material library cannot be found is encoded (white), with a warning. And a texture
-// in a format only OpenImageIO reads needs its module, found beside oicenc or named by OIC_OIIO_MODULE; PNG never
-// does.
+// Issue 14 item 4: an OBJ whose material library cannot be found is encoded (white), with a warning. And a
+// texture in a format only OpenImageIO reads needs its module, found beside oicenc or named by
+// OIC_OIIO_MODULE; PNG never does.
 TEST_F(ToolsTest, MissingMaterialLibraryWarnsAndTexturesFindTheModule) {
-  const std::string obj = "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
-                          "usemtl textured\nf 1/1 2/2 3/3 4/4\n";
+  const std::string obj =
+      "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+      "usemtl textured\nf 1/1 2/2 3/3 4/4\n";
   WriteFile(Path("quad.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
   const std::string undefined =
-      "oicenc: warning: material 'textured' is defined in no material library that was read: white (the default "
+      "oicenc: warning: material 'textured' is defined in no material library that was read: white (the "
+      "default "
       "colour) instead\n";
   const RunResult piped = Run(enc_ + " - -r 16 --no-images -o " + Path("a.oic") + " < " + Path("quad.obj"));
   EXPECT_EQ(piped.exit_code, 0) << piped.err;
-  EXPECT_TRUE(piped.err.starts_with("oicenc: warning: material library 'quad.mtl' (mtllib) cannot be opened: an OBJ "
-                                    "read from standard input or memory has no folder to find it in\n" +
-                                    undefined))
+  EXPECT_TRUE(
+      piped.err.starts_with("oicenc: warning: material library 'quad.mtl' (mtllib) cannot be opened: an OBJ "
+                            "read from standard input or memory has no folder to find it in\n" +
+                            undefined))
       << piped.err;
   const RunResult file = Run(enc_ + " " + Path("quad.obj") + " -r 16 --no-images -o " + Path("b.oic"));
   EXPECT_EQ(file.exit_code, 0) << file.err;
@@ -321,7 +328,8 @@ TEST_F(ToolsTest, MissingMaterialLibraryWarnsAndTexturesFindTheModule) {
   EXPECT_EQ(quiet.err, "");
 
   // A 2x1 uncompressed TGA (image type 2, 24-bit, top-left origin), then the same texels as PNG.
-  const std::vector<uint8_t> tga = {0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 1, 0, 24, 0x20, 0, 0, 255, 255, 0, 0};
+  const std::vector<uint8_t> tga = {0, 0, 2, 0, 0,  0,    0, 0, 0,   0,   0, 0,
+                                    2, 0, 1, 0, 24, 0x20, 0, 0, 255, 255, 0, 0};
   WriteFile(Path("tex.tga"), tga);
   const std::string mtl = "newmtl textured\nKd 1 1 1\nmap_Kd tex.tga\n";
   WriteFile(Path("quad.mtl"), std::vector<uint8_t>(mtl.begin(), mtl.end()));
@@ -335,8 +343,10 @@ TEST_F(ToolsTest, MissingMaterialLibraryWarnsAndTexturesFindTheModule) {
   EXPECT_EQ(beside.err, "");
   const std::string nowhere = std::string("env OIC_OIIO_MODULE=") + Path("nowhere/oic_oiio.so") + " ";
   const RunResult missing = Run(nowhere + enc_ + encode);
-  ExpectOneLineError(missing, "texture " + Path("tex.tga") + ": reading 'tex.tga' needs OpenImageIO: cannot load "
-                              "oic_oiio.so (" + Path("nowhere/oic_oiio.so") + ": cannot open shared object file");
+  ExpectOneLineError(missing, "texture " + Path("tex.tga") +
+                                  ": reading 'tex.tga' needs OpenImageIO: cannot load "
+                                  "oic_oiio.so (" +
+                                  Path("nowhere/oic_oiio.so") + ": cannot open shared object file");
   const std::vector<uint8_t> red_blue = {255, 0, 0, 0, 0, 255};
   WriteFile(Path("tex.png"), EncodePng(2, 1, 3, red_blue).value());
   const std::string png_mtl = "newmtl textured\nKd 1 1 1\nmap_Kd tex.png\n";
@@ -374,7 +384,8 @@ RgbaImage DecodeRgbaPng(const std::vector<uint8_t>& bytes) {
 std::vector<const uint8_t*> CentrePixels(const RgbaImage& image, uint32_t radius) {
   std::vector<const uint8_t*> pixels;
   for (uint32_t y = image.height / 2 - radius; y <= image.height / 2 + radius; ++y) {
-    for (uint32_t x = image.width / 2 - radius; x <= image.width / 2 + radius; ++x) pixels.push_back(image.at(x, y));
+    for (uint32_t x = image.width / 2 - radius; x <= image.width / 2 + radius; ++x)
+      pixels.push_back(image.at(x, y));
   }
   return pixels;
 }
@@ -388,8 +399,8 @@ TEST_F(ToolsTest, RendersEveryMode) {
   for (const std::string mode : {"diffuse", "view", "lit", "view,lit", "transparent"}) {
     SCOPED_TRACE(mode);
     const std::string out = Path(mode + ".png");
-    RunResult r = Run(dec_ + " " + Path("s.oic") + " --render " + out + " --mode " + mode + " --size 120x90 " +
-                      "--background 10,20,30 --threads 2");
+    RunResult r = Run(dec_ + " " + Path("s.oic") + " --render " + out + " --mode " + mode +
+                      " --size 120x90 " + "--background 10,20,30 --threads 2");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     std::string name = mode;
     std::replace(name.begin(), name.end(), ',', '+');
@@ -426,13 +437,15 @@ TEST_F(ToolsTest, RendersAGeometryOnlyStream) {
                       "dir:0,0,1,1,0.5,0.25 --light point:3,3,3 --material 0.1,0.8,0.5,16 --view orbit:0,0");
   ASSERT_EQ(lit.exit_code, 0) << lit.err;
   EXPECT_NE(lit.err.find("64x64 lit from 0 reference views"), std::string::npos) << lit.err;
-  const RgbaImage lit_image = DecodeRgbaPng(ReadBytes(Path("g.png")));  // kept alive: CentrePixels points into it
+  const RgbaImage lit_image =
+      DecodeRgbaPng(ReadBytes(Path("g.png")));  // kept alive: CentrePixels points into it
   for (const uint8_t* px : CentrePixels(lit_image, 4)) EXPECT_EQ(px[3], 255);
 }
 
 TEST_F(ToolsTest, OpacityMakesASemiTransparentObject) {
-  RunResult enc = Run(enc_ + " --example sphere -r 64 --image-size 64 --image-format png --opacity 0.5 -q -o " +
-                      Path("half.oic"));
+  RunResult enc =
+      Run(enc_ + " --example sphere -r 64 --image-size 64 --image-format png --opacity 0.5 -q -o " +
+          Path("half.oic"));
   ASSERT_EQ(enc.exit_code, 0) << enc.err;
   const OctreeImage image = DecodeOctreeImage(ReadBytes(Path("half.oic"))).value();
   ASSERT_FALSE(image.images.empty());
@@ -445,7 +458,8 @@ TEST_F(ToolsTest, OpacityMakesASemiTransparentObject) {
     EXPECT_EQ(most, 128);
   }
   // Composited front and back: more than one layer's alpha, less than opaque.
-  RunResult r = Run(dec_ + " " + Path("half.oic") + " --render " + Path("half.png") + " --mode transparent --size 80");
+  RunResult r =
+      Run(dec_ + " " + Path("half.oic") + " --render " + Path("half.png") + " --mode transparent --size 80");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const RgbaImage half_image = DecodeRgbaPng(ReadBytes(Path("half.png")));
   for (const uint8_t* px : CentrePixels(half_image, 5)) {
@@ -454,14 +468,16 @@ TEST_F(ToolsTest, OpacityMakesASemiTransparentObject) {
   }
   // An opaque stream in transparent mode stays opaque.
   ASSERT_EQ(Run(enc_ + " --example sphere -r 64 --image-size 64 -q -o " + Path("full.oic")).exit_code, 0);
-  ASSERT_EQ(Run(dec_ + " " + Path("full.oic") + " --render " + Path("full.png") + " --mode transparent --size 80 -q")
+  ASSERT_EQ(Run(dec_ + " " + Path("full.oic") + " --render " + Path("full.png") +
+                " --mode transparent --size 80 -q")
                 .exit_code,
             0);
   const RgbaImage full_image = DecodeRgbaPng(ReadBytes(Path("full.png")));
   for (const uint8_t* px : CentrePixels(full_image, 5)) EXPECT_EQ(px[3], 255);
 
   for (const std::string bad : {"0", "1.5", "-0.2", "nan"}) {
-    ExpectOneLineError(Run(enc_ + " --example sphere -r 16 --opacity " + bad + " -o " + Path("x.oic")), "opacity");
+    ExpectOneLineError(Run(enc_ + " --example sphere -r 16 --opacity " + bad + " -o " + Path("x.oic")),
+                       "opacity");
   }
   ExpectOneLineError(Run(enc_ + " --example sphere -r 16 --opacity 0.5 --no-images -o " + Path("x.oic")),
                      "--no-images");
@@ -470,7 +486,8 @@ TEST_F(ToolsTest, OpacityMakesASemiTransparentObject) {
 
 TEST_F(ToolsTest, TurntableWritesNumberedFrames) {
   ASSERT_EQ(Run(enc_ + " --example torus -r 32 --image-size 32 -q -o " + Path("t.oic")).exit_code, 0);
-  RunResult r = Run(dec_ + " " + Path("t.oic") + " --render " + Path("spin.png") + " --turntable 3 --size 40x30");
+  RunResult r =
+      Run(dec_ + " " + Path("t.oic") + " --render " + Path("spin.png") + " --turntable 3 --size 40x30");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("3 frames 40x30"), std::string::npos) << r.err;
   ASSERT_EQ(Run(dec_ + " " + Path("t.oic") + " --render " + Path("f%02d.exr") + " --turntable 2 --size 20 -q")
@@ -481,18 +498,22 @@ TEST_F(ToolsTest, TurntableWritesNumberedFrames) {
   const std::vector<uint8_t> a = ReadBytes(Path("spin_0000.png")), b = ReadBytes(Path("spin_0001.png"));
   EXPECT_NE(a, b);
   // A single orbit frame at the turntable's first azimuth is its frame 0.
-  ASSERT_EQ(Run(dec_ + " " + Path("t.oic") + " --render " + Path("one.png") + " --size 40x30 -q").exit_code, 0);
+  ASSERT_EQ(Run(dec_ + " " + Path("t.oic") + " --render " + Path("one.png") + " --size 40x30 -q").exit_code,
+            0);
   EXPECT_EQ(ReadBytes(Path("one.png")), a);
 }
 
 TEST_F(ToolsTest, ExrMatchesThePng) {
-  ASSERT_EQ(Run(enc_ + " --example sphere -r 32 --image-size 48 --opacity 0.6 -q -o " + Path("s.oic")).exit_code, 0);
+  ASSERT_EQ(
+      Run(enc_ + " --example sphere -r 32 --image-size 48 --opacity 0.6 -q -o " + Path("s.oic")).exit_code,
+      0);
   for (const std::string mode : {"diffuse", "transparent,lit"}) {
     SCOPED_TRACE(mode);
     const std::string common = " --mode " + mode + " --size 50x40 --view orbit:10,30,3 -q";
     ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " --render " + Path("f.png") + common).exit_code, 0);
     for (bool depth : {false, true}) {
-      RunResult r = Run(dec_ + " " + Path("s.oic") + " --render " + Path("f.EXR") + common + (depth ? " --depth" : ""));
+      RunResult r =
+          Run(dec_ + " " + Path("s.oic") + " --render " + Path("f.EXR") + common + (depth ? " --depth" : ""));
       ASSERT_EQ(r.exit_code, 0) << r.err;
       auto in = OIIO::ImageInput::open(Path("f.EXR"));
       ASSERT_TRUE(in) << OIIO::geterror();
@@ -535,7 +556,8 @@ TEST_F(ToolsTest, ExrMatchesThePng) {
 }
 
 TEST_F(ToolsTest, RenderViews) {
-  ASSERT_EQ(Run(enc_ + " --example torus -r 32 --image-size 32 --cameras sphere:4 -q -o " + Path("t.oic")).exit_code,
+  ASSERT_EQ(Run(enc_ + " --example torus -r 32 --image-size 32 --cameras sphere:4 -q -o " + Path("t.oic"))
+                .exit_code,
             0);
   ASSERT_EQ(Run(dec_ + " " + Path("t.oic") + " --cameras-json " + Path("c.json") + " -q").exit_code, 0);
   // A reference camera, resized: the frame matches what that camera saw.
@@ -553,13 +575,14 @@ TEST_F(ToolsTest, RenderViews) {
   EXPECT_GT(agree, 0.9 * static_cast<double>(seen));
   // A camera placed by hand, perspective and orthographic.
   for (const std::string projection : {"perspective", "orthographic"}) {
-    r = Run(dec_ + " " + Path("t.oic") + " --render " + Path("p.png") + " --view camera:0,0,4,0,0,1,0 --fov 40" +
-            " --size 48 --projection " + projection);
+    r = Run(dec_ + " " + Path("t.oic") + " --render " + Path("p.png") +
+            " --view camera:0,0,4,0,0,1,0 --fov 40" + " --size 48 --projection " + projection);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(DecodeRgbaPng(ReadBytes(Path("p.png"))).width, 48u);
   }
   // Orthographic orbit, on stdout.
-  r = Run(dec_ + " " + Path("t.oic") + " --render - --projection orthographic --view orbit:90,10 --size 24 -q");
+  r = Run(dec_ + " " + Path("t.oic") +
+          " --render - --projection orthographic --view orbit:90,10 --size 24 -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(DecodeRgbaPng(std::vector<uint8_t>(r.out.begin(), r.out.end())).width, 24u);
 }
@@ -567,7 +590,8 @@ TEST_F(ToolsTest, RenderViews) {
 TEST_F(ToolsTest, RenderErrorsAreOneLineAndWriteNothing) {
   ASSERT_EQ(Run(enc_ + " --example sphere -r 16 --image-size 16 -q -o " + Path("s.oic")).exit_code, 0);
   ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " --cameras-json " + Path("c.json") + " -q").exit_code, 0);
-  const std::string base = dec_ + " " + Path("s.oic") + " -o " + Path("v.ply") + " --render " + Path("out.png");
+  const std::string base =
+      dec_ + " " + Path("s.oic") + " -o " + Path("v.ply") + " --render " + Path("out.png");
   ExpectOneLineError(Run(base + " --mode shiny"), "unknown mode 'shiny'");
   ExpectOneLineError(Run(base + " --mode diffuse,view"), "alternatives");
   ExpectOneLineError(Run(base + " --size 0x10"), "--size");
@@ -583,7 +607,8 @@ TEST_F(ToolsTest, RenderErrorsAreOneLineAndWriteNothing) {
   ExpectOneLineError(Run(base + " --turntable 3 --view camera:0,0,4,0,0,1,0"), "orbit view");
   ExpectOneLineError(Run(base + " --turntable 3 --view " + Path("c.json")), "orbit view");
   ExpectOneLineError(Run(base + " --turntable 0"), "--turntable");
-  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --render " + Path("f%s.png") + " --turntable 2"), "%d");
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --render " + Path("f%s.png") + " --turntable 2"),
+                     "%d");
   ExpectOneLineError(Run(base + " --light dir:0,0,0"), "non-zero direction");
   ExpectOneLineError(Run(base + " --light lamp"), "--light");
   ExpectOneLineError(Run(base + " --material 1,2"), "--material");
@@ -612,11 +637,12 @@ TEST_F(ToolsTest, LevelOfDetailOutput) {
     expected.insert({static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2])});
   }
   std::set<std::array<double, 3>> got;
-  for (const auto& p : lod->positions) got.insert({static_cast<float>(p[0]), static_cast<float>(p[1]),
-                                                   static_cast<float>(p[2])});
+  for (const auto& p : lod->positions)
+    got.insert({static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2])});
   EXPECT_EQ(got, expected);
   ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --level 9 -o " + Path("lod2.ply")), "deeper");
-  // Nothing is written when any output fails: here the level, after --images and --cameras-json were asked for.
+  // Nothing is written when any output fails: here the level, after --images and --cameras-json were asked
+  // for.
   ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --images " + Path("views") + " --cameras-json " +
                          Path("c.json") + " --level 9 -o " + Path("lod3.ply")),
                      "deeper");
@@ -646,7 +672,8 @@ TEST_F(ToolsTest, ReferenceImagesCamerasAndTbvoEndToEnd) {
   RunResult dec = Run(dec_ + " " + Path("s.oic") + " --images " + Path("imgs") + " --cameras-json " +
                       Path("cams.json") + " -o " + Path("v.ply") + " --index-property --ascii");
   ASSERT_EQ(dec.exit_code, 0) << dec.err;
-  for (int i = 0; i < 5; ++i) EXPECT_TRUE(fs::exists(Path("imgs/image_00" + std::to_string(i) + ".png"))) << i;
+  for (int i = 0; i < 5; ++i)
+    EXPECT_TRUE(fs::exists(Path("imgs/image_00" + std::to_string(i) + ".png"))) << i;
   EXPECT_FALSE(fs::exists(Path("imgs/image_005.png")));
   const std::string json = ReadText(Path("cams.json"));
   EXPECT_EQ(ParseCamerasJson(json, "cams.json").value(), image.cameras);
@@ -675,8 +702,8 @@ TEST_F(ToolsTest, ReferenceImagesCamerasAndTbvoEndToEnd) {
     const double x = cloud->positions[i][0], r = cloud->colours[i][0];
     sum_xr += x * r, sum_x += x, sum_r += r, sum_xx += x * x, sum_rr += r * r;
   }
-  const double correlation = (n * sum_xr - sum_x * sum_r) /
-                             std::sqrt((n * sum_xx - sum_x * sum_x) * (n * sum_rr - sum_r * sum_r));
+  const double correlation =
+      (n * sum_xr - sum_x * sum_r) / std::sqrt((n * sum_xx - sum_x * sum_x) * (n * sum_rr - sum_r * sum_r));
   EXPECT_GT(correlation, 0.9);
 
   // The cameras back in through --cameras FILE.json give the same cameras.
@@ -691,7 +718,8 @@ TEST_F(ToolsTest, ReferenceImagesCamerasAndTbvoEndToEnd) {
 
 TEST_F(ToolsTest, EncodesADibrRig) {
   // A rig written from the reference views of a stream, encoded again from its depth and colour images.
-  ASSERT_EQ(Run(enc_ + " --example sphere -r 64 --image-size 128 --image-format png -q -o " + Path("s.oic")).exit_code,
+  ASSERT_EQ(Run(enc_ + " --example sphere -r 64 --image-size 128 --image-format png -q -o " + Path("s.oic"))
+                .exit_code,
             0);
   const OctreeImage source = DecodeOctreeImage(ReadBytes(Path("s.oic"))).value();
   // Depth from an analytic unit sphere at the origin (the procedural sphere), per pixel of every camera.
@@ -702,14 +730,16 @@ TEST_F(ToolsTest, EncodesADibrRig) {
     std::vector<float> depth(size_t{camera.width} * camera.height, std::numeric_limits<float>::infinity());
     for (uint32_t y = 0; y < camera.height; ++y) {
       for (uint32_t x = 0; x < camera.width; ++x) {
-        const Vec3 near = model.Unproject({x + 0.5, y + 0.5, 1.0}), far = model.Unproject({x + 0.5, y + 0.5, 2.0});
+        const Vec3 near = model.Unproject({x + 0.5, y + 0.5, 1.0}),
+                   far = model.Unproject({x + 0.5, y + 0.5, 2.0});
         const Vec3 d = {far[0] - near[0], far[1] - near[1], far[2] - near[2]};
         // |near + t d| = 1: depth = 1 + t
         const double a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         const double b = 2 * (near[0] * d[0] + near[1] * d[1] + near[2] * d[2]);
         const double cc = near[0] * near[0] + near[1] * near[1] + near[2] * near[2] - 1;
         const double disc = b * b - 4 * a * cc;
-        if (disc >= 0) depth[size_t{y} * camera.width + x] = static_cast<float>(1 + (-b - std::sqrt(disc)) / (2 * a));
+        if (disc >= 0)
+          depth[size_t{y} * camera.width + x] = static_cast<float>(1 + (-b - std::sqrt(disc)) / (2 * a));
       }
     }
     rig.cameras.push_back(camera);
@@ -723,13 +753,16 @@ TEST_F(ToolsTest, EncodesADibrRig) {
   const OctreeImage decoded = DecodeOctreeImage(ReadBytes(Path("d.oic"))).value();
   EXPECT_EQ(decoded.cameras, source.cameras);
   // Back-projected samples of the sphere's visible surface: about as many voxels as direct voxelization.
-  const double ratio = static_cast<double>(decoded.bvo.voxel_count()) / static_cast<double>(source.bvo.voxel_count());
+  const double ratio =
+      static_cast<double>(decoded.bvo.voxel_count()) / static_cast<double>(source.bvo.voxel_count());
   EXPECT_GT(ratio, 0.75);
   EXPECT_LT(ratio, 1.1);
 
   // A rig is also a camera file for rendering a model's views.
-  ASSERT_EQ(Run(enc_ + " --example sphere -r 32 -q --cameras " + Path("rig/rig.json") + " -o " + Path("c.oic")).exit_code,
-            0);
+  ASSERT_EQ(
+      Run(enc_ + " --example sphere -r 32 -q --cameras " + Path("rig/rig.json") + " -o " + Path("c.oic"))
+          .exit_code,
+      0);
   EXPECT_EQ(DecodeOctreeImage(ReadBytes(Path("c.oic"))).value().cameras, source.cameras);
 
   ExpectOneLineError(Run(enc_ + " --dibr " + Path("rig/none.json") + " -o " + Path("x.oic")), "none.json");
@@ -745,8 +778,8 @@ TEST_F(ToolsTest, EncodesADibrRig) {
 // Issue 14, items 2 and 3: --info goes with the other outputs, and --index-property with --no-colour.
 TEST_F(ToolsTest, InfoAndIndexPropertyGoWithTheOtherOutputs) {
   ASSERT_EQ(Run(enc_ + " --example sphere -r 16 --image-size 16 --tbvo -q -o " + Path("s.oic")).exit_code, 0);
-  RunResult info = Run(dec_ + " " + Path("s.oic") + " --info -o " + Path("x.ply") + " --render " + Path("r.png") +
-                       " --size 32 -q");
+  RunResult info = Run(dec_ + " " + Path("s.oic") + " --info -o " + Path("x.ply") + " --render " +
+                       Path("r.png") + " --size 32 -q");
   ASSERT_EQ(info.exit_code, 0) << info.err;
   EXPECT_NE(info.out.find("\nvoxels: "), std::string::npos) << info.out;
   ASSERT_TRUE(fs::exists(Path("x.ply")));
@@ -756,9 +789,10 @@ TEST_F(ToolsTest, InfoAndIndexPropertyGoWithTheOtherOutputs) {
   ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --info -o -"), "--info and -o - would both write");
 
   // The index without colours: property image_index and no colour properties.
-  ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " -o " + Path("i.ply") + " --ascii --index-property --no-colour -q")
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      Run(dec_ + " " + Path("s.oic") + " -o " + Path("i.ply") + " --ascii --index-property --no-colour -q")
+          .exit_code,
+      0);
   const std::string text = ReadText(Path("i.ply"));
   EXPECT_NE(text.find("property int image_index"), std::string::npos) << text.substr(0, 300);
   EXPECT_EQ(text.find("property uchar red"), std::string::npos) << text.substr(0, 300);
@@ -772,17 +806,20 @@ TEST_F(ToolsTest, InfoAndIndexPropertyGoWithTheOtherOutputs) {
 // Issue 14, item 11: an output's name says its format; what the tool cannot write is refused.
 TEST_F(ToolsTest, OutputNamesSayTheFormat) {
   ASSERT_EQ(Run(enc_ + " --example torus -r 32 --image-size 32 -q -o " + Path("t.oic")).exit_code, 0);
-  ASSERT_EQ(Run(dec_ + " " + Path("t.oic") + " --render " + Path("t.png") + " --size 64 --background 20,40,60 -q")
-                .exit_code,
-            0);
-  RunResult jpeg = Run(dec_ + " " + Path("t.oic") + " --render " + Path("t.JPG") + " --size 64 --background 20,40,60");
+  ASSERT_EQ(
+      Run(dec_ + " " + Path("t.oic") + " --render " + Path("t.png") + " --size 64 --background 20,40,60 -q")
+          .exit_code,
+      0);
+  RunResult jpeg =
+      Run(dec_ + " " + Path("t.oic") + " --render " + Path("t.JPG") + " --size 64 --background 20,40,60");
   ASSERT_EQ(jpeg.exit_code, 0) << jpeg.err;
   const std::vector<uint8_t> jpg = ReadBytes(Path("t.JPG"));
   ASSERT_GT(jpg.size(), 3u);
   EXPECT_EQ(jpg[0], 0xFF);
   EXPECT_EQ(jpg[1], 0xD8);
   // The JPEG is the PNG's picture (here opaque: an opaque background), within JPEG's loss.
-  const DecodedImage from_jpeg = DefaultImageDecoder().Decode(ImageCodec::kJpeg, jpg, uint64_t{1} << 26).value();
+  const DecodedImage from_jpeg =
+      DefaultImageDecoder().Decode(ImageCodec::kJpeg, jpg, uint64_t{1} << 26).value();
   const RgbaImage from_png = DecodeRgbaPng(ReadBytes(Path("t.png")));
   ASSERT_EQ(from_jpeg.width, 64u);
   std::vector<uint8_t> png_rgb, jpeg_rgb;
@@ -798,9 +835,11 @@ TEST_F(ToolsTest, OutputNamesSayTheFormat) {
   ASSERT_EQ(Run(dec_ + " " + Path("t.oic") + " -o " + Path("voxels") + " -q").exit_code, 0);
   EXPECT_TRUE(ReadPlyPointCloud(ReadBytes(Path("voxels"))).ok());
   ASSERT_EQ(Run(dec_ + " " + Path("t.oic") + " -o " + Path("v.PLY") + " -q").exit_code, 0);
-  ExpectOneLineError(Run(dec_ + " " + Path("t.oic") + " -o " + Path("dec.obj")),
-                     "-o '" + Path("dec.obj") + "': oicdec writes the voxels as PLY; expected a name ending in .ply");
-  ExpectOneLineError(Run(dec_ + " " + Path("t.oic") + " --render " + Path("a.gif")), "expected a name ending in .png");
+  ExpectOneLineError(
+      Run(dec_ + " " + Path("t.oic") + " -o " + Path("dec.obj")),
+      "-o '" + Path("dec.obj") + "': oicdec writes the voxels as PLY; expected a name ending in .ply");
+  ExpectOneLineError(Run(dec_ + " " + Path("t.oic") + " --render " + Path("a.gif")),
+                     "expected a name ending in .png");
   ExpectOneLineError(Run(dec_ + " " + Path("t.oic") + " --cameras-json " + Path("c.txt")), ".json");
   ExpectOneLineError(Run(dec_ + " " + Path("t.oic") + " --render " + Path("a.jpg") + " --depth"), ".exr");
   ExpectOneLineError(Run(enc_ + " --example torus -r 16 -o " + Path("box.ply")),
@@ -822,11 +861,14 @@ TEST_F(ToolsTest, UsageErrorsNameTheOptionAndWhatWasExpected) {
       {torus + " --bogus", "unexpected argument '--bogus'"},
       {dec_ + " " + Path("s.oic") + " --render x.png --background red",
        "--background 'red': expected R,G,B[,A] (integers 0 to 255) or #rrggbb[aa]"},
-      {dec_ + " " + Path("s.oic") + " --render x.png --fov abc", "--fov 'abc': expected a number in (0, 180)"},
+      {dec_ + " " + Path("s.oic") + " --render x.png --fov abc",
+       "--fov 'abc': expected a number in (0, 180)"},
       {dec_ + " " + Path("s.oic") + " -o x.ply --level 20", "--level '20': expected an integer from 0 to 16"},
-      {dec_ + " " + Path("s.oic") + " --render x.png --threads -1", "--threads '-1': expected an integer from 0 to 256"},
+      {dec_ + " " + Path("s.oic") + " --render x.png --threads -1",
+       "--threads '-1': expected an integer from 0 to 256"},
       // Files: "cannot open 'NAME': the system's reason", from either tool.
-      {dec_ + " " + Path("none.oic") + " --info", "cannot open '" + Path("none.oic") + "': No such file or directory"},
+      {dec_ + " " + Path("none.oic") + " --info",
+       "cannot open '" + Path("none.oic") + "': No such file or directory"},
       {enc_ + " " + Path("none.ply") + " -o " + Path("x.oic"),
        "cannot open '" + Path("none.ply") + "': No such file or directory"},
       {enc_ + " " + Path("none.obj") + " -o " + Path("x.oic"),
@@ -846,7 +888,8 @@ TEST_F(ToolsTest, UsageErrorsNameTheOptionAndWhatWasExpected) {
 // Issue 14, item 14: options that cannot apply are refused; a frame that shows nothing is a warning.
 TEST_F(ToolsTest, InapplicableOptionsAreRefusedAndEmptyFramesWarned) {
   const std::string torus = enc_ + " --example torus -r 16 -o " + Path("x.oic");
-  ExpectOneLineError(Run(torus + " --no-images --specular"), "--no-images writes no reference images: --specular");
+  ExpectOneLineError(Run(torus + " --no-images --specular"),
+                     "--no-images writes no reference images: --specular");
   ExpectOneLineError(Run(torus + " --no-images --cameras sphere:4 --quality 50"),
                      "--cameras and --quality do not apply");
   ExpectOneLineError(Run(torus + " --image-format png --quality 50"), "--image-format png is lossless");
@@ -855,7 +898,8 @@ TEST_F(ToolsTest, InapplicableOptionsAreRefusedAndEmptyFramesWarned) {
 
   RunResult coarse = Run(enc_ + " --example torus -r 1 -o " + Path("one.oic"));
   ASSERT_EQ(coarse.exit_code, 0) << coarse.err;
-  EXPECT_NE(coarse.err.find("oicenc: warning: --resolution 1 leaves 1 voxel"), std::string::npos) << coarse.err;
+  EXPECT_NE(coarse.err.find("oicenc: warning: --resolution 1 leaves 1 voxel"), std::string::npos)
+      << coarse.err;
   EXPECT_NE(coarse.err.find("-> 1 voxel at R=1"), std::string::npos) << coarse.err;
   EXPECT_NE(coarse.err.find("geometry 256.000 bits/voxel"), std::string::npos) << coarse.err;
 
@@ -863,7 +907,8 @@ TEST_F(ToolsTest, InapplicableOptionsAreRefusedAndEmptyFramesWarned) {
   RunResult missed = Run(dec_ + " " + Path("t.oic") + " --render " + Path("m.png") + " --size 32 " +
                          "--view camera:40,0,4,0,0,1,0");  // looks down -Z from far off to the side
   ASSERT_EQ(missed.exit_code, 0) << missed.err;
-  EXPECT_NE(missed.err.find("oicdec: warning: frame '" + Path("m.png") + "' shows nothing"), std::string::npos)
+  EXPECT_NE(missed.err.find("oicdec: warning: frame '" + Path("m.png") + "' shows nothing"),
+            std::string::npos)
       << missed.err;
   RunResult seen = Run(dec_ + " " + Path("t.oic") + " --render " + Path("s.png") + " --size 32");
   ASSERT_EQ(seen.exit_code, 0) << seen.err;
@@ -897,11 +942,13 @@ std::array<uint32_t, 2> CoveredBox(const RgbaImage& image) {
   return {x1 > x0 ? x1 - x0 : 0, y1 > y0 ? y1 - y0 : 0};
 }
 
-// Issue 14, items 8 and 10: a colourless mesh renders shaded by default, and --up stands a Z-up object upright.
+// Issue 14, items 8 and 10: a colourless mesh renders shaded by default, and --up stands a Z-up object
+// upright.
 TEST_F(ToolsTest, DefaultRenderShowsTheShapeAndUpTurnsTheOrbit) {
   const std::string obj = BoxObj({0, 0, 0}, {1, 1, 4});  // a post along z
   WriteFile(Path("post.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
-  ASSERT_EQ(Run(enc_ + " " + Path("post.obj") + " -r 64 --image-size 64 -q -o " + Path("p.oic")).exit_code, 0);
+  ASSERT_EQ(Run(enc_ + " " + Path("post.obj") + " -r 64 --image-size 64 -q -o " + Path("p.oic")).exit_code,
+            0);
   RunResult info = Run(dec_ + " " + Path("p.oic") + " --info");
   ASSERT_EQ(info.exit_code, 0) << info.err;
   EXPECT_NE(info.out.find("longest along z: the up axis if it stands"), std::string::npos) << info.out;
@@ -943,7 +990,8 @@ TEST_F(ToolsTest, StrayVoxelsDoNotMoveTheFraming) {
   for (int z = 150; z < 190; ++z) {
     for (int y = 150; y < 250; ++y) {
       for (int x = 150; x < 190; ++x) {
-        if (x == 150 || x == 189 || y == 150 || y == 249 || z == 150 || z == 189) blob.push_back({1.0 * x, 1.0 * y, 1.0 * z});
+        if (x == 150 || x == 189 || y == 150 || y == 249 || z == 150 || z == 189)
+          blob.push_back({1.0 * x, 1.0 * y, 1.0 * z});
       }
     }
   }
@@ -953,10 +1001,13 @@ TEST_F(ToolsTest, StrayVoxelsDoNotMoveTheFraming) {
   std::array<std::array<uint32_t, 2>, 2> boxes;
   for (int k = 0; k < 2; ++k) {
     const std::string name = k == 0 ? "blob" : "stray";
-    ASSERT_EQ(Run(enc_ + " " + Path(name + ".ply") + " --integer-grid -r 256 --no-images -q -o " + Path(name + ".oic"))
+    ASSERT_EQ(Run(enc_ + " " + Path(name + ".ply") + " --integer-grid -r 256 --no-images -q -o " +
+                  Path(name + ".oic"))
                   .exit_code,
               0);
-    ASSERT_EQ(Run(dec_ + " " + Path(name + ".oic") + " --render " + Path(name + ".png") + " --size 128 -q").exit_code, 0);
+    ASSERT_EQ(Run(dec_ + " " + Path(name + ".oic") + " --render " + Path(name + ".png") + " --size 128 -q")
+                  .exit_code,
+              0);
     boxes[k] = CoveredBox(DecodeRgbaPng(ReadBytes(Path(name + ".png"))));
   }
   EXPECT_GT(boxes[0][1], 64u);  // the blob fills the frame
@@ -1002,8 +1053,8 @@ TEST_F(ToolsTest, DevicesAndFifosAreWrittenNotReplaced) {
   ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " -q -o " + Path("plain.ply")).exit_code, 0);
   // A FIFO: the reader gets the PLY; the FIFO stays a FIFO.
   ASSERT_EQ(::mkfifo(Path("pipe").c_str(), 0600), 0);
-  RunResult piped = Run("cat '" + Path("pipe") + "' > '" + Path("got.ply") + "' & " + dec_ + " " + Path("s.oic") +
-                        " -q -o " + Path("pipe") + "; status=$?; wait; exit $status");
+  RunResult piped = Run("cat '" + Path("pipe") + "' > '" + Path("got.ply") + "' & " + dec_ + " " +
+                        Path("s.oic") + " -q -o " + Path("pipe") + "; status=$?; wait; exit $status");
   ASSERT_EQ(piped.exit_code, 0) << piped.err;
   EXPECT_EQ(ReadText(Path("got.ply")), ReadText(Path("plain.ply")));
   struct stat st {};
@@ -1031,21 +1082,23 @@ TEST_F(ToolsTest, AFailingRunLeavesEveryOutputAsItWas) {
   ASSERT_EQ(Run(enc_ + " --example sphere -r 16 --image-size 16 -q -o " + Path("s.oic")).exit_code, 0);
   WriteFile(Path("keep.ply"), {'k', 'e', 'e', 'p'});
   // A destination that cannot be written is found before anything is written.
-  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " -o " + Path("keep.ply") + " --render /nonexist/x.png"),
-                     "--render '/nonexist/x.png': folder '/nonexist' does not exist");
+  ExpectOneLineError(
+      Run(dec_ + " " + Path("s.oic") + " -o " + Path("keep.ply") + " --render /nonexist/x.png"),
+      "--render '/nonexist/x.png': folder '/nonexist' does not exist");
   EXPECT_EQ(ReadText(Path("keep.ply")), "keep");
-  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " -o " + Path("keep.ply") + " --images " + Path("keep.ply") +
-                         "/views"),
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " -o " + Path("keep.ply") + " --images " +
+                         Path("keep.ply") + "/views"),
                      "is not a folder");
-  ExpectOneLineError(Run(enc_ + " --example sphere -r 16 -o /nonexist/x.oic"), "folder '/nonexist' does not exist");
+  ExpectOneLineError(Run(enc_ + " --example sphere -r 16 -o /nonexist/x.oic"),
+                     "folder '/nonexist' does not exist");
   EXPECT_EQ(ReadText(Path("keep.ply")), "keep");
   ExpectOnlyFiles({"s.oic", "keep.ply"});
   if (::geteuid() != 0) GTEST_SKIP() << "the failing device needs root (mknod)";
   // A device that fails at the end (like /dev/full): the files renamed into place before it are put back.
   ASSERT_EQ(::mknod(Path("full").c_str(), S_IFCHR | 0666, makedev(1, 7)), 0);
   WriteFile(Path("old.json"), {'o', 'l', 'd'});
-  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " -o " + Path("keep.ply") + " --images " + Path("views") +
-                         " --cameras-json " + Path("old.json") + " --render " + Path("full")),
+  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " -o " + Path("keep.ply") + " --images " +
+                         Path("views") + " --cameras-json " + Path("old.json") + " --render " + Path("full")),
                      "No space left on device");
   EXPECT_EQ(ReadText(Path("keep.ply")), "keep");
   EXPECT_EQ(ReadText(Path("old.json")), "old");
@@ -1062,7 +1115,8 @@ std::vector<uint8_t> FullCubeStream(int depth) {
   return EncodeOctreeImage(bvo, EncodeOptions{}).value();
 }
 
-// Issue 15, item 3: an interrupted run removes its temporary file; a killed run's leftovers go on the next run.
+// Issue 15, item 3: an interrupted run removes its temporary file; a killed run's leftovers go on the next
+// run.
 TEST_F(ToolsTest, InterruptedRunsLeaveNoTemporaries) {
   WriteFile(Path("full.oic"), FullCubeStream(8));  // a 201 MB PLY: long enough to be caught writing it
   const std::string command = dec_ + " " + Path("full.oic") + " -q -o " + Path("big.ply");
@@ -1074,7 +1128,8 @@ TEST_F(ToolsTest, InterruptedRunsLeaveNoTemporaries) {
   }
   auto temporaries = [&] {
     int n = 0;
-    for (const auto& entry : fs::directory_iterator(dir_)) n += entry.path().filename().string().find(".tmp.") != std::string::npos;
+    for (const auto& entry : fs::directory_iterator(dir_))
+      n += entry.path().filename().string().find(".tmp.") != std::string::npos;
     return n;
   };
   bool seen = false;
@@ -1094,8 +1149,10 @@ TEST_F(ToolsTest, InterruptedRunsLeaveNoTemporaries) {
 
   // What a run killed outright (SIGKILL) leaves is removed by the next run beside the same target; a live
   // process's temporary and other names stay.
-  const std::string dead = "out.ply.tmp.2147483000.17", alive = "out.ply.tmp." + std::to_string(::getpid()) + ".5";
-  for (const std::string& name : {dead, alive, std::string("out.ply.tmp.notes")}) WriteFile(Path(name), {'x'});
+  const std::string dead = "out.ply.tmp.2147483000.17",
+                    alive = "out.ply.tmp." + std::to_string(::getpid()) + ".5";
+  for (const std::string& name : {dead, alive, std::string("out.ply.tmp.notes")})
+    WriteFile(Path(name), {'x'});
   ASSERT_EQ(Run(enc_ + " --example sphere -r 8 --no-images -q -o " + Path("s.oic")).exit_code, 0);
   ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " -q -o " + Path("out.ply")).exit_code, 0);
   EXPECT_FALSE(fs::exists(Path(dead)));
@@ -1132,41 +1189,50 @@ TEST_F(ToolsTest, MemoryStaysBoundedOnAFullOctree) {
   EXPECT_LT(fs::file_size(Path("full.oic")), 100000u);
   const std::string err = Path("err.txt");
   // Rendering the full cube would need a render model of some 14 GiB: refused before any of it is made.
-  const MeasuredRun render = RunMeasured(dec_ + " " + Path("full.oic") + " --render " + Path("f.png") + " 2> " + err);
+  const MeasuredRun render =
+      RunMeasured(dec_ + " " + Path("full.oic") + " --render " + Path("f.png") + " 2> " + err);
   EXPECT_EQ(render.exit_code, 1);
   EXPECT_LT(render.max_rss_kib, 1L << 20);
   const std::string message = ReadText(err);
   EXPECT_NE(message.find("limit exceeded: this run needs about "), std::string::npos) << message;
   EXPECT_NE(message.find("the render model"), std::string::npos) << message;
-  EXPECT_NE(message.find("over the memory limit of 4.0 GiB (--memory-limit 4G)"), std::string::npos) << message;
+  EXPECT_NE(message.find("over the memory limit of 4.0 GiB (--memory-limit 4G)"), std::string::npos)
+      << message;
   // A PLY of 16.7 M voxels (201 MB, the full 256^3 cube: the same walk as the 512^3 one's, an eighth as long)
   // streams in a few tens of MiB.
   WriteFile(Path("full256.oic"), FullCubeStream(8));
   const MeasuredRun ply = RunMeasured(dec_ + " " + Path("full256.oic") + " -q -o " + Path("cut.ply"));
   EXPECT_EQ(ply.exit_code, 0);
   EXPECT_LT(ply.max_rss_kib, 256L << 10);
-  EXPECT_EQ(fs::file_size(Path("cut.ply")), ReadText(Path("cut.ply")).find("end_header\n") + 11 + (size_t{12} << 24));
+  EXPECT_EQ(fs::file_size(Path("cut.ply")),
+            ReadText(Path("cut.ply")).find("end_header\n") + 11 + (size_t{12} << 24));
   fs::remove(Path("cut.ply"));
   // A smaller limit is the user's to set; a nonsense one is refused as usage.
   WriteFile(Path("full64.oic"), FullCubeStream(6));
-  ExpectOneLineError(Run(dec_ + " " + Path("full64.oic") + " --render " + Path("f.png") + " --memory-limit 8M"),
-                     "over the memory limit of 8 MiB (--memory-limit 8M)");
-  EXPECT_EQ(Run(dec_ + " " + Path("full64.oic") + " --render " + Path("f.png") + " --size 64 -q --memory-limit 1G")
-                .exit_code,
-            0);
+  ExpectOneLineError(
+      Run(dec_ + " " + Path("full64.oic") + " --render " + Path("f.png") + " --memory-limit 8M"),
+      "over the memory limit of 8 MiB (--memory-limit 8M)");
+  EXPECT_EQ(
+      Run(dec_ + " " + Path("full64.oic") + " --render " + Path("f.png") + " --size 64 -q --memory-limit 1G")
+          .exit_code,
+      0);
   ExpectOneLineError(Run(dec_ + " " + Path("full.oic") + " --info --memory-limit lots"),
                      "--memory-limit 'lots': expected a size such as 4G");
   // oicenc: the voxelizer's estimate is refused the same way, naming it.
   std::string obj;
   for (int i = 0; i < 64; ++i) {
     const double t = i / 64.0;
-    obj += "v 0 " + std::to_string(t) + " 0\nv 1 " + std::to_string(t + 1e-4) + " 1\nv 1 " + std::to_string(t) + " 0.9999\n";
-    obj += "f " + std::to_string(3 * i + 1) + " " + std::to_string(3 * i + 2) + " " + std::to_string(3 * i + 3) + "\n";
+    obj += "v 0 " + std::to_string(t) + " 0\nv 1 " + std::to_string(t + 1e-4) + " 1\nv 1 " +
+           std::to_string(t) + " 0.9999\n";
+    obj += "f " + std::to_string(3 * i + 1) + " " + std::to_string(3 * i + 2) + " " +
+           std::to_string(3 * i + 3) + "\n";
   }
   WriteFile(Path("slivers.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
-  ExpectOneLineError(Run(enc_ + " " + Path("slivers.obj") + " -r 4096 --no-images --memory-limit 1M -o " + Path("s.oic")),
-                     "triangles at R = 4096");
-  EXPECT_EQ(Run(enc_ + " " + Path("slivers.obj") + " -r 4096 --no-images -q -o " + Path("s.oic")).exit_code, 0);
+  ExpectOneLineError(
+      Run(enc_ + " " + Path("slivers.obj") + " -r 4096 --no-images --memory-limit 1M -o " + Path("s.oic")),
+      "triangles at R = 4096");
+  EXPECT_EQ(Run(enc_ + " " + Path("slivers.obj") + " -r 4096 --no-images -q -o " + Path("s.oic")).exit_code,
+            0);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
-// An adaptive frequency table over N symbols (256 byte values for the octree; fewer for TBVO), for the range coder (decoder/range_decoder.h,
-// codec/encoders/range_encoder.h). Integer only, so encoder and decoder stay bit-exact on every build.
+// An adaptive frequency table over N symbols (256 byte values for the octree; fewer for TBVO), for the range
+// coder (decoder/range_decoder.h, codec/encoders/range_encoder.h). Integer only, so encoder and decoder stay
+// bit-exact on every build.
 //
 // Every count starts at `initial_count`; coding symbol s adds `increment` to its count. When the total then
 // exceeds `limit`, every count c becomes (c + 1) / 2, so no count ever drops below 1 and every symbol stays
@@ -16,8 +17,7 @@ namespace oic {
 struct FrequencyModelParams {
   uint16_t initial_count;  // >= 1, and N * initial_count <= limit
   uint16_t increment;
-  uint16_t
-      limit;  // the total stays <= limit at coding time; 2 * (N + increment) < limit < 2^16 - increment
+  uint16_t limit;  // the total stays <= limit at coding time; 2 * (N + increment) < limit < 2^16 - increment
 };
 
 // N is a power of two, so the Fenwick descent in FindSymbol halves its step cleanly.

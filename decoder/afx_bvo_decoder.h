@@ -1,4 +1,5 @@
-// Decoder of the `afx` BVO profile (encoder: codec/encoders/afx_bvo_encoder.h; the scheme: docs/afx-coding.md).
+// Decoder of the `afx` BVO profile (encoder: codec/encoders/afx_bvo_encoder.h; the scheme:
+// docs/afx-coding.md).
 #pragma once
 
 #include <cstdint>

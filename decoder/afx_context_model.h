@@ -1,6 +1,6 @@
-// The staged context model of the `afx` BVO profile, shared by the encoder (codec/encoders/afx_bvo_encoder.h) and the
-// decoder (decoder/afx_bvo_decoder.h). Every constant of the profile is in this file; docs/afx-coding.md
-// gives the reason for each value and the measurements behind it.
+// The staged context model of the `afx` BVO profile, shared by the encoder (codec/encoders/afx_bvo_encoder.h)
+// and the decoder (decoder/afx_bvo_decoder.h). Every constant of the profile is in this file;
+// docs/afx-coding.md gives the reason for each value and the measurements behind it.
 //
 // Node bytes are coded breadth first. A node other than the root is coded in the frame of its parent
 // (decoder/cube_symmetry.h): its symbol is Byte(frame.transform, node byte), where the frame comes from the

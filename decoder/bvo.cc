@@ -34,7 +34,8 @@ StatusOr<std::vector<uint64_t>> ValidateNodeBytes(uint32_t resolution, std::span
   const int depth = DepthForResolution(resolution);
   std::vector<uint64_t> counts(depth + 1, 0);
   if (nodes.empty()) return counts;  // the empty octree
-  if (depth == 0) return Corrupt("a depth-0 octree (R = 1) has no node bytes, but ", nodes.size(), " were given");
+  if (depth == 0)
+    return Corrupt("a depth-0 octree (R = 1) has no node bytes, but ", nodes.size(), " were given");
 
   const bool clipped = resolution != (1u << depth);
   // For a clipped cube, the minimum corner of each node of the current level (its Morton prefix). Levels
@@ -47,8 +48,8 @@ StatusOr<std::vector<uint64_t>> ValidateNodeBytes(uint32_t resolution, std::span
   for (int level = 0; level < depth; ++level) {
     const uint64_t count = counts[level];
     if (count > nodes.size() - offset) {
-      return Corrupt("node bytes end inside level ", level, ": it needs ", count, " bytes, ", nodes.size() - offset,
-                     " are left (byte offset ", offset, ")");
+      return Corrupt("node bytes end inside level ", level, ": it needs ", count, " bytes, ",
+                     nodes.size() - offset, " are left (byte offset ", offset, ")");
     }
     const std::span<const uint8_t> bytes = nodes.subspan(offset, count);
     uint64_t children = 0;
@@ -99,7 +100,8 @@ StatusOr<Bvo> Bvo::FromVoxels(uint32_t resolution, std::span<const Voxel> voxels
   for (size_t i = 0; i < voxels.size(); ++i) {
     const Voxel& v = voxels[i];
     if (v.x >= resolution || v.y >= resolution || v.z >= resolution) {
-      return InvalidArgument("voxel ", i, " (", v.x, ", ", v.y, ", ", v.z, ") is outside [0, ", resolution, ")^3");
+      return InvalidArgument("voxel ", i, " (", v.x, ", ", v.y, ", ", v.z, ") is outside [0, ", resolution,
+                             ")^3");
     }
     codes[i] = MortonEncode(v.x, v.y, v.z);
   }
@@ -135,7 +137,8 @@ StatusOr<Bvo> Bvo::FromMortonCodes(uint32_t resolution, std::vector<uint64_t> co
     for (size_t i = 0; i < codes.size();) {
       const uint64_t parent = codes[i] >> 3;
       uint8_t byte = 0;
-      for (; i < codes.size() && (codes[i] >> 3) == parent; ++i) byte |= static_cast<uint8_t>(1u << (codes[i] & 7));
+      for (; i < codes.size() && (codes[i] >> 3) == parent; ++i)
+        byte |= static_cast<uint8_t>(1u << (codes[i] & 7));
       bytes.push_back(byte);
       codes[parents++] = parent;  // in place: the write index never passes the read index
     }
@@ -205,7 +208,9 @@ std::vector<uint64_t> Bvo::ToMortonCodes() const {
 
 namespace {
 
-Voxel ChildVoxel(const Voxel& v, unsigned c) { return {2 * v.x + (c & 1), 2 * v.y + ((c >> 1) & 1), 2 * v.z + (c >> 2)}; }
+Voxel ChildVoxel(const Voxel& v, unsigned c) {
+  return {2 * v.x + (c & 1), 2 * v.y + ((c >> 1) & 1), 2 * v.z + (c >> 2)};
+}
 
 }  // namespace
 
@@ -257,7 +262,8 @@ void Bvo::ForEachVoxelChunk(size_t chunk, const std::function<void(std::span<con
     size_t i = 0;
     for (unsigned mask = byte; mask != 0; mask &= mask - 1, ++i) {
       const unsigned c = static_cast<unsigned>(std::countr_zero(mask));
-      stack[top + static_cast<size_t>(count) - 1 - i] = {ChildVoxel(node.corner, c), node.level + 1, first + i};
+      stack[top + static_cast<size_t>(count) - 1 - i] = {ChildVoxel(node.corner, c), node.level + 1,
+                                                         first + i};
     }
     top += static_cast<size_t>(count);
   }

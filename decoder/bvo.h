@@ -24,20 +24,24 @@ struct Voxel {
 };
 
 // Child index of the octant with the given x, y, z half (0 or 1).
-constexpr int ChildIndex(int x_half, int y_half, int z_half) { return x_half | (y_half << 1) | (z_half << 2); }
+constexpr int ChildIndex(int x_half, int y_half, int z_half) {
+  return x_half | (y_half << 1) | (z_half << 2);
+}
 
 // L = ceil(log2 R) for 1 <= R <= 65536; R = 1 gives depth 0 (the cube is one voxel).
 int DepthForResolution(uint32_t resolution);
 Status CheckResolution(uint32_t resolution);
 
 // Where the voxel grid sits in model space: voxel i spans [origin + i * scale, origin + (i + 1) * scale) on
-// each axis, so its centre is origin + (i + 0.5) * scale. An integer grid is origin -0.5, scale 1 (centre = i).
+// each axis, so its centre is origin + (i + 0.5) * scale. An integer grid is origin -0.5, scale 1 (centre =
+// i).
 struct CubeMapping {
   std::array<double, 3> origin = {0.0, 0.0, 0.0};
   double scale = 1.0;  // model units per voxel side
 
   std::array<double, 3> VoxelCentre(const Voxel& v) const {
-    return {origin[0] + (v.x + 0.5) * scale, origin[1] + (v.y + 0.5) * scale, origin[2] + (v.z + 0.5) * scale};
+    return {origin[0] + (v.x + 0.5) * scale, origin[1] + (v.y + 0.5) * scale,
+            origin[2] + (v.z + 0.5) * scale};
   }
   static CubeMapping IntegerGrid() { return CubeMapping{{-0.5, -0.5, -0.5}, 1.0}; }
   friend bool operator==(const CubeMapping&, const CubeMapping&) = default;
@@ -78,8 +82,8 @@ class Bvo {
   // Occupied voxels as sorted Morton codes, and as coordinates in the same (Morton) order.
   std::vector<uint64_t> ToMortonCodes() const;
   std::vector<Voxel> ToVoxels() const;
-  // The voxels of ToVoxels, in the same order, handed to `visit` at most max(chunk, 8) at a time: a caller that
-  // writes them out holds the last level's parents and one chunk, never every voxel at once.
+  // The voxels of ToVoxels, in the same order, handed to `visit` at most max(chunk, 8) at a time: a caller
+  // that writes them out holds the last level's parents and one chunk, never every voxel at once.
   void ForEachVoxelChunk(size_t chunk, const std::function<void(std::span<const Voxel>)>& visit) const;
 
   // Level-of-detail cut: the octree of the nodes at level l in [0, L], each now one voxel of a grid of side

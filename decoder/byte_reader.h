@@ -53,10 +53,12 @@ class ByteReader {
   // Truncated when any read ran past the end; Corrupt when require_end and bytes are left over.
   Status Close(const std::string& what, bool require_end) const {
     if (overrun_) {
-      return Truncated(what, " ends early: ", data_.size(), " bytes at byte offset ", base_offset_, " are too few");
+      return Truncated(what, " ends early: ", data_.size(), " bytes at byte offset ", base_offset_,
+                       " are too few");
     }
     if (require_end && pos_ != data_.size()) {
-      return Corrupt(what, " has ", data_.size() - pos_, " trailing bytes at byte offset ", absolute_position());
+      return Corrupt(what, " has ", data_.size() - pos_, " trailing bytes at byte offset ",
+                     absolute_position());
     }
     return Status::Ok();
   }

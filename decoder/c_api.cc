@@ -35,13 +35,20 @@ static_assert(static_cast<int>(OIC_PROFILE_RAW) == static_cast<int>(oic::Profile
 
 oic_status ToCStatus(oic::StatusCode code) {
   switch (code) {
-    case oic::StatusCode::kOk: return OIC_OK;
-    case oic::StatusCode::kInvalidArgument: return OIC_ERROR_INVALID_ARGUMENT;
-    case oic::StatusCode::kTruncated: return OIC_ERROR_TRUNCATED;
-    case oic::StatusCode::kCorrupt: return OIC_ERROR_CORRUPT;
-    case oic::StatusCode::kLimitExceeded: return OIC_ERROR_LIMIT_EXCEEDED;
-    case oic::StatusCode::kUnsupported: return OIC_ERROR_UNSUPPORTED;
-    case oic::StatusCode::kIoError: return OIC_ERROR_IO;
+    case oic::StatusCode::kOk:
+      return OIC_OK;
+    case oic::StatusCode::kInvalidArgument:
+      return OIC_ERROR_INVALID_ARGUMENT;
+    case oic::StatusCode::kTruncated:
+      return OIC_ERROR_TRUNCATED;
+    case oic::StatusCode::kCorrupt:
+      return OIC_ERROR_CORRUPT;
+    case oic::StatusCode::kLimitExceeded:
+      return OIC_ERROR_LIMIT_EXCEEDED;
+    case oic::StatusCode::kUnsupported:
+      return OIC_ERROR_UNSUPPORTED;
+    case oic::StatusCode::kIoError:
+      return OIC_ERROR_IO;
   }
   return OIC_ERROR_CORRUPT;
 }
@@ -63,8 +70,8 @@ oic::Status ToDecodeLimits(const oic_limits* limits, oic::DecodeLimits& out) {
   out = oic::DecodeLimits{};
   if (!limits) return oic::Status::Ok();
   if (limits->struct_size < kLimitsSizeV0 || limits->struct_size > sizeof(oic_limits)) {
-    return oic::InvalidArgument("oic_limits.struct_size is ", limits->struct_size, ", not one of this library's (",
-                                kLimitsSizeV0, " to ", sizeof(oic_limits),
+    return oic::InvalidArgument("oic_limits.struct_size is ", limits->struct_size,
+                                ", not one of this library's (", kLimitsSizeV0, " to ", sizeof(oic_limits),
                                 " bytes): fill the limits with oic_default_limits or oic_limits_init");
   }
   out.max_depth = static_cast<int>(std::min<uint32_t>(limits->max_depth, oic::kMaxDepth));
@@ -92,8 +99,8 @@ oic::Status ReadFileBounded(const char* path, uint64_t max_bytes, std::vector<ui
   if (::fstat(fd, &st) != 0) return io_error("cannot stat", errno);
   if (S_ISDIR(st.st_mode)) return io_error("cannot read", EISDIR);
   auto too_large = [&](uint64_t size) {
-    return oic::LimitExceeded("file '", path, "' is ", size, " bytes, more than the memory limit of ", max_bytes,
-                              " bytes");
+    return oic::LimitExceeded("file '", path, "' is ", size, " bytes, more than the memory limit of ",
+                              max_bytes, " bytes");
   };
   if (S_ISREG(st.st_mode)) {
     const uint64_t size = static_cast<uint64_t>(st.st_size);
@@ -122,8 +129,8 @@ oic::Status ReadFileBounded(const char* path, uint64_t max_bytes, std::vector<ui
 }
 
 // context goes in front of an error's message ("'model.oic': ").
-oic_status DecodeInto(std::span<const uint8_t> data, const oic::DecodeLimits& limits, const std::string& context,
-                      oic_object** out, char* error, size_t error_size) {
+oic_status DecodeInto(std::span<const uint8_t> data, const oic::DecodeLimits& limits,
+                      const std::string& context, oic_object** out, char* error, size_t error_size) {
   auto image = oic::DecodeOctreeImage(data, limits);
   if (!image.ok()) return Fail(image.status().WithContext(context), error, error_size);
   auto* object = new oic_object{std::move(image).value()};
@@ -166,20 +173,29 @@ const char* oic_version_string(void) { return OIC_VERSION; }
 
 const char* oic_status_string(oic_status status) {
   switch (status) {
-    case OIC_OK: return "ok";
-    case OIC_ERROR_INVALID_ARGUMENT: return "invalid argument";
-    case OIC_ERROR_TRUNCATED: return "truncated";
-    case OIC_ERROR_CORRUPT: return "corrupt";
-    case OIC_ERROR_LIMIT_EXCEEDED: return "limit exceeded";
-    case OIC_ERROR_UNSUPPORTED: return "unsupported";
-    case OIC_ERROR_IO: return "i/o error";
-    case OIC_ERROR_OUT_OF_MEMORY: return "out of memory";
+    case OIC_OK:
+      return "ok";
+    case OIC_ERROR_INVALID_ARGUMENT:
+      return "invalid argument";
+    case OIC_ERROR_TRUNCATED:
+      return "truncated";
+    case OIC_ERROR_CORRUPT:
+      return "corrupt";
+    case OIC_ERROR_LIMIT_EXCEEDED:
+      return "limit exceeded";
+    case OIC_ERROR_UNSUPPORTED:
+      return "unsupported";
+    case OIC_ERROR_IO:
+      return "i/o error";
+    case OIC_ERROR_OUT_OF_MEMORY:
+      return "out of memory";
   }
   return "unknown";
 }
 
 oic_status oic_limits_init(oic_limits* limits, size_t struct_size) {
-  if (!limits || struct_size < kLimitsSizeV0 || struct_size > sizeof(oic_limits)) return OIC_ERROR_INVALID_ARGUMENT;
+  if (!limits || struct_size < kLimitsSizeV0 || struct_size > sizeof(oic_limits))
+    return OIC_ERROR_INVALID_ARGUMENT;
   const oic::DecodeLimits d;
   limits->struct_size = static_cast<uint32_t>(struct_size);
   limits->max_depth = static_cast<uint32_t>(d.max_depth);
@@ -194,8 +210,8 @@ oic_status oic_limits_init(oic_limits* limits, size_t struct_size) {
 
 void oic_default_limits(oic_limits* limits) { (void)oic_limits_init(limits, kLimitsSizeV0); }
 
-oic_status oic_decode(const uint8_t* data, size_t size, const oic_limits* limits, oic_object** out, char* error,
-                      size_t error_size) {
+oic_status oic_decode(const uint8_t* data, size_t size, const oic_limits* limits, oic_object** out,
+                      char* error, size_t error_size) {
   if (out) *out = nullptr;
   if (!out || (!data && size > 0)) {
     WriteError("invalid argument: oic_decode: data and out must not be NULL", error, error_size);

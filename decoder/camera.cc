@@ -28,8 +28,8 @@ Status CheckCamera(const Camera& c, const DecodeLimits& limits) {
     }
     return true;
   };
-  if (!finite(c.position) || !finite(c.orientation) || !finite(c.field_of_view) || !std::isfinite(c.near_plane) ||
-      !std::isfinite(c.far_plane)) {
+  if (!finite(c.position) || !finite(c.orientation) || !finite(c.field_of_view) ||
+      !std::isfinite(c.near_plane) || !std::isfinite(c.far_plane)) {
     return Corrupt("camera has a field that is not finite");
   }
   if (c.orientation[3] != 0 && c.orientation[0] == 0 && c.orientation[1] == 0 && c.orientation[2] == 0) {
@@ -46,8 +46,8 @@ Status CheckCamera(const Camera& c, const DecodeLimits& limits) {
   }
   if (c.width == 0 || c.height == 0) return Corrupt("camera image is ", c.width, "x", c.height);
   if (uint64_t{c.width} * c.height > limits.max_image_pixels) {
-    return LimitExceeded("camera image ", c.width, "x", c.height, " exceeds the limit of ", limits.max_image_pixels,
-                         " pixels");
+    return LimitExceeded("camera image ", c.width, "x", c.height, " exceeds the limit of ",
+                         limits.max_image_pixels, " pixels");
   }
   return Status::Ok();
 }
@@ -74,7 +74,8 @@ Vec3 CameraModel::Unproject(const ImagePoint& p) const {
     cy *= p.depth;
   }
   Vec3 out;
-  for (int k = 0; k < 3; ++k) out[k] = position_[k] + cx * axes_[0][k] + cy * axes_[1][k] - p.depth * axes_[2][k];
+  for (int k = 0; k < 3; ++k)
+    out[k] = position_[k] + cx * axes_[0][k] + cy * axes_[1][k] - p.depth * axes_[2][k];
   return out;
 }
 
@@ -102,7 +103,8 @@ std::array<float, 4> OrientationLookingAlong(const Vec3& forward, const Vec3& up
   if (std::numbers::pi - angle > 1e-6) {
     axis = Normalized({m21 - m12, m02 - m20, m10 - m01});
   } else {
-    // Near a half turn the antisymmetric part vanishes; take the axis from the symmetric part's largest column.
+    // Near a half turn the antisymmetric part vanishes; take the axis from the symmetric part's largest
+    // column.
     const double xx = (m00 + 1) * 0.5, yy = (m11 + 1) * 0.5, zz = (m22 + 1) * 0.5;
     if (xx >= yy && xx >= zz) {
       axis = Normalized({xx, (m01 + m10) * 0.25, (m02 + m20) * 0.25});

@@ -7,9 +7,11 @@
 // - depth = distance along the viewing axis: -z in the camera frame, positive in front of the camera.
 // - Perspective: fieldOfView = the full horizontal and vertical angles. Orthographic: fieldOfView = the width
 //   and height of the view area in world units.
-// - Pixels: x grows to the right, y downwards, row 0 at the top; pixel (i, j) covers [i, i+1) x [j, j+1), so its
+// - Pixels: x grows to the right, y downwards, row 0 at the top; pixel (i, j) covers [i, i+1) x [j, j+1), so
+// its
 //   centre is (i + 0.5, j + 0.5). The view area maps exactly onto [0, width) x [0, height).
-// - The fields are SFFloat in the node and float here; all arithmetic is in double, so encoder and decoder agree.
+// - The fields are SFFloat in the node and float here; all arithmetic is in double, so encoder and decoder
+// agree.
 #pragma once
 
 #include <array>
@@ -78,7 +80,8 @@ class CameraModel {
   // The side of one pixel, in world units, at a given depth.
   double PixelSize(double depth) const { return camera_.orthographic ? 1.0 / sx_ : depth / sx_; }
   // The projection's constants: pixels per world unit (orthographic) or per unit of x / depth (perspective),
-  // and the image centre in pixels. Project is x = half_width + cx * scale_x (/ depth), y likewise, downwards.
+  // and the image centre in pixels. Project is x = half_width + cx * scale_x (/ depth), y likewise,
+  // downwards.
   double scale_x() const { return sx_; }
   double scale_y() const { return sy_; }
   double half_width() const { return half_width_; }
@@ -105,6 +108,5 @@ std::array<float, 4> OrientationLookingAlong(const Vec3& forward, const Vec3& up
 // face with the same margin). Up: +Y for the +-X and +-Z cameras, +Z for the +-Y cameras (so the +Y camera's
 // image has +X on its left, the -Y camera's on its right). Square images of image_size.
 std::vector<Camera> Box6Rig(const std::array<double, 3>& cube_origin, double cube_side, uint32_t image_size);
-
 
 }  // namespace oic

@@ -55,8 +55,8 @@ TEST(CameraTest, PerspectiveByHand) {
   EXPECT_NEAR(p->x, 75.0, 1e-5);  // pi / 2 rounded to float
   EXPECT_NEAR(p->y, 18.75, 1e-5);
   EXPECT_NEAR(p->depth, 2.0, 1e-6);
-  EXPECT_FALSE(m.Project({0, 0, 1}));  // behind the camera
-  EXPECT_FALSE(m.Project({0, 0, 0}));  // at the eye
+  EXPECT_FALSE(m.Project({0, 0, 1}));         // behind the camera
+  EXPECT_FALSE(m.Project({0, 0, 0}));         // at the eye
   EXPECT_NEAR(m.PixelSize(2.0), 0.04, 1e-6);  // 2 * depth * tan(45) / 100
 }
 

@@ -23,12 +23,12 @@ constexpr uint32_t ChunkType(const char (&name)[5]) {
   return uint32_t{uint8_t(name[0])} | (uint32_t{uint8_t(name[1])} << 8) | (uint32_t{uint8_t(name[2])} << 16) |
          (uint32_t{uint8_t(name[3])} << 24);
 }
-inline constexpr uint32_t kChunkHeader = ChunkType("OHDR");  // first chunk, exactly once
-inline constexpr uint32_t kChunkBvo = ChunkType("BVO ");     // exactly once
+inline constexpr uint32_t kChunkHeader = ChunkType("OHDR");   // first chunk, exactly once
+inline constexpr uint32_t kChunkBvo = ChunkType("BVO ");      // exactly once
 inline constexpr uint32_t kChunkCameras = ChunkType("CAMS");  // once when image_count > 0, absent otherwise
 inline constexpr uint32_t kChunkTbvo = ChunkType("TBVO");     // at most once, only with images
 inline constexpr uint32_t kChunkImage = ChunkType("IMAG");    // image_count times, in camera order
-inline constexpr uint32_t kChunkEnd = ChunkType("OEND");     // last chunk, empty payload
+inline constexpr uint32_t kChunkEnd = ChunkType("OEND");      // last chunk, empty payload
 std::string ChunkTypeName(uint32_t type);
 
 // Per-chunk framing: u32 length of the payload, u32 type, payload, u32 CRC-32 of type + payload.
@@ -50,10 +50,10 @@ struct Header {
   uint32_t octree_resolution = 1;            // the node's octreeResolution, 1..65536
   std::array<double, 3> origin = {0, 0, 0};  // CubeMapping: voxel i's centre is origin + (i + 0.5) * scale
   double scale = 1.0;
-  uint8_t profile = 0;                       // Profile
-  uint8_t flags = 0;                         // reserved, 0
+  uint8_t profile = 0;  // Profile
+  uint8_t flags = 0;    // reserved, 0
   uint16_t reserved = 0;
-  uint32_t image_count = 0;                  // reference images (DepthImage nodes), each with its camera
+  uint32_t image_count = 0;  // reference images (DepthImage nodes), each with its camera
 };
 
 // The one field list of Header. V has U8/U16/U32/F64 taking the field by reference.
@@ -85,7 +85,7 @@ void VisitBvoChunkFields(V& v, H& h) {
 // CAMS holds u32 count (= image_count) and then count records.
 struct CameraRecord {
   Camera camera;
-  uint8_t reserved8 = 0;  // 0
+  uint8_t reserved8 = 0;    // 0
   uint16_t reserved16 = 0;  // 0
 };
 template <class V, class R>
@@ -152,15 +152,15 @@ struct Container {
 };
 
 // The header's own checks: version, resolution (1..65536), a finite mapping with scale > 0, a known profile,
-// a finite far corner, the image count within limits. flags and reserved are not checked: later minor versions
-// may use them. The reader applies them; the writer refuses to write a header that fails them.
+// a finite far corner, the image count within limits. flags and reserved are not checked: later minor
+// versions may use them. The reader applies them; the writer refuses to write a header that fails them.
 Status CheckHeader(const Header& header, const DecodeLimits& limits);
 
-// Splits a file into checked chunks: magic, framing, CRCs, chunk order (OHDR first, OEND last, nothing after),
-// the header's fields (version, resolution, finite mapping, known profile, image count within limits), and the
-// chunk counts: one BVO; CAMS once exactly when image_count > 0; image_count IMAG chunks; TBVO at most once
-// and only with images.
-// Unknown chunk types are kept (and skipped by the decoder) so the format can grow.
+// Splits a file into checked chunks: magic, framing, CRCs, chunk order (OHDR first, OEND last, nothing
+// after), the header's fields (version, resolution, finite mapping, known profile, image count within
+// limits), and the chunk counts: one BVO; CAMS once exactly when image_count > 0; image_count IMAG chunks;
+// TBVO at most once and only with images. Unknown chunk types are kept (and skipped by the decoder) so the
+// format can grow.
 StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLimits& limits);
 
 // CRC-32 (ISO-HDLC, as zlib and PNG) of the concatenation of two spans.

@@ -11,8 +11,8 @@ namespace oic {
 
 Status CheckHeader(const Header& h, const DecodeLimits& limits) {
   if (h.version_major != kVersionMajor) {
-    return Unsupported("OHDR: format version ", h.version_major, ".", h.version_minor, " (this decoder reads ",
-                       kVersionMajor, ".x)");
+    return Unsupported("OHDR: format version ", h.version_major, ".", h.version_minor,
+                       " (this decoder reads ", kVersionMajor, ".x)");
   }
   const Status resolution = CheckResolution(h.octree_resolution);
   if (!resolution.ok()) return Corrupt("OHDR: ", resolution.message());
@@ -23,16 +23,19 @@ Status CheckHeader(const Header& h, const DecodeLimits& limits) {
   for (double o : h.origin) {
     if (!std::isfinite(o)) return Corrupt("OHDR: cube origin is not finite");
   }
-  if (!std::isfinite(h.scale) || h.scale <= 0) return Corrupt("OHDR: cube scale ", h.scale, " is not positive");
+  if (!std::isfinite(h.scale) || h.scale <= 0)
+    return Corrupt("OHDR: cube scale ", h.scale, " is not positive");
   for (double o : h.origin) {
     // The far corner too: every voxel centre must be a finite point.
-    if (!std::isfinite(o + h.scale * h.octree_resolution)) return Corrupt("OHDR: the cube's far corner is not finite");
+    if (!std::isfinite(o + h.scale * h.octree_resolution))
+      return Corrupt("OHDR: the cube's far corner is not finite");
   }
   if (h.profile > static_cast<uint8_t>(Profile::kAfx)) {
     return Unsupported("OHDR: unknown coding profile ", int{h.profile});
   }
   if (h.image_count > limits.max_images) {
-    return LimitExceeded("OHDR: ", h.image_count, " reference images exceed the limit of ", limits.max_images);
+    return LimitExceeded("OHDR: ", h.image_count, " reference images exceed the limit of ",
+                         limits.max_images);
   }
   return Status::Ok();
 }
@@ -48,8 +51,10 @@ std::string ChunkTypeName(uint32_t type) {
 
 const char* ProfileName(Profile profile) {
   switch (profile) {
-    case Profile::kRaw: return "raw";
-    case Profile::kAfx: return "afx";
+    case Profile::kRaw:
+      return "raw";
+    case Profile::kAfx:
+      return "afx";
   }
   return "unknown";
 }
@@ -92,8 +97,10 @@ StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLi
   // Bytes that differ from the magic make a stream no longer file could fix (corrupt); a true prefix of it is
   // only truncated.
   const size_t checked = std::min(file.size(), kMagic.size());
-  if (!std::equal(kMagic.begin(), kMagic.begin() + checked, file.begin())) return Corrupt("not an .oic file (bad magic)");
-  if (file.size() < kMagic.size()) return Truncated("file is ", file.size(), " bytes, shorter than the magic");
+  if (!std::equal(kMagic.begin(), kMagic.begin() + checked, file.begin()))
+    return Corrupt("not an .oic file (bad magic)");
+  if (file.size() < kMagic.size())
+    return Truncated("file is ", file.size(), " bytes, shorter than the magic");
 
   Container container;
   ByteReader in(file);
@@ -103,7 +110,8 @@ StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLi
   while (in.remaining() > 0 && !saw_end) {
     const uint64_t offset = in.position();
     if (in.remaining() < kChunkOverhead) {
-      return Truncated("chunk at byte offset ", offset, ": ", in.remaining(), " bytes left, framing needs 12");
+      return Truncated("chunk at byte offset ", offset, ": ", in.remaining(),
+                       " bytes left, framing needs 12");
     }
     const uint32_t length = in.U32();
     const std::span<const uint8_t> type_bytes = file.subspan(in.position(), 4);
@@ -159,8 +167,8 @@ StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLi
   if (!saw_bvo) return Corrupt("the file has no 'BVO ' chunk");
   const uint32_t images = container.header.image_count;
   if ((images > 0) != (cameras_chunks == 1)) {
-    return Corrupt(images > 0 ? "the file has no 'CAMS' chunk for its " : "a 'CAMS' chunk in a file of ", images,
-                   " reference images");
+    return Corrupt(images > 0 ? "the file has no 'CAMS' chunk for its " : "a 'CAMS' chunk in a file of ",
+                   images, " reference images");
   }
   if (image_chunks != images) {
     return Corrupt("the file has ", image_chunks, " 'IMAG' chunks, the header says ", images, " images");

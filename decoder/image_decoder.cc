@@ -53,8 +53,8 @@ void PngRead(png_structp png, png_bytep out, size_t length) {
   state->position += length;
 }
 
-// Runs body with a libpng error landing pad. libpng leaves by longjmp, so body and everything it calls must be
-// C-style (no object with a destructor); the C++ frames that own memory sit outside this one.
+// Runs body with a libpng error landing pad. libpng leaves by longjmp, so body and everything it calls must
+// be C-style (no object with a destructor); the C++ frames that own memory sit outside this one.
 using PngBody = void (*)(png_structp png, png_infop info, void* context);
 bool RunGuarded(png_structp png, png_infop info, PngBody body, void* context) {
   if (setjmp(png_jmpbuf(png))) return false;
@@ -74,7 +74,8 @@ void ReadPngHeader(png_structp png, png_infop info, void* context) {
   // libpng's "benign" errors (too much image data, a tRNS the colour type does not allow, a PLTE in a grey
   // image) are errors: such a stream is not a valid PNG, and its pixels would be libpng's guess.
   png_set_benign_errors(png, 0);
-  // Only IHDR, PLTE, tRNS, IDAT and IEND matter; skipping the rest (text, ICC, gamma) shrinks the attack surface.
+  // Only IHDR, PLTE, tRNS, IDAT and IEND matter; skipping the rest (text, ICC, gamma) shrinks the attack
+  // surface.
   png_set_keep_unknown_chunks(png, PNG_HANDLE_CHUNK_NEVER, nullptr, -1);
   png_read_info(png, info);
   auto* header = static_cast<PngHeader*>(context);
@@ -133,7 +134,8 @@ void ReadPngPixels(png_structp png, png_infop info, void* context) {
   png_read_update_info(png, info);
   const size_t expected_row = palette ? job->row_bytes / job->channels : job->row_bytes;
   if (png_get_bit_depth(png, info) != (palette ? 8 : job->bit_depth) ||
-      png_get_channels(png, info) != (palette ? 1 : job->channels) || png_get_rowbytes(png, info) != expected_row) {
+      png_get_channels(png, info) != (palette ? 1 : job->channels) ||
+      png_get_rowbytes(png, info) != expected_row) {
     png_error(png, "unexpected pixel layout after the transforms");
   }
   png_read_image(png, job->rows);
@@ -182,8 +184,8 @@ StatusOr<DecodedImage> DecodePng(std::span<const uint8_t> bytes, uint64_t max_pi
   if (header.width == 0 || header.height == 0) return Corrupt("PNG: zero-size image");
   const uint64_t pixel_count = uint64_t{header.width} * header.height;
   if (pixel_count > max_pixels) {
-    return LimitExceeded("PNG: ", header.width, "x", header.height, " image exceeds the limit of ", max_pixels,
-                         " pixels");
+    return LimitExceeded("PNG: ", header.width, "x", header.height, " image exceeds the limit of ",
+                         max_pixels, " pixels");
   }
   const bool colour = (header.color_type & PNG_COLOR_MASK_COLOR) != 0;
   const bool alpha = (header.color_type & PNG_COLOR_MASK_ALPHA) != 0 || header.has_trns;
@@ -252,7 +254,8 @@ size_t JpegImageEnd(std::span<const uint8_t> bytes) {
 Status JpegFailure(tjhandle tj, std::span<const uint8_t> bytes) {
   std::string_view message = tjGetErrorStr2(tj);
   // TurboJPEG prefixes its own messages with the function name; libjpeg's pass through unchanged.
-  if (const size_t colon = message.find("(): "); colon != std::string_view::npos) message.remove_prefix(colon + 4);
+  if (const size_t colon = message.find("(): "); colon != std::string_view::npos)
+    message.remove_prefix(colon + 4);
   if (message.find("Premature end") != std::string_view::npos) return Truncated("JPEG: ", message);
   if (!EndsWithEoi(bytes)) return Truncated("JPEG: ", message, " (the data does not end with an EOI marker)");
   return Corrupt("JPEG: ", message);
@@ -266,7 +269,8 @@ StatusOr<DecodedImage> DecodeJpeg(std::span<const uint8_t> bytes, uint64_t max_p
   if (!tj) return LimitExceeded("JPEG: out of memory creating the TurboJPEG decompressor");
 
   int width = 0, height = 0, subsampling = 0, colorspace = 0;
-  if (tjDecompressHeader3(tj.get(), bytes.data(), bytes.size(), &width, &height, &subsampling, &colorspace) != 0) {
+  if (tjDecompressHeader3(tj.get(), bytes.data(), bytes.size(), &width, &height, &subsampling, &colorspace) !=
+      0) {
     return JpegFailure(tj.get(), bytes);
   }
   if (width <= 0 || height <= 0) {
@@ -276,7 +280,8 @@ StatusOr<DecodedImage> DecodeJpeg(std::span<const uint8_t> bytes, uint64_t max_p
   }
   // A colour stream is grey or colour (docs/bitstream.md §5); four components are not an .oic image.
   if (colorspace == TJCS_CMYK || colorspace == TJCS_YCCK) {
-    if (options.four_component_jpeg_unsupported) return Unsupported("JPEG: a CMYK or YCCK image (4 components)");
+    if (options.four_component_jpeg_unsupported)
+      return Unsupported("JPEG: a CMYK or YCCK image (4 components)");
     return Corrupt("JPEG: a CMYK or YCCK image (4 components); a colour stream has 1 or 3");
   }
   const uint64_t pixel_count = uint64_t(width) * uint64_t(height);
@@ -291,12 +296,12 @@ StatusOr<DecodedImage> DecodeJpeg(std::span<const uint8_t> bytes, uint64_t max_p
   if (options.header_only) return image;
   const size_t row_bytes = size_t(width) * image.channels;
   image.pixels.resize(row_bytes * size_t(height));
-  // Strict: after a warning (premature end, corrupt entropy data) the picture holds grey filler. tjDecompress2
-  // returns -1 for warnings too (tjGetErrorCode says TJERR_WARNING) and we never accept that; STOPONWARNING
-  // stops at the first one instead of decoding on.
+  // Strict: after a warning (premature end, corrupt entropy data) the picture holds grey filler.
+  // tjDecompress2 returns -1 for warnings too (tjGetErrorCode says TJERR_WARNING) and we never accept that;
+  // STOPONWARNING stops at the first one instead of decoding on.
   const int flags = TJFLAG_ACCURATEDCT | TJFLAG_STOPONWARNING | TJFLAG_LIMITSCANS;
-  if (tjDecompress2(tj.get(), bytes.data(), bytes.size(), image.pixels.data(), width, static_cast<int>(row_bytes),
-                    height, grey ? TJPF_GRAY : TJPF_RGB, flags) != 0) {
+  if (tjDecompress2(tj.get(), bytes.data(), bytes.size(), image.pixels.data(), width,
+                    static_cast<int>(row_bytes), height, grey ? TJPF_GRAY : TJPF_RGB, flags) != 0) {
     return JpegFailure(tj.get(), bytes);
   }
   // libjpeg stops reading at EOI; like PNG after IEND, nothing may follow it.
@@ -319,16 +324,20 @@ class LibImageDecoder final : public ImageDecoder {
 StatusOr<DecodedImage> DecodeImageFile(ImageCodec codec, std::span<const uint8_t> bytes, uint64_t max_pixels,
                                        const ImageFileOptions& options) {
   switch (codec) {
-    case ImageCodec::kPng: return DecodePng(bytes, max_pixels, options);
-    case ImageCodec::kJpeg: return DecodeJpeg(bytes, max_pixels, options);
+    case ImageCodec::kPng:
+      return DecodePng(bytes, max_pixels, options);
+    case ImageCodec::kJpeg:
+      return DecodeJpeg(bytes, max_pixels, options);
   }
   return Unsupported("image codec ", static_cast<int>(codec), " is not known");
 }
 
 const char* ImageCodecName(ImageCodec codec) {
   switch (codec) {
-    case ImageCodec::kPng: return "PNG";
-    case ImageCodec::kJpeg: return "JPEG";
+    case ImageCodec::kPng:
+      return "PNG";
+    case ImageCodec::kJpeg:
+      return "JPEG";
   }
   return "unknown";
 }

@@ -18,14 +18,14 @@ const char* ImageCodecName(ImageCodec codec);
 
 struct DecodedImage {
   uint32_t width = 0, height = 0;
-  uint8_t channels = 0;         // 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA
-  uint8_t bits = 8;             // per sample: 8, or 16 (DecodeImageFile with keep_16_bit; two bytes, host order)
+  uint8_t channels = 0;  // 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA
+  uint8_t bits = 8;      // per sample: 8, or 16 (DecodeImageFile with keep_16_bit; two bytes, host order)
   std::vector<uint8_t> pixels;  // rows top to bottom, width * channels samples each, no padding
 };
 
-// The embedder's seam: the decoder reaches image codecs only through this interface. An implementation must be
-// safe on hostile bytes and must check width * height against max_pixels (LimitExceeded) before it allocates
-// the pixels; a zero-size image is an error.
+// The embedder's seam: the decoder reaches image codecs only through this interface. An implementation must
+// be safe on hostile bytes and must check width * height against max_pixels (LimitExceeded) before it
+// allocates the pixels; a zero-size image is an error.
 class ImageDecoder {
  public:
   virtual ~ImageDecoder() = default;
@@ -34,10 +34,11 @@ class ImageDecoder {
 };
 
 // libpng + libjpeg-turbo (TurboJPEG API). Stateless and thread-safe.
-//  PNG: palette expanded to RGB (an index past the PLTE is Corrupt), tRNS turned into an alpha channel, 16-bit
+//  PNG: palette expanded to RGB (an index past the PLTE is Corrupt), tRNS turned into an alpha channel,
+//  16-bit
 //       samples cut to their high byte, low bit depths scaled to 8, interlacing undone; grey stays 1 channel,
-//       grey+alpha 2, RGB 3, RGBA 4. Ancillary chunks other than tRNS (gamma, ICC, text) are ignored, but their
-//       CRCs are checked; every libpng warning and "benign" error is an error (Corrupt).
+//       grey+alpha 2, RGB 3, RGBA 4. Ancillary chunks other than tRNS (gamma, ICC, text) are ignored, but
+//       their CRCs are checked; every libpng warning and "benign" error is an error (Corrupt).
 //  JPEG: grey -> 1 channel, colour -> 3 (RGB), accurate IDCT; every libjpeg warning (premature end of data,
 //        corrupt entropy data) is an error; CMYK/YCCK is Corrupt (not a form docs/bitstream.md §5 allows);
 //        progressive scans are limited.
@@ -49,7 +50,8 @@ const ImageDecoder& DefaultImageDecoder();
 // libjpeg-turbo code with the choices reference-image chunks do not allow. Default options decode exactly as
 // DefaultImageDecoder does.
 struct ImageFileOptions {
-  bool keep_16_bit = false;  // PNG: 16-bit samples stay 16-bit (DecodedImage::bits 16) instead of their high byte
+  bool keep_16_bit =
+      false;  // PNG: 16-bit samples stay 16-bit (DecodedImage::bits 16) instead of their high byte
   bool allow_trailing_bytes = false;  // bytes after IEND / EOI are ignored (files carry such appendices)
   bool header_only = false;  // stop after the header and the max_pixels check: everything but the pixels
   // A CMYK or YCCK JPEG is Unsupported (a file this decoder leaves to another reader) rather than Corrupt (a

@@ -6,7 +6,7 @@
 
 namespace oic {
 
-inline constexpr int kMaxDepth = 16;                 // octreeResolution <= 65536
+inline constexpr int kMaxDepth = 16;  // octreeResolution <= 65536
 inline constexpr uint32_t kMaxResolution = 1u << kMaxDepth;
 
 struct DecodeLimits {
@@ -15,7 +15,7 @@ struct DecodeLimits {
   uint32_t max_images = 4096;                     // reference images (cameras)
   uint64_t max_image_pixels = uint64_t{1} << 26;  // pixels of one reference image
   uint64_t max_memory_bytes = uint64_t{4} << 30;  // everything a decode allocates, summed
-  int max_depth = kMaxDepth;                      // octree levels L = ceil(log2 octreeResolution), <= kMaxDepth
+  int max_depth = kMaxDepth;  // octree levels L = ceil(log2 octreeResolution), <= kMaxDepth
 };
 
 }  // namespace oic

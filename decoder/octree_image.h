@@ -15,17 +15,17 @@
 namespace oic {
 
 struct ReferenceImage {
-  RgbaImage pixels;         // the camera's width x height; alpha 255 everywhere when has_alpha is false
-  bool has_alpha = false;   // the stream keeps an alpha plane (always lossless)
+  RgbaImage pixels;        // the camera's width x height; alpha 255 everywhere when has_alpha is false
+  bool has_alpha = false;  // the stream keeps an alpha plane (always lossless)
   ImageCodec codec = ImageCodec::kPng;  // how the colour was (or is to be) coded
   uint64_t coded_bytes = 0;             // colour + alpha streams, as decoded (0 on the encoder side)
 };
 
 struct OctreeImage {
   Profile profile = Profile::kRaw;
-  Bvo bvo;                               // carries the cube mapping back to model coordinates
-  std::vector<Camera> cameras;           // one per reference image
-  std::vector<ReferenceImage> images;    // parallel to cameras
+  Bvo bvo;                             // carries the cube mapping back to model coordinates
+  std::vector<Camera> cameras;         // one per reference image
+  std::vector<ReferenceImage> images;  // parallel to cameras
   // TBVO: per voxel (Morton order) the index of the image that colours it; empty when the stream has none.
   std::vector<uint8_t> voxel_image_index;
 };

@@ -13,10 +13,11 @@ namespace {
 constexpr uint64_t kBvoChunkHeaderSize = 16;
 
 // A decoded colour or alpha stream of the expected size, or the error naming which.
-StatusOr<DecodedImage> DecodeStream(const ImageDecoder& decoder, ImageCodec codec, std::span<const uint8_t> bytes,
-                                    const Camera& camera, const DecodeLimits& limits, const char* what) {
-  // The stream must be its camera's size: no image decoder may allocate for more pixels than that, whatever the
-  // image's own header claims (the memory budget counted the camera's size).
+StatusOr<DecodedImage> DecodeStream(const ImageDecoder& decoder, ImageCodec codec,
+                                    std::span<const uint8_t> bytes, const Camera& camera,
+                                    const DecodeLimits& limits, const char* what) {
+  // The stream must be its camera's size: no image decoder may allocate for more pixels than that, whatever
+  // the image's own header claims (the memory budget counted the camera's size).
   const uint64_t expected = uint64_t{camera.width} * camera.height;
   auto decoded = decoder.Decode(codec, bytes, std::min(limits.max_image_pixels, expected));
   if (!decoded.ok()) {
@@ -34,8 +35,8 @@ StatusOr<DecodedImage> DecodeStream(const ImageDecoder& decoder, ImageCodec code
                    camera.height);
   }
   if (decoded->pixels.size() != size_t{decoded->width} * decoded->height * decoded->channels) {
-    return Corrupt(what, ": the image decoder returned ", decoded->pixels.size(), " bytes for ", decoded->width, "x",
-                   decoded->height, "x", int{decoded->channels});
+    return Corrupt(what, ": the image decoder returned ", decoded->pixels.size(), " bytes for ",
+                   decoded->width, "x", decoded->height, "x", int{decoded->channels});
   }
   return decoded;
 }
@@ -48,10 +49,26 @@ RgbaImage ToRgba(const DecodedImage& d) {
   for (size_t i = 0; i < n; ++i) {
     uint8_t* o = &out.rgba[4 * i];
     switch (d.channels) {
-      case 1: o[0] = o[1] = o[2] = in[i]; o[3] = 255; break;
-      case 2: o[0] = o[1] = o[2] = in[2 * i]; o[3] = in[2 * i + 1]; break;
-      case 3: o[0] = in[3 * i]; o[1] = in[3 * i + 1]; o[2] = in[3 * i + 2]; o[3] = 255; break;
-      default: o[0] = in[4 * i]; o[1] = in[4 * i + 1]; o[2] = in[4 * i + 2]; o[3] = in[4 * i + 3]; break;
+      case 1:
+        o[0] = o[1] = o[2] = in[i];
+        o[3] = 255;
+        break;
+      case 2:
+        o[0] = o[1] = o[2] = in[2 * i];
+        o[3] = in[2 * i + 1];
+        break;
+      case 3:
+        o[0] = in[3 * i];
+        o[1] = in[3 * i + 1];
+        o[2] = in[3 * i + 2];
+        o[3] = 255;
+        break;
+      default:
+        o[0] = in[4 * i];
+        o[1] = in[4 * i + 1];
+        o[2] = in[4 * i + 2];
+        o[3] = in[4 * i + 3];
+        break;
     }
   }
   return out;
@@ -59,8 +76,8 @@ RgbaImage ToRgba(const DecodedImage& d) {
 
 }  // namespace
 
-Status CheckDecodedMemory(uint64_t node_count, uint64_t voxel_count, std::span<const Camera> cameras, bool tbvo,
-                          const DecodeLimits& limits) {
+Status CheckDecodedMemory(uint64_t node_count, uint64_t voxel_count, std::span<const Camera> cameras,
+                          bool tbvo, const DecodeLimits& limits) {
   uint64_t budget = limits.max_memory_bytes;
   // bytes = count * per_unit, taken from the budget by division so that nothing can wrap.
   auto take = [&budget](uint64_t count, uint64_t per_unit) {
@@ -94,7 +111,8 @@ StatusOr<std::vector<Camera>> DecodeCamerasChunk(std::span<const uint8_t> payloa
   const uint32_t count = in.U32();
   if (in.overrun()) return Truncated("CAMS chunk at byte offset ", payload_offset, " has no camera count");
   if (count != image_count) {
-    return Corrupt("CAMS chunk at byte offset ", payload_offset, ": ", count, " cameras, the header says ", image_count);
+    return Corrupt("CAMS chunk at byte offset ", payload_offset, ": ", count, " cameras, the header says ",
+                   image_count);
   }
   const uint64_t expected = 4 + kCameraRecordSize * count;
   if (payload.size() < expected) {
@@ -124,16 +142,17 @@ StatusOr<std::vector<Camera>> DecodeCamerasChunk(std::span<const uint8_t> payloa
   return cameras;
 }
 
-StatusOr<ReferenceImage> DecodeImageChunk(std::span<const uint8_t> payload, uint32_t ordinal, const Camera& camera,
-                                          const ImageDecoder& image_decoder, const DecodeLimits& limits,
-                                          uint64_t payload_offset) {
+StatusOr<ReferenceImage> DecodeImageChunk(std::span<const uint8_t> payload, uint32_t ordinal,
+                                          const Camera& camera, const ImageDecoder& image_decoder,
+                                          const DecodeLimits& limits, uint64_t payload_offset) {
   const std::string where = StrCat("IMAG chunk ", ordinal, " at byte offset ", payload_offset);
   ByteReader in(payload, payload_offset);
   ImageChunkHeader h;
   FieldReader reader{in};
   VisitImageChunkFields(reader, h);
   OIC_RETURN_IF_ERROR(in.Close(where, false));
-  if (h.camera_index != ordinal) return Corrupt(where, ": camera index ", h.camera_index, ", expected ", ordinal);
+  if (h.camera_index != ordinal)
+    return Corrupt(where, ": camera index ", h.camera_index, ", expected ", ordinal);
   if (h.colour_codec != static_cast<uint8_t>(ImageCodec::kPng) &&
       h.colour_codec != static_cast<uint8_t>(ImageCodec::kJpeg)) {
     return Unsupported(where, ": unknown image codec ", int{h.colour_codec});
@@ -156,11 +175,12 @@ StatusOr<ReferenceImage> DecodeImageChunk(std::span<const uint8_t> payload, uint
   if (alpha != AlphaMode::kSeparatePng && !alpha_bytes.empty()) {
     return Corrupt(where, ": ", alpha_bytes.size(), " bytes after the colour stream");
   }
-  OIC_ASSIGN_OR_RETURN(const DecodedImage colour, DecodeStream(image_decoder, codec, colour_bytes, camera, limits,
-                                                               StrCat(where, ": colour").c_str()));
+  OIC_ASSIGN_OR_RETURN(const DecodedImage colour, DecodeStream(image_decoder, codec, colour_bytes, camera,
+                                                               limits, StrCat(where, ": colour").c_str()));
   const bool colour_has_alpha = colour.channels == 2 || colour.channels == 4;
   if (colour_has_alpha != (alpha == AlphaMode::kInColour)) {
-    return Corrupt(where, ": the colour stream has ", int{colour.channels}, " channels, alpha mode ", int{h.alpha_mode});
+    return Corrupt(where, ": the colour stream has ", int{colour.channels}, " channels, alpha mode ",
+                   int{h.alpha_mode});
   }
   ReferenceImage image;
   image.codec = codec;
@@ -168,9 +188,11 @@ StatusOr<ReferenceImage> DecodeImageChunk(std::span<const uint8_t> payload, uint
   image.coded_bytes = payload.size() - kImageChunkHeaderSize;
   image.pixels = ToRgba(colour);
   if (alpha == AlphaMode::kSeparatePng) {
-    OIC_ASSIGN_OR_RETURN(const DecodedImage plane, DecodeStream(image_decoder, ImageCodec::kPng, alpha_bytes, camera,
-                                                                limits, StrCat(where, ": alpha plane").c_str()));
-    if (plane.channels != 1) return Corrupt(where, ": the alpha plane has ", int{plane.channels}, " channels, not 1");
+    OIC_ASSIGN_OR_RETURN(const DecodedImage plane,
+                         DecodeStream(image_decoder, ImageCodec::kPng, alpha_bytes, camera, limits,
+                                      StrCat(where, ": alpha plane").c_str()));
+    if (plane.channels != 1)
+      return Corrupt(where, ": the alpha plane has ", int{plane.channels}, " channels, not 1");
     for (size_t i = 0; i < plane.pixels.size(); ++i) image.pixels.rgba[4 * i + 3] = plane.pixels[i];
   }
   return image;
@@ -185,8 +207,8 @@ StatusOr<BvoChunkHeader> ReadBvoChunkHeader(std::span<const uint8_t> payload, ui
   return h;
 }
 
-StatusOr<Bvo> DecodeBvoChunk(std::span<const uint8_t> payload, const Header& header, const DecodeLimits& limits,
-                             uint64_t payload_offset) {
+StatusOr<Bvo> DecodeBvoChunk(std::span<const uint8_t> payload, const Header& header,
+                             const DecodeLimits& limits, uint64_t payload_offset) {
   OIC_ASSIGN_OR_RETURN(const BvoChunkHeader h, ReadBvoChunkHeader(payload, payload_offset));
   if (h.node_count > limits.max_nodes) {
     return LimitExceeded("BVO chunk: ", h.node_count, " nodes exceed the limit of ", limits.max_nodes);
@@ -205,11 +227,12 @@ StatusOr<Bvo> DecodeBvoChunk(std::span<const uint8_t> payload, const Header& hea
   }
   // Every node has at least one child, so no level has more nodes than the next: nodes <= depth * voxels.
   const int depth = DepthForResolution(header.octree_resolution);
-  const uint64_t min_voxels =
-      depth == 0 ? 0 : h.node_count / static_cast<uint64_t>(depth) + (h.node_count % static_cast<uint64_t>(depth) != 0);
+  const uint64_t min_voxels = depth == 0 ? 0
+                                         : h.node_count / static_cast<uint64_t>(depth) +
+                                               (h.node_count % static_cast<uint64_t>(depth) != 0);
   if ((depth == 0 && h.node_count != 0) || h.voxel_count < min_voxels) {
-    return Corrupt("BVO chunk: ", h.node_count, " nodes cannot hold only ", h.voxel_count, " voxels at depth ",
-                   depth);
+    return Corrupt("BVO chunk: ", h.node_count, " nodes cannot hold only ", h.voxel_count,
+                   " voxels at depth ", depth);
   }
   const std::span<const uint8_t> data = payload.subspan(kBvoChunkHeaderSize);
   const uint64_t data_offset = payload_offset + kBvoChunkHeaderSize;
@@ -222,14 +245,15 @@ StatusOr<Bvo> DecodeBvoChunk(std::span<const uint8_t> payload, const Header& hea
                          " node bytes, header says ", h.node_count);
       }
       if (data.size() > h.node_count) {
-        return Corrupt("BVO chunk (raw) at byte offset ", data_offset, ": ", data.size(), " node bytes, header says ",
-                       h.node_count);
+        return Corrupt("BVO chunk (raw) at byte offset ", data_offset, ": ", data.size(),
+                       " node bytes, header says ", h.node_count);
       }
       nodes.assign(data.begin(), data.end());
       break;
     case Profile::kAfx: {
       auto decoded = DecodeAfxBvo(data, depth, h.node_count, limits, h.voxel_count);
-      if (!decoded.ok()) return decoded.status().WithContext(StrCat("BVO chunk (afx) at byte offset ", data_offset, ": "));
+      if (!decoded.ok())
+        return decoded.status().WithContext(StrCat("BVO chunk (afx) at byte offset ", data_offset, ": "));
       nodes = std::move(decoded).value();
       break;
     }
@@ -265,8 +289,9 @@ StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const Dec
   const std::vector<const ChunkView*> image_chunks = container.FindAll(kChunkImage);
   image.images.reserve(image_chunks.size());
   for (uint32_t i = 0; i < image_chunks.size(); ++i) {
-    OIC_ASSIGN_OR_RETURN(ReferenceImage decoded, DecodeImageChunk(image_chunks[i]->payload, i, image.cameras[i],
-                                                                  decoder, limits, image_chunks[i]->offset + 8));
+    OIC_ASSIGN_OR_RETURN(ReferenceImage decoded,
+                         DecodeImageChunk(image_chunks[i]->payload, i, image.cameras[i], decoder, limits,
+                                          image_chunks[i]->offset + 8));
     image.images.push_back(std::move(decoded));
   }
 
@@ -281,8 +306,10 @@ StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const Dec
       return Corrupt("TBVO chunk at byte offset ", offset, ": ", h.voxel_count, " voxels, the BVO has ",
                      image.bvo.voxel_count());
     }
-    auto indices = DecodeTbvo(tbvo_chunk->payload.subspan(kTbvoChunkHeaderSize), image.bvo, header.image_count);
-    if (!indices.ok()) return indices.status().WithContext(StrCat("TBVO chunk at byte offset ", offset, ": "));
+    auto indices =
+        DecodeTbvo(tbvo_chunk->payload.subspan(kTbvoChunkHeaderSize), image.bvo, header.image_count);
+    if (!indices.ok())
+      return indices.status().WithContext(StrCat("TBVO chunk at byte offset ", offset, ": "));
     image.voxel_image_index = std::move(indices).value();
   }
   return image;

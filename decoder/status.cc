@@ -4,13 +4,20 @@ namespace oic {
 
 const char* StatusCodeName(StatusCode code) {
   switch (code) {
-    case StatusCode::kOk: return "ok";
-    case StatusCode::kInvalidArgument: return "invalid argument";
-    case StatusCode::kTruncated: return "truncated";
-    case StatusCode::kCorrupt: return "corrupt";
-    case StatusCode::kLimitExceeded: return "limit exceeded";
-    case StatusCode::kUnsupported: return "unsupported";
-    case StatusCode::kIoError: return "i/o error";
+    case StatusCode::kOk:
+      return "ok";
+    case StatusCode::kInvalidArgument:
+      return "invalid argument";
+    case StatusCode::kTruncated:
+      return "truncated";
+    case StatusCode::kCorrupt:
+      return "corrupt";
+    case StatusCode::kLimitExceeded:
+      return "limit exceeded";
+    case StatusCode::kUnsupported:
+      return "unsupported";
+    case StatusCode::kIoError:
+      return "i/o error";
   }
   return "unknown";
 }

@@ -52,23 +52,35 @@ class [[nodiscard]] Status {
 };
 
 template <class... Args>
-Status InvalidArgument(const Args&... args) { return Status(StatusCode::kInvalidArgument, StrCat(args...)); }
+Status InvalidArgument(const Args&... args) {
+  return Status(StatusCode::kInvalidArgument, StrCat(args...));
+}
 template <class... Args>
-Status Truncated(const Args&... args) { return Status(StatusCode::kTruncated, StrCat(args...)); }
+Status Truncated(const Args&... args) {
+  return Status(StatusCode::kTruncated, StrCat(args...));
+}
 template <class... Args>
-Status Corrupt(const Args&... args) { return Status(StatusCode::kCorrupt, StrCat(args...)); }
+Status Corrupt(const Args&... args) {
+  return Status(StatusCode::kCorrupt, StrCat(args...));
+}
 template <class... Args>
-Status LimitExceeded(const Args&... args) { return Status(StatusCode::kLimitExceeded, StrCat(args...)); }
+Status LimitExceeded(const Args&... args) {
+  return Status(StatusCode::kLimitExceeded, StrCat(args...));
+}
 template <class... Args>
-Status Unsupported(const Args&... args) { return Status(StatusCode::kUnsupported, StrCat(args...)); }
+Status Unsupported(const Args&... args) {
+  return Status(StatusCode::kUnsupported, StrCat(args...));
+}
 template <class... Args>
-Status IoError(const Args&... args) { return Status(StatusCode::kIoError, StrCat(args...)); }
+Status IoError(const Args&... args) {
+  return Status(StatusCode::kIoError, StrCat(args...));
+}
 
 template <class T>
 class [[nodiscard]] StatusOr {
  public:
   StatusOr(Status status) : value_(std::move(status)) {}  // NOLINT: implicit by design, like absl
-  StatusOr(T value) : value_(std::move(value)) {}          // NOLINT
+  StatusOr(T value) : value_(std::move(value)) {}         // NOLINT
 
   bool ok() const { return std::holds_alternative<T>(value_); }
   Status status() const { return ok() ? Status::Ok() : std::get<Status>(value_); }
@@ -89,9 +101,9 @@ class [[nodiscard]] StatusOr {
 #define OIC_CONCAT_INNER(a, b) a##b
 #define OIC_CONCAT(a, b) OIC_CONCAT_INNER(a, b)
 
-#define OIC_RETURN_IF_ERROR(expr)            \
-  do {                                       \
-    ::oic::Status oic_status_ = (expr);      \
+#define OIC_RETURN_IF_ERROR(expr)              \
+  do {                                         \
+    ::oic::Status oic_status_ = (expr);        \
     if (!oic_status_.ok()) return oic_status_; \
   } while (0)
 
@@ -100,4 +112,5 @@ class [[nodiscard]] StatusOr {
   if (!tmp.ok()) return tmp.status();             \
   lhs = std::move(tmp).value()
 
-#define OIC_ASSIGN_OR_RETURN(lhs, expr) OIC_ASSIGN_OR_RETURN_IMPL(OIC_CONCAT(oic_statusor_, __LINE__), lhs, expr)
+#define OIC_ASSIGN_OR_RETURN(lhs, expr) \
+  OIC_ASSIGN_OR_RETURN_IMPL(OIC_CONCAT(oic_statusor_, __LINE__), lhs, expr)

@@ -7,7 +7,8 @@
 
 namespace oic {
 
-StatusOr<std::vector<uint8_t>> DecodeTbvo(std::span<const uint8_t> stream, const Bvo& bvo, uint32_t image_count) {
+StatusOr<std::vector<uint8_t>> DecodeTbvo(std::span<const uint8_t> stream, const Bvo& bvo,
+                                          uint32_t image_count) {
   if (image_count == 0 || image_count > kMaxTbvoImages) {
     return Corrupt("TBVO: ", image_count, " reference images (a TBVO needs 1..", kMaxTbvoImages, ")");
   }
@@ -36,7 +37,8 @@ StatusOr<std::vector<uint8_t>> DecodeTbvo(std::span<const uint8_t> stream, const
   // index[j], uniform[j] of the nodes of the current level; a voxel level has no flags (uniform).
   OIC_ASSIGN_OR_RETURN(const uint8_t root, decode_index(model.RootIndex()));
   std::vector<uint8_t> index = {root};
-  std::vector<uint8_t> uniform = {static_cast<uint8_t>(depth == 0 ? 1 : decode_flag(model.Uniform(0, false)))};
+  std::vector<uint8_t> uniform = {
+      static_cast<uint8_t>(depth == 0 ? 1 : decode_flag(model.Uniform(0, false)))};
   for (int level = 0; level < depth; ++level) {
     if (decoder.failed()) return decoder.Close();  // stop early on garbage, once per level
     const std::span<const uint8_t> bytes = bvo.LevelBytes(level);

@@ -19,8 +19,9 @@ struct DepthMap {
   }
 };
 
-// A voxel wider than this many pixels is splatted this wide: the work per voxel stays bounded however fine the
-// image (such views are far finer than the octree, and visibility near their silhouettes becomes approximate).
+// A voxel wider than this many pixels is splatted this wide: the work per voxel stays bounded however fine
+// the image (such views are far finer than the octree, and visibility near their silhouettes becomes
+// approximate).
 constexpr double kMaxSplatHalfWidth = 8.0;
 
 // Pixel columns (or rows) whose centres fall in [centre - half, centre + half); at least the pixel holding
@@ -79,7 +80,8 @@ DepthMap SplatDepth(const CameraModel& model, std::span<const Voxel> voxels, con
 }
 
 // |gradient| of the depth map at (x, y) in depth units per world unit across the image: tan of the angle
-// between the viewing ray and the surface normal. One-sided at a silhouette; large where both sides are empty.
+// between the viewing ray and the surface normal. One-sided at a silhouette; large where both sides are
+// empty.
 double Slope(const DepthMap& map, int64_t x, int64_t y, double pixel_size) {
   auto derivative = [&](float minus, float centre, float plus) {
     const bool has_minus = minus != kEmpty, has_plus = plus != kEmpty;
@@ -105,9 +107,9 @@ struct PartialViews {
   std::vector<float> preferred_slope;
 };
 
-void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping, std::span<const Camera> cameras,
-                     std::span<const ReferenceImage> images, const VoxelViewOptions& options, size_t first, size_t step,
-                     PartialViews& out) {
+void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping,
+                     std::span<const Camera> cameras, std::span<const ReferenceImage> images,
+                     const VoxelViewOptions& options, size_t first, size_t step, PartialViews& out) {
   constexpr float kNone = std::numeric_limits<float>::infinity();
   out.best_camera.assign(voxels.size(), -1);
   out.best_slope.assign(voxels.size(), kNone);
@@ -122,8 +124,8 @@ void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping, 
       if (!p || !InDepthRange(cameras[c], p->depth)) continue;
       int64_t x = 0, y = 0;
       if (!PixelOf(*p, map.width, map.height, &x, &y)) continue;
-      // Within tolerance of the nearest depth in its pixel; a pixel wider than a voxel holds a span of depths on a
-      // slanted surface, so the tolerance grows with the pixel.
+      // Within tolerance of the nearest depth in its pixel; a pixel wider than a voxel holds a span of depths
+      // on a slanted surface, so the tolerance grows with the pixel.
       const double tolerance = options.depth_tolerance * std::max(mapping.scale, model.PixelSize(p->depth));
       if (p->depth > static_cast<double>(map.at(x, y)) + tolerance) continue;  // hidden
       if (image != nullptr && image->width == map.width && image->height == map.height &&
@@ -144,11 +146,12 @@ void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping, 
 
 }  // namespace
 
-VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mapping, std::span<const Camera> cameras,
-                         std::span<const ReferenceImage> images, const VoxelViewOptions& options) {
+VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mapping,
+                         std::span<const Camera> cameras, std::span<const ReferenceImage> images,
+                         const VoxelViewOptions& options) {
   // Cameras are split over threads; merging by (slope, camera index) gives exactly the one-thread result. A
-  // thread takes a share of at least kPairsPerThread (voxel, camera) pairs, about 3 ms of work: below that its
-  // start and its own memory arena cost more than it saves (a small stream decodes on one thread).
+  // thread takes a share of at least kPairsPerThread (voxel, camera) pairs, about 3 ms of work: below that
+  // its start and its own memory arena cost more than it saves (a small stream decodes on one thread).
   constexpr uint64_t kPairsPerThread = uint64_t{1} << 17;
   const uint64_t pairs = uint64_t{voxels.size()} * cameras.size();
   const size_t threads = std::clamp<size_t>(
@@ -156,7 +159,8 @@ VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mappi
   std::vector<PartialViews> parts(threads);
   std::vector<std::thread> workers;
   for (size_t t = 1; t < threads; ++t) {
-    workers.emplace_back([&, t] { FindBestViewsOf(voxels, mapping, cameras, images, options, t, threads, parts[t]); });
+    workers.emplace_back(
+        [&, t] { FindBestViewsOf(voxels, mapping, cameras, images, options, t, threads, parts[t]); });
   }
   FindBestViewsOf(voxels, mapping, cameras, images, options, 0, threads, parts[0]);
   for (std::thread& w : workers) w.join();
@@ -165,19 +169,22 @@ VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mappi
   for (size_t t = 1; t < threads; ++t) {
     for (size_t i = 0; i < voxels.size(); ++i) {
       const PartialViews& p = parts[t];
-      if (p.best_camera[i] >= 0 && (all.best_camera[i] < 0 || p.best_slope[i] < all.best_slope[i] ||
-                                    (p.best_slope[i] == all.best_slope[i] && p.best_camera[i] < all.best_camera[i]))) {
+      if (p.best_camera[i] >= 0 &&
+          (all.best_camera[i] < 0 || p.best_slope[i] < all.best_slope[i] ||
+           (p.best_slope[i] == all.best_slope[i] && p.best_camera[i] < all.best_camera[i]))) {
         all.best_slope[i] = p.best_slope[i];
         all.best_camera[i] = p.best_camera[i];
       }
-      if (!p.preferred_slope.empty()) all.preferred_slope[i] = std::min(all.preferred_slope[i], p.preferred_slope[i]);
+      if (!p.preferred_slope.empty())
+        all.preferred_slope[i] = std::min(all.preferred_slope[i], p.preferred_slope[i]);
     }
   }
   VoxelViews views;
   views.best_camera = std::move(all.best_camera);
   for (size_t i = 0; i < all.preferred_slope.size(); ++i) {
     const bool seen = all.preferred_slope[i] != std::numeric_limits<float>::infinity();
-    if (seen && all.preferred_slope[i] <= all.best_slope[i] * (1 + options.relative_slack) + options.absolute_slack) {
+    if (seen &&
+        all.preferred_slope[i] <= all.best_slope[i] * (1 + options.relative_slack) + options.absolute_slack) {
       views.best_camera[i] = options.preferred[i];
     }
   }
@@ -186,7 +193,8 @@ VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mappi
 }
 
 void FillUnseenFromNeighbours(std::vector<int32_t>& camera_per_voxel) {
-  const auto first = std::find_if(camera_per_voxel.begin(), camera_per_voxel.end(), [](int32_t c) { return c >= 0; });
+  const auto first =
+      std::find_if(camera_per_voxel.begin(), camera_per_voxel.end(), [](int32_t c) { return c >= 0; });
   if (first == camera_per_voxel.end()) return;
   int32_t previous = *first;
   for (int32_t& c : camera_per_voxel) {
@@ -196,7 +204,8 @@ void FillUnseenFromNeighbours(std::vector<int32_t>& camera_per_voxel) {
 }
 
 std::vector<uint8_t> ColourVoxelsFromImages(std::span<const Voxel> voxels, const CubeMapping& mapping,
-                                            std::span<const Camera> cameras, std::span<const ReferenceImage> images,
+                                            std::span<const Camera> cameras,
+                                            std::span<const ReferenceImage> images,
                                             std::span<const int32_t> camera_per_voxel,
                                             std::array<uint8_t, 4> fallback) {
   std::vector<CameraModel> models;

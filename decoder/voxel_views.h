@@ -2,10 +2,11 @@
 // choose the TBVO indices; a decoder without a TBVO uses the same rule to colour voxels, so both agree.
 //
 // The rule: per camera, splat every voxel centre into a depth map (a square of the voxel's projected size,
-// keeping the nearest depth). A camera sees a voxel when the voxel lies within `depth_tolerance` voxel sides (or
-// pixel sides, when a pixel is wider than a voxel) of that map at its pixel and, when an image is given, the pixel's alpha is not 0. Of the cameras that see it,
-// the best is the one whose depth map is flattest there (the smallest depth gradient: the smallest angle
-// between the viewing ray and the surface normal); the lower camera index wins a tie.
+// keeping the nearest depth). A camera sees a voxel when the voxel lies within `depth_tolerance` voxel sides
+// (or pixel sides, when a pixel is wider than a voxel) of that map at its pixel and, when an image is given,
+// the pixel's alpha is not 0. Of the cameras that see it, the best is the one whose depth map is flattest
+// there (the smallest depth gradient: the smallest angle between the viewing ray and the surface normal); the
+// lower camera index wins a tie.
 #pragma once
 
 #include <cstdint>
@@ -41,10 +42,11 @@ struct VoxelViews {
   uint64_t unseen = 0;               // voxels no camera sees
 };
 
-// voxels: an octree's voxels (Bvo::ToVoxels, Morton order) under its mapping; the caller expands them once for
-// all the calls below. images: empty, or one per camera (their alpha masks the views).
-VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mapping, std::span<const Camera> cameras,
-                         std::span<const ReferenceImage> images, const VoxelViewOptions& options = {});
+// voxels: an octree's voxels (Bvo::ToVoxels, Morton order) under its mapping; the caller expands them once
+// for all the calls below. images: empty, or one per camera (their alpha masks the views).
+VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mapping,
+                         std::span<const Camera> cameras, std::span<const ReferenceImage> images,
+                         const VoxelViewOptions& options = {});
 
 // The depth splat behind the rule above, shared with the renderer's preprocessing (renderer/preprocess.h):
 // every voxel centre in the camera's near..far range drawn as a square of the voxel's projected size (at
@@ -54,14 +56,15 @@ VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mappi
 void SplatVoxelCentres(const CameraModel& camera, std::span<const Voxel> voxels, const CubeMapping& mapping,
                        std::vector<float>& depth);
 
-// Gives each unseen voxel (-1) the camera of the voxel before it in Morton order, or for leading unseen voxels
-// the first seen one's: a neighbour's camera is the likeliest to see its colour. All -1 stays -1.
+// Gives each unseen voxel (-1) the camera of the voxel before it in Morton order, or for leading unseen
+// voxels the first seen one's: a neighbour's camera is the likeliest to see its colour. All -1 stays -1.
 void FillUnseenFromNeighbours(std::vector<int32_t>& camera_per_voxel);
 
 // RGBA per voxel (4 bytes each, Morton order): the pixel of image camera_per_voxel[i] under voxel i's centre;
 // `fallback` for a voxel whose index is negative or out of range, or whose centre falls outside that image.
 std::vector<uint8_t> ColourVoxelsFromImages(std::span<const Voxel> voxels, const CubeMapping& mapping,
-                                            std::span<const Camera> cameras, std::span<const ReferenceImage> images,
+                                            std::span<const Camera> cameras,
+                                            std::span<const ReferenceImage> images,
                                             std::span<const int32_t> camera_per_voxel,
                                             std::array<uint8_t, 4> fallback = {128, 128, 128, 255});
 

@@ -22,7 +22,8 @@ Bvo Sphere(uint32_t r, std::vector<double>* radius_of_voxel) {
   }
   Bvo bvo = Bvo::FromVoxels(r, voxels).value();
   for (const Voxel& v : bvo.ToVoxels()) {
-    radius_of_voxel->push_back(std::sqrt((v.x + 0.5 - c) * (v.x + 0.5 - c) + (v.y + 0.5 - c) * (v.y + 0.5 - c) +
+    radius_of_voxel->push_back(std::sqrt((v.x + 0.5 - c) * (v.x + 0.5 - c) +
+                                         (v.y + 0.5 - c) * (v.y + 0.5 - c) +
                                          (v.z + 0.5 - c) * (v.z + 0.5 - c)));
   }
   return bvo;
@@ -59,7 +60,8 @@ TEST(VoxelViewsTest, EachSphereVoxelIsBestSeenAlongItsDominantAxis) {
   for (size_t i = 0; i < voxels.size(); ++i) {
     if (radius[i] < r / 2.0 - 1.3) continue;  // inner voxels may hide behind their outer neighbours
     ++outer;
-    const double d[3] = {voxels[i].x + 0.5 - r / 2.0, voxels[i].y + 0.5 - r / 2.0, voxels[i].z + 0.5 - r / 2.0};
+    const double d[3] = {voxels[i].x + 0.5 - r / 2.0, voxels[i].y + 0.5 - r / 2.0,
+                         voxels[i].z + 0.5 - r / 2.0};
     int axis = 0;
     for (int k = 1; k < 3; ++k) {
       if (std::abs(d[k]) > std::abs(d[axis])) axis = k;
@@ -116,16 +118,19 @@ TEST(VoxelViewsTest, ThreadCountDoesNotChangeTheResult) {
   for (unsigned threads : {2u, 3u, 5u, 16u}) {
     VoxelViewOptions many;
     many.threads = threads;
-    EXPECT_EQ(FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, many).best_camera, reference.best_camera) << threads;
+    EXPECT_EQ(FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, many).best_camera,
+              reference.best_camera)
+        << threads;
     one.preferred = many.preferred = preferred;
-    EXPECT_EQ(FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, many).best_camera, FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, one).best_camera)
+    EXPECT_EQ(FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, many).best_camera,
+              FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, one).best_camera)
         << threads;
     one.preferred = {};
   }
 }
 
-// Projections far outside any image (a field of view of 1e-30, a voxel at the eye) and voxels far wider than a
-// pixel must neither overflow an integer conversion (UBSan checks it) nor cost more than a bounded splat.
+// Projections far outside any image (a field of view of 1e-30, a voxel at the eye) and voxels far wider than
+// a pixel must neither overflow an integer conversion (UBSan checks it) nor cost more than a bounded splat.
 TEST(VoxelViewsTest, ExtremeProjectionsAreSafe) {
   Bvo bvo = Bvo::FromVoxels(4, std::vector<Voxel>{{0, 0, 0}, {1, 2, 3}, {3, 3, 3}}).value();
   bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
@@ -163,7 +168,8 @@ TEST(VoxelViewsTest, AlphaMasksAndOcclusionHideVoxels) {
   // Colour comes from the pixel under the voxel centre.
   images[0].pixels.at(1, 2)[0] = 200;  // voxel y = 1 -> row 4 - 1 - 1 = 2 for a camera with +Y up
   images[0].pixels.at(1, 2)[3] = 255;
-  const std::vector<uint8_t> rgba = ColourVoxelsFromImages(bvo.ToVoxels(), bvo.mapping(), cameras, images, std::vector<int32_t>{-1, 0});
+  const std::vector<uint8_t> rgba =
+      ColourVoxelsFromImages(bvo.ToVoxels(), bvo.mapping(), cameras, images, std::vector<int32_t>{-1, 0});
   EXPECT_EQ(rgba, (std::vector<uint8_t>{128, 128, 128, 255, 200, 0, 0, 255}));
 }
 

@@ -13,7 +13,9 @@
 #include <oic/oic.h>
 
 static const char* profile_name(oic_profile profile) { return profile == OIC_PROFILE_AFX ? "afx" : "raw"; }
-static const char* codec_name(oic_image_codec codec) { return codec == OIC_IMAGE_CODEC_JPEG ? "JPEG" : "PNG"; }
+static const char* codec_name(oic_image_codec codec) {
+  return codec == OIC_IMAGE_CODEC_JPEG ? "JPEG" : "PNG";
+}
 
 /* The octree's levels and the bounding box of its voxels; 0, or 1 after printing why it failed. */
 static int print_octree(const oic_object* object) {
@@ -61,11 +63,12 @@ static int print_views(const oic_object* object) {
       fprintf(stderr, "decode: reading camera %u: %s\n", i, oic_status_string(status));
       return 1;
     }
-    printf("camera %u: %s, position (%g, %g, %g), orientation (%g, %g, %g, %g), field of view (%g, %g), "
-           "near %g, far %g\n",
-           i, c.orthographic ? "orthographic" : "perspective", c.position[0], c.position[1], c.position[2],
-           c.orientation[0], c.orientation[1], c.orientation[2], c.orientation[3], c.field_of_view[0],
-           c.field_of_view[1], c.near_plane, c.far_plane);
+    printf(
+        "camera %u: %s, position (%g, %g, %g), orientation (%g, %g, %g, %g), field of view (%g, %g), "
+        "near %g, far %g\n",
+        i, c.orthographic ? "orthographic" : "perspective", c.position[0], c.position[1], c.position[2],
+        c.orientation[0], c.orientation[1], c.orientation[2], c.orientation[3], c.field_of_view[0],
+        c.field_of_view[1], c.near_plane, c.far_plane);
     printf("image %u: %ux%u, %s%s\n", i, width, height, codec_name(codec), has_alpha ? ", alpha" : "");
   }
   printf("voxel image index: %s\n", oic_has_voxel_image_index(object) ? "yes" : "no");

@@ -1,8 +1,8 @@
 // libFuzzer target: the encoder's octree path, encode -> decode: the input chooses a resolution and a voxel
 // set; building the octree (Bvo::FromVoxels), encoding it in both profiles through the whole container
-// (codec/encoders/octree_image_encoder.h) and decoding it must give back exactly the same octree. Each limit is then
-// set one below what this octree needs (nodes, voxels, memory, depth), and the decoder must refuse it with
-// LimitExceeded: the limits are what an embedder sets, so they must hold at their exact boundary.
+// (codec/encoders/octree_image_encoder.h) and decoding it must give back exactly the same octree. Each limit
+// is then set one below what this octree needs (nodes, voxels, memory, depth), and the decoder must refuse it
+// with LimitExceeded: the limits are what an embedder sets, so they must hold at their exact boundary.
 // (roundtrip_fuzzer is the other direction: decode -> encode -> decode of a stream.)
 // Input: bytes 0-1 (big endian) R - 1, then 6 bytes per voxel, x, y and z big endian, each taken modulo R.
 // Seeds: fuzz/make_seeds, the voxels of every bitstreams/**/*.oic octree (about 1024 of them).

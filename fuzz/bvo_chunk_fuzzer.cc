@@ -5,11 +5,10 @@
 // payload (node_count:u64, voxel_count:u64, node data). Seeds: the BVO chunk of every bitstreams/**/*.oic and
 // of the streams fuzz/make_seeds writes, behind its header's profile and resolution.
 // Checks: a chunk that decodes passes oic::fuzz::CheckBvo (canonical node bytes, limits) and carries the
-// header's resolution and mapping; re-encoding it (codec/encoders/octree_image_encoder.h EncodeBvoChunk) decodes to
-// the same octree in both profiles; the input one byte shorter or longer does not decode; in raw the
-// re-encoded chunk is the input byte for byte (in afx the decoder may accept non-canonical streams, so only
-// the octree must match).
-// Build: see fuzz/decode_fuzzer.cc or scripts/fuzz. Run:
+// header's resolution and mapping; re-encoding it (codec/encoders/octree_image_encoder.h EncodeBvoChunk)
+// decodes to the same octree in both profiles; the input one byte shorter or longer does not decode; in raw
+// the re-encoded chunk is the input byte for byte (in afx the decoder may accept non-canonical streams, so
+// only the octree must match). Build: see fuzz/decode_fuzzer.cc or scripts/fuzz. Run:
 //   build-fuzz/fuzz/bvo_chunk_fuzzer -max_total_time=60 -timeout=5 -malloc_limit_mb=128 CORPUS_DIR
 #include <cstddef>
 #include <cstdint>

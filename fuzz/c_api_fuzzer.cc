@@ -48,7 +48,8 @@ void CheckObject(const oic_object* object, const oic::OctreeImage& want) {
     const uint32_t side = (want.bvo.resolution() + (1u << (depth - level)) - 1) >> (depth - level);
     for (uint32_t v : xyz) OIC_FUZZ_CHECK(v < side);
     if (!xyz.empty()) {
-      OIC_FUZZ_CHECK(oic_voxels_at_level(object, level, xyz.data(), xyz.size() - 1) == OIC_ERROR_INVALID_ARGUMENT);
+      OIC_FUZZ_CHECK(oic_voxels_at_level(object, level, xyz.data(), xyz.size() - 1) ==
+                     OIC_ERROR_INVALID_ARGUMENT);
     }
   }
   OIC_FUZZ_CHECK(oic_voxels_at_level(object, depth + 1, nullptr, 0) == OIC_ERROR_INVALID_ARGUMENT);

@@ -7,9 +7,9 @@
 // Limits: at most 2^16 nodes and 2^18 voxels, as in oic::fuzz::Limits() but smaller, so runs stay fast.
 // Checks: a stream that decodes gives one index per voxel, each below the image count; the stream is
 // consumed exactly (one byte shorter or longer does not decode); re-encoding the indices
-// (codec/encoders/tbvo_encoder.h) decodes to the same indices (the decoder accepts non-canonical streams, so the bytes
-// may differ), and encoding those gives the same bytes again.
-// Build: see fuzz/decode_fuzzer.cc or scripts/fuzz. Run:
+// (codec/encoders/tbvo_encoder.h) decodes to the same indices (the decoder accepts non-canonical streams, so
+// the bytes may differ), and encoding those gives the same bytes again. Build: see fuzz/decode_fuzzer.cc or
+// scripts/fuzz. Run:
 //   build-fuzz/fuzz/tbvo_fuzzer -max_total_time=60 -timeout=5 -malloc_limit_mb=128 CORPUS_DIR
 #include <cstddef>
 #include <cstdint>

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -23,7 +23,8 @@ constexpr float kInfinity = std::numeric_limits<float>::infinity();
 constexpr int kDirectionTableSize = 4096;  // δ_dir over cos(angle) in [-1, 1]: 4097 entries, 16 KiB
 
 // Four pixels of a row at once (GCC/Clang vector extensions: SSE2 on x86-64, NEON on Arm): a splat's rows are
-// a few pixels wide; in lanes, a frame of the 10^6-voxel bunny at 1024^2 runs 13 % fewer instructions (callgrind).
+// a few pixels wide; in lanes, a frame of the 10^6-voxel bunny at 1024^2 runs 13 % fewer instructions
+// (callgrind).
 constexpr int kLanes = 4;
 using Lanes = float __attribute__((vector_size(16)));
 using Mask = int32_t __attribute__((vector_size(16)));  // a comparison's result: -1 (true) or 0 per lane
@@ -57,17 +58,19 @@ inline bool AllLanes(Mask m) { return (m[0] & m[1] & m[2] & m[3]) != 0; }
 // Opaque modes, per pixel: the nearest surface's weighted sums (w * colour, w * normal when lit), weight and
 // depth, and `core`: some splat covered the pixel with its node's projected box itself, not only with the
 // widening that blends zoomed-in neighbours; only such pixels are drawn, so the widening never grows the
-// silhouette. One plane per quantity, rows `stride` apart: the width plus kLanes - 1 pixels of padding, so that
-// four lanes starting at a row's last pixel stay in the row (lanes past a footprint write back what they read).
+// silhouette. One plane per quantity, rows `stride` apart: the width plus kLanes - 1 pixels of padding, so
+// that four lanes starting at a row's last pixel stay in the row (lanes past a footprint write back what they
+// read).
 struct SurfacePlanes {
   size_t stride = 0;
   float *r = nullptr, *g = nullptr, *b = nullptr, *w = nullptr, *z = nullptr;
-  int32_t* core = nullptr;                               // -1 or 0
-  float *nx = nullptr, *ny = nullptr, *nz = nullptr;    // lit frames only
+  int32_t* core = nullptr;                            // -1 or 0
+  float *nx = nullptr, *ny = nullptr, *nz = nullptr;  // lit frames only
 };
-// The pixels a band's splats wrote, [x0, x1] x [y0, y1]: only they need resolving and cleaning after the frame
-// (the rest is clean, and becomes background), which keeps a frame's passes over memory to the object. (Per-row
-// spans resolve fewer pixels, but keeping them cost 1 % more of a frame's instructions than that saved.)
+// The pixels a band's splats wrote, [x0, x1] x [y0, y1]: only they need resolving and cleaning after the
+// frame (the rest is clean, and becomes background), which keeps a frame's passes over memory to the object.
+// (Per-row spans resolve fewer pixels, but keeping them cost 1 % more of a frame's instructions than that
+// saved.)
 struct WrittenBox {
   int x0 = std::numeric_limits<int>::max(), y0 = std::numeric_limits<int>::max(), x1 = -1, y1 = -1;
 };
@@ -98,11 +101,12 @@ inline int Ceil(T x) {
 }
 
 // The child visiting orders (decoder/bvo.h): key far_mask (+ 8 for back to front), entry i the i-th child to
-// visit; and, per key and child mask, the mask of the positions i whose child is occupied, so that a loop over
-// its set bits visits exactly the occupied children in order (no branch per absent child).
+// visit; and, per key and child mask, the mask of the positions i whose child is occupied, so that a loop
+// over its set bits visits exactly the occupied children in order (no branch per absent child).
 constexpr std::array<std::array<uint8_t, 8>, 16> kChildOrder = [] {
   std::array<std::array<uint8_t, 8>, 16> table{};
-  for (int key = 0; key < 16; ++key) table[key] = key < 8 ? FrontToBackChildOrder(key) : BackToFrontChildOrder(key - 8);
+  for (int key = 0; key < 16; ++key)
+    table[key] = key < 8 ? FrontToBackChildOrder(key) : BackToFrontChildOrder(key - 8);
   return table;
 }();
 constexpr int ChildAt(int key, int i) { return kChildOrder[key][i]; }
@@ -132,12 +136,12 @@ Vec3 UnitFromInt16(const std::array<int16_t, 3>& v) {
 // The footprint: pixel ranges and tent weights of a splat (see the header).
 // A splat's size and weights (FootprintShape), then where it lands (PlaceFootprint). Sizes are in pixels.
 struct Footprint {
-  float rx, ry;            // half-extents of the drawn square, widening included
-  float ex, ey;            // max(r, 0.5): under a pixel, the pixel holding the centre is drawn
-  float inv_rx, inv_ry;    // tent slopes: 1 / (r + 0.5)
-  float core_x, core_y;    // the node's projected box (at least half a pixel)
-  int i0, i1, j0, j1;      // pixels drawn, clipped to the band
-  float fpx, fpy;          // centre - 0.5: pixel i's centre lies |i - fpx| away
+  float rx, ry;          // half-extents of the drawn square, widening included
+  float ex, ey;          // max(r, 0.5): under a pixel, the pixel holding the centre is drawn
+  float inv_rx, inv_ry;  // tent slopes: 1 / (r + 0.5)
+  float core_x, core_y;  // the node's projected box (at least half a pixel)
+  int i0, i1, j0, j1;    // pixels drawn, clipped to the band
+  float fpx, fpy;        // centre - 0.5: pixel i's centre lies |i - fpx| away
 };
 
 // In float: the per-splat arithmetic is a good part of a frame's time, and pixel coordinates need no more.
@@ -168,30 +172,30 @@ struct FrameSetup {
   double fx, fy, half_width, half_height, near_plane, far_plane;
   // Camera coordinates (right, up, depth) of the voxel-coordinate point v: t[k] + Σ_a m[k][a] v_a.
   double t[3], m[3][3];
-  double half_extent[3];   // half the extent along right, up, depth of a one-voxel cube, world units
-  double half_diagonal;    // of a one-voxel cube, world units
-  double voxel_side;       // world units
-  Vec3 eye_voxel;          // the eye in voxel coordinates (perspective)
-  Vec3 to_eye;             // orthographic: unit direction towards the viewer
+  double half_extent[3];  // half the extent along right, up, depth of a one-voxel cube, world units
+  double half_diagonal;   // of a one-voxel cube, world units
+  double voxel_side;      // world units
+  Vec3 eye_voxel;         // the eye in voxel coordinates (perspective)
+  Vec3 to_eye;            // orthographic: unit direction towards the viewer
   int far_mask_orthographic;
   Kernel direction_kernel;
   std::vector<float> direction_table;  // δ_dir(acos(cos)) relative to δ_dir(0), by cos
   std::vector<Vec3> light_vectors;     // directional: unit vector towards the light
   static constexpr int kSpecularTableSize = 4096;
   std::vector<double> specular_table;  // (i / size)^shininess, lit frames only
-  // For the voxels (BandRenderer::ProjectLeaves), in float: the camera offsets from their parent's centre (by axis,
-  // then child),
-  // the projection, a voxel's half-extents and side in pixels (over depth under perspective), its depth
-  // tolerance, and its footprint's shape in an orthographic frame.
+  // For the voxels (BandRenderer::ProjectLeaves), in float: the camera offsets from their parent's centre (by
+  // axis, then child), the projection, a voxel's half-extents and side in pixels (over depth under
+  // perspective), its depth tolerance, and its footprint's shape in an orthographic frame.
   std::array<std::array<float, 8>, 3> leaf_offsets{};
-  float half_width_f, half_height_f, fx_f, fy_f, near_plane_f, far_plane_f, leaf_half_x, leaf_half_y, leaf_side,
-      leaf_eps;
+  float half_width_f, half_height_f, fx_f, fy_f, near_plane_f, far_plane_f, leaf_half_x, leaf_half_y,
+      leaf_side, leaf_eps;
   Footprint leaf_shape_orthographic;
-  double leaf_side_px;   // a voxel's side in pixels (over depth under perspective)
-  double lod_widening;   // the widest widening of a node drawn whole (under lod_pixels)
-  // For the nodes just above the voxels (BandRenderer::VisitLeafParents), in float: half_extent, the radius of
-  // such a node, its projected half-extents when orthographic, lod_pixels and lod_widening.
-  float half_extent_f[3], leaf_parent_radius_f, leaf_parent_ex_f, leaf_parent_ey_f, lod_pixels_f, lod_widening_f;
+  double leaf_side_px;  // a voxel's side in pixels (over depth under perspective)
+  double lod_widening;  // the widest widening of a node drawn whole (under lod_pixels)
+  // For the nodes just above the voxels (BandRenderer::VisitLeafParents), in float: half_extent, the radius
+  // of such a node, its projected half-extents when orthographic, lod_pixels and lod_widening.
+  float half_extent_f[3], leaf_parent_radius_f, leaf_parent_ex_f, leaf_parent_ey_f, lod_pixels_f,
+      lod_widening_f;
 
   FrameSetup(const RenderModel& m_, const RenderOptions& o)
       : model(m_), options(o), camera(o.camera), orthographic(o.camera.orthographic) {
@@ -220,7 +224,8 @@ struct FrameSetup {
     to_eye = camera.axis(2);
     const Vec3 forward = camera.forward();
     far_mask_orthographic = FarChildMask(forward[0], forward[1], forward[2]);
-    direction_kernel = o.direction_kernel.a == 0 ? DefaultDirectionKernel(model.cameras.size()) : o.direction_kernel;
+    direction_kernel =
+        o.direction_kernel.a == 0 ? DefaultDirectionKernel(model.cameras.size()) : o.direction_kernel;
     if (o.mode.view_dependent) {
       direction_table.resize(kDirectionTableSize + 1);
       for (int i = 0; i <= kDirectionTableSize; ++i) {
@@ -228,7 +233,8 @@ struct FrameSetup {
         direction_table[i] = static_cast<float>(direction_kernel.Relative(std::acos(cosine)));
       }
     }
-    for (const Light& light : o.lights) light_vectors.push_back(light.point ? light.vector : Normalized(light.vector));
+    for (const Light& light : o.lights)
+      light_vectors.push_back(light.point ? light.vector : Normalized(light.vector));
     if (o.mode.lit && o.material.shininess <= 256) {
       specular_table.resize(kSpecularTableSize + 1);
       for (int i = 0; i <= kSpecularTableSize; ++i) {
@@ -238,7 +244,8 @@ struct FrameSetup {
     for (int c = 0; c < 8; ++c) {
       // A voxel's centre lies half a voxel from its parent's on each axis.
       const Vec3 v{(c & 1) ? 0.5 : -0.5, (c & 2) ? 0.5 : -0.5, (c & 4) ? 0.5 : -0.5};
-      for (int k = 0; k < 3; ++k) leaf_offsets[k][c] = static_cast<float>(m[k][0] * v[0] + m[k][1] * v[1] + m[k][2] * v[2]);
+      for (int k = 0; k < 3; ++k)
+        leaf_offsets[k][c] = static_cast<float>(m[k][0] * v[0] + m[k][1] * v[1] + m[k][2] * v[2]);
     }
     half_width_f = static_cast<float>(half_width);
     half_height_f = static_cast<float>(half_height);
@@ -262,7 +269,8 @@ struct FrameSetup {
   }
 
   Vec3 CameraCoordinates(double vx, double vy, double vz) const {
-    return {t[0] + m[0][0] * vx + m[0][1] * vy + m[0][2] * vz, t[1] + m[1][0] * vx + m[1][1] * vy + m[1][2] * vz,
+    return {t[0] + m[0][0] * vx + m[0][1] * vy + m[0][2] * vz,
+            t[1] + m[1][0] * vx + m[1][1] * vy + m[1][2] * vz,
             t[2] + m[2][0] * vx + m[2][1] * vy + m[2][2] * vz};
   }
   Vec3 World(double vx, double vy, double vz) const {
@@ -270,8 +278,8 @@ struct FrameSetup {
     return {map.origin[0] + vx * map.scale, map.origin[1] + vy * map.scale, map.origin[2] + vz * map.scale};
   }
 
-  // x^shininess for x in (0, 1]: from a table with linear interpolation (std::pow was a third of a lit frame),
-  // or std::pow for a shininess too high for the table's spacing (error under 1e-3 up to 256).
+  // x^shininess for x in (0, 1]: from a table with linear interpolation (std::pow was a third of a lit
+  // frame), or std::pow for a shininess too high for the table's spacing (error under 1e-3 up to 256).
   double SpecularPower(double x) const {
     if (specular_table.empty()) return std::pow(x, options.material.shininess);
     const double at = std::min(x, 1.0) * kSpecularTableSize;
@@ -326,30 +334,37 @@ void FlushLayer(LayerPixel& p) {
   p.r = p.g = p.b = p.a = p.w = 0;
 }
 
-// Draws one band of rows: its own traversal, clipped to the band, writing only the band's pixels. The modes are
-// template parameters: with the other modes' code compiled out of the voxel loop, a diffuse frame took 6.5 %
-// fewer instructions.
+// Draws one band of rows: its own traversal, clipped to the band, writing only the band's pixels. The modes
+// are template parameters: with the other modes' code compiled out of the voxel loop, a diffuse frame
+// took 6.5 % fewer instructions.
 template <bool kTransparent, bool kViewDependent, bool kLit>
 class BandRenderer {
  public:
-  BandRenderer(const FrameSetup& setup, const Band& band, const SurfacePlanes& surface,
-               LayerPixel* layers)
-      : s_(setup), m_(setup.model), band_(band), surface_(surface), layers_(layers),
-        width_(static_cast<int>(setup.options.camera.width)), depth_(setup.model.depth) {
+  BandRenderer(const FrameSetup& setup, const Band& band, const SurfacePlanes& surface, LayerPixel* layers)
+      : s_(setup),
+        m_(setup.model),
+        band_(band),
+        surface_(surface),
+        layers_(layers),
+        width_(static_cast<int>(setup.options.camera.width)),
+        depth_(setup.model.depth) {
     // Child centre = parent centre + a quarter of the parent's side on each axis, signed by the child's bits.
     child_offsets_.resize(static_cast<size_t>(depth_));
     for (int level = 0; level < depth_; ++level) {
       const double quarter = static_cast<double>(uint64_t{1} << (depth_ - level)) / 4;
       for (int c = 0; c < 8; ++c) {
-        const Vec3 v{(c & 1) ? quarter : -quarter, (c & 2) ? quarter : -quarter, (c & 4) ? quarter : -quarter};
-        child_offsets_[level][c] = {v, {s_.m[0][0] * v[0] + s_.m[0][1] * v[1] + s_.m[0][2] * v[2],
-                                        s_.m[1][0] * v[0] + s_.m[1][1] * v[1] + s_.m[1][2] * v[2],
-                                        s_.m[2][0] * v[0] + s_.m[2][1] * v[1] + s_.m[2][2] * v[2]}};
+        const Vec3 v{(c & 1) ? quarter : -quarter, (c & 2) ? quarter : -quarter,
+                     (c & 4) ? quarter : -quarter};
+        child_offsets_[level][c] = {v,
+                                    {s_.m[0][0] * v[0] + s_.m[0][1] * v[1] + s_.m[0][2] * v[2],
+                                     s_.m[1][0] * v[0] + s_.m[1][1] * v[1] + s_.m[1][2] * v[2],
+                                     s_.m[2][0] * v[0] + s_.m[2][1] * v[1] + s_.m[2][2] * v[2]}};
       }
     }
     if (depth_ >= 2) {
       for (int c = 0; c < 8; ++c) {
-        for (int k = 0; k < 3; ++k) leaf_parent_offsets_[k][c] = static_cast<float>(child_offsets_[depth_ - 2][c].second[k]);
+        for (int k = 0; k < 3; ++k)
+          leaf_parent_offsets_[k][c] = static_cast<float>(child_offsets_[depth_ - 2][c].second[k]);
       }
     }
   }
@@ -400,17 +415,18 @@ class BandRenderer {
       ey = s_.fy * scale * (s_.half_extent[1] + std::abs(c[1]) * reach);
     }
     // Culling allows for the widest footprint the splats it stands for may draw: the widening (under half a
-    // side, as the box is at least half a side) and a pixel of rounding. Drawn whole, the node's own; else its
-    // descendants', which is none at all when they are under 2 pixels (the bulk of a zoomed-out frame: the
-    // occlusion test's boxes then shrink to the nodes' own).
+    // side, as the box is at least half a side) and a pixel of rounding. Drawn whole, the node's own; else
+    // its descendants', which is none at all when they are under 2 pixels (the bulk of a zoomed-out frame:
+    // the occlusion test's boxes then shrink to the nodes' own).
     const bool draw_whole = leaf || side_px < s_.options.lod_pixels;
     const double own_widening = side_px > 2 ? 0.5 * side_px : 0.0;
     const double widen =
-        draw_whole ? own_widening
-                   : std::min(own_widening, WideningBelow(s_.orthographic ? 1.0 : d - s_.half_diagonal * size));
+        draw_whole
+            ? own_widening
+            : std::min(own_widening, WideningBelow(s_.orthographic ? 1.0 : d - s_.half_diagonal * size));
     // (Written so that a NaN position, from an extreme camera, is culled too.)
-    if (!(px + ex + widen + 1 >= edge_x0_ && px - ex - widen - 1 <= edge_x1_ && py + ey + widen + 1 >= edge_y0_ &&
-          py - ey - widen - 1 <= edge_y1_)) {
+    if (!(px + ex + widen + 1 >= edge_x0_ && px - ex - widen - 1 <= edge_x1_ &&
+          py + ey + widen + 1 >= edge_y0_ && py - ey - widen - 1 <= edge_y1_)) {
       return;
     }
     if (draw_whole) {
@@ -420,7 +436,8 @@ class BandRenderer {
     // (Not for the nodes just above the voxels: their voxels' own tests (Hidden) cost less than it saved.)
     if (!kTransparent && node.level + 1 < depth_ && ex + widen <= kOcclusionTestPixels &&
         ey + widen <= kOcclusionTestPixels &&
-        Occluded(px, py, ex + widen, ey + widen, d - (s_.orthographic ? s_.half_extent[2] : s_.half_diagonal) * size,
+        Occluded(px, py, ex + widen, ey + widen,
+                 d - (s_.orthographic ? s_.half_extent[2] : s_.half_diagonal) * size,
                  static_cast<float>(s_.options.depth_tolerance * size * s_.voxel_side))) {
       ++stats_.occluded;
       return;
@@ -445,30 +462,33 @@ class BandRenderer {
     }
   }
 
-  // The widest widening of the splats drawn below a node that the traversal descends into, whose nearest point
-  // lies at depth `nearest` (1 when orthographic): those of its voxels, at most as wide as at that depth, and
-  // of its descendants drawn whole, under lod_pixels wide.
+  // The widest widening of the splats drawn below a node that the traversal descends into, whose nearest
+  // point lies at depth `nearest` (1 when orthographic): those of its voxels, at most as wide as at that
+  // depth, and of its descendants drawn whole, under lod_pixels wide.
   double WideningBelow(double nearest) const {
     const double voxel_side = s_.leaf_side_px / nearest;
     return std::max(s_.lod_widening, voxel_side > 2 ? 0.5 * voxel_side : 0.0);
   }
 
-  // The children of a node two levels above the voxels (lying wholly beyond the near plane): Visit's tests for
-  // them, four at a time and in float. Their projected boxes, culling against the band and whether their
+  // The children of a node two levels above the voxels (lying wholly beyond the near plane): Visit's tests
+  // for them, four at a time and in float. Their projected boxes, culling against the band and whether their
   // splats all land inside it only choose how their voxels are drawn, with a pixel or more of margin, so
-  // float's rounding cannot change the picture; a child near the level-of-detail threshold takes Visit itself,
-  // which decides exactly. (Visit one by one, three divisions each: 215.2 M instructions per 10^6-voxel frame at
-  // 1024^2 against 204.7 M, and the divisions' waits.)
+  // float's rounding cannot change the picture; a child near the level-of-detail threshold takes Visit
+  // itself, which decides exactly. (Visit one by one, three divisions each: 215.2 M instructions per
+  // 10^6-voxel frame at 1024^2 against 204.7 M, and the divisions' waits.)
   void VisitLeafParents(const NodeRef& node) {
     const FrameSetup& s = s_;
     alignas(16) int32_t cull[8], inside[8], exact[8];
     alignas(16) float box_x0[8], box_x1[8], box_y0[8], box_y1[8];
     const float gx = static_cast<float>(node.camera[0]), gy = static_cast<float>(node.camera[1]),
                 gz = static_cast<float>(node.camera[2]);
-    const Lanes band_x0 = Lanes{} + static_cast<float>(edge_x0_), band_x1 = Lanes{} + static_cast<float>(edge_x1_);
-    const Lanes band_y0 = Lanes{} + static_cast<float>(edge_y0_), band_y1 = Lanes{} + static_cast<float>(edge_y1_);
+    const Lanes band_x0 = Lanes{} + static_cast<float>(edge_x0_),
+                band_x1 = Lanes{} + static_cast<float>(edge_x1_);
+    const Lanes band_y0 = Lanes{} + static_cast<float>(edge_y0_),
+                band_y1 = Lanes{} + static_cast<float>(edge_y1_);
     for (int c = 0; c < 8; c += kLanes) {
-      const Lanes x = gx + LoadLanes(&leaf_parent_offsets_[0][c]), y = gy + LoadLanes(&leaf_parent_offsets_[1][c]);
+      const Lanes x = gx + LoadLanes(&leaf_parent_offsets_[0][c]),
+                  y = gy + LoadLanes(&leaf_parent_offsets_[1][c]);
       const Lanes z = gz + LoadLanes(&leaf_parent_offsets_[2][c]);
       Lanes px, py, ex, ey, side_px, inv_nearest;
       if (s.orthographic) {
@@ -521,7 +541,8 @@ class BandRenderer {
         continue;
       }
       const auto& [ov, oc] = offsets[child];
-      const NodeRef leaf_parent{first + kBitCount[mask & ((1u << child) - 1)], node.level + 1,
+      const NodeRef leaf_parent{first + kBitCount[mask & ((1u << child) - 1)],
+                                node.level + 1,
                                 {v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]},
                                 {node.camera[0] + oc[0], node.camera[1] + oc[1], node.camera[2] + oc[2]}};
       if (exact[child]) {
@@ -533,23 +554,24 @@ class BandRenderer {
       written_x1 = std::max(written_x1, box_x1[child]);
       written_y0 = std::min(written_y0, box_y0[child]);
       written_y1 = std::max(written_y1, box_y1[child]);
-      VisitChildren(leaf_parent, !kTransparent && inside[child] ? Children::kVoxelsInsideBand : Children::kVoxels);
+      VisitChildren(leaf_parent,
+                    !kTransparent && inside[child] ? Children::kVoxelsInsideBand : Children::kVoxels);
     }
     if (written_x0 <= written_x1) MarkWritten(written_x0, written_x1, written_y0, written_y1);
   }
 
   // Front to back, a node is hidden when every pixel its splats could reach (its projected box, widened as
-  // Splat widens) already shows a surface (a core) nearer than the node's nearest point by more than the depth
-  // tolerance: nothing below it can then pass the depth test, so the traversal skips it (the opaque modes'
-  // early-out).
-  // Half-extent limit: a visible node fails the test at its first uncovered pixels, a hidden one reads its box
-  // four pixels at a time; larger nodes are hardly ever hidden whole.
+  // Splat widens) already shows a surface (a core) nearer than the node's nearest point by more than the
+  // depth tolerance: nothing below it can then pass the depth test, so the traversal skips it (the opaque
+  // modes' early-out). Half-extent limit: a visible node fails the test at its first uncovered pixels, a
+  // hidden one reads its box four pixels at a time; larger nodes are hardly ever hidden whole.
   static constexpr double kOcclusionTestPixels = 64;
   // The box tested is every pixel the node's box overlaps: a descendant drawn under a pixel draws the pixel
   // holding its centre, which lies in the box but may be the neighbour of the one a centre test would pick.
   // The skip is then exact (the image is the same as without it), so it cannot depend on the bands.
   bool Occluded(double px, double py, double ex, double ey, double nearest, float eps) const {
-    if (!(px - ex >= edge_x0_ && px + ex < edge_x1_ && py - ey >= edge_y0_ && py + ey < edge_y1_)) return false;
+    if (!(px - ex >= edge_x0_ && px + ex < edge_x1_ && py - ey >= edge_y0_ && py + ey < edge_y1_))
+      return false;
     // (Inside the band the ends are >= 0, so truncation is the floor.)
     return AllNearer(static_cast<int>(px - ex), static_cast<int>(px + ex), static_cast<int>(py - ey),
                      static_cast<int>(py + ey), static_cast<float>(nearest) - eps);
@@ -572,8 +594,8 @@ class BandRenderer {
   }
 
   // Returns 1 / d.
-  double ProjectPerspective(const Vec3& c, double size, double d, double& px, double& py, double& hx, double& hy,
-                            double& side_px) const {
+  double ProjectPerspective(const Vec3& c, double size, double d, double& px, double& py, double& hx,
+                            double& hy, double& side_px) const {
     const double inv = 1.0 / d;
     px = s_.half_width + c[0] * s_.fx * inv;
     py = s_.half_height - c[1] * s_.fy * inv;
@@ -583,17 +605,19 @@ class BandRenderer {
     return inv;
   }
 
-  // A node one level above the voxels, lying wholly beyond the near plane: its centre in camera coordinates in
-  // float, from which its voxels are projected (ProjectLeaves).
-  // Unless its voxels may be widened, they share one footprint shape, the one at its centre's depth (under 2
-  // pixels, the few thousandths it differs from theirs do not show; 2 % fewer instructions per frame).
+  // A node one level above the voxels, lying wholly beyond the near plane: its centre in camera coordinates
+  // in float, from which its voxels are projected (ProjectLeaves). Unless its voxels may be widened, they
+  // share one footprint shape, the one at its centre's depth (under 2 pixels, the few thousandths it differs
+  // from theirs do not show; 2 % fewer instructions per frame).
   struct LeafParent {
     float x, y, z;
     bool shared_shape;
     Footprint shape;
     LeafParent(const FrameSetup& s, const NodeRef& node, bool widening)
-        : x(static_cast<float>(node.camera[0])), y(static_cast<float>(node.camera[1])),
-          z(static_cast<float>(node.camera[2])), shared_shape(!widening || s.orthographic) {
+        : x(static_cast<float>(node.camera[0])),
+          y(static_cast<float>(node.camera[1])),
+          z(static_cast<float>(node.camera[2])),
+          shared_shape(!widening || s.orthographic) {
       if (s.orthographic) {
         shape = s.leaf_shape_orthographic;
       } else if (shared_shape) {
@@ -608,15 +632,17 @@ class BandRenderer {
     float px[8], py[8], z[8];  // centre in pixels, depth
     float inv[8];              // 1 / depth (perspective), 1 (orthographic)
     int32_t in_depth[8];       // non-zero: between the near and far planes
-    // The pixels a shared footprint shape covers (unclipped, for the nodes whose splats land inside the band).
+    // The pixels a shared footprint shape covers (unclipped, for the nodes whose splats land inside the
+    // band).
     int32_t i0[8], i1[8], j0[8], j1[8];
   };
 
-  // The voxels' centres, in pixels, and depths, in float and four at a time: the per-voxel arithmetic is a good
-  // part of a frame, and pixel coordinates need no more. All eight children are projected, occupied or not,
-  // which costs less than projecting the occupied ones (about four) one by one, and spares each voxel its wait
-  // for a division. Every band projects a voxel this way, whether its footprint needs clipping or not, so the
-  // image does not depend on the bands. kRanges: also the pixels of the parent's shared footprint shape.
+  // The voxels' centres, in pixels, and depths, in float and four at a time: the per-voxel arithmetic is a
+  // good part of a frame, and pixel coordinates need no more. All eight children are projected, occupied or
+  // not, which costs less than projecting the occupied ones (about four) one by one, and spares each voxel
+  // its wait for a division. Every band projects a voxel this way, whether its footprint needs clipping or
+  // not, so the image does not depend on the bands. kRanges: also the pixels of the parent's shared footprint
+  // shape.
   template <bool kRanges>
   void ProjectLeaves(const LeafParent& parent, LeafProjections& out) const {
     const auto& offsets = s_.leaf_offsets;
@@ -653,10 +679,10 @@ class BandRenderer {
   }
 
   // The voxels of a node one level above them, once the node passed the near-plane and culling tests (so its
-  // voxels lie in front of the near plane): each is splatted straight away, the footprint's clipping to the band
-  // doing the culling. kInsideBand: an opaque frame's node whose splats all land inside the band (its widened box
-  // lies two pixels inside), the bulk of a frame, whose footprints need no clipping. (Out of line: inlined into
-  // VisitChildren, the loop took 7 % more instructions per frame.)
+  // voxels lie in front of the near plane): each is splatted straight away, the footprint's clipping to the
+  // band doing the culling. kInsideBand: an opaque frame's node whose splats all land inside the band (its
+  // widened box lies two pixels inside), the bulk of a frame, whose footprints need no clipping. (Out of
+  // line: inlined into VisitChildren, the loop took 7 % more instructions per frame.)
   template <bool kWidening, bool kInsideBand>
   [[gnu::noinline]] void DrawLeaves(const NodeRef& node, int key, unsigned mask, uint64_t first) {
     const Vec3& v = node.voxel;
@@ -675,7 +701,8 @@ class BandRenderer {
       const float px = leaves.px[child], py = leaves.py[child], z = leaves.z[child];
       Footprint f = parent.shared_shape ? parent.shape
                                         : FootprintShape(s_.leaf_half_x * leaves.inv[child],
-                                                         s_.leaf_half_y * leaves.inv[child], s_.leaf_side * leaves.inv[child]);
+                                                         s_.leaf_half_y * leaves.inv[child],
+                                                         s_.leaf_side * leaves.inv[child]);
       if constexpr (kInsideBand) {
         // PlaceFootprint's clipping, which this footprint cannot need: the same pixels and weights. (The ends
         // are positive here, so truncation is the floor.)
@@ -717,7 +744,8 @@ class BandRenderer {
   // (kChildOrder): front to back, or back to front when transparent.
   int ChildOrderKey(const Vec3& v) const {
     const int far_mask = s_.orthographic ? s_.far_mask_orthographic
-                                         : FarChildMask(v[0] - s_.eye_voxel[0], v[1] - s_.eye_voxel[1], v[2] - s_.eye_voxel[2]);
+                                         : FarChildMask(v[0] - s_.eye_voxel[0], v[1] - s_.eye_voxel[1],
+                                                        v[2] - s_.eye_voxel[2]);
     return far_mask + (kTransparent ? 8 : 0);
   }
 
@@ -731,9 +759,11 @@ class BandRenderer {
     if (children != Children::kNodes) {
       const bool widening = LeavesMayWiden(node.camera[2]), inside = children == Children::kVoxelsInsideBand;
       if (inside) {
-        widening ? DrawLeaves<true, true>(node, key, mask, first) : DrawLeaves<false, true>(node, key, mask, first);
+        widening ? DrawLeaves<true, true>(node, key, mask, first)
+                 : DrawLeaves<false, true>(node, key, mask, first);
       } else {
-        widening ? DrawLeaves<true, false>(node, key, mask, first) : DrawLeaves<false, false>(node, key, mask, first);
+        widening ? DrawLeaves<true, false>(node, key, mask, first)
+                 : DrawLeaves<false, false>(node, key, mask, first);
       }
       return;
     }
@@ -741,7 +771,8 @@ class BandRenderer {
     for (unsigned positions = kOccupiedPositions[key][mask]; positions; positions &= positions - 1) {
       const int child = ChildAt(key, std::countr_zero(positions));
       const auto& [ov, oc] = offsets[child];
-      Visit({first + kBitCount[mask & ((1u << child) - 1)], node.level + 1,
+      Visit({first + kBitCount[mask & ((1u << child) - 1)],
+             node.level + 1,
              {v[0] + ov[0], v[1] + ov[1], v[2] + ov[2]},
              {node.camera[0] + oc[0], node.camera[1] + oc[1], node.camera[2] + oc[2]}});
     }
@@ -761,14 +792,16 @@ class BandRenderer {
     if (!kViewDependent) return {};
     const Vec3 v = DirectionToEye(voxel);
     const float scale = static_cast<float>(kDirectionTableSize / 2.0 / 32767.0);
-    return {static_cast<float>(v[0]) * scale, static_cast<float>(v[1]) * scale, static_cast<float>(v[2]) * scale};
+    return {static_cast<float>(v[0]) * scale, static_cast<float>(v[1]) * scale,
+            static_cast<float>(v[2]) * scale};
   }
 
   // `eye`: towards the eye from the node (read by view-dependent frames only).
   Colour NodeColour(uint64_t id, const EyeDirection& eye) const {
     const NodeShade& shade = m_.shade[id];
     constexpr float kInv255 = 1.0f / 255.0f;
-    Colour colour{shade.rgba[0] * kInv255, shade.rgba[1] * kInv255, shade.rgba[2] * kInv255, shade.rgba[3] * kInv255};
+    Colour colour{shade.rgba[0] * kInv255, shade.rgba[1] * kInv255, shade.rgba[2] * kInv255,
+                  shade.rgba[3] * kInv255};
     if (!kViewDependent) return colour;
     const uint64_t begin = m_.sample_begin[id], end = m_.sample_begin[id + 1];
     if (begin == end) return colour;
@@ -776,8 +809,8 @@ class BandRenderer {
     float r = 0, g = 0, b = 0, sum = 0;
     for (uint64_t i = begin; i < end; ++i) {
       const ViewSample& sample = m_.samples[i];
-      const float index = sample.direction[0] * eye.x + sample.direction[1] * eye.y + sample.direction[2] * eye.z +
-                          kDirectionTableSize / 2.0f + 0.5f;
+      const float index = sample.direction[0] * eye.x + sample.direction[1] * eye.y +
+                          sample.direction[2] * eye.z + kDirectionTableSize / 2.0f + 0.5f;
       const int k = std::clamp(static_cast<int>(index), 0, kDirectionTableSize);
       const float weight = sample.weight * table[k];
       r += weight * sample.rgba[0];
@@ -794,10 +827,12 @@ class BandRenderer {
   bool PlaceFootprint(double px_d, double py_d, Footprint& f) const {
     const float px = static_cast<float>(px_d), py = static_cast<float>(py_d);
     // Written so that NaN fails too: such a splat (an extreme camera) is dropped.
-    if (!(px + f.rx >= band_lo_x_ && px - f.rx <= band_hi_x_ && py + f.ry >= band_lo_y_ && py - f.ry <= band_hi_y_)) {
+    if (!(px + f.rx >= band_lo_x_ && px - f.rx <= band_hi_x_ && py + f.ry >= band_lo_y_ &&
+          py - f.ry <= band_hi_y_)) {
       return false;
     }
-    // Clamped to the band (widened by a pixel) before converting, so that a huge footprint stays in int range.
+    // Clamped to the band (widened by a pixel) before converting, so that a huge footprint stays in int
+    // range.
     f.i0 = std::max(Ceil(std::max(px - f.ex - 0.5f, band_lo_x_)), band_.x0);
     f.i1 = std::min(Floor(std::min(px + f.ex - 0.5f, band_hi_x_)), band_.x1 - 1);
     f.j0 = std::max(Ceil(std::max(py - f.ey - 0.5f, band_lo_y_)), band_.y0);
@@ -816,17 +851,17 @@ class BandRenderer {
     }
   }
 
-  // Whether a voxel of a node at depth d (one level above the voxels, beyond the near plane) may project wider
-  // than 2 pixels, its splat then widened (FootprintShape). (With a margin for the rounding of float.)
+  // Whether a voxel of a node at depth d (one level above the voxels, beyond the near plane) may project
+  // wider than 2 pixels, its splat then widened (FootprintShape). (With a margin for the rounding of float.)
   bool LeavesMayWiden(double d) const {
     constexpr double kWidestUnwidened = 1.99;
     return s_.orthographic ? s_.leaf_side > kWidestUnwidened
                            : s_.leaf_side > kWidestUnwidened * (d - s_.half_extent[2]);
   }
 
-  // Colours node `id` (centre `voxel`, read by lit transparent frames only; the eye towards `eye`) and draws it
-  // at depth z (tolerance eps) over the placed footprint.
-  // Not kWidening: the footprint is not widened (its every pixel is in the core).
+  // Colours node `id` (centre `voxel`, read by lit transparent frames only; the eye towards `eye`) and draws
+  // it at depth z (tolerance eps) over the placed footprint. Not kWidening: the footprint is not widened (its
+  // every pixel is in the core).
   template <bool kWidening>
   void Draw(uint64_t id, const Vec3& voxel, const EyeDirection& eye, float z, float eps, const Footprint& f) {
     if constexpr (!kTransparent) {
@@ -846,7 +881,8 @@ class BandRenderer {
 
   // Opaque modes: node `id` at depth z over the placed footprint, unless hidden there.
   template <bool kWidening>
-  [[gnu::always_inline]] void DrawSurface(uint64_t id, const EyeDirection& eye, float z, float eps, const Footprint& f) {
+  [[gnu::always_inline]] void DrawSurface(uint64_t id, const EyeDirection& eye, float z, float eps,
+                                          const Footprint& f) {
     if (Hidden(f, z - eps)) {
       ++stats_.occluded;
       return;
@@ -856,9 +892,9 @@ class BandRenderer {
     SplatSurface<kWidening>(f, colour, kLit ? UnitFromInt16(m_.shade[id].normal) : Vec3{}, z, eps);
   }
 
-  // True when every pixel of the footprint shows a core nearer than `limit`: each of them would drop the splat
-  // (SplatSurface's rules), so skipping it, and its colouring, changes nothing. Reading is cheaper than the
-  // update, and about half of a surface's voxels are hidden behind its front layer.
+  // True when every pixel of the footprint shows a core nearer than `limit`: each of them would drop the
+  // splat (SplatSurface's rules), so skipping it, and its colouring, changes nothing. Reading is cheaper than
+  // the update, and about half of a surface's voxels are hidden behind its front layer.
   bool Hidden(const Footprint& f, float limit) const { return AllNearer(f.i0, f.i1, f.j0, f.j1, limit); }
 
   // Not kWidened (the splats of voxels under 2 pixels): every pixel drawn is in the core, a simpler update
@@ -881,7 +917,7 @@ class BandRenderer {
         const Mask core = !kWidened ? inside : dy <= f.core_y ? core_x : Mask{};
         // (Rows within the footprint have dy <= ey <= ry + 0.5: a weight >= 0.)
         UpdateSurface<kWidened>(planes, static_cast<size_t>(j) * planes.stride + i, inside, core,
-                                      wx * std::max(1.0f - dy * f.inv_ry, 0.0f), colour, normal, z, eps);
+                                wx * std::max(1.0f - dy * f.inv_ry, 0.0f), colour, normal, z, eps);
       }
     }
   }
@@ -895,15 +931,15 @@ class BandRenderer {
     written_.y1 = std::max(written_.y1, static_cast<int>(std::min(y1 + 1, edge_y1_ - 1)));
   }
 
-  // Four pixels from `at` take a splat at depth z with weights w (lanes outside `inside` keep what they hold).
-  // Not kWidened: core == inside.
+  // Four pixels from `at` take a splat at depth z with weights w (lanes outside `inside` keep what they
+  // hold). Not kWidened: core == inside.
   template <bool kWidened>
-  static void UpdateSurface(const SurfacePlanes& p, size_t at, Mask inside, Mask core, Lanes w, const Colour& colour,
-                            const Vec3& normal, float z, float eps) {
+  static void UpdateSurface(const SurfacePlanes& p, size_t at, Mask inside, Mask core, Lanes w,
+                            const Colour& colour, const Vec3& normal, float z, float eps) {
     const Lanes splat_z = Lanes{} + z;
     const Lanes pz = LoadLanes(p.z + at);
     const Mask pcore = LoadLanes(p.core + at);
-    const Mask nearer = splat_z + eps < pz, farther = splat_z - eps > pz;
+    const Mask nearer = splat_z + eps<pz, farther = splat_z - eps> pz;
     // A core splat replaces a pixel only widening reached, wherever it lies; widening never hides a core.
     // Branch-free: which case applies is data-dependent and mispredicts (measured: 25 % of a frame).
     const Mask blend = inside & ~nearer & ~farther;
@@ -986,7 +1022,8 @@ Status CheckOptions(const RenderOptions& o) {
   }
   const Material& mat = o.material;
   for (double v : {mat.ambient, mat.diffuse, mat.specular, mat.shininess}) {
-    if (!std::isfinite(v) || v < 0) return InvalidArgument("material: ambient, diffuse, specular and shininess must be finite and >= 0");
+    if (!std::isfinite(v) || v < 0)
+      return InvalidArgument("material: ambient, diffuse, specular and shininess must be finite and >= 0");
   }
   for (const Light& light : o.lights) {
     for (double v : light.vector) {
@@ -995,21 +1032,25 @@ Status CheckOptions(const RenderOptions& o) {
     for (double v : light.colour) {
       if (!std::isfinite(v) || v < 0) return InvalidArgument("light: the colour must be finite and >= 0");
     }
-    if (!light.point && Dot(light.vector, light.vector) == 0) return InvalidArgument("light: a directional light needs a non-zero direction");
+    if (!light.point && Dot(light.vector, light.vector) == 0)
+      return InvalidArgument("light: a directional light needs a non-zero direction");
   }
   for (double v : o.background) {
-    if (!std::isfinite(v) || v < 0 || v > 1) return InvalidArgument("background: components must lie in [0, 1]");
+    if (!std::isfinite(v) || v < 0 || v > 1)
+      return InvalidArgument("background: components must lie in [0, 1]");
   }
-  if (!std::isfinite(o.lod_pixels) || o.lod_pixels < 0) return InvalidArgument("lod_pixels must be finite and >= 0");
-  if (!std::isfinite(o.depth_tolerance) || o.depth_tolerance < 0) return InvalidArgument("depth_tolerance must be finite and >= 0");
+  if (!std::isfinite(o.lod_pixels) || o.lod_pixels < 0)
+    return InvalidArgument("lod_pixels must be finite and >= 0");
+  if (!std::isfinite(o.depth_tolerance) || o.depth_tolerance < 0)
+    return InvalidArgument("depth_tolerance must be finite and >= 0");
   return Status::Ok();
 }
 
 }  // namespace
 
 Kernel DefaultDirectionKernel(size_t camera_count) {
-  // The cameras' typical angular spacing; the kernel halves (c = 2, a = 2: (b / (x^2 + b))^2 = 1/2) at about a
-  // quarter of it, so the nearest camera dominates and its neighbours blend in between.
+  // The cameras' typical angular spacing; the kernel halves (c = 2, a = 2: (b / (x^2 + b))^2 = 1/2) at about
+  // a quarter of it, so the nearest camera dominates and its neighbours blend in between.
   const double n = static_cast<double>(std::max<size_t>(camera_count, 1));
   const double spacing = std::sqrt(4 * std::numbers::pi / n);
   const double half_width = 0.25 * spacing;
@@ -1019,7 +1060,8 @@ Kernel DefaultDirectionKernel(size_t camera_count) {
 namespace {
 
 // Transparent: each pixel's composite over the background. Returns how many pixels the object covered.
-uint64_t ResolveLayerBand(const FrameSetup& setup, const Band& band, std::span<LayerPixel> layers, Frame& frame) {
+uint64_t ResolveLayerBand(const FrameSetup& setup, const Band& band, std::span<LayerPixel> layers,
+                          Frame& frame) {
   const auto& bg = setup.options.background;
   const size_t width = frame.width;
   uint64_t covered = 0;
@@ -1047,11 +1089,11 @@ uint64_t ResolveLayerBand(const FrameSetup& setup, const Band& band, std::span<L
   return covered;
 }
 
-// Unlit opaque pixels [first, last] of a row, four at a time while four remain: what ResolveSurfaceBand does pixel
-// by pixel, to the same bits (a third of the resolve's instructions). `rgba` and `depth` are the frame row's.
-// Returns the first pixel left.
-int ResolveUnlitLanes(const SurfacePlanes& surface, size_t plane_row, int first, int last, const std::array<float, 4>& bg,
-                      float* rgba, float* depth, uint64_t& covered) {
+// Unlit opaque pixels [first, last] of a row, four at a time while four remain: what ResolveSurfaceBand does
+// pixel by pixel, to the same bits (a third of the resolve's instructions). `rgba` and `depth` are the frame
+// row's. Returns the first pixel left.
+int ResolveUnlitLanes(const SurfacePlanes& surface, size_t plane_row, int first, int last,
+                      const std::array<float, 4>& bg, float* rgba, float* depth, uint64_t& covered) {
   const Lanes bg_r = Lanes{} + bg[0], bg_g = Lanes{} + bg[1], bg_b = Lanes{} + bg[2], bg_a = Lanes{} + bg[3];
   const Lanes one = Lanes{} + 1.0f, infinity = Lanes{} + kInfinity;
   int x = first;
@@ -1069,8 +1111,10 @@ int ResolveUnlitLanes(const SurfacePlanes& surface, size_t plane_row, int first,
     const Lanes b = Select(drawn, LoadLanes(surface.b + q) * inv, bg_b);
     const Lanes a = Select(drawn, one, bg_a);
     // Planes to RGBA pixels (a 4 x 4 transpose).
-    const Lanes rg_low = __builtin_shufflevector(r, g, 0, 4, 1, 5), ba_low = __builtin_shufflevector(b, a, 0, 4, 1, 5);
-    const Lanes rg_high = __builtin_shufflevector(r, g, 2, 6, 3, 7), ba_high = __builtin_shufflevector(b, a, 2, 6, 3, 7);
+    const Lanes rg_low = __builtin_shufflevector(r, g, 0, 4, 1, 5),
+                ba_low = __builtin_shufflevector(b, a, 0, 4, 1, 5);
+    const Lanes rg_high = __builtin_shufflevector(r, g, 2, 6, 3, 7),
+                ba_high = __builtin_shufflevector(b, a, 2, 6, 3, 7);
     float* out = rgba + static_cast<size_t>(x) * 4;
     StoreLanes(out, __builtin_shufflevector(rg_low, ba_low, 0, 1, 4, 5));
     StoreLanes(out + 4, __builtin_shufflevector(rg_low, ba_low, 2, 3, 6, 7));
@@ -1083,15 +1127,14 @@ int ResolveUnlitLanes(const SurfacePlanes& surface, size_t plane_row, int first,
   return x;
 }
 
-// Opaque: the pixels splats wrote resolve to their surface (Phong-shaded when lit) and are cleaned for the next
-// frame; the rest of the band is background. Returns how many pixels the object covered.
+// Opaque: the pixels splats wrote resolve to their surface (Phong-shaded when lit) and are cleaned for the
+// next frame; the rest of the band is background. Returns how many pixels the object covered.
 uint64_t ResolveSurfaceBand(const FrameSetup& setup, const Band& band, const SurfacePlanes& surface,
                             const WrittenBox& written, Frame& frame) {
   const bool lit = setup.options.mode.lit;
-  const std::array<float, 4> bg{static_cast<float>(setup.options.background[0]),
-                                static_cast<float>(setup.options.background[1]),
-                                static_cast<float>(setup.options.background[2]),
-                                static_cast<float>(setup.options.background[3])};
+  const std::array<float, 4> bg{
+      static_cast<float>(setup.options.background[0]), static_cast<float>(setup.options.background[1]),
+      static_cast<float>(setup.options.background[2]), static_cast<float>(setup.options.background[3])};
   const Lanes bg_lanes = {bg[0], bg[1], bg[2], bg[3]};
   const int width = static_cast<int>(frame.width);
   uint64_t covered = 0;
@@ -1100,14 +1143,16 @@ uint64_t ResolveSurfaceBand(const FrameSetup& setup, const Band& band, const Sur
     const auto background = [&](int x0, int x1) {
       float* const out = frame.rgba.data() + row * 4;
       for (int x = x0; x < x1; ++x) StoreLanes(out + static_cast<size_t>(x) * 4, bg_lanes);
-      std::fill(frame.depth.begin() + static_cast<ptrdiff_t>(row + x0), frame.depth.begin() + static_cast<ptrdiff_t>(row + x1),
-                kInfinity);
+      std::fill(frame.depth.begin() + static_cast<ptrdiff_t>(row + x0),
+                frame.depth.begin() + static_cast<ptrdiff_t>(row + x1), kInfinity);
     };
     const bool row_written = y >= written.y0 && y <= written.y1;
     const int first = row_written ? written.x0 : width, last = row_written ? written.x1 : width - 1;
     background(0, first);
     int x = first;
-    if (!lit) x = ResolveUnlitLanes(surface, plane_row, first, last, bg, &frame.rgba[row * 4], &frame.depth[row], covered);
+    if (!lit)
+      x = ResolveUnlitLanes(surface, plane_row, first, last, bg, &frame.rgba[row * 4], &frame.depth[row],
+                            covered);
     for (; x <= last; ++x) {
       const size_t p = row + x, q = plane_row + x;
       float* out = &frame.rgba[p * 4];
@@ -1148,7 +1193,8 @@ struct DrawnBand {
   WrittenBox written;
 };
 template <bool kTransparent, bool kViewDependent, bool kLit>
-DrawnBand DrawBand(const FrameSetup& setup, const Band& band, const SurfacePlanes& surface, LayerPixel* layers) {
+DrawnBand DrawBand(const FrameSetup& setup, const Band& band, const SurfacePlanes& surface,
+                   LayerPixel* layers) {
   BandRenderer<kTransparent, kViewDependent, kLit> renderer(setup, band, surface, layers);
   renderer.Run();
   return {renderer.stats(), renderer.written()};
@@ -1183,8 +1229,16 @@ struct FrameRenderer::Buffers {
     z.resize(size, kInfinity);
     core.resize(size);
     for (auto* plane : {&nx, &ny, &nz}) plane->resize(lit ? size : 0);
-    return {stride, r.data(), g.data(), b.data(), w.data(), z.data(), core.data(),
-            lit ? nx.data() : nullptr, lit ? ny.data() : nullptr, lit ? nz.data() : nullptr};
+    return {stride,
+            r.data(),
+            g.data(),
+            b.data(),
+            w.data(),
+            z.data(),
+            core.data(),
+            lit ? nx.data() : nullptr,
+            lit ? ny.data() : nullptr,
+            lit ? nz.data() : nullptr};
   }
 };
 
@@ -1201,14 +1255,16 @@ Status CheckModel(const RenderModel& m) {
   }
   const uint64_t nodes = m.shade.size();
   if (m.level_begin.back() != nodes || m.sample_begin.size() != nodes + 1 ||
-      (nodes > 0 && (m.child_mask.size() != m.level_begin[m.depth] || m.first_child.size() != m.level_begin[m.depth] ||
-                     m.level_begin[1] != 1 || m.sample_begin.back() != m.samples.size()))) {
+      (nodes > 0 &&
+       (m.child_mask.size() != m.level_begin[m.depth] || m.first_child.size() != m.level_begin[m.depth] ||
+        m.level_begin[1] != 1 || m.sample_begin.back() != m.samples.size()))) {
     return InvalidArgument("render model: inconsistent array sizes (see renderer/render_model.h)");
   }
   return Status::Ok();
 }
 
-Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& options, Frame& frame, RenderStats* stats) {
+Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& options, Frame& frame,
+                             RenderStats* stats) {
   OIC_RETURN_IF_ERROR(CheckOptions(options));
   OIC_RETURN_IF_ERROR(CheckModel(model));
   const FrameSetup setup(model, options);
@@ -1224,8 +1280,8 @@ Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& opti
   frame.rgba.resize(pixels * 4);
   frame.depth.resize(pixels);
 
-  const unsigned threads =
-      options.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : std::min(options.threads, 64u);
+  const unsigned threads = options.threads == 0 ? std::max(1u, std::thread::hardware_concurrency())
+                                                : std::min(options.threads, 64u);
   // Bands of rows, handed out in order. Each band traverses the octree on its own, culling what falls outside
   // it, so the nodes across a band's edge are visited twice: as few bands as keep the threads busy. On the
   // 10^6-voxel bunny at 1024^2 diffuse, one thread: one band visits 0.67 M nodes in 35.8 ms, eight 0.84 M in
@@ -1233,7 +1289,8 @@ Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& opti
   // order); two threads: four bands took 23.0-23.7 ms, eight 23.9-25.9 ms, sixteen 26.5 ms.
   const int band_count = std::min(height, threads == 1 ? 1 : static_cast<int>(threads) * 2);
   const DrawBandFunction draw_band =
-      kDrawBand[(options.mode.transparent ? 4 : 0) + (options.mode.view_dependent ? 2 : 0) + (options.mode.lit ? 1 : 0)];
+      kDrawBand[(options.mode.transparent ? 4 : 0) + (options.mode.view_dependent ? 2 : 0) +
+                (options.mode.lit ? 1 : 0)];
   std::atomic<int> next_band{0};
   std::vector<RenderStats> thread_stats(threads);
   auto work = [&](unsigned t) {
@@ -1246,8 +1303,9 @@ Status FrameRenderer::Render(const RenderModel& model, const RenderOptions& opti
       thread_stats[t].nodes_visited += drawn.stats.nodes_visited;
       thread_stats[t].splats += drawn.stats.splats;
       thread_stats[t].occluded += drawn.stats.occluded;
-      thread_stats[t].covered_pixels += transparent ? ResolveLayerBand(setup, band, b.layers, frame)
-                                                    : ResolveSurfaceBand(setup, band, surface, drawn.written, frame);
+      thread_stats[t].covered_pixels += transparent
+                                            ? ResolveLayerBand(setup, band, b.layers, frame)
+                                            : ResolveSurfaceBand(setup, band, surface, drawn.written, frame);
     }
   };
   if (threads == 1) {

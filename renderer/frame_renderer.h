@@ -1,18 +1,17 @@
 // One frame of a preprocessed OctreeImage (renderer/render_model.h) from a viewing camera: the seed paper's
 // splatting renderer with its view-dependent extensions (DESIGN.md §5).
 //
-// Traversal: hierarchical from the root, children in the view's order (front to back for opaque modes, back to
-// front for `transparent`), frustum culling against the frame (or the band of rows a thread draws), and a
+// Traversal: hierarchical from the root, children in the view's order (front to back for opaque modes, back
+// to front for `transparent`), frustum culling against the frame (or the band of rows a thread draws), and a
 // level-of-detail stop where a node's side projects under `lod_pixels`: the node is drawn whole with the
-// attributes preprocessing blended for it. Opaque modes skip what is hidden, exactly: an inner node or a splat
-// whose every reachable pixel already shows a nearer surface (by more than the tolerance) is not drawn.
-// Splats: a square footprint covering the node's projected bounding box (at least the pixel under its centre),
-// widened to a node side from the centre when zoomed in past 2 pixels per node so that neighbours overlap, weighted by a
-// tent falling from the centre. Pixels keep the nearest surface: a splat more than `depth_tolerance` node sides
-// in front of a pixel's surface replaces it, one within the tolerance blends into it (weighted), one behind is
-// dropped. Colour is Σ w c / Σ w: bilinear-like when zoomed in, a box average of the nodes under a pixel when
-// zoomed out.
-// Modes (combinable):
+// attributes preprocessing blended for it. Opaque modes skip what is hidden, exactly: an inner node or a
+// splat whose every reachable pixel already shows a nearer surface (by more than the tolerance) is not drawn.
+// Splats: a square footprint covering the node's projected bounding box (at least the pixel under its
+// centre), widened to a node side from the centre when zoomed in past 2 pixels per node so that neighbours
+// overlap, weighted by a tent falling from the centre. Pixels keep the nearest surface: a splat more than
+// `depth_tolerance` node sides in front of a pixel's surface replaces it, one within the tolerance blends
+// into it (weighted), one behind is dropped. Colour is Σ w c / Σ w: bilinear-like when zoomed in, a box
+// average of the nodes under a pixel when zoomed out. Modes (combinable):
 // - diffuse (no flag): the node's view-independent colour;
 // - view_dependent: the Implicit Light Field, c = Σ K_i f_i / Σ K_i over the node's oriented samples with
 //   K_i = weight_i * δ_dir(angle between the sample's direction and the direction to the eye);
@@ -36,8 +35,8 @@
 namespace oic {
 
 struct Light {
-  bool point = false;                   // false: directional
-  Vec3 vector = {0.4, 0.8, 0.45};       // directional: towards the light (normalised here); point: its position
+  bool point = false;              // false: directional
+  Vec3 vector = {0.4, 0.8, 0.45};  // directional: towards the light (normalised here); point: its position
   std::array<double, 3> colour = {1, 1, 1};
 };
 
@@ -77,7 +76,8 @@ struct RenderStats {
 };
 
 // The direction kernel for n reference cameras: sharper as n grows (the cameras' typical angular spacing
-// sqrt(4 pi / n) sets its width), so that in the limit of many cameras it returns the nearest camera's colour.
+// sqrt(4 pi / n) sets its width), so that in the limit of many cameras it returns the nearest camera's
+// colour.
 Kernel DefaultDirectionKernel(size_t camera_count);
 
 // Draws frames, keeping its per-pixel buffers (and the frame's) from one frame to the next: an animation or a
@@ -89,8 +89,10 @@ class FrameRenderer {
   FrameRenderer(FrameRenderer&&) noexcept;
   FrameRenderer& operator=(FrameRenderer&&) noexcept;
 
-  // InvalidArgument for an invalid camera (CheckCamera), kernel, material or light; `frame` is then untouched.
-  Status Render(const RenderModel& model, const RenderOptions& options, Frame& frame, RenderStats* stats = nullptr);
+  // InvalidArgument for an invalid camera (CheckCamera), kernel, material or light; `frame` is then
+  // untouched.
+  Status Render(const RenderModel& model, const RenderOptions& options, Frame& frame,
+                RenderStats* stats = nullptr);
 
  private:
   struct Buffers;
@@ -98,7 +100,8 @@ class FrameRenderer {
 };
 
 // One frame with fresh buffers.
-StatusOr<Frame> RenderFrame(const RenderModel& model, const RenderOptions& options, RenderStats* stats = nullptr);
+StatusOr<Frame> RenderFrame(const RenderModel& model, const RenderOptions& options,
+                            RenderStats* stats = nullptr);
 
 // 8-bit RGBA (rounded, clamped) of a frame.
 RgbaImage FrameToRgba8(const Frame& frame);

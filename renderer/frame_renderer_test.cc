@@ -226,8 +226,8 @@ TEST(FrameRenderer, MatchesTheReferenceRayCasterOrthographicAndPerspective) {
       const Frame frame = RenderFrame(model, options).value();
       const Comparison c = Compare(FrameToRgba8(frame), ReferenceRayCast(bvo, options.camera, colour));
       SCOPED_TRACE(testing::Message() << (orthographic ? "orthographic " : "perspective ") << size);
-      std::printf("ray caster, %s %u: mismatch %.4f, colour error %.3f\n", orthographic ? "orthographic" : "perspective",
-                  size, c.coverage_mismatch, c.mean_abs_error);
+      std::printf("ray caster, %s %u: mismatch %.4f, colour error %.3f\n",
+                  orthographic ? "orthographic" : "perspective", size, c.coverage_mismatch, c.mean_abs_error);
       // Measured: mismatch 0.44-0.94 % (the silhouette rim), colour error 1.17-1.26 / 255.
       EXPECT_LT(c.coverage_mismatch, 0.02);
       EXPECT_LT(c.mean_abs_error, 2.0);
@@ -238,8 +238,9 @@ TEST(FrameRenderer, MatchesTheReferenceRayCasterOrthographicAndPerspective) {
 TEST(FrameRenderer, ThreadsAndBandsDoNotChangeTheImage) {
   const uint32_t r = 64;
   const Bvo bvo = Shell(r, 24, 12);
-  const RenderModel model = ModelFromVoxels(bvo, [&](const Voxel& v) { return GradientColour(v, r); },
-                                            [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = ModelFromVoxels(
+      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
+      [&](const Voxel& v) { return Radial(v, r); });
   for (RenderMode mode : {RenderMode{}, RenderMode{false, true, false}, RenderMode{false, false, true}}) {
     RenderOptions options;
     options.camera = ViewCamera(false, 200, {0.7, -0.2, 0.4});
@@ -257,8 +258,9 @@ TEST(FrameRenderer, ThreadsAndBandsDoNotChangeTheImage) {
 TEST(FrameRenderer, ThreadsDoNotChangeTheImageZoomedOut) {
   const uint32_t r = 64;
   const Bvo bvo = Shell(r, 24, 12);
-  const RenderModel model = ModelFromVoxels(bvo, [&](const Voxel& v) { return GradientColour(v, r); },
-                                            [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = ModelFromVoxels(
+      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
+      [&](const Voxel& v) { return Radial(v, r); });
   for (double distance : {2.5, 4.0, 6.0, 9.0}) {
     for (RenderMode mode : {RenderMode{}, RenderMode{false, false, true}}) {
       RenderOptions options;
@@ -279,8 +281,9 @@ TEST(FrameRenderer, ThreadsDoNotChangeTheImageZoomedOut) {
 TEST(FrameRenderer, PerspectiveCloseUpHasNoCracks) {
   const uint32_t r = 64;
   const Bvo bvo = Shell(r, 24);
-  const RenderModel model = ModelFromVoxels(bvo, [&](const Voxel& v) { return GradientColour(v, r); },
-                                            [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = ModelFromVoxels(
+      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
+      [&](const Voxel& v) { return Radial(v, r); });
   RenderOptions options;
   options.camera = ViewCamera(false, 256, {0, 0, 1}, 0.85);  // 0.1 in front of the shell at 0.75
   options.camera.near_plane = 0.01f;
@@ -292,8 +295,9 @@ TEST(FrameRenderer, PerspectiveCloseUpHasNoCracks) {
 TEST(FrameRenderer, ExtremeFieldsOfViewDoNotBreakIt) {
   const uint32_t r = 32;
   const Bvo bvo = Shell(r, 12);
-  const RenderModel model = ModelFromVoxels(bvo, [&](const Voxel& v) { return GradientColour(v, r); },
-                                            [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = ModelFromVoxels(
+      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
+      [&](const Voxel& v) { return Radial(v, r); });
   for (float fov : {1e-8f, 1e-4f, 3.1f}) {
     RenderOptions options;
     options.camera = ViewCamera(false, 64, {0, 0, 1});
@@ -318,10 +322,10 @@ TEST(FrameRenderer, LevelOfDetailDrawsFewerSplatsAndLeavesNoHoles) {
   EXPECT_LT(stats.splats, bvo.voxel_count() / 4);
   const Comparison c = Compare(FrameToRgba8(frame), ReferenceRayCast(bvo, options.camera, colour));
   std::printf("zoomed out: splats %llu of %llu voxels, mismatch %.4f, colour error %.3f\n",
-              static_cast<unsigned long long>(stats.splats), static_cast<unsigned long long>(bvo.voxel_count()),
-              c.coverage_mismatch, c.mean_abs_error);
-  // Measured: 8,002 splats for 54,632 voxels; mismatch 5.4 % (the rim), colour error 1.26 / 255 (a blended node
-  // against the voxel the ray hits).
+              static_cast<unsigned long long>(stats.splats),
+              static_cast<unsigned long long>(bvo.voxel_count()), c.coverage_mismatch, c.mean_abs_error);
+  // Measured: 8,002 splats for 54,632 voxels; mismatch 5.4 % (the rim), colour error 1.26 / 255 (a blended
+  // node against the voxel the ray hits).
   EXPECT_LT(c.coverage_mismatch, 0.08);
   EXPECT_LT(c.mean_abs_error, 2.5);
 }
@@ -365,7 +369,8 @@ TEST(FrameRenderer, NestedTransparentShellsCompositeBackToFront) {
   // Back to front over the black transparent background: green, blue, blue, red, each alpha a = 128 / 255.
   const double a = 128.0 / 255;
   double cr = 0, cg = 0, cb = 0, ca = 0;
-  for (const std::array<double, 3>& layer : {std::array<double, 3>{0, 1, 0}, {0, 0, 1}, {0, 0, 1}, {1, 0, 0}}) {
+  for (const std::array<double, 3>& layer :
+       {std::array<double, 3>{0, 1, 0}, {0, 0, 1}, {0, 0, 1}, {1, 0, 0}}) {
     cr = layer[0] * a + cr * (1 - a);
     cg = layer[1] * a + cg * (1 - a);
     cb = layer[2] * a + cb * (1 - a);
@@ -387,8 +392,12 @@ TEST(FrameRenderer, LitSphereMatchesAnalyticPhong) {
   const uint32_t r = 96;
   const double radius_voxels = 40;
   const Bvo bvo = Shell(r, radius_voxels);
-  const RenderModel model = ModelFromVoxels(bvo, [](const Voxel&) { return std::array<uint8_t, 4>{200, 160, 120, 255}; },
-                                            [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = ModelFromVoxels(
+      bvo,
+      [](const Voxel&) {
+        return std::array<uint8_t, 4>{200, 160, 120, 255};
+      },
+      [&](const Voxel& v) { return Radial(v, r); });
   RenderOptions options;
   options.camera = ViewCamera(true, 192, {0, 0, 1});
   options.mode.lit = true;
@@ -437,10 +446,15 @@ TEST(FrameRenderer, ViewDependentColourFollowsTheNearestReferenceDirection) {
   const Bvo bvo = Shell(r, 12);
   // Every voxel has a red sample seen from +x and a green one from +z; diffuse colour is their average.
   const auto samples = [](const Voxel&) {
-    return std::vector<ViewSample>{Sample({255, 0, 0, 255}, {1, 0, 0}, 0), Sample({0, 255, 0, 255}, {0, 0, 1}, 1)};
+    return std::vector<ViewSample>{Sample({255, 0, 0, 255}, {1, 0, 0}, 0),
+                                   Sample({0, 255, 0, 255}, {0, 0, 1}, 1)};
   };
-  const RenderModel model = ModelFromVoxels(bvo, [](const Voxel&) { return std::array<uint8_t, 4>{128, 128, 0, 255}; },
-                                            [&](const Voxel& v) { return Radial(v, r); }, samples);
+  const RenderModel model = ModelFromVoxels(
+      bvo,
+      [](const Voxel&) {
+        return std::array<uint8_t, 4>{128, 128, 0, 255};
+      },
+      [&](const Voxel& v) { return Radial(v, r); }, samples);
   auto centre_colour = [&](const Vec3& from, bool view) {
     RenderOptions options;
     options.camera = ViewCamera(true, 32, from);
@@ -461,8 +475,14 @@ TEST(FrameRenderer, ViewDependentColourFollowsTheNearestReferenceDirection) {
 }
 
 TEST(FrameRenderer, RejectsBadOptions) {
-  const RenderModel model = ModelFromVoxels(Shell(16, 6), [](const Voxel&) { return std::array<uint8_t, 4>{1, 2, 3, 255}; },
-                                            [](const Voxel&) { return Vec3{0, 0, 1}; });
+  const RenderModel model = ModelFromVoxels(
+      Shell(16, 6),
+      [](const Voxel&) {
+        return std::array<uint8_t, 4>{1, 2, 3, 255};
+      },
+      [](const Voxel&) {
+        return Vec3{0, 0, 1};
+      });
   RenderOptions options;
   options.camera = ViewCamera(true, 16, {0, 0, 1});
   options.camera.width = 0;

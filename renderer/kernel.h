@@ -1,5 +1,5 @@
-// The Implicit Light Field's kernel family δ_abc(x) = 1 / (x^a + b)^c (x >= 0), used over distances in position
-// (preprocessing) and over angles between viewing directions (frames).
+// The Implicit Light Field's kernel family δ_abc(x) = 1 / (x^a + b)^c (x >= 0), used over distances in
+// position (preprocessing) and over angles between viewing directions (frames).
 #pragma once
 
 #include <cmath>
@@ -12,7 +12,9 @@ struct Kernel {
   double operator()(double x) const { return 1.0 / std::pow(std::pow(x, a) + b, c); }
   // δ(x) / δ(0): 1 at 0, falling; the scale the renderer keeps weights in.
   double Relative(double x) const { return std::pow(b / (std::pow(x, a) + b), c); }
-  bool valid() const { return std::isfinite(a) && std::isfinite(b) && std::isfinite(c) && a > 0 && b > 0 && c > 0; }
+  bool valid() const {
+    return std::isfinite(a) && std::isfinite(b) && std::isfinite(c) && a > 0 && b > 0 && c > 0;
+  }
 };
 
 }  // namespace oic

@@ -222,7 +222,8 @@ struct LevelSamples {
   std::span<const ViewSample> Of(size_t i) const {
     const size_t count = ends[i] - begin(i);
     // The voxel level is flat (model.samples itself, whose data() is null when no voxel has a sample).
-    if (parts.empty()) return count == 0 ? std::span<const ViewSample>() : std::span<const ViewSample>(flat + begin(i), count);
+    if (parts.empty())
+      return count == 0 ? std::span<const ViewSample>() : std::span<const ViewSample>(flat + begin(i), count);
     const size_t part = i / chunk;
     return std::span<const ViewSample>(parts[part]).subspan(begin(i) - begin(part * chunk), count);
   }
@@ -541,7 +542,8 @@ uint64_t EstimatePreprocessBytes(const OctreeImage& object, unsigned threads) {
   const uint64_t seen = std::max<uint64_t>(1, cameras / 2);
   const uint64_t samples = voxels * seen + voxels * seen / 3;
   const uint64_t workers = std::min<uint64_t>(std::max(threads, 1u), cameras);
-  return 20 * (inner + voxels) + 9 * inner + 20 * voxels + 18 * samples + 16 * pixels + 12 * largest * workers;
+  return 20 * (inner + voxels) + 9 * inner + 20 * voxels + 18 * samples + 16 * pixels +
+         12 * largest * workers;
 }
 
 StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const PreprocessOptions& options) {

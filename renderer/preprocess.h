@@ -20,15 +20,15 @@
 //    split, its neighbours. Where the probes are unclear (|Σ a·n| < Σ |a·n| / 2) the reference cameras
 //    that see v overrule them if they see the other side 4 times more (by their weights times the cosine
 //    of their direction to that side), and where the probes nearly tie (an open sheet seen from both sides,
-//    under a tenth) if they see it more at all. v's normal is the plane's normal n blended towards the normalised sum of the pixel
-//    normals of the cameras on n's side, by t = ramp(cos of the smallest angle between n and the direction
-//    to one of them: 70 degrees 0, 45 degrees 1) * ramp(agreement of that sum with n: 25 degrees 0, 10
-//    degrees 1). So the views refine the plane where both agree, and a voxel no camera sees, or sees only at
-//    a grazing angle, from both sides of a thin shell or through a hole, still has its plane's normal, as
-//    does one beside a crease that a camera sees through the neighbouring face. A voxel whose
-//    neighbourhood fits no plane (a solid's inside, a line of voxels) takes the normalised sum of all its
-//    cameras' pixel normals; one that nothing orients (no probe and no camera sees it) its plane's normal
-//    turned towards its parent's.
+//    under a tenth) if they see it more at all. v's normal is the plane's normal n blended towards the
+//    normalised sum of the pixel normals of the cameras on n's side, by t = ramp(cos of the smallest angle
+//    between n and the direction to one of them: 70 degrees 0, 45 degrees 1) * ramp(agreement of that sum
+//    with n: 25 degrees 0, 10 degrees 1). So the views refine the plane where both agree, and a voxel no
+//    camera sees, or sees only at a grazing angle, from both sides of a thin shell or through a hole, still
+//    has its plane's normal, as does one beside a crease that a camera sees through the neighbouring face. A
+//    voxel whose neighbourhood fits no plane (a solid's inside, a line of voxels) takes the normalised sum of
+//    all its cameras' pixel normals; one that nothing orients (no probe and no camera sees it) its plane's
+//    normal turned towards its parent's.
 // 4. Inner nodes: samples merged per camera (weights summed, colour and direction weight-averaged), sorted by
 //    camera. Colour and alpha are Σ w f / Σ w over all the samples below (children count by their
 //    sample-weight sums), the normal the children's unit normals weighted by their sample-weight sums plus
@@ -83,12 +83,12 @@ void SmoothDepthMapAdaptively(DepthMap& map, double step, int iterations);
 // sample_begin = {0}).
 StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const PreprocessOptions& options = {});
 
-// An estimate, from the octree and the cameras alone, of the memory PreprocessOctreeImage holds at its peak, for
-// callers that refuse work up front (oicdec --memory-limit): per node 20 bytes (shade, sample index) and per
-// inner node 9 more (mask, first child); per voxel 20 (the expanded voxels and their geometric normals) and
-// the samples, 2 + 16 bytes per camera that sees it, taken as half the cameras (at least one; an object is
-// seen from about half the directions), and 1/3 as many again for the inner nodes'; per reference pixel 16,
-// and 12 per pixel of the largest image per thread. A stream without cameras counts its six stand-in face
+// An estimate, from the octree and the cameras alone, of the memory PreprocessOctreeImage holds at its peak,
+// for callers that refuse work up front (oicdec --memory-limit): per node 20 bytes (shade, sample index) and
+// per inner node 9 more (mask, first child); per voxel 20 (the expanded voxels and their geometric normals)
+// and the samples, 2 + 16 bytes per camera that sees it, taken as half the cameras (at least one; an object
+// is seen from about half the directions), and 1/3 as many again for the inner nodes'; per reference pixel
+// 16, and 12 per pixel of the largest image per thread. A stream without cameras counts its six stand-in face
 // cameras (PreprocessOctreeImage).
 uint64_t EstimatePreprocessBytes(const OctreeImage& object, unsigned threads);
 

@@ -1,6 +1,7 @@
-// A decoded OctreeImage prepared for rendering (renderer/preprocess.h builds it once per object; every frame of
-// renderer/frame_renderer.h reads it): the octree's nodes of every level, each with the attributes a splat needs
-// when the traversal stops there — the voxels themselves, or an inner node drawn whole at a level-of-detail cut.
+// A decoded OctreeImage prepared for rendering (renderer/preprocess.h builds it once per object; every frame
+// of renderer/frame_renderer.h reads it): the octree's nodes of every level, each with the attributes a splat
+// needs when the traversal stops there — the voxels themselves, or an inner node drawn whole at a
+// level-of-detail cut.
 //
 // Nodes are numbered in one index space, level by level from the root, each level in the BVO's breadth-first
 // (Morton) order: node ids [level_begin[k], level_begin[k + 1]) are level k, level 0 is the root and level L
@@ -19,9 +20,9 @@ namespace oic {
 
 // One reference camera's view of one node: an oriented sample of the Implicit Light Field.
 struct ViewSample {
-  std::array<uint8_t, 4> rgba{};          // the colour and alpha the camera saw (for an inner node: blended)
-  std::array<int16_t, 3> direction{};     // unit vector from the node towards the camera, times 32767
-  uint16_t camera = 0;                    // reference camera index
+  std::array<uint8_t, 4> rgba{};       // the colour and alpha the camera saw (for an inner node: blended)
+  std::array<int16_t, 3> direction{};  // unit vector from the node towards the camera, times 32767
+  uint16_t camera = 0;                 // reference camera index
   // Significance k (falls as the depth gradient at the pixel rises: grazing views count less) times the
   // position kernel (falls with the distance between the node and the surface the camera saw there). > 0.
   float weight = 0;
@@ -30,9 +31,9 @@ static_assert(sizeof(ViewSample) == 16);
 
 // View-independent attributes of a node: what diffuse, transparent and lit modes draw.
 struct NodeShade {
-  std::array<uint8_t, 4> rgba{};       // Σ K f / Σ K over the node's samples with the direction kernel constant
-  std::array<int16_t, 3> normal{};     // unit normal times 32767 (0, 0, 0: unknown)
-  uint16_t flags = 0;                  // kShadeSeen when some camera saw the node; else colour was filled in
+  std::array<uint8_t, 4> rgba{};  // Σ K f / Σ K over the node's samples with the direction kernel constant
+  std::array<int16_t, 3> normal{};  // unit normal times 32767 (0, 0, 0: unknown)
+  uint16_t flags = 0;               // kShadeSeen when some camera saw the node; else colour was filled in
 };
 static_assert(sizeof(NodeShade) == 12);
 inline constexpr uint16_t kShadeSeen = 1;
@@ -43,11 +44,13 @@ struct RenderModel {
   CubeMapping mapping;      // voxel grid -> model (world) coordinates
   std::vector<Camera> cameras;
 
-  std::vector<uint64_t> level_begin = {0, 0};  // L + 2 entries: level k is [level_begin[k], level_begin[k + 1])
-  std::vector<uint8_t> child_mask;     // per inner node (ids below level_begin[L]): the BVO node byte
-  std::vector<uint64_t> first_child;   // per inner node: id of its first child
-  std::vector<NodeShade> shade;        // per node (all levels)
-  std::vector<uint64_t> sample_begin = {0};  // per node + 1: its samples are [sample_begin[id], sample_begin[id + 1])
+  std::vector<uint64_t> level_begin = {0,
+                                       0};  // L + 2 entries: level k is [level_begin[k], level_begin[k + 1])
+  std::vector<uint8_t> child_mask;          // per inner node (ids below level_begin[L]): the BVO node byte
+  std::vector<uint64_t> first_child;        // per inner node: id of its first child
+  std::vector<NodeShade> shade;             // per node (all levels)
+  std::vector<uint64_t> sample_begin = {
+      0};  // per node + 1: its samples are [sample_begin[id], sample_begin[id + 1])
   std::vector<ViewSample> samples;
 
   uint64_t node_count() const { return shade.size(); }

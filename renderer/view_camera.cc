@@ -22,11 +22,12 @@ constexpr double kPlaneMargin = 1.05;  // near and far sit this many radii from 
 
 double Radians(double degrees) { return degrees * std::numbers::pi / 180; }
 
-// The full angle of the side `ratio` times as long as one whose full angle is `angle`, at the same focal length.
+// The full angle of the side `ratio` times as long as one whose full angle is `angle`, at the same focal
+// length.
 double ScaledAngle(double angle, double ratio) { return 2 * std::atan(std::tan(angle / 2) * ratio); }
 
-// Perspective field of view (the smaller side gets `smaller_angle`) or orthographic view area (the smaller side
-// gets `smaller_extent`), with square pixels.
+// Perspective field of view (the smaller side gets `smaller_angle`) or orthographic view area (the smaller
+// side gets `smaller_extent`), with square pixels.
 std::array<float, 2> FieldOfView(bool orthographic, double smaller, uint32_t width, uint32_t height) {
   const double w = width, h = height;
   double fx = smaller, fy = smaller;
@@ -44,10 +45,10 @@ double FittingAngle(double distance) {
   return 2 * std::atan(s / std::sqrt(1 - s * s) / kFitFill);
 }
 
-// Calls visit(cell) for every occupied cell of level `level` of a breadth-first octree (its minimum corner, in
-// cells of that level, and the voxels below it), in Morton order. `masks(k)` gives the child masks of level k's
-// nodes, in order. Depth first, which meets every level's nodes in their breadth-first order: the children of
-// the next node met at level k start at next[k + 1]. Memory: a few words a level.
+// Calls visit(cell) for every occupied cell of level `level` of a breadth-first octree (its minimum corner,
+// in cells of that level, and the voxels below it), in Morton order. `masks(k)` gives the child masks of
+// level k's nodes, in order. Depth first, which meets every level's nodes in their breadth-first order: the
+// children of the next node met at level k start at next[k + 1]. Memory: a few words a level.
 template <class LevelMasks, class Visit>
 void ForEachOccupiedCell(int depth, int level, const LevelMasks& masks, Visit&& visit) {
   struct Node {
@@ -92,24 +93,28 @@ void ForEachOccupiedCell(int depth, int level, const LevelMasks& masks, Visit&& 
   if (open) visit(cell);
 }
 
-// Stray parts leave the framing: the cells are grouped into parts that touch (26-neighbours one level coarser,
-// so a gap of a cell does not split a part), and parts that each hold under kStrayShare of the voxels are
-// dropped, as long as all that is dropped holds no more than kStrayShare of them together. An object made of
-// many small parts (a sparse scan) thus keeps them all; a body with a few stray voxels loses only those.
+// Stray parts leave the framing: the cells are grouped into parts that touch (26-neighbours one level
+// coarser, so a gap of a cell does not split a part), and parts that each hold under kStrayShare of the
+// voxels are dropped, as long as all that is dropped holds no more than kStrayShare of them together. An
+// object made of many small parts (a sparse scan) thus keeps them all; a body with a few stray voxels loses
+// only those.
 constexpr double kStrayShare = 0.01;
 
 // The coarse grid (level - 1, at most 64 cells a side) of an octree's occupied cells: which coarse cells are
-// stray. One occupancy word per row (z, y), each occupied cell's index in row order (the rows' popcounts before
-// it, plus the cells before it in its row), and per occupied cell its voxels and part. Memory as the rows and
-// the occupied coarse cells, never as the grid.
+// stray. One occupancy word per row (z, y), each occupied cell's index in row order (the rows' popcounts
+// before it, plus the cells before it in its row), and per occupied cell its voxels and part. Memory as the
+// rows and the occupied coarse cells, never as the grid.
 class StrayParts {
  public:
   template <class ForEachCoarseCell>
   StrayParts(int level, ForEachCoarseCell for_each)
-      : side_(uint32_t{1} << std::max(level - 1, 0)), shift_(level > 0 ? 1 : 0), rows_(size_t{side_} * side_, 0) {
+      : side_(uint32_t{1} << std::max(level - 1, 0)),
+        shift_(level > 0 ? 1 : 0),
+        rows_(size_t{side_} * side_, 0) {
     std::vector<CellVoxels> coarse;
     for_each([&](const CellVoxels& c) { coarse.push_back(c); });
-    for (const CellVoxels& c : coarse) rows_[size_t{c.corner[2]} * side_ + c.corner[1]] |= uint64_t{1} << c.corner[0];
+    for (const CellVoxels& c : coarse)
+      rows_[size_t{c.corner[2]} * side_ + c.corner[1]] |= uint64_t{1} << c.corner[0];
     row_begin_.assign(rows_.size() + 1, 0);
     for (size_t r = 0; r < rows_.size(); ++r) {
       row_begin_[r + 1] = row_begin_[r] + static_cast<uint32_t>(std::popcount(rows_[r]));
@@ -157,9 +162,11 @@ class StrayParts {
         for (int dz = -1; dz <= 1; ++dz) {
           for (int dy = -1; dy <= 1; ++dy) {
             for (int dx = -1; dx <= 1; ++dx) {
-              const int nx = static_cast<int>(g[0]) + dx, ny = static_cast<int>(g[1]) + dy, nz = static_cast<int>(g[2]) + dz;
+              const int nx = static_cast<int>(g[0]) + dx, ny = static_cast<int>(g[1]) + dy,
+                        nz = static_cast<int>(g[2]) + dz;
               if (nx < 0 || ny < 0 || nz < 0 || nx >= n || ny >= n || nz >= n) continue;
-              const std::array<uint32_t, 3> h = {static_cast<uint32_t>(nx), static_cast<uint32_t>(ny), static_cast<uint32_t>(nz)};
+              const std::array<uint32_t, 3> h = {static_cast<uint32_t>(nx), static_cast<uint32_t>(ny),
+                                                 static_cast<uint32_t>(nz)};
               const size_t k = Index(h[0], h[1], h[2]);
               if (k != SIZE_MAX && part_[k] == 0) {
                 part_[k] = label;
@@ -191,17 +198,19 @@ class StrayParts {
 };
 
 // The bounds of an octree's occupied cells of level `level` (minimum corners, in cells of `cell` voxels; the
-// grid ends at `resolution` voxels), stray parts left out: centred on their box, with the radius of the farthest
-// cell corner, which for most shapes is well inside the box's half diagonal. Three walks over the octree (the
-// coarse cells, the box, the radius) instead of holding its cells.
+// grid ends at `resolution` voxels), stray parts left out: centred on their box, with the radius of the
+// farthest cell corner, which for most shapes is well inside the box's half diagonal. Three walks over the
+// octree (the coarse cells, the box, the radius) instead of holding its cells.
 template <class LevelMasks>
-ObjectBounds TreeBounds(int depth, const LevelMasks& level_masks, uint32_t resolution, const CubeMapping& mapping) {
+ObjectBounds TreeBounds(int depth, const LevelMasks& level_masks, uint32_t resolution,
+                        const CubeMapping& mapping) {
   std::array<std::span<const uint8_t>, 17> spans;  // each level's masks found once, not per node
   for (int k = 0; k < depth; ++k) spans[static_cast<size_t>(k)] = level_masks(k);
   auto masks = [&](int k) { return spans[static_cast<size_t>(k)]; };
   const int level = std::min(depth, kBoundsLevel);
   const double cell = static_cast<double>(uint64_t{1} << (depth - level));
-  const StrayParts stray(level, [&](auto&& add) { ForEachOccupiedCell(depth, std::max(level - 1, 0), masks, add); });
+  const StrayParts stray(level,
+                         [&](auto&& add) { ForEachOccupiedCell(depth, std::max(level - 1, 0), masks, add); });
   auto world = [&](uint32_t c, int a) {
     return mapping.origin[a] + std::min(c * cell, static_cast<double>(resolution)) * mapping.scale;
   };
@@ -237,7 +246,8 @@ ObjectBounds TreeBounds(int depth, const LevelMasks& level_masks, uint32_t resol
 
 ObjectBounds BoundsOf(const Bvo& bvo) {
   if (bvo.empty()) return {};
-  return TreeBounds(bvo.depth(), [&](int k) { return bvo.LevelBytes(k); }, bvo.resolution(), bvo.mapping());
+  return TreeBounds(
+      bvo.depth(), [&](int k) { return bvo.LevelBytes(k); }, bvo.resolution(), bvo.mapping());
 }
 
 ObjectBounds BoundsOf(const RenderModel& model) {
@@ -256,12 +266,14 @@ Status CheckOrbitView(const OrbitView& view) {
     return InvalidArgument("orbit azimuth and elevation must be finite");
   }
   if (!(view.distance > 1) || !std::isfinite(view.distance)) {
-    return InvalidArgument("orbit distance ", view.distance, " must be a finite number of bounding radii above 1");
+    return InvalidArgument("orbit distance ", view.distance,
+                           " must be a finite number of bounding radii above 1");
   }
   if (view.fov_deg != 0 && !(view.fov_deg > 0 && view.fov_deg < 180)) {
     return InvalidArgument("field of view ", view.fov_deg, " degrees is not in (0, 180)");
   }
-  if (view.width == 0 || view.height == 0) return InvalidArgument("image size ", view.width, "x", view.height);
+  if (view.width == 0 || view.height == 0)
+    return InvalidArgument("image size ", view.width, "x", view.height);
   return Status::Ok();
 }
 
@@ -269,9 +281,12 @@ Status CheckOrbitView(const OrbitView& view) {
 std::array<Vec3, 3> UpFrame(const UpAxis& up) {
   const double s = up.negative ? -1 : 1;
   switch (up.axis) {
-    case 0: return {{{0, -s, 0}, {s, 0, 0}, {0, 0, 1}}};
-    case 2: return {{{1, 0, 0}, {0, 0, s}, {0, -s, 0}}};
-    default: return {{{1, 0, 0}, {0, s, 0}, {0, 0, s}}};
+    case 0:
+      return {{{0, -s, 0}, {s, 0, 0}, {0, 0, 1}}};
+    case 2:
+      return {{{1, 0, 0}, {0, 0, s}, {0, -s, 0}}};
+    default:
+      return {{{1, 0, 0}, {0, s, 0}, {0, 0, s}}};
   }
 }
 

@@ -17,7 +17,8 @@ RenderModel StructureOf(const Bvo& bvo) {
   model.mapping = bvo.mapping();
   model.level_begin.assign(static_cast<size_t>(bvo.depth()) + 2, 0);
   if (bvo.empty()) return model;
-  for (int k = 0; k <= bvo.depth(); ++k) model.level_begin[k + 1] = model.level_begin[k] + bvo.LevelNodeCount(k);
+  for (int k = 0; k <= bvo.depth(); ++k)
+    model.level_begin[k + 1] = model.level_begin[k] + bvo.LevelNodeCount(k);
   model.child_mask.assign(bvo.nodes().begin(), bvo.nodes().end());
   model.first_child.resize(model.level_begin[static_cast<size_t>(bvo.depth())]);
   for (int k = 0; k < bvo.depth(); ++k) {
@@ -36,7 +37,8 @@ Bvo BoxOfVoxels(uint32_t resolution, Voxel lo, Voxel hi, CubeMapping mapping) {
   for (uint32_t z = lo.z; z <= hi.z; ++z)
     for (uint32_t y = lo.y; y <= hi.y; ++y)
       for (uint32_t x = lo.x; x <= hi.x; ++x) {
-        if (x == lo.x || x == hi.x || y == lo.y || y == hi.y || z == lo.z || z == hi.z) voxels.push_back({x, y, z});
+        if (x == lo.x || x == hi.x || y == lo.y || y == hi.y || z == lo.z || z == hi.z)
+          voxels.push_back({x, y, z});
       }
   Bvo bvo = Bvo::FromVoxels(resolution, voxels).value();
   bvo.set_mapping(mapping);
@@ -56,7 +58,8 @@ std::vector<Vec3> SpherePoints(const ObjectBounds& b) {
   return points;
 }
 
-// The sphere's image lies inside the frame and between the planes, and spans more than 80 % of the smaller side.
+// The sphere's image lies inside the frame and between the planes, and spans more than 80 % of the smaller
+// side.
 void ExpectSphereFits(const Camera& camera, const ObjectBounds& bounds) {
   ASSERT_TRUE(CheckCamera(camera).ok()) << CheckCamera(camera).ToString();
   const CameraModel model(camera);
@@ -125,7 +128,8 @@ TEST(ViewCamera, BoundsHugRoundShapes) {
   std::vector<Voxel> voxels;
   for (int i = 0; i < 20000; ++i) {
     const double z = 1 - 2 * (i + 0.5) / 20000, t = 2.39996 * i, s = std::sqrt(1 - z * z);
-    voxels.push_back({static_cast<uint32_t>(c + radius * s * std::cos(t)), static_cast<uint32_t>(c + radius * s * std::sin(t)),
+    voxels.push_back({static_cast<uint32_t>(c + radius * s * std::cos(t)),
+                      static_cast<uint32_t>(c + radius * s * std::sin(t)),
                       static_cast<uint32_t>(c + radius * z)});
   }
   Bvo bvo = Bvo::FromVoxels(r, voxels).value();
@@ -173,7 +177,8 @@ TEST(ViewCamera, StrayVoxelsLeaveTheFraming) {
   }
   // Two bodies of the same size far apart are both kept.
   std::vector<Voxel> pair = BoxOfVoxels(512, {10, 10, 10}, {40, 40, 40}, mapping).ToVoxels();
-  for (const Voxel& v : BoxOfVoxels(512, {400, 400, 400}, {430, 430, 430}, mapping).ToVoxels()) pair.push_back(v);
+  for (const Voxel& v : BoxOfVoxels(512, {400, 400, 400}, {430, 430, 430}, mapping).ToVoxels())
+    pair.push_back(v);
   Bvo two = Bvo::FromVoxels(512, pair).value();
   two.set_mapping(mapping);
   EXPECT_NEAR(BoundsOf(two).extent[0], 424, 8);
@@ -206,8 +211,8 @@ TEST(ViewCamera, OrbitKeepsTheUpAxisUp) {
           const Camera camera = OrbitCamera(bounds, view);
           ExpectSphereFits(camera, bounds);
           const CameraModel model(camera);
-          // A point above the centre along the up axis is drawn above it; the elevation is the angle above the
-          // plane across the axis.
+          // A point above the centre along the up axis is drawn above it; the elevation is the angle above
+          // the plane across the axis.
           const auto centre = model.Project(bounds.centre);
           Vec3 top = bounds.centre;
           for (int a = 0; a < 3; ++a) top[a] += 0.5 * bounds.radius * up[a];
@@ -236,8 +241,8 @@ TEST(ViewCamera, OrbitFramesTheSphere) {
       for (double az : {0.0, 30.0, 90.0, 200.0}) {
         for (double el : {-90.0, -45.0, 0.0, 20.0, 90.0}) {
           for (double distance : {1.2, 2.6, 10.0}) {
-            SCOPED_TRACE(testing::Message() << orthographic << " " << w << "x" << h << " az " << az << " el " << el
-                                            << " d " << distance);
+            SCOPED_TRACE(testing::Message() << orthographic << " " << w << "x" << h << " az " << az << " el "
+                                            << el << " d " << distance);
             OrbitView view;
             view.azimuth_deg = az;
             view.elevation_deg = el;
@@ -321,11 +326,13 @@ TEST(ViewCamera, PosedCameraBracketsTheSphere) {
   EXPECT_GT(inside.near_plane, 0);
   EXPECT_TRUE(CheckCamera(inside).ok());
 
-  const Camera ortho = PosedCamera({0, 0, 5}, {0, 1, 0, std::numbers::pi / 2}, bounds, 45, true, 64, 64).value();
+  const Camera ortho =
+      PosedCamera({0, 0, 5}, {0, 1, 0, std::numbers::pi / 2}, bounds, 45, true, 64, 64).value();
   ExpectSphereFits(PosedCamera({0, 0, 5}, {0, 0, 1, 0}, bounds, 45, true, 64, 64).value(), bounds);
   EXPECT_TRUE(CheckCamera(ortho).ok());  // looking along -X: the sphere is beside it, the planes still valid
 
-  EXPECT_FALSE(PosedCamera({0, 0, 5}, {0, 1, 0, std::numbers::pi}, bounds, 45, false, 64, 64).ok());  // behind
+  EXPECT_FALSE(
+      PosedCamera({0, 0, 5}, {0, 1, 0, std::numbers::pi}, bounds, 45, false, 64, 64).ok());  // behind
   EXPECT_FALSE(PosedCamera({0, 0, 5}, {0, 0, 0, 1}, bounds, 45, false, 64, 64).ok());
   EXPECT_FALSE(PosedCamera({0, 0, 5}, {0, 0, 1, 0}, bounds, 0, false, 64, 64).ok());
   EXPECT_FALSE(PosedCamera({0, 0, 5}, {0, 0, 1, 0}, bounds, 45, false, 0, 64).ok());

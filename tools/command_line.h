@@ -4,11 +4,11 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
-#include <cctype>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <new>
@@ -18,9 +18,9 @@
 
 namespace oic {
 
-// Every usage error reads like the tools' other errors (README, "Errors"): the option, the value as given, and
-// what was expected: "oicenc: error: invalid argument: --resolution 'abc': expected an integer from 1 to 65536".
-// The validators below say "'VALUE': expected ..."; CLI11 puts the option's name and ": " in front.
+// Every usage error reads like the tools' other errors (README, "Errors"): the option, the value as given,
+// and what was expected: "oicenc: error: invalid argument: --resolution 'abc': expected an integer from 1 to
+// 65536". The validators below say "'VALUE': expected ..."; CLI11 puts the option's name and ": " in front.
 
 // An integer in [lo, hi].
 inline CLI::Validator IntegerIn(long long lo, long long hi) {
@@ -38,7 +38,8 @@ inline CLI::Validator IntegerIn(long long lo, long long hi) {
       "INT in " + std::to_string(lo) + ".." + std::to_string(hi), "IntegerIn");
 }
 
-// A finite number with lo < x < hi (open ends) or lo <= x <= hi, as `interval` names it: "(0, 1]", "(0, 180)".
+// A finite number with lo < x < hi (open ends) or lo <= x <= hi, as `interval` names it: "(0, 1]", "(0,
+// 180)".
 inline CLI::Validator NumberIn(double lo, double hi, bool lo_open, bool hi_open) {
   char interval[96];
   std::snprintf(interval, sizeof interval, "%c%g, %g%c", lo_open ? '(' : '[', lo, hi, hi_open ? ')' : ']');
@@ -60,7 +61,8 @@ inline CLI::Validator NumberIn(double lo, double hi, bool lo_open, bool hi_open)
 // One of `names`, spelt exactly.
 inline CLI::Validator OneOf(std::vector<std::string> names) {
   std::string list;
-  for (size_t i = 0; i < names.size(); ++i) list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  for (size_t i = 0; i < names.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
   return CLI::Validator(
       [names, list](std::string& text) -> std::string {
         if (std::find(names.begin(), names.end(), text) != names.end()) return {};
@@ -87,7 +89,8 @@ inline std::optional<uint64_t> ParseMemorySize(const std::string& text) {
     scale = static_cast<double>(uint64_t{1} << (10 * (k + 1)));
   }
   const double bytes = number * scale;
-  if (bytes < static_cast<double>(uint64_t{1} << 20) || bytes > static_cast<double>(uint64_t{1} << 50)) return std::nullopt;
+  if (bytes < static_cast<double>(uint64_t{1} << 20) || bytes > static_cast<double>(uint64_t{1} << 50))
+    return std::nullopt;
   return static_cast<uint64_t>(bytes);
 }
 
@@ -100,15 +103,17 @@ inline CLI::Validator MemorySize() {
       "", "MemorySize");
 }
 
-// The memory every run of a tool stays within unless told otherwise: well below a machine of today, well above
-// what ordinary inputs need.
+// The memory every run of a tool stays within unless told otherwise: well below a machine of today, well
+// above what ordinary inputs need.
 inline constexpr const char* kDefaultMemoryLimit = "4G";
 
 // --memory-limit SIZE into *limit (default kDefaultMemoryLimit); `what` says what it bounds.
 inline void AddMemoryLimitOption(CLI::App& app, std::string* limit, const std::string& what) {
-  app.add_option("--memory-limit", *limit,
-                 what + " (K, M, G, T units); work that would need more is refused before it starts, naming what "
-                        "it would need")
+  app.add_option(
+         "--memory-limit", *limit,
+         what +
+             " (K, M, G, T units); work that would need more is refused before it starts, naming what "
+             "it would need")
       ->check(MemorySize())
       ->type_name("SIZE")
       ->capture_default_str();
@@ -122,7 +127,8 @@ inline std::string UsageMessage(const CLI::ParseError& e) {
   }
   if (const std::string extra = "The following argument was not expected: "; message.rfind(extra, 0) == 0) {
     message = "unexpected argument '" + message.substr(extra.size()) + "'";
-  } else if (const std::string extras = "The following arguments were not expected: "; message.rfind(extras, 0) == 0) {
+  } else if (const std::string extras = "The following arguments were not expected: ";
+             message.rfind(extras, 0) == 0) {
     message = "unexpected arguments: " + message.substr(extras.size());
   }
   return "invalid argument: " + message;

@@ -14,8 +14,8 @@
 namespace oic {
 namespace {
 
-// Everything OpenEXRCore's callbacks touch: the file as it is written, at the offsets the library asks for. The
-// context's user data points at its ExrMessage.
+// Everything OpenEXRCore's callbacks touch: the file as it is written, at the offsets the library asks for.
+// The context's user data points at its ExrMessage.
 struct ExrWriteState : ExrMessage {
   explicit ExrWriteState(std::vector<uint8_t>* b) : bytes(b) {}
   std::vector<uint8_t>* bytes;
@@ -78,9 +78,12 @@ exr_result_t WriteExrChunk(exr_context_t context, int y, const std::vector<float
 }  // namespace
 
 StatusOr<FrameFormat> FrameFormatFromName(const std::string& path) {
-  OIC_RETURN_IF_ERROR(CheckOutputName("--render", path, {".png", ".jpg", ".jpeg", ".exr"}, "frames are PNG, JPEG or EXR"));
+  OIC_RETURN_IF_ERROR(
+      CheckOutputName("--render", path, {".png", ".jpg", ".jpeg", ".exr"}, "frames are PNG, JPEG or EXR"));
   const std::string ext = LowerExtension(path);
-  return ext == ".exr" ? FrameFormat::kExr : ext == ".jpg" || ext == ".jpeg" ? FrameFormat::kJpeg : FrameFormat::kPng;
+  return ext == ".exr"                     ? FrameFormat::kExr
+         : ext == ".jpg" || ext == ".jpeg" ? FrameFormat::kJpeg
+                                           : FrameFormat::kPng;
 }
 
 StatusOr<std::vector<std::string>> FrameFileNames(const std::string& pattern, size_t count) {
@@ -96,7 +99,8 @@ StatusOr<std::vector<std::string>> FrameFileNames(const std::string& pattern, si
     }
     const bool directive = j < pattern.size() && pattern[j] == 'd' && (pattern[i + 1] == 'd' || w > 0);
     if (!directive || begin != std::string::npos) {
-      return InvalidArgument("output name '", pattern, "': frame numbers go where one %d or %0Nd (N 1 to 9) is");
+      return InvalidArgument("output name '", pattern,
+                             "': frame numbers go where one %d or %0Nd (N 1 to 9) is");
     }
     begin = i;
     end = j + 1;
@@ -117,7 +121,8 @@ StatusOr<std::vector<std::string>> FrameFileNames(const std::string& pattern, si
   names.reserve(count);
   for (size_t k = 0; k < count; ++k) {
     std::string number = std::to_string(k);
-    if (number.size() < static_cast<size_t>(width)) number.insert(0, static_cast<size_t>(width) - number.size(), '0');
+    if (number.size() < static_cast<size_t>(width))
+      number.insert(0, static_cast<size_t>(width) - number.size(), '0');
     names.push_back(prefix + number + suffix);
   }
   return names;
@@ -128,7 +133,8 @@ StatusOr<std::vector<uint8_t>> EncodeFramePng(const Frame& frame) {
   return EncodePng(image.width, image.height, 4, image.rgba);
 }
 
-StatusOr<std::vector<uint8_t>> EncodeFrameJpeg(const Frame& frame, std::array<double, 3> background, int quality) {
+StatusOr<std::vector<uint8_t>> EncodeFrameJpeg(const Frame& frame, std::array<double, 3> background,
+                                               int quality) {
   const size_t pixels = size_t{frame.width} * frame.height;
   std::vector<uint8_t> rgb(3 * pixels);
   for (size_t p = 0; p < pixels; ++p) {

@@ -78,9 +78,10 @@ std::vector<int32_t> ImagePerVoxel(const oic::OctreeImage& image, std::span<cons
   return best;
 }
 
-// An output whose bytes are all made: written to its staged file now (so that what the run holds stays small),
-// committed with the others at the end.
-oic::Status Stage(const std::string& path, std::span<const uint8_t> bytes, std::vector<oic::StagedOutput>& staged) {
+// An output whose bytes are all made: written to its staged file now (so that what the run holds stays
+// small), committed with the others at the end.
+oic::Status Stage(const std::string& path, std::span<const uint8_t> bytes,
+                  std::vector<oic::StagedOutput>& staged) {
   OIC_ASSIGN_OR_RETURN(oic::StagedOutput output, oic::StagedOutput::Create(path));
   OIC_RETURN_IF_ERROR(output.Write(bytes));
   OIC_RETURN_IF_ERROR(output.Close());
@@ -97,11 +98,13 @@ oic::Status EncodeImages(const std::string& dir, const oic::OctreeImage& image,
     std::vector<uint8_t> rgb;
     if (!r.has_alpha) {
       rgb.reserve(r.pixels.pixel_count() * 3);
-      for (size_t p = 0; p < r.pixels.pixel_count(); ++p) rgb.insert(rgb.end(), &r.pixels.rgba[4 * p], &r.pixels.rgba[4 * p + 3]);
+      for (size_t p = 0; p < r.pixels.pixel_count(); ++p)
+        rgb.insert(rgb.end(), &r.pixels.rgba[4 * p], &r.pixels.rgba[4 * p + 3]);
     }
-    OIC_ASSIGN_OR_RETURN(std::vector<uint8_t> png,
-                         EncodePng(r.pixels.width, r.pixels.height, r.has_alpha ? 4 : 3,
-                                   r.has_alpha ? std::span<const uint8_t>(r.pixels.rgba) : std::span<const uint8_t>(rgb)));
+    OIC_ASSIGN_OR_RETURN(
+        std::vector<uint8_t> png,
+        EncodePng(r.pixels.width, r.pixels.height, r.has_alpha ? 4 : 3,
+                  r.has_alpha ? std::span<const uint8_t>(r.pixels.rgba) : std::span<const uint8_t>(rgb)));
     char name[32];
     std::snprintf(name, sizeof name, "image_%03zu.png", i);
     OIC_RETURN_IF_ERROR(Stage((std::filesystem::path(dir) / name).string(), png, staged));
@@ -120,16 +123,18 @@ void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic
   std::printf("octreeResolution: %u (depth %d)\n", h.octree_resolution, bvo.depth());
   std::printf("cube: origin (%.9g, %.9g, %.9g), scale %.9g model units per voxel\n", h.origin[0], h.origin[1],
               h.origin[2], h.scale);
-  std::printf("images: %u%s\n", h.image_count, image.voxel_image_index.empty() ? "" : " (with TBVO voxelImageIndex)");
+  std::printf("images: %u%s\n", h.image_count,
+              image.voxel_image_index.empty() ? "" : " (with TBVO voxelImageIndex)");
   for (size_t i = 0; i < image.cameras.size(); ++i) {
     const Camera& c = image.cameras[i];
     const ReferenceImage& r = image.images[i];
-    std::printf("  %zu: %s %ux%u, position (%.6g, %.6g, %.6g), orientation (%.6g, %.6g, %.6g, %.6g), "
-                "fieldOfView (%.6g, %.6g), near %.6g, far %.6g; %s%s, %s bytes\n",
-                i, c.orthographic ? "orthographic" : "perspective", c.width, c.height, c.position[0], c.position[1],
-                c.position[2], c.orientation[0], c.orientation[1], c.orientation[2], c.orientation[3],
-                c.field_of_view[0], c.field_of_view[1], c.near_plane, c.far_plane, ImageCodecName(r.codec),
-                r.has_alpha ? " + alpha" : "", std::to_string(r.coded_bytes).c_str());
+    std::printf(
+        "  %zu: %s %ux%u, position (%.6g, %.6g, %.6g), orientation (%.6g, %.6g, %.6g, %.6g), "
+        "fieldOfView (%.6g, %.6g), near %.6g, far %.6g; %s%s, %s bytes\n",
+        i, c.orthographic ? "orthographic" : "perspective", c.width, c.height, c.position[0], c.position[1],
+        c.position[2], c.orientation[0], c.orientation[1], c.orientation[2], c.orientation[3],
+        c.field_of_view[0], c.field_of_view[1], c.near_plane, c.far_plane, ImageCodecName(r.codec),
+        r.has_alpha ? " + alpha" : "", std::to_string(r.coded_bytes).c_str());
   }
   std::printf("chunks:\n");
   for (const ChunkView& chunk : container.chunks) {
@@ -138,7 +143,8 @@ void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic
     if (chunk.type == kChunkBvo && bvo.voxel_count() > 0) {
       const double stream_bits = 8.0 * static_cast<double>(chunk.payload.size() - 16);
       std::printf(" (node data %s bytes, %.4f bits per occupied voxel)",
-                  std::to_string(chunk.payload.size() - 16).c_str(), stream_bits / static_cast<double>(bvo.voxel_count()));
+                  std::to_string(chunk.payload.size() - 16).c_str(),
+                  stream_bits / static_cast<double>(bvo.voxel_count()));
     }
     std::printf("\n");
   }
@@ -154,7 +160,8 @@ void PrintInfo(const std::string& name, std::span<const uint8_t> file, const oic
                 bounds.extent[1], bounds.extent[2]);
     if (longest >= 0) {
       const char axis = static_cast<char>('x' + longest);
-      std::printf(", longest along %c: the up axis if it stands (render with --up +%c or -%c)", axis, axis, axis);
+      std::printf(", longest along %c: the up axis if it stands (render with --up +%c or -%c)", axis, axis,
+                  axis);
     }
     std::printf("\n");
   }
@@ -220,8 +227,8 @@ oic::StatusOr<oic::Camera> CameraFromFile(const oic::ViewSpec& view) {
   using namespace oic;
   OIC_ASSIGN_OR_RETURN(const std::vector<Camera> cameras, ReadCameraFile(view.path));
   if (view.index >= cameras.size()) {
-    return InvalidArgument("--view '", view.path, "#", view.index, "': the file has ", cameras.size(), " camera",
-                           cameras.size() == 1 ? "" : "s");
+    return InvalidArgument("--view '", view.path, "#", view.index, "': the file has ", cameras.size(),
+                           " camera", cameras.size() == 1 ? "" : "s");
   }
   return cameras[view.index];
 }
@@ -256,7 +263,8 @@ oic::StatusOr<RenderPlan> PlanRender(const Options& options) {
   }
   if (plan.view.kind == ViewSpec::Kind::kFile) {
     if (options.projection_given || options.fov_given) {
-      return InvalidArgument("--view '", options.view, "' takes its projection and field of view from the file; "
+      return InvalidArgument("--view '", options.view,
+                             "' takes its projection and field of view from the file; "
                              "--projection and --fov do not apply");
     }
     OIC_ASSIGN_OR_RETURN(const Camera camera, CameraFromFile(plan.view));
@@ -273,10 +281,13 @@ oic::StatusOr<RenderPlan> PlanRender(const Options& options) {
   }
   if (options.turntable > 0) {
     if (plan.view.kind != ViewSpec::Kind::kOrbit) {
-      return InvalidArgument("--turntable needs an orbit view (--view orbit:AZ,EL[,DIST]), not '", options.view, "'");
+      return InvalidArgument("--turntable needs an orbit view (--view orbit:AZ,EL[,DIST]), not '",
+                             options.view, "'");
     }
-    if (options.render == "-") return InvalidArgument("--turntable writes files; it cannot go with --render -");
-    OIC_ASSIGN_OR_RETURN(plan.outputs, FrameFileNames(options.render, static_cast<size_t>(options.turntable)));
+    if (options.render == "-")
+      return InvalidArgument("--turntable writes files; it cannot go with --render -");
+    OIC_ASSIGN_OR_RETURN(plan.outputs,
+                         FrameFileNames(options.render, static_cast<size_t>(options.turntable)));
   } else {
     plan.outputs = {options.render};
   }
@@ -284,13 +295,14 @@ oic::StatusOr<RenderPlan> PlanRender(const Options& options) {
 }
 
 // The viewing camera of frame k of the plan (k > 0 only for a turntable).
-oic::StatusOr<oic::Camera> FrameCamera(const RenderPlan& plan, const oic::ObjectBounds& bounds, const Options& options,
-                                       size_t k) {
+oic::StatusOr<oic::Camera> FrameCamera(const RenderPlan& plan, const oic::ObjectBounds& bounds,
+                                       const Options& options, size_t k) {
   using namespace oic;
   switch (plan.view.kind) {
     case ViewSpec::Kind::kOrbit: {
       OrbitView orbit;
-      orbit.azimuth_deg = plan.view.azimuth_deg + 360.0 * static_cast<double>(k) / std::max(options.turntable, 1);
+      orbit.azimuth_deg =
+          plan.view.azimuth_deg + 360.0 * static_cast<double>(k) / std::max(options.turntable, 1);
       orbit.elevation_deg = plan.view.elevation_deg;
       orbit.distance = plan.view.distance;
       orbit.up = plan.up;
@@ -304,18 +316,19 @@ oic::StatusOr<oic::Camera> FrameCamera(const RenderPlan& plan, const oic::Object
       return OrbitCamera(bounds, orbit);
     }
     case ViewSpec::Kind::kCamera: {
-      auto camera = PosedCamera(plan.view.position, plan.view.orientation, bounds, options.fov, plan.orthographic,
-                                plan.size[0], plan.size[1]);
+      auto camera = PosedCamera(plan.view.position, plan.view.orientation, bounds, options.fov,
+                                plan.orthographic, plan.size[0], plan.size[1]);
       if (!camera.ok()) return camera.status().WithContext(StrCat("--view '", options.view, "': "));
       return camera;
     }
-    case ViewSpec::Kind::kFile: return *plan.file_camera;
+    case ViewSpec::Kind::kFile:
+      return *plan.file_camera;
   }
   return InvalidArgument("unknown view");
 }
 
-// Every frame's camera, checked before the (expensive) preprocessing: the frame's pixel count, and fields a view
-// can push out of float range (a huge orbit distance, a field of view that rounds to 180 degrees).
+// Every frame's camera, checked before the (expensive) preprocessing: the frame's pixel count, and fields a
+// view can push out of float range (a huge orbit distance, a field of view that rounds to 180 degrees).
 oic::StatusOr<std::vector<oic::Camera>> FrameCameras(const RenderPlan& plan, const oic::ObjectBounds& bounds,
                                                      const Options& options) {
   using namespace oic;
@@ -342,7 +355,9 @@ std::string Numbers(const Values& values) {
   }
   return text;
 }
-std::string Numbers(std::initializer_list<double> values) { return Numbers<std::initializer_list<double>>(values); }
+std::string Numbers(std::initializer_list<double> values) {
+  return Numbers<std::initializer_list<double>>(values);
+}
 
 double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -359,16 +374,18 @@ constexpr uint64_t kDrawnFrameBytesPerPixel = 65, kEncodedFrameBytesPerPixel = 4
 // How many frames are encoded at once: one per thread, at most 16, within a quarter of the memory limit.
 size_t FrameBatch(const RenderPlan& plan, const Options& options, uint64_t memory_limit) {
   const uint64_t frame_bytes = uint64_t{plan.size[0]} * plan.size[1] * kEncodedFrameBytesPerPixel;
-  return std::clamp<size_t>(std::min<uint64_t>(ThreadCount(options), memory_limit / 4 / std::max<uint64_t>(frame_bytes, 1)),
-                            1, 16);
+  return std::clamp<size_t>(
+      std::min<uint64_t>(ThreadCount(options), memory_limit / 4 / std::max<uint64_t>(frame_bytes, 1)), 1, 16);
 }
 
 std::string Mebibytes(uint64_t bytes) {
   char text[32];
   if (bytes >= (uint64_t{1} << 30)) {
-    std::snprintf(text, sizeof text, "%.1f GiB", static_cast<double>(bytes) / static_cast<double>(uint64_t{1} << 30));
+    std::snprintf(text, sizeof text, "%.1f GiB",
+                  static_cast<double>(bytes) / static_cast<double>(uint64_t{1} << 30));
   } else {
-    std::snprintf(text, sizeof text, "%.0f MiB", static_cast<double>(bytes) / static_cast<double>(uint64_t{1} << 20));
+    std::snprintf(text, sizeof text, "%.0f MiB",
+                  static_cast<double>(bytes) / static_cast<double>(uint64_t{1} << 20));
   }
   return text;
 }
@@ -395,24 +412,28 @@ oic::Status CheckRunMemory(const oic::OctreeImage& image, const oic::Bvo& bvo, c
     rendered.cameras = image.cameras;
     parts.emplace_back("the render model", EstimatePreprocessBytes(rendered, ThreadCount(options)));
     const uint64_t pixels = uint64_t{plan->size[0]} * plan->size[1];
-    const size_t batch = std::min(FrameBatch(*plan, options, options.memory_limit_bytes), plan->outputs.size());
-    parts.emplace_back("the frames", pixels * (kDrawnFrameBytesPerPixel + batch * kEncodedFrameBytesPerPixel));
+    const size_t batch =
+        std::min(FrameBatch(*plan, options, options.memory_limit_bytes), plan->outputs.size());
+    parts.emplace_back("the frames",
+                       pixels * (kDrawnFrameBytesPerPixel + batch * kEncodedFrameBytesPerPixel));
   }
   uint64_t total = 0;
   for (const auto& part : parts) total += part.second;
   if (total <= options.memory_limit_bytes) return Status::Ok();
   std::string list;
-  for (const auto& [name, bytes] : parts) list += StrCat(list.empty() ? "" : ", ", name, " ", Mebibytes(bytes));
-  return LimitExceeded("this run needs about ", Mebibytes(total), " (", list, "), over the memory limit of ",
-                       Mebibytes(options.memory_limit_bytes), " (--memory-limit ", options.memory_limit, ")",
-                       plan ? "; --level renders a coarser cut" : "",
-                       !options.output.empty() && !options.no_colour ? "; -o with --no-colour streams the PLY" : "");
+  for (const auto& [name, bytes] : parts)
+    list += StrCat(list.empty() ? "" : ", ", name, " ", Mebibytes(bytes));
+  return LimitExceeded(
+      "this run needs about ", Mebibytes(total), " (", list, "), over the memory limit of ",
+      Mebibytes(options.memory_limit_bytes), " (--memory-limit ", options.memory_limit, ")",
+      plan ? "; --level renders a coarser cut" : "",
+      !options.output.empty() && !options.no_colour ? "; -o with --no-colour streams the PLY" : "");
 }
 
 // Preprocesses the object and renders every frame of the plan into staged outputs (encoded, not committed);
 // returns the summary line.
-oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const RenderPlan& plan, const Options& options,
-                                        oic::ProgressBar& progress,
+oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const RenderPlan& plan,
+                                        const Options& options, oic::ProgressBar& progress,
                                         uint64_t memory_limit, std::vector<oic::StagedOutput>& staged,
                                         std::vector<std::string>& warnings) {
   using namespace oic;
@@ -458,12 +479,17 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
     std::vector<StatusOr<std::vector<uint8_t>>> encoded(count, Status::Ok());
     auto encode = [&](size_t i) {
       switch (plan.format) {
-        case FrameFormat::kPng: encoded[i] = EncodeFramePng(frames[i]); break;
-        case FrameFormat::kJpeg:
-          encoded[i] = EncodeFrameJpeg(frames[i], {render.background[0], render.background[1], render.background[2]},
-                                       kFrameJpegQuality);
+        case FrameFormat::kPng:
+          encoded[i] = EncodeFramePng(frames[i]);
           break;
-        case FrameFormat::kExr: encoded[i] = EncodeFrameExr(frames[i], options.depth); break;
+        case FrameFormat::kJpeg:
+          encoded[i] =
+              EncodeFrameJpeg(frames[i], {render.background[0], render.background[1], render.background[2]},
+                              kFrameJpegQuality);
+          break;
+        case FrameFormat::kExr:
+          encoded[i] = EncodeFrameExr(frames[i], options.depth);
+          break;
       }
     };
     std::vector<std::thread> helpers;
@@ -483,27 +509,30 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
   if (n == 1) {
     std::snprintf(timing, sizeof timing, "preprocessing %.0f ms, frame %.1f ms", preprocess_ms, render_ms);
   } else {
-    std::snprintf(timing, sizeof timing, "preprocessing %.0f ms, %llu frames %.0f ms (%.1f ms each)", preprocess_ms,
-                  static_cast<unsigned long long>(n), render_ms, render_ms / static_cast<double>(n));
+    std::snprintf(timing, sizeof timing, "preprocessing %.0f ms, %llu frames %.0f ms (%.1f ms each)",
+                  preprocess_ms, static_cast<unsigned long long>(n), render_ms,
+                  render_ms / static_cast<double>(n));
   }
   std::string notes;
   if (!plan.mode && colourless && !object.cameras.empty()) {
-    notes += StrCat("\n", kTool, ": the reference views carry no colour, so the default mode is lit (shaded); "
+    notes += StrCat("\n", kTool,
+                    ": the reference views carry no colour, so the default mode is lit (shaded); "
                     "--mode diffuse draws their flat colour");
   }
-  if (const int longest = LongestAxis(bounds); !options.up_given && plan.view.kind == ViewSpec::Kind::kOrbit &&
-                                               longest >= 0 && longest != 1) {
+  if (const int longest = LongestAxis(bounds);
+      !options.up_given && plan.view.kind == ViewSpec::Kind::kOrbit && longest >= 0 && longest != 1) {
     const char axis = static_cast<char>('x' + longest);
-    notes += StrCat("\n", kTool, ": the object is longest along ", axis, "; if it stands on that axis, --up +", axis,
-                    " (or -", axis, ") shows it upright");
+    notes += StrCat("\n", kTool, ": the object is longest along ", axis,
+                    "; if it stands on that axis, --up +", axis, " (or -", axis, ") shows it upright");
   }
-  return StrCat(kTool, ": rendered ", n == 1 ? "" : StrCat(n, " frames "), size, " ", RenderModeName(render.mode),
-                " from ", object.cameras.size(), " reference views (", WithThousands(total.splats / n), " splats, ",
-                WithThousands(total.covered_pixels / n), " pixels covered", n == 1 ? "" : " per frame", "); ", timing,
-                " -> ", where, notes);
+  return StrCat(kTool, ": rendered ", n == 1 ? "" : StrCat(n, " frames "), size, " ",
+                RenderModeName(render.mode), " from ", object.cameras.size(), " reference views (",
+                WithThousands(total.splats / n), " splats, ", WithThousands(total.covered_pixels / n),
+                " pixels covered", n == 1 ? "" : " per frame", "); ", timing, " -> ", where, notes);
 }
 
-// The voxel centres of `bvo` (the octree or its --level cut) as PLY, coloured from the reference images unless
+// The voxel centres of `bvo` (the octree or its --level cut) as PLY, coloured from the reference images
+// unless
 // --no-colour, with the image index when asked, streamed into a staged output that the caller commits.
 oic::StatusOr<oic::StagedOutput> WriteVoxelPly(const oic::OctreeImage& image, const oic::Bvo& bvo,
                                                const Options& options) {
@@ -517,8 +546,8 @@ oic::StatusOr<oic::StagedOutput> WriteVoxelPly(const oic::OctreeImage& image, co
                                           [](const ReferenceImage& r) { return r.has_alpha; });
   const PlyVertexWriter writer(bvo.voxel_count(), colour, options.index_property, ply);
   OIC_ASSIGN_OR_RETURN(StagedOutput file, StagedOutput::Create(options.output));
-  OIC_RETURN_IF_ERROR(
-      file.Write(std::span<const uint8_t>(reinterpret_cast<const uint8_t*>(writer.header().data()), writer.header().size())));
+  OIC_RETURN_IF_ERROR(file.Write(std::span<const uint8_t>(
+      reinterpret_cast<const uint8_t*>(writer.header().data()), writer.header().size())));
 
   // Records a chunk at a time, so that only the chunk's bytes are held.
   constexpr size_t kChunk = size_t{1} << 13;  // small enough that its buffers cost few page faults
@@ -550,16 +579,19 @@ oic::StatusOr<oic::StagedOutput> WriteVoxelPly(const oic::OctreeImage& image, co
   const std::vector<int32_t> chosen = ImagePerVoxel(image, voxels, bvo.mapping(), options.level);
   std::vector<Rgba8> colours;
   if (colour) {
-    const std::vector<uint8_t> rgba = ColourVoxelsFromImages(voxels, bvo.mapping(), image.cameras, image.images, chosen);
+    const std::vector<uint8_t> rgba =
+        ColourVoxelsFromImages(voxels, bvo.mapping(), image.cameras, image.images, chosen);
     colours.resize(voxels.size());
-    for (size_t i = 0; i < voxels.size(); ++i) colours[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]};
+    for (size_t i = 0; i < voxels.size(); ++i)
+      colours[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]};
   }
   for (size_t first = 0; first < voxels.size(); first += kChunk) {
     const size_t n = std::min(kChunk, voxels.size() - first);
-    OIC_RETURN_IF_ERROR(write_chunk(std::span<const Voxel>(voxels).subspan(first, n),
-                                    colour ? std::span<const Rgba8>(colours).subspan(first, n) : std::span<const Rgba8>(),
-                                    options.index_property ? std::span<const int32_t>(chosen).subspan(first, n)
-                                                           : std::span<const int32_t>()));
+    OIC_RETURN_IF_ERROR(
+        write_chunk(std::span<const Voxel>(voxels).subspan(first, n),
+                    colour ? std::span<const Rgba8>(colours).subspan(first, n) : std::span<const Rgba8>(),
+                    options.index_property ? std::span<const int32_t>(chosen).subspan(first, n)
+                                           : std::span<const int32_t>()));
   }
   return file;
 }
@@ -569,9 +601,11 @@ oic::StatusOr<oic::StagedOutput> WriteVoxelPly(const oic::OctreeImage& image, co
 oic::Status CheckDestinations(const Options& options, const std::optional<RenderPlan>& plan) {
   using namespace oic;
   if (!options.output.empty()) OIC_RETURN_IF_ERROR(CheckOutputDestination("-o", options.output));
-  if (!options.cameras_json.empty()) OIC_RETURN_IF_ERROR(CheckOutputDestination("--cameras-json", options.cameras_json));
+  if (!options.cameras_json.empty())
+    OIC_RETURN_IF_ERROR(CheckOutputDestination("--cameras-json", options.cameras_json));
   if (plan) {
-    for (const std::string& frame : plan->outputs) OIC_RETURN_IF_ERROR(CheckOutputDestination("--render", frame));
+    for (const std::string& frame : plan->outputs)
+      OIC_RETURN_IF_ERROR(CheckOutputDestination("--render", frame));
   }
   if (!options.images_dir.empty()) {
     std::filesystem::path folder = options.images_dir;
@@ -581,7 +615,8 @@ oic::Status CheckDestinations(const Options& options, const std::optional<Render
     if (!std::filesystem::is_directory(existing, error)) {
       return IoError("--images '", options.images_dir, "': '", existing, "' is not a folder");
     }
-    OIC_RETURN_IF_ERROR(CheckOutputDestination("--images", (std::filesystem::path(existing) / "image_000.png").string()));
+    OIC_RETURN_IF_ERROR(
+        CheckOutputDestination("--images", (std::filesystem::path(existing) / "image_000.png").string()));
   }
   return Status::Ok();
 }
@@ -595,8 +630,10 @@ oic::Status CheckStandardOutput(const Options& options) {
   if (options.cameras_json == "-") users.push_back("--cameras-json -");
   if (users.size() < 2) return oic::Status::Ok();
   std::string list;
-  for (size_t i = 0; i < users.size(); ++i) list += (i == 0 ? "" : i + 1 == users.size() ? " and " : ", ") + users[i];
-  return oic::InvalidArgument(list, users.size() == 2 ? " would both" : " would all", " write standard output");
+  for (size_t i = 0; i < users.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == users.size() ? " and " : ", ") + users[i];
+  return oic::InvalidArgument(list, users.size() == 2 ? " would both" : " would all",
+                              " write standard output");
 }
 
 // What the command line asks for, checked before the stream is read.
@@ -604,15 +641,17 @@ oic::Status CheckRequest(const Options& options) {
   using namespace oic;
   if (!options.info && options.output.empty() && options.render.empty() && options.images_dir.empty() &&
       options.cameras_json.empty()) {
-    return InvalidArgument("give -o OUTPUT.ply, --render IMAGE.png, --images DIR, --cameras-json FILE or --info "
-                           "(see --help)");
+    return InvalidArgument(
+        "give -o OUTPUT.ply, --render IMAGE.png, --images DIR, --cameras-json FILE or --info "
+        "(see --help)");
   }
   OIC_RETURN_IF_ERROR(CheckStandardOutput(options));
   if (!options.output.empty()) {
     OIC_RETURN_IF_ERROR(CheckOutputName("-o", options.output, {".ply"}, "oicdec writes the voxels as PLY"));
   }
   if (!options.cameras_json.empty()) {
-    OIC_RETURN_IF_ERROR(CheckOutputName("--cameras-json", options.cameras_json, {".json"}, "cameras are JSON"));
+    OIC_RETURN_IF_ERROR(
+        CheckOutputName("--cameras-json", options.cameras_json, {".json"}, "cameras are JSON"));
   }
   return Status::Ok();
 }
@@ -629,7 +668,8 @@ int Run(const Options& options) {
   if (const Status destinations = CheckDestinations(options, plan); !destinations.ok()) {
     return ReportError(kTool, destinations);
   }
-  const bool writes = !options.output.empty() || plan || !options.images_dir.empty() || !options.cameras_json.empty();
+  const bool writes =
+      !options.output.empty() || plan || !options.images_dir.empty() || !options.cameras_json.empty();
   ProgressBar progress(plan ? 5 : 3, options.quiet || !writes);
   // Errors are reported after the bar is gone, so the one line stands alone.
   auto fail = [&](const Status& status) {
@@ -645,7 +685,8 @@ int Run(const Options& options) {
   auto image = DecodeOctreeImage(*file, limits);
   if (!image.ok()) return fail(image.status().WithContext(StrCat("'", options.input, "': ")));
   if (options.index_property && image->cameras.empty()) {
-    return fail(InvalidArgument("--index-property: '", options.input, "' has no reference images, so no voxel has "
+    return fail(InvalidArgument("--index-property: '", options.input,
+                                "' has no reference images, so no voxel has "
                                 "an image index"));
   }
   if (options.info) {
@@ -666,12 +707,14 @@ int Run(const Options& options) {
   Bvo bvo = image->bvo;
   if (options.level >= 0) {
     if (options.level > bvo.depth()) {
-      return fail(InvalidArgument("--level ", options.level, " is deeper than the octree (depth ", bvo.depth(), ")"));
+      return fail(
+          InvalidArgument("--level ", options.level, " is deeper than the octree (depth ", bvo.depth(), ")"));
     }
     bvo = bvo.CutToLevel(options.level);
   }
   if (plan) {  // the views first: a bad one is a clearer error than the memory it would take
-    if (auto cameras = FrameCameras(*plan, BoundsOf(bvo), options); !cameras.ok()) return fail(cameras.status());
+    if (auto cameras = FrameCameras(*plan, BoundsOf(bvo), options); !cameras.ok())
+      return fail(cameras.status());
   }
   if (const Status memory = CheckRunMemory(*image, bvo, options, plan); !memory.ok()) return fail(memory);
   if (!options.images_dir.empty()) {
@@ -684,7 +727,8 @@ int Run(const Options& options) {
   }
   if (!options.cameras_json.empty()) {
     const std::string json = CamerasToJson(image->cameras);
-    const Status written = Stage(options.cameras_json, std::span(reinterpret_cast<const uint8_t*>(json.data()), json.size()), staged);
+    const Status written = Stage(
+        options.cameras_json, std::span(reinterpret_cast<const uint8_t*>(json.data()), json.size()), staged);
     if (!written.ok()) return fail(written);
   }
   if (plan) {
@@ -693,7 +737,8 @@ int Run(const Options& options) {
     Bvo full = std::exchange(image->bvo, options.output.empty() ? std::move(bvo) : bvo);
     std::vector<uint8_t> tbvo;
     if (options.level >= 0) tbvo = std::exchange(image->voxel_image_index, {});
-    auto message = RenderFrames(*image, *plan, options, progress, options.memory_limit_bytes, staged, warnings);
+    auto message =
+        RenderFrames(*image, *plan, options, progress, options.memory_limit_bytes, staged, warnings);
     if (!message.ok()) return fail(message.status());
     messages.push_back(std::move(message).value());
     if (!options.output.empty()) image->bvo = std::move(full);
@@ -704,8 +749,8 @@ int Run(const Options& options) {
     auto written = WriteVoxelPly(*image, bvo, options);
     if (!written.ok()) return fail(written.status());
     staged.push_back(std::move(written).value());
-    messages.push_back(StrCat(kTool, ": ", WithThousands(bvo.voxel_count()), " voxel", bvo.voxel_count() == 1 ? "" : "s",
-                              " at R=", bvo.resolution(), " -> ",
+    messages.push_back(StrCat(kTool, ": ", WithThousands(bvo.voxel_count()), " voxel",
+                              bvo.voxel_count() == 1 ? "" : "s", " at R=", bvo.resolution(), " -> ",
                               options.output == "-" ? "standard output" : options.output));
   }
   progress.Stage("writing");
@@ -724,25 +769,28 @@ int Run(const Options& options) {
 
 int main(int argc, char** argv) {
   Options options;
-  CLI::App app{"Decodes an MPEG-4 AFX OctreeImage bitstream (.oic): writes the voxel centres in model coordinates "
-               "as PLY, renders the object (PNG or EXR), writes the reference images and cameras, or reports what the "
-               "stream holds.",
-               kTool};
+  CLI::App app{
+      "Decodes an MPEG-4 AFX OctreeImage bitstream (.oic): writes the voxel centres in model coordinates "
+      "as PLY, renders the object (PNG or EXR), writes the reference images and cameras, or reports what the "
+      "stream holds.",
+      kTool};
   app.add_option("input", options.input, "Input .oic file; '-' reads standard input")->required();
-  CLI::Option* output =
-      app.add_option("-o,--output", options.output,
-                     "Output PLY (.ply) of voxel centres, coloured from the reference images; '-' writes standard "
-                     "output");
+  CLI::Option* output = app.add_option(
+      "-o,--output", options.output,
+      "Output PLY (.ply) of voxel centres, coloured from the reference images; '-' writes standard "
+      "output");
   app.add_option("--images", options.images_dir, "Write the decoded reference images as DIR/image_NNN.png");
   app.add_option("--cameras-json", options.cameras_json,
                  "Write the reference cameras as JSON (docs/dibr-rig.md); '-' writes standard output");
-  app.add_flag("--index-property", options.index_property,
-               "Add each voxel's image index (TBVO, or the best camera) to the PLY as property int image_index "
-               "(also with --no-colour)")
+  app.add_flag(
+         "--index-property", options.index_property,
+         "Add each voxel's image index (TBVO, or the best camera) to the PLY as property int image_index "
+         "(also with --no-colour)")
       ->needs(output);
   app.add_flag("--no-colour", options.no_colour, "Write voxel centres only, without colours")->needs(output);
   app.add_flag("--info", options.info,
-               "Print the header, each chunk with its size, nodes per level and voxels (on standard output; with other "
+               "Print the header, each chunk with its size, nodes per level and voxels (on standard output; "
+               "with other "
                "outputs, before they are written)");
   app.add_option("--level", options.level, "Decode the level-of-detail cut at this octree level")
       ->check(oic::IntegerIn(0, 16));
@@ -750,66 +798,73 @@ int main(int argc, char** argv) {
   app.add_flag("--double", options.double_precision, "Write double-precision coordinates (default: float)")
       ->needs(output);
   CLI::Option* render =
-      app.add_option("--render", options.render,
-                     "Render the object to this image, its format from the name: .png (8-bit RGBA; also a name "
-                     "without extension), .jpg/.jpeg (RGB over the background colour, quality 95) or .exr (float "
-                     "RGBA, colour premultiplied); '-' writes PNG to standard output (docs/rendering.md)")
+      app.add_option(
+             "--render", options.render,
+             "Render the object to this image, its format from the name: .png (8-bit RGBA; also a name "
+             "without extension), .jpg/.jpeg (RGB over the background colour, quality 95) or .exr (float "
+             "RGBA, colour premultiplied); '-' writes PNG to standard output (docs/rendering.md)")
           ->type_name("IMAGE");
   auto needs_render = [&](CLI::Option* option) { option->needs(render)->group("Rendering (with --render)"); };
-  needs_render(app.add_option("--view", options.view,
-                              "Viewing camera: orbit:AZ,EL[,DIST] (degrees about the up axis, +Y from +Z towards +X "
-                              "by default (--up); EL above the plane across it; DIST in bounding radii from the "
-                              "centre, > 1), camera:PX,PY,PZ,AX,AY,AZ,ANGLE "
-                              "(VRML position and orientation axis + angle in radians), or FILE.json[#K] (camera K, "
-                              "default 0, of a camera file as --cameras-json writes it, resized to --size)")
-                   ->type_name("SPEC")
-                   ->capture_default_str());
+  needs_render(
+      app.add_option("--view", options.view,
+                     "Viewing camera: orbit:AZ,EL[,DIST] (degrees about the up axis, +Y from +Z towards +X "
+                     "by default (--up); EL above the plane across it; DIST in bounding radii from the "
+                     "centre, > 1), camera:PX,PY,PZ,AX,AY,AZ,ANGLE "
+                     "(VRML position and orientation axis + angle in radians), or FILE.json[#K] (camera K, "
+                     "default 0, of a camera file as --cameras-json writes it, resized to --size)")
+          ->type_name("SPEC")
+          ->capture_default_str());
   CLI::Option* up =
       app.add_option("--up", options.up,
                      "Up axis of orbit views: +x, -x, +y, -y, +z or -z (a Z-up scan: +z; a Kinect scene: -y)")
           ->type_name("AXIS")
           ->capture_default_str();
   needs_render(up);
-  CLI::Option* projection =
-      app.add_option("--projection", options.projection, "perspective or orthographic (orbit and camera: views)")
-          ->check(oic::OneOf({"perspective", "orthographic"}))
-          ->type_name("KIND")
-          ->capture_default_str();
+  CLI::Option* projection = app.add_option("--projection", options.projection,
+                                           "perspective or orthographic (orbit and camera: views)")
+                                ->check(oic::OneOf({"perspective", "orthographic"}))
+                                ->type_name("KIND")
+                                ->capture_default_str();
   needs_render(projection);
-  CLI::Option* fov = app.add_option("--fov", options.fov,
-                                    "Perspective field of view in degrees across the smaller image side (camera: "
-                                    "views; orbit views fit the object unless --fov is given)")
-                         ->type_name("DEG")
-                         ->check(oic::NumberIn(0, 180, true, true))
-                         ->capture_default_str();
+  CLI::Option* fov =
+      app.add_option("--fov", options.fov,
+                     "Perspective field of view in degrees across the smaller image side (camera: "
+                     "views; orbit views fit the object unless --fov is given)")
+          ->type_name("DEG")
+          ->check(oic::NumberIn(0, 180, true, true))
+          ->capture_default_str();
   needs_render(fov);
-  needs_render(app.add_option("--mode", options.mode,
-                              "Comma-separated: diffuse (view-independent colour), view (view-dependent colour, the "
-                              "Implicit Light Field), transparent (alpha composited back to front), lit (Phong with "
-                              "the preprocessed normals); e.g. view,lit. Default: diffuse, or lit for a stream "
-                              "without reference images")
-                   ->type_name("LIST"));
+  needs_render(
+      app.add_option("--mode", options.mode,
+                     "Comma-separated: diffuse (view-independent colour), view (view-dependent colour, the "
+                     "Implicit Light Field), transparent (alpha composited back to front), lit (Phong with "
+                     "the preprocessed normals); e.g. view,lit. Default: diffuse, or lit for a stream "
+                     "without reference images")
+          ->type_name("LIST"));
   const oic::Light default_light;
   const oic::Material default_material;
-  needs_render(app.add_option("--light", options.lights,
-                              oic::StrCat("A light (repeatable): dir:X,Y,Z[,R,G,B] (towards the light) or "
-                                          "point:X,Y,Z[,R,G,B] (its position, model coordinates); colour 1,1,1 is "
-                                          "white. Default: one white directional light towards ",
-                                          Numbers(default_light.vector)))
-                   ->type_name("SPEC")
-                   ->expected(1)
-                   ->take_all());
-  needs_render(app.add_option("--material", options.material,
-                              oic::StrCat("Phong material for lit: KA,KD,KS,SHININESS (ambient, diffuse, specular, "
-                                          "exponent; default ",
-                                          Numbers({default_material.ambient, default_material.diffuse,
-                                                   default_material.specular, default_material.shininess}),
-                                          ")"))
-                   ->type_name("K,K,K,N"));
-  needs_render(app.add_option("--kernel", options.kernel,
-                              "Direction kernel of view: A,B,C of 1 / (angle^A + B)^C, angle in radians (default: "
-                              "chosen from the number of reference cameras, sharper with more)")
-                   ->type_name("A,B,C"));
+  needs_render(
+      app.add_option("--light", options.lights,
+                     oic::StrCat("A light (repeatable): dir:X,Y,Z[,R,G,B] (towards the light) or "
+                                 "point:X,Y,Z[,R,G,B] (its position, model coordinates); colour 1,1,1 is "
+                                 "white. Default: one white directional light towards ",
+                                 Numbers(default_light.vector)))
+          ->type_name("SPEC")
+          ->expected(1)
+          ->take_all());
+  needs_render(
+      app.add_option("--material", options.material,
+                     oic::StrCat("Phong material for lit: KA,KD,KS,SHININESS (ambient, diffuse, specular, "
+                                 "exponent; default ",
+                                 Numbers({default_material.ambient, default_material.diffuse,
+                                          default_material.specular, default_material.shininess}),
+                                 ")"))
+          ->type_name("K,K,K,N"));
+  needs_render(
+      app.add_option("--kernel", options.kernel,
+                     "Direction kernel of view: A,B,C of 1 / (angle^A + B)^C, angle in radians (default: "
+                     "chosen from the number of reference cameras, sharper with more)")
+          ->type_name("A,B,C"));
   needs_render(app.add_option("--size", options.size, "Frame size WIDTHxHEIGHT, or N for NxN")
                    ->type_name("WxH")
                    ->capture_default_str());
@@ -818,16 +873,19 @@ int main(int argc, char** argv) {
                               "transparent black")
                    ->type_name("RGBA")
                    ->capture_default_str());
-  needs_render(app.add_option("--turntable", options.turntable,
-                              "Render N frames, the orbit's azimuth stepping by 360/N; names from a %d or %0Nd in the "
-                              "output name, else _0000, _0001, ... before its extension")
-                   ->type_name("N")
-                   ->check(oic::IntegerIn(1, 3600)));
-  needs_render(app.add_flag("--depth", options.depth, "Add a Z channel (depth along the viewing axis) to .exr output"));
-  needs_render(app.add_option("--threads", options.threads, "Threads for preprocessing and rendering; 0: all cores")
-                   ->type_name("N")
-                   ->check(oic::IntegerIn(0, 256))
-                   ->capture_default_str());
+  needs_render(
+      app.add_option("--turntable", options.turntable,
+                     "Render N frames, the orbit's azimuth stepping by 360/N; names from a %d or %0Nd in the "
+                     "output name, else _0000, _0001, ... before its extension")
+          ->type_name("N")
+          ->check(oic::IntegerIn(1, 3600)));
+  needs_render(app.add_flag("--depth", options.depth,
+                            "Add a Z channel (depth along the viewing axis) to .exr output"));
+  needs_render(
+      app.add_option("--threads", options.threads, "Threads for preprocessing and rendering; 0: all cores")
+          ->type_name("N")
+          ->check(oic::IntegerIn(0, 256))
+          ->capture_default_str());
   oic::AddMemoryLimitOption(app, &options.memory_limit, "The most memory the run may hold, outputs included");
   oic::AddCommonFlags(app, kTool, OIC_VERSION, &options.quiet);
   if (const auto exit_code = oic::ParseCommandLine(app, argc, argv, kTool)) return *exit_code;

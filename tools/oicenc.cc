@@ -41,14 +41,16 @@ struct Options {
   std::set<std::string> given;  // the options on the command line, by their long names
 };
 
-// "--a does not apply", "--a, --b and --c do not apply" of those of `names` that were given; "" when none was.
+// "--a does not apply", "--a, --b and --c do not apply" of those of `names` that were given; "" when none
+// was.
 std::string GivenAmong(const Options& options, std::initializer_list<const char*> names) {
   std::vector<std::string> found;
   for (const char* name : names) {
     if (options.given.count(name) > 0) found.push_back(name);
   }
   std::string list;
-  for (size_t i = 0; i < found.size(); ++i) list += (i == 0 ? "" : i + 1 == found.size() ? " and " : ", ") + found[i];
+  for (size_t i = 0; i < found.size(); ++i)
+    list += (i == 0 ? "" : i + 1 == found.size() ? " and " : ", ") + found[i];
   return found.empty() ? "" : list + (found.size() == 1 ? " does not apply" : " do not apply");
 }
 
@@ -57,7 +59,8 @@ oic::Status CheckCombinations(const Options& options) {
   using namespace oic;
   const int sources = !options.example.empty() + !options.input.empty() + !options.dibr.empty();
   if (sources != 1) {
-    return InvalidArgument("give exactly one of an INPUT file, --example NAME or --dibr RIG.json (see --help)");
+    return InvalidArgument(
+        "give exactly one of an INPUT file, --example NAME or --dibr RIG.json (see --help)");
   }
   if (!options.dibr.empty()) {
     if (const std::string list =
@@ -68,8 +71,8 @@ oic::Status CheckCombinations(const Options& options) {
     }
   }
   if (options.no_images) {
-    if (const std::string list = GivenAmong(options, {"--cameras", "--image-size", "--image-format", "--quality",
-                                                      "--specular", "--tbvo", "--opacity"});
+    if (const std::string list = GivenAmong(options, {"--cameras", "--image-size", "--image-format",
+                                                      "--quality", "--specular", "--tbvo", "--opacity"});
         !list.empty()) {
       return InvalidArgument("--no-images writes no reference images: ", list);
     }
@@ -159,7 +162,8 @@ int Run(const Options& options) {
     }
     if (!scene.ok()) return fail(scene.status());
     if (!options.quiet) {
-      for (const std::string& warning : report.warnings) progress.Print(StrCat(kTool, ": warning: ", warning));
+      for (const std::string& warning : report.warnings)
+        progress.Print(StrCat(kTool, ": warning: ", warning));
     }
     progress.Stage(views->images ? "rendering the reference views" : "building the octree");
     image = BuildOctreeImage(*scene, *views);
@@ -176,26 +180,35 @@ int Run(const Options& options) {
 
   const Bvo& bvo = image->bvo;
   if (bvo.voxel_count() < kFewVoxels && options.dibr.empty() && !options.integer_grid && !options.quiet) {
-    ReportWarning(kTool, StrCat("--resolution ", options.resolution, " leaves ", bvo.voxel_count(), " voxel",
-                                bvo.voxel_count() == 1 ? "" : "s", ": too few to show the shape (try 256 or more)"));
+    ReportWarning(kTool,
+                  StrCat("--resolution ", options.resolution, " leaves ", bvo.voxel_count(), " voxel",
+                         bvo.voxel_count() == 1 ? "" : "s", ": too few to show the shape (try 256 or more)"));
   }
   if (!options.quiet) {
     const double voxels = static_cast<double>(std::max<uint64_t>(bvo.voxel_count(), 1));
-    const char* unit = report.kind == "point cloud" ? "points" : report.kind == "DIBR rig" ? "cameras" : "triangles";
-    const std::string nan = report.nan_points_skipped ? " (" + WithThousands(report.nan_points_skipped) + " NaN skipped)" : "";
-    const std::string source = !options.example.empty() ? options.example : !options.dibr.empty() ? options.dibr : options.input;
+    const char* unit = report.kind == "point cloud" ? "points"
+                       : report.kind == "DIBR rig"  ? "cameras"
+                                                    : "triangles";
+    const std::string nan =
+        report.nan_points_skipped ? " (" + WithThousands(report.nan_points_skipped) + " NaN skipped)" : "";
+    const std::string source = !options.example.empty() ? options.example
+                               : !options.dibr.empty()  ? options.dibr
+                                                        : options.input;
     // The rate per voxel is the geometry's: with images the file's bytes say little about the octree.
-    std::fprintf(stderr, "%s: %s, %s %s%s -> %s voxel%s at R=%u (%s nodes); %s bytes, profile %s, geometry %.3f "
+    std::fprintf(stderr,
+                 "%s: %s, %s %s%s -> %s voxel%s at R=%u (%s nodes); %s bytes, profile %s, geometry %.3f "
                  "bits/voxel\n",
                  kTool, source.c_str(), WithThousands(report.input_elements).c_str(), unit, nan.c_str(),
-                 WithThousands(bvo.voxel_count()).c_str(), bvo.voxel_count() == 1 ? "" : "s", bvo.resolution(),
-                 WithThousands(bvo.node_count()).c_str(), WithThousands(stream->size()).c_str(), ProfileName(*profile),
+                 WithThousands(bvo.voxel_count()).c_str(), bvo.voxel_count() == 1 ? "" : "s",
+                 bvo.resolution(), WithThousands(bvo.node_count()).c_str(),
+                 WithThousands(stream->size()).c_str(), ProfileName(*profile),
                  8.0 * static_cast<double>(stats.bvo_bytes) / voxels);
     if (!image->cameras.empty()) {
       std::fprintf(stderr, "%s: BVO %s bytes, TBVO %s, %zu %s images %s (alpha %s), other %s\n", kTool,
                    WithThousands(stats.bvo_bytes).c_str(), WithThousands(stats.tbvo_bytes).c_str(),
-                   image->cameras.size(), ImageCodecName(encode.image_codec), WithThousands(stats.image_bytes).c_str(),
-                   WithThousands(stats.alpha_bytes).c_str(), WithThousands(stats.header_bytes).c_str());
+                   image->cameras.size(), ImageCodecName(encode.image_codec),
+                   WithThousands(stats.image_bytes).c_str(), WithThousands(stats.alpha_bytes).c_str(),
+                   WithThousands(stats.header_bytes).c_str());
     }
   }
   return 0;
@@ -205,19 +218,23 @@ int Run(const Options& options) {
 
 int main(int argc, char** argv) {
   Options options;
-  CLI::App app{"Encodes a mesh (OBJ, PLY, glTF/GLB), a point cloud (PLY, PCD) or a built-in model into an MPEG-4 AFX "
-               "OctreeImage bitstream (.oic).",
-               kTool};
-  app.add_option("input", options.input,
-                 "Mesh (.obj, .ply with faces, .gltf, .glb) or point cloud (.ply, .pcd); '-' reads standard input");
-  app.add_option("-o,--output", options.output, "Output .oic file (.oic, or a name without extension); '-' writes "
+  CLI::App app{
+      "Encodes a mesh (OBJ, PLY, glTF/GLB), a point cloud (PLY, PCD) or a built-in model into an MPEG-4 AFX "
+      "OctreeImage bitstream (.oic).",
+      kTool};
+  app.add_option(
+      "input", options.input,
+      "Mesh (.obj, .ply with faces, .gltf, .glb) or point cloud (.ply, .pcd); '-' reads standard input");
+  app.add_option("-o,--output", options.output,
+                 "Output .oic file (.oic, or a name without extension); '-' writes "
                  "standard output")
       ->required();
   app.add_option("-r,--resolution", options.resolution, "octreeResolution R: voxels along the cube's side")
       ->check(oic::IntegerIn(1, 65536))
       ->capture_default_str();
-  app.add_flag("--integer-grid", options.integer_grid,
-               "Input coordinates already are voxel indices in [0, R): no fitting, lossless for integer input");
+  app.add_flag(
+      "--integer-grid", options.integer_grid,
+      "Input coordinates already are voxel indices in [0, R): no fitting, lossless for integer input");
   app.add_option("--profile", options.profile, "BVO coding: afx (context-modelled range coding) or raw")
       ->check(oic::OneOf({"afx", "raw"}))
       ->capture_default_str();
@@ -226,27 +243,35 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--example", options.example, "Encode a built-in procedural model instead of INPUT")
       ->check(oic::OneOf({"sphere", "torus", "box"}));
-  app.add_option("--dibr", options.dibr,
-                 "Encode a DIBR rig instead of INPUT: cameras with colour and depth images (docs/dibr-rig.md)");
-  app.add_option("--cameras", options.cameras,
-                 "Reference cameras: box6 (the 6 orthographic faces of the cube), sphere:N (N perspective cameras "
-                 "around it) or a FILE.json of cameras (docs/dibr-rig.md)")
+  app.add_option(
+      "--dibr", options.dibr,
+      "Encode a DIBR rig instead of INPUT: cameras with colour and depth images (docs/dibr-rig.md)");
+  app.add_option(
+         "--cameras", options.cameras,
+         "Reference cameras: box6 (the 6 orthographic faces of the cube), sphere:N (N perspective cameras "
+         "around it) or a FILE.json of cameras (docs/dibr-rig.md)")
       ->capture_default_str();
-  app.add_option("--image-size", options.image_size,
-                 "Width and height of each rendered reference view (default: R, clamped to 64..512, about a pixel "
-                 "per voxel)")
+  app.add_option(
+         "--image-size", options.image_size,
+         "Width and height of each rendered reference view (default: R, clamped to 64..512, about a pixel "
+         "per voxel)")
       ->check(oic::IntegerIn(1, 8192));
-  app.add_option("--image-format", options.image_format, "Reference image colour coding; alpha is always lossless")
+  app.add_option("--image-format", options.image_format,
+                 "Reference image colour coding; alpha is always lossless")
       ->check(oic::OneOf({"jpeg", "png"}))
       ->capture_default_str();
-  app.add_option("--quality", options.quality, "JPEG quality")->check(oic::IntegerIn(1, 100))->capture_default_str();
+  app.add_option("--quality", options.quality, "JPEG quality")
+      ->check(oic::IntegerIn(1, 100))
+      ->capture_default_str();
   app.add_flag("--specular", options.specular,
                "Render the reference views with Phong highlights from a fixed light (view-dependent colour)");
-  app.add_flag("--tbvo", options.tbvo, "Also code voxelImageIndex: the reference image that colours each voxel");
+  app.add_flag("--tbvo", options.tbvo,
+               "Also code voxelImageIndex: the reference image that colours each voxel");
   app.add_flag("--no-images", options.no_images, "Geometry only: no cameras, no reference images");
-  app.add_option("--opacity", options.opacity,
-                 "Multiply the alpha of every rendered reference view by A, 0 < A <= 1: a semi-transparent object "
-                 "(for oicdec --render --mode transparent)")
+  app.add_option(
+         "--opacity", options.opacity,
+         "Multiply the alpha of every rendered reference view by A, 0 < A <= 1: a semi-transparent object "
+         "(for oicdec --render --mode transparent)")
       ->type_name("A")
       ->check(oic::NumberIn(0, 1, true, false))
       ->capture_default_str();

@@ -77,8 +77,8 @@ void OnFatalSignal(int signal_number) {
 
 // A fresh name beside `target`: "<name>.<tag>.<pid>.<random>".
 std::string SideName(const fs::path& target, const char* tag, std::random_device& random) {
-  return (target.parent_path() / (target.filename().string() + "." + tag + "." + std::to_string(::getpid()) + "." +
-                                  std::to_string(random())))
+  return (target.parent_path() / (target.filename().string() + "." + tag + "." + std::to_string(::getpid()) +
+                                  "." + std::to_string(random())))
       .string();
 }
 
@@ -100,8 +100,8 @@ void SweepStaleSideFiles(const fs::path& target) {
     unsigned long long n = 0;
     const auto [p, pe] = std::from_chars(numbers.data(), numbers.data() + dot, pid);
     const auto [q, qe] = std::from_chars(numbers.data() + dot + 1, numbers.data() + numbers.size(), n);
-    if (pe != std::errc() || p != numbers.data() + dot || qe != std::errc() || q != numbers.data() + numbers.size() ||
-        pid <= 0) {
+    if (pe != std::errc() || p != numbers.data() + dot || qe != std::errc() ||
+        q != numbers.data() + numbers.size() || pid <= 0) {
       continue;
     }
     if (::kill(static_cast<pid_t>(pid), 0) == -1 && errno == ESRCH) fs::remove(it->path(), error);
@@ -137,7 +137,8 @@ StatusOr<StagedOutput> StagedOutput::Create(const std::string& path) {
   if (::stat(path.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode)) return InvalidArgument(Quoted(path), " is a folder");
     if (!S_ISREG(st.st_mode)) {
-      // A device, FIFO or socket cannot be replaced by a file: written directly (a FIFO waits for its reader).
+      // A device, FIFO or socket cannot be replaced by a file: written directly (a FIFO waits for its
+      // reader).
       const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
       if (fd < 0) return IoError("cannot open ", Quoted(path), ": ", std::strerror(errno));
       return StagedOutput(Kind::kDirect, path, "", fd);
@@ -161,7 +162,8 @@ StatusOr<StagedOutput> StagedOutput::Create(const std::string& path) {
       if (error != EEXIST) break;
     }
   }
-  if (fd < 0) return IoError("cannot create a temporary file beside ", Quoted(path), ": ", std::strerror(errno));
+  if (fd < 0)
+    return IoError("cannot create a temporary file beside ", Quoted(path), ": ", std::strerror(errno));
   StagedOutput output(Kind::kFile, path, temp, fd);
   output.temp_slot_ = slot;
   return output;
@@ -193,7 +195,8 @@ void StagedOutput::Discard() {
 }
 
 Status StagedOutput::WriteThrough(std::span<const uint8_t> bytes) {
-  return WriteAll(fd_, bytes, kind_ == Kind::kStandardOutput ? std::string("standard output") : Quoted(path_));
+  return WriteAll(fd_, bytes,
+                  kind_ == Kind::kStandardOutput ? std::string("standard output") : Quoted(path_));
 }
 
 Status StagedOutput::Write(std::span<const uint8_t> bytes) {
@@ -260,8 +263,8 @@ Status CommitOutputs(std::span<StagedOutput> outputs) {
     std::error_code error;
     fs::rename(output.temp_, output.path_, error);
     if (error) {
-      const Status failure = IoError("cannot rename the temporary file to ", Quoted(output.path_), ": ",
-                                     error.message());
+      const Status failure =
+          IoError("cannot rename the temporary file to ", Quoted(output.path_), ": ", error.message());
       std::error_code ignored;
       if (!entry.kept.path.empty()) fs::remove(entry.kept.path, ignored);
       entry.kept.Forget();

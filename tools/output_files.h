@@ -4,10 +4,11 @@
 // - what exists and is not a regular file (a character device such as /dev/null, a FIFO, a socket) cannot be
 //   replaced, so it is written directly, after every file has been renamed into place;
 // - '-' is standard output, written directly like a device.
-// Several outputs commit together (CommitOutputs): if one fails, the files already renamed are put back as they
-// were (a replaced file from a hard link kept aside until the end, a new one removed), so a failing run changes
-// nothing it can take back. Temporaries and kept-aside links are removed when the process gets SIGINT, SIGTERM
-// or SIGHUP (InstallOutputCleanup), and a later run removes the ones a killed run left beside its targets.
+// Several outputs commit together (CommitOutputs): if one fails, the files already renamed are put back as
+// they were (a replaced file from a hard link kept aside until the end, a new one removed), so a failing run
+// changes nothing it can take back. Temporaries and kept-aside links are removed when the process gets
+// SIGINT, SIGTERM or SIGHUP (InstallOutputCleanup), and a later run removes the ones a killed run left beside
+// its targets.
 #pragma once
 
 #include <cstdint>
@@ -67,9 +68,9 @@ Status CommitOutputs(std::span<StagedOutput> outputs);
 // StagedOutput in one piece.
 Status WriteOutputAtomically(const std::string& path, std::span<const uint8_t> bytes);
 
-// Checks, before any work is done, that `path` can be written: '-', an existing device or FIFO, or a path whose
-// folder exists and can be written to and which is not itself a folder. InvalidArgument or IoError naming the
-// option and the path ("--render '/nonexist/x.png': folder '/nonexist' does not exist").
+// Checks, before any work is done, that `path` can be written: '-', an existing device or FIFO, or a path
+// whose folder exists and can be written to and which is not itself a folder. InvalidArgument or IoError
+// naming the option and the path ("--render '/nonexist/x.png': folder '/nonexist' does not exist").
 Status CheckOutputDestination(const std::string& option, const std::string& path);
 
 // Removes the temporaries and kept-aside links of StagedOutput when the process gets SIGINT, SIGTERM or

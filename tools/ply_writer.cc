@@ -40,7 +40,8 @@ char* PutNumber(char* out, T value, char separator) {
 
 }  // namespace
 
-PlyVertexWriter::PlyVertexWriter(uint64_t count, bool colours, bool image_index, const PlyWriteOptions& options)
+PlyVertexWriter::PlyVertexWriter(uint64_t count, bool colours, bool image_index,
+                                 const PlyWriteOptions& options)
     : ascii_(options.ascii),
       as_double_(options.coords == PlyCoordType::kDouble),
       index_(image_index),

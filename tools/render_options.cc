@@ -17,7 +17,8 @@ StatusOr<std::vector<double>> Numbers(std::string_view text, size_t min_count, s
   size_t start = 0;
   while (true) {
     const size_t comma = text.find(',', start);
-    const std::string_view item = text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    const std::string_view item =
+        text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     double v = 0;
     const char* end = item.data() + item.size();
     const bool plus = !item.empty() && item[0] == '+';
@@ -43,9 +44,13 @@ StatusOr<std::vector<double>> Numbers(std::string_view text, size_t min_count, s
 constexpr const char* kViewForms = "orbit:AZ,EL[,DIST], camera:PX,PY,PZ,AX,AY,AZ,ANGLE or FILE.json[#K]";
 constexpr const char* kBackgroundForms = "R,G,B[,A] (integers 0 to 255) or #rrggbb[aa]";
 
-std::string Quoted(const char* option, std::string_view text) { return StrCat(option, " '", std::string(text), "'"); }
+std::string Quoted(const char* option, std::string_view text) {
+  return StrCat(option, " '", std::string(text), "'");
+}
 
-bool StartsWith(std::string_view text, std::string_view prefix) { return text.substr(0, prefix.size()) == prefix; }
+bool StartsWith(std::string_view text, std::string_view prefix) {
+  return text.substr(0, prefix.size()) == prefix;
+}
 
 bool IsJsonName(const std::string& path) {
   if (path.size() < 5) return false;
@@ -103,7 +108,8 @@ StatusOr<RenderMode> ParseRenderMode(std::string_view text) {
   size_t start = 0;
   while (true) {
     const size_t comma = text.find(',', start);
-    const std::string_view item = text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    const std::string_view item =
+        text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     if (item == "diffuse") {
       diffuse = true;
     } else if (item == "view") {
@@ -120,8 +126,9 @@ StatusOr<RenderMode> ParseRenderMode(std::string_view text) {
     start = comma + 1;
   }
   if (diffuse && mode.view_dependent) {
-    return InvalidArgument(Quoted("--mode", text), ": diffuse and view are alternatives (the colour is one or the "
-                                                   "other)");
+    return InvalidArgument(Quoted("--mode", text),
+                           ": diffuse and view are alternatives (the colour is one or the "
+                           "other)");
   }
   return mode;
 }
@@ -151,8 +158,10 @@ StatusOr<Light> ParseLight(std::string_view text) {
   } else {
     return InvalidArgument(what, ": expected dir:X,Y,Z[,R,G,B] or point:X,Y,Z[,R,G,B]");
   }
-  OIC_ASSIGN_OR_RETURN(const std::vector<double> v, Numbers(rest, 3, 6, what, "dir:X,Y,Z[,R,G,B] or point:X,Y,Z[,R,G,B]"));
-  if (v.size() != 3 && v.size() != 6) return InvalidArgument(what, ": expected 3 or 6 numbers, got ", v.size());
+  OIC_ASSIGN_OR_RETURN(const std::vector<double> v,
+                       Numbers(rest, 3, 6, what, "dir:X,Y,Z[,R,G,B] or point:X,Y,Z[,R,G,B]"));
+  if (v.size() != 3 && v.size() != 6)
+    return InvalidArgument(what, ": expected 3 or 6 numbers, got ", v.size());
   light.vector = {v[0], v[1], v[2]};
   if (!light.point && Dot(light.vector, light.vector) == 0) {
     return InvalidArgument(what, ": a directional light needs a non-zero direction");
@@ -188,7 +197,8 @@ StatusOr<std::array<uint32_t, 2>> ParseImageSize(std::string_view text) {
   constexpr uint32_t kMaxSide = 16384;
   const size_t x = text.find_first_of("xX");
   std::array<uint32_t, 2> size{};
-  const std::string_view parts[2] = {text.substr(0, x), x == std::string_view::npos ? text.substr(0, x) : text.substr(x + 1)};
+  const std::string_view parts[2] = {text.substr(0, x),
+                                     x == std::string_view::npos ? text.substr(0, x) : text.substr(x + 1)};
   for (int i = 0; i < 2; ++i) {
     const std::string_view p = parts[i];
     const auto [ptr, ec] = std::from_chars(p.data(), p.data() + p.size(), size[i]);
@@ -229,11 +239,14 @@ StatusOr<UpAxis> ParseUpAxis(std::string_view text) {
   std::string_view axis = text;
   const bool negative = !axis.empty() && axis[0] == '-';
   if (!axis.empty() && (axis[0] == '-' || axis[0] == '+')) axis.remove_prefix(1);
-  const char c = axis.size() == 1 ? static_cast<char>(std::tolower(static_cast<unsigned char>(axis[0]))) : '?';
+  const char c =
+      axis.size() == 1 ? static_cast<char>(std::tolower(static_cast<unsigned char>(axis[0]))) : '?';
   if (c < 'x' || c > 'z') return InvalidArgument(Quoted("--up", text), ": expected +x, -x, +y, -y, +z or -z");
   return UpAxis{c - 'x', negative};
 }
 
-std::string UpAxisName(const UpAxis& up) { return StrCat(up.negative ? "-" : "+", static_cast<char>('x' + up.axis)); }
+std::string UpAxisName(const UpAxis& up) {
+  return StrCat(up.negative ? "-" : "+", static_cast<char>('x' + up.axis));
+}
 
 }  // namespace oic

@@ -31,8 +31,8 @@ struct ViewSpec {
 
 StatusOr<ViewSpec> ParseViewSpec(std::string_view text);
 
-// "diffuse", "view", "transparent", "lit", comma-separated; diffuse is the absence of the others and cannot go
-// with view (both choose the colour).
+// "diffuse", "view", "transparent", "lit", comma-separated; diffuse is the absence of the others and cannot
+// go with view (both choose the colour).
 StatusOr<RenderMode> ParseRenderMode(std::string_view text);
 // "diffuse", or the flags joined by '+': "view+lit".
 std::string RenderModeName(const RenderMode& mode);

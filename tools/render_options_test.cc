@@ -34,9 +34,9 @@ TEST(RenderOptions, Views) {
   EXPECT_EQ(v.path, "a#b.JSON");
   EXPECT_EQ(v.index, 12u);
 
-  for (const char* bad : {"orbit:1", "orbit:1,2,3,4", "orbit:1,x", "orbit:1,2,1", "orbit:1,2,0.5", "orbit:nan,1",
-                          "orbit:,1", "camera:1,2,3", "camera:0,0,0,0,0,0,1", "cams.txt", "cams.json#", "cams.json#-1",
-                          "cams.json#1x", ""}) {
+  for (const char* bad : {"orbit:1", "orbit:1,2,3,4", "orbit:1,x", "orbit:1,2,1", "orbit:1,2,0.5",
+                          "orbit:nan,1", "orbit:,1", "camera:1,2,3", "camera:0,0,0,0,0,0,1", "cams.txt",
+                          "cams.json#", "cams.json#-1", "cams.json#1x", ""}) {
     const auto r = ParseViewSpec(bad);
     EXPECT_FALSE(r.ok()) << bad;
     if (!r.ok()) {
@@ -68,8 +68,8 @@ TEST(RenderOptions, LightsMaterialKernel) {
   EXPECT_EQ(l.vector, (Vec3{1, -2, 3.5}));
   EXPECT_EQ(l.colour, (std::array<double, 3>{1, 0.5, 0}));
   EXPECT_TRUE(ParseLight("point:0,0,0").ok());  // a point light may sit at the origin
-  for (const char* bad : {"dir:0,0,0", "dir:1,2", "dir:1,2,3,4", "spot:1,2,3", "point:1,2,3,1,-1,1", "dir:1,2,inf",
-                          "dir:+-1,1,1", "dir:++1,1,1"}) {
+  for (const char* bad : {"dir:0,0,0", "dir:1,2", "dir:1,2,3,4", "spot:1,2,3", "point:1,2,3,1,-1,1",
+                          "dir:1,2,inf", "dir:+-1,1,1", "dir:++1,1,1"}) {
     EXPECT_FALSE(ParseLight(bad).ok()) << bad;
   }
   const Material m = ParseMaterial("0.1,0.6,0.5,64").value();
@@ -101,7 +101,8 @@ TEST(RenderOptions, SizeAndBackground) {
 TEST(FrameOutput, Names) {
   EXPECT_EQ(FrameFileNames("out/spin.png", 3).value(),
             (std::vector<std::string>{"out/spin_0000.png", "out/spin_0001.png", "out/spin_0002.png"}));
-  EXPECT_EQ(FrameFileNames("a.b/spin", 2).value(), (std::vector<std::string>{"a.b/spin_0000", "a.b/spin_0001"}));
+  EXPECT_EQ(FrameFileNames("a.b/spin", 2).value(),
+            (std::vector<std::string>{"a.b/spin_0000", "a.b/spin_0001"}));
   EXPECT_EQ(FrameFileNames("f%d.exr", 11).value()[10], "f10.exr");
   EXPECT_EQ(FrameFileNames("f%03d-x.png", 2).value()[1], "f001-x.png");
   EXPECT_EQ(FrameFileNames("s.png", 12345).value()[12344], "s_12344.png");
@@ -126,7 +127,8 @@ TEST(FrameOutput, ExrHoldsPremultipliedColourAndDepth) {
   Frame frame;
   frame.width = 3;
   frame.height = 2;
-  frame.rgba = {1, 0.5f, 0.25f, 1, 0.8f, 0.6f, 0.4f, 0.5f, 0, 0, 0, 0, 0.1f, 0.2f, 0.3f, 1, 0, 1, 0, 1, 1, 1, 1, 0.25f};
+  frame.rgba = {1,    0.5f, 0.25f, 1, 0.8f, 0.6f, 0.4f, 0.5f, 0, 0, 0, 0,
+                0.1f, 0.2f, 0.3f,  1, 0,    1,    0,    1,    1, 1, 1, 0.25f};
   const float inf = std::numeric_limits<float>::infinity();
   frame.depth = {1.5f, 2, inf, 3, 4, 5};
   for (bool depth : {false, true}) {

@@ -33,8 +33,8 @@ std::string LowerExtension(const std::string& path) {
   return ext;
 }
 
-Status CheckOutputName(const std::string& option, const std::string& path, std::initializer_list<const char*> extensions,
-                       const std::string& what) {
+Status CheckOutputName(const std::string& option, const std::string& path,
+                       std::initializer_list<const char*> extensions, const std::string& what) {
   const std::string ext = LowerExtension(path);
   if (path == "-" || ext.empty()) return Status::Ok();
   std::string names;
@@ -100,7 +100,8 @@ void ProgressBar::Draw() {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   std::string bar(static_cast<size_t>(filled), '#');
   bar.resize(kWidth, '.');
-  std::fprintf(stderr, "\r\033[K[%s] %d/%d %s  %.1fs", bar.c_str(), stage_, stage_count_, name_.c_str(), seconds);
+  std::fprintf(stderr, "\r\033[K[%s] %d/%d %s  %.1fs", bar.c_str(), stage_, stage_count_, name_.c_str(),
+               seconds);
   std::fflush(stderr);
   drawn_ = true;
 }

@@ -33,14 +33,14 @@ std::string LowerExtension(const std::string& path);
 // An output name must say what is written in it: `path` ends in one of `extensions` (any case), or has no
 // extension at all, or is '-'. Otherwise InvalidArgument: "-o 'dec.obj': oicdec writes PLY point clouds;
 // expected a name ending in .ply".
-Status CheckOutputName(const std::string& option, const std::string& path, std::initializer_list<const char*> extensions,
-                       const std::string& what);
+Status CheckOutputName(const std::string& option, const std::string& path,
+                       std::initializer_list<const char*> extensions, const std::string& what);
 
 // 1234567 -> "1,234,567".
 std::string WithThousands(uint64_t value);
 
-// A stage-by-stage progress bar on stderr. It stays silent unless stderr is a terminal, the caller did not ask
-// for quiet, and the work has lasted more than a second; it erases itself when done.
+// A stage-by-stage progress bar on stderr. It stays silent unless stderr is a terminal, the caller did not
+// ask for quiet, and the work has lasted more than a second; it erases itself when done.
 class ProgressBar {
  public:
   ProgressBar(int stage_count, bool quiet);

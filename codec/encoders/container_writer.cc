@@ -3,9 +3,7 @@
 #include "codec/encoders/byte_writer.h"
 
 namespace oic {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 std::vector<uint8_t> SerializeHeader(const Header& header) {
   ByteWriter out;

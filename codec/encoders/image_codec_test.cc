@@ -1,5 +1,6 @@
-// Reference-image codecs: codec/encoders/image_encoder.h against decoder/image_decoder.h, hand-built PNGs for the decoder's
-// transforms, and hostile input (truncation sweeps, garbage, oversized headers, wrong codec tags).
+// Reference-image codecs: codec/encoders/image_encoder.h against decoder/image_decoder.h, hand-built PNGs for
+// the decoder's transforms, and hostile input (truncation sweeps, garbage, oversized headers, wrong codec
+// tags).
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -20,9 +21,9 @@
 #include "codec/encoders/test_cmyk_jpeg.h"
 #include "decoder/image_decoder.h"
 
-// The largest single operator-new request while g_track_allocations is set: proves that an oversized header is
-// refused before the pixel buffer is allocated. Replacing the global operators affects the whole test binary,
-// so they stay plain malloc/free.
+// The largest single operator-new request while g_track_allocations is set: proves that an oversized header
+// is refused before the pixel buffer is allocated. Replacing the global operators affects the whole test
+// binary, so they stay plain malloc/free.
 namespace {
 std::atomic<bool> g_track_allocations{false};
 std::atomic<size_t> g_largest_allocation{0};
@@ -37,7 +38,8 @@ void* CountedAllocate(size_t size) {
 }
 }  // namespace
 
-// noinline: inlined into a caller, GCC pairs the malloc/free with the standard operators and warns of a mismatch.
+// noinline: inlined into a caller, GCC pairs the malloc/free with the standard operators and warns of a
+// mismatch.
 [[gnu::noinline]] void* operator new(size_t size) {
   void* p = CountedAllocate(size);
   if (!p) throw std::bad_alloc();
@@ -48,8 +50,12 @@ void* CountedAllocate(size_t size) {
   if (!p) throw std::bad_alloc();
   return p;
 }
-[[gnu::noinline]] void* operator new(size_t size, const std::nothrow_t&) noexcept { return CountedAllocate(size); }
-[[gnu::noinline]] void* operator new[](size_t size, const std::nothrow_t&) noexcept { return CountedAllocate(size); }
+[[gnu::noinline]] void* operator new(size_t size, const std::nothrow_t&) noexcept {
+  return CountedAllocate(size);
+}
+[[gnu::noinline]] void* operator new[](size_t size, const std::nothrow_t&) noexcept {
+  return CountedAllocate(size);
+}
 [[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
 [[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
 [[gnu::noinline]] void operator delete(void* p, size_t) noexcept { std::free(p); }
@@ -67,7 +73,8 @@ StatusOr<DecodedImage> Decode(ImageCodec codec, const std::vector<uint8_t>& byte
   return DefaultImageDecoder().Decode(codec, bytes, max_pixels);
 }
 
-// Bytes that hit every value 0..255 in any 256 consecutive positions (167 is odd, so i * 167 permutes mod 256).
+// Bytes that hit every value 0..255 in any 256 consecutive positions (167 is odd, so i * 167 permutes mod
+// 256).
 std::vector<uint8_t> ProceduralPixels(uint32_t width, uint32_t height, int channels) {
   std::vector<uint8_t> pixels(size_t{width} * height * static_cast<size_t>(channels));
   for (size_t i = 0; i < pixels.size(); ++i) pixels[i] = static_cast<uint8_t>((i * 167 + 91) ^ (i >> 8));
@@ -101,8 +108,9 @@ void AppendChunk(std::vector<uint8_t>& png, const char* type, const std::vector<
   Put32(png, static_cast<uint32_t>(crc32(0, body.data(), static_cast<uInt>(body.size()))));
 }
 
-// A PNG written by hand (zlib + CRC, no libpng), so the decoder's transforms are checked against an independent
-// writer: any colour type, bit depth and Adam7 interlacing; samples in row order, one value per sample.
+// A PNG written by hand (zlib + CRC, no libpng), so the decoder's transforms are checked against an
+// independent writer: any colour type, bit depth and Adam7 interlacing; samples in row order, one value per
+// sample.
 struct PngSpec {
   uint32_t width = 0, height = 0;
   int bit_depth = 8;
@@ -114,11 +122,16 @@ struct PngSpec {
 
 int SamplesPerPixel(int color_type) {
   switch (color_type) {
-    case 0: return 1;
-    case 2: return 3;
-    case 3: return 1;
-    case 4: return 2;
-    default: return 4;
+    case 0:
+      return 1;
+    case 2:
+      return 3;
+    case 3:
+      return 1;
+    case 4:
+      return 2;
+    default:
+      return 4;
   }
 }
 
@@ -203,16 +216,18 @@ void ExpectDecodesTo(const std::vector<uint8_t>& png, uint32_t width, uint32_t h
   EXPECT_EQ(decoded->pixels, expected);
 }
 
-// Every prefix, each in its own exact-size allocation so the sanitizer sees any overread, is Truncated; the whole
-// stream decodes; one byte more is Corrupt.
+// Every prefix, each in its own exact-size allocation so the sanitizer sees any overread, is Truncated; the
+// whole stream decodes; one byte more is Corrupt.
 void ExpectEveryTruncationFails(ImageCodec codec, const std::vector<uint8_t>& bytes) {
   for (size_t length = 0; length < bytes.size(); ++length) {
     auto prefix = std::make_unique<uint8_t[]>(std::max<size_t>(length, 1));
     std::copy_n(bytes.begin(), length, prefix.get());
-    auto decoded = DefaultImageDecoder().Decode(codec, std::span<const uint8_t>(prefix.get(), length), kManyPixels);
+    auto decoded =
+        DefaultImageDecoder().Decode(codec, std::span<const uint8_t>(prefix.get(), length), kManyPixels);
     ASSERT_FALSE(decoded.ok()) << ImageCodecName(codec) << " prefix of " << length << " of " << bytes.size()
                                << " bytes decoded";
-    EXPECT_EQ(decoded.status().code(), StatusCode::kTruncated) << length << ": " << decoded.status().ToString();
+    EXPECT_EQ(decoded.status().code(), StatusCode::kTruncated)
+        << length << ": " << decoded.status().ToString();
   }
   ASSERT_TRUE(Decode(codec, bytes).ok());
   std::vector<uint8_t> longer = bytes;
@@ -332,7 +347,8 @@ TEST(ImagePng, InvalidPalettesAreCorrupt) {
   past.plte = {1, 2, 3, 4, 5, 6};
   EXPECT_EQ(Decode(ImageCodec::kPng, MakePng(past)).status().code(), StatusCode::kCorrupt);
   past.samples[6] = 1;
-  ExpectDecodesTo(MakePng(past), 4, 2, 3, {1, 2, 3, 4, 5, 6, 1, 2, 3, 4, 5, 6, 4, 5, 6, 1, 2, 3, 4, 5, 6, 1, 2, 3});
+  ExpectDecodesTo(MakePng(past), 4, 2, 3,
+                  {1, 2, 3, 4, 5, 6, 1, 2, 3, 4, 5, 6, 4, 5, 6, 1, 2, 3, 4, 5, 6, 1, 2, 3});
   PngSpec long_trns = past;
   long_trns.trns = {1, 2, 3};  // more entries than the palette
   EXPECT_EQ(Decode(ImageCodec::kPng, MakePng(long_trns)).status().code(), StatusCode::kCorrupt);
@@ -470,8 +486,8 @@ TEST(ImagePng, ZeroSizeHeaderIsAnError) {
 TEST(ImageJpeg, ColourRoundTripIsAbovePsnrFloorsThatRiseWithQuality) {
   constexpr uint32_t kWidth = 128, kHeight = 96;
   const std::vector<uint8_t> pixels = SmoothPixels(kWidth, kHeight, 3);
-  // Floors 1 dB below the PSNR measured with libjpeg-turbo 2.1.5 (39.94, 42.86, 47.58, 49.91 dB); the jump from
-  // 75 to 90 is partly the switch to 4:4:4 chroma.
+  // Floors 1 dB below the PSNR measured with libjpeg-turbo 2.1.5 (39.94, 42.86, 47.58, 49.91 dB); the jump
+  // from 75 to 90 is partly the switch to 4:4:4 chroma.
   const std::pair<int, double> floors[] = {{50, 38.9}, {75, 41.8}, {90, 46.5}, {95, 48.9}};
   double previous = 0;
   for (const auto& [quality, floor] : floors) {
@@ -552,7 +568,8 @@ TEST(ImageJpeg, EncoderRejectsBadArguments) {
   const std::vector<uint8_t> pixels(8 * 8 * 3);
   EXPECT_TRUE(EncodeJpeg(8, 8, 3, pixels, 75).ok());
   for (int channels : {0, 2, 4}) {
-    EXPECT_EQ(EncodeJpeg(8, 8, channels, pixels, 75).status().code(), StatusCode::kInvalidArgument) << channels;
+    EXPECT_EQ(EncodeJpeg(8, 8, channels, pixels, 75).status().code(), StatusCode::kInvalidArgument)
+        << channels;
   }
   for (int quality : {0, 101, -5}) {
     EXPECT_EQ(EncodeJpeg(8, 8, 3, pixels, quality).status().code(), StatusCode::kInvalidArgument) << quality;
@@ -574,14 +591,14 @@ TEST(ImageJpeg, EveryTruncationIsAnError) {
   }
 }
 
-// EncodeJpeg writes baseline only; progressive streams (many scans, where libjpeg is most forgiving about a cut)
-// come straight from TurboJPEG.
+// EncodeJpeg writes baseline only; progressive streams (many scans, where libjpeg is most forgiving about a
+// cut) come straight from TurboJPEG.
 std::vector<uint8_t> ProgressiveJpeg(uint32_t width, uint32_t height, const std::vector<uint8_t>& rgb) {
   tjhandle tj = tjInitCompress();
   unsigned char* buffer = nullptr;
   unsigned long size = 0;
-  const int failed = tjCompress2(tj, rgb.data(), int(width), int(width * 3), int(height), TJPF_RGB, &buffer, &size,
-                                 TJSAMP_420, 85, TJFLAG_PROGRESSIVE | TJFLAG_ACCURATEDCT);
+  const int failed = tjCompress2(tj, rgb.data(), int(width), int(width * 3), int(height), TJPF_RGB, &buffer,
+                                 &size, TJSAMP_420, 85, TJFLAG_PROGRESSIVE | TJFLAG_ACCURATEDCT);
   std::vector<uint8_t> jpeg;
   if (failed == 0) jpeg.assign(buffer, buffer + size);
   tjFree(buffer);
@@ -614,8 +631,8 @@ TEST(ImageJpeg, TruncatedEntropyDataIsReportedAsTruncated) {
 }
 
 TEST(ImageJpeg, WarningInTheEntropyDataIsAnError) {
-  // An RST marker where none belongs cuts the entropy-coded segment short: libjpeg only warns and fills the rest
-  // with grey, so a lenient decoder would return a damaged picture.
+  // An RST marker where none belongs cuts the entropy-coded segment short: libjpeg only warns and fills the
+  // rest with grey, so a lenient decoder would return a damaged picture.
   auto jpeg = EncodeJpeg(64, 64, 3, SmoothPixels(64, 64, 3), 80);
   ASSERT_TRUE(jpeg.ok());
   size_t sos = 0;
@@ -726,8 +743,8 @@ TEST(ImageFile, TrailingBytesAreAllowedOnlyWhenAsked) {
   const std::vector<uint8_t> pixels = SmoothPixels(16, 8, 3);
   for (ImageCodec codec : {ImageCodec::kPng, ImageCodec::kJpeg}) {
     SCOPED_TRACE(ImageCodecName(codec));
-    std::vector<uint8_t> bytes =
-        codec == ImageCodec::kPng ? EncodePng(16, 8, 3, pixels).value() : EncodeJpeg(16, 8, 3, pixels, 90).value();
+    std::vector<uint8_t> bytes = codec == ImageCodec::kPng ? EncodePng(16, 8, 3, pixels).value()
+                                                           : EncodeJpeg(16, 8, 3, pixels, 90).value();
     const std::vector<uint8_t> clean = Decode(codec, bytes).value().pixels;
     bytes.insert(bytes.end(), {'m', 'o', 'r', 'e', 0, 1, 2});
     EXPECT_EQ(DecodeImageFile(codec, bytes, kManyPixels, {}).status().code(), StatusCode::kCorrupt);
@@ -769,11 +786,13 @@ TEST(ImageCodecs, RandomGarbageIsAnError) {
 }
 
 TEST(ImageCodecs, CorruptedBytesNeverCrash) {
-  // Single-byte damage everywhere in valid files: may decode (a changed pixel) or fail, but must stay in bounds.
+  // Single-byte damage everywhere in valid files: may decode (a changed pixel) or fail, but must stay in
+  // bounds.
   auto png = EncodePng(6, 5, 4, ProceduralPixels(6, 5, 4));
   auto jpeg = EncodeJpeg(16, 16, 3, SmoothPixels(16, 16, 3), 80);
   ASSERT_TRUE(png.ok() && jpeg.ok());
-  for (const auto& [codec, original] : {std::pair{ImageCodec::kPng, *png}, std::pair{ImageCodec::kJpeg, *jpeg}}) {
+  for (const auto& [codec, original] :
+       {std::pair{ImageCodec::kPng, *png}, std::pair{ImageCodec::kJpeg, *jpeg}}) {
     for (size_t i = 0; i < original.size(); ++i) {
       std::vector<uint8_t> damaged = original;
       damaged[i] ^= static_cast<uint8_t>(0x5A);

@@ -23,7 +23,8 @@ Status CheckShape(const char* codec, uint32_t width, uint32_t height, int channe
   const uint64_t row_samples = uint64_t{width} * static_cast<uint64_t>(channels);
   // Division first: width * channels * height can overflow 64 bits, samples cannot be that large.
   if (row_samples > samples / height || row_samples * height != samples) {
-    return InvalidArgument(codec, ": ", samples, " ", unit, " for a ", width, "x", height, "x", channels, " image");
+    return InvalidArgument(codec, ": ", samples, " ", unit, " for a ", width, "x", height, "x", channels,
+                           " image");
   }
   return Status::Ok();
 }
@@ -146,11 +147,13 @@ StatusOr<std::vector<uint8_t>> EncodePng16(uint32_t width, uint32_t height, int 
 
 StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int channels,
                                           std::span<const uint8_t> pixels, int quality) {
-  if (channels != 1 && channels != 3) return InvalidArgument("JPEG: ", channels, " channels (1 or 3 allowed)");
+  if (channels != 1 && channels != 3)
+    return InvalidArgument("JPEG: ", channels, " channels (1 or 3 allowed)");
   if (quality < 1 || quality > 100) return InvalidArgument("JPEG: quality ", quality, " is outside 1..100");
   OIC_RETURN_IF_ERROR(CheckShape("JPEG", width, height, channels, pixels.size()));
   if (width > kJpegMaxDimension || height > kJpegMaxDimension) {
-    return InvalidArgument("JPEG: ", width, "x", height, " is larger than JPEG allows (", kJpegMaxDimension, ")");
+    return InvalidArgument("JPEG: ", width, "x", height, " is larger than JPEG allows (", kJpegMaxDimension,
+                           ")");
   }
   std::unique_ptr<void, TjDestroyer> tj(tjInitCompress());
   if (!tj) return InvalidArgument("JPEG: cannot create the TurboJPEG compressor");
@@ -158,11 +161,13 @@ StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int c
   const int subsampling = grey ? TJSAMP_GRAY : quality < kJpegFullChromaQuality ? TJSAMP_420 : TJSAMP_444;
   unsigned char* buffer = nullptr;
   unsigned long size = 0;
-  const int failed = tjCompress2(tj.get(), pixels.data(), static_cast<int>(width), static_cast<int>(width) * channels,
-                                 static_cast<int>(height), grey ? TJPF_GRAY : TJPF_RGB, &buffer, &size, subsampling,
-                                 quality, TJFLAG_ACCURATEDCT);
+  const int failed =
+      tjCompress2(tj.get(), pixels.data(), static_cast<int>(width), static_cast<int>(width) * channels,
+                  static_cast<int>(height), grey ? TJPF_GRAY : TJPF_RGB, &buffer, &size, subsampling, quality,
+                  TJFLAG_ACCURATEDCT);
   const std::unique_ptr<unsigned char, TjFreer> owned(buffer);
-  if (failed != 0) return InvalidArgument("JPEG: TurboJPEG failed to encode the image: ", tjGetErrorStr2(tj.get()));
+  if (failed != 0)
+    return InvalidArgument("JPEG: TurboJPEG failed to encode the image: ", tjGetErrorStr2(tj.get()));
   return std::vector<uint8_t>(buffer, buffer + size);
 }
 

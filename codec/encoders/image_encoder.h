@@ -1,8 +1,8 @@
 // Reference-image encoding (PNG via libpng, JPEG via libjpeg-turbo's TurboJPEG API): the encoder half of
-// decoder/image_decoder.h. Pixels are 8 bits per sample (EncodePng16: 16), rows top to bottom, width * channels
-// samples each.
-// Both encoders are deterministic: the same pixels give the same bytes on every run (with the same library
-// builds). Bad arguments (zero size, wrong byte count, channels or quality out of range) are InvalidArgument.
+// decoder/image_decoder.h. Pixels are 8 bits per sample (EncodePng16: 16), rows top to bottom, width *
+// channels samples each. Both encoders are deterministic: the same pixels give the same bytes on every run
+// (with the same library builds). Bad arguments (zero size, wrong byte count, channels or quality out of
+// range) are InvalidArgument.
 #pragma once
 
 #include <cstdint>

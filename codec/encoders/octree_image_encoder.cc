@@ -57,7 +57,7 @@ void FillBackgroundColour(RgbaImage& image) {
   // uncovered pixel takes its parent's colour on the way back down ("pull").
   struct Level {
     uint32_t w, h;
-    std::vector<float> rgb;       // premultiplied by weight
+    std::vector<float> rgb;  // premultiplied by weight
     std::vector<float> weight;
   };
   std::vector<Level> levels;
@@ -107,7 +107,8 @@ void FillBackgroundColour(RgbaImage& image) {
   for (size_t i = 0; i < image.pixel_count(); ++i) {
     if (image.rgba[4 * i + 3] > 0 || top.weight[i] <= 0.0f) continue;
     for (int c = 0; c < 3; ++c) {
-      image.rgba[4 * i + c] = static_cast<uint8_t>(std::clamp(top.rgb[3 * i + c] / top.weight[i] + 0.5f, 0.0f, 255.0f));
+      image.rgba[4 * i + c] =
+          static_cast<uint8_t>(std::clamp(top.rgb[3 * i + c] / top.weight[i] + 0.5f, 0.0f, 255.0f));
     }
   }
 }
@@ -120,14 +121,15 @@ StatusOr<std::vector<uint8_t>> EncodeImageChunk(const RgbaImage& pixels, bool ha
   std::vector<uint8_t> colour, alpha;
   if (options.image_codec == ImageCodec::kPng) {
     h.alpha_mode = static_cast<uint8_t>(has_alpha ? AlphaMode::kInColour : AlphaMode::kOpaque);
-    OIC_ASSIGN_OR_RETURN(colour, EncodePng(pixels.width, pixels.height, has_alpha ? 4 : 3,
-                                           has_alpha ? std::span<const uint8_t>(pixels.rgba) : Channels(pixels, 0, 3)));
+    OIC_ASSIGN_OR_RETURN(
+        colour, EncodePng(pixels.width, pixels.height, has_alpha ? 4 : 3,
+                          has_alpha ? std::span<const uint8_t>(pixels.rgba) : Channels(pixels, 0, 3)));
   } else {
     h.alpha_mode = static_cast<uint8_t>(has_alpha ? AlphaMode::kSeparatePng : AlphaMode::kOpaque);
     RgbaImage filled = pixels;
     if (has_alpha) FillBackgroundColour(filled);
-    OIC_ASSIGN_OR_RETURN(colour, EncodeJpeg(pixels.width, pixels.height, 3, Channels(filled, 0, 3),
-                                            options.jpeg_quality));
+    OIC_ASSIGN_OR_RETURN(
+        colour, EncodeJpeg(pixels.width, pixels.height, 3, Channels(filled, 0, 3), options.jpeg_quality));
     if (has_alpha) {
       OIC_ASSIGN_OR_RETURN(alpha, EncodePng(pixels.width, pixels.height, 1, Channels(pixels, 3, 1)));
     }
@@ -158,7 +160,8 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const
   const Status valid = CheckHeader(header, DecodeLimits{});
   if (!valid.ok()) return InvalidArgument("cannot encode: ", valid.message());
   if (image.images.size() != image.cameras.size()) {
-    return InvalidArgument("cannot encode ", image.cameras.size(), " cameras with ", image.images.size(), " images");
+    return InvalidArgument("cannot encode ", image.cameras.size(), " cameras with ", image.images.size(),
+                           " images");
   }
   if (options.image_codec != ImageCodec::kPng && options.image_codec != ImageCodec::kJpeg) {
     return InvalidArgument("cannot encode: unknown image codec");
@@ -177,7 +180,9 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const
   // A stream the decoder's default limits would refuse is not worth writing.
   const Status fits = CheckDecodedMemory(bvo.node_count(), bvo.voxel_count(), image.cameras,
                                          !image.voxel_image_index.empty(), DecodeLimits{});
-  if (!fits.ok()) return InvalidArgument("cannot encode: a decoder with the default limits would refuse it: ", fits.message());
+  if (!fits.ok())
+    return InvalidArgument("cannot encode: a decoder with the default limits would refuse it: ",
+                           fits.message());
 
   EncodeStats s;
   ContainerWriter writer(header);
@@ -196,15 +201,16 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const
   OIC_RETURN_IF_ERROR(add(kChunkBvo, EncodeBvoChunk(bvo, options.profile), &s.bvo_bytes));
   if (!image.voxel_image_index.empty()) {
     if (image.cameras.size() > kMaxTbvoImages) {
-      return InvalidArgument("cannot encode a TBVO for ", image.cameras.size(), " images (at most ", kMaxTbvoImages,
-                             ")");
+      return InvalidArgument("cannot encode a TBVO for ", image.cameras.size(), " images (at most ",
+                             kMaxTbvoImages, ")");
     }
     ByteWriter tbvo;
     FieldWriter fields{tbvo};
     const TbvoChunkHeader th{bvo.voxel_count()};
     VisitTbvoChunkFields(fields, th);
-    OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> stream,
-                         EncodeTbvo(bvo, image.voxel_image_index, static_cast<uint32_t>(image.cameras.size())));
+    OIC_ASSIGN_OR_RETURN(
+        const std::vector<uint8_t> stream,
+        EncodeTbvo(bvo, image.voxel_image_index, static_cast<uint32_t>(image.cameras.size())));
     tbvo.Bytes(stream);
     OIC_RETURN_IF_ERROR(add(kChunkTbvo, tbvo.data(), &s.tbvo_bytes));
   }

@@ -39,11 +39,12 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const Bvo& bvo, const EncodeOpt
 std::vector<uint8_t> EncodeBvoChunk(const Bvo& bvo, Profile profile);
 std::vector<uint8_t> EncodeCamerasChunk(const std::vector<Camera>& cameras);
 StatusOr<std::vector<uint8_t>> EncodeImageChunk(const RgbaImage& pixels, bool has_alpha, uint32_t ordinal,
-                                                const EncodeOptions& options, uint64_t* alpha_bytes = nullptr);
+                                                const EncodeOptions& options,
+                                                uint64_t* alpha_bytes = nullptr);
 
-// Fills the colour of every pixel whose alpha is 0 from the nearest covered pixels (push-pull over a pyramid),
-// leaving covered pixels as they are: a JPEG then spends no bits on a hard edge against the background and
-// does not bleed background colour into the object's silhouette.
+// Fills the colour of every pixel whose alpha is 0 from the nearest covered pixels (push-pull over a
+// pyramid), leaving covered pixels as they are: a JPEG then spends no bits on a hard edge against the
+// background and does not bleed background colour into the object's silhouette.
 void FillBackgroundColour(RgbaImage& image);
 
 }  // namespace oic

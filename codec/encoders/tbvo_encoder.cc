@@ -65,7 +65,8 @@ StatusOr<std::vector<uint8_t>> EncodeTbvo(const Bvo& bvo, std::span<const uint8_
   }
   for (size_t i = 0; i < voxel_image_index.size(); ++i) {
     if (voxel_image_index[i] >= image_count) {
-      return InvalidArgument("TBVO: voxel ", i, " names image ", int{voxel_image_index[i]}, " of ", image_count);
+      return InvalidArgument("TBVO: voxel ", i, " names image ", int{voxel_image_index[i]}, " of ",
+                             image_count);
     }
   }
   if (bvo.empty()) return std::vector<uint8_t>{};
@@ -97,7 +98,8 @@ StatusOr<std::vector<uint8_t>> EncodeTbvo(const Bvo& bvo, std::span<const uint8_
       if (!uniform[j]) {
         for (size_t c = child; c < end; ++c) {
           code_index(model.ChildIndex(index[j]), child_index[c]);
-          if (!child_is_voxel) code_flag(model.Uniform(level + 1, child_index[c] == index[j]), child_uniform[c] != 0);
+          if (!child_is_voxel)
+            code_flag(model.Uniform(level + 1, child_index[c] == index[j]), child_uniform[c] != 0);
         }
       }
       child = end;

@@ -49,7 +49,8 @@ TEST(TbvoTest, RoundTripsCoherentRandomAndConstantIndices) {
   const std::vector<uint8_t> constant(bvo.voxel_count(), 5);
   size_t sizes[3];
   int k = 0;
-  for (const auto& [indices, count] : {std::pair{coherent, 6u}, std::pair{noise, 24u}, std::pair{constant, 6u}}) {
+  for (const auto& [indices, count] :
+       {std::pair{coherent, 6u}, std::pair{noise, 24u}, std::pair{constant, 6u}}) {
     const auto stream = EncodeTbvo(bvo, indices, count);
     ASSERT_TRUE(stream.ok()) << stream.status().message();
     const auto decoded = DecodeTbvo(*stream, bvo, count);

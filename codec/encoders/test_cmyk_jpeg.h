@@ -1,6 +1,6 @@
-// Tests only: a CMYK JPEG (TurboJPEG, Adobe marker), which EncodeJpeg rightly cannot make: the decoder refuses
-// CMYK as corrupt (codec/encoders/image_codec_test.cc, the conformance stream jpeg_cmyk) and ingest hands it to
-// OpenImageIO (codec/ingest/image_reader_test.cc). Empty when TurboJPEG fails.
+// Tests only: a CMYK JPEG (TurboJPEG, Adobe marker), which EncodeJpeg rightly cannot make: the decoder
+// refuses CMYK as corrupt (codec/encoders/image_codec_test.cc, the conformance stream jpeg_cmyk) and ingest
+// hands it to OpenImageIO (codec/ingest/image_reader_test.cc). Empty when TurboJPEG fails.
 #pragma once
 
 #include <turbojpeg.h>
@@ -19,8 +19,8 @@ inline std::vector<uint8_t> TestCmykJpeg(unsigned step, uint32_t width = 8, uint
   unsigned char* buffer = nullptr;
   unsigned long size = 0;
   std::vector<uint8_t> jpeg;
-  if (tjCompress2(tj, cmyk.data(), static_cast<int>(width), static_cast<int>(4 * width), static_cast<int>(height),
-                  TJPF_CMYK, &buffer, &size, TJSAMP_444, 90, 0) == 0) {
+  if (tjCompress2(tj, cmyk.data(), static_cast<int>(width), static_cast<int>(4 * width),
+                  static_cast<int>(height), TJPF_CMYK, &buffer, &size, TJSAMP_444, 90, 0) == 0) {
     jpeg.assign(buffer, buffer + size);
   }
   tjFree(buffer);

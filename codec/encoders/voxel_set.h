@@ -13,16 +13,17 @@ using Rgba8 = std::array<uint8_t, 4>;
 
 struct VoxelSet {
   uint32_t resolution = 1;
-  CubeMapping mapping;            // voxel indices -> model coordinates
-  std::vector<uint64_t> codes;    // Morton codes (decoder/morton.h), ascending, unique
-  std::vector<Rgba8> colours;     // parallel to codes; empty when the input had no colour
+  CubeMapping mapping;          // voxel indices -> model coordinates
+  std::vector<uint64_t> codes;  // Morton codes (decoder/morton.h), ascending, unique
+  std::vector<Rgba8> colours;   // parallel to codes; empty when the input had no colour
 };
 
 // Collects voxel hits, with or without a colour each, and turns them into a VoxelSet: sorted, deduplicated,
 // each voxel's colour the average of the colours that landed in it. Either all hits carry a colour or none.
 class VoxelSetBuilder {
  public:
-  VoxelSetBuilder(uint32_t resolution, const CubeMapping& mapping) : resolution_(resolution), mapping_(mapping) {}
+  VoxelSetBuilder(uint32_t resolution, const CubeMapping& mapping)
+      : resolution_(resolution), mapping_(mapping) {}
 
   void Reserve(size_t hits);
   void Add(uint64_t code) { hits_.push_back({code, 0}); }

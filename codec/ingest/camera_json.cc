@@ -275,9 +275,10 @@ StatusOr<std::vector<Camera>> ReadCameraFile(const std::string& path) {
   rig_members.string_keys = {{"colour", "color"}, {"depth"}};
   rig_members.strings_required = false;
   const std::string name = StrCat("'", path, "'");
-  OIC_ASSIGN_OR_RETURN(const std::vector<CameraJsonEntry> entries,
-                       ParseCameraEntriesJson(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()),
-                                              name, rig_members));
+  OIC_ASSIGN_OR_RETURN(
+      const std::vector<CameraJsonEntry> entries,
+      ParseCameraEntriesJson(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()), name,
+                             rig_members));
   std::vector<Camera> cameras;
   cameras.reserve(entries.size());
   for (size_t i = 0; i < entries.size(); ++i) {

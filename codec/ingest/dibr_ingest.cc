@@ -54,8 +54,8 @@ StatusOr<OpenedImage> OpenImage(const std::string& path, std::string what, const
   StatusOr<ImageHeader> header = ReadImageHeader(path);
   if (!header.ok()) return header.status().WithContext(what + ": ");
   if (uint64_t{header->width} * header->height > limits.max_image_pixels) {
-    return LimitExceeded(what, ": image of ", header->width, "x", header->height, " pixels exceeds the limit of ",
-                         limits.max_image_pixels);
+    return LimitExceeded(what, ": image of ", header->width, "x", header->height,
+                         " pixels exceeds the limit of ", limits.max_image_pixels);
   }
   return OpenedImage{path, std::move(header).value(), std::move(what)};
 }
@@ -81,14 +81,14 @@ size_t DepthChannel(const ImageHeader& header) {
 
 Status CheckDepthType(const OpenedImage& image) {
   if (image.header.type == SampleType::kU32) {
-    return InvalidArgument(image.what, ": has ", SampleTypeName(image.header.type), " samples; depth needs 8- or ",
-                           "16-bit unsigned integers or floats");
+    return InvalidArgument(image.what, ": has ", SampleTypeName(image.header.type),
+                           " samples; depth needs 8- or ", "16-bit unsigned integers or floats");
   }
   return Status::Ok();
 }
 
-// Float depths as they are (no surface: +inf); 8- and 16-bit values v map to near + (far - near) v / vmax, 0 to
-// no surface (docs/dibr-rig.md).
+// Float depths as they are (no surface: +inf); 8- and 16-bit values v map to near + (far - near) v / vmax, 0
+// to no surface (docs/dibr-rig.md).
 std::vector<float> Depths(const SampleImage& image, const Camera& camera) {
   const size_t channel = DepthChannel(image), n = image.channels.size();
   const double near = camera.near_plane, range = static_cast<double>(camera.far_plane) - near;
@@ -152,8 +152,8 @@ StatusOr<DibrRig> LoadRigUnguarded(const std::string& rig_path, const DecodeLimi
                              camera.height ? StrCat(camera.height) : "?");
     }
     if (d.width != c.width || d.height != c.height) {
-      return InvalidArgument(depth.what, ": is ", d.width, "x", d.height, " but the colour image is ", c.width, "x",
-                             c.height);
+      return InvalidArgument(depth.what, ": is ", d.width, "x", d.height, " but the colour image is ",
+                             c.width, "x", c.height);
     }
     camera.width = c.width;
     camera.height = c.height;

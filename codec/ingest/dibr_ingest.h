@@ -32,9 +32,9 @@ bool IsSurfaceDepth(const Camera& camera, float depth);
 // camera.
 Status CheckDibrRig(const DibrRig& rig, const DecodeLimits& limits = {});
 
-// Reads rig.json: the camera members of codec/ingest/camera_json.h plus "colour" (alias "color") and "depth", image
-// paths relative to the rig file's folder. width and height may be left out and are then the colour image's;
-// when given they must match both images. Depths that are no surface (IsSurfaceDepth) load as +inf.
+// Reads rig.json: the camera members of codec/ingest/camera_json.h plus "colour" (alias "color") and "depth",
+// image paths relative to the rig file's folder. width and height may be left out and are then the colour
+// image's; when given they must match both images. Depths that are no surface (IsSurfaceDepth) load as +inf.
 // Errors name the file: IoError (missing, unreadable), InvalidArgument (malformed JSON, sizes that do not
 // match, a depth sample type that is neither 8/16-bit unsigned nor float), LimitExceeded (more cameras than
 // limits.max_images, an image over limits.max_image_pixels, or the rig over limits.max_memory_bytes at

@@ -20,7 +20,6 @@
 #include "codec/ingest/oiio.h"
 #include "decoder/morton.h"
 
-
 namespace oic {
 namespace {
 
@@ -496,11 +495,13 @@ TEST(DibrTest, LoadErrorsNameTheFile) {
   rig.Rig(R"("colour": "c.png", "depth": "d.png")");  // `ok` again
   DecodeLimits limits;
   limits.max_image_pixels = 5;
-  expect(LoadDibrRig(ok, limits), StatusCode::kLimitExceeded,
-         "'" + path + "': camera 0: colour image '" + c_png + "': image of 3x2 pixels exceeds the limit of 5");
+  expect(
+      LoadDibrRig(ok, limits), StatusCode::kLimitExceeded,
+      "'" + path + "': camera 0: colour image '" + c_png + "': image of 3x2 pixels exceeds the limit of 5");
   limits = {};
   limits.max_images = 0;
-  expect(LoadDibrRig(ok, limits), StatusCode::kLimitExceeded, "'" + path + "': 1 cameras exceed the limit of 0");
+  expect(LoadDibrRig(ok, limits), StatusCode::kLimitExceeded,
+         "'" + path + "': 1 cameras exceed the limit of 0");
   limits = {};
   limits.max_memory_bytes = 47;
   expect(LoadDibrRig(ok, limits), StatusCode::kLimitExceeded,

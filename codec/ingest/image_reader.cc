@@ -28,10 +28,14 @@ enum class Container { kPng, kJpeg, kExr, kOther };
 
 const char* ContainerName(Container container) {
   switch (container) {
-    case Container::kPng: return "PNG";
-    case Container::kJpeg: return "JPEG";
-    case Container::kExr: return "OpenEXR";
-    case Container::kOther: break;
+    case Container::kPng:
+      return "PNG";
+    case Container::kJpeg:
+      return "JPEG";
+    case Container::kExr:
+      return "OpenEXR";
+    case Container::kOther:
+      break;
   }
   return "other";
 }
@@ -56,7 +60,8 @@ Container NamedContainer(std::string extension) {
   if (!extension.empty() && extension[0] == '.') extension.erase(0, 1);
   for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (extension == "png") return Container::kPng;
-  if (extension == "jpg" || extension == "jpeg" || extension == "jpe" || extension == "jfif") return Container::kJpeg;
+  if (extension == "jpg" || extension == "jpeg" || extension == "jpe" || extension == "jfif")
+    return Container::kJpeg;
   if (extension == "exr") return Container::kExr;
   return Container::kOther;
 }
@@ -82,7 +87,8 @@ std::vector<T>& Allocate(SampleImage& image, SampleType type) {
 
 // ---- PNG and JPEG: the decoder's code ----
 
-StatusOr<SampleImage> ReadPngOrJpeg(ImageCodec codec, std::span<const uint8_t> bytes, const ReadRequest& request) {
+StatusOr<SampleImage> ReadPngOrJpeg(ImageCodec codec, std::span<const uint8_t> bytes,
+                                    const ReadRequest& request) {
   ImageFileOptions options;
   options.keep_16_bit = true;
   options.allow_trailing_bytes = true;
@@ -121,7 +127,9 @@ struct ExrReadState : ExrMessage {
   std::span<const uint8_t> bytes;
 };
 
-const ExrReadState* ReadState(void* user) { return static_cast<const ExrReadState*>(static_cast<ExrMessage*>(user)); }
+const ExrReadState* ReadState(void* user) {
+  return static_cast<const ExrReadState*>(static_cast<ExrMessage*>(user));
+}
 
 int64_t ExrRead(exr_const_context_t, void* user, void* buffer, uint64_t size, uint64_t offset,
                 exr_stream_error_func_ptr_t) {
@@ -132,7 +140,9 @@ int64_t ExrRead(exr_const_context_t, void* user, void* buffer, uint64_t size, ui
   return static_cast<int64_t>(n);
 }
 
-int64_t ExrSize(exr_const_context_t, void* user) { return static_cast<int64_t>(ReadState(user)->bytes.size()); }
+int64_t ExrSize(exr_const_context_t, void* user) {
+  return static_cast<int64_t>(ReadState(user)->bytes.size());
+}
 
 Status ExrFailure(const ExrReadState& state, exr_result_t result, const char* stage) {
   return IoError(stage, ": OpenEXR: ", ExrReason(state, result));
@@ -148,7 +158,7 @@ int ExrChannelRank(const char* name) {
 }
 
 struct ExrLayout {
-  int64_t x0, y0;              // the data window's corner
+  int64_t x0, y0;               // the data window's corner
   std::vector<int> file_index;  // per output channel, its index in the file's channel list
   std::vector<bool> is_uint;    // per output channel
 };
@@ -170,7 +180,8 @@ Status DecodeExrChunk(exr_const_context_t context, const exr_chunk_info_t& chunk
         return IoError("cannot decode image: OpenEXR: chunk ", chunk.idx, " lies outside the data window");
       }
       const size_t k = static_cast<size_t>(it - image.channels.begin());
-      channel.decode_to_ptr = samples + ((static_cast<size_t>(y) * image.width + static_cast<size_t>(x)) * n + k) * 4;
+      channel.decode_to_ptr =
+          samples + ((static_cast<size_t>(y) * image.width + static_cast<size_t>(x)) * n + k) * 4;
       channel.user_pixel_stride = static_cast<int32_t>(n * 4);
       channel.user_line_stride = static_cast<int32_t>(size_t{image.width} * n * 4);
       channel.user_bytes_per_element = 4;
@@ -194,7 +205,8 @@ Status DecodeExrPixels(exr_const_context_t context, exr_storage_t storage, const
     for (int64_t y = 0; y < image.height; y += lines) {
       result = exr_read_scanline_chunk_info(context, 0, static_cast<int>(layout.y0 + y), &chunk);
       if (result != EXR_ERR_SUCCESS) return ExrFailure(state, result, "cannot decode image");
-      OIC_RETURN_IF_ERROR(DecodeExrChunk(context, chunk, 0, chunk.start_y - layout.y0, image, samples, state));
+      OIC_RETURN_IF_ERROR(
+          DecodeExrChunk(context, chunk, 0, chunk.start_y - layout.y0, image, samples, state));
     }
     return Status::Ok();
   }
@@ -239,12 +251,14 @@ StatusOr<SampleImage> ReadExr(std::span<const uint8_t> bytes, const ReadRequest&
   if (storage != EXR_STORAGE_SCANLINE && storage != EXR_STORAGE_TILED) {
     return Unsupported("OpenEXR: deep images are not read");
   }
-  const int64_t width = int64_t{window.max.x} - window.min.x + 1, height = int64_t{window.max.y} - window.min.y + 1;
+  const int64_t width = int64_t{window.max.x} - window.min.x + 1,
+                height = int64_t{window.max.y} - window.min.y + 1;
   if (width <= 0 || height <= 0 || list == nullptr || list->num_channels <= 0) {
     return IoError("cannot read image: OpenEXR: data window of ", width, "x", height, " pixels with ",
                    list != nullptr ? list->num_channels : 0, " channels");
   }
-  OIC_RETURN_IF_ERROR(CheckPixels(static_cast<uint64_t>(width), static_cast<uint64_t>(height), request.max_pixels));
+  OIC_RETURN_IF_ERROR(
+      CheckPixels(static_cast<uint64_t>(width), static_cast<uint64_t>(height), request.max_pixels));
 
   ExrLayout layout{window.min.x, window.min.y, {}, {}};
   for (int c = 0; c < list->num_channels; ++c) layout.file_index.push_back(c);
@@ -307,7 +321,8 @@ OiioModule LoadOiioModule() {
     const fs::path folder = fs::read_symlink("/proc/self/exe", ec).parent_path();
     if (ec) return {nullptr, StrCat("cannot find the running program: ", ec.message())};
     candidates.push_back((folder / OIC_OIIO_MODULE_FILE).string());
-    candidates.push_back((folder / OIC_OIIO_MODULE_RELATIVE_DIR / OIC_OIIO_MODULE_FILE).lexically_normal().string());
+    candidates.push_back(
+        (folder / OIC_OIIO_MODULE_RELATIVE_DIR / OIC_OIIO_MODULE_FILE).lexically_normal().string());
   }
   for (const std::string& path : candidates) {
     std::error_code ec;
@@ -320,7 +335,8 @@ OiioModule LoadOiioModule() {
     void* entry = dlsym(handle, OIC_OIIO_READ_SYMBOL);
     if (entry == nullptr) {
       dlclose(handle);
-      return {nullptr, StrCat(path, " has no ", OIC_OIIO_READ_SYMBOL, ": it belongs to another version of oic")};
+      return {nullptr,
+              StrCat(path, " has no ", OIC_OIIO_READ_SYMBOL, ": it belongs to another version of oic")};
     }
     return {reinterpret_cast<oic_oiio_read_v1_fn>(entry), ""};
   }
@@ -347,9 +363,10 @@ void* OiioPixels(void* context, const oic_oiio_header_v1* header) {
   try {
     image.width = header->width;
     image.height = header->height;
-    image.alpha_channel = header->alpha_channel < static_cast<int32_t>(header->channel_count) ? header->alpha_channel
-                                                                                             : -1;
-    for (uint32_t c = 0; c < header->channel_count; ++c) image.channels.emplace_back(header->channel_names[c]);
+    image.alpha_channel =
+        header->alpha_channel < static_cast<int32_t>(header->channel_count) ? header->alpha_channel : -1;
+    for (uint32_t c = 0; c < header->channel_count; ++c)
+      image.channels.emplace_back(header->channel_names[c]);
     if (header->sample_type > OIC_OIIO_F32 || header->channel_count == 0) {
       target->status = IoError("cannot read image: OpenImageIO module gave sample type ", header->sample_type,
                                " with ", header->channel_count, " channels");
@@ -360,10 +377,14 @@ void* OiioPixels(void* context, const oic_oiio_header_v1* header) {
     target->status = CheckPixels(header->width, header->height, target->request->max_pixels);
     if (!target->status.ok()) return nullptr;
     switch (image.type) {
-      case SampleType::kU8: return Allocate<uint8_t>(image, image.type).data();
-      case SampleType::kU16: return Allocate<uint16_t>(image, image.type).data();
-      case SampleType::kU32: return Allocate<uint32_t>(image, image.type).data();
-      case SampleType::kF32: return Allocate<float>(image, image.type).data();
+      case SampleType::kU8:
+        return Allocate<uint8_t>(image, image.type).data();
+      case SampleType::kU16:
+        return Allocate<uint16_t>(image, image.type).data();
+      case SampleType::kU32:
+        return Allocate<uint32_t>(image, image.type).data();
+      case SampleType::kF32:
+        return Allocate<float>(image, image.type).data();
     }
   } catch (const std::bad_alloc&) {
     target->status = LimitExceeded("out of memory for an image of ", header->width, "x", header->height, "x",
@@ -386,8 +407,8 @@ StatusOr<SampleImage> ReadThroughOiio(const std::string& path, std::span<const u
   SampleImage image;
   OiioTarget target{&image, &request, Status::Ok()};
   char error[512] = {};
-  const int result = module.read(path.empty() ? nullptr : path.c_str(), bytes.data(), bytes.size(), hint.c_str(),
-                                 OiioPixels, &target, error, sizeof error);
+  const int result = module.read(path.empty() ? nullptr : path.c_str(), bytes.data(), bytes.size(),
+                                 hint.c_str(), OiioPixels, &target, error, sizeof error);
   if (result == OIC_OIIO_UNSUPPORTED) return Unsupported(error);
   if (result != OIC_OIIO_OK) return IoError("cannot read image: ", error);
   OIC_RETURN_IF_ERROR(target.status);
@@ -396,12 +417,17 @@ StatusOr<SampleImage> ReadThroughOiio(const std::string& path, std::span<const u
 
 // ---- dispatch ----
 
-StatusOr<SampleImage> ReadNative(Container container, std::span<const uint8_t> bytes, const ReadRequest& request) {
+StatusOr<SampleImage> ReadNative(Container container, std::span<const uint8_t> bytes,
+                                 const ReadRequest& request) {
   switch (container) {
-    case Container::kPng: return ReadPngOrJpeg(ImageCodec::kPng, bytes, request);
-    case Container::kJpeg: return ReadPngOrJpeg(ImageCodec::kJpeg, bytes, request);
-    case Container::kExr: return ReadExr(bytes, request);
-    case Container::kOther: break;
+    case Container::kPng:
+      return ReadPngOrJpeg(ImageCodec::kPng, bytes, request);
+    case Container::kJpeg:
+      return ReadPngOrJpeg(ImageCodec::kJpeg, bytes, request);
+    case Container::kExr:
+      return ReadExr(bytes, request);
+    case Container::kOther:
+      break;
   }
   return Unsupported("not a PNG, JPEG or OpenEXR image");
 }
@@ -452,10 +478,14 @@ StatusOr<SampleImage> ReadFile(const std::string& path, const ReadRequest& reque
 
 const char* SampleTypeName(SampleType type) {
   switch (type) {
-    case SampleType::kU8: return "uint8";
-    case SampleType::kU16: return "uint16";
-    case SampleType::kU32: return "uint";
-    case SampleType::kF32: return "float";
+    case SampleType::kU8:
+      return "uint8";
+    case SampleType::kU16:
+      return "uint16";
+    case SampleType::kU32:
+      return "uint";
+    case SampleType::kF32:
+      return "float";
   }
   return "unknown";
 }
@@ -506,8 +536,8 @@ RgbaImage ToRgba8(const SampleImage& image) {
   RgbaImage out(image.width, image.height);
   const size_t n = image.channels.size();
   const bool grey = n < 3;
-  const int alpha = image.alpha_channel >= 0 && static_cast<size_t>(image.alpha_channel) < n ? image.alpha_channel
-                                                                                             : -1;
+  const int alpha =
+      image.alpha_channel >= 0 && static_cast<size_t>(image.alpha_channel) < n ? image.alpha_channel : -1;
   std::visit(
       [&](const auto& samples) {
         if (n == 0 || samples.size() != out.pixel_count() * n) return;

@@ -24,9 +24,8 @@ namespace fs = std::filesystem;
 class ImageReaderTest : public testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("oic_image_reader_" + std::to_string(getpid()) + "_" +
-            testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("oic_image_reader_" + std::to_string(getpid()) + "_" +
+                                        testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -80,7 +79,8 @@ bool ModuleLoaded() {
 // ---- PNG and JPEG ----
 
 TEST_F(ImageReaderTest, PngChannelsAreNamedAndKeepTheirDepth) {
-  const std::vector<std::vector<std::string>> names = {{"Y"}, {"Y", "A"}, {"R", "G", "B"}, {"R", "G", "B", "A"}};
+  const std::vector<std::vector<std::string>> names = {
+      {"Y"}, {"Y", "A"}, {"R", "G", "B"}, {"R", "G", "B", "A"}};
   for (int n = 1; n <= 4; ++n) {
     SCOPED_TRACE(n);
     std::vector<uint8_t> eight(size_t{3} * 2 * n);
@@ -144,7 +144,8 @@ TEST_F(ImageReaderTest, ExrFloatChannelsComeOutInColourOrder) {
   std::vector<float> rgbaz;
   for (int i = 0; i < w * h; ++i) {
     const float f = static_cast<float>(i);
-    rgbaz.insert(rgbaz.end(), {0.1f * f, 0.5f, -2.0f, 0.25f, i == 7 ? std::numeric_limits<float>::infinity() : 3.5f + f});
+    rgbaz.insert(rgbaz.end(),
+                 {0.1f * f, 0.5f, -2.0f, 0.25f, i == 7 ? std::numeric_limits<float>::infinity() : 3.5f + f});
   }
   WriteOiio(Path("f.exr"), w, h, {"R", "G", "B", "A", "Z"}, OIIO::TypeFloat, rgbaz.data());
   const auto image = ReadImage(Path("f.exr"), kMany);
@@ -160,7 +161,8 @@ TEST_F(ImageReaderTest, ExrFloatChannelsComeOutInColourOrder) {
 TEST_F(ImageReaderTest, ExrHalfTiledAndOffsetWindowsReadExactly) {
   const int w = 37, h = 19;  // not a multiple of the tile size
   std::vector<float> rgb;
-  for (int i = 0; i < w * h * 3; ++i) rgb.push_back(static_cast<float>((i % 97) * 0.125 - 3));  // exact in half
+  for (int i = 0; i < w * h * 3; ++i)
+    rgb.push_back(static_cast<float>((i % 97) * 0.125 - 3));  // exact in half
   for (const bool tiled : {false, true}) {
     for (const char* compression : {"zip", "piz", "none", "rle"}) {
       SCOPED_TRACE(testing::Message() << (tiled ? "tiled " : "scanline ") << compression);
@@ -263,8 +265,9 @@ TEST_F(ImageReaderTest, OtherFormatsGoThroughTheModule) {
   WriteOiio(Path("s.tif"), 2, 1, {"Y"}, OIIO::TypeInt16, signed_samples);
   const auto s = ReadImage(Path("s.tif"), kMany);
   EXPECT_EQ(s.status().code(), StatusCode::kUnsupported) << s.status().ToString();
-  EXPECT_EQ(s.status().message(),
-            "image has int16 samples; oic reads 8-, 16- and 32-bit unsigned integer and floating-point images");
+  EXPECT_EQ(
+      s.status().message(),
+      "image has int16 samples; oic reads 8-, 16- and 32-bit unsigned integer and floating-point images");
 }
 
 // libjpeg-turbo refuses CMYK as unsupported; OpenImageIO converts it to RGB.
@@ -290,9 +293,11 @@ TEST_F(ImageReaderTest, NativeFormatsLeaveOpenImageIOUnloaded) {
   WriteOiio(Path("a.exr"), 1, 1, {"R", "G", "B", "A"}, OIIO::TypeFloat, one);
   ASSERT_TRUE(ReadImage(Path("a.exr"), kMany).ok());
   for (const char* name : {"junk.png", "junk.JPG", "junk.exr"}) {
-    const auto junk = ReadImage(Write(name, {'n', 'o', 't', ' ', 'a', 'n', ' ', 'i', 'm', 'a', 'g', 'e'}), kMany);
+    const auto junk =
+        ReadImage(Write(name, {'n', 'o', 't', ' ', 'a', 'n', ' ', 'i', 'm', 'a', 'g', 'e'}), kMany);
     EXPECT_EQ(junk.status().code(), StatusCode::kIoError) << name;
-    EXPECT_TRUE(junk.status().message().starts_with("cannot read image: the name says ")) << junk.status().message();
+    EXPECT_TRUE(junk.status().message().starts_with("cannot read image: the name says "))
+        << junk.status().message();
   }
   EXPECT_EQ(ReadImageFromMemory(std::vector<uint8_t>(20, 0), "png", kMany).status().message(),
             "cannot read image: the name says PNG but the data is not PNG");
@@ -336,7 +341,8 @@ TEST(ToRgba8, GreyColourAlphaAndEveryType) {
   grey_alpha.alpha_channel = 1;
   grey_alpha.type = SampleType::kU16;
   grey_alpha.samples = std::vector<uint16_t>{0, 65535, 32896, 257, 65535, 0};
-  EXPECT_EQ(ToRgba8(grey_alpha).rgba, (std::vector<uint8_t>{0, 0, 0, 255, 128, 128, 128, 1, 255, 255, 255, 0}));
+  EXPECT_EQ(ToRgba8(grey_alpha).rgba,
+            (std::vector<uint8_t>{0, 0, 0, 255, 128, 128, 128, 1, 255, 255, 255, 0}));
 
   SampleImage rgb;
   rgb.width = 2;

@@ -24,8 +24,9 @@ CubeMapping MappingFor(const std::array<std::array<double, 3>, 2>& bounds, const
 StatusOr<Scene> FromPointCloud(PointCloud cloud, const IngestOptions& options, IngestReport* report) {
   if (report) *report = {"point cloud", cloud.positions.size(), cloud.nan_points_skipped};
   Scene scene;
-  OIC_ASSIGN_OR_RETURN(scene.voxels, QuantizePointCloud(cloud, options.resolution, MappingFor(Bounds(cloud), options),
-                                                        options.placement));
+  OIC_ASSIGN_OR_RETURN(
+      scene.voxels,
+      QuantizePointCloud(cloud, options.resolution, MappingFor(Bounds(cloud), options), options.placement));
   scene.cloud = std::move(cloud);
   return scene;
 }
@@ -36,8 +37,8 @@ StatusOr<Scene> FromMesh(Mesh mesh, const IngestOptions& options, const char* ki
   Scene scene;
   VoxelizeOptions voxelize;
   voxelize.max_memory_bytes = options.max_memory_bytes;
-  OIC_ASSIGN_OR_RETURN(scene.voxels,
-                       VoxelizeMesh(mesh, options.resolution, MappingFor(Bounds(mesh), options), voxelize, nullptr));
+  OIC_ASSIGN_OR_RETURN(scene.voxels, VoxelizeMesh(mesh, options.resolution, MappingFor(Bounds(mesh), options),
+                                                  voxelize, nullptr));
   scene.mesh = std::move(mesh);
   return scene;
 }
@@ -61,12 +62,18 @@ StatusOr<InputFormat> ParseInputFormat(const std::string& name) {
 
 const char* InputFormatName(InputFormat format) {
   switch (format) {
-    case InputFormat::kAuto: return "auto";
-    case InputFormat::kPly: return "ply";
-    case InputFormat::kPcd: return "pcd";
-    case InputFormat::kObj: return "obj";
-    case InputFormat::kGltf: return "gltf";
-    case InputFormat::kGlb: return "glb";
+    case InputFormat::kAuto:
+      return "auto";
+    case InputFormat::kPly:
+      return "ply";
+    case InputFormat::kPcd:
+      return "pcd";
+    case InputFormat::kObj:
+      return "obj";
+    case InputFormat::kGltf:
+      return "gltf";
+    case InputFormat::kGlb:
+      return "glb";
   }
   return "auto";
 }
@@ -141,7 +148,8 @@ StatusOr<Scene> LoadSceneFile(const std::string& path, const IngestOptions& opti
   return FromMesh(std::move(mesh).value(), options, "mesh", report, std::move(warnings));
 }
 
-StatusOr<Scene> LoadSceneBytes(std::span<const uint8_t> bytes, const IngestOptions& options, IngestReport* report) {
+StatusOr<Scene> LoadSceneBytes(std::span<const uint8_t> bytes, const IngestOptions& options,
+                               IngestReport* report) {
   const InputFormat format = options.format != InputFormat::kAuto ? options.format : SniffFormat(bytes);
   if (format == InputFormat::kPcd) {
     OIC_ASSIGN_OR_RETURN(PointCloud cloud, ReadPcdPointCloud(bytes));
@@ -159,7 +167,8 @@ StatusOr<Scene> LoadSceneBytes(std::span<const uint8_t> bytes, const IngestOptio
   return FromMesh(std::move(mesh), options, "mesh", report, std::move(warnings));
 }
 
-StatusOr<Scene> LoadProceduralScene(const std::string& name, const IngestOptions& options, IngestReport* report) {
+StatusOr<Scene> LoadProceduralScene(const std::string& name, const IngestOptions& options,
+                                    IngestReport* report) {
   OIC_ASSIGN_OR_RETURN(Mesh mesh, MakeProceduralModel(name));
   return FromMesh(std::move(mesh), options, "procedural mesh", report);
 }
@@ -168,7 +177,8 @@ StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& opti
   return VoxelsOf(LoadSceneFile(path, options, report));
 }
 
-StatusOr<VoxelSet> IngestBytes(std::span<const uint8_t> bytes, const IngestOptions& options, IngestReport* report) {
+StatusOr<VoxelSet> IngestBytes(std::span<const uint8_t> bytes, const IngestOptions& options,
+                               IngestReport* report) {
   return VoxelsOf(LoadSceneBytes(bytes, options, report));
 }
 

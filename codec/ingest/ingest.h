@@ -34,11 +34,11 @@ struct IngestOptions {
 };
 
 struct IngestReport {
-  std::string kind;         // "point cloud", "mesh" or "procedural mesh"
-  uint64_t input_elements = 0;  // points, or triangles
+  std::string kind;                 // "point cloud", "mesh" or "procedural mesh"
+  uint64_t input_elements = 0;      // points, or triangles
   uint64_t nan_points_skipped = 0;  // input points left out for a NaN coordinate (organized PCD clouds)
-  // What the input lacked that ingest went on without (a missing material library: codec/ingest/mesh_import.h),
-  // one line each without a tool prefix; the tools print them as warnings.
+  // What the input lacked that ingest went on without (a missing material library:
+  // codec/ingest/mesh_import.h), one line each without a tool prefix; the tools print them as warnings.
   std::vector<std::string> warnings = {};
 };
 
@@ -50,14 +50,16 @@ struct Scene {
 };
 
 // The same three entry points as below, keeping the model.
-StatusOr<Scene> LoadSceneFile(const std::string& path, const IngestOptions& options, IngestReport* report = nullptr);
+StatusOr<Scene> LoadSceneFile(const std::string& path, const IngestOptions& options,
+                              IngestReport* report = nullptr);
 StatusOr<Scene> LoadSceneBytes(std::span<const uint8_t> bytes, const IngestOptions& options,
                                IngestReport* report = nullptr);
 StatusOr<Scene> LoadProceduralScene(const std::string& name, const IngestOptions& options,
                                     IngestReport* report = nullptr);
 
 // A file on disk (mesh side files such as .mtl and textures are found next to it).
-StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& options, IngestReport* report = nullptr);
+StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& options,
+                              IngestReport* report = nullptr);
 // Bytes already in memory (standard input); the format comes from options or is sniffed.
 StatusOr<VoxelSet> IngestBytes(std::span<const uint8_t> bytes, const IngestOptions& options,
                                IngestReport* report = nullptr);

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -44,7 +44,8 @@ std::string Lower(std::string s) {
   return s;
 }
 
-// The file extension compressed embedded image bytes would have (it matters only for formats OpenImageIO reads).
+// The file extension compressed embedded image bytes would have (it matters only for formats OpenImageIO
+// reads).
 std::string EmbeddedExtension(const aiTexture& texture) {
   std::string hint =
       Lower(std::string(texture.achFormatHint, strnlen(texture.achFormatHint, HINTMAXTEXTURELEN)));

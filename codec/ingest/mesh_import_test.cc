@@ -225,7 +225,8 @@ f 1/1 2/2 3/3 4/4
 
 // Two triangles of two materials from two.mtl: "red" (x < 5) and `second` (x >= 10).
 std::string TwoTriangleObj(const std::string& second) {
-  return "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 10 0 0\nv 11 0 0\nv 10 1 0\nusemtl red\nf 1 2 3\nusemtl " +
+  return "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 10 0 0\nv 11 0 0\nv 10 1 0\nusemtl red\nf 1 2 "
+         "3\nusemtl " +
          second + "\nf 4 5 6\n";
 }
 
@@ -292,11 +293,13 @@ TEST_F(MeshImportTest, ObjFromMemoryOpensNoSideFileWarnsAndIsWhite) {
   EXPECT_EQ(mesh->base_colour, (Rgba8{255, 255, 255, 255}));
   EXPECT_TRUE(mesh->vertex_colours.empty());
   ASSERT_EQ(warnings.size(), 2u);
-  EXPECT_EQ(warnings[0],
-            "material library 'quad.mtl' (mtllib) cannot be opened: an OBJ read from standard input or memory has "
-            "no folder to find it in");
-  EXPECT_EQ(warnings[1], "material 'textured' is defined in no material library that was read: white (the "
-                         "default colour) instead");
+  EXPECT_EQ(
+      warnings[0],
+      "material library 'quad.mtl' (mtllib) cannot be opened: an OBJ read from standard input or memory has "
+      "no folder to find it in");
+  EXPECT_EQ(warnings[1],
+            "material 'textured' is defined in no material library that was read: white (the "
+            "default colour) instead");
 }
 
 TEST_F(MeshImportTest, ObjMaterialNoLibraryDefinesIsWhiteBesideDefinedOnes) {
@@ -309,8 +312,9 @@ TEST_F(MeshImportTest, ObjMaterialNoLibraryDefinesIsWhiteBesideDefinedOnes) {
     const Rgba8 expected = mesh->positions[i][0] < 5 ? Rgba8{255, 0, 0, 255} : Rgba8{255, 255, 255, 255};
     EXPECT_EQ(mesh->vertex_colours[i], expected) << "vertex " << i;
   }
-  EXPECT_EQ(warnings, (std::vector<std::string>{"material 'nowhere' is defined in no material library that was "
-                                                "read: white (the default colour) instead"}));
+  EXPECT_EQ(warnings,
+            (std::vector<std::string>{"material 'nowhere' is defined in no material library that was "
+                                      "read: white (the default colour) instead"}));
 }
 
 // A half-transparent texel keeps its colour: OIIO would premultiply it by alpha unless told not to.

@@ -444,8 +444,7 @@ TEST_F(ObjReaderTest, MalformedFilesNameTheLine) {
   EXPECT_EQ(memory.status().message(), "OBJ: line 2: v index 2, but the file has 1 v lines");
   const StatusOr<Mesh> absent = ReadObjFile(Path("absent.obj"));
   EXPECT_EQ(absent.status().code(), StatusCode::kIoError);
-  EXPECT_EQ(absent.status().message(),
-            "cannot open '" + Path("absent.obj") + "': No such file or directory");
+  EXPECT_EQ(absent.status().message(), "cannot open '" + Path("absent.obj") + "': No such file or directory");
   // A folder opens (fopen), but is no file: once a vector::reserve of ext4's 2^63 - 1 for its end.
   fs::create_directories(Path("folder.obj"));
   const StatusOr<Mesh> folder = ReadObjFile(Path("folder.obj"));

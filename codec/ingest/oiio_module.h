@@ -1,7 +1,7 @@
 // The C interface between oic::ingest and oic_oiio.so, the OpenImageIO image reader that ingest loads at run
 // time, only when a file is in a format it does not read itself (codec/ingest/image_reader.h; the module is
-// codec/ingest/oiio_module/oic_oiio.cc). Plain C types and one versioned entry point: a change of meaning gets a
-// new name (oic_oiio_read_v2), and the loader refuses a module without the name it knows.
+// codec/ingest/oiio_module/oic_oiio.cc). Plain C types and one versioned entry point: a change of meaning
+// gets a new name (oic_oiio_read_v2), and the loader refuses a module without the name it knows.
 #pragma once
 
 #include <stddef.h>

@@ -1,6 +1,7 @@
-// OpenEXRCore's C API (openexr.h), with the warnings our flags (-Wpedantic: anonymous structs) would raise inside
-// it silenced: it is not our code; and what its reader (codec/ingest/image_reader.cc) and writer
-// (tools/frame_output.cc) share. The C++ Imf libraries are not used: they cost start-up (docs/performance.md).
+// OpenEXRCore's C API (openexr.h), with the warnings our flags (-Wpedantic: anonymous structs) would raise
+// inside it silenced: it is not our code; and what its reader (codec/ingest/image_reader.cc) and writer
+// (tools/frame_output.cc) share. The C++ Imf libraries are not used: they cost start-up
+// (docs/performance.md).
 #pragma once
 
 #include <cstdio>

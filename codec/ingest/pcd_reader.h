@@ -90,7 +90,8 @@ bool LooksLikePcd(std::span<const uint8_t> bytes);
 // Reads the points; see the top of this file for what is taken and what is refused.
 StatusOr<PointCloud> ReadPcdPointCloud(std::span<const uint8_t> bytes, const PcdLimits& limits = {});
 
-// Reads the whole file, then ReadPcdPointCloud; errors start with "'<path>': PCD: " (a file that cannot be read: "cannot open '<path>': ...").
+// Reads the whole file, then ReadPcdPointCloud; errors start with "'<path>': PCD: " (a file that cannot be
+// read: "cannot open '<path>': ...").
 StatusOr<PointCloud> ReadPcdPointCloudFile(const std::string& path, const PcdLimits& limits = {});
 
 }  // namespace oic

@@ -530,7 +530,8 @@ TEST(PcdReader, FileEntryPointNamesThePath) {
   ASSERT_FALSE(broken.ok());
   EXPECT_EQ(broken.status().code(), StatusCode::kCorrupt);
   EXPECT_EQ(broken.status().message(),
-            std::string("'").append(bad).append("': PCD: line 5: point 1 has 2 values, its fields' COUNTs add up to 3"));
+            std::string("'").append(bad).append(
+                "': PCD: line 5: point 1 has 2 values, its fields' COUNTs add up to 3"));
   std::filesystem::remove(bad);
 }
 

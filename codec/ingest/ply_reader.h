@@ -75,7 +75,8 @@ StatusOr<PlyHeader> ParsePlyHeader(std::span<const uint8_t> bytes);
 // every alpha is 255.
 StatusOr<PointCloud> ReadPlyPointCloud(std::span<const uint8_t> bytes);
 
-// Reads the whole file, then ReadPlyPointCloud; errors start with "'<path>': PLY: " (a file that cannot be read: "cannot open '<path>': ...").
+// Reads the whole file, then ReadPlyPointCloud; errors start with "'<path>': PLY: " (a file that cannot be
+// read: "cannot open '<path>': ...").
 StatusOr<PointCloud> ReadPlyPointCloudFile(const std::string& path);
 
 }  // namespace oic

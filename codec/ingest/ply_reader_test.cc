@@ -450,7 +450,9 @@ TEST(PlyReader, FileErrorsNameThePath) {
   const StatusOr<PointCloud> broken = ReadPlyPointCloudFile(bad);
   ASSERT_FALSE(broken.ok());
   EXPECT_EQ(broken.status().code(), StatusCode::kCorrupt);
-  EXPECT_EQ(broken.status().message().rfind(std::string("'").append(bad).append("': PLY: line 8: too few values"), 0), 0u)
+  EXPECT_EQ(broken.status().message().rfind(
+                std::string("'").append(bad).append("': PLY: line 8: too few values"), 0),
+            0u)
       << broken.status().ToString();
   std::filesystem::remove(bad);
 }
@@ -499,10 +501,11 @@ TEST(PlyWriter, ImageIndexPropertyAsciiAndBinary) {
   options.ascii = true;
   options.image_index = index;
   const std::vector<uint8_t> ascii = WritePly(points, colours, options);
-  EXPECT_EQ(std::string(ascii.begin(), ascii.end()),
-            "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
-            "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty int image_index\nend_header\n"
-            "1 2 3 1 2 3 5\n4 5 6 7 8 9 -1\n");
+  EXPECT_EQ(
+      std::string(ascii.begin(), ascii.end()),
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty int image_index\nend_header\n"
+      "1 2 3 1 2 3 5\n4 5 6 7 8 9 -1\n");
   options.ascii = false;
   const std::vector<uint8_t> binary = WritePly(points, {}, options);
   ASSERT_GE(binary.size(), 32u);
@@ -786,7 +789,8 @@ TEST(PlyWriter, ChunksMakeTheSameFile) {
   std::vector<int32_t> index;
   for (int i = 0; i < 1000; ++i) {
     points.push_back({i * 0.37 - 100, 1e-3 * i, -i * 2.5});
-    colours.push_back({static_cast<uint8_t>(i), static_cast<uint8_t>(3 * i), 7, static_cast<uint8_t>(255 - i % 256)});
+    colours.push_back(
+        {static_cast<uint8_t>(i), static_cast<uint8_t>(3 * i), 7, static_cast<uint8_t>(255 - i % 256)});
     index.push_back(i % 7 - 1);
   }
   for (bool ascii : {false, true}) {
@@ -798,15 +802,17 @@ TEST(PlyWriter, ChunksMakeTheSameFile) {
         options.write_alpha = true;
         options.comment = "two\nlines";
         if (with_index) options.image_index = index;
-        const std::vector<uint8_t> whole = WritePly(points, with_colour ? colours : std::vector<Rgba8>(), options);
+        const std::vector<uint8_t> whole =
+            WritePly(points, with_colour ? colours : std::vector<Rgba8>(), options);
         const PlyVertexWriter writer(points.size(), with_colour, with_index, options);
         std::vector<uint8_t> pieces(writer.header().begin(), writer.header().end());
         for (size_t first = 0; first < points.size(); first += 333) {
           const size_t n = std::min<size_t>(333, points.size() - first);
-          writer.Append(std::span(points).subspan(first, n),
-                        with_colour ? std::span<const Rgba8>(colours).subspan(first, n) : std::span<const Rgba8>(),
-                        with_index ? std::span<const int32_t>(index).subspan(first, n) : std::span<const int32_t>(),
-                        pieces);
+          writer.Append(
+              std::span(points).subspan(first, n),
+              with_colour ? std::span<const Rgba8>(colours).subspan(first, n) : std::span<const Rgba8>(),
+              with_index ? std::span<const int32_t>(index).subspan(first, n) : std::span<const int32_t>(),
+              pieces);
         }
         EXPECT_EQ(pieces, whole);
       }

@@ -21,14 +21,14 @@ std::array<std::array<double, 3>, 2> Bounds(const PointCloud& cloud) {
   return b;
 }
 
-StatusOr<VoxelSet> QuantizePointCloud(const PointCloud& cloud, uint32_t resolution, const CubeMapping& mapping,
-                                      Placement placement) {
+StatusOr<VoxelSet> QuantizePointCloud(const PointCloud& cloud, uint32_t resolution,
+                                      const CubeMapping& mapping, Placement placement) {
   OIC_RETURN_IF_ERROR(CheckResolution(resolution));
   if (!(mapping.scale > 0)) return InvalidArgument("the cube mapping's scale must be positive");
   const bool coloured = !cloud.colours.empty();
   if (coloured && cloud.colours.size() != cloud.positions.size()) {
-    return InvalidArgument("point cloud has ", cloud.positions.size(), " positions but ", cloud.colours.size(),
-                           " colours");
+    return InvalidArgument("point cloud has ", cloud.positions.size(), " positions but ",
+                           cloud.colours.size(), " colours");
   }
   const double inverse_scale = 1.0 / mapping.scale;
   const double top = static_cast<double>(resolution - 1);
@@ -42,8 +42,9 @@ StatusOr<VoxelSet> QuantizePointCloud(const PointCloud& cloud, uint32_t resoluti
       if (!(v >= 0 && v <= top)) {  // also catches NaN
         // Fit placement only ever lands a hair outside (the far faces, rounding); anything more is an error.
         if (placement == Placement::kIntegerGrid || !(v >= -1.0 && v <= top + 1.0)) {
-          return InvalidArgument("point ", i, " (", p[0], ", ", p[1], ", ", p[2], ") lies outside the voxel grid [0, ",
-                                 resolution, ")", placement == Placement::kIntegerGrid ? " (--integer-grid)" : "");
+          return InvalidArgument("point ", i, " (", p[0], ", ", p[1], ", ", p[2],
+                                 ") lies outside the voxel grid [0, ", resolution, ")",
+                                 placement == Placement::kIntegerGrid ? " (--integer-grid)" : "");
         }
         v = std::clamp(v, 0.0, top);
       }

@@ -21,7 +21,7 @@ std::array<std::array<double, 3>, 2> Bounds(const PointCloud& cloud);
 // Voxel index of p under the mapping: floor((p - origin) / scale). With fit placement, points on the cube's
 // far faces (and rounding a hair past them) are clamped into [0, R); with an integer grid a point outside
 // [-0.5, R - 0.5) is an error that names it.
-StatusOr<VoxelSet> QuantizePointCloud(const PointCloud& cloud, uint32_t resolution, const CubeMapping& mapping,
-                                      Placement placement);
+StatusOr<VoxelSet> QuantizePointCloud(const PointCloud& cloud, uint32_t resolution,
+                                      const CubeMapping& mapping, Placement placement);
 
 }  // namespace oic

@@ -21,7 +21,8 @@ TEST(PointQuantizer, ColouredPointsInOneVoxelAverage) {
   cloud.positions[2] = {7.6, 0, 0};
   auto outside = QuantizePointCloud(cloud, 8, CubeMapping::IntegerGrid(), Placement::kIntegerGrid);
   ASSERT_FALSE(outside.ok());
-  EXPECT_NE(outside.status().message().find("point 2 (7.6, 0, 0)"), std::string::npos) << outside.status().message();
+  EXPECT_NE(outside.status().message().find("point 2 (7.6, 0, 0)"), std::string::npos)
+      << outside.status().message();
 }
 
 }  // namespace

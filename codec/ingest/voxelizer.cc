@@ -199,9 +199,9 @@ void ForEachCandidateCell(const std::array<Vec3d, 3>& g, const CellBox& clamp, V
 }
 
 // About how many cells of `clamp` the triangle touches, so that hit buffers are allocated once: its area
-// projected across the dominant normal axis plus a band along its edges (a small overestimate for every shape),
-// never more than its bounding box's cross-section. The cross-section alone would count a long sliver across
-// the grid as R^2 cells where it touches about R: 10^7 such triangles once asked for terabytes.
+// projected across the dominant normal axis plus a band along its edges (a small overestimate for every
+// shape), never more than its bounding box's cross-section. The cross-section alone would count a long sliver
+// across the grid as R^2 cells where it touches about R: 10^7 such triangles once asked for terabytes.
 size_t EstimateHits(const std::array<Vec3d, 3>& g, const CellBox& clamp) {
   std::array<double, 3> extent;
   for (int k = 0; k < 3; ++k) {
@@ -255,7 +255,8 @@ VoxelizeMemory EstimateVoxelizeMemory(size_t vertices, size_t triangle_block_pai
   uint64_t running = 0;
   for (size_t i = 0; i < largest.size() && i < std::max<size_t>(threads, 1); ++i) running += largest[i];
   running = std::min<uint64_t>(running, hits);
-  memory.peak_bytes = 24 * uint64_t{vertices} + 4 * uint64_t{triangle_block_pairs} + 32 * running + 24 * uint64_t{hits};
+  memory.peak_bytes =
+      24 * uint64_t{vertices} + 4 * uint64_t{triangle_block_pairs} + 32 * running + 24 * uint64_t{hits};
   return memory;
 }
 
@@ -420,7 +421,8 @@ StatusOr<VoxelSet> VoxelizeMeshUnguarded(const Mesh& mesh, uint32_t resolution, 
   CellBox whole;
   for (int k = 0; k < 3; ++k) whole.lo[k] = 0, whole.hi[k] = r - 1;
   size_t hits = 0;  // each triangle once: a block's share of a triangle is estimated from all of it
-  for (const std::array<uint32_t, 3>& tri : mesh.triangles) hits += EstimateHits({grid[tri[0]], grid[tri[1]], grid[tri[2]]}, whole);
+  for (const std::array<uint32_t, 3>& tri : mesh.triangles)
+    hits += EstimateHits({grid[tri[0]], grid[tri[1]], grid[tri[2]]}, whole);
   std::vector<size_t> task_hits(task_count, 0);
   for (size_t task = 0; task < task_count; ++task) {
     CellBox block = BlockOf(task, shift, r);
@@ -431,11 +433,12 @@ StatusOr<VoxelSet> VoxelizeMeshUnguarded(const Mesh& mesh, uint32_t resolution, 
   }
   size_t threads = options.threads > 0 ? static_cast<size_t>(options.threads)
                                        : std::max<size_t>(1, std::thread::hardware_concurrency());
-  const VoxelizeMemory memory = EstimateVoxelizeMemory(vertex_count, bucket_items.size(), hits, task_hits, threads);
+  const VoxelizeMemory memory =
+      EstimateVoxelizeMemory(vertex_count, bucket_items.size(), hits, task_hits, threads);
   total.estimate = memory;
-  const std::string need = StrCat("about ", memory.peak_bytes >> 20, " MiB (", mesh.triangles.size(),
-                                  " triangles at R = ", resolution, ", about ", memory.hits,
-                                  " triangle-voxel contacts)");
+  const std::string need =
+      StrCat("about ", memory.peak_bytes >> 20, " MiB (", mesh.triangles.size(),
+             " triangles at R = ", resolution, ", about ", memory.hits, " triangle-voxel contacts)");
   if (options.max_memory_bytes > 0 && memory.peak_bytes > options.max_memory_bytes) {
     return LimitExceeded("voxelize: the mesh needs ", need, ", over the memory limit of ",
                          options.max_memory_bytes >> 20, " MiB");
@@ -525,8 +528,9 @@ StatusOr<VoxelSet> VoxelizeMesh(const Mesh& mesh, uint32_t resolution, const Cub
   try {
     return VoxelizeMeshUnguarded(mesh, resolution, mapping, options, stats);
   } catch (const std::bad_alloc&) {
-    return LimitExceeded("voxelize: out of memory: the system refused an allocation for ", mesh.triangles.size(),
-                         " triangles and ", mesh.positions.size(), " vertices at R = ", resolution);
+    return LimitExceeded("voxelize: out of memory: the system refused an allocation for ",
+                         mesh.triangles.size(), " triangles and ", mesh.positions.size(),
+                         " vertices at R = ", resolution);
   }
 }
 

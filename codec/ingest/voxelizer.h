@@ -1,5 +1,6 @@
 // Surface voxelization of a triangle mesh: every voxel that a triangle touches (exact closed triangle-box
-// overlap, codec/ingest/triangle_box.h), each coloured by the mesh colour at the triangle points nearest its centre.
+// overlap, codec/ingest/triangle_box.h), each coloured by the mesh colour at the triangle points nearest its
+// centre.
 #pragma once
 
 #include <array>
@@ -32,11 +33,11 @@ struct VoxelizeOptions {
 // block) pairs of its 64 work blocks, the estimated triangle-voxel contacts (hits: per triangle, its area
 // across its dominant axis in voxels, plus twice its perimeter, plus 4, at most its bounding box's
 // cross-section) in all and per block. Peak = 24 B per vertex (grid coordinates) + 4 B per (triangle, block)
-// pair + 32 B per hit of the `threads` largest blocks (their hits and the sort's scratch, at once; at most the
-// hits in all) + 24 B per hit in all (the blocks' voxel sets, then the merged set; each voxel is at least one
-// hit). For a closed surface of area A
-// voxels² made of T triangles that is about 24 (V) + 4 T + (32 threads / 64 + 24) (A + 2 P + 4 T) bytes,
-// with P the total perimeter in voxels; so it grows with the resolution squared and with the face count.
+// pair + 32 B per hit of the `threads` largest blocks (their hits and the sort's scratch, at once; at most
+// the hits in all) + 24 B per hit in all (the blocks' voxel sets, then the merged set; each voxel is at least
+// one hit). For a closed surface of area A voxels² made of T triangles that is about 24 (V) + 4 T + (32
+// threads / 64 + 24) (A + 2 P + 4 T) bytes, with P the total perimeter in voxels; so it grows with the
+// resolution squared and with the face count.
 struct VoxelizeMemory {
   uint64_t hits = 0;
   uint64_t peak_bytes = 0;
@@ -58,12 +59,12 @@ struct VoxelizeStats {
 // mesh has grid coordinates (p - origin) / scale, and voxel (i, j, k) is the closed cell [i, i + 1] x [j, j +
 // 1] x [k, k + 1] there. Touching counts, so a surface lying exactly on a grid plane marks the voxels on both
 // sides. Voxels outside [0, R)^3 are dropped (see VoxelizeStats::clipped_triangles). Colour of a voxel: the
-// rounded mean over the triangles touching it of SurfaceColour (codec/ingest/mesh.h) at the triangle's point nearest
-// the voxel centre; white when the mesh has no colour. Work is proportional to the surface area in voxels,
-// not to the volume, and spread over threads; the result is deterministic. Errors: InvalidArgument for a bad
-// resolution or mapping, out-of-range indices, mismatched attribute arrays, or a non-finite position;
-// LimitExceeded naming the memory needed when it is over options.max_memory_bytes, or when the system refuses
-// an allocation.
+// rounded mean over the triangles touching it of SurfaceColour (codec/ingest/mesh.h) at the triangle's point
+// nearest the voxel centre; white when the mesh has no colour. Work is proportional to the surface area in
+// voxels, not to the volume, and spread over threads; the result is deterministic. Errors: InvalidArgument
+// for a bad resolution or mapping, out-of-range indices, mismatched attribute arrays, or a non-finite
+// position; LimitExceeded naming the memory needed when it is over options.max_memory_bytes, or when the
+// system refuses an allocation.
 StatusOr<VoxelSet> VoxelizeMesh(const Mesh& mesh, uint32_t resolution, const CubeMapping& mapping);
 StatusOr<VoxelSet> VoxelizeMesh(const Mesh& mesh, uint32_t resolution, const CubeMapping& mapping,
                                 const VoxelizeOptions& options, VoxelizeStats* stats);

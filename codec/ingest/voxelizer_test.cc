@@ -415,8 +415,9 @@ TEST(VoxelizeTest, EveryVertexVoxelIsOccupiedAndTheCostIsSurfaceNotVolume) {
   EXPECT_LT(stats.candidates, 3 * stats.hits);
 }
 
-// Issue 15 item 5: the memory is estimated before the work, close to what is used, and a limit refuses it with
-// the figures. Long slivers across the grid once reserved their bounding boxes' cross-sections (R^2 each).
+// Issue 15 item 5: the memory is estimated before the work, close to what is used, and a limit refuses it
+// with the figures. Long slivers across the grid once reserved their bounding boxes' cross-sections (R^2
+// each).
 TEST(VoxelizeTest, MemoryIsEstimatedAndLimited) {
   const uint32_t r = 4096;
   Mesh slivers;

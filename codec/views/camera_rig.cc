@@ -11,8 +11,8 @@ namespace {
 constexpr int kMaxSphereCameras = 1024;
 
 Status BadRig(const std::string& text) {
-  return InvalidArgument("--cameras '", text, "': expected box6, sphere:N with N from 1 to ", kMaxSphereCameras,
-                         ", or a camera file FILE.json");
+  return InvalidArgument("--cameras '", text, "': expected box6, sphere:N with N from 1 to ",
+                         kMaxSphereCameras, ", or a camera file FILE.json");
 }
 
 std::array<float, 3> ToFloat3(const Vec3& v) {

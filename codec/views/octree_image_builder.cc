@@ -13,8 +13,8 @@ namespace oic {
 namespace {
 
 // Renders every camera's view, two cameras at a time.
-std::vector<ReferenceImage> RenderViews(const Scene& scene, const std::vector<Camera>& cameras, double point_size,
-                                        const Shading& shading) {
+std::vector<ReferenceImage> RenderViews(const Scene& scene, const std::vector<Camera>& cameras,
+                                        double point_size, const Shading& shading) {
   std::vector<ReferenceImage> images(cameras.size());
   auto render = [&](size_t first, size_t step) {
     for (size_t i = first; i < cameras.size(); i += step) {
@@ -53,10 +53,13 @@ StatusOr<std::vector<Camera>> RigCameras(const Bvo& bvo, const ViewOptions& opti
   const double side = bvo.resolution() * bvo.mapping().scale;
   const uint32_t size = options.image_size != 0 ? options.image_size : DefaultImageSize(bvo.resolution());
   switch (options.rig.kind) {
-    case RigSpec::Kind::kBox6: return Box6Rig(bvo.mapping().origin, side, size);
-    case RigSpec::Kind::kSphere: return SphereRig(options.rig.count, bvo.mapping().origin, side, size);
+    case RigSpec::Kind::kBox6:
+      return Box6Rig(bvo.mapping().origin, side, size);
+    case RigSpec::Kind::kSphere:
+      return SphereRig(options.rig.count, bvo.mapping().origin, side, size);
     case RigSpec::Kind::kFile:
-      if (options.cameras.empty()) return InvalidArgument("camera file '", options.rig.path, "' has no cameras");
+      if (options.cameras.empty())
+        return InvalidArgument("camera file '", options.rig.path, "' has no cameras");
       return options.cameras;
   }
   return InvalidArgument("unknown camera rig");
@@ -64,11 +67,13 @@ StatusOr<std::vector<Camera>> RigCameras(const Bvo& bvo, const ViewOptions& opti
 
 StatusOr<std::vector<uint8_t>> ChooseTbvoIndices(const OctreeImage& image, uint64_t* unseen) {
   if (image.cameras.empty() || image.cameras.size() > kMaxTbvoImages) {
-    return InvalidArgument("a TBVO needs 1 to ", kMaxTbvoImages, " reference images, not ", image.cameras.size());
+    return InvalidArgument("a TBVO needs 1 to ", kMaxTbvoImages, " reference images, not ",
+                           image.cameras.size());
   }
   if (image.bvo.voxel_count() > kMaxViewPairs / image.cameras.size()) {
-    return InvalidArgument("choosing the TBVO for ", image.bvo.voxel_count(), " voxels and ", image.cameras.size(),
-                           " cameras is over the limit of ", kMaxViewPairs, " (voxel, camera) pairs");
+    return InvalidArgument("choosing the TBVO for ", image.bvo.voxel_count(), " voxels and ",
+                           image.cameras.size(), " cameras is over the limit of ", kMaxViewPairs,
+                           " (voxel, camera) pairs");
   }
   const std::vector<Voxel> voxels = image.bvo.ToVoxels();
   const CubeMapping& mapping = image.bvo.mapping();
@@ -79,10 +84,12 @@ StatusOr<std::vector<uint8_t>> ChooseTbvoIndices(const OctreeImage& image, uint6
   if (unseen != nullptr) *unseen = first.unseen;
   FillUnseenFromNeighbours(first.best_camera);
   std::vector<uint8_t> indices(voxels.size());
-  for (size_t i = 0; i < indices.size(); ++i) indices[i] = static_cast<uint8_t>(std::max(first.best_camera[i], 0));
+  for (size_t i = 0; i < indices.size(); ++i)
+    indices[i] = static_cast<uint8_t>(std::max(first.best_camera[i], 0));
   if (image.bvo.depth() >= kSmoothingLevels) {
     const TbvoLabels labels = LabelTbvoNodes(image.bvo, indices);
-    const std::vector<uint8_t>& ancestor = labels.index[static_cast<size_t>(image.bvo.depth() - kSmoothingLevels)];
+    const std::vector<uint8_t>& ancestor =
+        labels.index[static_cast<size_t>(image.bvo.depth() - kSmoothingLevels)];
     // Voxel i's ancestor kSmoothingLevels up: Morton order keeps each subtree's voxels contiguous.
     auto same_ancestor = [](const Voxel& a, const Voxel& b) {
       return (a.x >> kSmoothingLevels) == (b.x >> kSmoothingLevels) &&
@@ -119,8 +126,8 @@ StatusOr<OctreeImage> BuildOctreeImage(Scene& scene, const ViewOptions& options)
     if (!valid.ok()) return InvalidArgument("camera ", i, ": ", valid.message());
   }
   // Before rendering: views a decoder with the default limits would refuse are not worth the time and memory.
-  const Status fits = CheckDecodedMemory(image.bvo.node_count(), image.bvo.voxel_count(), image.cameras, options.tbvo,
-                                         DecodeLimits{});
+  const Status fits = CheckDecodedMemory(image.bvo.node_count(), image.bvo.voxel_count(), image.cameras,
+                                         options.tbvo, DecodeLimits{});
   if (!fits.ok()) return InvalidArgument("these reference views are too large: ", fits.message());
   image.images = RenderViews(scene, image.cameras, image.bvo.mapping().scale, options.shading);
   if (options.opacity != 1) ScaleAlpha(image.images, options.opacity);

@@ -20,9 +20,9 @@ struct ViewOptions {
   std::vector<Camera> cameras;  // for RigSpec::Kind::kFile
   // Width and height of every rendered view of a rig (file cameras keep theirs); 0: DefaultImageSize(R).
   uint32_t image_size = 0;
-  Shading shading;              // specular on or off
-  bool tbvo = false;            // choose and carry voxelImageIndex
-  bool images = true;           // false: geometry only, no cameras
+  Shading shading;     // specular on or off
+  bool tbvo = false;   // choose and carry voxelImageIndex
+  bool images = true;  // false: geometry only, no cameras
   // Multiplies every rendered view's alpha (rounded), in (0, 1]: a semi-transparent object for the renderer's
   // transparent mode. Applies to rendered views only (BuildOctreeImage).
   double opacity = 1.0;

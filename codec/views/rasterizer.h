@@ -7,10 +7,10 @@
 // cracks, no double draws: the image does not depend on triangle order except where depths tie exactly).
 // Triangles are clipped against the near plane (and against a guard band one image wide around the image,
 // which keeps the fixed-point coordinates bounded); depth outside [near, far] is dropped per pixel.
-// Barycentrics are interpolated perspective-correctly and the colour comes from SurfaceColour (codec/ingest/mesh.h),
-// evaluated once per pixel for the nearest surface. Triangles with an invalid index, a non-finite coordinate
-// or no area on screen are skipped; so is triangle t when Mesh::triangle_textures is non-empty but has no
-// entry t. One thread: an encoder with many views does better running views in parallel.
+// Barycentrics are interpolated perspective-correctly and the colour comes from SurfaceColour
+// (codec/ingest/mesh.h), evaluated once per pixel for the nearest surface. Triangles with an invalid index, a
+// non-finite coordinate or no area on screen are skipped; so is triangle t when Mesh::triangle_textures is
+// non-empty but has no entry t. One thread: an encoder with many views does better running views in parallel.
 //
 // An invalid camera (CheckCamera fails with the default limits) renders nothing: the view comes back 0 x 0.
 #pragma once

@@ -1,6 +1,6 @@
-// oic_oiio.so: every image format ingest does not read itself, through OpenImageIO, behind the C entry point of
-// codec/ingest/oiio_module.h. A module of its own so that only a run that meets such a file pays OpenImageIO's
-// start-up (some 260 shared libraries on Debian 12; docs/performance.md).
+// oic_oiio.so: every image format ingest does not read itself, through OpenImageIO, behind the C entry point
+// of codec/ingest/oiio_module.h. A module of its own so that only a run that meets such a file pays
+// OpenImageIO's start-up (some 260 shared libraries on Debian 12; docs/performance.md).
 #include <cstdio>
 #include <exception>
 #include <memory>
@@ -23,13 +23,26 @@ std::string OiioError(const std::string& error) { return error.empty() ? "unknow
 // The sample type the pixels are read as; false for types oic does not take (signed and 64-bit integers).
 bool SampleTypeOf(OIIO::TypeDesc format, uint32_t* type, OIIO::TypeDesc* as) {
   switch (format.basetype) {
-    case OIIO::TypeDesc::UINT8: *type = OIC_OIIO_U8; *as = OIIO::TypeUInt8; break;
-    case OIIO::TypeDesc::UINT16: *type = OIC_OIIO_U16; *as = OIIO::TypeUInt16; break;
-    case OIIO::TypeDesc::UINT32: *type = OIC_OIIO_U32; *as = OIIO::TypeUInt32; break;
+    case OIIO::TypeDesc::UINT8:
+      *type = OIC_OIIO_U8;
+      *as = OIIO::TypeUInt8;
+      break;
+    case OIIO::TypeDesc::UINT16:
+      *type = OIC_OIIO_U16;
+      *as = OIIO::TypeUInt16;
+      break;
+    case OIIO::TypeDesc::UINT32:
+      *type = OIC_OIIO_U32;
+      *as = OIIO::TypeUInt32;
+      break;
     case OIIO::TypeDesc::HALF:
     case OIIO::TypeDesc::FLOAT:
-    case OIIO::TypeDesc::DOUBLE: *type = OIC_OIIO_F32; *as = OIIO::TypeFloat; break;
-    default: return false;
+    case OIIO::TypeDesc::DOUBLE:
+      *type = OIC_OIIO_F32;
+      *as = OIIO::TypeFloat;
+      break;
+    default:
+      return false;
   }
   return true;
 }
@@ -56,8 +69,9 @@ int Read(const char* path, const void* bytes, size_t size, const char* format_hi
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1) {
     return Fail(OIC_OIIO_READ_ERROR,
-                "OpenImageIO: image has size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                    "x" + std::to_string(spec.depth) + " with " + std::to_string(spec.nchannels) + " channels",
+                "OpenImageIO: image has size " + std::to_string(spec.width) + "x" +
+                    std::to_string(spec.height) + "x" + std::to_string(spec.depth) + " with " +
+                    std::to_string(spec.nchannels) + " channels",
                 error, error_size);
   }
   oic_oiio_header_v1 header{};
@@ -71,11 +85,13 @@ int Read(const char* path, const void* bytes, size_t size, const char* format_hi
   header.width = static_cast<uint32_t>(spec.width);
   header.height = static_cast<uint32_t>(spec.height);
   header.channel_count = static_cast<uint32_t>(spec.nchannels);
-  header.alpha_channel = spec.alpha_channel >= 0 && spec.alpha_channel < spec.nchannels ? spec.alpha_channel : -1;
+  header.alpha_channel =
+      spec.alpha_channel >= 0 && spec.alpha_channel < spec.nchannels ? spec.alpha_channel : -1;
   std::vector<const char*> names;
   for (int c = 0; c < spec.nchannels; ++c) {
-    names.push_back(c < static_cast<int>(spec.channelnames.size()) ? spec.channelnames[static_cast<size_t>(c)].c_str()
-                                                                  : "");
+    names.push_back(c < static_cast<int>(spec.channelnames.size())
+                        ? spec.channelnames[static_cast<size_t>(c)].c_str()
+                        : "");
   }
   header.channel_names = names.data();
   void* out = pixels(context, &header);
@@ -91,8 +107,9 @@ int Read(const char* path, const void* bytes, size_t size, const char* format_hi
 
 extern "C" __attribute__((visibility("default"))) int oic_oiio_read_v1(const char* path, const void* bytes,
                                                                        size_t size, const char* format_hint,
-                                                                       oic_oiio_pixels_fn pixels, void* context,
-                                                                       char* error, size_t error_size) {
+                                                                       oic_oiio_pixels_fn pixels,
+                                                                       void* context, char* error,
+                                                                       size_t error_size) {
   // OpenImageIO reports errors by return value but may still throw (bad_alloc, its own exceptions).
   try {
     return Read(path, bytes, size, format_hint, pixels, context, error, error_size);

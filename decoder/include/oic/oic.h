@@ -16,9 +16,9 @@
  *   exception crosses this API), and allocation is bounded by the limits (oic_default_limits).
  * - A query on a NULL object returns 0 (or NULL, or OIC_ERROR_INVALID_ARGUMENT when it returns a status).
  * - Arrays the object owns (node bytes, image pixels, voxel image indices) come back as pointers valid until
- *   oic_object_destroy; arrays computed on request (voxels, level counts) are copied into the caller's buffer,
- *   whose capacity (in elements) is checked: too small is OIC_ERROR_INVALID_ARGUMENT and nothing is written.
- *   The buffer may be NULL only when there is nothing to write (an empty octree).
+ *   oic_object_destroy; arrays computed on request (voxels, level counts) are copied into the caller's
+ * buffer, whose capacity (in elements) is checked: too small is OIC_ERROR_INVALID_ARGUMENT and nothing is
+ * written. The buffer may be NULL only when there is nothing to write (an empty octree).
  * - No global state: objects are independent, may live on different threads, and a const query may run on
  *   several threads at once.
  *
@@ -63,17 +63,14 @@ typedef enum oic_profile {
 } oic_profile;
 
 /* How a reference image's colour is coded (the IMAG chunk's colour_codec field). */
-typedef enum oic_image_codec {
-  OIC_IMAGE_CODEC_PNG = 1,
-  OIC_IMAGE_CODEC_JPEG = 2
-} oic_image_codec;
+typedef enum oic_image_codec { OIC_IMAGE_CODEC_PNG = 1, OIC_IMAGE_CODEC_JPEG = 2 } oic_image_codec;
 
 /* What one decode may be asked to build; every count read from a stream is checked against these before
  * anything it sizes is allocated. Fill it with oic_default_limits (or oic_limits_init), then lower fields.
  *
  * Growth: later versions only append fields. struct_size is the size of the struct the caller has; a decode
- * takes the fields that lie within it and the defaults for the rest, and refuses (OIC_ERROR_INVALID_ARGUMENT) a
- * struct_size smaller than this first layout's (48 bytes) or larger than the library's own. */
+ * takes the fields that lie within it and the defaults for the rest, and refuses (OIC_ERROR_INVALID_ARGUMENT)
+ * a struct_size smaller than this first layout's (48 bytes) or larger than the library's own. */
 typedef struct oic_limits {
   uint32_t struct_size;      /* bytes of this struct the caller has: sizeof(oic_limits) */
   uint32_t max_depth;        /* octree levels L = ceil(log2 octreeResolution); the format's maximum is 16 */
@@ -90,7 +87,8 @@ typedef struct oic_limits {
 typedef struct oic_camera {
   float position[3];      /* the eye */
   float orientation[4];   /* rotation axis x, y, z and angle in radians */
-  float field_of_view[2]; /* perspective: full horizontal and vertical angles; orthographic: view width, height */
+  float field_of_view[2]; /* perspective: full horizontal and vertical angles; orthographic: view width,
+                             height */
   float near_plane;
   float far_plane;
   uint32_t orthographic; /* 1 orthographic, 0 perspective */
@@ -114,9 +112,9 @@ OIC_API void oic_default_limits(oic_limits* limits);
  * library does not know. */
 OIC_API oic_status oic_limits_init(oic_limits* limits, size_t struct_size);
 
-/* Decodes a whole bitstream. limits may be NULL (defaults). On success *out owns the result; on failure *out is
- * NULL and, when error is not NULL, a one-line message naming the chunk, field and byte offset is written there
- * (truncated to error_size, always NUL-terminated). */
+/* Decodes a whole bitstream. limits may be NULL (defaults). On success *out owns the result; on failure *out
+ * is NULL and, when error is not NULL, a one-line message naming the chunk, field and byte offset is written
+ * there (truncated to error_size, always NUL-terminated). */
 OIC_API oic_status oic_decode(const uint8_t* data, size_t size, const oic_limits* limits, oic_object** out,
                               char* error, size_t error_size);
 /* The same for the file at path. A file larger than limits->max_memory_bytes is refused
@@ -151,7 +149,8 @@ OIC_API oic_status oic_voxels(const oic_object* object, uint32_t* xyz, size_t ca
 /* The level-of-detail cut at level 0..L: x, y, z of each occupied cell of that level (Morton order), in that
  * level's grid of side ceil(R / 2^(L - level)), whose cells are 2^(L - level) voxels wide (same origin);
  * capacity >= 3 * level count. Level L is oic_voxels. A level above L is OIC_ERROR_INVALID_ARGUMENT. */
-OIC_API oic_status oic_voxels_at_level(const oic_object* object, uint32_t level, uint32_t* xyz, size_t capacity);
+OIC_API oic_status oic_voxels_at_level(const oic_object* object, uint32_t level, uint32_t* xyz,
+                                       size_t capacity);
 
 /* Cameras and reference images, index 0 .. oic_image_count - 1. */
 OIC_API uint32_t oic_camera_count(const oic_object* object); /* the same as oic_image_count */
