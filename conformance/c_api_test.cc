@@ -548,6 +548,7 @@ TEST(CApi, ReportsErrorsWithCodesAndMessages) {
   EXPECT_STREQ(oic_status_string(OIC_ERROR_LIMIT_EXCEEDED), "limit exceeded");
   EXPECT_STREQ(oic_status_string(OIC_ERROR_IO), "i/o error");
   EXPECT_STREQ(oic_status_string(OIC_ERROR_OUT_OF_MEMORY), "out of memory");
+  EXPECT_STREQ(oic_status_string(OIC_ERROR_INTERNAL), "internal error");
   EXPECT_TRUE(std::regex_match(oic_version_string(), std::regex("[0-9]+\\.[0-9]+\\.[0-9]+")))
       << oic_version_string();
 #ifdef OIC_TEST_VERSION

@@ -1434,6 +1434,10 @@ const char* ExpectName(StatusCode code) {
       return "unsupported";
     case StatusCode::kIoError:
       return "io_error";
+    case StatusCode::kOutOfMemory:
+      return "out_of_memory";
+    case StatusCode::kInternal:
+      return "internal";
   }
   return "?";
 }
@@ -1454,6 +1458,10 @@ const char* CStatusName(StatusCode code) {
       return "OIC_ERROR_UNSUPPORTED";
     case StatusCode::kIoError:
       return "OIC_ERROR_IO";
+    case StatusCode::kOutOfMemory:
+      return "OIC_ERROR_OUT_OF_MEMORY";
+    case StatusCode::kInternal:
+      return "OIC_ERROR_INTERNAL";
   }
   return "?";
 }

@@ -49,8 +49,12 @@ oic_status ToCStatus(oic::StatusCode code) {
       return OIC_ERROR_UNSUPPORTED;
     case oic::StatusCode::kIoError:
       return OIC_ERROR_IO;
+    case oic::StatusCode::kOutOfMemory:
+      return OIC_ERROR_OUT_OF_MEMORY;
+    case oic::StatusCode::kInternal:
+      return OIC_ERROR_INTERNAL;
   }
-  return OIC_ERROR_CORRUPT;
+  return OIC_ERROR_INTERNAL;
 }
 
 void WriteError(const std::string& message, char* error, size_t error_size) noexcept {
@@ -152,8 +156,8 @@ oic_status Guarded(char* error, size_t error_size, F&& body) noexcept {
     WriteError("out of memory", error, error_size);
     return OIC_ERROR_OUT_OF_MEMORY;
   } catch (...) {
-    WriteError("internal error", error, error_size);
-    return OIC_ERROR_CORRUPT;
+    WriteError("internal error: an unexpected exception (a bug in oic: please report it)", error, error_size);
+    return OIC_ERROR_INTERNAL;
   }
 }
 
@@ -189,6 +193,8 @@ const char* oic_status_string(oic_status status) {
       return "i/o error";
     case OIC_ERROR_OUT_OF_MEMORY:
       return "out of memory";
+    case OIC_ERROR_INTERNAL:
+      return "internal error";
   }
   return "unknown";
 }

@@ -18,6 +18,10 @@ const char* StatusCodeName(StatusCode code) {
       return "unsupported";
     case StatusCode::kIoError:
       return "i/o error";
+    case StatusCode::kOutOfMemory:
+      return "out of memory";
+    case StatusCode::kInternal:
+      return "internal error";
   }
   return "unknown";
 }

@@ -17,6 +17,8 @@ enum class StatusCode : uint8_t {
   kLimitExceeded,    // the input asks for more than the caller's limits allow
   kUnsupported,      // well-formed but not something this build can handle (unknown profile, format)
   kIoError,          // the operating system refused a read or write
+  kOutOfMemory,      // the system refused an allocation within the limits (std::bad_alloc)
+  kInternal,         // a broken invariant of oic itself, never the input's fault: a bug to report
 };
 
 const char* StatusCodeName(StatusCode code);
@@ -74,6 +76,14 @@ Status Unsupported(const Args&... args) {
 template <class... Args>
 Status IoError(const Args&... args) {
   return Status(StatusCode::kIoError, StrCat(args...));
+}
+template <class... Args>
+Status OutOfMemory(const Args&... args) {
+  return Status(StatusCode::kOutOfMemory, StrCat(args...));
+}
+template <class... Args>
+Status Internal(const Args&... args) {
+  return Status(StatusCode::kInternal, StrCat(args...));
 }
 
 template <class T>

@@ -387,8 +387,8 @@ void* OiioPixels(void* context, const oic_oiio_header_v1* header) {
         return Allocate<float>(image, image.type).data();
     }
   } catch (const std::bad_alloc&) {
-    target->status = LimitExceeded("out of memory for an image of ", header->width, "x", header->height, "x",
-                                   header->channel_count);
+    target->status =
+        OutOfMemory("an image of ", header->width, "x", header->height, "x", header->channel_count);
   }
   return nullptr;
 }
@@ -443,7 +443,7 @@ StatusOr<SampleImage> Guarded(F&& f) {
   try {
     return f();
   } catch (const std::bad_alloc&) {
-    return LimitExceeded("out of memory reading the image");
+    return OutOfMemory("reading the image");
   } catch (const std::exception& e) {
     return IoError("cannot read image: ", e.what());
   }

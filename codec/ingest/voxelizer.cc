@@ -528,9 +528,8 @@ StatusOr<VoxelSet> VoxelizeMesh(const Mesh& mesh, uint32_t resolution, const Cub
   try {
     return VoxelizeMeshUnguarded(mesh, resolution, mapping, options, stats);
   } catch (const std::bad_alloc&) {
-    return LimitExceeded("voxelize: out of memory: the system refused an allocation for ",
-                         mesh.triangles.size(), " triangles and ", mesh.positions.size(),
-                         " vertices at R = ", resolution);
+    return OutOfMemory("voxelize: the system refused an allocation for ", mesh.triangles.size(),
+                       " triangles and ", mesh.positions.size(), " vertices at R = ", resolution);
   }
 }
 

@@ -53,7 +53,8 @@ typedef enum oic_status {
   OIC_ERROR_LIMIT_EXCEEDED = 4,   /* the stream (or file) asks for more than the limits allow */
   OIC_ERROR_UNSUPPORTED = 5,      /* a newer format version or an unknown coding profile */
   OIC_ERROR_IO = 6,               /* a file could not be opened or read */
-  OIC_ERROR_OUT_OF_MEMORY = 7
+  OIC_ERROR_OUT_OF_MEMORY = 7,    /* the system refused an allocation within the limits */
+  OIC_ERROR_INTERNAL = 8          /* a broken invariant of oic itself, never the stream's fault: a bug */
 } oic_status;
 
 /* How the octree's node bytes are coded in the stream (the header's profile field). */
