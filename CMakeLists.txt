@@ -59,6 +59,9 @@ if(OIC_BUILD_TESTS)
   add_subdirectory(conformance)
   # Every source as .clang-format has it (clang-format 14): CI fails on a formatting difference.
   add_test(NAME source_format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)
+  # No folder includes upward, and heavy libraries stay where docs/architecture.md puts them.
+  add_test(NAME source_layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P
+                                        ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)
 endif()
 if(OIC_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)
