@@ -4,12 +4,15 @@
 #include <turbojpeg.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string_view>
+
+#include "decoder/enum_names.h"
 
 namespace oic {
 namespace {
@@ -333,13 +336,9 @@ StatusOr<DecodedImage> DecodeImageFile(ImageCodec codec, std::span<const uint8_t
 }
 
 const char* ImageCodecName(ImageCodec codec) {
-  switch (codec) {
-    case ImageCodec::kPng:
-      return "PNG";
-    case ImageCodec::kJpeg:
-      return "JPEG";
-  }
-  return "unknown";
+  static constexpr std::array<const char*, 2> kNames = {"PNG", "JPEG"};  // from kPng = 1
+  static_assert(static_cast<int>(ImageCodec::kJpeg) == static_cast<int>(ImageCodec::kPng) + 1);
+  return EnumName(codec, kNames, "unknown", static_cast<int>(ImageCodec::kPng));
 }
 
 const ImageDecoder& DefaultImageDecoder() {

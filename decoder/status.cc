@@ -1,29 +1,17 @@
 #include "decoder/status.h"
 
+#include <array>
+
+#include "decoder/enum_names.h"
+
 namespace oic {
 
 const char* StatusCodeName(StatusCode code) {
-  switch (code) {
-    case StatusCode::kOk:
-      return "ok";
-    case StatusCode::kInvalidArgument:
-      return "invalid argument";
-    case StatusCode::kTruncated:
-      return "truncated";
-    case StatusCode::kCorrupt:
-      return "corrupt";
-    case StatusCode::kLimitExceeded:
-      return "limit exceeded";
-    case StatusCode::kUnsupported:
-      return "unsupported";
-    case StatusCode::kIoError:
-      return "i/o error";
-    case StatusCode::kOutOfMemory:
-      return "out of memory";
-    case StatusCode::kInternal:
-      return "internal error";
-  }
-  return "unknown";
+  static constexpr std::array<const char*, 9> kNames = {"ok",        "invalid argument", "truncated",
+                                                        "corrupt",   "limit exceeded",   "unsupported",
+                                                        "i/o error", "out of memory",    "internal error"};
+  static_assert(kNames.size() == static_cast<size_t>(StatusCode::kInternal) + 1);
+  return EnumName(code, kNames, "unknown");
 }
 
 std::string Status::ToString() const {

@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "codec/ingest/file_io.h"
 #include "codec/ingest/oiio_module.h"
 #include "codec/ingest/openexr.h"
+#include "decoder/enum_names.h"
 #include "decoder/image_decoder.h"
 
 namespace oic {
@@ -27,17 +29,9 @@ namespace fs = std::filesystem;
 enum class Container { kPng, kJpeg, kExr, kOther };
 
 const char* ContainerName(Container container) {
-  switch (container) {
-    case Container::kPng:
-      return "PNG";
-    case Container::kJpeg:
-      return "JPEG";
-    case Container::kExr:
-      return "OpenEXR";
-    case Container::kOther:
-      break;
-  }
-  return "other";
+  static constexpr std::array<const char*, 4> kNames = {"PNG", "JPEG", "OpenEXR", "other"};
+  static_assert(kNames.size() == static_cast<size_t>(Container::kOther) + 1);
+  return EnumName(container, kNames, "other");
 }
 
 constexpr size_t kSniffBytes = 8;
@@ -477,17 +471,9 @@ StatusOr<SampleImage> ReadFile(const std::string& path, const ReadRequest& reque
 }  // namespace
 
 const char* SampleTypeName(SampleType type) {
-  switch (type) {
-    case SampleType::kU8:
-      return "uint8";
-    case SampleType::kU16:
-      return "uint16";
-    case SampleType::kU32:
-      return "uint";
-    case SampleType::kF32:
-      return "float";
-  }
-  return "unknown";
+  static constexpr std::array<const char*, 4> kNames = {"uint8", "uint16", "uint", "float"};
+  static_assert(kNames.size() == static_cast<size_t>(SampleType::kF32) + 1);
+  return EnumName(type, kNames, "unknown");
 }
 
 StatusOr<ImageHeader> ReadImageHeader(const std::string& path) {

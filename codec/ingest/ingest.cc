@@ -1,6 +1,7 @@
 #include "codec/ingest/ingest.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <filesystem>
 
@@ -12,6 +13,7 @@
 #include "codec/ingest/ply_reader.h"
 #include "codec/ingest/procedural.h"
 #include "codec/ingest/voxelizer.h"
+#include "decoder/enum_names.h"
 
 namespace oic {
 namespace {
@@ -61,21 +63,9 @@ StatusOr<InputFormat> ParseInputFormat(const std::string& name) {
 }
 
 const char* InputFormatName(InputFormat format) {
-  switch (format) {
-    case InputFormat::kAuto:
-      return "auto";
-    case InputFormat::kPly:
-      return "ply";
-    case InputFormat::kPcd:
-      return "pcd";
-    case InputFormat::kObj:
-      return "obj";
-    case InputFormat::kGltf:
-      return "gltf";
-    case InputFormat::kGlb:
-      return "glb";
-  }
-  return "auto";
+  static constexpr std::array<const char*, 6> kNames = {"auto", "ply", "pcd", "obj", "gltf", "glb"};
+  static_assert(kNames.size() == static_cast<size_t>(InputFormat::kGlb) + 1);
+  return EnumName(format, kNames, "auto");
 }
 
 InputFormat FormatFromPath(const std::string& path) {

@@ -11,19 +11,14 @@
 #include <utility>
 
 #include "codec/ingest/reader_support.h"
+#include "decoder/enum_names.h"
 
 namespace oic {
 
 const char* PcdDataName(PcdData data) {
-  switch (data) {
-    case PcdData::kAscii:
-      return "ascii";
-    case PcdData::kBinary:
-      return "binary";
-    case PcdData::kBinaryCompressed:
-      return "binary_compressed";
-  }
-  return "?";
+  static constexpr std::array<const char*, 3> kNames = {"ascii", "binary", "binary_compressed"};
+  static_assert(kNames.size() == static_cast<size_t>(PcdData::kBinaryCompressed) + 1);
+  return EnumName(data, kNames, "?");
 }
 
 int PcdHeader::FindField(std::string_view name) const {

@@ -14,48 +14,22 @@
 #include <utility>
 
 #include "codec/ingest/reader_support.h"
+#include "decoder/enum_names.h"
 
 namespace oic {
 
+// Per PlyType, in its order: the size and the classic spelling.
+constexpr std::array<size_t, 8> kPlyTypeSizes = {1, 1, 2, 2, 4, 4, 4, 8};
+constexpr std::array<const char*, 8> kPlyTypeNames = {"char", "uchar", "short", "ushort",
+                                                      "int",  "uint",  "float", "double"};
+static_assert(kPlyTypeNames.size() == static_cast<size_t>(PlyType::kFloat64) + 1);
+
 size_t PlyTypeSize(PlyType type) {
-  switch (type) {
-    case PlyType::kInt8:
-    case PlyType::kUint8:
-      return 1;
-    case PlyType::kInt16:
-    case PlyType::kUint16:
-      return 2;
-    case PlyType::kInt32:
-    case PlyType::kUint32:
-    case PlyType::kFloat32:
-      return 4;
-    case PlyType::kFloat64:
-      return 8;
-  }
-  return 1;
+  const auto i = static_cast<size_t>(type);
+  return i < kPlyTypeSizes.size() ? kPlyTypeSizes[i] : 1;
 }
 
-const char* PlyTypeName(PlyType type) {
-  switch (type) {
-    case PlyType::kInt8:
-      return "char";
-    case PlyType::kUint8:
-      return "uchar";
-    case PlyType::kInt16:
-      return "short";
-    case PlyType::kUint16:
-      return "ushort";
-    case PlyType::kInt32:
-      return "int";
-    case PlyType::kUint32:
-      return "uint";
-    case PlyType::kFloat32:
-      return "float";
-    case PlyType::kFloat64:
-      return "double";
-  }
-  return "?";
-}
+const char* PlyTypeName(PlyType type) { return EnumName(type, kPlyTypeNames, "?"); }
 
 bool PlyTypeIsInteger(PlyType type) { return type != PlyType::kFloat32 && type != PlyType::kFloat64; }
 
