@@ -52,19 +52,24 @@ Status CheckCamera(const Camera& c, const DecodeLimits& limits) {
   return Status::Ok();
 }
 
+std::array<double, 2> ProjectionScale(const Camera& camera) {
+  if (camera.orthographic) {
+    return {camera.width / static_cast<double>(camera.field_of_view[0]),
+            camera.height / static_cast<double>(camera.field_of_view[1])};
+  }
+  return {camera.width * 0.5 / std::tan(camera.field_of_view[0] * 0.5),
+          camera.height * 0.5 / std::tan(camera.field_of_view[1] * 0.5)};
+}
+
 CameraModel::CameraModel(const Camera& camera)
     : camera_(camera),
       position_{camera.position[0], camera.position[1], camera.position[2]},
       axes_(RotationColumns(camera.orientation)),
       half_width_(camera.width * 0.5),
       half_height_(camera.height * 0.5) {
-  if (camera.orthographic) {
-    sx_ = camera.width / static_cast<double>(camera.field_of_view[0]);
-    sy_ = camera.height / static_cast<double>(camera.field_of_view[1]);
-  } else {
-    sx_ = half_width_ / std::tan(camera.field_of_view[0] * 0.5);
-    sy_ = half_height_ / std::tan(camera.field_of_view[1] * 0.5);
-  }
+  const std::array<double, 2> scale = ProjectionScale(camera);
+  sx_ = scale[0];
+  sy_ = scale[1];
 }
 
 Vec3 CameraModel::Unproject(const ImagePoint& p) const {

@@ -47,6 +47,10 @@ struct ImagePoint {
   double x = 0, y = 0, depth = 0;
 };
 
+// Pixels per world unit (orthographic) or per unit of x / depth (perspective), across and down: what every
+// projection of the camera's image scales by.
+std::array<double, 2> ProjectionScale(const Camera& camera);
+
 // A Camera prepared for projecting many points: the rotation as a matrix and the scale factors precomputed.
 class CameraModel {
  public:

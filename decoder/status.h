@@ -53,38 +53,23 @@ class [[nodiscard]] Status {
   std::string message_;
 };
 
-template <class... Args>
-Status InvalidArgument(const Args&... args) {
-  return Status(StatusCode::kInvalidArgument, StrCat(args...));
-}
-template <class... Args>
-Status Truncated(const Args&... args) {
-  return Status(StatusCode::kTruncated, StrCat(args...));
-}
-template <class... Args>
-Status Corrupt(const Args&... args) {
-  return Status(StatusCode::kCorrupt, StrCat(args...));
-}
-template <class... Args>
-Status LimitExceeded(const Args&... args) {
-  return Status(StatusCode::kLimitExceeded, StrCat(args...));
-}
-template <class... Args>
-Status Unsupported(const Args&... args) {
-  return Status(StatusCode::kUnsupported, StrCat(args...));
-}
-template <class... Args>
-Status IoError(const Args&... args) {
-  return Status(StatusCode::kIoError, StrCat(args...));
-}
-template <class... Args>
-Status OutOfMemory(const Args&... args) {
-  return Status(StatusCode::kOutOfMemory, StrCat(args...));
-}
-template <class... Args>
-Status Internal(const Args&... args) {
-  return Status(StatusCode::kInternal, StrCat(args...));
-}
+// The factories, one per code: Corrupt("CAMS chunk: ", n, " cameras") is Status(StatusCode::kCorrupt,
+// StrCat(...)).
+template <StatusCode kCode>
+struct StatusFactory {
+  template <class... Args>
+  Status operator()(const Args&... args) const {
+    return Status(kCode, StrCat(args...));
+  }
+};
+inline constexpr StatusFactory<StatusCode::kInvalidArgument> InvalidArgument;
+inline constexpr StatusFactory<StatusCode::kTruncated> Truncated;
+inline constexpr StatusFactory<StatusCode::kCorrupt> Corrupt;
+inline constexpr StatusFactory<StatusCode::kLimitExceeded> LimitExceeded;
+inline constexpr StatusFactory<StatusCode::kUnsupported> Unsupported;
+inline constexpr StatusFactory<StatusCode::kIoError> IoError;
+inline constexpr StatusFactory<StatusCode::kOutOfMemory> OutOfMemory;
+inline constexpr StatusFactory<StatusCode::kInternal> Internal;
 
 template <class T>
 class [[nodiscard]] StatusOr {

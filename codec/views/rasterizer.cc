@@ -37,13 +37,9 @@ class Projection {
         guard_x_(half_width_ + c.width),
         guard_y_(half_height_ + c.height) {
     // The same scale factors as CameraModel, so that RenderMesh and CameraModel::Project agree.
-    if (c.orthographic) {
-      sx_ = c.width / static_cast<double>(c.field_of_view[0]);
-      sy_ = c.height / static_cast<double>(c.field_of_view[1]);
-    } else {
-      sx_ = half_width_ / std::tan(c.field_of_view[0] * 0.5);
-      sy_ = half_height_ / std::tan(c.field_of_view[1] * 0.5);
-    }
+    const std::array<double, 2> scale = ProjectionScale(c);
+    sx_ = scale[0];
+    sy_ = scale[1];
   }
 
   // >= 0 on the kept side of plane k.
