@@ -9,10 +9,10 @@
 #include <utility>
 
 #include "codec/encoders/image_encoder.h"
-#include "codec/encoders/tbvo_encoder.h"
 #include "codec/ingest/camera_json.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
+#include "decoder/voxel_colours.h"
 #include "decoder/voxel_views.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/preprocess.h"
@@ -60,23 +60,6 @@ struct Options {
   std::string memory_limit = oic::kDefaultMemoryLimit;
   uint64_t memory_limit_bytes = 0;  // parsed from memory_limit
 };
-
-// Which image colours each voxel of `bvo` (the octree, or its cut at `level`): the TBVO's choice when the
-// stream has one (at a cut, each node's own index), else the best view (decoder/voxel_views.h).
-std::vector<int32_t> ImagePerVoxel(const oic::OctreeImage& image, std::span<const oic::Voxel> voxels,
-                                   const oic::CubeMapping& mapping, int level) {
-  using namespace oic;
-  if (!image.voxel_image_index.empty()) {
-    std::vector<uint8_t> chosen = image.voxel_image_index;
-    if (level >= 0 && level < image.bvo.depth()) {
-      chosen = LabelTbvoNodes(image.bvo, image.voxel_image_index).index[static_cast<size_t>(level)];
-    }
-    return std::vector<int32_t>(chosen.begin(), chosen.end());
-  }
-  std::vector<int32_t> best = FindBestViews(voxels, mapping, image.cameras, image.images).best_camera;
-  FillUnseenFromNeighbours(best);
-  return best;
-}
 
 // An output whose bytes are all made: written to its staged file now (so that what the run holds stays
 // small), committed with the others at the end.
@@ -185,43 +168,6 @@ struct RenderPlan {
   oic::FrameFormat format = oic::FrameFormat::kPng;
   oic::UpAxis up;
 };
-
-// Whether the reference images show colour at all: not when nearly every pixel they cover (alpha > 0) has one
-// colour, as the views of a mesh without colour or texture do (JPEG's ringing at silhouettes aside).
-bool ImagesCarryColour(const oic::OctreeImage& object) {
-  using namespace oic;
-  std::array<std::array<uint64_t, 256>, 3> histogram{};
-  uint64_t covered = 0;
-  for (const ReferenceImage& r : object.images) {
-    const std::vector<uint8_t>& p = r.pixels.rgba;
-    for (size_t i = 0; i + 3 < p.size(); i += 4) {
-      if (p[i + 3] == 0) continue;
-      ++covered;
-      for (int k = 0; k < 3; ++k) ++histogram[k][p[i + k]];
-    }
-  }
-  if (covered == 0) return false;
-  std::array<int, 3> median{};
-  for (int k = 0; k < 3; ++k) {
-    uint64_t seen = 0;
-    while (seen + histogram[k][median[k]] <= covered / 2) seen += histogram[k][median[k]++];
-  }
-  constexpr int kTolerance = 12;
-  uint64_t other = 0;
-  for (const ReferenceImage& r : object.images) {
-    const std::vector<uint8_t>& p = r.pixels.rgba;
-    for (size_t i = 0; i + 3 < p.size(); i += 4) {
-      if (p[i + 3] == 0) continue;
-      for (int k = 0; k < 3; ++k) {
-        if (std::abs(p[i + k] - median[k]) > kTolerance) {
-          ++other;
-          break;
-        }
-      }
-    }
-  }
-  return other * 100 > covered;  // more than 1 % of another colour
-}
 
 oic::StatusOr<oic::Camera> CameraFromFile(const oic::ViewSpec& view) {
   using namespace oic;
@@ -570,13 +516,15 @@ oic::StatusOr<oic::StagedOutput> WriteVoxelPly(const oic::OctreeImage& image, co
     return file;
   }
   // Colours and image indices need every voxel at once (the best view of each).
-  const std::vector<Voxel> voxels = bvo.ToVoxels();
-  if (image.voxel_image_index.empty() && voxels.size() > kMaxViewPairs / image.cameras.size()) {
-    return InvalidArgument("colouring ", voxels.size(), " voxels from ", image.cameras.size(),
-                           " cameras without a TBVO is over the limit of ", kMaxViewPairs,
-                           " (voxel, camera) pairs; use --no-colour, or --level to colour a coarser cut");
+  const int level = options.level >= 0 ? options.level : image.bvo.depth();
+  if (const Status choice = CheckVoxelImageChoice(image, level); !choice.ok()) {
+    if (choice.code() != StatusCode::kLimitExceeded) return choice;
+    return Status(choice.code(),
+                  StrCat(choice.message(), "; use --no-colour, or --level to colour a coarser cut"));
   }
-  const std::vector<int32_t> chosen = ImagePerVoxel(image, voxels, bvo.mapping(), options.level);
+  const std::vector<Voxel> voxels = bvo.ToVoxels();
+  OIC_ASSIGN_OR_RETURN(const std::vector<int32_t> chosen,
+                       ChooseVoxelImages(image, level, voxels, bvo.mapping()));
   std::vector<Rgba8> colours;
   if (colour) {
     const std::vector<uint8_t> rgba =

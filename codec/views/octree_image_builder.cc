@@ -4,8 +4,8 @@
 #include <cmath>
 #include <thread>
 
-#include "codec/encoders/tbvo_encoder.h"
 #include "decoder/octree_image_decoder.h"
+#include "decoder/tbvo_labels.h"
 #include "decoder/tbvo_model.h"
 #include "decoder/voxel_views.h"
 
