@@ -164,3 +164,78 @@ int oic_c_argument_checks(const uint8_t* data, size_t size) {
   CHECK(strstr(error, "'/nonexistent/oic/file.oic'") != NULL);
   return 0;
 }
+
+/* The voxel colour calls, from C: 0 when every check holds, else the line of the first that does not. data
+ * must be a valid stream with voxels and images, bare one with voxels and without images. *colour_sum
+ * receives the sum of every RGBA byte of every level's colours (byte i weighted by i % 7 + 1) and *image_sum
+ * that of every level's chosen images (image + 1, weighted by i % 5 + 1), for c_api_test.cc to compare. */
+int oic_c_voxel_colour_checks(const uint8_t* data, size_t size, const uint8_t* bare, size_t bare_size,
+                              uint64_t* colour_sum, uint64_t* image_sum) {
+  oic_object* object = NULL;
+  *colour_sum = *image_sum = 0;
+  CHECK(oic_decode(data, size, NULL, &object, NULL, 0) == OIC_OK);
+  const uint32_t depth = oic_depth(object);
+  const uint32_t images = oic_image_count(object);
+  uint64_t counts[17];
+  CHECK(depth <= 16 && oic_level_counts(object, counts, 17) == OIC_OK && counts[depth] > 0 && images > 0);
+  for (uint32_t level = 0; level <= depth; ++level) {
+    const uint64_t n = counts[level];
+    uint8_t* rgba = (uint8_t*)malloc((size_t)n * 4 + 1);
+    int32_t* chosen = (int32_t*)malloc(((size_t)n + 1) * sizeof *chosen);
+    CHECK(rgba && chosen);
+    rgba[n * 4] = 77;
+    chosen[n] = 77;
+    CHECK(oic_voxel_colours_at_level(object, level, rgba, (size_t)n * 4) == OIC_OK && rgba[n * 4] == 77);
+    CHECK(oic_voxel_chosen_images_at_level(object, level, chosen, (size_t)n) == OIC_OK && chosen[n] == 77);
+    for (uint64_t i = 0; i < n * 4; ++i) *colour_sum += rgba[i] * (i % 7 + 1);
+    for (uint64_t i = 0; i < n; ++i) {
+      CHECK(chosen[i] >= -1 && chosen[i] < (int32_t)images);
+      *image_sum += (uint64_t)(chosen[i] + 1) * (i % 5 + 1);
+    }
+    /* One value short: refused, nothing written. */
+    memset(rgba, 9, (size_t)n * 4);
+    CHECK(oic_voxel_colours_at_level(object, level, rgba, (size_t)n * 4 - 1) == OIC_ERROR_INVALID_ARGUMENT);
+    CHECK(rgba[0] == 9 && rgba[n * 4 - 1] == 9);
+    chosen[0] = 55;
+    CHECK(oic_voxel_chosen_images_at_level(object, level, chosen, (size_t)n - 1) ==
+          OIC_ERROR_INVALID_ARGUMENT);
+    CHECK(chosen[0] == 55);
+    if (level == depth) {
+      /* The full-depth calls are the last level's. */
+      uint8_t* again = (uint8_t*)malloc((size_t)n * 4);
+      CHECK(again != NULL);
+      CHECK(oic_voxel_colours(object, again, (size_t)n * 4) == OIC_OK);
+      CHECK(oic_voxel_colours_at_level(object, level, rgba, (size_t)n * 4) == OIC_OK);
+      const int same = memcmp(again, rgba, (size_t)n * 4) == 0;
+      free(again);
+      CHECK(same);
+      CHECK(oic_voxel_colours(object, rgba, (size_t)n * 4 - 1) == OIC_ERROR_INVALID_ARGUMENT);
+      CHECK(oic_voxel_chosen_images(object, chosen, (size_t)n) == OIC_OK);
+      CHECK(oic_voxel_chosen_images(object, chosen, (size_t)n - 1) == OIC_ERROR_INVALID_ARGUMENT);
+    }
+    free(rgba);
+    free(chosen);
+  }
+  uint8_t rgba[4] = {1, 2, 3, 4};
+  int32_t chosen[1] = {5};
+  CHECK(oic_voxel_colours(object, NULL, 4) == OIC_ERROR_INVALID_ARGUMENT);
+  CHECK(oic_voxel_chosen_images(object, NULL, 1) == OIC_ERROR_INVALID_ARGUMENT);
+  CHECK(oic_voxel_colours_at_level(object, depth + 1, rgba, 4) == OIC_ERROR_INVALID_ARGUMENT);
+  CHECK(oic_voxel_colours_at_level(object, UINT32_MAX, rgba, 4) == OIC_ERROR_INVALID_ARGUMENT);
+  CHECK(oic_voxel_chosen_images_at_level(object, depth + 1, chosen, 1) == OIC_ERROR_INVALID_ARGUMENT);
+  CHECK(rgba[0] == 1 && chosen[0] == 5);
+  oic_object_destroy(object);
+
+  /* A NULL object; a stream without reference images. */
+  CHECK(oic_voxel_colours(NULL, rgba, 4) == OIC_ERROR_INVALID_ARGUMENT);
+  CHECK(oic_voxel_colours_at_level(NULL, 0, rgba, 4) == OIC_ERROR_INVALID_ARGUMENT);
+  CHECK(oic_voxel_chosen_images(NULL, chosen, 1) == OIC_ERROR_INVALID_ARGUMENT);
+  CHECK(oic_voxel_chosen_images_at_level(NULL, 0, chosen, 1) == OIC_ERROR_INVALID_ARGUMENT);
+  CHECK(oic_decode(bare, bare_size, NULL, &object, NULL, 0) == OIC_OK);
+  CHECK(oic_image_count(object) == 0 && oic_voxel_count(object) > 0);
+  CHECK(oic_voxel_colours_at_level(object, 0, rgba, 4) == OIC_ERROR_INVALID_ARGUMENT);
+  CHECK(oic_voxel_chosen_images_at_level(object, 0, chosen, 1) == OIC_ERROR_INVALID_ARGUMENT);
+  CHECK(rgba[0] == 1 && chosen[0] == 5);
+  oic_object_destroy(object);
+  return 0;
+}

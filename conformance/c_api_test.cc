@@ -7,12 +7,15 @@
 #include <dlfcn.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <random>
 #include <regex>
+#include <sstream>
 #include <string>
 
 #include "codec/encoders/octree_image_encoder.h"
@@ -20,6 +23,8 @@
 #include "codec/views/octree_image_builder.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
+#include "decoder/voxel_colours.h"
+#include "decoder/voxel_views.h"
 #include "oic/oic.h"
 #include "oic/oic.hpp"
 
@@ -41,6 +46,8 @@ struct oic_c_summary {
 size_t oic_c_summary_size(void);
 int oic_c_summarize(const uint8_t* data, size_t size, const char* path, oic_c_summary* out);
 int oic_c_argument_checks(const uint8_t* data, size_t size);
+int oic_c_voxel_colour_checks(const uint8_t* data, size_t size, const uint8_t* bare, size_t bare_size,
+                              uint64_t* colour_sum, uint64_t* image_sum);
 }
 
 namespace oic {
@@ -768,6 +775,225 @@ TEST(CApi, NullObjectIsSafe) {
   oic_object_destroy(nullptr);
 }
 
+// ---- Voxel colours ----
+
+// What the C API colours a cut with, computed here from the C++ decoder's result with the same functions
+// oicdec uses.
+struct CutColours {
+  std::vector<int32_t> chosen;
+  std::vector<uint8_t> rgba;
+};
+CutColours CppColours(const OctreeImage& image, int level) {
+  const Bvo cut = image.bvo.CutToLevel(level);
+  const Bvo& bvo = level == image.bvo.depth() ? image.bvo : cut;
+  const std::vector<Voxel> voxels = bvo.ToVoxels();
+  CutColours out;
+  out.chosen = ChooseVoxelImages(image, level, voxels, bvo.mapping()).value();
+  out.rgba = ColourVoxelsFromImages(voxels, bvo.mapping(), image.cameras, image.images, out.chosen);
+  return out;
+}
+
+CutColours CColours(const oic_object* object, uint32_t level) {
+  std::vector<uint64_t> counts(oic_depth(object) + 1);
+  EXPECT_EQ(oic_level_counts(object, counts.data(), counts.size()), OIC_OK);
+  CutColours out;
+  out.rgba.resize(4 * counts[level]);
+  out.chosen.resize(counts[level]);
+  EXPECT_EQ(oic_voxel_colours_at_level(object, level, out.rgba.data(), out.rgba.size()), OIC_OK) << level;
+  EXPECT_EQ(oic_voxel_chosen_images_at_level(object, level, out.chosen.data(), out.chosen.size()), OIC_OK)
+      << level;
+  return out;
+}
+
+// A stream of six box6 views (PNG) without a TBVO: the colours come from the best-view search.
+const std::vector<uint8_t>& ViewsStreamWithoutTbvo() {
+  static const std::vector<uint8_t> stream = [] {
+    EncodeOptions options;
+    options.image_codec = ImageCodec::kPng;
+    return EncodeOctreeImage(Views(RigSpec{}, false), options).value();
+  }();
+  return stream;
+}
+
+TEST(CApi, VoxelColoursAreTheDecodersAtEveryLevel) {
+  const std::vector<uint8_t> bare = EncodeOctreeImage(Sample(), EncodeOptions{}).value();
+  for (const std::vector<uint8_t>* stream : {&ViewsStream(), &ViewsStreamWithoutTbvo()}) {
+    const OctreeImage want = DecodeOctreeImage(*stream).value();
+    const Decoded d(*stream);
+    ASSERT_EQ(d.status, OIC_OK) << d.error;
+    uint64_t want_colour_sum = 0, want_image_sum = 0;
+    for (int level = 0; level <= want.bvo.depth(); ++level) {
+      const CutColours cpp = CppColours(want, level);
+      const CutColours c = CColours(d.object, static_cast<uint32_t>(level));
+      EXPECT_EQ(c.rgba, cpp.rgba) << level;
+      EXPECT_EQ(c.chosen, cpp.chosen) << level;
+      for (size_t i = 0; i < cpp.rgba.size(); ++i) want_colour_sum += cpp.rgba[i] * (i % 7 + 1);
+      for (size_t i = 0; i < cpp.chosen.size(); ++i)
+        want_image_sum += static_cast<uint64_t>(cpp.chosen[i] + 1) * (i % 5 + 1);
+    }
+    // The full-depth calls; with a TBVO, its index.
+    std::vector<uint8_t> rgba(4 * want.bvo.voxel_count());
+    std::vector<int32_t> chosen(want.bvo.voxel_count());
+    ASSERT_EQ(oic_voxel_colours(d.object, rgba.data(), rgba.size()), OIC_OK);
+    ASSERT_EQ(oic_voxel_chosen_images(d.object, chosen.data(), chosen.size()), OIC_OK);
+    EXPECT_EQ(rgba, CppColours(want, want.bvo.depth()).rgba);
+    if (!want.voxel_image_index.empty()) {
+      EXPECT_TRUE(std::equal(chosen.begin(), chosen.end(), want.voxel_image_index.begin(),
+                             want.voxel_image_index.end()));
+    }
+    // Some voxels take real pixels: not every colour is the grey of a voxel no image covers.
+    EXPECT_NE(std::count(rgba.begin(), rgba.end(), 128), static_cast<std::ptrdiff_t>(3 * rgba.size() / 4));
+    // The same from C, with its argument checks.
+    uint64_t colour_sum = 0, image_sum = 0;
+    EXPECT_EQ(oic_c_voxel_colour_checks(stream->data(), stream->size(), bare.data(), bare.size(), &colour_sum,
+                                        &image_sum),
+              0)
+        << "c_api_check.c line";
+    EXPECT_EQ(colour_sum, want_colour_sum);
+    EXPECT_EQ(image_sum, want_image_sum);
+  }
+}
+
+TEST(CApi, VoxelColourArgumentChecks) {
+  const Decoded d(ViewsStream());
+  ASSERT_EQ(d.status, OIC_OK) << d.error;
+  const uint64_t n = oic_voxel_count(d.object);
+  const uint32_t depth = oic_depth(d.object);
+  std::vector<uint8_t> rgba(4 * n, 9);
+  std::vector<int32_t> chosen(n, 9);
+  EXPECT_EQ(oic_voxel_colours(nullptr, rgba.data(), rgba.size()), OIC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(oic_voxel_chosen_images(nullptr, chosen.data(), chosen.size()), OIC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(oic_voxel_colours(d.object, rgba.data(), rgba.size() - 1), OIC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(oic_voxel_colours(d.object, nullptr, rgba.size()), OIC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(oic_voxel_chosen_images(d.object, chosen.data(), chosen.size() - 1), OIC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(oic_voxel_colours_at_level(d.object, depth + 1, rgba.data(), rgba.size()),
+            OIC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(oic_voxel_chosen_images_at_level(d.object, UINT32_MAX, chosen.data(), chosen.size()),
+            OIC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(std::count(rgba.begin(), rgba.end(), 9), static_cast<std::ptrdiff_t>(rgba.size()));
+  EXPECT_EQ(std::count(chosen.begin(), chosen.end(), 9), static_cast<std::ptrdiff_t>(chosen.size()));
+  // No reference images: nothing to colour from, whatever the buffer.
+  const Decoded bare(EncodeOctreeImage(Sample(), EncodeOptions{}).value());
+  ASSERT_EQ(bare.status, OIC_OK) << bare.error;
+  std::vector<uint8_t> big(4 * oic_voxel_count(bare.object));
+  EXPECT_EQ(oic_voxel_colours(bare.object, big.data(), big.size()), OIC_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(oic_voxel_colours_at_level(bare.object, 0, big.data(), big.size()), OIC_ERROR_INVALID_ARGUMENT);
+  // An empty octree with images: nothing to write, so NULL is fine.
+  const Decoded empty((fs::path(OIC_SOURCE_DIR) / "bitstreams/valid/empty_r8_png_images.oic").string());
+  ASSERT_EQ(empty.status, OIC_OK) << empty.error;
+  EXPECT_EQ(oic_voxel_colours(empty.object, nullptr, 0), OIC_OK);
+  EXPECT_EQ(oic_voxel_chosen_images_at_level(empty.object, 1, nullptr, 0), OIC_OK);
+}
+
+// 4096 cameras (the default image limit) and over 2^18 voxels without a TBVO: more (voxel, camera) pairs than
+// the best-view search takes (2^30), refused, where a coarse cut is coloured.
+TEST(CApi, VoxelColoursRefuseTooManyViewPairs) {
+  const OctreeImage views = Views(RigSpec{}, false);
+  OctreeImage image;
+  std::vector<Voxel> voxels;
+  for (uint32_t z = 0; z < 66; ++z) {
+    for (uint32_t y = 0; y < 66; ++y) {
+      for (uint32_t x = 0; x < 66; ++x) voxels.push_back({x, y, z});
+    }
+  }
+  image.bvo = Bvo::FromVoxels(128, voxels).value();
+  image.bvo.set_mapping({views.bvo.mapping().origin, views.bvo.mapping().scale / 4});
+  for (size_t i = 0; i < 4096; ++i) {
+    image.cameras.push_back(views.cameras[i % views.cameras.size()]);
+    image.images.push_back(views.images[i % views.images.size()]);
+  }
+  EncodeOptions options;
+  options.image_codec = ImageCodec::kPng;
+  const Decoded d(EncodeOctreeImage(image, options).value());
+  ASSERT_EQ(d.status, OIC_OK) << d.error;
+  ASSERT_GT(oic_voxel_count(d.object) * 4096, uint64_t{1} << 30);
+  std::vector<uint8_t> rgba(4 * voxels.size(), 9);
+  EXPECT_EQ(oic_voxel_colours(d.object, rgba.data(), rgba.size()), OIC_ERROR_LIMIT_EXCEEDED);
+  std::vector<int32_t> chosen(voxels.size(), 9);
+  EXPECT_EQ(oic_voxel_chosen_images(d.object, chosen.data(), chosen.size()), OIC_ERROR_LIMIT_EXCEEDED);
+  EXPECT_EQ(std::count(rgba.begin(), rgba.end(), 9), static_cast<std::ptrdiff_t>(rgba.size()));
+  EXPECT_EQ(chosen[0], 9);
+  EXPECT_EQ(oic_voxel_colours_at_level(d.object, 1, rgba.data(), rgba.size()), OIC_OK);
+}
+
+#ifdef OIC_OICDEC
+// What oicdec writes to a binary PLY with --index-property: each vertex's colour (RGBA, alpha 255 when the
+// PLY has none) and image index.
+struct PlyVertices {
+  uint64_t count = 0;
+  bool has_alpha = false;
+  std::vector<uint8_t> rgba;
+  std::vector<int32_t> image_index;
+};
+PlyVertices ReadPlyVertices(const std::vector<uint8_t>& ply) {
+  const std::string text(ply.begin(), ply.end());
+  const size_t end = text.find("end_header\n");
+  EXPECT_NE(end, std::string::npos);
+  std::istringstream header(text.substr(0, end));
+  PlyVertices out;
+  size_t record = 0;
+  std::map<std::string, size_t> offset;
+  for (std::string line; std::getline(header, line);) {
+    std::istringstream words(line);
+    std::string word, type, name;
+    words >> word;
+    if (word == "element") {
+      words >> name >> out.count;
+    } else if (word == "property") {
+      words >> type >> name;
+      offset[name] = record;
+      record += type == "uchar" ? 1 : type == "double" ? 8 : 4;
+    }
+  }
+  out.has_alpha = offset.contains("alpha");
+  const uint8_t* data = ply.data() + end + std::strlen("end_header\n");
+  EXPECT_EQ(ply.size() - (end + std::strlen("end_header\n")), out.count * record);
+  for (uint64_t i = 0; i < out.count; ++i) {
+    const uint8_t* v = data + i * record;
+    out.rgba.insert(out.rgba.end(), {v[offset.at("red")], v[offset.at("green")], v[offset.at("blue")],
+                                     out.has_alpha ? v[offset.at("alpha")] : uint8_t{255}});
+    int32_t index = 0;
+    std::memcpy(&index, v + offset.at("image_index"), sizeof index);
+    out.image_index.push_back(index);
+  }
+  return out;
+}
+
+// The embedder's colours are oicdec's, byte for byte: every valid conformance stream with images, at every
+// level and without --level.
+TEST(CApi, VoxelColoursAreWhatOicdecWritesToPly) {
+  const TempDir dir;
+  const std::string ply = (dir.path() / "out.ply").string();
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(OIC_SOURCE_DIR) / "bitstreams/valid")) {
+    const std::string stream = entry.path().string();
+    const Decoded d(stream);
+    ASSERT_EQ(d.status, OIC_OK) << stream << ": " << d.error;
+    if (oic_image_count(d.object) == 0) continue;
+    const uint32_t depth = oic_depth(d.object);
+    for (int level = -1; level <= static_cast<int>(depth); ++level) {
+      const std::string command = StrCat(OIC_OICDEC, " -q '", stream, "' -o '", ply, "' --index-property",
+                                         level >= 0 ? StrCat(" --level ", level) : std::string());
+      ASSERT_EQ(std::system(command.c_str()), 0) << command;
+      const PlyVertices want = ReadPlyVertices(ReadBytes(ply));
+      CutColours c;
+      c.rgba.resize(4 * want.count);
+      c.chosen.resize(want.count);
+      if (level < 0) {
+        ASSERT_EQ(oic_voxel_colours(d.object, c.rgba.data(), c.rgba.size()), OIC_OK) << command;
+        ASSERT_EQ(oic_voxel_chosen_images(d.object, c.chosen.data(), c.chosen.size()), OIC_OK) << command;
+      } else {
+        c = CColours(d.object, static_cast<uint32_t>(level));
+      }
+      EXPECT_EQ(c.rgba, want.rgba) << command;
+      EXPECT_EQ(c.chosen, want.image_index) << command;
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 40);
+}
+#endif
+
 // ---- oic/oic.hpp ----
 
 TEST(CxxApi, ReadsWhatTheCApiReads) {
@@ -816,6 +1042,13 @@ TEST(CxxApi, ReadsWhatTheCApiReads) {
   }
   EXPECT_TRUE(object.has_voxel_image_index());
   EXPECT_TRUE(std::ranges::equal(object.voxel_image_index(), want.voxel_image_index));
+  for (uint32_t level = 0; level <= object.depth(); ++level) {
+    const CutColours c = CColours(object.get(), level);
+    EXPECT_EQ(object.voxel_colours_at_level(level), c.rgba) << level;
+    EXPECT_EQ(object.voxel_chosen_images_at_level(level), c.chosen) << level;
+  }
+  EXPECT_EQ(object.voxel_colours(), CColours(object.get(), object.depth()).rgba);
+  EXPECT_EQ(object.voxel_chosen_images(), CColours(object.get(), object.depth()).chosen);
 }
 
 TEST(CxxApi, ErrorsAreExceptionsWithTheStatus) {
@@ -848,7 +1081,9 @@ TEST(CxxApi, ErrorsAreExceptionsWithTheStatus) {
   for (auto query : {+[](const api::Object& o) { (void)o.camera(6); },
                      +[](const api::Object& o) { (void)o.image_info(6); },
                      +[](const api::Object& o) { (void)o.image_rgba(99); },
-                     +[](const api::Object& o) { (void)o.voxels_at_level(6); }}) {
+                     +[](const api::Object& o) { (void)o.voxels_at_level(6); },
+                     +[](const api::Object& o) { (void)o.voxel_colours_at_level(6); },
+                     +[](const api::Object& o) { (void)o.voxel_chosen_images_at_level(6); }}) {
     try {
       query(object);
       ADD_FAILURE() << "no exception";
@@ -893,6 +1128,13 @@ TEST(CxxApi, ObjectIsAMoveOnlyOwner) {
   EXPECT_TRUE(none.node_bytes().empty());
   EXPECT_TRUE(none.voxel_image_index().empty());
   EXPECT_TRUE(none.cameras().empty());
+  // No images to colour from: an error, even with nothing to colour.
+  try {
+    (void)none.voxel_colours();
+    ADD_FAILURE() << "no exception";
+  } catch (const api::Error& e) {
+    EXPECT_EQ(e.status(), OIC_ERROR_INVALID_ARGUMENT);
+  }
 }
 
 }  // namespace

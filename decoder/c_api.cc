@@ -12,6 +12,8 @@
 #include <system_error>
 
 #include "decoder/octree_image_decoder.h"
+#include "decoder/voxel_colours.h"
+#include "decoder/voxel_views.h"
 #include "oic/oic.h"
 
 struct oic_object {
@@ -359,6 +361,77 @@ const uint8_t* oic_image_rgba(const oic_object* object, uint32_t index) {
 const uint8_t* oic_voxel_image_index(const oic_object* object) {
   if (!object || object->image.voxel_image_index.empty()) return nullptr;
   return object->image.voxel_image_index.data();
+}
+
+}  // extern "C"
+
+namespace {
+
+// The body of oic_voxel_colours* and oic_voxel_chosen_images*: the cut at `level` (the octree itself at its
+// depth, as oicdec colours it without --level), refused before anything is expanded when the choice cannot be
+// made or the buffer is too small; then write(voxels, mapping, chosen) fills the caller's buffer.
+template <class T, class Write>
+oic_status ColourCut(const oic_object* object, uint32_t level, T* out, size_t capacity, size_t per_voxel,
+                     Write&& write) {
+  if (!object) return OIC_ERROR_INVALID_ARGUMENT;
+  const oic::OctreeImage& image = object->image;
+  if (level > static_cast<uint32_t>(image.bvo.depth())) return OIC_ERROR_INVALID_ARGUMENT;
+  const int l = static_cast<int>(level);
+  return Guarded(nullptr, 0, [&] {
+    const oic::Status choice = oic::CheckVoxelImageChoice(image, l);
+    if (!choice.ok()) return ToCStatus(choice.code());
+    const uint64_t cells = image.bvo.LevelNodeCount(l);
+    if (capacity / per_voxel < cells || (!out && cells > 0)) return OIC_ERROR_INVALID_ARGUMENT;
+    const oic::Bvo cut = l == image.bvo.depth() ? oic::Bvo() : image.bvo.CutToLevel(l);
+    const oic::Bvo& bvo = l == image.bvo.depth() ? image.bvo : cut;
+    const std::vector<oic::Voxel> voxels = bvo.ToVoxels();
+    auto chosen = oic::ChooseVoxelImages(image, l, voxels, bvo.mapping());
+    if (!chosen.ok()) return ToCStatus(chosen.status().code());
+    write(voxels, bvo.mapping(), *chosen);
+    return OIC_OK;
+  });
+}
+
+oic_status ColoursAtLevel(const oic_object* object, uint32_t level, uint8_t* rgba, size_t capacity) {
+  return ColourCut(object, level, rgba, capacity, 4,
+                   [&](const std::vector<oic::Voxel>& voxels, const oic::CubeMapping& mapping,
+                       const std::vector<int32_t>& chosen) {
+                     const std::vector<uint8_t> colours = oic::ColourVoxelsFromImages(
+                         voxels, mapping, object->image.cameras, object->image.images, chosen);
+                     std::copy(colours.begin(), colours.end(), rgba);
+                   });
+}
+
+oic_status ChosenImagesAtLevel(const oic_object* object, uint32_t level, int32_t* images, size_t capacity) {
+  return ColourCut(
+      object, level, images, capacity, 1,
+      [&](const std::vector<oic::Voxel>&, const oic::CubeMapping&, const std::vector<int32_t>& chosen) {
+        std::copy(chosen.begin(), chosen.end(), images);
+      });
+}
+
+}  // namespace
+
+extern "C" {
+
+oic_status oic_voxel_colours(const oic_object* object, uint8_t* rgba, size_t capacity) {
+  return ColoursAtLevel(object, object ? static_cast<uint32_t>(object->image.bvo.depth()) : 0, rgba,
+                        capacity);
+}
+
+oic_status oic_voxel_colours_at_level(const oic_object* object, uint32_t level, uint8_t* rgba,
+                                      size_t capacity) {
+  return ColoursAtLevel(object, level, rgba, capacity);
+}
+
+oic_status oic_voxel_chosen_images(const oic_object* object, int32_t* images, size_t capacity) {
+  return ChosenImagesAtLevel(object, object ? static_cast<uint32_t>(object->image.bvo.depth()) : 0, images,
+                             capacity);
+}
+
+oic_status oic_voxel_chosen_images_at_level(const oic_object* object, uint32_t level, int32_t* images,
+                                            size_t capacity) {
+  return ChosenImagesAtLevel(object, level, images, capacity);
 }
 
 }  // extern "C"

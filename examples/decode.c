@@ -1,4 +1,5 @@
-/* Decodes a .oic file with the C API and prints what it holds: header, octree, cameras and images.
+/* Decodes a .oic file with the C API and prints what it holds: header, octree, cameras, images and the
+ * voxels' mean colour.
  *
  *   decode model.oic
  *
@@ -75,6 +76,26 @@ static int print_views(const oic_object* object) {
   return 0;
 }
 
+/* The voxels' mean colour from the reference images (what `oicdec -o x.ply` writes, averaged); 0, or 1 after
+ * printing why it failed. A stream without images has no colours. */
+static int print_colour(const oic_object* object) {
+  const uint64_t voxels = oic_voxel_count(object);
+  if (oic_image_count(object) == 0 || voxels == 0) return 0;
+  uint8_t* rgba = malloc((size_t)voxels * 4);
+  oic_status status = OIC_ERROR_OUT_OF_MEMORY;
+  if (rgba && (status = oic_voxel_colours(object, rgba, (size_t)voxels * 4)) == OIC_OK) {
+    uint64_t sum[3] = {0, 0, 0};
+    for (uint64_t i = 0; i < voxels; ++i) {
+      for (int c = 0; c < 3; ++c) sum[c] += rgba[4 * i + c];
+    }
+    printf("mean voxel colour: (%llu, %llu, %llu)\n", (unsigned long long)(sum[0] / voxels),
+           (unsigned long long)(sum[1] / voxels), (unsigned long long)(sum[2] / voxels));
+  }
+  free(rgba);
+  if (status != OIC_OK) fprintf(stderr, "decode: colouring the voxels: %s\n", oic_status_string(status));
+  return status == OIC_OK ? 0 : 1;
+}
+
 int main(int argc, char** argv) {
   if (argc != 2) {
     fprintf(stderr, "usage: %s FILE.oic\n", argc > 0 ? argv[0] : "decode");
@@ -95,7 +116,7 @@ int main(int argc, char** argv) {
   printf("format: %u.%u, profile %s\n", major, minor, profile_name(oic_object_profile(object)));
   printf("resolution: %u, depth %u\n", oic_resolution(object), oic_depth(object));
   printf("cube: origin (%g, %g, %g), scale %g\n", origin[0], origin[1], origin[2], scale);
-  const int failed = print_octree(object) || print_views(object);
+  const int failed = print_octree(object) || print_views(object) || print_colour(object);
   oic_object_destroy(object);
   return failed ? 1 : 0;
 }

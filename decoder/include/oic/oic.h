@@ -16,9 +16,9 @@
  *   exception crosses this API), and allocation is bounded by the limits (oic_default_limits).
  * - A query on a NULL object returns 0 (or NULL, or OIC_ERROR_INVALID_ARGUMENT when it returns a status).
  * - Arrays the object owns (node bytes, image pixels, voxel image indices) come back as pointers valid until
- *   oic_object_destroy; arrays computed on request (voxels, level counts) are copied into the caller's
- * buffer, whose capacity (in elements) is checked: too small is OIC_ERROR_INVALID_ARGUMENT and nothing is
- * written. The buffer may be NULL only when there is nothing to write (an empty octree).
+ *   oic_object_destroy; arrays computed on request (voxels, level counts, voxel colours) are copied into the
+ *   caller's buffer, whose capacity (in elements) is checked: too small is OIC_ERROR_INVALID_ARGUMENT and
+ *   nothing is written. The buffer may be NULL only when there is nothing to write (an empty octree).
  * - No global state: objects are independent, may live on different threads, and a const query may run on
  *   several threads at once.
  *
@@ -166,6 +166,32 @@ OIC_API const uint8_t* oic_image_rgba(const oic_object* object, uint32_t index);
 /* The TBVO's voxelImageIndex: for each voxel, in oic_voxels order, the image that colours it (oic_voxel_count
  * bytes); valid until the object is destroyed. NULL when the stream has none. */
 OIC_API const uint8_t* oic_voxel_image_index(const oic_object* object);
+
+/* Voxel colours from the reference images: what `oicdec -o x.ply` writes. Each voxel, or each cell of a
+ * level-of-detail cut, takes the pixel under its centre in the image chosen for it:
+ * - with a TBVO, its voxelImageIndex; at a cut, each cell's own index (the TBVO's label of that node: of
+ *   its children's indices, the one whose children cover the most voxels, the smaller on a tie);
+ * - without one, the camera that sees the voxel best (the flattest view of the surface there; the rule is
+ *   decoder/voxel_views.h), a voxel no camera sees taking the choice of its neighbour in Morton order.
+ * A voxel whose centre falls outside its image, or for which no image was chosen, is grey (128, 128, 128,
+ * 255). Without a TBVO the choice searches every (voxel, camera) pair anew on each call, about 25 ns a pair;
+ * more than 2^30 pairs (about 30 s) are refused with OIC_ERROR_LIMIT_EXCEEDED: a coarser level fits.
+ * Capacities count elements and are checked like oic_voxels's; on any error nothing is written.
+ * OIC_ERROR_INVALID_ARGUMENT for a NULL object, a stream without reference images, a level above L, a buffer
+ * too small (or NULL with voxels to write). */
+/* RGBA of every voxel (4 bytes each, oic_voxels order; alpha 255 when the image has no alpha plane) into
+ * rgba, which holds capacity bytes (>= 4 * voxel count). */
+OIC_API oic_status oic_voxel_colours(const oic_object* object, uint8_t* rgba, size_t capacity);
+/* The same for the cells of level 0..L (oic_voxels_at_level order; capacity >= 4 * level count). Level L is
+ * oic_voxel_colours. */
+OIC_API oic_status oic_voxel_colours_at_level(const oic_object* object, uint32_t level, uint8_t* rgba,
+                                              size_t capacity);
+/* The image each voxel's colour comes from (oic_voxels order; capacity >= voxel count): 0 .. image count - 1,
+ * or -1 for every voxel when no camera sees any of them. With a TBVO, oic_voxel_image_index widened. */
+OIC_API oic_status oic_voxel_chosen_images(const oic_object* object, int32_t* images, size_t capacity);
+/* The same for the cells of level 0..L (oic_voxels_at_level order; capacity >= level count). */
+OIC_API oic_status oic_voxel_chosen_images_at_level(const oic_object* object, uint32_t level, int32_t* images,
+                                                    size_t capacity);
 
 #ifdef __cplusplus
 }

@@ -7,8 +7,8 @@
 // Errors are exceptions: every failure of the C API becomes an oic::api::Error carrying its oic_status and
 // message (an index out of range too). Object is a move-only owner of one oic_object*; a moved-from Object is
 // empty, and every query on an empty Object throws. Arrays the object owns come back as spans valid while it
-// lives; computed ones (voxels, level counts, cameras) as vectors. The namespace oic::api keeps these apart
-// from the library's internal C++ types in namespace oic.
+// lives; computed ones (voxels, level counts, cameras, voxel colours) as vectors. The namespace oic::api
+// keeps these apart from the library's internal C++ types in namespace oic.
 #ifndef OIC_OIC_HPP_
 #define OIC_OIC_HPP_
 
@@ -63,7 +63,7 @@ struct ImageInfo {
 
 class Object {
  public:
-  Object() noexcept = default;  // empty
+  Object() noexcept = default;                                       // empty
   explicit Object(oic_object* object) noexcept : object_(object) {}  // adopts
   Object(Object&& other) noexcept : object_(std::exchange(other.object_, nullptr)) {}
   Object& operator=(Object&& other) noexcept {
@@ -157,6 +157,24 @@ class Object {
     return {index, static_cast<size_t>(voxel_count())};
   }
 
+  // Voxel colours from the reference images, as `oicdec -o x.ply` writes them (oic_voxel_colours): 4 bytes of
+  // RGBA per voxel, voxels() order. Without a TBVO each call searches the best views anew.
+  std::vector<uint8_t> voxel_colours() const { return ColoursAtLevel(depth(), voxel_count()); }
+  // The same for the cells of level 0..depth(), voxels_at_level() order.
+  std::vector<uint8_t> voxel_colours_at_level(uint32_t level) const {
+    if (level > depth())
+      Check(OIC_ERROR_INVALID_ARGUMENT, "oic_voxel_colours_at_level: level beyond the depth");
+    return ColoursAtLevel(level, level_counts()[level]);
+  }
+  // The image each voxel's colour comes from (-1: none sees any voxel), voxels() order.
+  std::vector<int32_t> voxel_chosen_images() const { return ChosenImagesAtLevel(depth(), voxel_count()); }
+  std::vector<int32_t> voxel_chosen_images_at_level(uint32_t level) const {
+    if (level > depth()) {
+      Check(OIC_ERROR_INVALID_ARGUMENT, "oic_voxel_chosen_images_at_level: level beyond the depth");
+    }
+    return ChosenImagesAtLevel(level, level_counts()[level]);
+  }
+
  private:
   static void Check(oic_status status, const char* what) {
     if (status != OIC_OK) throw Error(status, std::string(oic_status_string(status)) + ": " + what);
@@ -179,6 +197,18 @@ class Object {
     std::vector<Voxel> out(static_cast<size_t>(count));
     for (size_t i = 0; i < out.size(); ++i) out[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
     return out;
+  }
+
+  std::vector<uint8_t> ColoursAtLevel(uint32_t level, uint64_t count) const {
+    std::vector<uint8_t> rgba(static_cast<size_t>(count) * 4);
+    Check(oic_voxel_colours_at_level(Get(), level, rgba.data(), rgba.size()), "oic_voxel_colours_at_level");
+    return rgba;
+  }
+  std::vector<int32_t> ChosenImagesAtLevel(uint32_t level, uint64_t count) const {
+    std::vector<int32_t> images(static_cast<size_t>(count));
+    Check(oic_voxel_chosen_images_at_level(Get(), level, images.data(), images.size()),
+          "oic_voxel_chosen_images_at_level");
+    return images;
   }
 
   oic_object* object_ = nullptr;
