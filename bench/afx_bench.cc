@@ -87,12 +87,12 @@ const Dataset& GetDataset(int id) {
     oic::IngestOptions options;
     options.resolution = spec.resolution;
     options.placement = spec.placement;
-    auto voxels = oic::IngestFile(std::string(OIC_SHARED_MODELS_DIR) + "/" + spec.model, options);
-    if (!voxels.ok()) {
-      d.error = voxels.status().ToString();
+    auto scene = oic::LoadSceneFile(std::string(OIC_SHARED_MODELS_DIR) + "/" + spec.model, options);
+    if (!scene.ok()) {
+      d.error = scene.status().ToString();
       return d;
     }
-    bvo = oic::Bvo::FromMortonCodes(voxels->resolution, std::move(voxels->codes));
+    bvo = oic::Bvo::FromMortonCodes(scene->voxels.resolution, std::move(scene->voxels.codes));
   }
   if (!bvo.ok()) {
     d.error = bvo.status().ToString();

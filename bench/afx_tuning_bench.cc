@@ -23,12 +23,13 @@ bool Load(const std::string& name, const std::string& file, uint32_t resolution,
   oic::IngestOptions options;
   options.resolution = resolution;
   options.placement = placement;
-  auto voxels = oic::IngestFile(std::string(OIC_SHARED_MODELS_DIR) + "/" + file, options);
-  if (!voxels.ok()) {
-    std::fprintf(stderr, "skipping %s: %s\n", name.c_str(), voxels.status().ToString().c_str());
+  auto scene = oic::LoadSceneFile(std::string(OIC_SHARED_MODELS_DIR) + "/" + file, options);
+  if (!scene.ok()) {
+    std::fprintf(stderr, "skipping %s: %s\n", name.c_str(), scene.status().ToString().c_str());
     return false;
   }
-  out.push_back({name, oic::Bvo::FromMortonCodes(voxels->resolution, std::move(voxels->codes)).value()});
+  out.push_back(
+      {name, oic::Bvo::FromMortonCodes(scene->voxels.resolution, std::move(scene->voxels.codes)).value()});
   return true;
 }
 

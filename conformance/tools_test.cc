@@ -240,9 +240,9 @@ TEST_F(ToolsTest, ToolMatchesTheLibraryOnAMesh) {
   const Bvo bvo = DecodeOctreeImage(ReadBytes(Path("box.oic"))).value().bvo;
   IngestOptions options;
   options.resolution = 40;
-  auto direct = IngestFile(Path("box.obj"), options);
+  auto direct = LoadSceneFile(Path("box.obj"), options);
   ASSERT_TRUE(direct.ok()) << direct.status().ToString();
-  EXPECT_EQ(bvo.ToMortonCodes(), direct->codes);
+  EXPECT_EQ(bvo.ToMortonCodes(), direct->voxels.codes);
   EXPECT_GT(bvo.voxel_count(), 6u * 38 * 38);  // a closed surface: at least the six faces' interiors
 }
 

@@ -43,11 +43,6 @@ StatusOr<Scene> FromMesh(Mesh mesh, const IngestOptions& options, const char* ki
   return scene;
 }
 
-StatusOr<VoxelSet> VoxelsOf(StatusOr<Scene> scene) {
-  if (!scene.ok()) return scene.status();
-  return std::move(scene->voxels);
-}
-
 }  // namespace
 
 StatusOr<InputFormat> ParseInputFormat(const std::string& name) {
@@ -173,18 +168,10 @@ StatusOr<Scene> LoadProceduralScene(const std::string& name, const IngestOptions
   return FromMesh(std::move(mesh), options, "procedural mesh", report);
 }
 
-StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& options, IngestReport* report) {
-  return VoxelsOf(LoadSceneFile(path, options, report));
-}
-
-StatusOr<VoxelSet> IngestBytes(std::span<const uint8_t> bytes, const IngestOptions& options,
-                               IngestReport* report) {
-  return VoxelsOf(LoadSceneBytes(bytes, options, report));
-}
-
 StatusOr<VoxelSet> IngestProceduralModel(const std::string& name, const IngestOptions& options,
                                          IngestReport* report) {
-  return VoxelsOf(LoadProceduralScene(name, options, report));
+  OIC_ASSIGN_OR_RETURN(Scene scene, LoadProceduralScene(name, options, report));
+  return std::move(scene.voxels);
 }
 
 }  // namespace oic

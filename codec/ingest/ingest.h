@@ -49,21 +49,18 @@ struct Scene {
   PointCloud cloud;  // the input points when it was a point cloud; empty otherwise
 };
 
-// The same three entry points as below, keeping the model.
+// A file on disk (mesh side files such as .mtl and textures are found next to it).
 StatusOr<Scene> LoadSceneFile(const std::string& path, const IngestOptions& options,
                               IngestReport* report = nullptr);
+// Bytes already in memory (standard input); the format comes from options or is sniffed.
 StatusOr<Scene> LoadSceneBytes(std::span<const uint8_t> bytes, const IngestOptions& options,
                                IngestReport* report = nullptr);
+// One of ProceduralModelNames().
 StatusOr<Scene> LoadProceduralScene(const std::string& name, const IngestOptions& options,
                                     IngestReport* report = nullptr);
 
-// A file on disk (mesh side files such as .mtl and textures are found next to it).
-StatusOr<VoxelSet> IngestFile(const std::string& path, const IngestOptions& options,
-                              IngestReport* report = nullptr);
-// Bytes already in memory (standard input); the format comes from options or is sniffed.
-StatusOr<VoxelSet> IngestBytes(std::span<const uint8_t> bytes, const IngestOptions& options,
-                               IngestReport* report = nullptr);
-// One of ProceduralModelNames().
+// LoadProceduralScene's voxels alone: to go once its last caller (conformance/conformance_streams.cc) calls
+// LoadProceduralScene. New code calls LoadProceduralScene.
 StatusOr<VoxelSet> IngestProceduralModel(const std::string& name, const IngestOptions& options,
                                          IngestReport* report = nullptr);
 
