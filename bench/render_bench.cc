@@ -8,10 +8,10 @@
 #include <chrono>
 #include <map>
 #include <string>
-#include <thread>
 
 #include "codec/ingest/ingest.h"
 #include "codec/views/octree_image_builder.h"
+#include "decoder/parallel_for.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/preprocess.h"
 #include "renderer/view_camera.h"
@@ -121,7 +121,7 @@ struct NamedMode {
 };
 
 const int kRegistered = [] {
-  const unsigned all = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned all = oic::ResolveThreads(0);
   const NamedMode modes[] = {{"diffuse", {}},
                              {"view", {true, false, false}},
                              {"lit", {false, false, true}},

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <thread>
+#include <new>
+#include <stdexcept>
+
+#include "decoder/parallel_for.h"
 
 namespace oic {
 namespace {
@@ -100,47 +103,59 @@ double Slope(const DepthMap& map, int64_t x, int64_t y, double pixel_size) {
 
 namespace {
 
-// The best view among the cameras first, first + step, ... of every voxel, and the preferred camera's slope.
+// The best view of every voxel among the cameras seen so far, and the preferred camera's slope.
 struct PartialViews {
   std::vector<int32_t> best_camera;
   std::vector<float> best_slope;
   std::vector<float> preferred_slope;
+
+  PartialViews(size_t voxels, bool prefer)
+      : best_camera(voxels, -1),
+        best_slope(voxels, std::numeric_limits<float>::infinity()),
+        preferred_slope(prefer ? voxels : 0, std::numeric_limits<float>::infinity()) {}
+
+  // Camera c sees voxel i with `slope`: the lowest slope wins, the lower camera index on a tie, so that the
+  // result does not depend on the order in which cameras come.
+  void Offer(size_t i, int32_t c, float slope) {
+    if (best_camera[i] < 0 || slope < best_slope[i] || (slope == best_slope[i] && c < best_camera[i])) {
+      best_slope[i] = slope;
+      best_camera[i] = c;
+    }
+  }
+  void Merge(const PartialViews& p) {
+    for (size_t i = 0; i < best_camera.size(); ++i) {
+      if (p.best_camera[i] >= 0) Offer(i, p.best_camera[i], p.best_slope[i]);
+      if (!p.preferred_slope.empty()) preferred_slope[i] = std::min(preferred_slope[i], p.preferred_slope[i]);
+    }
+  }
 };
 
+// Camera c's views of the voxels, offered to `out`.
 void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping,
                      std::span<const Camera> cameras, std::span<const ReferenceImage> images,
-                     const VoxelViewOptions& options, size_t first, size_t step, PartialViews& out) {
-  constexpr float kNone = std::numeric_limits<float>::infinity();
-  out.best_camera.assign(voxels.size(), -1);
-  out.best_slope.assign(voxels.size(), kNone);
-  const bool prefer = options.preferred.size() == voxels.size();
-  out.preferred_slope.assign(prefer ? voxels.size() : 0, kNone);
-  for (size_t c = first; c < cameras.size(); c += step) {
-    const CameraModel model(cameras[c]);
-    const DepthMap map = SplatDepth(model, voxels, mapping);
-    const RgbaImage* image = c < images.size() ? &images[c].pixels : nullptr;
-    for (size_t i = 0; i < voxels.size(); ++i) {
-      const auto p = model.Project(mapping.VoxelCentre(voxels[i]));
-      if (!p || !InDepthRange(cameras[c], p->depth)) continue;
-      int64_t x = 0, y = 0;
-      if (!PixelOf(*p, map.width, map.height, &x, &y)) continue;
-      // Within tolerance of the nearest depth in its pixel; a pixel wider than a voxel holds a span of depths
-      // on a slanted surface, so the tolerance grows with the pixel.
-      const double tolerance = options.depth_tolerance * std::max(mapping.scale, model.PixelSize(p->depth));
-      if (p->depth > static_cast<double>(map.at(x, y)) + tolerance) continue;  // hidden
-      if (image != nullptr && image->width == map.width && image->height == map.height &&
-          image->at(static_cast<uint32_t>(x), static_cast<uint32_t>(y))[3] == 0) {
-        continue;  // the image shows background there
-      }
-      // Clamped: a slope past float's range (or NaN) is still a visible voxel, just the worst view of it.
-      const double raw = Slope(map, x, y, model.PixelSize(p->depth));
-      const float slope = raw < 1e30 ? static_cast<float>(raw) : 1e30f;
-      if (slope < out.best_slope[i]) {  // strict: the lower camera index keeps a tie
-        out.best_slope[i] = slope;
-        out.best_camera[i] = static_cast<int32_t>(c);
-      }
-      if (prefer && options.preferred[i] == static_cast<int32_t>(c)) out.preferred_slope[i] = slope;
+                     const VoxelViewOptions& options, size_t c, PartialViews& out) {
+  const bool prefer = !out.preferred_slope.empty();
+  const CameraModel model(cameras[c]);
+  const DepthMap map = SplatDepth(model, voxels, mapping);
+  const RgbaImage* image = c < images.size() ? &images[c].pixels : nullptr;
+  for (size_t i = 0; i < voxels.size(); ++i) {
+    const auto p = model.Project(mapping.VoxelCentre(voxels[i]));
+    if (!p || !InDepthRange(cameras[c], p->depth)) continue;
+    int64_t x = 0, y = 0;
+    if (!PixelOf(*p, map.width, map.height, &x, &y)) continue;
+    // Within tolerance of the nearest depth in its pixel; a pixel wider than a voxel holds a span of depths
+    // on a slanted surface, so the tolerance grows with the pixel.
+    const double tolerance = options.depth_tolerance * std::max(mapping.scale, model.PixelSize(p->depth));
+    if (p->depth > static_cast<double>(map.at(x, y)) + tolerance) continue;  // hidden
+    if (image != nullptr && image->width == map.width && image->height == map.height &&
+        image->at(static_cast<uint32_t>(x), static_cast<uint32_t>(y))[3] == 0) {
+      continue;  // the image shows background there
     }
+    // Clamped: a slope past float's range (or NaN) is still a visible voxel, just the worst view of it.
+    const double raw = Slope(map, x, y, model.PixelSize(p->depth));
+    const float slope = raw < 1e30 ? static_cast<float>(raw) : 1e30f;
+    out.Offer(i, static_cast<int32_t>(c), slope);
+    if (prefer && options.preferred[i] == static_cast<int32_t>(c)) out.preferred_slope[i] = slope;
   }
 }
 
@@ -149,36 +164,26 @@ void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping,
 VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mapping,
                          std::span<const Camera> cameras, std::span<const ReferenceImage> images,
                          const VoxelViewOptions& options) {
-  // Cameras are split over threads; merging by (slope, camera index) gives exactly the one-thread result. A
-  // thread takes a share of at least kPairsPerThread (voxel, camera) pairs, about 3 ms of work: below that
-  // its start and its own memory arena cost more than it saves (a small stream decodes on one thread).
-  constexpr uint64_t kPairsPerThread = uint64_t{1} << 17;
+  // Cameras are split into groups, one task each, and every worker keeps its best views; merging by (slope,
+  // camera index) gives exactly the one-thread result. A group holds at least kPairsPerTask (voxel, camera)
+  // pairs, about 3 ms of work: below that a thread's start and its own memory arena cost more than it saves
+  // (a small stream decodes on one thread). At most kMaxGroups, as each worker holds 12 bytes per voxel.
+  constexpr uint64_t kPairsPerTask = uint64_t{1} << 17, kMaxGroups = 16;
   const uint64_t pairs = uint64_t{voxels.size()} * cameras.size();
-  const size_t threads = std::clamp<size_t>(
-      std::min<uint64_t>({options.threads, cameras.size(), 1 + pairs / kPairsPerThread}), 1, 16);
-  std::vector<PartialViews> parts(threads);
-  std::vector<std::thread> workers;
-  for (size_t t = 1; t < threads; ++t) {
-    workers.emplace_back(
-        [&, t] { FindBestViewsOf(voxels, mapping, cameras, images, options, t, threads, parts[t]); });
-  }
-  FindBestViewsOf(voxels, mapping, cameras, images, options, 0, threads, parts[0]);
-  for (std::thread& w : workers) w.join();
+  const size_t groups = std::min<uint64_t>({cameras.size(), 1 + pairs / kPairsPerTask, kMaxGroups});
+  const bool prefer = options.preferred.size() == voxels.size();
+  std::vector<PartialViews> parts(ParallelWorkers(groups, options.threads),
+                                  PartialViews(voxels.size(), prefer));
+  const Status run = ParallelFor(groups, options.threads, [&](size_t group, size_t worker) {
+    for (size_t c = cameras.size() * group / groups; c < cameras.size() * (group + 1) / groups; ++c)
+      FindBestViewsOf(voxels, mapping, cameras, images, options, c, parts[worker]);
+  });
+  // FindBestViews reports no status (decoder/voxel_views.h): a failed task throws, as it would on one thread.
+  if (run.code() == StatusCode::kOutOfMemory) throw std::bad_alloc();
+  if (!run.ok()) throw std::runtime_error(run.ToString());
 
   PartialViews& all = parts[0];
-  for (size_t t = 1; t < threads; ++t) {
-    for (size_t i = 0; i < voxels.size(); ++i) {
-      const PartialViews& p = parts[t];
-      if (p.best_camera[i] >= 0 &&
-          (all.best_camera[i] < 0 || p.best_slope[i] < all.best_slope[i] ||
-           (p.best_slope[i] == all.best_slope[i] && p.best_camera[i] < all.best_camera[i]))) {
-        all.best_slope[i] = p.best_slope[i];
-        all.best_camera[i] = p.best_camera[i];
-      }
-      if (!p.preferred_slope.empty())
-        all.preferred_slope[i] = std::min(all.preferred_slope[i], p.preferred_slope[i]);
-    }
-  }
+  for (size_t t = 1; t < parts.size(); ++t) all.Merge(parts[t]);
   VoxelViews views;
   views.best_camera = std::move(all.best_camera);
   for (size_t i = 0; i < all.preferred_slope.size(); ++i) {

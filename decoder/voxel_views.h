@@ -33,7 +33,7 @@ struct VoxelViewOptions {
   std::span<const int32_t> preferred;
   double relative_slack = 0.5;
   double absolute_slack = 0.15;
-  // Threads to split the cameras over (1..16; fewer for small work); the result does not depend on it.
+  // Threads to split the cameras over (0: all cores; fewer for small work); the result does not depend on it.
   unsigned threads = 2;
 };
 

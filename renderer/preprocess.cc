@@ -6,10 +6,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <thread>
 
+#include "decoder/parallel_for.h"
 #include "decoder/voxel_views.h"
-#include "renderer/parallel_for.h"
 #include "renderer/voxel_geometry.h"
 
 namespace oic {
@@ -232,13 +231,13 @@ struct LevelSamples {
 // Runs fill(node, out) for every node of a level; fill appends the node's samples to out and writes its
 // shade. reserve: samples per node to reserve (address space only: pages are touched as they fill).
 template <class Fill>
-LevelSamples CollectSamples(size_t nodes, size_t chunk, size_t reserve, unsigned threads, uint64_t* ends,
-                            const Fill& fill) {
+StatusOr<LevelSamples> CollectSamples(size_t nodes, size_t chunk, size_t reserve, unsigned threads,
+                                      uint64_t* ends, const Fill& fill) {
   LevelSamples level;
   level.chunk = chunk;
   level.ends = ends;
   level.parts.resize((nodes + chunk - 1) / chunk);
-  ParallelFor(level.parts.size(), threads, [&](size_t c, size_t) {
+  OIC_RETURN_IF_ERROR(ParallelFor(level.parts.size(), threads, [&](size_t c, size_t) {
     std::vector<ViewSample>& out = level.parts[c];
     const size_t begin = c * chunk, end = std::min(nodes, begin + chunk);
     out.reserve((end - begin) * reserve);
@@ -247,7 +246,7 @@ LevelSamples CollectSamples(size_t nodes, size_t chunk, size_t reserve, unsigned
       fill(i, out);
       ends[i] = out.size() - before;
     }
-  });
+  }));
   for (size_t i = 1; i < nodes; ++i) ends[i] += ends[i - 1];
   return level;
 }
@@ -546,21 +545,16 @@ uint64_t EstimatePreprocessBytes(const OctreeImage& object, unsigned threads) {
          12 * largest * workers;
 }
 
-StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const PreprocessOptions& options) {
-  if (object.cameras.empty() && object.images.empty() && !object.bvo.empty()) {
-    return PreprocessOctreeImage(WithFaceCameras(object), options);
-  }
-  OIC_RETURN_IF_ERROR(CheckInput(object, options));
-  const Bvo& bvo = object.bvo;
-  const int depth = bvo.depth();
-  const unsigned threads =
-      std::clamp(options.threads == 0 ? std::thread::hardware_concurrency() : options.threads, 1u, 64u);
+namespace {
 
+// The model's octree: level ranges, child masks, first children; shade and sample_begin sized, empty.
+RenderModel ModelTopology(const Bvo& bvo, const std::vector<Camera>& cameras) {
+  const int depth = bvo.depth();
   RenderModel model;
   model.resolution = bvo.resolution();
   model.depth = depth;
   model.mapping = bvo.mapping();
-  model.cameras = object.cameras;
+  model.cameras = cameras;
   model.level_begin.assign(static_cast<size_t>(depth) + 2, 0);
   if (bvo.empty()) {
     model.sample_begin.assign(1, 0);
@@ -580,33 +574,38 @@ StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const Pre
   }
   model.shade.resize(nodes);
   model.sample_begin.assign(nodes + 1, 0);
+  return model;
+}
 
-  // Steps 1 and 3 per camera: the visibility splat, its smoothed copy, normals and significance per pixel.
-  const std::vector<Voxel> voxels = ExpandVoxels(bvo);
-  const CubeMapping& mapping = bvo.mapping();
-  const std::vector<SurfaceNormal> geometry = GeometricNormals(voxels, mapping, bvo.resolution(), threads);
+// Steps 1 and 3 per camera: the visibility splat, its smoothed copy, normals and significance per pixel.
+StatusOr<std::vector<CameraView>> PrepareCameras(const OctreeImage& object, std::span<const Voxel> voxels,
+                                                 const PreprocessOptions& options) {
   const size_t camera_count = object.cameras.size();
   std::vector<CameraView> views;
   views.reserve(camera_count);
   for (const Camera& camera : object.cameras) views.push_back(CameraView{CameraModel(camera), {}});
-  {
-    std::vector<CameraScratch> scratch(std::min<size_t>(threads, camera_count));
-    ParallelFor(camera_count, threads, [&](size_t c, size_t worker) {
-      views[c].pixels =
-          PrepareCamera(views[c].model, object.images[c].pixels, voxels, mapping, options, scratch[worker]);
-    });
-  }
+  std::vector<CameraScratch> scratch(ParallelWorkers(camera_count, options.threads));
+  OIC_RETURN_IF_ERROR(ParallelFor(camera_count, options.threads, [&](size_t c, size_t worker) {
+    views[c].pixels = PrepareCamera(views[c].model, object.images[c].pixels, voxels, object.bvo.mapping(),
+                                    options, scratch[worker]);
+  }));
+  return views;
+}
 
-  // Step 2 and the voxels' shade, straight into the model: a pass finding the cameras that see each voxel
-  // (which sizes the voxels' sample lists), then one writing the samples. The voxels' samples come last in
-  // the model; they are moved there once the inner levels' are known, within capacity reserved now for an
-  // upper bound of those (a node has at most one sample per camera, and no more than its children together).
+// Step 2 and the voxels' shade, straight into the model: a pass finding the cameras that see each voxel
+// (which sizes the voxels' sample lists), then one writing the samples. The voxels' samples come last in the
+// model; they are moved there once the inner levels' are known, within capacity reserved now for an upper
+// bound of those (a node has at most one sample per camera, and no more than its children together).
+Status FillVoxelSamples(const Bvo& bvo, std::span<const Voxel> voxels,
+                        std::span<const SurfaceNormal> geometry, std::span<const CameraView> views,
+                        const PreprocessOptions& options, size_t reserve, RenderModel& model) {
+  const CubeMapping& mapping = bvo.mapping();
+  const int depth = bvo.depth();
   const uint64_t voxel_begin = model.level_begin[static_cast<size_t>(depth)];
   uint64_t* const voxel_ends = &model.sample_begin[voxel_begin + 1];
   const size_t voxel_chunks = (voxels.size() + kVoxelChunk - 1) / kVoxelChunk;
-  const size_t reserve = std::min<size_t>(camera_count, 8);
   std::vector<std::vector<uint16_t>> seen(voxel_chunks);
-  ParallelFor(voxel_chunks, threads, [&](size_t chunk, size_t) {
+  OIC_RETURN_IF_ERROR(ParallelFor(voxel_chunks, options.threads, [&](size_t chunk, size_t) {
     const size_t begin = chunk * kVoxelChunk, end = std::min(voxels.size(), begin + kVoxelChunk);
     seen[chunk].reserve((end - begin) * reserve);
     for (size_t i = begin; i < end; ++i) {
@@ -614,18 +613,18 @@ StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const Pre
       FindViews(mapping.VoxelCentre(voxels[i]), views, mapping, options.max_position_distance, seen[chunk]);
       voxel_ends[i] = seen[chunk].size() - before;
     }
-  });
+  }));
   for (size_t i = 1; i < voxels.size(); ++i) voxel_ends[i] += voxel_ends[i - 1];
   const uint64_t voxel_samples = voxel_ends[voxels.size() - 1];
   uint64_t inner_bound = 0;
   for (uint64_t k = static_cast<uint64_t>(depth), bound = voxel_samples; k-- > 0;) {
-    bound = std::min<uint64_t>(bound, bvo.LevelNodeCount(static_cast<int>(k)) * camera_count);
+    bound = std::min<uint64_t>(bound, bvo.LevelNodeCount(static_cast<int>(k)) * views.size());
     inner_bound += bound;
   }
   model.samples.reserve(voxel_samples + inner_bound);
   model.samples.resize(voxel_samples);
   NodeShade* const voxel_shade = &model.shade[voxel_begin];
-  ParallelFor(voxel_chunks, threads, [&](size_t chunk, size_t) {
+  return ParallelFor(voxel_chunks, options.threads, [&](size_t chunk, size_t) {
     const size_t begin = chunk * kVoxelChunk, end = std::min(voxels.size(), begin + kVoxelChunk);
     const uint16_t* cameras = seen[chunk].data();
     for (size_t i = begin; i < end; ++i) {
@@ -636,29 +635,36 @@ StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const Pre
     }
     std::vector<uint16_t>().swap(seen[chunk]);
   });
-  std::vector<CameraView>().swap(views);
-  std::vector<LevelSamples> levels(static_cast<size_t>(depth) + 1);
-  levels[static_cast<size_t>(depth)].ends = voxel_ends;
-  levels[static_cast<size_t>(depth)].flat = model.samples.data();
+}
 
-  // Step 4, bottom up.
+// Step 4, bottom up: the inner levels' samples (level k's in levels[k]) and shade, from their children's.
+// levels[depth] is the voxels' (in the model already).
+StatusOr<std::vector<LevelSamples>> MergeInnerLevels(RenderModel& model, size_t reserve, unsigned threads) {
+  const int depth = model.depth;
+  std::vector<LevelSamples> levels(static_cast<size_t>(depth) + 1);
+  levels[static_cast<size_t>(depth)].ends = &model.sample_begin[model.level_begin[depth] + 1];
+  levels[static_cast<size_t>(depth)].flat = model.samples.data();
   for (int k = depth - 1; k >= 0; --k) {
     const uint64_t begin = model.level_begin[k], child_begin = model.level_begin[k + 1];
     const LevelSamples& children = levels[static_cast<size_t>(k) + 1];
     const std::span<const NodeShade> child_shade(&model.shade[child_begin],
                                                  model.level_begin[k + 2] - child_begin);
-    levels[static_cast<size_t>(k)] =
+    OIC_ASSIGN_OR_RETURN(
+        levels[static_cast<size_t>(k)],
         CollectSamples(child_begin - begin, kNodeChunk, reserve, threads, &model.sample_begin[begin + 1],
                        [&](size_t i, std::vector<ViewSample>& out) {
                          const uint64_t id = begin + i;
                          FillInner(model.child_mask[id], model.first_child[id] - child_begin, children,
                                    child_shade, out, model.shade[id]);
-                       });
+                       }));
   }
+  return levels;
+}
 
-  // Top down: a node no camera saw takes the colour of its nearest seen ancestor, and any node without a
-  // normal takes its nearest ancestor's (a voxel with a plane nothing orients: that plane's normal turned
-  // towards it).
+// Top down: a node no camera saw takes the colour of its nearest seen ancestor, and any node without a normal
+// takes its nearest ancestor's (a voxel with a plane nothing orients: that plane's normal turned towards it).
+void InheritFromAncestors(std::span<const SurfaceNormal> geometry, RenderModel& model) {
+  const uint64_t inner = model.level_begin[static_cast<size_t>(model.depth)], voxel_begin = inner;
   NodeShade& root = model.shade[0];
   if (!(root.flags & kShadeSeen)) root.rgba = kUnseenColour;
   for (uint64_t id = 0; id < inner; ++id) {
@@ -673,9 +679,12 @@ StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const Pre
           c >= voxel_begin ? OrientTowards(geometry[c - voxel_begin], parent.normal) : parent.normal;
     }
   }
+}
 
-  // The inner levels' samples in front of the voxels' (no reallocation: within the capacity reserved), and
-  // sample_begin from level-local to global offsets.
+// The inner levels' samples in front of the voxels' (no reallocation: within the capacity reserved), and
+// sample_begin from level-local to global offsets.
+void PlaceInnerSamples(std::vector<LevelSamples>& levels, RenderModel& model) {
+  const int depth = model.depth;
   uint64_t inner_samples = 0;
   for (int k = 0; k < depth; ++k) inner_samples += model.sample_begin[model.level_begin[k + 1]];
   model.samples.insert(model.samples.begin(), inner_samples, ViewSample{});
@@ -690,6 +699,29 @@ StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const Pre
       std::vector<ViewSample>().swap(part);
     }
   }
+}
+
+}  // namespace
+
+StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const PreprocessOptions& options) {
+  if (object.cameras.empty() && object.images.empty() && !object.bvo.empty()) {
+    return PreprocessOctreeImage(WithFaceCameras(object), options);
+  }
+  OIC_RETURN_IF_ERROR(CheckInput(object, options));
+  const Bvo& bvo = object.bvo;
+  RenderModel model = ModelTopology(bvo, object.cameras);
+  if (bvo.empty()) return model;
+  const std::vector<Voxel> voxels = ExpandVoxels(bvo);
+  OIC_ASSIGN_OR_RETURN(const std::vector<SurfaceNormal> geometry,
+                       GeometricNormals(voxels, bvo.mapping(), bvo.resolution(), options.threads));
+  const size_t reserve = std::min<size_t>(object.cameras.size(), 8);  // samples per node, to start with
+  {
+    OIC_ASSIGN_OR_RETURN(const std::vector<CameraView> views, PrepareCameras(object, voxels, options));
+    OIC_RETURN_IF_ERROR(FillVoxelSamples(bvo, voxels, geometry, views, options, reserve, model));
+  }
+  OIC_ASSIGN_OR_RETURN(std::vector<LevelSamples> levels, MergeInnerLevels(model, reserve, options.threads));
+  InheritFromAncestors(geometry, model);
+  PlaceInnerSamples(levels, model);
   return model;
 }
 

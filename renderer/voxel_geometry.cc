@@ -7,8 +7,8 @@
 
 #include "decoder/camera.h"
 #include "decoder/morton.h"
+#include "decoder/parallel_for.h"
 #include "decoder/voxel_views.h"
-#include "renderer/parallel_for.h"
 
 namespace oic {
 namespace {
@@ -291,10 +291,10 @@ namespace {
 
 // Runs fn(i, fit) with the plane fit of every voxel i, in parallel over fixed chunks of bricks.
 template <class F>
-void ForEachPlane(const VoxelBricks& bricks, unsigned threads, const F& fn) {
+Status ForEachPlane(const VoxelBricks& bricks, unsigned threads, const F& fn) {
   const Ball ball = MakeBall(kPlaneFitRadius);
   const std::span<const VoxelBricks::Brick> all = bricks.bricks();
-  ParallelFor((all.size() + kBrickChunk - 1) / kBrickChunk, threads, [&](size_t chunk, size_t) {
+  return ParallelFor((all.size() + kBrickChunk - 1) / kBrickChunk, threads, [&](size_t chunk, size_t) {
     uint32_t rows[kWindow * kWindow];
     const size_t end = std::min(all.size(), (chunk + 1) * kBrickChunk);
     for (size_t b = chunk * kBrickChunk; b < end; ++b) {
@@ -328,9 +328,9 @@ int64_t VoxelBricks::Find(int64_t x, int64_t y, int64_t z) const {
   return static_cast<int64_t>(brick.first + rank);
 }
 
-std::vector<PlaneFit> FitPlanes(const VoxelBricks& bricks, unsigned threads) {
+StatusOr<std::vector<PlaneFit>> FitPlanes(const VoxelBricks& bricks, unsigned threads) {
   std::vector<PlaneFit> out(bricks.voxel_count());
-  ForEachPlane(bricks, threads, [&](uint64_t i, const PlaneFit& fit) { out[i] = fit; });
+  OIC_RETURN_IF_ERROR(ForEachPlane(bricks, threads, [&](uint64_t i, const PlaneFit& fit) { out[i] = fit; }));
   return out;
 }
 
@@ -366,8 +366,8 @@ Camera ProbeCamera(const Vec3& a, const CubeMapping& mapping, double side, uint3
 
 }  // namespace
 
-ExteriorCells ExteriorVisibility(std::span<const Voxel> voxels, const CubeMapping& mapping,
-                                 uint32_t resolution, unsigned threads) {
+StatusOr<ExteriorCells> ExteriorVisibility(std::span<const Voxel> voxels, const CubeMapping& mapping,
+                                           uint32_t resolution, unsigned threads) {
   ExteriorCells out;
   while ((resolution - 1) >> out.shift >= kProbeGrid) ++out.shift;
   for (const Voxel& v : voxels) {
@@ -379,7 +379,7 @@ ExteriorCells ExteriorVisibility(std::span<const Voxel> voxels, const CubeMappin
       static_cast<uint32_t>(std::ceil(std::sqrt(3.0) * resolution / (uint32_t{1} << out.shift)));
   const std::array<Vec3, kExteriorProbes> directions = ExteriorProbeDirections();
   std::vector<std::vector<bool>> seen(kExteriorProbes);
-  ParallelFor(kExteriorProbes, threads, [&](size_t p, size_t) {
+  OIC_RETURN_IF_ERROR(ParallelFor(kExteriorProbes, threads, [&](size_t p, size_t) {
     const CameraModel model(ProbeCamera(directions[p], mapping, mapping.scale * resolution, size));
     std::vector<float> depth;
     SplatVoxelCentres(model, out.cells, coarse, depth);
@@ -390,7 +390,7 @@ ExteriorCells ExteriorVisibility(std::span<const Voxel> voxels, const CubeMappin
       const float nearest = depth[static_cast<size_t>(at->y) * size + static_cast<size_t>(at->x)];
       seen[p][i] = std::abs(at->depth - nearest) <= 1.5 * coarse.scale;
     }
-  });
+  }));
   out.seen.assign(out.cells.size(), 0);
   for (size_t p = 0; p < kExteriorProbes; ++p) {
     for (size_t i = 0; i < out.cells.size(); ++i) out.seen[i] |= static_cast<uint32_t>(seen[p][i]) << p;
@@ -468,18 +468,20 @@ int16_t PooledVote(const VoxelBricks& bricks, std::span<const Voxel> voxels,
 
 }  // namespace
 
-std::vector<SurfaceNormal> GeometricNormals(std::span<const Voxel> voxels, const CubeMapping& mapping,
-                                            uint32_t resolution, unsigned threads) {
+StatusOr<std::vector<SurfaceNormal>> GeometricNormals(std::span<const Voxel> voxels,
+                                                      const CubeMapping& mapping, uint32_t resolution,
+                                                      unsigned threads) {
   const VoxelBricks bricks(voxels);
   // The fitted normals, then each with its own vote in `exterior` (signed: negative for the other side).
   std::vector<SurfaceNormal> out(voxels.size());
-  ForEachPlane(bricks, threads, [&](uint64_t i, const PlaneFit& fit) {
+  OIC_RETURN_IF_ERROR(ForEachPlane(bricks, threads, [&](uint64_t i, const PlaneFit& fit) {
     for (int k = 0; k < 3; ++k) out[i].normal[k] = ToUnit(fit.normal[k]);
-  });
-  const ExteriorCells exterior = ExteriorVisibility(voxels, mapping, resolution, threads);
+  }));
+  OIC_ASSIGN_OR_RETURN(const ExteriorCells exterior,
+                       ExteriorVisibility(voxels, mapping, resolution, threads));
   const ProbeVoter voter;
   const size_t chunks = (voxels.size() + kVoxelChunk - 1) / kVoxelChunk;
-  ParallelFor(chunks, threads, [&](size_t chunk, size_t) {
+  OIC_RETURN_IF_ERROR(ParallelFor(chunks, threads, [&](size_t chunk, size_t) {
     const size_t begin = chunk * kVoxelChunk, end = std::min(voxels.size(), begin + kVoxelChunk);
     // The cells follow the voxels' order: find the chunk's first, then walk.
     auto code = [](const Voxel& c) { return MortonEncode(c.x, c.y, c.z); };
@@ -496,10 +498,10 @@ std::vector<SurfaceNormal> GeometricNormals(std::span<const Voxel> voxels, const
           exterior.seen[cell], {n[0] / static_cast<float>(kUnitScale), n[1] / static_cast<float>(kUnitScale),
                                 n[2] / static_cast<float>(kUnitScale)});
     }
-  });
+  }));
   // Unclear votes pooled with their neighbours' (all read before any is replaced), then each normal turned.
   std::vector<std::vector<std::pair<size_t, int16_t>>> pooled(chunks);
-  ParallelFor(chunks, threads, [&](size_t chunk, size_t) {
+  OIC_RETURN_IF_ERROR(ParallelFor(chunks, threads, [&](size_t chunk, size_t) {
     const size_t end = std::min(voxels.size(), (chunk + 1) * kVoxelChunk);
     for (size_t i = chunk * kVoxelChunk; i < end; ++i) {
       const std::array<int16_t, 3>& n = out[i].normal;
@@ -507,7 +509,7 @@ std::vector<SurfaceNormal> GeometricNormals(std::span<const Voxel> voxels, const
         pooled[chunk].emplace_back(i, PooledVote(bricks, voxels, out, i));
       }
     }
-  });
+  }));
   for (const auto& chunk : pooled) {
     for (const auto& [i, vote] : chunk) out[i].exterior = vote;
   }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "decoder/bvo.h"
+#include "decoder/status.h"
 #include "decoder/vec3.h"
 
 namespace oic {
@@ -56,7 +57,7 @@ inline constexpr float kMinFlatness = 0.5f;
 // the smallest eigenvalue). Where the cells bend (flatness under 0.8: a crease, a corner) the plane is
 // refitted with the cells weighted by their distance from it, so that it settles on the side the voxel lies
 // on rather than between the two. The result does not depend on `threads`.
-std::vector<PlaneFit> FitPlanes(const VoxelBricks& bricks, unsigned threads);
+StatusOr<std::vector<PlaneFit>> FitPlanes(const VoxelBricks& bricks, unsigned threads);
 
 // Exterior probes: orthographic z-buffers of the octree from kExteriorProbes directions spread evenly over
 // the sphere (a Fibonacci spiral), on a coarse grid of at most kProbeGrid cells across (cells of 2^k
@@ -73,8 +74,8 @@ struct ExteriorCells {
   std::vector<uint32_t> seen;  // per cell: bit p set when probe p sees it
   Voxel CellOf(const Voxel& v) const { return {v.x >> shift, v.y >> shift, v.z >> shift}; }
 };
-ExteriorCells ExteriorVisibility(std::span<const Voxel> voxels, const CubeMapping& mapping,
-                                 uint32_t resolution, unsigned threads);
+StatusOr<ExteriorCells> ExteriorVisibility(std::span<const Voxel> voxels, const CubeMapping& mapping,
+                                           uint32_t resolution, unsigned threads);
 
 // A voxel's normal from the geometry alone.
 inline constexpr double kUnitScale = 32767;
@@ -93,7 +94,8 @@ inline constexpr double kClearExterior = 0.5;
 // that see it (ExteriorVisibility). A voxel whose own probes do not tell clearly takes the mean of its own
 // and its 26 neighbours' votes (Σ a·n / Σ |a·n|), each neighbour's counted for the side of its plane that
 // faces the same way as n. The result does not depend on `threads`.
-std::vector<SurfaceNormal> GeometricNormals(std::span<const Voxel> voxels, const CubeMapping& mapping,
-                                            uint32_t resolution, unsigned threads);
+StatusOr<std::vector<SurfaceNormal>> GeometricNormals(std::span<const Voxel> voxels,
+                                                      const CubeMapping& mapping, uint32_t resolution,
+                                                      unsigned threads);
 
 }  // namespace oic

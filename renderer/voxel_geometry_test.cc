@@ -55,7 +55,7 @@ TEST(FitPlanesTest, TiltedPlane) {
   const std::vector<Voxel> voxels = VoxelsNear(48, 0.87, [&](const Vec3& p) {
     return Dot(n, Sub(p, {24, 24, 24}));
   });
-  const std::vector<PlaneFit> fits = FitPlanes(VoxelBricks(voxels), 2);
+  const std::vector<PlaneFit> fits = FitPlanes(VoxelBricks(voxels), 2).value();
   double worst = 0, sum = 0;
   size_t count = 0;
   for (size_t i = 0; i < voxels.size(); ++i) {
@@ -80,7 +80,7 @@ TEST(FitPlanesTest, KeepsACreaseSharp) {
     const double dx = p[0] - 20, dy = p[1] - 20;  // the block is x <= 20, y <= 20
     return dx <= 0 && dy <= 0 ? std::max(dx, dy) : std::hypot(std::max(dx, 0.0), std::max(dy, 0.0));
   });
-  const std::vector<PlaneFit> fits = FitPlanes(VoxelBricks(voxels), 1);
+  const std::vector<PlaneFit> fits = FitPlanes(VoxelBricks(voxels), 1).value();
   double worst = 0;
   size_t count = 0;
   for (size_t i = 0; i < voxels.size(); ++i) {
@@ -100,7 +100,7 @@ TEST(FitPlanesTest, KeepsACreaseSharp) {
 // Inside a solid block no plane fits.
 TEST(FitPlanesTest, NoPlaneInsideASolid) {
   const std::vector<Voxel> voxels = VoxelsNear(16, 100, [](const Vec3&) { return 0.0; });
-  const std::vector<PlaneFit> fits = FitPlanes(VoxelBricks(voxels), 1);
+  const std::vector<PlaneFit> fits = FitPlanes(VoxelBricks(voxels), 1).value();
   for (size_t i = 0; i < voxels.size(); ++i) {
     const Voxel& v = voxels[i];
     if (std::min({v.x, v.y, v.z}) < 3 || std::max({v.x, v.y, v.z}) > 12) continue;
@@ -117,7 +117,7 @@ TEST(GeometricNormalsTest, OpenShellFacesOutwards) {
     return p[1] > 44 ? 100.0 : std::hypot(p[0] - 32, p[1] - 32, p[2] - 32) - 24;
   });
   const CubeMapping mapping{{0, 0, 0}, 1.0};
-  const std::vector<SurfaceNormal> normals = GeometricNormals(voxels, mapping, r, 2);
+  const std::vector<SurfaceNormal> normals = GeometricNormals(voxels, mapping, r, 2).value();
   size_t inwards = 0, clear = 0, no_plane = 0;
   for (size_t i = 0; i < voxels.size(); ++i) {
     const Voxel& v = voxels[i];
@@ -138,7 +138,8 @@ TEST(GeometricNormalsTest, OpenShellFacesOutwards) {
   EXPECT_GT(static_cast<double>(clear), 0.8 * static_cast<double>(voxels.size()));
   EXPECT_LE(no_plane, 16u);
   // The same with any number of threads.
-  EXPECT_TRUE(std::equal(normals.begin(), normals.end(), GeometricNormals(voxels, mapping, r, 1).begin(),
+  const std::vector<SurfaceNormal> one_thread = GeometricNormals(voxels, mapping, r, 1).value();
+  EXPECT_TRUE(std::equal(normals.begin(), normals.end(), one_thread.begin(),
                          [](const SurfaceNormal& a, const SurfaceNormal& b) {
                            return a.normal == b.normal && a.exterior == b.exterior;
                          }));

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
-#include <thread>
 #include <utility>
 
 #include "codec/encoders/image_encoder.h"
@@ -13,6 +12,7 @@
 #include "codec/ingest/camera_json.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
+#include "decoder/parallel_for.h"
 #include "decoder/voxel_views.h"
 #include "renderer/frame_renderer.h"
 #include "renderer/preprocess.h"
@@ -363,9 +363,7 @@ double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-unsigned ThreadCount(const Options& options) {
-  return options.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : options.threads;
-}
+unsigned ThreadCount(const Options& options) { return oic::ResolveThreads(options.threads); }
 
 // A frame being drawn (FrameRenderer's planes) and one waiting for its encoder (the frame and the encoder's
 // buffers), bytes per pixel (docs/rendering.md).
@@ -492,10 +490,7 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
           break;
       }
     };
-    std::vector<std::thread> helpers;
-    for (size_t i = 1; i < count; ++i) helpers.emplace_back(encode, i);
-    encode(0);
-    for (std::thread& helper : helpers) helper.join();
+    OIC_RETURN_IF_ERROR(ParallelFor(count, ThreadCount(options), [&](size_t i, size_t) { encode(i); }));
     for (size_t i = 0; i < count; ++i) {
       if (!encoded[i].ok()) return encoded[i].status();
       OIC_RETURN_IF_ERROR(Stage(plan.outputs[first + i], encoded[i].value(), staged));

@@ -1,17 +1,15 @@
 #include "codec/ingest/voxelizer.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <new>
 #include <numeric>
-#include <system_error>
-#include <thread>
 #include <vector>
 
 #include "codec/ingest/triangle_box.h"
 #include "decoder/morton.h"
+#include "decoder/parallel_for.h"
 
 namespace oic {
 namespace {
@@ -300,8 +298,8 @@ StatusOr<VoxelSet> VoxelizeMesh(const Mesh& mesh, uint32_t resolution, const Cub
 
 namespace {
 
-StatusOr<VoxelSet> VoxelizeMeshUnguarded(const Mesh& mesh, uint32_t resolution, const CubeMapping& mapping,
-                                         const VoxelizeOptions& options, VoxelizeStats* stats) {
+// The arrays of the mesh agree with each other and the mapping can place a grid.
+Status CheckVoxelizeInput(const Mesh& mesh, uint32_t resolution, const CubeMapping& mapping) {
   OIC_RETURN_IF_ERROR(CheckResolution(resolution));
   if (!(mapping.scale > 0) || !std::isfinite(mapping.scale) || !std::isfinite(mapping.origin[0]) ||
       !std::isfinite(mapping.origin[1]) || !std::isfinite(mapping.origin[2])) {
@@ -336,27 +334,43 @@ StatusOr<VoxelSet> VoxelizeMeshUnguarded(const Mesh& mesh, uint32_t resolution, 
       }
     }
   }
+  return Status::Ok();
+}
 
-  // Grid coordinates of every vertex, once.
-  std::vector<Vec3d> grid(vertex_count);
-  for (size_t i = 0; i < vertex_count; ++i) {
+// Grid coordinates of every vertex, once.
+StatusOr<std::vector<Vec3d>> GridCoordinates(const Mesh& mesh, const CubeMapping& mapping) {
+  std::vector<Vec3d> grid(mesh.positions.size());
+  for (size_t i = 0; i < grid.size(); ++i) {
     for (int k = 0; k < 3; ++k) {
       const double p = mesh.positions[i][k];
       if (!std::isfinite(p)) return InvalidArgument("voxelize: vertex ", i, " has a non-finite coordinate");
       grid[i][k] = (p - mapping.origin[k]) / mapping.scale;
     }
   }
+  return grid;
+}
 
-  // Work is split by the top Morton levels of the grid: each task is one block of cells whose codes form a
-  // contiguous range, so the tasks' voxel sets concatenate in task order into the sorted result, whatever the
-  // number of threads. A triangle goes to every block its cell range reaches.
+// Work is split by the top Morton levels of the grid: each task is one block of cells whose codes form a
+// contiguous range, so the tasks' voxel sets concatenate in task order into the sorted result, whatever the
+// number of threads. A triangle goes to every block its cell range reaches.
+struct BlockSplit {
+  int64_t r;          // the grid's side
+  int shift;          // log2 of a block's side
+  size_t task_count;  // blocks
+};
+BlockSplit SplitIntoBlocks(uint32_t resolution) {
   const int depth = DepthForResolution(resolution);
   const int split_levels = std::min(depth, 2);
-  const int shift = depth - split_levels;
-  const size_t task_count = size_t{1} << (3 * split_levels);
-  const int64_t r = resolution;
-  VoxelizeStats total;
-  total.triangles = mesh.triangles.size();
+  return {resolution, depth - split_levels, size_t{1} << (3 * split_levels)};
+}
+
+std::array<Vec3d, 3> TriangleGrid(const std::vector<Vec3d>& grid, const std::array<uint32_t, 3>& tri) {
+  return {grid[tri[0]], grid[tri[1]], grid[tri[2]]};
+}
+
+// VoxelizeStats' counts of degenerate triangles and of triangles reaching outside the grid.
+void CountDegenerateAndClipped(const Mesh& mesh, const std::vector<Vec3d>& grid, int64_t r,
+                               VoxelizeStats& total) {
   for (const std::array<uint32_t, 3>& tri : mesh.triangles) {
     const Vec3d e1 = Sub(grid[tri[1]], grid[tri[0]]), e2 = Sub(grid[tri[2]], grid[tri[0]]);
     if (e1[1] * e2[2] == e1[2] * e2[1] && e1[2] * e2[0] == e1[0] * e2[2] && e1[0] * e2[1] == e1[1] * e2[0]) {
@@ -371,70 +385,155 @@ StatusOr<VoxelSet> VoxelizeMeshUnguarded(const Mesh& mesh, uint32_t resolution, 
       }
     }
   }
+}
 
-  // The blocks a triangle's cell range reaches, inclusive per axis; false when it misses the grid.
-  auto block_range = [&](const std::array<uint32_t, 3>& tri, std::array<int64_t, 3>& lo,
-                         std::array<int64_t, 3>& hi) {
-    for (int k = 0; k < 3; ++k) {
-      const int64_t first =
-          std::max<int64_t>(FirstCell(std::min({grid[tri[0]][k], grid[tri[1]][k], grid[tri[2]][k]})), 0);
-      const int64_t last =
-          std::min<int64_t>(LastCell(std::max({grid[tri[0]][k], grid[tri[1]][k], grid[tri[2]][k]})), r - 1);
-      if (first > last) return false;
-      lo[k] = first >> shift;
-      hi[k] = last >> shift;
-    }
-    return true;
-  };
-  // Bucket the triangles by block (counting pass, then filling pass): bucket b is
-  // bucket_items[bucket_start[b], bucket_start[b + 1]).
-  std::vector<size_t> bucket_start(task_count + 1, 0);
-  std::vector<uint32_t> bucket_items;
+// The triangles of each block: bucket b is items[start[b], start[b + 1]).
+struct BlockBuckets {
+  std::vector<size_t> start;
+  std::vector<uint32_t> items;
+  size_t size(size_t block) const { return start[block + 1] - start[block]; }
+};
+
+// The blocks a triangle's cell range reaches, inclusive per axis; false when it misses the grid.
+bool BlockRange(const std::array<Vec3d, 3>& g, const BlockSplit& split, std::array<int64_t, 3>& lo,
+                std::array<int64_t, 3>& hi) {
+  for (int k = 0; k < 3; ++k) {
+    const int64_t first = std::max<int64_t>(FirstCell(std::min({g[0][k], g[1][k], g[2][k]})), 0);
+    const int64_t last = std::min<int64_t>(LastCell(std::max({g[0][k], g[1][k], g[2][k]})), split.r - 1);
+    if (first > last) return false;
+    lo[k] = first >> split.shift;
+    hi[k] = last >> split.shift;
+  }
+  return true;
+}
+
+// A counting pass, then a filling pass.
+BlockBuckets BucketTrianglesByBlock(const Mesh& mesh, const std::vector<Vec3d>& grid,
+                                    const BlockSplit& split) {
+  BlockBuckets buckets;
+  buckets.start.assign(split.task_count + 1, 0);
   std::vector<size_t> fill;
   for (int pass = 0; pass < 2; ++pass) {
     if (pass == 1) {
-      std::partial_sum(bucket_start.begin(), bucket_start.end(), bucket_start.begin());
-      bucket_items.resize(bucket_start[task_count]);
-      fill.assign(bucket_start.begin(), bucket_start.end() - 1);
+      std::partial_sum(buckets.start.begin(), buckets.start.end(), buckets.start.begin());
+      buckets.items.resize(buckets.start[split.task_count]);
+      fill.assign(buckets.start.begin(), buckets.start.end() - 1);
     }
     for (size_t t = 0; t < mesh.triangles.size(); ++t) {
       std::array<int64_t, 3> lo, hi;
-      if (!block_range(mesh.triangles[t], lo, hi)) continue;
+      if (!BlockRange(TriangleGrid(grid, mesh.triangles[t]), split, lo, hi)) continue;
       for (int64_t z = lo[2]; z <= hi[2]; ++z) {
         for (int64_t y = lo[1]; y <= hi[1]; ++y) {
           for (int64_t x = lo[0]; x <= hi[0]; ++x) {
             const uint64_t block =
                 MortonEncode(static_cast<uint32_t>(x), static_cast<uint32_t>(y), static_cast<uint32_t>(z));
             if (pass == 0) {
-              ++bucket_start[block + 1];
+              ++buckets.start[block + 1];
             } else {
-              bucket_items[fill[block]++] = static_cast<uint32_t>(t);
+              buckets.items[fill[block]++] = static_cast<uint32_t>(t);
             }
           }
         }
       }
     }
   }
+  return buckets;
+}
 
-  // The hits each task will collect, and from them the peak memory (voxelizer.h): refused up front when it is
-  // over the caller's limit, named when the system refuses it anyway.
-  CellBox whole;
-  for (int k = 0; k < 3; ++k) whole.lo[k] = 0, whole.hi[k] = r - 1;
+// The hits (triangle-voxel contacts) expected in all and per block, for the memory estimate and the blocks'
+// reservations.
+struct HitEstimate {
   size_t hits = 0;  // each triangle once: a block's share of a triangle is estimated from all of it
+  std::vector<size_t> task_hits;
+};
+HitEstimate EstimateBlockHits(const Mesh& mesh, const std::vector<Vec3d>& grid, const BlockSplit& split,
+                              const BlockBuckets& buckets) {
+  CellBox whole;
+  for (int k = 0; k < 3; ++k) whole.lo[k] = 0, whole.hi[k] = split.r - 1;
+  HitEstimate estimate;
   for (const std::array<uint32_t, 3>& tri : mesh.triangles)
-    hits += EstimateHits({grid[tri[0]], grid[tri[1]], grid[tri[2]]}, whole);
-  std::vector<size_t> task_hits(task_count, 0);
-  for (size_t task = 0; task < task_count; ++task) {
-    CellBox block = BlockOf(task, shift, r);
-    for (size_t i = bucket_start[task]; i < bucket_start[task + 1]; ++i) {
-      const std::array<uint32_t, 3>& tri = mesh.triangles[bucket_items[i]];
-      task_hits[task] += EstimateHits({grid[tri[0]], grid[tri[1]], grid[tri[2]]}, block);
+    estimate.hits += EstimateHits(TriangleGrid(grid, tri), whole);
+  estimate.task_hits.assign(split.task_count, 0);
+  for (size_t task = 0; task < split.task_count; ++task) {
+    const CellBox block = BlockOf(task, split.shift, split.r);
+    for (size_t i = buckets.start[task]; i < buckets.start[task + 1]; ++i) {
+      estimate.task_hits[task] += EstimateHits(TriangleGrid(grid, mesh.triangles[buckets.items[i]]), block);
     }
   }
-  size_t threads = options.threads > 0 ? static_cast<size_t>(options.threads)
-                                       : std::max<size_t>(1, std::thread::hardware_concurrency());
+  return estimate;
+}
+
+// The voxels of one block, from the triangles of its bucket, and what it counted.
+VoxelSet VoxelizeBlock(const Mesh& mesh, const std::vector<Vec3d>& grid, uint32_t resolution,
+                       const CubeMapping& mapping, const BlockSplit& split, const BlockBuckets& buckets,
+                       size_t task, size_t reserve, bool uniform, TaskStats& ts) {
+  const CellBox block = BlockOf(task, split.shift, split.r);
+  VoxelSetBuilder builder(resolution, mapping);
+  builder.Reserve(reserve);
+  for (size_t i = buckets.start[task]; i < buckets.start[task + 1]; ++i) {
+    const uint32_t t = buckets.items[i];
+    const std::array<Vec3d, 3> g = TriangleGrid(grid, mesh.triangles[t]);
+    const TriangleBoxTester tester(g[0], g[1], g[2], {0.5, 0.5, 0.5});
+    ForEachCandidateCell(g, block, [&](const std::array<int64_t, 3>& cell) {
+      ++ts.candidates;
+      const Vec3d centre = {static_cast<double>(cell[0]) + 0.5, static_cast<double>(cell[1]) + 0.5,
+                            static_cast<double>(cell[2]) + 0.5};
+      if (!tester.Overlaps(centre)) return;
+      ++ts.hits;
+      const uint64_t code = MortonEncode(static_cast<uint32_t>(cell[0]), static_cast<uint32_t>(cell[1]),
+                                         static_cast<uint32_t>(cell[2]));
+      builder.Add(code, uniform ? mesh.base_colour
+                                : SurfaceColour(mesh, t, NearestBarycentric(centre, g[0], g[1], g[2])));
+    });
+  }
+  return builder.Finish();
+}
+
+// The blocks with triangles, biggest first, so that the last one to finish is small.
+std::vector<size_t> BiggestBlocksFirst(const BlockBuckets& buckets, size_t task_count) {
+  std::vector<size_t> order;
+  for (size_t task = 0; task < task_count; ++task) {
+    if (buckets.size(task) > 0) order.push_back(task);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t x, size_t y) { return buckets.size(x) > buckets.size(y); });
+  return order;
+}
+
+// The blocks' voxel sets in block order (so in Morton order), each freed once copied.
+VoxelSet ConcatenateBlocks(std::vector<VoxelSet>& results, uint32_t resolution, const CubeMapping& mapping) {
+  VoxelSet set;
+  set.resolution = resolution;
+  set.mapping = mapping;
+  size_t voxel_count = 0;
+  for (const VoxelSet& part : results) voxel_count += part.codes.size();
+  set.codes.reserve(voxel_count);
+  set.colours.reserve(voxel_count);
+  for (VoxelSet& part : results) {
+    set.codes.insert(set.codes.end(), part.codes.begin(), part.codes.end());
+    set.colours.insert(set.colours.end(), part.colours.begin(), part.colours.end());
+    part = {};
+  }
+  return set;
+}
+
+StatusOr<VoxelSet> VoxelizeMeshUnguarded(const Mesh& mesh, uint32_t resolution, const CubeMapping& mapping,
+                                         const VoxelizeOptions& options, VoxelizeStats* stats) {
+  OIC_RETURN_IF_ERROR(CheckVoxelizeInput(mesh, resolution, mapping));
+  OIC_ASSIGN_OR_RETURN(const std::vector<Vec3d> grid, GridCoordinates(mesh, mapping));
+  const BlockSplit split = SplitIntoBlocks(resolution);
+  VoxelizeStats total;
+  total.triangles = mesh.triangles.size();
+  CountDegenerateAndClipped(mesh, grid, split.r, total);
+  const BlockBuckets buckets = BucketTrianglesByBlock(mesh, grid, split);
+
+  // The peak memory (voxelizer.h): refused up front when it is over the caller's limit, named when the system
+  // refuses it anyway.
+  const HitEstimate estimate = EstimateBlockHits(mesh, grid, split, buckets);
+  const unsigned threads = options.threads > 0 ? static_cast<unsigned>(options.threads) : 0;
   const VoxelizeMemory memory =
-      EstimateVoxelizeMemory(vertex_count, bucket_items.size(), hits, task_hits, threads);
+      EstimateVoxelizeMemory(mesh.positions.size(), buckets.items.size(), estimate.hits, estimate.task_hits,
+                             ResolveThreads(threads));
   total.estimate = memory;
   const std::string need =
       StrCat("about ", memory.peak_bytes >> 20, " MiB (", mesh.triangles.size(),
@@ -445,78 +544,23 @@ StatusOr<VoxelSet> VoxelizeMeshUnguarded(const Mesh& mesh, uint32_t resolution, 
   }
 
   const bool uniform = HasUniformColour(mesh);
-  std::vector<VoxelSet> results(task_count);
-  std::vector<TaskStats> task_stats(task_count);
-  auto run_task = [&](size_t task) {
-    const CellBox block = BlockOf(task, shift, r);
-    VoxelSetBuilder builder(resolution, mapping);
-    builder.Reserve(std::min(task_hits[task], hits));
-    TaskStats& ts = task_stats[task];
-    for (size_t i = bucket_start[task]; i < bucket_start[task + 1]; ++i) {
-      const uint32_t t = bucket_items[i];
-      const std::array<uint32_t, 3>& tri = mesh.triangles[t];
-      const std::array<Vec3d, 3> g = {grid[tri[0]], grid[tri[1]], grid[tri[2]]};
-      const TriangleBoxTester tester(g[0], g[1], g[2], {0.5, 0.5, 0.5});
-      ForEachCandidateCell(g, block, [&](const std::array<int64_t, 3>& cell) {
-        ++ts.candidates;
-        const Vec3d centre = {static_cast<double>(cell[0]) + 0.5, static_cast<double>(cell[1]) + 0.5,
-                              static_cast<double>(cell[2]) + 0.5};
-        if (!tester.Overlaps(centre)) return;
-        ++ts.hits;
-        const uint64_t code = MortonEncode(static_cast<uint32_t>(cell[0]), static_cast<uint32_t>(cell[1]),
-                                           static_cast<uint32_t>(cell[2]));
-        builder.Add(code, uniform ? mesh.base_colour
-                                  : SurfaceColour(mesh, t, NearestBarycentric(centre, g[0], g[1], g[2])));
-      });
-    }
-    results[task] = builder.Finish();
-  };
-
-  // Biggest tasks first, so that the last one to finish is small.
-  std::vector<size_t> order;
-  for (size_t task = 0; task < task_count; ++task) {
-    if (bucket_start[task + 1] > bucket_start[task]) order.push_back(task);
-  }
-  std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) {
-    return bucket_start[x + 1] - bucket_start[x] > bucket_start[y + 1] - bucket_start[y];
+  std::vector<VoxelSet> results(split.task_count);
+  std::vector<TaskStats> task_stats(split.task_count);
+  const std::vector<size_t> order = BiggestBlocksFirst(buckets, split.task_count);
+  const Status run = ParallelFor(order.size(), threads, [&](size_t i, size_t) {
+    const size_t task = order[i];
+    results[task] =
+        VoxelizeBlock(mesh, grid, resolution, mapping, split, buckets, task,
+                      std::min(estimate.task_hits[task], estimate.hits), uniform, task_stats[task]);
   });
-  threads = std::min(threads, order.size());
-  std::atomic<size_t> next{0};
-  std::atomic<bool> out_of_memory{false};
-  auto worker = [&] {
-    try {
-      for (size_t i = next++; i < order.size() && !out_of_memory; i = next++) run_task(order[i]);
-    } catch (const std::bad_alloc&) {
-      out_of_memory = true;
-    }
-  };
-  if (threads <= 1) {
-    worker();
-  } else {
-    try {
-      std::vector<std::jthread> pool;
-      for (size_t i = 0; i < threads; ++i) pool.emplace_back(worker);
-    } catch (const std::system_error&) {  // thread creation failed: finish on this thread
-      worker();
-    }
-  }
+  if (run.code() == StatusCode::kOutOfMemory) return OutOfMemoryFor(need);
+  OIC_RETURN_IF_ERROR(run);
 
-  if (out_of_memory) return OutOfMemoryFor(need);
-
-  VoxelSet set;
-  set.resolution = resolution;
-  set.mapping = mapping;
-  size_t voxel_count = 0;
-  for (const VoxelSet& part : results) voxel_count += part.codes.size();
-  set.codes.reserve(voxel_count);
-  set.colours.reserve(voxel_count);
-  for (size_t task = 0; task < task_count; ++task) {
-    set.codes.insert(set.codes.end(), results[task].codes.begin(), results[task].codes.end());
-    set.colours.insert(set.colours.end(), results[task].colours.begin(), results[task].colours.end());
-    results[task] = {};
-    total.candidates += task_stats[task].candidates;
-    total.hits += task_stats[task].hits;
+  for (const TaskStats& ts : task_stats) {
+    total.candidates += ts.candidates;
+    total.hits += ts.hits;
   }
+  VoxelSet set = ConcatenateBlocks(results, resolution, mapping);
   if (stats != nullptr) *stats = total;
   return set;
 }

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 #include "codec/encoders/tbvo_encoder.h"
 #include "decoder/octree_image_decoder.h"
+#include "decoder/parallel_for.h"
 #include "decoder/tbvo_model.h"
 #include "decoder/voxel_views.h"
 
@@ -13,20 +13,15 @@ namespace oic {
 namespace {
 
 // Renders every camera's view, two cameras at a time.
-std::vector<ReferenceImage> RenderViews(const Scene& scene, const std::vector<Camera>& cameras,
-                                        double point_size, const Shading& shading) {
+StatusOr<std::vector<ReferenceImage>> RenderViews(const Scene& scene, const std::vector<Camera>& cameras,
+                                                  double point_size, const Shading& shading) {
   std::vector<ReferenceImage> images(cameras.size());
-  auto render = [&](size_t first, size_t step) {
-    for (size_t i = first; i < cameras.size(); i += step) {
-      RenderedView view = scene.mesh.triangles.empty() ? RenderPointCloud(scene.cloud, cameras[i], point_size)
-                                                       : RenderMesh(scene.mesh, cameras[i], shading);
-      images[i].pixels = std::move(view.colour);
-      images[i].has_alpha = true;  // the background around the object is transparent
-    }
-  };
-  std::thread helper(render, 1, 2);
-  render(0, 2);
-  helper.join();
+  OIC_RETURN_IF_ERROR(ParallelFor(cameras.size(), 2, [&](size_t i, size_t) {
+    RenderedView view = scene.mesh.triangles.empty() ? RenderPointCloud(scene.cloud, cameras[i], point_size)
+                                                     : RenderMesh(scene.mesh, cameras[i], shading);
+    images[i].pixels = std::move(view.colour);
+    images[i].has_alpha = true;  // the background around the object is transparent
+  }));
   return images;
 }
 
@@ -129,7 +124,8 @@ StatusOr<OctreeImage> BuildOctreeImage(Scene& scene, const ViewOptions& options)
   const Status fits = CheckDecodedMemory(image.bvo.node_count(), image.bvo.voxel_count(), image.cameras,
                                          options.tbvo, DecodeLimits{});
   if (!fits.ok()) return InvalidArgument("these reference views are too large: ", fits.message());
-  image.images = RenderViews(scene, image.cameras, image.bvo.mapping().scale, options.shading);
+  OIC_ASSIGN_OR_RETURN(image.images,
+                       RenderViews(scene, image.cameras, image.bvo.mapping().scale, options.shading));
   if (options.opacity != 1) ScaleAlpha(image.images, options.opacity);
   if (options.tbvo) {
     OIC_ASSIGN_OR_RETURN(image.voxel_image_index, ChooseTbvoIndices(image));
