@@ -522,7 +522,7 @@ class BandRenderer {
   // True when every pixel of the footprint shows a core nearer than `limit`: each of them would drop the
   // splat (SplatSurface's rules), so skipping it, and its colouring, changes nothing. Reading is cheaper than
   // the update, and about half of a surface's voxels are hidden behind its front layer.
-  bool Hidden(const Footprint& f, float limit) const {
+  [[gnu::always_inline]] bool Hidden(const Footprint& f, float limit) const {
     return AllNearer(surface_, f.i0, f.i1, f.j0, f.j1, limit);
   }
 

@@ -18,7 +18,7 @@ struct LeafParent {
   float x, y, z;
   bool shared_shape;
   Footprint shape;
-  LeafParent(const FrameSetup& s, const Vec3& camera, bool widening)
+  [[gnu::always_inline]] LeafParent(const FrameSetup& s, const Vec3& camera, bool widening)
       : x(static_cast<float>(camera[0])),
         y(static_cast<float>(camera[1])),
         z(static_cast<float>(camera[2])),
@@ -45,9 +45,11 @@ struct LeafProjections {
 // All eight children are projected, occupied or not, which costs less than projecting the occupied ones
 // (about four) one by one, and spares each voxel its wait for a division. Every band projects a voxel this
 // way, whether its footprint needs clipping or not, so the image does not depend on the bands. kRanges: also
-// the pixels of the parent's shared footprint shape.
+// the pixels of the parent's shared footprint shape. (Forced inline: out of line, a frame runs more
+// instructions.)
 template <bool kRanges>
-inline void ProjectLeaves(const FrameSetup& s, const LeafParent& parent, LeafProjections& out) {
+[[gnu::always_inline]] inline void ProjectLeaves(const FrameSetup& s, const LeafParent& parent,
+                                                 LeafProjections& out) {
   const auto& offsets = s.leaf_offsets;
   for (int c = 0; c < 8; c += kLanes) {
     const Lanes x = parent.x + LoadLanes(&offsets[0][c]), y = parent.y + LoadLanes(&offsets[1][c]);

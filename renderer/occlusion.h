@@ -9,8 +9,10 @@
 
 namespace oic::render_internal {
 
-// Every pixel of [i0, i1] x [j0, j1] (inside the band) shows a core nearer than `limit`.
-inline bool AllNearer(const SurfacePlanes& surface, int i0, int i1, int j0, int j1, float limit) {
+// Every pixel of [i0, i1] x [j0, j1] (inside the band) shows a core nearer than `limit`. (Forced inline, as
+// are the other helpers of the band renderer's loops: out of line, a frame runs more instructions.)
+[[gnu::always_inline]] inline bool AllNearer(const SurfacePlanes& surface, int i0, int i1, int j0, int j1,
+                                             float limit) {
   const Mask lane = {0, 1, 2, 3};
   const size_t stride = surface.stride;
   const float* const z = surface.z;
@@ -37,8 +39,9 @@ inline constexpr double kOcclusionTestPixels = 64;
 // the node's box overlaps: a descendant drawn under a pixel draws the pixel holding its centre, which lies in
 // the box but may be the neighbour of the one a centre test would pick. The skip is then exact (the image is
 // the same as without it), so it cannot depend on the bands.
-inline bool NodeOccluded(const SurfacePlanes& surface, const BandEdges& band, double px, double py, double ex,
-                         double ey, double nearest, float eps) {
+[[gnu::always_inline]] inline bool NodeOccluded(const SurfacePlanes& surface, const BandEdges& band,
+                                                double px, double py, double ex, double ey, double nearest,
+                                                float eps) {
   if (!(px - ex >= band.x0 && px + ex < band.x1 && py - ey >= band.y0 && py + ey < band.y1)) return false;
   // (Inside the band the ends are >= 0, so truncation is the floor.)
   return AllNearer(surface, static_cast<int>(px - ex), static_cast<int>(px + ex), static_cast<int>(py - ey),
