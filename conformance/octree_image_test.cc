@@ -132,7 +132,7 @@ TEST(OctreeImageTest, VoxelColoursFromImagesMatchTheSurface) {
   const std::vector<Voxel> voxels = decoded.bvo.ToVoxels();
   std::vector<int32_t> tbvo(decoded.voxel_image_index.begin(), decoded.voxel_image_index.end());
   std::vector<int32_t> best =
-      FindBestViews(voxels, decoded.bvo.mapping(), decoded.cameras, decoded.images).best_camera;
+      FindBestViews(voxels, decoded.bvo.mapping(), decoded.cameras, decoded.images).value().best_camera;
   FillUnseenFromNeighbours(best);
   for (const auto* chosen : {&tbvo, &best}) {
     const std::vector<uint8_t> rgba =

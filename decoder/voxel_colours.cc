@@ -38,7 +38,8 @@ StatusOr<std::vector<int32_t>> ChooseVoxelImages(const OctreeImage& image, int l
     const std::vector<uint8_t>& cut = labels.index[static_cast<size_t>(level)];
     return std::vector<int32_t>(cut.begin(), cut.end());
   }
-  std::vector<int32_t> best = FindBestViews(voxels, mapping, image.cameras, image.images).best_camera;
+  OIC_ASSIGN_OR_RETURN(VoxelViews views, FindBestViews(voxels, mapping, image.cameras, image.images));
+  std::vector<int32_t> best = std::move(views.best_camera);
   FillUnseenFromNeighbours(best);
   return best;
 }

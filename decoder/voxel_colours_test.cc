@@ -50,7 +50,8 @@ TEST(VoxelColoursTest, WithoutTbvoTheBestViewWithUnseenVoxelsFilled) {
     const std::vector<Voxel> voxels = cut.ToVoxels();
     const auto chosen = ChooseVoxelImages(image, level, voxels, cut.mapping());
     ASSERT_TRUE(chosen.ok()) << chosen.status().ToString();
-    std::vector<int32_t> want = FindBestViews(voxels, cut.mapping(), image.cameras, image.images).best_camera;
+    std::vector<int32_t> want =
+        FindBestViews(voxels, cut.mapping(), image.cameras, image.images).value().best_camera;
     FillUnseenFromNeighbours(want);
     EXPECT_EQ(*chosen, want) << level;
   }

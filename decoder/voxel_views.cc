@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <new>
-#include <stdexcept>
 
 #include "decoder/parallel_for.h"
 
@@ -161,9 +159,9 @@ void FindBestViewsOf(std::span<const Voxel> voxels, const CubeMapping& mapping,
 
 }  // namespace
 
-VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mapping,
-                         std::span<const Camera> cameras, std::span<const ReferenceImage> images,
-                         const VoxelViewOptions& options) {
+StatusOr<VoxelViews> FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mapping,
+                                   std::span<const Camera> cameras, std::span<const ReferenceImage> images,
+                                   const VoxelViewOptions& options) {
   // Cameras are split into groups, one task each, and every worker keeps its best views; merging by (slope,
   // camera index) gives exactly the one-thread result. A group holds at least kPairsPerTask (voxel, camera)
   // pairs, about 3 ms of work: below that a thread's start and its own memory arena cost more than it saves
@@ -174,13 +172,10 @@ VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mappi
   const bool prefer = options.preferred.size() == voxels.size();
   std::vector<PartialViews> parts(ParallelWorkers(groups, options.threads),
                                   PartialViews(voxels.size(), prefer));
-  const Status run = ParallelFor(groups, options.threads, [&](size_t group, size_t worker) {
+  OIC_RETURN_IF_ERROR(ParallelFor(groups, options.threads, [&](size_t group, size_t worker) {
     for (size_t c = cameras.size() * group / groups; c < cameras.size() * (group + 1) / groups; ++c)
       FindBestViewsOf(voxels, mapping, cameras, images, options, c, parts[worker]);
-  });
-  // FindBestViews reports no status (decoder/voxel_views.h): a failed task throws, as it would on one thread.
-  if (run.code() == StatusCode::kOutOfMemory) throw std::bad_alloc();
-  if (!run.ok()) throw std::runtime_error(run.ToString());
+  }));
 
   PartialViews& all = parts[0];
   for (size_t t = 1; t < parts.size(); ++t) all.Merge(parts[t]);

@@ -44,9 +44,10 @@ struct VoxelViews {
 
 // voxels: an octree's voxels (Bvo::ToVoxels, Morton order) under its mapping; the caller expands them once
 // for all the calls below. images: empty, or one per camera (their alpha masks the views).
-VoxelViews FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mapping,
-                         std::span<const Camera> cameras, std::span<const ReferenceImage> images,
-                         const VoxelViewOptions& options = {});
+// Fails only when the system refuses memory or a thread's task breaks (OutOfMemory, Internal).
+StatusOr<VoxelViews> FindBestViews(std::span<const Voxel> voxels, const CubeMapping& mapping,
+                                   std::span<const Camera> cameras, std::span<const ReferenceImage> images,
+                                   const VoxelViewOptions& options = {});
 
 // The depth splat behind the rule above, shared with the renderer's preprocessing (renderer/preprocess.h):
 // every voxel centre in the camera's near..far range drawn as a square of the voxel's projected size (at

@@ -54,7 +54,7 @@ TEST(VoxelViewsTest, EachSphereVoxelIsBestSeenAlongItsDominantAxis) {
   Bvo bvo = Sphere(r, &radius);
   bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
   const std::vector<Camera> cameras = FaceCameras(r);
-  const VoxelViews views = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {});
+  const VoxelViews views = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}).value();
   const std::vector<Voxel> voxels = bvo.ToVoxels();
   size_t outer = 0, agree = 0, outer_unseen = 0;
   for (size_t i = 0; i < voxels.size(); ++i) {
@@ -81,18 +81,19 @@ TEST(VoxelViewsTest, APreferredCameraWinsWithinTheSlack) {
   Bvo bvo = Sphere(r, &radius);
   bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
   const std::vector<Camera> cameras = FaceCameras(r);
-  const VoxelViews plain = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {});
+  const VoxelViews plain = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}).value();
   const std::vector<int32_t> preferred(plain.best_camera.size(), 0);
   VoxelViewOptions no_slack;
   no_slack.preferred = preferred;
   no_slack.relative_slack = no_slack.absolute_slack = 0;
-  const VoxelViews strict = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, no_slack);
+  const VoxelViews strict = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, no_slack).value();
   VoxelViewOptions any;
   any.preferred = preferred;
   any.relative_slack = any.absolute_slack = 1e9;
-  const VoxelViews loose = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, any);
+  const VoxelViews loose = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, any).value();
   // Camera 0 (on +X) sees the +X half; given any slack it takes every voxel it sees, and only those.
-  const VoxelViews only_zero = FindBestViews(bvo.ToVoxels(), bvo.mapping(), std::span(cameras).first(1), {});
+  const VoxelViews only_zero =
+      FindBestViews(bvo.ToVoxels(), bvo.mapping(), std::span(cameras).first(1), {}).value();
   size_t changed_strict = 0;
   for (size_t i = 0; i < plain.best_camera.size(); ++i) {
     const bool seen_by_zero = only_zero.best_camera[i] == 0;
@@ -112,18 +113,18 @@ TEST(VoxelViewsTest, ThreadCountDoesNotChangeTheResult) {
   const std::vector<Camera> cameras = FaceCameras(40);
   VoxelViewOptions one;
   one.threads = 1;
-  const VoxelViews reference = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, one);
+  const VoxelViews reference = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, one).value();
   std::vector<int32_t> preferred(reference.best_camera.size());
   for (size_t i = 0; i < preferred.size(); ++i) preferred[i] = static_cast<int32_t>(i % 6);
   for (unsigned threads : {2u, 3u, 5u, 16u}) {
     VoxelViewOptions many;
     many.threads = threads;
-    EXPECT_EQ(FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, many).best_camera,
+    EXPECT_EQ(FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, many).value().best_camera,
               reference.best_camera)
         << threads;
     one.preferred = many.preferred = preferred;
-    EXPECT_EQ(FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, many).best_camera,
-              FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, one).best_camera)
+    EXPECT_EQ(FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, many).value().best_camera,
+              FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}, one).value().best_camera)
         << threads;
     one.preferred = {};
   }
@@ -143,11 +144,12 @@ TEST(VoxelViewsTest, ExtremeProjectionsAreSafe) {
   cameras[2].width = cameras[2].height = 2048;  // a voxel is 512 pixels wide
   cameras[3].position = {1e30f, 0, 0};
   cameras[3].far_plane = 3e30f;
-  const VoxelViews views = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {});
+  const VoxelViews views = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}).value();
   ASSERT_EQ(views.best_camera.size(), 3u);
   for (int32_t c : views.best_camera) EXPECT_LT(c, 6);
   // The 2048-pixel camera (on +Y) still sees the voxels facing it.
-  const VoxelViews fine = FindBestViews(bvo.ToVoxels(), bvo.mapping(), std::span(cameras).subspan(2, 1), {});
+  const VoxelViews fine =
+      FindBestViews(bvo.ToVoxels(), bvo.mapping(), std::span(cameras).subspan(2, 1), {}).value();
   EXPECT_EQ(fine.best_camera[2], 0);  // (3, 3, 3), the topmost
 }
 
@@ -156,14 +158,14 @@ TEST(VoxelViewsTest, AlphaMasksAndOcclusionHideVoxels) {
   Bvo bvo = Bvo::FromVoxels(4, std::vector<Voxel>{{1, 1, 0}, {1, 1, 3}}).value();
   bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
   std::vector<Camera> cameras = {FaceCameras(4)[4]};
-  VoxelViews views = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {});
+  VoxelViews views = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}).value();
   // Morton order: (1,1,0) first.
   EXPECT_EQ(views.best_camera, (std::vector<int32_t>{-1, 0}));
   EXPECT_EQ(views.unseen, 1u);
   // An image whose alpha is 0 everywhere sees nothing.
   std::vector<ReferenceImage> images(1);
   images[0].pixels = RgbaImage(4, 4);
-  views = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, images);
+  views = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, images).value();
   EXPECT_EQ(views.unseen, 2u);
   // Colour comes from the pixel under the voxel centre.
   images[0].pixels.at(1, 2)[0] = 200;  // voxel y = 1 -> row 4 - 1 - 1 = 2 for a camera with +Y up

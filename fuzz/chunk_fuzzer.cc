@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     oic::VoxelViewOptions options;
     options.threads = 1;
     const oic::VoxelViews views =
-        oic::FindBestViews(voxels, image->bvo.mapping(), image->cameras, image->images, options);
+        oic::FindBestViews(voxels, image->bvo.mapping(), image->cameras, image->images, options).value();
     OIC_FUZZ_CHECK(views.best_camera.size() == voxels.size());
     OIC_FUZZ_CHECK(views.unseen ==
                    static_cast<uint64_t>(std::count(views.best_camera.begin(), views.best_camera.end(), -1)));

@@ -75,7 +75,7 @@ StatusOr<std::vector<uint8_t>> ChooseTbvoIndices(const OctreeImage& image, uint6
   // First the flattest view of every voxel; then again, preferring the majority choice of the voxel's
   // ancestor kSmoothingLevels up, which keeps nearly-equal views from alternating (and so costs fewer bits).
   constexpr int kSmoothingLevels = 2;
-  VoxelViews first = FindBestViews(voxels, mapping, image.cameras, image.images);
+  OIC_ASSIGN_OR_RETURN(VoxelViews first, FindBestViews(voxels, mapping, image.cameras, image.images));
   if (unseen != nullptr) *unseen = first.unseen;
   FillUnseenFromNeighbours(first.best_camera);
   std::vector<uint8_t> indices(voxels.size());
@@ -99,7 +99,8 @@ StatusOr<std::vector<uint8_t>> ChooseTbvoIndices(const OctreeImage& image, uint6
     }
     VoxelViewOptions options;
     options.preferred = preferred;
-    const VoxelViews second = FindBestViews(voxels, mapping, image.cameras, image.images, options);
+    OIC_ASSIGN_OR_RETURN(const VoxelViews second,
+                         FindBestViews(voxels, mapping, image.cameras, image.images, options));
     // A voxel no camera sees takes its neighbourhood's image, the cheapest to code.
     for (size_t i = 0; i < indices.size(); ++i) {
       indices[i] = static_cast<uint8_t>(second.best_camera[i] >= 0 ? second.best_camera[i] : preferred[i]);
