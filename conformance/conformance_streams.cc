@@ -245,45 +245,17 @@ OctreeImage WithViews(const Bvo& bvo, const ViewSpec& spec) {
   return image;
 }
 
-// ---- Chunks, for assembling streams by hand and breaking them ----
+// ---- Chunks, for assembling streams by hand and breaking them (decoder/chunks.h frames them) ----
 
-struct Chunk {
-  uint32_t type = 0;
-  std::vector<uint8_t> payload;
-};
-
-void AppendChunk(std::vector<uint8_t>& file, uint32_t type, std::span<const uint8_t> payload) {
-  ByteWriter out;
-  out.U32(static_cast<uint32_t>(payload.size()));
-  out.U32(type);
-  const uint32_t crc = Crc32(std::span<const uint8_t>(out.data()).subspan(4, 4), payload);
-  out.Bytes(payload);
-  out.U32(crc);
-  file.insert(file.end(), out.data().begin(), out.data().end());
-}
-
-std::vector<uint8_t> Assemble(const std::vector<Chunk>& chunks) {
-  std::vector<uint8_t> file(kMagic.begin(), kMagic.end());
-  for (const Chunk& c : chunks) AppendChunk(file, c.type, c.payload);
-  return file;
-}
+std::vector<uint8_t> Assemble(const std::vector<Chunk>& chunks) { return AssembleChunks(chunks); }
 
 // Every chunk of a valid stream, OHDR and OEND included, in file order.
-StatusOr<std::vector<Chunk>> Split(std::span<const uint8_t> file) {
-  OIC_ASSIGN_OR_RETURN(const Container container, ParseContainer(file, {}));
-  std::vector<Chunk> chunks;
-  for (const ChunkView& c : container.chunks) {
-    chunks.push_back({c.type, {c.payload.begin(), c.payload.end()}});
-  }
-  return chunks;
-}
+StatusOr<std::vector<Chunk>> Split(std::span<const uint8_t> file) { return SplitChunks(file); }
 
 // The ordinal-th chunk of a type. The definitions only ask for chunks their base streams have; anything else
 // is a bug in the definitions, not in a stream.
 size_t Locate(const std::vector<Chunk>& chunks, uint32_t type, int ordinal = 0) {
-  for (size_t i = 0; i < chunks.size(); ++i) {
-    if (chunks[i].type == type && ordinal-- == 0) return i;
-  }
+  if (const std::optional<size_t> i = FindChunk(chunks, type, ordinal)) return *i;
   std::fprintf(stderr, "conformance definitions: no chunk '%s' #%d in a base stream\n",
                ChunkTypeName(type).c_str(), ordinal);
   std::abort();
@@ -296,10 +268,11 @@ const std::vector<uint8_t>& Payload(const std::vector<Chunk>& chunks, uint32_t t
 }
 // Where the ordinal-th chunk of a type starts in the assembled file (its length field).
 size_t ChunkOffset(const std::vector<Chunk>& chunks, uint32_t type, int ordinal = 0) {
-  const size_t index = Locate(chunks, type, ordinal);
-  size_t offset = kMagic.size();
-  for (size_t i = 0; i < index; ++i) offset += kChunkOverhead + chunks[i].payload.size();
-  return offset;
+  return AssembledChunkOffset(chunks, Locate(chunks, type, ordinal));
+}
+// Where its payload starts.
+size_t PayloadOffset(const std::vector<Chunk>& chunks, uint32_t type, int ordinal = 0) {
+  return ChunkOffset(chunks, type, ordinal) + kChunkPrefixSize;
 }
 
 void PutLe(std::vector<uint8_t>& bytes, size_t offset, uint64_t value, int size) {
@@ -317,21 +290,67 @@ uint64_t GetLe(const std::vector<uint8_t>& bytes, size_t offset, int size) {
   return v;
 }
 
-// Offsets inside payloads (docs/bitstream.md).
-constexpr size_t kHeaderResolution = 4, kHeaderProfile = 40, kHeaderImageCount = 44;
-constexpr size_t kBvoNodeCount = 0, kBvoVoxelCount = 8, kBvoData = 16;
-constexpr size_t kCameraWidth = 48, kCameraHeight = 52, kCameraOrthographic = 44, kCameraFov = 28;
-constexpr size_t kCameraOrientation = 12;
-constexpr size_t kImageCodec = 4, kImageAlphaMode = 5, kImageReserved = 6, kImageColourBytes = 8,
-                 kImageColour = 12;
-size_t CameraRecord(int k) { return 4 + kCameraRecordSize * static_cast<size_t>(k); }
+// A field of a record that starts at byte `base` of `bytes`, little endian, as its field list places it.
+void Put(std::vector<uint8_t>& bytes, FieldPlace field, uint64_t value, size_t base = 0) {
+  PutLe(bytes, base + field.offset, value, static_cast<int>(field.size));
+}
+uint64_t Get(const std::vector<uint8_t>& bytes, FieldPlace field, size_t base = 0) {
+  return GetLe(bytes, base + field.offset, static_cast<int>(field.size));
+}
+
+// Fields inside payloads, placed by their field lists (decoder/container.h).
+template <class Select>
+consteval FieldPlace HeaderField(Select select) {
+  return FieldPlaceOf<Header>(VisitHeaderFields, select);
+}
+template <class Select>
+consteval FieldPlace BvoField(Select select) {
+  return FieldPlaceOf<BvoChunkHeader>(VisitBvoChunkFields, select);
+}
+template <class Select>
+consteval FieldPlace CameraField(Select select) {
+  return FieldPlaceOf<CameraRecord>(VisitCameraFields, select);
+}
+template <class Select>
+consteval FieldPlace ImageField(Select select) {
+  return FieldPlaceOf<ImageChunkHeader>(VisitImageChunkFields, select);
+}
+constexpr FieldPlace kChunkLength = FieldPlaceOf<ChunkPrefix>(
+    VisitChunkPrefixFields, [](auto& p) -> auto& { return p.length; });
+constexpr FieldPlace kHeaderVersionMajor = HeaderField([](auto& h) -> auto& { return h.version_major; });
+constexpr FieldPlace kHeaderResolution = HeaderField([](auto& h) -> auto& { return h.octree_resolution; });
+constexpr FieldPlace kHeaderProfile = HeaderField([](auto& h) -> auto& { return h.profile; });
+constexpr FieldPlace kHeaderImageCount = HeaderField([](auto& h) -> auto& { return h.image_count; });
+constexpr FieldPlace kBvoNodeCount = BvoField([](auto& h) -> auto& { return h.node_count; });
+constexpr FieldPlace kBvoVoxelCount = BvoField([](auto& h) -> auto& { return h.voxel_count; });
+constexpr size_t kBvoData = kBvoChunkHeaderSize;
+constexpr FieldPlace kCamerasCount = FieldPlaceOf<CamerasChunkHeader>(
+    VisitCamerasChunkFields, [](auto& h) -> auto& { return h.count; });
+constexpr FieldPlace kCameraWidth = CameraField([](auto& r) -> auto& { return r.camera.width; });
+constexpr FieldPlace kCameraHeight = CameraField([](auto& r) -> auto& { return r.camera.height; });
+constexpr FieldPlace kCameraOrthographic =
+    CameraField([](auto& r) -> auto& { return r.camera.orthographic; });
+constexpr FieldPlace kCameraPositionX = CameraField([](auto& r) -> auto& { return r.camera.position[0]; });
+constexpr size_t kCameraFloats = kCameraOrthographic.offset / sizeof(float);  // the floats come first
+constexpr FieldPlace kCameraFovX = CameraField([](auto& r) -> auto& { return r.camera.field_of_view[0]; });
+constexpr FieldPlace kCameraAxisY = CameraField([](auto& r) -> auto& { return r.camera.orientation[1]; });
+constexpr FieldPlace kImageCameraIndex = ImageField([](auto& h) -> auto& { return h.camera_index; });
+constexpr FieldPlace kImageCodec = ImageField([](auto& h) -> auto& { return h.colour_codec; });
+constexpr FieldPlace kImageAlphaMode = ImageField([](auto& h) -> auto& { return h.alpha_mode; });
+constexpr FieldPlace kImageReserved = ImageField([](auto& h) -> auto& { return h.reserved; });
+constexpr FieldPlace kImageColourBytes = ImageField([](auto& h) -> auto& { return h.colour_bytes; });
+constexpr size_t kImageColour = kImageChunkHeaderSize;
+constexpr FieldPlace kTbvoVoxelCount = FieldPlaceOf<TbvoChunkHeader>(
+    VisitTbvoChunkFields, [](auto& h) -> auto& { return h.voxel_count; });
+// Where camera record k starts in the CAMS payload.
+size_t CameraRecordAt(int k) { return kCamerasChunkHeaderSize + kCameraRecordSize * static_cast<size_t>(k); }
 
 // An IMAG payload's parts.
 struct ImageParts {
   std::vector<uint8_t> head, colour, alpha;
 };
 ImageParts SplitImage(const std::vector<uint8_t>& payload) {
-  const size_t colour_bytes = GetLe(payload, kImageColourBytes, 4);
+  const size_t colour_bytes = Get(payload, kImageColourBytes);
   ImageParts p;
   p.head.assign(payload.begin(), payload.begin() + kImageColour);
   p.colour.assign(payload.begin() + kImageColour,
@@ -340,7 +359,7 @@ ImageParts SplitImage(const std::vector<uint8_t>& payload) {
   return p;
 }
 std::vector<uint8_t> JoinImage(ImageParts p) {
-  PutLe(p.head, kImageColourBytes, p.colour.size(), 4);
+  Put(p.head, kImageColourBytes, p.colour.size());
   std::vector<uint8_t> out = p.head;
   out.insert(out.end(), p.colour.begin(), p.colour.end());
   out.insert(out.end(), p.alpha.begin(), p.alpha.end());
@@ -682,186 +701,233 @@ StatusOr<std::vector<ValidStream>> DefineValidStreams() {
 
 // ---- The malformed streams ----
 
-StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<ValidStream>& valid) {
+namespace {
+
+constexpr StatusCode kTruncated = StatusCode::kTruncated, kCorrupt = StatusCode::kCorrupt,
+                     kLimit = StatusCode::kLimitExceeded, kUnsupported = StatusCode::kUnsupported;
+
+// The valid streams the malformed ones are made from, each also split into its chunks.
+struct MalformedBases {
+  std::vector<uint8_t> afx, raw;  // torus_r64_afx, torus_r64_raw
+  std::vector<uint8_t> png;       // 6 orthographic cameras, PNG with alpha, TBVO, afx
+  std::vector<Chunk> afx_chunks, raw_chunks, png_chunks;
+  std::vector<Chunk> jpeg_chunks;     // 4 perspective cameras, JPEG with alpha planes, raw
+  std::vector<Chunk> clipped_chunks;  // R = 33, raw
+  std::vector<Chunk> opaque_chunks;   // 6 orthographic cameras, opaque RGB PNGs, raw
+  std::vector<Chunk> empty_chunks;    // an empty octree with 2 opaque PNG views
+};
+
+StatusOr<MalformedBases> LoadBases(const std::vector<ValidStream>& valid) {
   auto base = [&](const std::string& name) -> const std::vector<uint8_t>* {
     for (const ValidStream& s : valid) {
       if (s.name == name) return &s.bytes;
     }
     return nullptr;
   };
-  const std::vector<uint8_t>* afx_ptr = base("torus_r64_afx.oic");
-  const std::vector<uint8_t>* raw_ptr = base("torus_r64_raw.oic");
-  const std::vector<uint8_t>* png_ptr = base("torus_r32_box6_png_alpha_tbvo.oic");
-  const std::vector<uint8_t>* jpeg_ptr = base("shell_r48_persp4_jpeg_alpha_raw.oic");
-  const std::vector<uint8_t>* clipped_ptr = base("box_r33_raw.oic");
-  const std::vector<uint8_t>* opaque_ptr = base("block_r16_box6_png_opaque_tbvo_raw.oic");
-  const std::vector<uint8_t>* empty_ptr = base("empty_r8_png_images.oic");
-  if (!afx_ptr || !raw_ptr || !png_ptr || !jpeg_ptr || !clipped_ptr || !opaque_ptr || !empty_ptr) {
+  const std::vector<uint8_t>* afx = base("torus_r64_afx.oic");
+  const std::vector<uint8_t>* raw = base("torus_r64_raw.oic");
+  const std::vector<uint8_t>* png = base("torus_r32_box6_png_alpha_tbvo.oic");
+  const std::vector<uint8_t>* jpeg = base("shell_r48_persp4_jpeg_alpha_raw.oic");
+  const std::vector<uint8_t>* clipped = base("box_r33_raw.oic");
+  const std::vector<uint8_t>* opaque = base("block_r16_box6_png_opaque_tbvo_raw.oic");
+  const std::vector<uint8_t>* empty = base("empty_r8_png_images.oic");
+  if (!afx || !raw || !png || !jpeg || !clipped || !opaque || !empty) {
     return InvalidArgument("the malformed streams' base streams are missing from the valid suite");
   }
-  const std::vector<uint8_t>& afx = *afx_ptr;
-  const std::vector<uint8_t>& raw = *raw_ptr;
-  const std::vector<uint8_t>& png = *png_ptr;  // 6 orthographic cameras, PNG with alpha, TBVO, afx
-  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> afx_chunks, Split(afx));
-  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> raw_chunks, Split(raw));
-  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> png_chunks, Split(png));
-  // 4 perspective cameras, JPEG with alpha planes, raw.
-  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> jpeg_chunks, Split(*jpeg_ptr));
-  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> clipped_chunks, Split(*clipped_ptr));
-  // 6 orthographic cameras, opaque RGB PNGs, raw; and an empty octree with 2 opaque PNG views.
-  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> opaque_chunks, Split(*opaque_ptr));
-  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> empty_chunks, Split(*empty_ptr));
+  MalformedBases b;
+  b.afx = *afx;
+  b.raw = *raw;
+  b.png = *png;
+  OIC_ASSIGN_OR_RETURN(b.afx_chunks, Split(*afx));
+  OIC_ASSIGN_OR_RETURN(b.raw_chunks, Split(*raw));
+  OIC_ASSIGN_OR_RETURN(b.png_chunks, Split(*png));
+  OIC_ASSIGN_OR_RETURN(b.jpeg_chunks, Split(*jpeg));
+  OIC_ASSIGN_OR_RETURN(b.clipped_chunks, Split(*clipped));
+  OIC_ASSIGN_OR_RETURN(b.opaque_chunks, Split(*opaque));
+  OIC_ASSIGN_OR_RETURN(b.empty_chunks, Split(*empty));
+  return b;
+}
 
-  std::vector<MalformedStream> suite;
-  auto add = [&](const std::string& name, const std::string& category, const std::string& breaks,
-                 std::vector<uint8_t> bytes, StatusCode code,
-                 const std::string& message) -> MalformedStream& {
-    suite.push_back({name, category, breaks, code, message, "", StatusCode::kOk, "", std::move(bytes)});
-    return suite.back();
-  };
-  // A copy of `chunks` changed by `edit`, assembled with every CRC right: the fault reaches the parsers.
-  auto edited = [](std::vector<Chunk> chunks, const std::function<void(std::vector<Chunk>&)>& edit) {
-    edit(chunks);
-    return Assemble(chunks);
-  };
-  // The same for image k's colour stream alone (colour_bytes follows it).
-  auto colour_edited = [&edited](const std::vector<Chunk>& chunks, int k,
-                                 const std::function<void(std::vector<uint8_t>&)>& edit) {
-    return edited(chunks, [k, &edit](std::vector<Chunk>& c) {
-      ImageParts p = SplitImage(Payload(c, kChunkImage, k));
-      edit(p.colour);
-      Payload(c, kChunkImage, k) = JoinImage(p);
-    });
-  };
-  auto cut = [](const std::vector<uint8_t>& file, size_t size) {
-    return std::vector<uint8_t>(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(size));
-  };
-  auto flipped = [](std::vector<uint8_t> file, size_t offset, int bit) {
-    file[offset] = static_cast<uint8_t>(file[offset] ^ (1u << bit));
-    return file;
-  };
-  // The file with `size` bytes at `offset` replaced by `value`, little endian.
-  auto patched = [](std::vector<uint8_t> file, size_t offset, uint64_t value, int size = 1) {
-    PutLe(file, offset, value, size);
-    return file;
-  };
-  auto appended = [](std::vector<uint8_t> file, std::span<const uint8_t> tail) {
-    file.insert(file.end(), tail.begin(), tail.end());
-    return file;
-  };
-  const StatusCode kTruncated = StatusCode::kTruncated, kCorrupt = StatusCode::kCorrupt,
-                   kLimit = StatusCode::kLimitExceeded, kUnsupported = StatusCode::kUnsupported;
+// The malformed streams in the making, in manifest order.
+struct MalformedSuite {
+  const MalformedBases& bases;
+  std::vector<MalformedStream> streams;
 
-  // -- Format 1.0's first malformed streams, unchanged (made from torus_r64_afx / _raw).
-  add("bad_magic.oic", "magic", "not an .oic file: the third magic byte changed", patched(afx, 2, 'X'),
-      kCorrupt, "bad magic");
-  add("bad_truncated.oic", "truncation", "the file cut in the middle of the BVO chunk",
-      cut(afx, afx.size() / 2), kTruncated, "declares");
-  add("bad_no_end.oic", "truncation", "cut at a chunk boundary: OEND missing",
-      cut(afx, afx.size() - kChunkOverhead), kTruncated, "without the OEND chunk");
+  MalformedStream& Add(const std::string& name, const std::string& category, const std::string& breaks,
+                       std::vector<uint8_t> bytes, StatusCode code, const std::string& message) {
+    streams.push_back({name, category, breaks, code, message, "", StatusCode::kOk, "", std::move(bytes)});
+    return streams.back();
+  }
+};
+
+// A copy of `chunks` changed by `edit`, assembled with every CRC right: the fault reaches the parsers.
+std::vector<uint8_t> Edited(std::vector<Chunk> chunks, const std::function<void(std::vector<Chunk>&)>& edit) {
+  edit(chunks);
+  return Assemble(chunks);
+}
+// The same for image k's colour stream alone (colour_bytes follows it).
+std::vector<uint8_t> ColourEdited(const std::vector<Chunk>& chunks, int k,
+                                  const std::function<void(std::vector<uint8_t>&)>& edit) {
+  return Edited(chunks, [k, &edit](std::vector<Chunk>& c) {
+    ImageParts p = SplitImage(Payload(c, kChunkImage, k));
+    edit(p.colour);
+    Payload(c, kChunkImage, k) = JoinImage(p);
+  });
+}
+std::vector<uint8_t> Cut(const std::vector<uint8_t>& file, size_t size) {
+  return std::vector<uint8_t>(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(size));
+}
+std::vector<uint8_t> Flipped(std::vector<uint8_t> file, size_t offset, int bit) {
+  file[offset] = static_cast<uint8_t>(file[offset] ^ (1u << bit));
+  return file;
+}
+// The file with `size` bytes at `offset` replaced by `value`, little endian.
+std::vector<uint8_t> Patched(std::vector<uint8_t> file, size_t offset, uint64_t value, int size = 1) {
+  PutLe(file, offset, value, size);
+  return file;
+}
+std::vector<uint8_t> Appended(std::vector<uint8_t> file, std::span<const uint8_t> tail) {
+  file.insert(file.end(), tail.begin(), tail.end());
+  return file;
+}
+
+// Format 1.0's first malformed streams, unchanged (made from torus_r64_afx / _raw).
+void AddFirstSuite(MalformedSuite& s) {
+  const auto& afx = s.bases.afx;
+  const auto& afx_chunks = s.bases.afx_chunks;
+  const auto& raw_chunks = s.bases.raw_chunks;
+  s.Add("bad_magic.oic", "magic", "not an .oic file: the third magic byte changed", Patched(afx, 2, 'X'),
+        kCorrupt, "bad magic");
+  s.Add("bad_truncated.oic", "truncation", "the file cut in the middle of the BVO chunk",
+        Cut(afx, afx.size() / 2), kTruncated, "declares");
+  s.Add("bad_no_end.oic", "truncation", "cut at a chunk boundary: OEND missing",
+        Cut(afx, afx.size() - kChunkOverhead), kTruncated, "without the OEND chunk");
   const uint8_t zero[] = {0};
-  add("bad_trailing.oic", "trailing", "a byte after OEND", appended(afx, zero), kCorrupt,
-      "follow the OEND chunk");
-  add("bad_crc.oic", "bad_crc", "a flipped bit in the BVO chunk, its CRC left as it was",
-      flipped(afx, afx.size() - 40, 2), kCorrupt, "CRC-32 mismatch");
-  add("bad_version.oic", "version", "format version 2.0 (its header otherwise the same)",
-      edited(afx_chunks, [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), 0, 2, 2); }),
-      kUnsupported, "format version 2");
-  add("bad_afx_short.oic", "truncation", "the afx stream one byte short inside a valid chunk",
-      edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo).pop_back(); }), kTruncated, "afx");
-  add("bad_afx_long.oic", "trailing", "the afx stream with one byte too many inside a valid chunk",
-      edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo).push_back(0x55); }), kCorrupt,
-      "trailing");
-  add("bad_raw_zero_node.oic", "flipped_bits", "a zero node byte (raw), CRC recomputed",
-      edited(raw_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo)[kBvoData + 5] = 0; }), kCorrupt,
-      "is zero");
-  add("bad_node_limit.oic", "bomb", "a BVO chunk claiming 2^40 nodes and 2^40 voxels",
-      edited(raw_chunks,
-             [](std::vector<Chunk>& c) {
-               PutLe(Payload(c, kChunkBvo), kBvoNodeCount, uint64_t{1} << 40, 8);
-               PutLe(Payload(c, kChunkBvo), kBvoVoxelCount, uint64_t{1} << 40, 8);
-             }),
-      kLimit, "exceed the limit");
+  s.Add("bad_trailing.oic", "trailing", "a byte after OEND", Appended(afx, zero), kCorrupt,
+        "follow the OEND chunk");
+  s.Add("bad_crc.oic", "bad_crc", "a flipped bit in the BVO chunk, its CRC left as it was",
+        Flipped(afx, afx.size() - 40, 2), kCorrupt, "CRC-32 mismatch");
+  s.Add("bad_version.oic", "version", "format version 2.0 (its header otherwise the same)",
+        Edited(afx_chunks,
+               [](std::vector<Chunk>& c) { Put(Payload(c, kChunkHeader), kHeaderVersionMajor, 2); }),
+        kUnsupported, "format version 2");
+  s.Add("bad_afx_short.oic", "truncation", "the afx stream one byte short inside a valid chunk",
+        Edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo).pop_back(); }), kTruncated,
+        "afx");
+  s.Add("bad_afx_long.oic", "trailing", "the afx stream with one byte too many inside a valid chunk",
+        Edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo).push_back(0x55); }), kCorrupt,
+        "trailing");
+  s.Add("bad_raw_zero_node.oic", "flipped_bits", "a zero node byte (raw), CRC recomputed",
+        Edited(raw_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo)[kBvoData + 5] = 0; }), kCorrupt,
+        "is zero");
+  s.Add("bad_node_limit.oic", "bomb", "a BVO chunk claiming 2^40 nodes and 2^40 voxels",
+        Edited(raw_chunks,
+               [](std::vector<Chunk>& c) {
+                 Put(Payload(c, kChunkBvo), kBvoNodeCount, uint64_t{1} << 40);
+                 Put(Payload(c, kChunkBvo), kBvoVoxelCount, uint64_t{1} << 40);
+               }),
+        kLimit, "exceed the limit");
+}
 
-  // -- Truncations.
-  add("truncated_empty_file.oic", "truncation", "an empty file", {}, kTruncated, "shorter than the magic");
-  add("truncated_in_magic.oic", "truncation", "the first 5 bytes of a valid stream", cut(png, 5), kTruncated,
-      "shorter than the magic");
-  add("truncated_magic_only.oic", "truncation", "the magic and nothing else", cut(png, kMagic.size()),
-      kTruncated, "without the OEND chunk");
-  add("truncated_in_file_header.oic", "truncation", "cut 20 bytes into the OHDR payload",
-      cut(png, kMagic.size() + 8 + 20), kTruncated, "'OHDR' at byte offset 8 declares 48");
-  add("truncated_in_chunk_framing.oic", "truncation", "cut 6 bytes into the framing of the chunk after OHDR",
-      cut(png, ChunkOffset(png_chunks, kChunkCameras) + 6), kTruncated, "framing needs 12");
-  add("truncated_short_header.oic", "truncation", "an OHDR of 40 bytes (the image count missing), CRC right",
-      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkHeader).resize(40); }), kTruncated,
-      "OHDR ends early");
-  add("truncated_bvo_chunk_header.oic", "truncation", "a BVO payload of 10 bytes: its counts cut",
-      edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo).resize(10); }), kTruncated,
-      "BVO chunk header ends early");
-  add("truncated_in_afx_payload.oic", "truncation",
-      "cut in the middle of the afx BVO payload of an image stream",
-      cut(png, ChunkOffset(png_chunks, kChunkBvo) + 12 + Payload(png_chunks, kChunkBvo).size() / 2),
-      kTruncated, "'BVO ' at byte offset");
-  add("truncated_in_image.oic", "truncation", "cut in the middle of the fourth IMAG chunk",
-      cut(png, ChunkOffset(png_chunks, kChunkImage, 3) + 40), kTruncated, "'IMAG' at byte offset");
-  add("truncated_cams_record.oic", "truncation",
-      "the CAMS payload one byte short of its 6 records, CRC right",
-      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkCameras).pop_back(); }), kTruncated,
-      "CAMS chunk at byte offset");
-  add("truncated_png_stream.oic", "truncation", "image 2's PNG cut to half, colour_bytes and CRC matching",
-      colour_edited(png_chunks, 2, [](std::vector<uint8_t>& colour) { colour.resize(colour.size() / 2); }),
-      kTruncated, "PNG: the data ends early");
-  add("truncated_jpeg_stream.oic", "truncation",
-      "image 1's JPEG cut to half (its alpha plane kept), sizes and CRC matching",
-      colour_edited(jpeg_chunks, 1, [](std::vector<uint8_t>& colour) { colour.resize(colour.size() / 2); }),
-      kTruncated, "colour: JPEG: ");
-  add("truncated_alpha_plane.oic", "truncation", "image 0's alpha-plane PNG 10 bytes short, CRC right",
-      edited(jpeg_chunks,
-             [](std::vector<Chunk>& c) {
-               std::vector<uint8_t>& p = Payload(c, kChunkImage, 0);
-               p.resize(p.size() - 10);
-             }),
-      kTruncated, "alpha plane: PNG");
-  add("truncated_tbvo_stream.oic", "truncation", "the TBVO range-coded stream one byte short, CRC right",
-      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkTbvo).pop_back(); }), kTruncated,
-      "TBVO: range-coded stream of 98 bytes ended 1 bytes early");
+// Truncations.
+void AddTruncations(MalformedSuite& s) {
+  const auto& png = s.bases.png;
+  const auto& afx_chunks = s.bases.afx_chunks;
+  const auto& png_chunks = s.bases.png_chunks;
+  const auto& jpeg_chunks = s.bases.jpeg_chunks;
+  s.Add("truncated_empty_file.oic", "truncation", "an empty file", {}, kTruncated, "shorter than the magic");
+  s.Add("truncated_in_magic.oic", "truncation", "the first 5 bytes of a valid stream", Cut(png, 5),
+        kTruncated, "shorter than the magic");
+  s.Add("truncated_magic_only.oic", "truncation", "the magic and nothing else", Cut(png, kMagic.size()),
+        kTruncated, "without the OEND chunk");
+  s.Add("truncated_in_file_header.oic", "truncation", "cut 20 bytes into the OHDR payload",
+        Cut(png, PayloadOffset(png_chunks, kChunkHeader) + 20), kTruncated,
+        "'OHDR' at byte offset 8 declares 48");
+  s.Add("truncated_in_chunk_framing.oic", "truncation",
+        "cut 6 bytes into the framing of the chunk after OHDR",
+        Cut(png, ChunkOffset(png_chunks, kChunkCameras) + 6), kTruncated, "framing needs 12");
+  s.Add("truncated_short_header.oic", "truncation",
+        "an OHDR of 40 bytes (the image count missing), CRC right",
+        Edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkHeader).resize(40); }), kTruncated,
+        "OHDR ends early");
+  s.Add("truncated_bvo_chunk_header.oic", "truncation", "a BVO payload of 10 bytes: its counts cut",
+        Edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo).resize(10); }), kTruncated,
+        "BVO chunk header ends early");
+  s.Add("truncated_in_afx_payload.oic", "truncation",
+        "cut in the middle of the afx BVO payload of an image stream",
+        Cut(png,
+            ChunkOffset(png_chunks, kChunkBvo) + kChunkOverhead + Payload(png_chunks, kChunkBvo).size() / 2),
+        kTruncated, "'BVO ' at byte offset");
+  s.Add("truncated_in_image.oic", "truncation", "cut in the middle of the fourth IMAG chunk",
+        Cut(png, ChunkOffset(png_chunks, kChunkImage, 3) + 40), kTruncated, "'IMAG' at byte offset");
+  s.Add("truncated_cams_record.oic", "truncation",
+        "the CAMS payload one byte short of its 6 records, CRC right",
+        Edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkCameras).pop_back(); }), kTruncated,
+        "CAMS chunk at byte offset");
+  s.Add("truncated_png_stream.oic", "truncation", "image 2's PNG cut to half, colour_bytes and CRC matching",
+        ColourEdited(png_chunks, 2, [](std::vector<uint8_t>& colour) { colour.resize(colour.size() / 2); }),
+        kTruncated, "PNG: the data ends early");
+  s.Add("truncated_jpeg_stream.oic", "truncation",
+        "image 1's JPEG cut to half (its alpha plane kept), sizes and CRC matching",
+        ColourEdited(jpeg_chunks, 1, [](std::vector<uint8_t>& colour) { colour.resize(colour.size() / 2); }),
+        kTruncated, "colour: JPEG: ");
+  s.Add("truncated_alpha_plane.oic", "truncation", "image 0's alpha-plane PNG 10 bytes short, CRC right",
+        Edited(jpeg_chunks,
+               [](std::vector<Chunk>& c) {
+                 std::vector<uint8_t>& p = Payload(c, kChunkImage, 0);
+                 p.resize(p.size() - 10);
+               }),
+        kTruncated, "alpha plane: PNG");
+  s.Add("truncated_tbvo_stream.oic", "truncation", "the TBVO range-coded stream one byte short, CRC right",
+        Edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkTbvo).pop_back(); }), kTruncated,
+        "TBVO: range-coded stream of 98 bytes ended 1 bytes early");
+}
 
-  // -- Flipped bits with the CRC left wrong: the framing catches them.
-  add("crc_flip_in_header.oic", "bad_crc", "a flipped bit in the OHDR resolution, CRC left as it was",
-      flipped(png, kMagic.size() + 8 + kHeaderResolution, 3), kCorrupt,
-      "'OHDR' at byte offset 8: CRC-32 mismatch");
-  add("crc_flip_in_image.oic", "bad_crc", "a flipped bit inside image 4's PNG, CRC left as it was",
-      flipped(png, ChunkOffset(png_chunks, kChunkImage, 4) + 8 + 60, 5), kCorrupt, "'IMAG' at byte offset");
-  add("crc_flip_in_crc.oic", "bad_crc", "a flipped bit in the OEND chunk's CRC field",
-      flipped(png, png.size() - 1, 0), kCorrupt, "'OEND' at byte offset");
-  add("png_ancillary_crc.oic", "bad_crc",
+// Flipped bits with the CRC left wrong: the framing catches them.
+void AddCrcFlips(MalformedSuite& s) {
+  const auto& png = s.bases.png;
+  const auto& png_chunks = s.bases.png_chunks;
+  s.Add("crc_flip_in_header.oic", "bad_crc", "a flipped bit in the OHDR resolution, CRC left as it was",
+        Flipped(png, PayloadOffset(png_chunks, kChunkHeader) + kHeaderResolution.offset, 3), kCorrupt,
+        "'OHDR' at byte offset 8: CRC-32 mismatch");
+  s.Add("crc_flip_in_image.oic", "bad_crc", "a flipped bit inside image 4's PNG, CRC left as it was",
+        Flipped(png, PayloadOffset(png_chunks, kChunkImage, 4) + 60, 5), kCorrupt, "'IMAG' at byte offset");
+  s.Add("crc_flip_in_crc.oic", "bad_crc", "a flipped bit in the OEND chunk's CRC field",
+        Flipped(png, png.size() - 1, 0), kCorrupt, "'OEND' at byte offset");
+  s.Add(
+      "png_ancillary_crc.oic", "bad_crc",
       "image 0's PNG gains a tEXt chunk whose CRC is wrong (a PNG decoder only warns of it), IMAG CRC right",
-      colour_edited(png_chunks, 0,
-                    [](std::vector<uint8_t>& colour) {
-                      const std::string text("Comment\0oic", 11);  // keyword, separator, text
-                      colour = WithPngChunk(colour, "tEXt", {text.begin(), text.end()}, true);
-                    }),
+      ColourEdited(png_chunks, 0,
+                   [](std::vector<uint8_t>& colour) {
+                     const std::string text("Comment\0oic", 11);  // keyword, separator, text
+                     colour = WithPngChunk(colour, "tEXt", {text.begin(), text.end()}, true);
+                   }),
       kCorrupt, "colour: PNG: tEXt: CRC error");
+}
 
-  // -- Flipped bits with the CRC recomputed: the payload parsers must catch them.
-  // Three flips in the afx stream, one for each way the decoder notices (every flip tried was noticed). Most
-  // flips now end at a level boundary (a level larger than the nodes left); byte 64 bit 3 is the first from
-  // byte 61 on that still leads the range decoder outside its interval first.
+// Flipped bits with the CRC recomputed: the payload parsers must catch them.
+// Three flips in the afx stream, one for each way the decoder notices (every flip tried was noticed). Most
+// flips now end at a level boundary (a level larger than the nodes left); byte 64 bit 3 is the first from
+// byte 61 on that still leads the range decoder outside its interval first.
+Status AddOctreeFlips(MalformedSuite& s) {
+  const auto& afx_chunks = s.bases.afx_chunks;
+  const auto& raw_chunks = s.bases.raw_chunks;
+  const auto& clipped_chunks = s.bases.clipped_chunks;
   auto afx_flip = [&](size_t at, int bit) {
-    return edited(afx_chunks, [at, bit](std::vector<Chunk>& c) {
+    return Edited(afx_chunks, [at, bit](std::vector<Chunk>& c) {
       std::vector<uint8_t>& p = Payload(c, kChunkBvo);
       p[at] = static_cast<uint8_t>(p[at] ^ (1u << bit));
     });
   };
-  add("flip_afx_zero_node.oic", "flipped_bits",
-      "a flipped bit in the afx-coded node bytes that decodes to a zero node byte, CRC recomputed",
-      afx_flip(241, 0), kCorrupt, "node byte 821 (level 4) is zero");
-  add("flip_afx_outside_interval.oic", "flipped_bits",
-      "a flipped bit in the afx-coded node bytes that leads the range decoder outside its interval, CRC "
-      "recomputed",
-      afx_flip(64, 3), kCorrupt, "a code value outside the coding interval");
-  add("flip_afx_runs_out.oic", "flipped_bits",
+  s.Add("flip_afx_zero_node.oic", "flipped_bits",
+        "a flipped bit in the afx-coded node bytes that decodes to a zero node byte, CRC recomputed",
+        afx_flip(241, 0), kCorrupt, "node byte 821 (level 4) is zero");
+  s.Add("flip_afx_outside_interval.oic", "flipped_bits",
+        "a flipped bit in the afx-coded node bytes that leads the range decoder outside its interval, CRC "
+        "recomputed",
+        afx_flip(64, 3), kCorrupt, "a code value outside the coding interval");
+  s.Add(
+      "flip_afx_runs_out.oic", "flipped_bits",
       "a flipped bit in the middle of the afx-coded node bytes: the decoder wants more bytes than the chunk "
       "has "
       "(reported as the early end it is), CRC recomputed",
@@ -874,26 +940,26 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
     size_t at = p.size() - 1;
     while (at > kBvoData && std::popcount(p[at]) != 1) --at;
     p[at] = 0;
-    add("flip_raw_node_to_zero.oic", "flipped_bits",
-        "a last-level raw node byte with one child flipped to 0x00, CRC recomputed", Assemble(c), kCorrupt,
-        "is zero");
+    s.Add("flip_raw_node_to_zero.oic", "flipped_bits",
+          "a last-level raw node byte with one child flipped to 0x00, CRC recomputed", Assemble(c), kCorrupt,
+          "is zero");
   }
-  add("flip_raw_extra_child.oic", "flipped_bits",
-      "a flipped bit adds a child to the last raw node byte, CRC recomputed",
-      edited(raw_chunks,
-             [](std::vector<Chunk>& c) {
-               std::vector<uint8_t>& p = Payload(c, kChunkBvo);
-               size_t at = p.size() - 1;
-               while (p[at] == 0xFF) --at;  // the last level of a torus has bytes with free bits
-               p[at] = static_cast<uint8_t>(p[at] | (1u << std::countr_one(p[at])));
-             }),
-      kCorrupt, "more than the 10952 voxels the stream declares");
+  s.Add("flip_raw_extra_child.oic", "flipped_bits",
+        "a flipped bit adds a child to the last raw node byte, CRC recomputed",
+        Edited(raw_chunks,
+               [](std::vector<Chunk>& c) {
+                 std::vector<uint8_t>& p = Payload(c, kChunkBvo);
+                 size_t at = p.size() - 1;
+                 while (p[at] == 0xFF) --at;  // the last level of a torus has bytes with free bits
+                 p[at] = static_cast<uint8_t>(p[at] | (1u << std::countr_one(p[at])));
+               }),
+        kCorrupt, "more than the 10952 voxels the stream declares");
   {
     // R = 33: a last-level node of the clipped cube gains a child at x = 33; the voxel count is raised to
     // match, so the clipping check itself must refuse it.
     std::vector<Chunk> c = clipped_chunks;
     std::vector<uint8_t>& p = Payload(c, kChunkBvo);
-    const uint64_t voxels = GetLe(p, kBvoVoxelCount, 8);
+    const uint64_t voxels = Get(p, kBvoVoxelCount);
     const std::span<const uint8_t> node_bytes(p.data() + kBvoData, p.size() - kBvoData);
     auto bvo = Bvo::FromNodeBytes(33, {node_bytes.begin(), node_bytes.end()}, voxels);
     if (!bvo.ok()) return bvo.status();
@@ -909,183 +975,207 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
         MortonDecode((parents[j] << 3) | static_cast<uint64_t>(child), x, y, z);
         if ((p[last_level + j] & (1u << child)) == 0 && (x >= 33 || y >= 33 || z >= 33)) {
           p[last_level + j] = static_cast<uint8_t>(p[last_level + j] | (1u << child));
-          PutLe(p, kBvoVoxelCount, voxels + 1, 8);
+          Put(p, kBvoVoxelCount, voxels + 1);
           done = true;
         }
       }
     }
     if (!done) return InvalidArgument("box_r33_raw has no last-level node next to the clipped faces");
-    add("flip_raw_child_outside_cube.oic", "flipped_bits",
-        "R = 33: a raw node byte marks a voxel at coordinate 33, outside [0, 33); voxel count and CRC "
-        "matching",
-        Assemble(c), kCorrupt, "outside the cube of side 33");
+    s.Add("flip_raw_child_outside_cube.oic", "flipped_bits",
+          "R = 33: a raw node byte marks a voxel at coordinate 33, outside [0, 33); voxel count and CRC "
+          "matching",
+          Assemble(c), kCorrupt, "outside the cube of side 33");
   }
-  add("flip_camera_float_nan.oic", "flipped_bits",
-      "camera 2's horizontal fieldOfView made a NaN, CRC recomputed",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               PutLe(Payload(c, kChunkCameras), CameraRecord(2) + kCameraFov, 0x7FC00000u, 4);
-             }),
-      kCorrupt, "camera 2 at byte offset");
+  return Status::Ok();
+}
+
+// Camera fields flipped, CRC recomputed.
+void AddCameraFlips(MalformedSuite& s) {
+  const auto& png_chunks = s.bases.png_chunks;
+  s.Add("flip_camera_float_nan.oic", "flipped_bits",
+        "camera 2's horizontal fieldOfView made a NaN, CRC recomputed",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) {
+                 Put(Payload(c, kChunkCameras), kCameraFovX, 0x7FC00000u, CameraRecordAt(2));
+               }),
+        kCorrupt, "camera 2 at byte offset");
   {
     // One flipped exponent bit turns a float of magnitude in [1, 2) into a NaN or an infinity.
     std::vector<Chunk> c = png_chunks;
     std::vector<uint8_t>& p = Payload(c, kChunkCameras);
     size_t field = 0;
-    for (size_t f = 0; f < 11 && field == 0; ++f) {
-      const uint32_t bits = static_cast<uint32_t>(GetLe(p, CameraRecord(0) + 4 * f, 4));
-      if (((bits >> 23) & 0xFF) == 0x7F) field = CameraRecord(0) + 4 * f;
+    for (size_t f = 0; f < kCameraFloats && field == 0; ++f) {
+      const size_t at = CameraRecordAt(0) + sizeof(float) * f;
+      const uint32_t bits = static_cast<uint32_t>(GetLe(p, at, sizeof(float)));
+      if (((bits >> 23) & 0xFF) == 0x7F) field = at;
     }
     if (field == 0) {
-      PutLe(p, CameraRecord(0), 0x7F800000u, 4);  // position x := +infinity
+      Put(p, kCameraPositionX, 0x7F800000u, CameraRecordAt(0));  // := +infinity
     } else {
       p[field + 3] = static_cast<uint8_t>(p[field + 3] ^ 0x40);
     }
-    add("flip_camera_exponent.oic", "flipped_bits",
-        "one exponent bit of a camera-0 float flipped (-> NaN or inf), CRC recomputed", Assemble(c), kCorrupt,
-        "not finite");
+    s.Add("flip_camera_exponent.oic", "flipped_bits",
+          "one exponent bit of a camera-0 float flipped (-> NaN or inf), CRC recomputed", Assemble(c),
+          kCorrupt, "not finite");
   }
-  add("flip_orthographic_flag.oic", "flipped_bits", "camera 1's orthographic byte 1 -> 3, CRC recomputed",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               Payload(c, kChunkCameras)[CameraRecord(1) + kCameraOrthographic] = 3;
-             }),
-      kCorrupt, "orthographic is not 0 or 1");
-  add("flip_orthographic_flag_giant_image.oic", "flipped_bits",
-      "camera 0's orthographic byte 1 -> 2 and its image 65536 x 65536: the record's bytes are checked "
-      "before its values, CRC recomputed",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               std::vector<uint8_t>& p = Payload(c, kChunkCameras);
-               p[CameraRecord(0) + kCameraOrthographic] = 2;
-               PutLe(p, CameraRecord(0) + kCameraWidth, 65536, 4);
-               PutLe(p, CameraRecord(0) + kCameraHeight, 65536, 4);
-             }),
-      kCorrupt, "camera 0 at byte offset 80: orthographic is not 0 or 1");
-  add("flip_camera_zero_axis.oic", "flipped_bits",
-      "camera 1's rotation axis (0, 1, 0) made (0, 0, 0), its angle of -pi/2 kept, CRC recomputed",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               PutLe(Payload(c, kChunkCameras), CameraRecord(1) + kCameraOrientation + 4, 0, 4);
-             }),
-      kCorrupt, "about a zero axis");
-  add("flip_png_idat.oic", "flipped_bits",
-      "a flipped bit in image 1's PNG IDAT data (the PNG's own CRC wrong), IMAG CRC recomputed",
-      colour_edited(png_chunks, 1,
-                    [](std::vector<uint8_t>& colour) { colour[PngChunkData(colour, "IDAT") + 10] ^= 0x08; }),
-      kCorrupt, "colour: PNG: IDAT");
-  add("flip_jpeg_marker.oic", "flipped_bits",
-      "image 2's JPEG start-of-frame marker C0 -> C8 (reserved), IMAG CRC recomputed",
-      colour_edited(jpeg_chunks, 2,
-                    [](std::vector<uint8_t>& colour) { colour[JpegMarker(colour, 0xC0) + 1] ^= 0x08; }),
-      kCorrupt, "colour: JPEG: Unsupported JPEG process");
-  add("flip_tbvo_stream.oic", "flipped_bits", "a flipped bit in the TBVO range-coded stream, CRC recomputed",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               std::vector<uint8_t>& p = Payload(c, kChunkTbvo);
-               p[kTbvoChunkHeaderSize + 1] ^= 0x80;
-             }),
-      kCorrupt, "TBVO: range-coded stream: 94 trailing bytes");
+  s.Add("flip_orthographic_flag.oic", "flipped_bits", "camera 1's orthographic byte 1 -> 3, CRC recomputed",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) {
+                 Payload(c, kChunkCameras)[CameraRecordAt(1) + kCameraOrthographic.offset] = 3;
+               }),
+        kCorrupt, "orthographic is not 0 or 1");
+  s.Add("flip_orthographic_flag_giant_image.oic", "flipped_bits",
+        "camera 0's orthographic byte 1 -> 2 and its image 65536 x 65536: the record's bytes are checked "
+        "before its values, CRC recomputed",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) {
+                 std::vector<uint8_t>& p = Payload(c, kChunkCameras);
+                 p[CameraRecordAt(0) + kCameraOrthographic.offset] = 2;
+                 Put(p, kCameraWidth, 65536, CameraRecordAt(0));
+                 Put(p, kCameraHeight, 65536, CameraRecordAt(0));
+               }),
+        kCorrupt, "camera 0 at byte offset 80: orthographic is not 0 or 1");
+  s.Add("flip_camera_zero_axis.oic", "flipped_bits",
+        "camera 1's rotation axis (0, 1, 0) made (0, 0, 0), its angle of -pi/2 kept, CRC recomputed",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) {
+                 Put(Payload(c, kChunkCameras), kCameraAxisY, 0, CameraRecordAt(1));
+               }),
+        kCorrupt, "about a zero axis");
+}
 
-  // -- Counts that lie.
-  add("lie_raw_node_count.oic", "lying_count", "the raw BVO claims one node byte more than it has",
-      edited(raw_chunks,
-             [](std::vector<Chunk>& c) {
-               auto& p = Payload(c, kChunkBvo);
-               PutLe(p, kBvoNodeCount, GetLe(p, kBvoNodeCount, 8) + 1, 8);
-             }),
-      kTruncated, "node bytes, header says");
-  add("lie_voxel_count.oic", "lying_count", "the afx BVO claims one voxel fewer than its node bytes mark",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               auto& p = Payload(c, kChunkBvo);
-               PutLe(p, kBvoVoxelCount, GetLe(p, kBvoVoxelCount, 8) - 1, 8);
-             }),
-      kCorrupt, "voxels the stream declares");
-  add("lie_image_count_more.oic", "lying_count", "the header says 7 images, the file has 6",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), kHeaderImageCount, 7, 4); }),
+// Image and TBVO streams flipped, CRC recomputed.
+void AddImageAndTbvoFlips(MalformedSuite& s) {
+  const auto& png_chunks = s.bases.png_chunks;
+  const auto& jpeg_chunks = s.bases.jpeg_chunks;
+  s.Add("flip_png_idat.oic", "flipped_bits",
+        "a flipped bit in image 1's PNG IDAT data (the PNG's own CRC wrong), IMAG CRC recomputed",
+        ColourEdited(png_chunks, 1,
+                     [](std::vector<uint8_t>& colour) { colour[PngChunkData(colour, "IDAT") + 10] ^= 0x08; }),
+        kCorrupt, "colour: PNG: IDAT");
+  s.Add("flip_jpeg_marker.oic", "flipped_bits",
+        "image 2's JPEG start-of-frame marker C0 -> C8 (reserved), IMAG CRC recomputed",
+        ColourEdited(jpeg_chunks, 2,
+                     [](std::vector<uint8_t>& colour) { colour[JpegMarker(colour, 0xC0) + 1] ^= 0x08; }),
+        kCorrupt, "colour: JPEG: Unsupported JPEG process");
+  s.Add("flip_tbvo_stream.oic", "flipped_bits",
+        "a flipped bit in the TBVO range-coded stream, CRC recomputed",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) {
+                 std::vector<uint8_t>& p = Payload(c, kChunkTbvo);
+                 p[kTbvoChunkHeaderSize + 1] ^= 0x80;
+               }),
+        kCorrupt, "TBVO: range-coded stream: 94 trailing bytes");
+}
+
+// Counts that lie.
+void AddLyingCounts(MalformedSuite& s) {
+  const auto& png = s.bases.png;
+  const auto& raw_chunks = s.bases.raw_chunks;
+  const auto& png_chunks = s.bases.png_chunks;
+  const auto& jpeg_chunks = s.bases.jpeg_chunks;
+  s.Add("lie_raw_node_count.oic", "lying_count", "the raw BVO claims one node byte more than it has",
+        Edited(raw_chunks,
+               [](std::vector<Chunk>& c) {
+                 auto& p = Payload(c, kChunkBvo);
+                 Put(p, kBvoNodeCount, Get(p, kBvoNodeCount) + 1);
+               }),
+        kTruncated, "node bytes, header says");
+  s.Add("lie_voxel_count.oic", "lying_count", "the afx BVO claims one voxel fewer than its node bytes mark",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) {
+                 auto& p = Payload(c, kChunkBvo);
+                 Put(p, kBvoVoxelCount, Get(p, kBvoVoxelCount) - 1);
+               }),
+        kCorrupt, "voxels the stream declares");
+  s.Add(
+      "lie_image_count_more.oic", "lying_count", "the header says 7 images, the file has 6",
+      Edited(png_chunks, [](std::vector<Chunk>& c) { Put(Payload(c, kChunkHeader), kHeaderImageCount, 7); }),
       kCorrupt, "6 'IMAG' chunks, the header says 7");
-  add("lie_image_count_fewer.oic", "lying_count", "the header says 5 images, the file has 6",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), kHeaderImageCount, 5, 4); }),
+  s.Add(
+      "lie_image_count_fewer.oic", "lying_count", "the header says 5 images, the file has 6",
+      Edited(png_chunks, [](std::vector<Chunk>& c) { Put(Payload(c, kChunkHeader), kHeaderImageCount, 5); }),
       kCorrupt, "one more than the header's 5 images");
-  add("lie_camera_count.oic", "lying_count", "the CAMS chunk counts 5 cameras for 6 images",
-      edited(png_chunks, [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkCameras), 0, 5, 4); }), kCorrupt,
-      "5 cameras, the header says 6");
-  add("lie_camera_count_more.oic", "lying_count",
-      "the CAMS chunk counts 7 cameras for 6 images and holds 6: the count is checked before the length",
-      edited(png_chunks, [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkCameras), 0, 7, 4); }), kCorrupt,
-      "7 cameras, the header says 6");
-  add("lie_chunk_length.oic", "lying_count", "the BVO chunk's length runs 16 MiB past the end of the file",
-      patched(png, ChunkOffset(png_chunks, kChunkBvo), 0x01000000, 4), kTruncated,
-      "declares 16777216 payload bytes");
-  add("lie_image_width.oic", "lying_count", "camera 3 says 25 pixels wide, its PNG is 24",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               PutLe(Payload(c, kChunkCameras), CameraRecord(3) + kCameraWidth, 25, 4);
-             }),
-      kCorrupt, "is 24x24, its camera 25x24");
-  add("lie_image_height.oic", "lying_count", "camera 1 says 33 pixels high, its JPEG is 32",
-      edited(jpeg_chunks,
-             [](std::vector<Chunk>& c) {
-               PutLe(Payload(c, kChunkCameras), CameraRecord(1) + kCameraHeight, 33, 4);
-             }),
-      kCorrupt, "is 32x32, its camera 32x33");
-  add("lie_image_smaller_camera.oic", "lying_count",
-      "camera 2 says 31 pixels high: its JPEG claims more pixels than that",
-      edited(jpeg_chunks,
-             [](std::vector<Chunk>& c) {
-               PutLe(Payload(c, kChunkCameras), CameraRecord(2) + kCameraHeight, 31, 4);
-             }),
-      kCorrupt, "larger than its camera's 32x31");
-  add("lie_colour_bytes.oic", "lying_count", "image 0's colour_bytes claims 2^31 bytes",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               PutLe(Payload(c, kChunkImage, 0), kImageColourBytes, 0x80000000u, 4);
-             }),
+  s.Add("lie_camera_count.oic", "lying_count", "the CAMS chunk counts 5 cameras for 6 images",
+        Edited(png_chunks, [](std::vector<Chunk>& c) { Put(Payload(c, kChunkCameras), kCamerasCount, 5); }),
+        kCorrupt, "5 cameras, the header says 6");
+  s.Add("lie_camera_count_more.oic", "lying_count",
+        "the CAMS chunk counts 7 cameras for 6 images and holds 6: the count is checked before the length",
+        Edited(png_chunks, [](std::vector<Chunk>& c) { Put(Payload(c, kChunkCameras), kCamerasCount, 7); }),
+        kCorrupt, "7 cameras, the header says 6");
+  s.Add("lie_chunk_length.oic", "lying_count", "the BVO chunk's length runs 16 MiB past the end of the file",
+        Patched(png, ChunkOffset(png_chunks, kChunkBvo) + kChunkLength.offset, 0x01000000, kChunkLength.size),
+        kTruncated, "declares 16777216 payload bytes");
+  s.Add("lie_image_width.oic", "lying_count", "camera 3 says 25 pixels wide, its PNG is 24",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) {
+                 Put(Payload(c, kChunkCameras), kCameraWidth, 25, CameraRecordAt(3));
+               }),
+        kCorrupt, "is 24x24, its camera 25x24");
+  s.Add("lie_image_height.oic", "lying_count", "camera 1 says 33 pixels high, its JPEG is 32",
+        Edited(jpeg_chunks,
+               [](std::vector<Chunk>& c) {
+                 Put(Payload(c, kChunkCameras), kCameraHeight, 33, CameraRecordAt(1));
+               }),
+        kCorrupt, "is 32x32, its camera 32x33");
+  s.Add("lie_image_smaller_camera.oic", "lying_count",
+        "camera 2 says 31 pixels high: its JPEG claims more pixels than that",
+        Edited(jpeg_chunks,
+               [](std::vector<Chunk>& c) {
+                 Put(Payload(c, kChunkCameras), kCameraHeight, 31, CameraRecordAt(2));
+               }),
+        kCorrupt, "larger than its camera's 32x31");
+  s.Add(
+      "lie_colour_bytes.oic", "lying_count", "image 0's colour_bytes claims 2^31 bytes",
+      Edited(png_chunks,
+             [](std::vector<Chunk>& c) { Put(Payload(c, kChunkImage, 0), kImageColourBytes, 0x80000000u); }),
       kTruncated, "colour stream of 2147483648 bytes");
-  add("lie_camera_index.oic", "lying_count", "IMAG chunk 2 names camera 3",
-      edited(png_chunks, [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkImage, 2), 0, 3, 4); }), kCorrupt,
-      "camera index 3, expected 2");
-  add("lie_tbvo_voxel_count.oic", "lying_count", "the TBVO chunk counts one voxel more than the BVO",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               auto& p = Payload(c, kChunkTbvo);
-               PutLe(p, 0, GetLe(p, 0, 8) + 1, 8);
-             }),
-      kCorrupt, "voxels, the BVO has");
+  s.Add("lie_camera_index.oic", "lying_count", "IMAG chunk 2 names camera 3",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) { Put(Payload(c, kChunkImage, 2), kImageCameraIndex, 3); }),
+        kCorrupt, "camera index 3, expected 2");
+  s.Add("lie_tbvo_voxel_count.oic", "lying_count", "the TBVO chunk counts one voxel more than the BVO",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) {
+                 auto& p = Payload(c, kChunkTbvo);
+                 Put(p, kTbvoVoxelCount, Get(p, kTbvoVoxelCount) + 1);
+               }),
+        kCorrupt, "voxels, the BVO has");
+}
 
-  // -- Giant sizes.
-  add("giant_resolution.oic", "giant", "octreeResolution 65537 (depth 17)",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), kHeaderResolution, 65537, 4); }),
-      kCorrupt, "octreeResolution 65537 is outside [1, 65536]");
-  add("giant_resolution_max.oic", "giant", "octreeResolution 2^32 - 1",
-      edited(
-          afx_chunks,
-          [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), kHeaderResolution, 0xFFFFFFFFu, 4); }),
-      kCorrupt, "octreeResolution 4294967295");
-  add("zero_resolution.oic", "giant", "octreeResolution 0",
-      edited(afx_chunks,
-             [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), kHeaderResolution, 0, 4); }),
+// Giant sizes.
+void AddGiantSizes(MalformedSuite& s) {
+  const auto& afx_chunks = s.bases.afx_chunks;
+  const auto& png_chunks = s.bases.png_chunks;
+  const auto& jpeg_chunks = s.bases.jpeg_chunks;
+  s.Add("giant_resolution.oic", "giant", "octreeResolution 65537 (depth 17)",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) { Put(Payload(c, kChunkHeader), kHeaderResolution, 65537); }),
+        kCorrupt, "octreeResolution 65537 is outside [1, 65536]");
+  s.Add("giant_resolution_max.oic", "giant", "octreeResolution 2^32 - 1",
+        Edited(afx_chunks,
+               [](std::vector<Chunk>& c) { Put(Payload(c, kChunkHeader), kHeaderResolution, 0xFFFFFFFFu); }),
+        kCorrupt, "octreeResolution 4294967295");
+  s.Add(
+      "zero_resolution.oic", "giant", "octreeResolution 0",
+      Edited(afx_chunks, [](std::vector<Chunk>& c) { Put(Payload(c, kChunkHeader), kHeaderResolution, 0); }),
       kCorrupt, "octreeResolution 0 is outside");
-  add("giant_image_count.oic", "giant", "the header claims 1,000,000 reference images",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), kHeaderImageCount, 1000000, 4); }),
-      kLimit, "1000000 reference images exceed the limit of 4096");
-  add("giant_camera_image.oic", "giant", "camera 0 claims a 65536 x 65536 image (2^32 pixels)",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               PutLe(Payload(c, kChunkCameras), CameraRecord(0) + kCameraWidth, 65536, 4);
-               PutLe(Payload(c, kChunkCameras), CameraRecord(0) + kCameraHeight, 65536, 4);
-             }),
-      kLimit, "exceeds the limit of 67108864 pixels");
+  s.Add("giant_image_count.oic", "giant", "the header claims 1,000,000 reference images",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) { Put(Payload(c, kChunkHeader), kHeaderImageCount, 1000000); }),
+        kLimit, "1000000 reference images exceed the limit of 4096");
+  s.Add("giant_camera_image.oic", "giant", "camera 0 claims a 65536 x 65536 image (2^32 pixels)",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) {
+                 Put(Payload(c, kChunkCameras), kCameraWidth, 65536, CameraRecordAt(0));
+                 Put(Payload(c, kChunkCameras), kCameraHeight, 65536, CameraRecordAt(0));
+               }),
+        kLimit, "exceeds the limit of 67108864 pixels");
   {
     // 16 cameras of 8192 x 8192, each within the pixel limit, together 4 GiB of RGBA: refused before any
     // image is decoded (the 16 IMAG chunks are 12-byte stubs).
     std::vector<Chunk> c = {{kChunkHeader, Payload(afx_chunks, kChunkHeader)}};
-    PutLe(c[0].payload, kHeaderImageCount, 16, 4);
+    Put(c[0].payload, kHeaderImageCount, 16);
     std::vector<Camera> cameras(16, OrthoFace(4, {0, 0, 0}, 1.0, 8192, 8192));
     c.push_back({kChunkCameras, EncodeCamerasChunk(cameras)});
     c.push_back({kChunkBvo, Payload(afx_chunks, kChunkBvo)});
@@ -1093,126 +1183,151 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
       c.push_back({kChunkImage, ImagePayload(i, ImageCodec::kPng, AlphaMode::kOpaque, {}, {})});
     }
     c.push_back({kChunkEnd, {}});
-    add("giant_images_memory.oic", "giant",
-        "16 images of 8192 x 8192: 4 GiB of pixels, over the memory limit", Assemble(c), kLimit,
-        "exceed the memory limit of 4294967296 bytes");
+    s.Add("giant_images_memory.oic", "giant",
+          "16 images of 8192 x 8192: 4 GiB of pixels, over the memory limit", Assemble(c), kLimit,
+          "exceed the memory limit of 4294967296 bytes");
   }
-  add("giant_png_dimensions.oic", "giant",
-      "image 0's PNG header claims 8192 x 8192 for a 24 x 24 camera (PNG CRC fixed)",
-      colour_edited(png_chunks, 0,
-                    [](std::vector<uint8_t>& colour) {
-                      const size_t ihdr = PngChunkData(colour, "IHDR");
-                      PutBe32(colour, ihdr, 8192);      // width
-                      PutBe32(colour, ihdr + 4, 8192);  // height
-                      const uint32_t crc = Crc32(std::span<const uint8_t>(colour).subspan(ihdr - 4, 17));
-                      PutBe32(colour, ihdr + 13, crc);
-                    }),
-      kCorrupt, "larger than its camera's 24x24");
-  add("giant_jpeg_dimensions.oic", "giant",
-      "image 3's JPEG frame header claims 60000 x 60000 for a 32 x 32 camera",
-      colour_edited(jpeg_chunks, 3,
-                    [](std::vector<uint8_t>& colour) {
-                      const size_t sof = JpegMarker(colour, 0xC0);
-                      for (size_t k : {sof + 5, sof + 7}) {  // height, width: 60000, big endian
-                        colour[k] = 0xEA;
-                        colour[k + 1] = 0x60;
-                      }
-                    }),
-      kCorrupt, "larger than its camera's 32x32");
+  s.Add("giant_png_dimensions.oic", "giant",
+        "image 0's PNG header claims 8192 x 8192 for a 24 x 24 camera (PNG CRC fixed)",
+        ColourEdited(png_chunks, 0,
+                     [](std::vector<uint8_t>& colour) {
+                       const size_t ihdr = PngChunkData(colour, "IHDR");
+                       PutBe32(colour, ihdr, 8192);      // width
+                       PutBe32(colour, ihdr + 4, 8192);  // height
+                       const uint32_t crc = Crc32(std::span<const uint8_t>(colour).subspan(ihdr - 4, 17));
+                       PutBe32(colour, ihdr + 13, crc);
+                     }),
+        kCorrupt, "larger than its camera's 24x24");
+  s.Add("giant_jpeg_dimensions.oic", "giant",
+        "image 3's JPEG frame header claims 60000 x 60000 for a 32 x 32 camera",
+        ColourEdited(jpeg_chunks, 3,
+                     [](std::vector<uint8_t>& colour) {
+                       const size_t sof = JpegMarker(colour, 0xC0);
+                       for (size_t k : {sof + 5, sof + 7}) {  // height, width: 60000, big endian
+                         colour[k] = 0xEA;
+                         colour[k + 1] = 0x60;
+                       }
+                     }),
+        kCorrupt, "larger than its camera's 32x32");
+}
 
-  // -- Versions and profiles.
-  add("version_major_0.oic", "version", "format version 0.0",
-      edited(png_chunks, [](std::vector<Chunk>& c) { PutLe(Payload(c, kChunkHeader), 0, 0, 2); }),
-      kUnsupported, "format version 0.0");
-  add("version_major_2_short_header.oic", "version",
-      "format version 2.0 with a 6-byte header: the version is judged first",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               auto& p = Payload(c, kChunkHeader);
-               PutLe(p, 0, 2, 2);
-               p.resize(6);
-             }),
-      kUnsupported, "format version 2");
-  add("unknown_profile.oic", "version", "coding profile 2",
-      edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkHeader)[kHeaderProfile] = 2; }),
+// Versions and profiles.
+void AddVersions(MalformedSuite& s) {
+  const auto& afx_chunks = s.bases.afx_chunks;
+  const auto& png_chunks = s.bases.png_chunks;
+  s.Add("version_major_0.oic", "version", "format version 0.0",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) { Put(Payload(c, kChunkHeader), kHeaderVersionMajor, 0); }),
+        kUnsupported, "format version 0.0");
+  s.Add("version_major_2_short_header.oic", "version",
+        "format version 2.0 with a 6-byte header: the version is judged first",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) {
+                 auto& p = Payload(c, kChunkHeader);
+                 Put(p, kHeaderVersionMajor, 2);
+                 p.resize(6);
+               }),
+        kUnsupported, "format version 2");
+  s.Add(
+      "unknown_profile.oic", "version", "coding profile 2",
+      Edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkHeader)[kHeaderProfile.offset] = 2; }),
       kUnsupported, "unknown coding profile 2");
-  add("unknown_image_codec.oic", "version", "image 1's colour codec 7",
-      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkImage, 1)[kImageCodec] = 7; }),
-      kUnsupported, "unknown image codec 7");
-  add("unknown_alpha_mode.oic", "version", "image 1's alpha mode 9",
-      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkImage, 1)[kImageAlphaMode] = 9; }),
-      kUnsupported, "unknown alpha mode 9");
-  add("imag_reserved_nonzero.oic", "version", "image 1's reserved field 1",
-      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkImage, 1)[kImageReserved] = 1; }),
-      kUnsupported, "reserved field 1, not 0");
-  add("header_longer_same_minor.oic", "version", "a 52-byte OHDR in a version 1.0 stream",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               for (int i = 0; i < 4; ++i) Payload(c, kChunkHeader).push_back(0);
-             }),
-      kCorrupt, "OHDR has 4 trailing bytes");
+  s.Add("unknown_image_codec.oic", "version", "image 1's colour codec 7",
+        Edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkImage, 1)[kImageCodec.offset] = 7; }),
+        kUnsupported, "unknown image codec 7");
+  s.Add("unknown_alpha_mode.oic", "version", "image 1's alpha mode 9",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) { Payload(c, kChunkImage, 1)[kImageAlphaMode.offset] = 9; }),
+        kUnsupported, "unknown alpha mode 9");
+  s.Add("imag_reserved_nonzero.oic", "version", "image 1's reserved field 1",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) { Payload(c, kChunkImage, 1)[kImageReserved.offset] = 1; }),
+        kUnsupported, "reserved field 1, not 0");
+  s.Add("header_longer_same_minor.oic", "version", "a 52-byte OHDR in a version 1.0 stream",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) {
+                 for (int i = 0; i < 4; ++i) Payload(c, kChunkHeader).push_back(0);
+               }),
+        kCorrupt, "OHDR has 4 trailing bytes");
+}
 
-  // -- Trailing bytes.
-  add("trailing_oend_payload.oic", "trailing", "an OEND chunk with a one-byte payload",
-      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkEnd).push_back(0); }), kCorrupt,
-      "'OEND' at byte offset");
-  add("trailing_cams_bytes.oic", "trailing", "a byte after the 6 camera records",
-      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkCameras).push_back(0); }), kCorrupt,
-      "bytes for 6 cameras");
-  add("trailing_after_colour_stream.oic", "trailing",
-      "3 bytes after image 5's PNG, outside colour_bytes (alpha mode 1)",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               for (int i = 0; i < 3; ++i) Payload(c, kChunkImage, 5).push_back(7);
-             }),
-      kCorrupt, "3 bytes after the colour stream");
-  add("trailing_after_png_iend.oic", "trailing", "3 bytes after image 5's PNG IEND, inside colour_bytes",
-      colour_edited(png_chunks, 5,
-                    [](std::vector<uint8_t>& colour) {
-                      colour.insert(colour.end(), {1, 2, 3});
-                    }),
-      kCorrupt, "PNG: 3 bytes after the IEND chunk");
-  add("trailing_after_jpeg_eoi.oic", "trailing", "2 bytes after image 0's JPEG EOI, inside colour_bytes",
-      colour_edited(jpeg_chunks, 0,
-                    [](std::vector<uint8_t>& colour) {
-                      colour.insert(colour.end(), {0x12, 0x34});
-                    }),
-      kCorrupt, "JPEG: 2 bytes follow the EOI marker");
-  add("trailing_after_jpeg_eoi_ending_in_eoi.oic", "trailing",
-      "3 bytes after image 1's JPEG EOI, inside colour_bytes, the last two another EOI (FF D9)",
-      colour_edited(jpeg_chunks, 1,
-                    [](std::vector<uint8_t>& colour) {
-                      colour.insert(colour.end(), {0x00, 0xFF, 0xD9});
-                    }),
-      kCorrupt, "JPEG: 3 bytes follow the EOI marker");
-  add("trailing_tbvo_byte.oic", "trailing", "a byte after the TBVO range-coded stream",
-      edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkTbvo).push_back(0x5A); }), kCorrupt,
-      "TBVO: range-coded stream: 1 trailing bytes");
-  add("trailing_tbvo_empty_octree.oic", "trailing",
-      "an empty octree's TBVO with the 4 bytes of a flushed range coder (its stream is empty)",
-      edited(empty_chunks,
-             [](std::vector<Chunk>& c) {
-               c.insert(c.begin() + static_cast<std::ptrdiff_t>(Locate(c, kChunkEnd)),
-                        Chunk{kChunkTbvo, std::vector<uint8_t>(kTbvoChunkHeaderSize + 4, 0)});
-             }),
-      kCorrupt, "TBVO: 4 bytes for an empty octree");
+// Trailing bytes.
+void AddTrailingBytes(MalformedSuite& s) {
+  const auto& png_chunks = s.bases.png_chunks;
+  const auto& jpeg_chunks = s.bases.jpeg_chunks;
+  const auto& empty_chunks = s.bases.empty_chunks;
+  s.Add("trailing_oend_payload.oic", "trailing", "an OEND chunk with a one-byte payload",
+        Edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkEnd).push_back(0); }), kCorrupt,
+        "'OEND' at byte offset");
+  s.Add("trailing_cams_bytes.oic", "trailing", "a byte after the 6 camera records",
+        Edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkCameras).push_back(0); }), kCorrupt,
+        "bytes for 6 cameras");
+  s.Add("trailing_after_colour_stream.oic", "trailing",
+        "3 bytes after image 5's PNG, outside colour_bytes (alpha mode 1)",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) {
+                 for (int i = 0; i < 3; ++i) Payload(c, kChunkImage, 5).push_back(7);
+               }),
+        kCorrupt, "3 bytes after the colour stream");
+  s.Add("trailing_after_png_iend.oic", "trailing", "3 bytes after image 5's PNG IEND, inside colour_bytes",
+        ColourEdited(png_chunks, 5,
+                     [](std::vector<uint8_t>& colour) {
+                       colour.insert(colour.end(), {1, 2, 3});
+                     }),
+        kCorrupt, "PNG: 3 bytes after the IEND chunk");
+  s.Add("trailing_after_jpeg_eoi.oic", "trailing", "2 bytes after image 0's JPEG EOI, inside colour_bytes",
+        ColourEdited(jpeg_chunks, 0,
+                     [](std::vector<uint8_t>& colour) {
+                       colour.insert(colour.end(), {0x12, 0x34});
+                     }),
+        kCorrupt, "JPEG: 2 bytes follow the EOI marker");
+  s.Add("trailing_after_jpeg_eoi_ending_in_eoi.oic", "trailing",
+        "3 bytes after image 1's JPEG EOI, inside colour_bytes, the last two another EOI (FF D9)",
+        ColourEdited(jpeg_chunks, 1,
+                     [](std::vector<uint8_t>& colour) {
+                       colour.insert(colour.end(), {0x00, 0xFF, 0xD9});
+                     }),
+        kCorrupt, "JPEG: 3 bytes follow the EOI marker");
+  s.Add("trailing_tbvo_byte.oic", "trailing", "a byte after the TBVO range-coded stream",
+        Edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkTbvo).push_back(0x5A); }), kCorrupt,
+        "TBVO: range-coded stream: 1 trailing bytes");
+  s.Add("trailing_tbvo_empty_octree.oic", "trailing",
+        "an empty octree's TBVO with the 4 bytes of a flushed range coder (its stream is empty)",
+        Edited(empty_chunks,
+               [](std::vector<Chunk>& c) {
+                 c.insert(c.begin() + static_cast<std::ptrdiff_t>(Locate(c, kChunkEnd)),
+                          Chunk{kChunkTbvo, std::vector<uint8_t>(kTbvoChunkHeaderSize + 4, 0)});
+               }),
+        kCorrupt, "TBVO: 4 bytes for an empty octree");
+}
 
-  // -- Colour streams outside the forms docs/bitstream.md §5 allows.
+// Colour streams outside the forms docs/bitstream.md §5 allows.
+Status AddImageForms(MalformedSuite& s) {
+  const auto& jpeg_chunks = s.bases.jpeg_chunks;
+  const auto& opaque_chunks = s.bases.opaque_chunks;
   {
     OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> cmyk, CmykJpeg(32, 32));
-    add("jpeg_cmyk.oic", "image_forms", "image 0's colour stream a 32 x 32 CMYK JPEG (its alpha plane kept)",
-        colour_edited(jpeg_chunks, 0, [&cmyk](std::vector<uint8_t>& colour) { colour = cmyk; }), kCorrupt,
-        "colour: JPEG: a CMYK or YCCK image");
+    s.Add("jpeg_cmyk.oic", "image_forms",
+          "image 0's colour stream a 32 x 32 CMYK JPEG (its alpha plane kept)",
+          ColourEdited(jpeg_chunks, 0, [&cmyk](std::vector<uint8_t>& colour) { colour = cmyk; }), kCorrupt,
+          "colour: JPEG: a CMYK or YCCK image");
   }
-  add("png_trns_in_opaque_image.oic", "image_forms",
+  s.Add(
+      "png_trns_in_opaque_image.oic", "image_forms",
       "image 0's RGB PNG (alpha mode 0) gains a tRNS chunk: it decodes to RGBA, which mode 0 does not allow",
-      colour_edited(opaque_chunks, 0,
-                    [](std::vector<uint8_t>& colour) {
-                      colour = WithPngChunk(colour, "tRNS", {0, 24, 0, 32, 0, 48}, false);
-                    }),
+      ColourEdited(opaque_chunks, 0,
+                   [](std::vector<uint8_t>& colour) {
+                     colour = WithPngChunk(colour, "tRNS", {0, 24, 0, 32, 0, 48}, false);
+                   }),
       kCorrupt, "the colour stream has 4 channels, alpha mode 0");
+  return Status::Ok();
+}
 
-  // -- Missing and duplicate chunks.
+// Missing and duplicate chunks.
+void AddChunkOrder(MalformedSuite& s) {
+  const auto& png = s.bases.png;
+  const auto& afx_chunks = s.bases.afx_chunks;
+  const auto& png_chunks = s.bases.png_chunks;
   auto drop = [](uint32_t type, int ordinal = 0) {
     return [type, ordinal](std::vector<Chunk>& c) {
       c.erase(c.begin() + static_cast<std::ptrdiff_t>(Locate(c, type, ordinal)));
@@ -1224,56 +1339,60 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
       c.insert(c.begin() + static_cast<std::ptrdiff_t>(i) + 1, c[i]);
     };
   };
-  add("missing_ohdr.oic", "chunks", "no OHDR chunk: BVO first", edited(afx_chunks, drop(kChunkHeader)),
-      kCorrupt, "the first chunk must be OHDR");
-  add("duplicate_ohdr.oic", "chunks", "OHDR twice", edited(afx_chunks, twice(kChunkHeader)), kCorrupt,
-      "OHDR appears twice");
-  add("missing_bvo.oic", "chunks", "no BVO chunk", edited(png_chunks, drop(kChunkBvo)), kCorrupt,
-      "no 'BVO ' chunk");
-  add("duplicate_bvo.oic", "chunks", "BVO twice", edited(afx_chunks, twice(kChunkBvo)), kCorrupt,
-      "appears twice");
-  add("missing_cams.oic", "chunks", "6 images without a CAMS chunk", edited(png_chunks, drop(kChunkCameras)),
-      kCorrupt, "no 'CAMS' chunk");
-  add("duplicate_cams.oic", "chunks", "CAMS twice", edited(png_chunks, twice(kChunkCameras)), kCorrupt,
-      "appears twice");
-  add("duplicate_tbvo.oic", "chunks", "TBVO twice", edited(png_chunks, twice(kChunkTbvo)), kCorrupt,
-      "appears twice");
-  add("missing_image.oic", "chunks", "the last of 6 IMAG chunks missing",
-      edited(png_chunks, drop(kChunkImage, 5)), kCorrupt, "5 'IMAG' chunks, the header says 6");
+  s.Add("missing_ohdr.oic", "chunks", "no OHDR chunk: BVO first", Edited(afx_chunks, drop(kChunkHeader)),
+        kCorrupt, "the first chunk must be OHDR");
+  s.Add("duplicate_ohdr.oic", "chunks", "OHDR twice", Edited(afx_chunks, twice(kChunkHeader)), kCorrupt,
+        "OHDR appears twice");
+  s.Add("missing_bvo.oic", "chunks", "no BVO chunk", Edited(png_chunks, drop(kChunkBvo)), kCorrupt,
+        "no 'BVO ' chunk");
+  s.Add("duplicate_bvo.oic", "chunks", "BVO twice", Edited(afx_chunks, twice(kChunkBvo)), kCorrupt,
+        "appears twice");
+  s.Add("missing_cams.oic", "chunks", "6 images without a CAMS chunk",
+        Edited(png_chunks, drop(kChunkCameras)), kCorrupt, "no 'CAMS' chunk");
+  s.Add("duplicate_cams.oic", "chunks", "CAMS twice", Edited(png_chunks, twice(kChunkCameras)), kCorrupt,
+        "appears twice");
+  s.Add("duplicate_tbvo.oic", "chunks", "TBVO twice", Edited(png_chunks, twice(kChunkTbvo)), kCorrupt,
+        "appears twice");
+  s.Add("missing_image.oic", "chunks", "the last of 6 IMAG chunks missing",
+        Edited(png_chunks, drop(kChunkImage, 5)), kCorrupt, "5 'IMAG' chunks, the header says 6");
   const uint8_t junk[] = {0, 0, 0, 0, 'j', 'u', 'n', 'k', 1, 2, 3, 4};
-  add("missing_oend_then_garbage.oic", "chunks",
-      "OEND replaced by 12 bytes of a chunk of unknown type whose CRC is wrong",
-      appended(cut(png, png.size() - kChunkOverhead), junk), kCorrupt, "'junk' at byte offset");
-  add("tbvo_without_images.oic", "chunks", "a TBVO chunk in a geometry-only stream",
-      edited(afx_chunks,
-             [&](std::vector<Chunk>& c) {
-               c.insert(c.begin() + static_cast<std::ptrdiff_t>(Locate(c, kChunkEnd)),
-                        Chunk{kChunkTbvo, Payload(png_chunks, kChunkTbvo)});
-             }),
-      kCorrupt, "a 'TBVO' chunk in a file without reference images");
-  add("cams_without_images.oic", "chunks", "the header says 0 images; CAMS and the rest are there",
-      edited(png_chunks,
-             [](std::vector<Chunk>& c) {
-               PutLe(Payload(c, kChunkHeader), kHeaderImageCount, 0, 4);
-               c.erase(std::remove_if(
-                           c.begin(), c.end(),
-                           [](const Chunk& k) { return k.type == kChunkImage || k.type == kChunkTbvo; }),
-                       c.end());
-             }),
-      kCorrupt, "a 'CAMS' chunk in a file of 0 reference images");
+  s.Add("missing_oend_then_garbage.oic", "chunks",
+        "OEND replaced by 12 bytes of a chunk of unknown type whose CRC is wrong",
+        Appended(Cut(png, png.size() - kChunkOverhead), junk), kCorrupt, "'junk' at byte offset");
+  s.Add("tbvo_without_images.oic", "chunks", "a TBVO chunk in a geometry-only stream",
+        Edited(afx_chunks,
+               [&](std::vector<Chunk>& c) {
+                 c.insert(c.begin() + static_cast<std::ptrdiff_t>(Locate(c, kChunkEnd)),
+                          Chunk{kChunkTbvo, Payload(png_chunks, kChunkTbvo)});
+               }),
+        kCorrupt, "a 'TBVO' chunk in a file without reference images");
+  s.Add("cams_without_images.oic", "chunks", "the header says 0 images; CAMS and the rest are there",
+        Edited(png_chunks,
+               [](std::vector<Chunk>& c) {
+                 Put(Payload(c, kChunkHeader), kHeaderImageCount, 0);
+                 c.erase(std::remove_if(
+                             c.begin(), c.end(),
+                             [](const Chunk& k) { return k.type == kChunkImage || k.type == kChunkTbvo; }),
+                         c.end());
+               }),
+        kCorrupt, "a 'CAMS' chunk in a file of 0 reference images");
+}
 
-  // -- Bombs: small files that claim (or would expand to) enormous octrees. Each must fail fast, in bounded
-  // memory.
+// Bombs: small files that claim (or would expand to) enormous octrees. Each must fail fast, in bounded
+// memory.
+void AddBombs(MalformedSuite& s) {
+  const auto& afx_chunks = s.bases.afx_chunks;
   auto deep_header = [&](Profile profile) {
     std::vector<uint8_t> h = Payload(afx_chunks, kChunkHeader);
-    PutLe(h, kHeaderResolution, 65536, 4);
-    h[kHeaderProfile] = static_cast<uint8_t>(profile);
+    Put(h, kHeaderResolution, 65536);
+    h[kHeaderProfile.offset] = static_cast<uint8_t>(profile);
     return h;
   };
   auto bvo_payload = [](uint64_t nodes, uint64_t voxels, std::span<const uint8_t> data) {
     ByteWriter w;
-    w.U64(nodes);
-    w.U64(voxels);
+    FieldWriter fields{w};
+    const BvoChunkHeader counts{nodes, voxels};
+    VisitBvoChunkFields(fields, counts);
     w.Bytes(data);
     return w.Take();
   };
@@ -1283,75 +1402,100 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
     return n;
   }();
   const std::vector<uint8_t> one_ff = {0xFF};
-  add("bomb_full_depth16_claim.oic", "bomb",
-      "R = 65536 raw: the counts of a full depth-16 octree (4.1e13 nodes, 2^48 voxels), one node byte",
-      Assemble({{kChunkHeader, deep_header(Profile::kRaw)},
-                {kChunkBvo, bvo_payload(full_depth16_nodes, uint64_t{1} << 48, one_ff)},
-                {kChunkEnd, {}}}),
-      kLimit, "nodes exceed the limit of 268435456");
-  add("bomb_billions_of_voxels.oic", "bomb",
-      "R = 65536 afx: 2^20 nodes said to hold 2^33 voxels, a 4-byte stream",
-      Assemble({{kChunkHeader, deep_header(Profile::kAfx)},
-                {kChunkBvo, bvo_payload(uint64_t{1} << 20, uint64_t{1} << 33, std::vector<uint8_t>(4, 0))},
-                {kChunkEnd, {}}}),
-      kLimit, "voxels exceed the limit of 1073741824");
-  add("bomb_memory_budget.oic", "bomb",
-      "R = 65536 raw: 2^28 nodes and 2^28 voxels, 4.5 GiB to expand, 1 byte given",
-      Assemble({{kChunkHeader, deep_header(Profile::kRaw)},
-                {kChunkBvo, bvo_payload(uint64_t{1} << 28, uint64_t{1} << 28, one_ff)},
-                {kChunkEnd, {}}}),
-      kLimit, "exceed the memory limit");
-  add("bomb_afx_tiny_payload.oic", "bomb", "R = 65536 afx: 2^27 nodes in a 4-byte range-coded stream",
-      Assemble({{kChunkHeader, deep_header(Profile::kAfx)},
-                {kChunkBvo, bvo_payload(uint64_t{1} << 27, uint64_t{1} << 24, std::vector<uint8_t>(4, 0))},
-                {kChunkEnd, {}}}),
-      kTruncated, "cannot be coded in 4 bytes");
+  s.Add("bomb_full_depth16_claim.oic", "bomb",
+        "R = 65536 raw: the counts of a full depth-16 octree (4.1e13 nodes, 2^48 voxels), one node byte",
+        Assemble({{kChunkHeader, deep_header(Profile::kRaw)},
+                  {kChunkBvo, bvo_payload(full_depth16_nodes, uint64_t{1} << 48, one_ff)},
+                  {kChunkEnd, {}}}),
+        kLimit, "nodes exceed the limit of 268435456");
+  s.Add("bomb_billions_of_voxels.oic", "bomb",
+        "R = 65536 afx: 2^20 nodes said to hold 2^33 voxels, a 4-byte stream",
+        Assemble({{kChunkHeader, deep_header(Profile::kAfx)},
+                  {kChunkBvo, bvo_payload(uint64_t{1} << 20, uint64_t{1} << 33, std::vector<uint8_t>(4, 0))},
+                  {kChunkEnd, {}}}),
+        kLimit, "voxels exceed the limit of 1073741824");
+  s.Add("bomb_memory_budget.oic", "bomb",
+        "R = 65536 raw: 2^28 nodes and 2^28 voxels, 4.5 GiB to expand, 1 byte given",
+        Assemble({{kChunkHeader, deep_header(Profile::kRaw)},
+                  {kChunkBvo, bvo_payload(uint64_t{1} << 28, uint64_t{1} << 28, one_ff)},
+                  {kChunkEnd, {}}}),
+        kLimit, "exceed the memory limit");
+  s.Add("bomb_afx_tiny_payload.oic", "bomb", "R = 65536 afx: 2^27 nodes in a 4-byte range-coded stream",
+        Assemble({{kChunkHeader, deep_header(Profile::kAfx)},
+                  {kChunkBvo, bvo_payload(uint64_t{1} << 27, uint64_t{1} << 24, std::vector<uint8_t>(4, 0))},
+                  {kChunkEnd, {}}}),
+        kTruncated, "cannot be coded in 4 bytes");
   {
     // A real afx stream of 2^22 0xFF node bytes (a full octree through level 7 and into level 8), which the
     // counts call a whole depth-16 octree of 2^22 nodes and 2^18 voxels: at the boundary of level 7, whose
     // 2^21 nodes outgrow the 2^18 voxels, the decoder stops, after the 299,593 symbols of levels 0 to 6.
     const std::vector<uint8_t> ff(uint64_t{1} << 22, 0xFF);
     const std::vector<uint8_t> stream = EncodeAfxBvo(ff, 16);
-    add("bomb_afx_full_tree.oic", "bomb",
-        "R = 65536 afx: a range-coded full octree of 2^22 0xFF node bytes claimed to be all the nodes of a "
-        "depth-16 tree",
-        Assemble({{kChunkHeader, deep_header(Profile::kAfx)},
-                  {kChunkBvo, bvo_payload(ff.size(), uint64_t{1} << 18, stream)},
-                  {kChunkEnd, {}}}),
-        kCorrupt, "afx BVO: level 7 has 2097152 nodes, more than the 262144 voxels the stream declares");
+    s.Add("bomb_afx_full_tree.oic", "bomb",
+          "R = 65536 afx: a range-coded full octree of 2^22 0xFF node bytes claimed to be all the nodes of a "
+          "depth-16 tree",
+          Assemble({{kChunkHeader, deep_header(Profile::kAfx)},
+                    {kChunkBvo, bvo_payload(ff.size(), uint64_t{1} << 18, stream)},
+                    {kChunkEnd, {}}}),
+          kCorrupt, "afx BVO: level 7 has 2097152 nodes, more than the 262144 voxels the stream declares");
   }
   {
     // A raw full octree through level 4 (4681 node bytes of 0xFF, 4096 nodes at level 5) claiming only 586
     // voxels: the level that outgrows the voxel count is refused before the next is looked at.
     const std::vector<uint8_t> ff(1 + 8 + 64 + 512 + 4096, 0xFF);
-    add("bomb_raw_levels_outgrow_voxels.oic", "bomb",
-        "R = 65536 raw: 4681 node bytes of 0xFF whose levels outgrow the 586 voxels declared",
-        Assemble({{kChunkHeader, deep_header(Profile::kRaw)},
-                  {kChunkBvo, bvo_payload(ff.size(), 586, ff)},
-                  {kChunkEnd, {}}}),
-        kCorrupt, "more than the 586 voxels the stream declares");
+    s.Add("bomb_raw_levels_outgrow_voxels.oic", "bomb",
+          "R = 65536 raw: 4681 node bytes of 0xFF whose levels outgrow the 586 voxels declared",
+          Assemble({{kChunkHeader, deep_header(Profile::kRaw)},
+                    {kChunkBvo, bvo_payload(ff.size(), 586, ff)},
+                    {kChunkEnd, {}}}),
+          kCorrupt, "more than the 586 voxels the stream declares");
   }
   {
     // R = 16 afx: a real stream of 73 0xFF node bytes (full through level 2) under the counts of a full
     // depth-4 tree with 147 voxels. Level 3's 512 nodes outgrow them at its boundary: corrupt, before the
     // decoder would run out of bytes in level 3 (which a check at the end reports as truncated).
     std::vector<uint8_t> header = Payload(afx_chunks, kChunkHeader);
-    PutLe(header, kHeaderResolution, 16, 4);
+    Put(header, kHeaderResolution, 16);
     const std::vector<uint8_t> ff(1 + 8 + 64, 0xFF);
-    add("lie_afx_levels_outgrow_voxels.oic", "lying_count",
-        "R = 16 afx: 73 coded node bytes of 0xFF under the counts of a full depth-4 tree (585 nodes) with "
-        "147 voxels",
-        Assemble({{kChunkHeader, header},
-                  {kChunkBvo, bvo_payload(1 + 8 + 64 + 512, 147, EncodeAfxBvo(ff, 3))},
-                  {kChunkEnd, {}}}),
-        kCorrupt, "afx BVO: level 3 has 512 nodes, more than the 147 voxels the stream declares");
+    s.Add("lie_afx_levels_outgrow_voxels.oic", "lying_count",
+          "R = 16 afx: 73 coded node bytes of 0xFF under the counts of a full depth-4 tree (585 nodes) with "
+          "147 voxels",
+          Assemble({{kChunkHeader, header},
+                    {kChunkBvo, bvo_payload(1 + 8 + 64 + 512, 147, EncodeAfxBvo(ff, 3))},
+                    {kChunkEnd, {}}}),
+          kCorrupt, "afx BVO: level 3 has 512 nodes, more than the 147 voxels the stream declares");
   }
+}
+
+// Not an .oic file at all (added last).
+void AddTextFile(MalformedSuite& s) {
   {
     const std::vector<uint8_t> text = {'h', 'e', 'l', 'l', 'o'};
-    add("short_not_magic.oic", "magic", "a 5-byte text file: not an .oic file, and no prefix of one", text,
-        kCorrupt, "bad magic");
+    s.Add("short_not_magic.oic", "magic", "a 5-byte text file: not an .oic file, and no prefix of one", text,
+          kCorrupt, "bad magic");
   }
-  return suite;
+}
+
+}  // namespace
+
+StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<ValidStream>& valid) {
+  OIC_ASSIGN_OR_RETURN(const MalformedBases bases, LoadBases(valid));
+  MalformedSuite suite{bases, {}};
+  AddFirstSuite(suite);
+  AddTruncations(suite);
+  AddCrcFlips(suite);
+  OIC_RETURN_IF_ERROR(AddOctreeFlips(suite));
+  AddCameraFlips(suite);
+  AddImageAndTbvoFlips(suite);
+  AddLyingCounts(suite);
+  AddGiantSizes(suite);
+  AddVersions(suite);
+  AddTrailingBytes(suite);
+  OIC_RETURN_IF_ERROR(AddImageForms(suite));
+  AddChunkOrder(suite);
+  AddBombs(suite);
+  AddTextFile(suite);
+  return std::move(suite.streams);
 }
 
 // ---- Canonical forms ----
@@ -1496,7 +1640,7 @@ StatusOr<json> DescribeValidStream(const ValidStream& stream) {
   entry["producer"] = stream.producer;
   entry["bytes"] = stream.bytes.size();
   entry["file_sha256"] = Sha256Hex(stream.bytes);
-  entry["version"] = StrCat(container.header.version_major, ".", container.header.version_minor);
+  entry["version"] = StrCat(image.header.version_major, ".", image.header.version_minor);
   entry["profile"] = ProfileName(image.profile);
   entry["resolution"] = bvo.resolution();
   entry["depth"] = bvo.depth();
@@ -1517,7 +1661,7 @@ StatusOr<json> DescribeValidStream(const ValidStream& stream) {
   for (size_t i = 0; i < image.images.size(); ++i) {
     const ReferenceImage& r = image.images[i];
     entry["images"].push_back({{"codec", r.codec == ImageCodec::kPng ? "png" : "jpeg"},
-                               {"alpha", AlphaModeName(chunks[i]->payload[kImageAlphaMode])},
+                               {"alpha", AlphaModeName(chunks[i]->payload[kImageAlphaMode.offset])},
                                {"width", r.pixels.width},
                                {"height", r.pixels.height},
                                {"rgba_sha256", Sha256Hex(r.pixels.rgba)}});

@@ -15,9 +15,7 @@
 #include "oic/oic.h"
 
 struct oic_object {
-  oic::OctreeImage image;
-  uint16_t version_major = 0;
-  uint16_t version_minor = 0;
+  oic::OctreeImage image;  // image.header keeps the format version
 };
 
 namespace {
@@ -137,13 +135,7 @@ oic_status DecodeInto(std::span<const uint8_t> data, const oic::DecodeLimits& li
                       const std::string& context, oic_object** out, char* error, size_t error_size) {
   auto image = oic::DecodeOctreeImage(data, limits);
   if (!image.ok()) return Fail(image.status().WithContext(context), error, error_size);
-  auto* object = new oic_object{std::move(image).value()};
-  // A decoded stream starts with the magic and then the OHDR chunk's length and type; its payload opens with
-  // the version (docs/bitstream.md, sections 1 and 2).
-  constexpr size_t kVersionAt = 8 + 8;
-  object->version_major = static_cast<uint16_t>(data[kVersionAt] | (data[kVersionAt + 1] << 8));
-  object->version_minor = static_cast<uint16_t>(data[kVersionAt + 2] | (data[kVersionAt + 3] << 8));
-  *out = object;
+  *out = new oic_object{std::move(image).value()};
   return OIC_OK;
 }
 
@@ -253,8 +245,8 @@ void oic_object_destroy(oic_object* object) { delete object; }
 
 oic_status oic_format_version(const oic_object* object, uint32_t* major, uint32_t* minor) {
   if (!object) return OIC_ERROR_INVALID_ARGUMENT;
-  if (major) *major = object->version_major;
-  if (minor) *minor = object->version_minor;
+  if (major) *major = object->image.header.version_major;
+  if (minor) *minor = object->image.header.version_minor;
   return OIC_OK;
 }
 

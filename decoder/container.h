@@ -1,5 +1,6 @@
-// The .oic container (docs/bitstream.md): magic, then chunks of (length, type, payload, CRC-32).
-// The header's fields are listed once, in VisitHeaderFields; the same list drives reading, writing and size.
+// The .oic container (docs/bitstream.md): magic, then chunks (decoder/chunks.h), and the records inside them.
+// Each record's fields are listed once, in its Visit*Fields; the same list drives reading, writing, the
+// record's size and every field's offset (decoder/format_fields.h), so no size or offset is kept by hand.
 #pragma once
 
 #include <array>
@@ -9,32 +10,22 @@
 #include <vector>
 
 #include "decoder/camera.h"
+#include "decoder/chunks.h"
+#include "decoder/format_fields.h"
 #include "decoder/limits.h"
 #include "decoder/status.h"
 
 namespace oic {
 
-inline constexpr std::array<uint8_t, 8> kMagic = {0x89, 'O', 'I', 'C', '\r', '\n', 0x1A, '\n'};
 inline constexpr uint16_t kVersionMajor = 1;  // a reader refuses a newer major version
 inline constexpr uint16_t kVersionMinor = 0;  // minor versions only add chunk types, which old readers skip
 
-// Chunk types: four ASCII bytes, stored in file order, read as a little-endian u32.
-constexpr uint32_t ChunkType(const char (&name)[5]) {
-  return uint32_t{uint8_t(name[0])} | (uint32_t{uint8_t(name[1])} << 8) | (uint32_t{uint8_t(name[2])} << 16) |
-         (uint32_t{uint8_t(name[3])} << 24);
-}
 inline constexpr uint32_t kChunkHeader = ChunkType("OHDR");   // first chunk, exactly once
 inline constexpr uint32_t kChunkBvo = ChunkType("BVO ");      // exactly once
 inline constexpr uint32_t kChunkCameras = ChunkType("CAMS");  // once when image_count > 0, absent otherwise
 inline constexpr uint32_t kChunkTbvo = ChunkType("TBVO");     // at most once, only with images
 inline constexpr uint32_t kChunkImage = ChunkType("IMAG");    // image_count times, in camera order
 inline constexpr uint32_t kChunkEnd = ChunkType("OEND");      // last chunk, empty payload
-std::string ChunkTypeName(uint32_t type);
-
-// Per-chunk framing: u32 length of the payload, u32 type, payload, u32 CRC-32 of type + payload.
-// ContainerWriter::AddChunk takes payloads up to kMaxChunkPayload; its callers check.
-inline constexpr uint64_t kChunkOverhead = 12;
-inline constexpr uint32_t kMaxChunkPayload = 0xFFFFFFFFu;
 
 // How the BVO chunk codes the node bytes.
 enum class Profile : uint8_t {
@@ -56,9 +47,11 @@ struct Header {
   uint32_t image_count = 0;  // reference images (DepthImage nodes), each with its camera
 };
 
-// The one field list of Header. V has U8/U16/U32/F64 taking the field by reference.
-template <class V, class H>
-void VisitHeaderFields(V& v, H& h) {
+// The field lists. V has U8/U16/U32/U64/F32/F64/Bool taking the field by reference (FieldReader,
+// FieldWriter, the measurer of decoder/format_fields.h). Lambdas, so that they can be passed as values.
+
+// The one field list of Header.
+inline constexpr auto VisitHeaderFields = [](auto& v, auto& h) {
   v.U16(h.version_major);
   v.U16(h.version_minor);
   v.U32(h.octree_resolution);
@@ -68,28 +61,34 @@ void VisitHeaderFields(V& v, H& h) {
   v.U8(h.flags);
   v.U16(h.reserved);
   v.U32(h.image_count);
-}
+};
+inline constexpr uint64_t kHeaderSize = RecordSize<Header>(VisitHeaderFields);
 
 // The BVO chunk's fixed part; the node data (raw bytes or an afx stream) follows it to the end of the chunk.
 struct BvoChunkHeader {
   uint64_t node_count = 0;   // internal node bytes
   uint64_t voxel_count = 0;  // occupied leaves
 };
-template <class V, class H>
-void VisitBvoChunkFields(V& v, H& h) {
+inline constexpr auto VisitBvoChunkFields = [](auto& v, auto& h) {
   v.U64(h.node_count);
   v.U64(h.voxel_count);
-}
+};
+inline constexpr uint64_t kBvoChunkHeaderSize = RecordSize<BvoChunkHeader>(VisitBvoChunkFields);
 
-// One camera record of the CAMS chunk (56 bytes): the DepthImage fields as float32, then the image size.
-// CAMS holds u32 count (= image_count) and then count records.
+// The CAMS chunk: its fixed part, then `count` camera records.
+struct CamerasChunkHeader {
+  uint32_t count = 0;  // = image_count
+};
+inline constexpr auto VisitCamerasChunkFields = [](auto& v, auto& h) { v.U32(h.count); };
+inline constexpr uint64_t kCamerasChunkHeaderSize = RecordSize<CamerasChunkHeader>(VisitCamerasChunkFields);
+
+// One camera record of the CAMS chunk: the DepthImage fields as float32, then the image size.
 struct CameraRecord {
   Camera camera;
   uint8_t reserved8 = 0;    // 0
   uint16_t reserved16 = 0;  // 0
 };
-template <class V, class R>
-void VisitCameraFields(V& v, R& r) {
+inline constexpr auto VisitCameraFields = [](auto& v, auto& r) {
   auto& c = r.camera;
   for (auto& p : c.position) v.F32(p);
   for (auto& o : c.orientation) v.F32(o);
@@ -101,10 +100,10 @@ void VisitCameraFields(V& v, R& r) {
   v.U16(r.reserved16);
   v.U32(c.width);
   v.U32(c.height);
-}
-inline constexpr uint64_t kCameraRecordSize = 56;
+};
+inline constexpr uint64_t kCameraRecordSize = RecordSize<CameraRecord>(VisitCameraFields);
 
-// The IMAG chunk's fixed part (12 bytes). The colour stream (colour_bytes) follows it; with alpha_mode
+// The IMAG chunk's fixed part. The colour stream (colour_bytes) follows it; with alpha_mode
 // kSeparatePng the alpha plane's PNG fills the rest of the chunk, otherwise nothing may follow.
 enum class AlphaMode : uint8_t {
   kOpaque = 0,       // no alpha: every pixel 255
@@ -118,31 +117,21 @@ struct ImageChunkHeader {
   uint16_t reserved = 0;
   uint32_t colour_bytes = 0;
 };
-template <class V, class H>
-void VisitImageChunkFields(V& v, H& h) {
+inline constexpr auto VisitImageChunkFields = [](auto& v, auto& h) {
   v.U32(h.camera_index);
   v.U8(h.colour_codec);
   v.U8(h.alpha_mode);
   v.U16(h.reserved);
   v.U32(h.colour_bytes);
-}
-inline constexpr uint64_t kImageChunkHeaderSize = 12;
+};
+inline constexpr uint64_t kImageChunkHeaderSize = RecordSize<ImageChunkHeader>(VisitImageChunkFields);
 
 // The TBVO chunk's fixed part; the range-coded stream (decoder/tbvo_model.h) fills the rest.
 struct TbvoChunkHeader {
   uint64_t voxel_count = 0;  // must equal the BVO's
 };
-template <class V, class H>
-void VisitTbvoChunkFields(V& v, H& h) {
-  v.U64(h.voxel_count);
-}
-inline constexpr uint64_t kTbvoChunkHeaderSize = 8;
-
-struct ChunkView {
-  uint32_t type = 0;
-  uint64_t offset = 0;  // of the chunk's length field in the file
-  std::span<const uint8_t> payload;
-};
+inline constexpr auto VisitTbvoChunkFields = [](auto& v, auto& h) { v.U64(h.voxel_count); };
+inline constexpr uint64_t kTbvoChunkHeaderSize = RecordSize<TbvoChunkHeader>(VisitTbvoChunkFields);
 
 struct Container {
   Header header;
@@ -162,8 +151,5 @@ Status CheckHeader(const Header& header, const DecodeLimits& limits);
 // TBVO at most once and only with images. Unknown chunk types are kept (and skipped by the decoder) so the
 // format can grow.
 StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLimits& limits);
-
-// CRC-32 (ISO-HDLC, as zlib and PNG) of the concatenation of two spans.
-uint32_t Crc32(std::span<const uint8_t> a, std::span<const uint8_t> b = {});
 
 }  // namespace oic

@@ -1,8 +1,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <zlib.h>
-
 #include "decoder/bvo.h"
 #include "decoder/byte_reader.h"
 #include "decoder/container.h"
@@ -40,15 +38,6 @@ Status CheckHeader(const Header& h, const DecodeLimits& limits) {
   return Status::Ok();
 }
 
-std::string ChunkTypeName(uint32_t type) {
-  std::string name;
-  for (int i = 0; i < 4; ++i) {
-    const char c = static_cast<char>((type >> (8 * i)) & 0xFF);
-    name += (c >= 0x20 && c < 0x7F) ? c : '?';
-  }
-  return name;
-}
-
 const char* ProfileName(Profile profile) {
   switch (profile) {
     case Profile::kRaw:
@@ -63,19 +52,6 @@ StatusOr<Profile> ParseProfileName(const std::string& name) {
   if (name == "raw") return Profile::kRaw;
   if (name == "afx") return Profile::kAfx;
   return InvalidArgument("unknown profile '", name, "' (expected raw or afx)");
-}
-
-uint32_t Crc32(std::span<const uint8_t> a, std::span<const uint8_t> b) {
-  uLong crc = crc32(0L, Z_NULL, 0);
-  // zlib takes uInt lengths; feed in pieces so a span over 4 GiB cannot wrap.
-  for (std::span<const uint8_t> part : {a, b}) {
-    while (!part.empty()) {
-      const size_t n = std::min<size_t>(part.size(), 1u << 30);
-      crc = crc32(crc, part.data(), static_cast<uInt>(n));
-      part = part.subspan(n);
-    }
-  }
-  return static_cast<uint32_t>(crc);
 }
 
 std::vector<const ChunkView*> Container::FindAll(uint32_t type) const {
@@ -94,49 +70,34 @@ const ChunkView* Container::Find(uint32_t type) const {
 }
 
 StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLimits& limits) {
-  // Bytes that differ from the magic make a stream no longer file could fix (corrupt); a true prefix of it is
-  // only truncated.
-  const size_t checked = std::min(file.size(), kMagic.size());
-  if (!std::equal(kMagic.begin(), kMagic.begin() + checked, file.begin()))
-    return Corrupt("not an .oic file (bad magic)");
-  if (file.size() < kMagic.size())
-    return Truncated("file is ", file.size(), " bytes, shorter than the magic");
+  OIC_RETURN_IF_ERROR(CheckMagic(file));
+  // The version's bytes: another major version may lay out the rest of the header differently.
+  constexpr FieldPlace kVersionMajorPlace = FieldPlaceOf<Header>(
+      VisitHeaderFields, [](auto& h) -> auto& { return h.version_major; });
 
   Container container;
-  ByteReader in(file);
-  in.Bytes(kMagic.size());
+  ChunkSplitter splitter(file);
   bool saw_bvo = false, saw_end = false;
   uint64_t cameras_chunks = 0, image_chunks = 0, tbvo_chunks = 0;
-  while (in.remaining() > 0 && !saw_end) {
-    const uint64_t offset = in.position();
-    if (in.remaining() < kChunkOverhead) {
-      return Truncated("chunk at byte offset ", offset, ": ", in.remaining(),
-                       " bytes left, framing needs 12");
-    }
-    const uint32_t length = in.U32();
-    const std::span<const uint8_t> type_bytes = file.subspan(in.position(), 4);
-    const uint32_t type = in.U32();
+  while (!splitter.done() && !saw_end) {
+    OIC_ASSIGN_OR_RETURN(const ChunkView chunk, splitter.Next());
+    OIC_RETURN_IF_ERROR(CheckChunkCrc(chunk));
+    const uint32_t type = chunk.type;
+    const uint64_t offset = chunk.offset;
+    const std::span<const uint8_t> payload = chunk.payload;
     const std::string name = ChunkTypeName(type);
-    if (uint64_t{length} + 4 > in.remaining()) {
-      return Truncated("chunk '", name, "' at byte offset ", offset, " declares ", length, " payload bytes, ",
-                       in.remaining() >= 4 ? in.remaining() - 4 : 0, " are left");
-    }
-    const std::span<const uint8_t> payload = in.Bytes(length);
-    const uint32_t crc = in.U32();
-    if (Crc32(type_bytes, payload) != crc) {
-      return Corrupt("chunk '", name, "' at byte offset ", offset, ": CRC-32 mismatch");
-    }
     const bool first = container.chunks.empty();
     if (first != (type == kChunkHeader)) {
       return Corrupt("chunk '", name, "' at byte offset ", offset,
                      first ? ": the first chunk must be OHDR" : ": OHDR appears twice");
     }
     if (type == kChunkHeader) {
-      ByteReader fields(payload, offset + 8);
+      ByteReader fields(payload, chunk.payload_offset());
       FieldReader reader{fields};
       VisitHeaderFields(reader, container.header);
       // Another major version may lay the header out differently: say so before judging its length.
-      if (payload.size() >= 2 && container.header.version_major != kVersionMajor) {
+      if (payload.size() >= kVersionMajorPlace.offset + kVersionMajorPlace.size &&
+          container.header.version_major != kVersionMajor) {
         return CheckHeader(container.header, limits);
       }
       // Minor versions may append fields, so only a short header is an error here.
@@ -155,14 +116,14 @@ StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLi
                        container.header.image_count, " images");
       }
     } else if (type == kChunkEnd) {
-      if (length != 0) return Corrupt("chunk 'OEND' at byte offset ", offset, " is not empty");
+      if (!payload.empty()) return Corrupt("chunk 'OEND' at byte offset ", offset, " is not empty");
       saw_end = true;
     }
-    container.chunks.push_back(ChunkView{type, offset, payload});
+    container.chunks.push_back(chunk);
   }
   if (!saw_end) return Truncated("file ends at byte ", file.size(), " without the OEND chunk");
-  if (in.remaining() != 0) {
-    return Corrupt(in.remaining(), " bytes follow the OEND chunk at byte offset ", in.position());
+  if (!splitter.done()) {
+    return Corrupt(splitter.remaining(), " bytes follow the OEND chunk at byte offset ", splitter.position());
   }
   if (!saw_bvo) return Corrupt("the file has no 'BVO ' chunk");
   const uint32_t images = container.header.image_count;

@@ -22,7 +22,10 @@ struct ReferenceImage {
 };
 
 struct OctreeImage {
-  Profile profile = Profile::kRaw;
+  // The stream's header as read, its format version included. The encoder writes its own from the fields
+  // below and ignores this one.
+  Header header;
+  Profile profile = Profile::kRaw;     // = header.profile when decoded
   Bvo bvo;                             // carries the cube mapping back to model coordinates
   std::vector<Camera> cameras;         // one per reference image
   std::vector<ReferenceImage> images;  // parallel to cameras

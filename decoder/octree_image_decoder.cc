@@ -10,8 +10,6 @@
 namespace oic {
 namespace {
 
-constexpr uint64_t kBvoChunkHeaderSize = 16;
-
 // A decoded colour or alpha stream of the expected size, or the error naming which.
 StatusOr<DecodedImage> DecodeStream(const ImageDecoder& decoder, ImageCodec codec,
                                     std::span<const uint8_t> bytes, const Camera& camera,
@@ -108,13 +106,16 @@ Status CheckDecodedMemory(uint64_t node_count, uint64_t voxel_count, std::span<c
 StatusOr<std::vector<Camera>> DecodeCamerasChunk(std::span<const uint8_t> payload, uint32_t image_count,
                                                  const DecodeLimits& limits, uint64_t payload_offset) {
   ByteReader in(payload, payload_offset);
-  const uint32_t count = in.U32();
+  FieldReader count_reader{in};
+  CamerasChunkHeader h;
+  VisitCamerasChunkFields(count_reader, h);
   if (in.overrun()) return Truncated("CAMS chunk at byte offset ", payload_offset, " has no camera count");
+  const uint32_t count = h.count;
   if (count != image_count) {
     return Corrupt("CAMS chunk at byte offset ", payload_offset, ": ", count, " cameras, the header says ",
                    image_count);
   }
-  const uint64_t expected = 4 + kCameraRecordSize * count;
+  const uint64_t expected = kCamerasChunkHeaderSize + kCameraRecordSize * count;
   if (payload.size() < expected) {
     return Truncated("CAMS chunk at byte offset ", payload_offset, ": ", payload.size(), " bytes for ", count,
                      " cameras of ", kCameraRecordSize, " bytes");
@@ -129,7 +130,7 @@ StatusOr<std::vector<Camera>> DecodeCamerasChunk(std::span<const uint8_t> payloa
     CameraRecord record;
     FieldReader reader{in};
     VisitCameraFields(reader, record);
-    const uint64_t at = payload_offset + 4 + kCameraRecordSize * i;
+    const uint64_t at = payload_offset + kCamerasChunkHeaderSize + kCameraRecordSize * i;
     // The record's own bytes first: the value checks read `orthographic`, so it must be 0 or 1.
     if (reader.bad_flag || record.reserved8 != 0 || record.reserved16 != 0) {
       return Corrupt("CAMS chunk: camera ", i, " at byte offset ", at,
@@ -269,17 +270,19 @@ StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const Dec
   OIC_ASSIGN_OR_RETURN(const Container container, ParseContainer(file, limits));
   const Header& header = container.header;
   OctreeImage image;
+  image.header = header;
   image.profile = static_cast<Profile>(header.profile);
   const ChunkView* bvo_chunk = container.Find(kChunkBvo);
-  OIC_ASSIGN_OR_RETURN(image.bvo, DecodeBvoChunk(bvo_chunk->payload, header, limits, bvo_chunk->offset + 8));
+  OIC_ASSIGN_OR_RETURN(image.bvo,
+                       DecodeBvoChunk(bvo_chunk->payload, header, limits, bvo_chunk->payload_offset()));
   if (header.image_count == 0) return image;
 
   const ChunkView* cameras_chunk = container.Find(kChunkCameras);
   OIC_ASSIGN_OR_RETURN(image.cameras, DecodeCamerasChunk(cameras_chunk->payload, header.image_count, limits,
-                                                         cameras_chunk->offset + 8));
+                                                         cameras_chunk->payload_offset()));
   const ChunkView* tbvo_chunk = container.Find(kChunkTbvo);
   if (tbvo_chunk != nullptr && header.image_count > kMaxTbvoImages) {
-    return Unsupported("TBVO chunk at byte offset ", tbvo_chunk->offset + 8, ": ", header.image_count,
+    return Unsupported("TBVO chunk at byte offset ", tbvo_chunk->payload_offset(), ": ", header.image_count,
                        " images, a TBVO names at most ", kMaxTbvoImages);
   }
   OIC_RETURN_IF_ERROR(CheckDecodedMemory(image.bvo.node_count(), image.bvo.voxel_count(), image.cameras,
@@ -291,12 +294,12 @@ StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const Dec
   for (uint32_t i = 0; i < image_chunks.size(); ++i) {
     OIC_ASSIGN_OR_RETURN(ReferenceImage decoded,
                          DecodeImageChunk(image_chunks[i]->payload, i, image.cameras[i], decoder, limits,
-                                          image_chunks[i]->offset + 8));
+                                          image_chunks[i]->payload_offset()));
     image.images.push_back(std::move(decoded));
   }
 
   if (tbvo_chunk != nullptr) {
-    const uint64_t offset = tbvo_chunk->offset + 8;  // image_count <= kMaxTbvoImages was checked above
+    const uint64_t offset = tbvo_chunk->payload_offset();  // image_count <= kMaxTbvoImages was checked above
     ByteReader in(tbvo_chunk->payload, offset);
     TbvoChunkHeader h;
     FieldReader reader{in};

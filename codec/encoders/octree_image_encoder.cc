@@ -43,8 +43,9 @@ std::vector<uint8_t> EncodeBvoChunk(const Bvo& bvo, Profile profile) {
 
 std::vector<uint8_t> EncodeCamerasChunk(const std::vector<Camera>& cameras) {
   ByteWriter out;
-  out.U32(static_cast<uint32_t>(cameras.size()));
   FieldWriter writer{out};
+  const CamerasChunkHeader h{static_cast<uint32_t>(cameras.size())};
+  VisitCamerasChunkFields(writer, h);
   for (const Camera& camera : cameras) {
     const CameraRecord record{camera};
     VisitCameraFields(writer, record);
