@@ -20,7 +20,6 @@
 #include "codec/encoders/container_writer.h"
 #include "codec/encoders/image_encoder.h"
 #include "codec/encoders/octree_image_encoder.h"
-#include "codec/encoders/tbvo_encoder.h"
 #include "codec/encoders/test_cmyk_jpeg.h"
 #include "codec/ingest/ingest.h"
 #include "conformance/sha256.h"
@@ -485,17 +484,14 @@ StatusOr<std::vector<uint8_t>> AssembledStream() {
   OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> jpeg2, EncodeJpeg(v2.width, v2.height, 1, Grey(v2), 90));
   OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> alpha_png2, EncodePng(v2.width, v2.height, 1, alpha2));
 
-  ByteWriter tbvo;
-  tbvo.U64(bvo.voxel_count());
-  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> tbvo_stream,
-                       EncodeTbvo(bvo, ChooseImages(bvo, cameras, {0, 0, 0}), 3));
-  tbvo.Bytes(tbvo_stream);
+  OIC_ASSIGN_OR_RETURN(std::vector<uint8_t> tbvo,
+                       EncodeTbvoChunk(bvo, ChooseImages(bvo, cameras, {0, 0, 0}), 3));
   const std::string note = "oic conformance: an unknown chunk, skipped by its length";
 
   std::vector<Chunk> chunks;
   chunks.push_back({kChunkHeader, ohdr});
   chunks.push_back({ChunkType("xtra"), std::vector<uint8_t>(8, 0xA5)});
-  chunks.push_back({kChunkTbvo, tbvo.Take()});
+  chunks.push_back({kChunkTbvo, std::move(tbvo)});
   chunks.push_back({kChunkImage, ImagePayload(0, ImageCodec::kPng, AlphaMode::kOpaque, png0, {})});
   chunks.push_back({kChunkBvo, EncodeBvoChunk(bvo, Profile::kAfx)});
   chunks.push_back({ChunkType("note"), std::vector<uint8_t>(note.begin(), note.end())});
@@ -905,14 +901,12 @@ void AddCrcFlips(MalformedSuite& s) {
       kCorrupt, "colour: PNG: tEXt: CRC error");
 }
 
-// Flipped bits with the CRC recomputed: the payload parsers must catch them.
-// Three flips in the afx stream, one for each way the decoder notices (every flip tried was noticed). Most
-// flips now end at a level boundary (a level larger than the nodes left); byte 64 bit 3 is the first from
-// byte 61 on that still leads the range decoder outside its interval first.
-Status AddOctreeFlips(MalformedSuite& s) {
+// Flipped bits with the CRC recomputed, from here to AddImageAndTbvoFlips: the payload parsers must catch
+// them. Three flips in the afx stream, one for each way the decoder notices (every flip tried was noticed).
+// Most flips now end at a level boundary (a level larger than the nodes left); byte 64 bit 3 is the first
+// from byte 61 on that still leads the range decoder outside its interval first.
+void AddAfxFlips(MalformedSuite& s) {
   const auto& afx_chunks = s.bases.afx_chunks;
-  const auto& raw_chunks = s.bases.raw_chunks;
-  const auto& clipped_chunks = s.bases.clipped_chunks;
   auto afx_flip = [&](size_t at, int bit) {
     return Edited(afx_chunks, [at, bit](std::vector<Chunk>& c) {
       std::vector<uint8_t>& p = Payload(c, kChunkBvo);
@@ -933,6 +927,36 @@ Status AddOctreeFlips(MalformedSuite& s) {
       "(reported as the early end it is), CRC recomputed",
       afx_flip(kBvoData + (Payload(afx_chunks, kChunkBvo).size() - kBvoData) / 2, 4), kTruncated,
       "range-coded stream of 1772 bytes ended");
+}
+
+// R = 33: a last-level node of the clipped cube gains a child at x = 33; the voxel count is raised to match,
+// so the clipping check itself must refuse it.
+StatusOr<std::vector<uint8_t>> ChildOutsideClippedCube(std::vector<Chunk> c) {
+  std::vector<uint8_t>& p = Payload(c, kChunkBvo);
+  const uint64_t voxels = Get(p, kBvoVoxelCount);
+  const std::span<const uint8_t> node_bytes(p.data() + kBvoData, p.size() - kBvoData);
+  OIC_ASSIGN_OR_RETURN(const Bvo bvo, Bvo::FromNodeBytes(33, {node_bytes.begin(), node_bytes.end()}, voxels));
+  std::vector<uint64_t> parents;
+  for (uint64_t code : bvo.ToMortonCodes()) {
+    if (parents.empty() || parents.back() != code >> 3) parents.push_back(code >> 3);
+  }
+  const size_t last_level = p.size() - parents.size();
+  for (size_t j = 0; j < parents.size(); ++j) {
+    for (int child = 0; child < 8; ++child) {
+      uint32_t x, y, z;
+      MortonDecode((parents[j] << 3) | static_cast<uint64_t>(child), x, y, z);
+      if ((p[last_level + j] & (1u << child)) == 0 && (x >= 33 || y >= 33 || z >= 33)) {
+        p[last_level + j] = static_cast<uint8_t>(p[last_level + j] | (1u << child));
+        Put(p, kBvoVoxelCount, voxels + 1);
+        return Assemble(c);
+      }
+    }
+  }
+  return InvalidArgument("box_r33_raw has no last-level node next to the clipped faces");
+}
+
+Status AddRawFlips(MalformedSuite& s) {
+  const auto& raw_chunks = s.bases.raw_chunks;
   {
     // The first node byte of the last level with one bit set: flipping it leaves a node with no children.
     std::vector<Chunk> c = raw_chunks;
@@ -954,38 +978,11 @@ Status AddOctreeFlips(MalformedSuite& s) {
                  p[at] = static_cast<uint8_t>(p[at] | (1u << std::countr_one(p[at])));
                }),
         kCorrupt, "more than the 10952 voxels the stream declares");
-  {
-    // R = 33: a last-level node of the clipped cube gains a child at x = 33; the voxel count is raised to
-    // match, so the clipping check itself must refuse it.
-    std::vector<Chunk> c = clipped_chunks;
-    std::vector<uint8_t>& p = Payload(c, kChunkBvo);
-    const uint64_t voxels = Get(p, kBvoVoxelCount);
-    const std::span<const uint8_t> node_bytes(p.data() + kBvoData, p.size() - kBvoData);
-    auto bvo = Bvo::FromNodeBytes(33, {node_bytes.begin(), node_bytes.end()}, voxels);
-    if (!bvo.ok()) return bvo.status();
-    std::vector<uint64_t> parents;
-    for (uint64_t code : bvo->ToMortonCodes()) {
-      if (parents.empty() || parents.back() != code >> 3) parents.push_back(code >> 3);
-    }
-    const size_t last_level = p.size() - parents.size();
-    bool done = false;
-    for (size_t j = 0; j < parents.size() && !done; ++j) {
-      for (int child = 0; child < 8 && !done; ++child) {
-        uint32_t x, y, z;
-        MortonDecode((parents[j] << 3) | static_cast<uint64_t>(child), x, y, z);
-        if ((p[last_level + j] & (1u << child)) == 0 && (x >= 33 || y >= 33 || z >= 33)) {
-          p[last_level + j] = static_cast<uint8_t>(p[last_level + j] | (1u << child));
-          Put(p, kBvoVoxelCount, voxels + 1);
-          done = true;
-        }
-      }
-    }
-    if (!done) return InvalidArgument("box_r33_raw has no last-level node next to the clipped faces");
-    s.Add("flip_raw_child_outside_cube.oic", "flipped_bits",
-          "R = 33: a raw node byte marks a voxel at coordinate 33, outside [0, 33); voxel count and CRC "
-          "matching",
-          Assemble(c), kCorrupt, "outside the cube of side 33");
-  }
+  OIC_ASSIGN_OR_RETURN(std::vector<uint8_t> outside, ChildOutsideClippedCube(s.bases.clipped_chunks));
+  s.Add(
+      "flip_raw_child_outside_cube.oic", "flipped_bits",
+      "R = 33: a raw node byte marks a voxel at coordinate 33, outside [0, 33); voxel count and CRC matching",
+      std::move(outside), kCorrupt, "outside the cube of side 33");
   return Status::Ok();
 }
 
@@ -1379,23 +1376,24 @@ void AddChunkOrder(MalformedSuite& s) {
 }
 
 // Bombs: small files that claim (or would expand to) enormous octrees. Each must fail fast, in bounded
-// memory.
-void AddBombs(MalformedSuite& s) {
-  const auto& afx_chunks = s.bases.afx_chunks;
-  auto deep_header = [&](Profile profile) {
-    std::vector<uint8_t> h = Payload(afx_chunks, kChunkHeader);
-    Put(h, kHeaderResolution, 65536);
-    h[kHeaderProfile.offset] = static_cast<uint8_t>(profile);
-    return h;
-  };
-  auto bvo_payload = [](uint64_t nodes, uint64_t voxels, std::span<const uint8_t> data) {
-    ByteWriter w;
-    FieldWriter fields{w};
-    const BvoChunkHeader counts{nodes, voxels};
-    VisitBvoChunkFields(fields, counts);
-    w.Bytes(data);
-    return w.Take();
-  };
+// memory. Their header is torus_r64_afx's with R = 65536 and the profile given.
+std::vector<uint8_t> DeepHeader(const MalformedSuite& s, Profile profile) {
+  std::vector<uint8_t> h = Payload(s.bases.afx_chunks, kChunkHeader);
+  Put(h, kHeaderResolution, 65536);
+  h[kHeaderProfile.offset] = static_cast<uint8_t>(profile);
+  return h;
+}
+std::vector<uint8_t> BvoPayload(uint64_t nodes, uint64_t voxels, std::span<const uint8_t> data) {
+  ByteWriter w;
+  FieldWriter fields{w};
+  const BvoChunkHeader counts{nodes, voxels};
+  VisitBvoChunkFields(fields, counts);
+  w.Bytes(data);
+  return w.Take();
+}
+
+// Bombs by their counts alone: a byte or four of node data under counts beyond the limits.
+void AddClaimBombs(MalformedSuite& s) {
   const uint64_t full_depth16_nodes = [] {
     uint64_t n = 0;
     for (int k = 0; k < 16; ++k) n += uint64_t{1} << (3 * k);
@@ -1404,27 +1402,31 @@ void AddBombs(MalformedSuite& s) {
   const std::vector<uint8_t> one_ff = {0xFF};
   s.Add("bomb_full_depth16_claim.oic", "bomb",
         "R = 65536 raw: the counts of a full depth-16 octree (4.1e13 nodes, 2^48 voxels), one node byte",
-        Assemble({{kChunkHeader, deep_header(Profile::kRaw)},
-                  {kChunkBvo, bvo_payload(full_depth16_nodes, uint64_t{1} << 48, one_ff)},
+        Assemble({{kChunkHeader, DeepHeader(s, Profile::kRaw)},
+                  {kChunkBvo, BvoPayload(full_depth16_nodes, uint64_t{1} << 48, one_ff)},
                   {kChunkEnd, {}}}),
         kLimit, "nodes exceed the limit of 268435456");
   s.Add("bomb_billions_of_voxels.oic", "bomb",
         "R = 65536 afx: 2^20 nodes said to hold 2^33 voxels, a 4-byte stream",
-        Assemble({{kChunkHeader, deep_header(Profile::kAfx)},
-                  {kChunkBvo, bvo_payload(uint64_t{1} << 20, uint64_t{1} << 33, std::vector<uint8_t>(4, 0))},
+        Assemble({{kChunkHeader, DeepHeader(s, Profile::kAfx)},
+                  {kChunkBvo, BvoPayload(uint64_t{1} << 20, uint64_t{1} << 33, std::vector<uint8_t>(4, 0))},
                   {kChunkEnd, {}}}),
         kLimit, "voxels exceed the limit of 1073741824");
   s.Add("bomb_memory_budget.oic", "bomb",
         "R = 65536 raw: 2^28 nodes and 2^28 voxels, 4.5 GiB to expand, 1 byte given",
-        Assemble({{kChunkHeader, deep_header(Profile::kRaw)},
-                  {kChunkBvo, bvo_payload(uint64_t{1} << 28, uint64_t{1} << 28, one_ff)},
+        Assemble({{kChunkHeader, DeepHeader(s, Profile::kRaw)},
+                  {kChunkBvo, BvoPayload(uint64_t{1} << 28, uint64_t{1} << 28, one_ff)},
                   {kChunkEnd, {}}}),
         kLimit, "exceed the memory limit");
   s.Add("bomb_afx_tiny_payload.oic", "bomb", "R = 65536 afx: 2^27 nodes in a 4-byte range-coded stream",
-        Assemble({{kChunkHeader, deep_header(Profile::kAfx)},
-                  {kChunkBvo, bvo_payload(uint64_t{1} << 27, uint64_t{1} << 24, std::vector<uint8_t>(4, 0))},
+        Assemble({{kChunkHeader, DeepHeader(s, Profile::kAfx)},
+                  {kChunkBvo, BvoPayload(uint64_t{1} << 27, uint64_t{1} << 24, std::vector<uint8_t>(4, 0))},
                   {kChunkEnd, {}}}),
         kTruncated, "cannot be coded in 4 bytes");
+}
+
+// Bombs of real node data whose levels outgrow the voxel count declared.
+void AddOutgrowingBombs(MalformedSuite& s) {
   {
     // A real afx stream of 2^22 0xFF node bytes (a full octree through level 7 and into level 8), which the
     // counts call a whole depth-16 octree of 2^22 nodes and 2^18 voxels: at the boundary of level 7, whose
@@ -1434,8 +1436,8 @@ void AddBombs(MalformedSuite& s) {
     s.Add("bomb_afx_full_tree.oic", "bomb",
           "R = 65536 afx: a range-coded full octree of 2^22 0xFF node bytes claimed to be all the nodes of a "
           "depth-16 tree",
-          Assemble({{kChunkHeader, deep_header(Profile::kAfx)},
-                    {kChunkBvo, bvo_payload(ff.size(), uint64_t{1} << 18, stream)},
+          Assemble({{kChunkHeader, DeepHeader(s, Profile::kAfx)},
+                    {kChunkBvo, BvoPayload(ff.size(), uint64_t{1} << 18, stream)},
                     {kChunkEnd, {}}}),
           kCorrupt, "afx BVO: level 7 has 2097152 nodes, more than the 262144 voxels the stream declares");
   }
@@ -1445,8 +1447,8 @@ void AddBombs(MalformedSuite& s) {
     const std::vector<uint8_t> ff(1 + 8 + 64 + 512 + 4096, 0xFF);
     s.Add("bomb_raw_levels_outgrow_voxels.oic", "bomb",
           "R = 65536 raw: 4681 node bytes of 0xFF whose levels outgrow the 586 voxels declared",
-          Assemble({{kChunkHeader, deep_header(Profile::kRaw)},
-                    {kChunkBvo, bvo_payload(ff.size(), 586, ff)},
+          Assemble({{kChunkHeader, DeepHeader(s, Profile::kRaw)},
+                    {kChunkBvo, BvoPayload(ff.size(), 586, ff)},
                     {kChunkEnd, {}}}),
           kCorrupt, "more than the 586 voxels the stream declares");
   }
@@ -1454,14 +1456,14 @@ void AddBombs(MalformedSuite& s) {
     // R = 16 afx: a real stream of 73 0xFF node bytes (full through level 2) under the counts of a full
     // depth-4 tree with 147 voxels. Level 3's 512 nodes outgrow them at its boundary: corrupt, before the
     // decoder would run out of bytes in level 3 (which a check at the end reports as truncated).
-    std::vector<uint8_t> header = Payload(afx_chunks, kChunkHeader);
+    std::vector<uint8_t> header = Payload(s.bases.afx_chunks, kChunkHeader);
     Put(header, kHeaderResolution, 16);
     const std::vector<uint8_t> ff(1 + 8 + 64, 0xFF);
     s.Add("lie_afx_levels_outgrow_voxels.oic", "lying_count",
           "R = 16 afx: 73 coded node bytes of 0xFF under the counts of a full depth-4 tree (585 nodes) with "
           "147 voxels",
           Assemble({{kChunkHeader, header},
-                    {kChunkBvo, bvo_payload(1 + 8 + 64 + 512, 147, EncodeAfxBvo(ff, 3))},
+                    {kChunkBvo, BvoPayload(1 + 8 + 64 + 512, 147, EncodeAfxBvo(ff, 3))},
                     {kChunkEnd, {}}}),
           kCorrupt, "afx BVO: level 3 has 512 nodes, more than the 147 voxels the stream declares");
   }
@@ -1469,11 +1471,9 @@ void AddBombs(MalformedSuite& s) {
 
 // Not an .oic file at all (added last).
 void AddTextFile(MalformedSuite& s) {
-  {
-    const std::vector<uint8_t> text = {'h', 'e', 'l', 'l', 'o'};
-    s.Add("short_not_magic.oic", "magic", "a 5-byte text file: not an .oic file, and no prefix of one", text,
-          kCorrupt, "bad magic");
-  }
+  const std::vector<uint8_t> text = {'h', 'e', 'l', 'l', 'o'};
+  s.Add("short_not_magic.oic", "magic", "a 5-byte text file: not an .oic file, and no prefix of one", text,
+        kCorrupt, "bad magic");
 }
 
 }  // namespace
@@ -1484,7 +1484,8 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
   AddFirstSuite(suite);
   AddTruncations(suite);
   AddCrcFlips(suite);
-  OIC_RETURN_IF_ERROR(AddOctreeFlips(suite));
+  AddAfxFlips(suite);
+  OIC_RETURN_IF_ERROR(AddRawFlips(suite));
   AddCameraFlips(suite);
   AddImageAndTbvoFlips(suite);
   AddLyingCounts(suite);
@@ -1493,7 +1494,8 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
   AddTrailingBytes(suite);
   OIC_RETURN_IF_ERROR(AddImageForms(suite));
   AddChunkOrder(suite);
-  AddBombs(suite);
+  AddClaimBombs(suite);
+  AddOutgrowingBombs(suite);
   AddTextFile(suite);
   return std::move(suite.streams);
 }

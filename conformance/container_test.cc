@@ -47,23 +47,49 @@ Header HeaderFor(const Bvo& bvo, Profile profile = Profile::kRaw) {
 
 std::vector<uint8_t> BvoPayload(uint64_t nodes, uint64_t voxels, std::span<const uint8_t> data) {
   ByteWriter out;
-  out.U64(nodes);
-  out.U64(voxels);
+  FieldWriter fields{out};
+  const BvoChunkHeader counts{nodes, voxels};
+  VisitBvoChunkFields(fields, counts);
   out.Bytes(data);
   return out.Take();
 }
 
 // The magic and an OHDR chunk of these exact field bytes (any length), with a valid CRC; `rest` follows it.
 std::vector<uint8_t> WithRawHeader(std::span<const uint8_t> fields, std::span<const uint8_t> rest = {}) {
-  ByteWriter out;
-  out.Bytes(kMagic);
-  out.U32(static_cast<uint32_t>(fields.size()));
-  out.U32(kChunkHeader);
-  out.Bytes(fields);
-  out.U32(Crc32(std::span<const uint8_t>(out.data()).subspan(kMagic.size() + 4)));
-  out.Bytes(rest);
-  return out.Take();
+  std::vector<uint8_t> file(kMagic.begin(), kMagic.end());
+  AppendChunk(file, kChunkHeader, fields);
+  file.insert(file.end(), rest.begin(), rest.end());
+  return file;
 }
+
+// docs/bitstream.md's tables, checked at compile time against the field lists that read and write the
+// records: the numbers below are the page's, restated on purpose.
+consteval uint64_t HeaderAt(auto select) { return FieldPlaceOf<Header>(VisitHeaderFields, select).offset; }
+consteval uint64_t CameraAt(auto select) {
+  return FieldPlaceOf<CameraRecord>(VisitCameraFields, select).offset;
+}
+static_assert(kChunkPrefixSize == 8 && kChunkOverhead == 12, "§1: length, type, payload, CRC");
+static_assert(kHeaderSize == 48, "§2");
+static_assert(HeaderAt([](auto& h) -> auto& { return h.version_minor; }) == 2);
+static_assert(HeaderAt([](auto& h) -> auto& { return h.octree_resolution; }) == 4);
+static_assert(HeaderAt([](auto& h) -> auto& { return h.origin[0]; }) == 8);
+static_assert(HeaderAt([](auto& h) -> auto& { return h.scale; }) == 32);
+static_assert(HeaderAt([](auto& h) -> auto& { return h.profile; }) == 40);
+static_assert(HeaderAt([](auto& h) -> auto& { return h.flags; }) == 41);
+static_assert(HeaderAt([](auto& h) -> auto& { return h.reserved; }) == 42);
+static_assert(HeaderAt([](auto& h) -> auto& { return h.image_count; }) == 44);
+static_assert(kBvoChunkHeaderSize == 16, "§3: node_count, voxel_count");
+static_assert(kCamerasChunkHeaderSize == 4 && kCameraRecordSize == 56, "§4: count, then the records");
+static_assert(CameraAt([](auto& r) -> auto& { return r.camera.orientation[0]; }) == 12);
+static_assert(CameraAt([](auto& r) -> auto& { return r.camera.field_of_view[0]; }) == 28);
+static_assert(CameraAt([](auto& r) -> auto& { return r.camera.near_plane; }) == 36);
+static_assert(CameraAt([](auto& r) -> auto& { return r.camera.far_plane; }) == 40);
+static_assert(CameraAt([](auto& r) -> auto& { return r.camera.orthographic; }) == 44);
+static_assert(CameraAt([](auto& r) -> auto& { return r.reserved8; }) == 45);
+static_assert(CameraAt([](auto& r) -> auto& { return r.camera.width; }) == 48);
+static_assert(CameraAt([](auto& r) -> auto& { return r.camera.height; }) == 52);
+static_assert(kImageChunkHeaderSize == 12, "§5: the IMAG fields");
+static_assert(kTbvoChunkHeaderSize == 8, "§6: voxel_count");
 
 TEST(Container, RoundTripKeepsOctreeAndMapping) {
   for (Profile profile : {Profile::kRaw, Profile::kAfx})
@@ -90,14 +116,16 @@ TEST(Container, LayoutIsMagicHeaderBvoEnd) {
   ASSERT_TRUE(container.ok());
   ASSERT_EQ(container->chunks.size(), 3u);
   EXPECT_EQ(container->chunks[0].type, kChunkHeader);
-  EXPECT_EQ(container->chunks[0].offset, 8u);
-  EXPECT_EQ(container->chunks[0].payload.size(), 48u);  // docs/bitstream.md: the OHDR field table
+  EXPECT_EQ(container->chunks[0].offset, kMagic.size());
+  EXPECT_EQ(container->chunks[0].payload.size(), kHeaderSize);
   EXPECT_EQ(container->chunks[1].type, kChunkBvo);
-  EXPECT_EQ(container->chunks[1].payload.size(), 16 + bvo.node_count());
+  EXPECT_EQ(container->chunks[1].payload.size(), kBvoChunkHeaderSize + bvo.node_count());
   EXPECT_EQ(container->chunks[2].type, kChunkEnd);
-  EXPECT_EQ(file.size(), 8 + 3 * kChunkOverhead + 48 + 16 + bvo.node_count());
-  // The raw node bytes sit verbatim after the BVO chunk's 16-byte fixed part.
-  EXPECT_TRUE(std::equal(bvo.nodes().begin(), bvo.nodes().end(), container->chunks[1].payload.begin() + 16));
+  EXPECT_EQ(file.size(),
+            kMagic.size() + 3 * kChunkOverhead + kHeaderSize + kBvoChunkHeaderSize + bvo.node_count());
+  // The raw node bytes sit verbatim after the BVO chunk's fixed part.
+  EXPECT_TRUE(std::equal(bvo.nodes().begin(), bvo.nodes().end(),
+                         container->chunks[1].payload.begin() + kBvoChunkHeaderSize));
 }
 
 TEST(Container, EveryPrefixFailsAndTrailingBytesFail) {
@@ -138,22 +166,13 @@ TEST(Container, RejectsBadFraming) {
               "shorter than the magic");
 
   std::vector<uint8_t> crc = file;
-  crc[8 + 8 + 4] ^= 1;  // inside the OHDR payload
+  crc[kMagic.size() + kChunkPrefixSize + 4] ^= 1;  // inside the OHDR payload
   ExpectError(crc, StatusCode::kCorrupt, "'OHDR' at byte offset 8: CRC-32 mismatch");
 
   {  // OHDR not first: the same chunks, BVO moved in front
-    const Container c = ParseContainer(file, {}).value();
-    auto bytes_of = [&](const ChunkView& v) {
-      const auto begin = file.begin() + static_cast<std::ptrdiff_t>(v.offset);
-      return std::vector<uint8_t>(begin,
-                                  begin + static_cast<std::ptrdiff_t>(kChunkOverhead + v.payload.size()));
-    };
-    std::vector<uint8_t> f(kMagic.begin(), kMagic.end());
-    for (int i : {1, 0, 2}) {
-      const std::vector<uint8_t> chunk = bytes_of(c.chunks[i]);
-      f.insert(f.end(), chunk.begin(), chunk.end());
-    }
-    ExpectError(f, StatusCode::kCorrupt, "the first chunk must be OHDR");
+    std::vector<Chunk> chunks = SplitChunks(file).value();
+    std::swap(chunks[0], chunks[1]);
+    ExpectError(AssembleChunks(chunks), StatusCode::kCorrupt, "the first chunk must be OHDR");
   }
   {  // BVO chunk missing, then twice
     ContainerWriter none(HeaderFor(bvo));
@@ -171,8 +190,8 @@ TEST(Container, RejectsBadFraming) {
   }
   {  // a chunk's length running past the end of the file
     std::vector<uint8_t> f = file;
-    const size_t bvo_at = 8 + kChunkOverhead + 48;
-    f[bvo_at + 3] = 0x7F;
+    const size_t bvo_at = kMagic.size() + kChunkOverhead + kHeaderSize;
+    f[bvo_at + 3] = 0x7F;  // the length's high byte
     ExpectError(f, StatusCode::kTruncated, "declares");
   }
 }
@@ -274,7 +293,7 @@ TEST(Container, RejectsMisplacedAndMalformedFramingChunks) {
     rest.AddChunk(kChunkBvo, payload);
     const std::vector<uint8_t> whole = rest.Finish();
     // The chunks after the writer's own magic and OHDR.
-    const auto tail = std::span<const uint8_t>(whole).subspan(kMagic.size() + kChunkOverhead + 48);
+    const auto tail = std::span<const uint8_t>(whole).subspan(kMagic.size() + kChunkOverhead + kHeaderSize);
     std::vector<uint8_t> longer = SerializeHeader(HeaderFor(bvo));
     longer.push_back(0);
     ExpectError(WithRawHeader(longer, tail), StatusCode::kCorrupt, "OHDR has 1 trailing bytes");

@@ -55,13 +55,15 @@ Status CheckMagic(std::span<const uint8_t> file) {
   const size_t checked = std::min(file.size(), kMagic.size());
   if (!std::equal(kMagic.begin(), kMagic.begin() + checked, file.begin()))
     return Corrupt("not an .oic file (bad magic)");
-  if (file.size() < kMagic.size()) return Truncated("file is ", file.size(), " bytes, shorter than the magic");
+  if (file.size() < kMagic.size())
+    return Truncated("file is ", file.size(), " bytes, shorter than the magic");
   return Status::Ok();
 }
 
 Status CheckChunkCrc(const ChunkView& chunk) {
   if (Crc32(TypeBytes(chunk.type), chunk.payload) != chunk.crc) {
-    return Corrupt("chunk '", ChunkTypeName(chunk.type), "' at byte offset ", chunk.offset, ": CRC-32 mismatch");
+    return Corrupt("chunk '", ChunkTypeName(chunk.type), "' at byte offset ", chunk.offset,
+                   ": CRC-32 mismatch");
   }
   return Status::Ok();
 }

@@ -1,7 +1,7 @@
 // The chunk framing of an .oic file (docs/bitstream.md §1), declared once: the magic, then chunks of
-// length:u32, type:u32, payload, crc:u32 (CRC-32 of type and payload). The one splitter and the one assembler:
-// the container reader, the container writer, the conformance suite, the tests and the fuzzers all read and
-// frame chunks here, so the framing is written in no other place.
+// length:u32, type:u32, payload, crc:u32 (CRC-32 of type and payload). The one splitter and the one
+// assembler: the container reader, the container writer, the conformance suite, the tests and the fuzzers all
+// read and frame chunks here, so the framing is written in no other place.
 #pragma once
 
 #include <array>
@@ -79,7 +79,7 @@ class ChunkSplitter {
   uint64_t pos_;
 };
 
-// ---- Owning chunks: for building and editing whole files (the writer, the conformance suite, tests, fuzzers)
+// ---- Owning chunks, for building and editing whole files: find a chunk, change its payload, assemble. ----
 
 struct Chunk {
   uint32_t type = 0;
@@ -90,8 +90,8 @@ struct Chunk {
 void AppendChunk(std::vector<uint8_t>& file, uint32_t type, std::span<const uint8_t> payload);
 // The magic, then every chunk framed, in order: a file with every length and CRC right.
 std::vector<uint8_t> AssembleChunks(std::span<const Chunk> chunks);
-// The inverse: the magic checked, then every chunk in file order, their CRCs checked when check_crc. Reads past
-// OEND too; judges nothing else.
+// The inverse: the magic checked, then every chunk in file order, their CRCs checked when check_crc. Reads
+// past OEND too; judges nothing else.
 StatusOr<std::vector<Chunk>> SplitChunks(std::span<const uint8_t> file, bool check_crc = true);
 // The index of the ordinal-th chunk of a type.
 std::optional<size_t> FindChunk(std::span<const Chunk> chunks, uint32_t type, int ordinal = 0);

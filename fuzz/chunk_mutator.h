@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-#include "fuzz/chunks.h"
+#include "decoder/chunks.h"
 
 extern "C" size_t LLVMFuzzerMutate(uint8_t* data, size_t size, size_t max_size);
 
@@ -19,11 +19,12 @@ namespace oic::fuzz {
 
 // The body of LLVMFuzzerCustomMutator for a target whose input is a whole .oic file.
 inline size_t MutateChunks(uint8_t* data, size_t size, size_t max_size, unsigned int seed) {
-  std::vector<RawChunk> chunks;
   // One mutation in eight ignores the structure, so framing and CRC errors stay covered.
-  if ((seed & 7) == 0 || !SplitChunks(data, size, chunks) || chunks.empty()) {
-    return LLVMFuzzerMutate(data, size, max_size);
-  }
+  if ((seed & 7) == 0) return LLVMFuzzerMutate(data, size, max_size);
+  // Read leniently: a wrong CRC is rewritten, not refused.
+  auto split = SplitChunks(std::span<const uint8_t>(data, size), /*check_crc=*/false);
+  if (!split.ok() || split->empty()) return LLVMFuzzerMutate(data, size, max_size);
+  std::vector<Chunk>& chunks = *split;
   seed >>= 3;
   const size_t pick = seed % chunks.size();
   switch ((seed >> 8) % 10) {
@@ -37,14 +38,14 @@ inline size_t MutateChunks(uint8_t* data, size_t size, size_t max_size, unsigned
       std::swap(chunks[pick], chunks[(seed >> 16) % chunks.size()]);
       break;
     default: {  // mutate a payload in place, letting it grow a little
-      RawChunk& chunk = chunks[pick];
+      Chunk& chunk = chunks[pick];
       const size_t old_size = chunk.payload.size();
       chunk.payload.resize(old_size + 64);
       chunk.payload.resize(LLVMFuzzerMutate(chunk.payload.data(), old_size, chunk.payload.size()));
       break;
     }
   }
-  const std::vector<uint8_t> joined = JoinChunks(chunks);
+  const std::vector<uint8_t> joined = AssembleChunks(chunks);
   if (joined.size() > max_size) return LLVMFuzzerMutate(data, size, max_size);
   std::memcpy(data, joined.data(), joined.size());
   return joined.size();

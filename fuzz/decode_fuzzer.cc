@@ -27,7 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     uint64_t expected_offset = oic::kMagic.size();
     for (const oic::ChunkView& chunk : chunks) {
       OIC_FUZZ_CHECK(chunk.offset == expected_offset);
-      OIC_FUZZ_CHECK(chunk.payload.data() == data + chunk.offset + 8);
+      OIC_FUZZ_CHECK(chunk.payload.data() == data + chunk.payload_offset());
       expected_offset += oic::kChunkOverhead + chunk.payload.size();
     }
     OIC_FUZZ_CHECK(expected_offset == size);

@@ -43,7 +43,6 @@
 #include "decoder/byte_reader.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
-#include "fuzz/chunks.h"
 
 namespace fs = std::filesystem;
 
@@ -161,10 +160,9 @@ Bytes Assemble(const oic::OctreeImage& image, oic::Profile profile, ImageStyle s
   writer.AddChunk(oic::kChunkCameras, oic::EncodeCamerasChunk(image.cameras));
   writer.AddChunk(oic::kChunkBvo, oic::EncodeBvoChunk(image.bvo, profile));
   if (!image.voxel_image_index.empty()) {
-    oic::ByteWriter tbvo;
-    tbvo.U64(image.bvo.voxel_count());
-    tbvo.Bytes(Check(oic::EncodeTbvo(image.bvo, image.voxel_image_index, header.image_count), "TBVO"));
-    writer.AddChunk(oic::kChunkTbvo, tbvo.data());
+    writer.AddChunk(
+        oic::kChunkTbvo,
+        Check(oic::EncodeTbvoChunk(image.bvo, image.voxel_image_index, header.image_count), "TBVO"));
   }
   for (uint32_t i = 0; i < image.images.size(); ++i) {
     writer.AddChunk(oic::kChunkImage, StyledImageChunk(image.images[i], i, style, quality));
@@ -501,11 +499,9 @@ std::vector<uint8_t> DirectionIndices(const oic::Bvo& bvo) {
 void SplitStream(SeedWriter& seeds, const std::string& name, const Bytes& file) {
   for (const char* target : {"decode_fuzzer", "chunk_fuzzer", "roundtrip_fuzzer", "c_api_fuzzer"})
     seeds.Write(target, name, file);
-  std::vector<oic::fuzz::RawChunk> chunks;
-  if (!oic::fuzz::SplitChunks(file.data(), file.size(), chunks) || chunks.empty() ||
-      chunks.front().type != oic::kChunkHeader) {
-    return;
-  }
+  auto split = oic::SplitChunks(file, /*check_crc=*/false);
+  if (!split.ok() || split->empty() || split->front().type != oic::kChunkHeader) return;
+  const std::vector<oic::Chunk>& chunks = *split;
   oic::Header header;
   oic::ByteReader fields(chunks.front().payload);
   oic::FieldReader reader{fields};
@@ -513,11 +509,11 @@ void SplitStream(SeedWriter& seeds, const std::string& name, const Bytes& file) 
   const oic::DecodeLimits limits;  // the defaults: seeds may be larger than the fuzzers accept
   if (fields.overrun() || !oic::CheckHeader(header, limits).ok()) return;
 
-  const oic::fuzz::RawChunk* bvo_chunk = nullptr;
-  const oic::fuzz::RawChunk* cams_chunk = nullptr;
-  const oic::fuzz::RawChunk* tbvo_chunk = nullptr;
-  std::vector<const oic::fuzz::RawChunk*> imag_chunks;
-  for (const oic::fuzz::RawChunk& c : chunks) {
+  const oic::Chunk* bvo_chunk = nullptr;
+  const oic::Chunk* cams_chunk = nullptr;
+  const oic::Chunk* tbvo_chunk = nullptr;
+  std::vector<const oic::Chunk*> imag_chunks;
+  for (const oic::Chunk& c : chunks) {
     if (c.type == oic::kChunkBvo && bvo_chunk == nullptr) bvo_chunk = &c;
     if (c.type == oic::kChunkCameras && cams_chunk == nullptr) cams_chunk = &c;
     if (c.type == oic::kChunkTbvo && tbvo_chunk == nullptr) tbvo_chunk = &c;

@@ -53,6 +53,17 @@ std::vector<uint8_t> EncodeCamerasChunk(const std::vector<Camera>& cameras) {
   return out.Take();
 }
 
+StatusOr<std::vector<uint8_t>> EncodeTbvoChunk(const Bvo& bvo, std::span<const uint8_t> voxel_image_index,
+                                               uint32_t image_count) {
+  ByteWriter out;
+  FieldWriter writer{out};
+  const TbvoChunkHeader h{bvo.voxel_count()};
+  VisitTbvoChunkFields(writer, h);
+  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> stream, EncodeTbvo(bvo, voxel_image_index, image_count));
+  out.Bytes(stream);
+  return out.Take();
+}
+
 void FillBackgroundColour(RgbaImage& image) {
   // Level 0 is the image; each coarser level averages the covered pixels of 2x2 blocks ("push"), then each
   // uncovered pixel takes its parent's colour on the way back down ("pull").
@@ -205,15 +216,10 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const
       return InvalidArgument("cannot encode a TBVO for ", image.cameras.size(), " images (at most ",
                              kMaxTbvoImages, ")");
     }
-    ByteWriter tbvo;
-    FieldWriter fields{tbvo};
-    const TbvoChunkHeader th{bvo.voxel_count()};
-    VisitTbvoChunkFields(fields, th);
     OIC_ASSIGN_OR_RETURN(
-        const std::vector<uint8_t> stream,
-        EncodeTbvo(bvo, image.voxel_image_index, static_cast<uint32_t>(image.cameras.size())));
-    tbvo.Bytes(stream);
-    OIC_RETURN_IF_ERROR(add(kChunkTbvo, tbvo.data(), &s.tbvo_bytes));
+        const std::vector<uint8_t> tbvo,
+        EncodeTbvoChunk(bvo, image.voxel_image_index, static_cast<uint32_t>(image.cameras.size())));
+    OIC_RETURN_IF_ERROR(add(kChunkTbvo, tbvo, &s.tbvo_bytes));
   }
   for (size_t i = 0; i < image.images.size(); ++i) {
     uint64_t alpha = 0;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "decoder/bvo.h"
@@ -38,6 +39,9 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const Bvo& bvo, const EncodeOpt
 // The chunk payloads alone, each the mirror of its decoder in decoder/octree_image_decoder.h.
 std::vector<uint8_t> EncodeBvoChunk(const Bvo& bvo, Profile profile);
 std::vector<uint8_t> EncodeCamerasChunk(const std::vector<Camera>& cameras);
+// The TBVO chunk: the voxel count, then the range-coded voxelImageIndex (codec/encoders/tbvo_encoder.h).
+StatusOr<std::vector<uint8_t>> EncodeTbvoChunk(const Bvo& bvo, std::span<const uint8_t> voxel_image_index,
+                                               uint32_t image_count);
 StatusOr<std::vector<uint8_t>> EncodeImageChunk(const RgbaImage& pixels, bool has_alpha, uint32_t ordinal,
                                                 const EncodeOptions& options,
                                                 uint64_t* alpha_bytes = nullptr);
