@@ -19,8 +19,8 @@ TEST(Chunks, AppendFramesLengthTypePayloadCrc) {
 }
 
 TEST(Chunks, SplitInvertsAssemble) {
-  const std::vector<Chunk> chunks = {{ChunkType("OHDR"), {9, 8}}, {ChunkType("xtra"), {}},
-                                     {ChunkType("OEND"), {}}};
+  const std::vector<Chunk> chunks = {
+      {ChunkType("OHDR"), {9, 8}}, {ChunkType("xtra"), {}}, {ChunkType("OEND"), {}}};
   const std::vector<uint8_t> file = AssembleChunks(chunks);
   EXPECT_TRUE(std::equal(kMagic.begin(), kMagic.end(), file.begin()));
   auto split = SplitChunks(file);
