@@ -43,12 +43,24 @@ std::vector<uint8_t> EncodeBvoChunk(const Bvo& bvo, Profile profile) {
 
 std::vector<uint8_t> EncodeCamerasChunk(const std::vector<Camera>& cameras) {
   ByteWriter out;
-  out.U32(static_cast<uint32_t>(cameras.size()));
   FieldWriter writer{out};
+  const CamerasChunkHeader h{static_cast<uint32_t>(cameras.size())};
+  VisitCamerasChunkFields(writer, h);
   for (const Camera& camera : cameras) {
     const CameraRecord record{camera};
     VisitCameraFields(writer, record);
   }
+  return out.Take();
+}
+
+StatusOr<std::vector<uint8_t>> EncodeTbvoChunk(const Bvo& bvo, std::span<const uint8_t> voxel_image_index,
+                                               uint32_t image_count) {
+  ByteWriter out;
+  FieldWriter writer{out};
+  const TbvoChunkHeader h{bvo.voxel_count()};
+  VisitTbvoChunkFields(writer, h);
+  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> stream, EncodeTbvo(bvo, voxel_image_index, image_count));
+  out.Bytes(stream);
   return out.Take();
 }
 
@@ -204,15 +216,10 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const
       return InvalidArgument("cannot encode a TBVO for ", image.cameras.size(), " images (at most ",
                              kMaxTbvoImages, ")");
     }
-    ByteWriter tbvo;
-    FieldWriter fields{tbvo};
-    const TbvoChunkHeader th{bvo.voxel_count()};
-    VisitTbvoChunkFields(fields, th);
     OIC_ASSIGN_OR_RETURN(
-        const std::vector<uint8_t> stream,
-        EncodeTbvo(bvo, image.voxel_image_index, static_cast<uint32_t>(image.cameras.size())));
-    tbvo.Bytes(stream);
-    OIC_RETURN_IF_ERROR(add(kChunkTbvo, tbvo.data(), &s.tbvo_bytes));
+        const std::vector<uint8_t> tbvo,
+        EncodeTbvoChunk(bvo, image.voxel_image_index, static_cast<uint32_t>(image.cameras.size())));
+    OIC_RETURN_IF_ERROR(add(kChunkTbvo, tbvo, &s.tbvo_bytes));
   }
   for (size_t i = 0; i < image.images.size(); ++i) {
     uint64_t alpha = 0;
