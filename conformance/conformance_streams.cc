@@ -437,7 +437,8 @@ std::vector<uint8_t> AlphaPlane(const RgbaImage& image) {
 StatusOr<Bvo> FromIngest(const std::string& model, uint32_t resolution) {
   IngestOptions options;
   options.resolution = resolution;
-  OIC_ASSIGN_OR_RETURN(VoxelSet set, IngestProceduralModel(model, options));
+  OIC_ASSIGN_OR_RETURN(Scene scene, LoadProceduralScene(model, options));
+  VoxelSet& set = scene.voxels;
   OIC_ASSIGN_OR_RETURN(Bvo bvo, Bvo::FromMortonCodes(set.resolution, std::move(set.codes)));
   bvo.set_mapping(set.mapping);
   return bvo;

@@ -1,7 +1,10 @@
 // Little-endian reader over a byte span that can never read past its end: past the end it returns zeros and
-// remembers the overrun, which Close() reports. Callers check once per structure, not per read.
+// remembers the overrun, which Close() reports. Callers check once per structure, not per read. Debug builds
+// assert, when the reader goes, that an overrun was seen (overrun() or Close() asked after it): zeros read
+// past the end must never pass for data, nor a truncation be reported as something else.
 #pragma once
 
+#include <cassert>
 #include <cstdint>
 #include <cstring>
 #include <span>
@@ -16,6 +19,11 @@ class ByteReader {
   // base_offset: where data[0] sits in the whole file, so errors can name absolute byte offsets.
   explicit ByteReader(std::span<const uint8_t> data, uint64_t base_offset = 0)
       : data_(data), base_offset_(base_offset) {}
+  ByteReader(const ByteReader&) = default;
+  ByteReader& operator=(const ByteReader&) = default;
+#ifndef NDEBUG
+  ~ByteReader() { assert((!overrun_ || overrun_seen_) && "a ByteReader ran past its end unchecked"); }
+#endif
 
   uint8_t U8() { return static_cast<uint8_t>(Read(1)); }
   uint16_t U16() { return static_cast<uint16_t>(Read(2)); }
@@ -48,10 +56,14 @@ class ByteReader {
   uint64_t position() const { return pos_; }
   uint64_t absolute_position() const { return base_offset_ + pos_; }
   uint64_t remaining() const { return data_.size() - pos_; }
-  bool overrun() const { return overrun_; }
+  bool overrun() const {
+    overrun_seen_ = overrun_;
+    return overrun_;
+  }
 
   // Truncated when any read ran past the end; Corrupt when require_end and bytes are left over.
   Status Close(const std::string& what, bool require_end) const {
+    overrun_seen_ = overrun_;
     if (overrun_) {
       return Truncated(what, " ends early: ", data_.size(), " bytes at byte offset ", base_offset_,
                        " are too few");
@@ -80,6 +92,8 @@ class ByteReader {
   uint64_t base_offset_;
   size_t pos_ = 0;
   bool overrun_ = false;
+  mutable bool overrun_seen_ =
+      false;  // the last overrun() or Close() saw the overrun (debug builds check it)
 };
 
 // Adapts a ByteReader to the field lists (VisitHeaderFields and friends in decoder/container.h).

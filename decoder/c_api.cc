@@ -33,29 +33,21 @@ static_assert(static_cast<int>(OIC_IMAGE_CODEC_PNG) == static_cast<int>(oic::Ima
 static_assert(static_cast<int>(OIC_PROFILE_RAW) == static_cast<int>(oic::Profile::kRaw) &&
               static_cast<int>(OIC_PROFILE_AFX) == static_cast<int>(oic::Profile::kAfx));
 
-oic_status ToCStatus(oic::StatusCode code) {
-  switch (code) {
-    case oic::StatusCode::kOk:
-      return OIC_OK;
-    case oic::StatusCode::kInvalidArgument:
-      return OIC_ERROR_INVALID_ARGUMENT;
-    case oic::StatusCode::kTruncated:
-      return OIC_ERROR_TRUNCATED;
-    case oic::StatusCode::kCorrupt:
-      return OIC_ERROR_CORRUPT;
-    case oic::StatusCode::kLimitExceeded:
-      return OIC_ERROR_LIMIT_EXCEEDED;
-    case oic::StatusCode::kUnsupported:
-      return OIC_ERROR_UNSUPPORTED;
-    case oic::StatusCode::kIoError:
-      return OIC_ERROR_IO;
-    case oic::StatusCode::kOutOfMemory:
-      return OIC_ERROR_OUT_OF_MEMORY;
-    case oic::StatusCode::kInternal:
-      return OIC_ERROR_INTERNAL;
-  }
-  return OIC_ERROR_INTERNAL;
+// The C codes are the C++ ones, value for value (and so are their names: oic_status_string).
+constexpr bool SameCode(oic_status c, oic::StatusCode cxx) {
+  return static_cast<int>(c) == static_cast<int>(cxx);
 }
+static_assert(SameCode(OIC_OK, oic::StatusCode::kOk) &&
+              SameCode(OIC_ERROR_INVALID_ARGUMENT, oic::StatusCode::kInvalidArgument) &&
+              SameCode(OIC_ERROR_TRUNCATED, oic::StatusCode::kTruncated) &&
+              SameCode(OIC_ERROR_CORRUPT, oic::StatusCode::kCorrupt) &&
+              SameCode(OIC_ERROR_LIMIT_EXCEEDED, oic::StatusCode::kLimitExceeded) &&
+              SameCode(OIC_ERROR_UNSUPPORTED, oic::StatusCode::kUnsupported) &&
+              SameCode(OIC_ERROR_IO, oic::StatusCode::kIoError) &&
+              SameCode(OIC_ERROR_OUT_OF_MEMORY, oic::StatusCode::kOutOfMemory) &&
+              SameCode(OIC_ERROR_INTERNAL, oic::StatusCode::kInternal));
+
+oic_status ToCStatus(oic::StatusCode code) { return static_cast<oic_status>(code); }
 
 void WriteError(const std::string& message, char* error, size_t error_size) noexcept {
   if (!error || error_size == 0) return;
@@ -170,27 +162,8 @@ extern "C" {
 const char* oic_version_string(void) { return OIC_VERSION; }
 
 const char* oic_status_string(oic_status status) {
-  switch (status) {
-    case OIC_OK:
-      return "ok";
-    case OIC_ERROR_INVALID_ARGUMENT:
-      return "invalid argument";
-    case OIC_ERROR_TRUNCATED:
-      return "truncated";
-    case OIC_ERROR_CORRUPT:
-      return "corrupt";
-    case OIC_ERROR_LIMIT_EXCEEDED:
-      return "limit exceeded";
-    case OIC_ERROR_UNSUPPORTED:
-      return "unsupported";
-    case OIC_ERROR_IO:
-      return "i/o error";
-    case OIC_ERROR_OUT_OF_MEMORY:
-      return "out of memory";
-    case OIC_ERROR_INTERNAL:
-      return "internal error";
-  }
-  return "unknown";
+  if (status < OIC_OK || status > OIC_ERROR_INTERNAL) return "unknown";
+  return oic::StatusCodeName(static_cast<oic::StatusCode>(status));
 }
 
 oic_status oic_limits_init(oic_limits* limits, size_t struct_size) {

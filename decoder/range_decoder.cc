@@ -3,6 +3,7 @@
 namespace oic {
 
 Status RangeDecoder::Close() const {
+  failure_seen_ = Failed();
   if (position_ > data_.size()) {
     return Truncated("range-coded stream of ", data_.size(), " bytes ended ", position_ - data_.size(),
                      " bytes early");

@@ -9,9 +9,12 @@
 // renormalisation, so the decoder knows where the stream ends. Reads past the end return zeros and count the
 // overrun (the hot loop has no error branches); Close() then reports Truncated. Bytes left unread are
 // "trailing bytes" (Corrupt). A valid stream also never yields a target at or above the total; such a target
-// (only garbage produces one) is clamped and remembered, and Close() reports it as Corrupt.
+// (only garbage produces one) is clamped and remembered, and Close() reports it as Corrupt. Debug builds
+// assert, when the decoder goes, that such a failure was seen (failed(), overrun() or Close() asked after
+// it).
 #pragma once
 
+#include <cassert>
 #include <cstdint>
 #include <span>
 
@@ -28,6 +31,11 @@ class RangeDecoder {
   explicit RangeDecoder(std::span<const uint8_t> data) : data_(data) {
     for (int i = 0; i < kRangeCoderPrefixBytes; ++i) code_ = (code_ << 8) | NextByte();
   }
+  RangeDecoder(const RangeDecoder&) = default;
+  RangeDecoder& operator=(const RangeDecoder&) = default;
+#ifndef NDEBUG
+  ~RangeDecoder() { assert((!Failed() || failure_seen_) && "a RangeDecoder failed unchecked"); }
+#endif
 
   // First half of decoding a symbol: the cumulative frequency target in [0, total), 0 < total <= 2^16.
   uint32_t DecodeTarget(uint32_t total) {
@@ -63,14 +71,18 @@ class RangeDecoder {
   // Bytes read so far, including the zeros fed past the end.
   uint64_t consumed() const { return position_; }
   // Bytes read past the end of the data (0 for every prefix of a decode of a complete stream).
-  uint64_t overrun() const { return position_ > data_.size() ? position_ - data_.size() : 0; }
+  uint64_t overrun() const {
+    failure_seen_ = Failed();
+    return position_ > data_.size() ? position_ - data_.size() : 0;
+  }
   // Whether garbage has been seen: a read past the end or a target outside the interval.
-  bool failed() const { return out_of_interval_ || position_ > data_.size(); }
+  bool failed() const { return failure_seen_ = Failed(); }
 
   // After the last symbol: Ok exactly when every byte was read and none past the end.
   Status Close() const;
 
  private:
+  bool Failed() const { return out_of_interval_ || position_ > data_.size(); }
   uint32_t NextByte() {
     const uint32_t byte = position_ < data_.size() ? data_[position_] : 0u;
     ++position_;
@@ -83,6 +95,8 @@ class RangeDecoder {
   uint32_t code_ = 0;  // the stream's value minus the low end of the interval, in the 32-bit window
   uint32_t step_ = 1;  // range / total of the symbol being decoded
   bool out_of_interval_ = false;
+  mutable bool failure_seen_ =
+      false;  // the last failed(), overrun() or Close() saw the failure (debug check)
 };
 
 }  // namespace oic

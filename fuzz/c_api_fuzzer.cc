@@ -2,7 +2,8 @@
 // tight limits passed as an oic_limits. Checks, beyond "no sanitizer report": the C API agrees with the C++
 // decoder (same status, same octree, same views); a refused stream leaves the output NULL and a one-line,
 // NUL-terminated message; on a decoded object every query answers within its buffer (exact-size buffers, so
-// AddressSanitizer sees a write past them), a buffer one entry short and an index past the end are refused.
+// AddressSanitizer sees a write past them), a buffer one entry short and an index past the end are refused;
+// voxel colours and chosen images answer at the full depth and at level 0 (or refuse, without images).
 // Run: scripts/fuzz c_api_fuzzer (seeds: whole files, as decode_fuzzer's).
 #include <cstddef>
 #include <cstdint>
@@ -25,6 +26,36 @@ oic_limits CLimits() {
   limits.max_memory_bytes = d.max_memory_bytes;
   limits.max_depth = static_cast<uint32_t>(d.max_depth);
   return limits;
+}
+
+// Voxel colours and chosen images at the full depth and the coarsest level: exact buffers, refused one short
+// (or without images); a chosen image is -1 or an image, and with a TBVO the stream's index at full depth.
+void CheckVoxelColours(const oic_object* object, const std::vector<uint64_t>& counts, uint32_t images,
+                       const uint8_t* index) {
+  const uint32_t depth = static_cast<uint32_t>(counts.size() - 1);
+  for (const uint32_t level : {depth, 0u}) {
+    const uint64_t n = counts[level];
+    std::vector<uint8_t> rgba(4 * n);
+    std::vector<int32_t> chosen(n);
+    const oic_status colours = oic_voxel_colours_at_level(object, level, rgba.data(), rgba.size());
+    const oic_status chose = oic_voxel_chosen_images_at_level(object, level, chosen.data(), chosen.size());
+    if (images == 0) {
+      OIC_FUZZ_CHECK(colours == OIC_ERROR_INVALID_ARGUMENT && chose == OIC_ERROR_INVALID_ARGUMENT);
+      continue;
+    }
+    OIC_FUZZ_CHECK(colours == chose && (colours == OIC_OK || colours == OIC_ERROR_LIMIT_EXCEEDED));
+    if (colours != OIC_OK) continue;
+    for (uint64_t v = 0; v < n; ++v) {
+      OIC_FUZZ_CHECK(chosen[v] >= -1 && chosen[v] < static_cast<int32_t>(images));
+      if (index && level == depth) OIC_FUZZ_CHECK(chosen[v] == index[v]);
+    }
+    if (n > 0) {
+      OIC_FUZZ_CHECK(oic_voxel_colours_at_level(object, level, rgba.data(), rgba.size() - 1) ==
+                     OIC_ERROR_INVALID_ARGUMENT);
+      OIC_FUZZ_CHECK(oic_voxel_chosen_images_at_level(object, level, chosen.data(), chosen.size() - 1) ==
+                     OIC_ERROR_INVALID_ARGUMENT);
+    }
+  }
 }
 
 void CheckObject(const oic_object* object, const oic::OctreeImage& want) {
@@ -77,6 +108,7 @@ void CheckObject(const oic_object* object, const oic::OctreeImage& want) {
     OIC_FUZZ_CHECK(std::memcmp(index, want.voxel_image_index.data(), voxels) == 0);
     for (uint64_t v = 0; v < voxels; ++v) OIC_FUZZ_CHECK(index[v] < images);
   }
+  CheckVoxelColours(object, counts, images, index);
 }
 
 }  // namespace

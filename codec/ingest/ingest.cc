@@ -158,10 +158,4 @@ StatusOr<Scene> LoadProceduralScene(const std::string& name, const IngestOptions
   return FromMesh(std::move(mesh), options, "procedural mesh", report);
 }
 
-StatusOr<VoxelSet> IngestProceduralModel(const std::string& name, const IngestOptions& options,
-                                         IngestReport* report) {
-  OIC_ASSIGN_OR_RETURN(Scene scene, LoadProceduralScene(name, options, report));
-  return std::move(scene.voxels);
-}
-
 }  // namespace oic

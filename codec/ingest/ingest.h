@@ -59,9 +59,4 @@ StatusOr<Scene> LoadSceneBytes(std::span<const uint8_t> bytes, const IngestOptio
 StatusOr<Scene> LoadProceduralScene(const std::string& name, const IngestOptions& options,
                                     IngestReport* report = nullptr);
 
-// LoadProceduralScene's voxels alone: to go once its last caller (conformance/conformance_streams.cc) calls
-// LoadProceduralScene. New code calls LoadProceduralScene.
-StatusOr<VoxelSet> IngestProceduralModel(const std::string& name, const IngestOptions& options,
-                                         IngestReport* report = nullptr);
-
 }  // namespace oic
