@@ -60,6 +60,9 @@ class ByteReader {
     overrun_seen_ = overrun_;
     return overrun_;
   }
+  // The caller reports another error instead, on purpose (an unknown version's header, whose length is not
+  // ours to judge): no overrun check is owed.
+  void SetAsideOverrun() const { overrun_seen_ = true; }
 
   // Truncated when any read ran past the end; Corrupt when require_end and bytes are left over.
   Status Close(const std::string& what, bool require_end) const {

@@ -98,6 +98,7 @@ StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLi
       // Another major version may lay the header out differently: say so before judging its length.
       if (payload.size() >= kVersionMajorPlace.offset + kVersionMajorPlace.size &&
           container.header.version_major != kVersionMajor) {
+        fields.SetAsideOverrun();
         return CheckHeader(container.header, limits);
       }
       // Minor versions may append fields, so only a short header is an error here.

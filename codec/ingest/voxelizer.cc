@@ -292,10 +292,6 @@ CubeMapping FitCubeMapping(const std::array<std::array<double, 3>, 2>& bounds, u
   return mapping;
 }
 
-StatusOr<VoxelSet> VoxelizeMesh(const Mesh& mesh, uint32_t resolution, const CubeMapping& mapping) {
-  return VoxelizeMesh(mesh, resolution, mapping, VoxelizeOptions{}, nullptr);
-}
-
 namespace {
 
 // The arrays of the mesh agree with each other and the mapping can place a grid.

@@ -63,10 +63,9 @@ struct VoxelizeStats {
 // nearest the voxel centre; white when the mesh has no colour. Work is proportional to the surface area in
 // voxels, not to the volume, and spread over threads; the result is deterministic. Errors: InvalidArgument
 // for a bad resolution or mapping, out-of-range indices, mismatched attribute arrays, or a non-finite
-// position; LimitExceeded naming the memory needed when it is over options.max_memory_bytes, or when the
-// system refuses an allocation.
-StatusOr<VoxelSet> VoxelizeMesh(const Mesh& mesh, uint32_t resolution, const CubeMapping& mapping);
+// position; LimitExceeded naming the memory needed when it is over options.max_memory_bytes; OutOfMemory,
+// naming the mesh, when the system refuses an allocation.
 StatusOr<VoxelSet> VoxelizeMesh(const Mesh& mesh, uint32_t resolution, const CubeMapping& mapping,
-                                const VoxelizeOptions& options, VoxelizeStats* stats);
+                                const VoxelizeOptions& options = {}, VoxelizeStats* stats = nullptr);
 
 }  // namespace oic
