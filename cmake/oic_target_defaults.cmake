@@ -47,3 +47,15 @@ function(oic_add_test_binary name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 300 ENVIRONMENT "OIC_OIIO_MODULE=${OIC_OIIO_MODULE_PATH}")
 endfunction()
+
+# A folder's static library oic_NAME (alias oic::NAME, file liboicNAME.a without underscores) with the defaults:
+#   oic_add_library(NAME SOURCES ... [PUBLIC targets...] [PRIVATE targets...])
+function(oic_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(oic_${name} ${ARG_SOURCES})
+  add_library(oic::${name} ALIAS oic_${name})
+  oic_target_defaults(oic_${name})
+  target_link_libraries(oic_${name} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
+  string(REPLACE "_" "" file_name "oic${name}")
+  set_target_properties(oic_${name} PROPERTIES OUTPUT_NAME ${file_name})
+endfunction()

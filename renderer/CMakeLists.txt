@@ -1,9 +1,5 @@
 oic_sources(renderer_sources renderer_tests ${CMAKE_CURRENT_SOURCE_DIR})
-add_library(oic_renderer ${renderer_sources})
-add_library(oic::renderer ALIAS oic_renderer)
-oic_target_defaults(oic_renderer)
-target_link_libraries(oic_renderer PUBLIC oic::decoder PRIVATE glm::glm)
-set_target_properties(oic_renderer PROPERTIES OUTPUT_NAME oicrenderer)
+oic_add_library(renderer SOURCES ${renderer_sources} PUBLIC oic::decoder PRIVATE glm::glm)
 
 if(OIC_BUILD_TESTS)
   oic_add_test_binary(renderer_tests SOURCES ${renderer_tests} LIBS oic::renderer)

@@ -6,18 +6,10 @@ oic_sources(ingest_sources ingest_tests ${CMAKE_CURRENT_SOURCE_DIR})
 set(ingest_base_sources ${CMAKE_CURRENT_SOURCE_DIR}/file_io.cc ${CMAKE_CURRENT_SOURCE_DIR}/camera_json.cc)
 list(REMOVE_ITEM ingest_sources ${ingest_base_sources})
 
-add_library(oic_ingest_base ${ingest_base_sources})
-add_library(oic::ingest_base ALIAS oic_ingest_base)
-oic_target_defaults(oic_ingest_base)
-target_link_libraries(oic_ingest_base PUBLIC oic::decoder PRIVATE nlohmann_json::nlohmann_json)
-set_target_properties(oic_ingest_base PROPERTIES OUTPUT_NAME oicingestbase)
-
-add_library(oic_ingest ${ingest_sources})
-add_library(oic::ingest ALIAS oic_ingest)
-oic_target_defaults(oic_ingest)
-target_link_libraries(oic_ingest PUBLIC oic::ingest_base oic::encoders oic::decoder
-                                 PRIVATE glm::glm assimp::assimp OpenEXR::OpenEXRCore ZLIB::ZLIB Threads::Threads
-                                         liblzf::liblzf ${CMAKE_DL_LIBS})
+oic_add_library(ingest_base SOURCES ${ingest_base_sources} PUBLIC oic::decoder PRIVATE nlohmann_json::nlohmann_json)
+oic_add_library(ingest SOURCES ${ingest_sources} PUBLIC oic::ingest_base oic::encoders oic::decoder
+                PRIVATE glm::glm assimp::assimp OpenEXR::OpenEXRCore ZLIB::ZLIB Threads::Threads liblzf::liblzf
+                        ${CMAKE_DL_LIBS})
 set_target_properties(oic_ingest PROPERTIES OUTPUT_NAME oicingest)
 # Where an installed program finds oic_oiio.so: relative to its own folder, so an install can move.
 file(RELATIVE_PATH oic_oiio_module_relative_dir ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/oic)
