@@ -367,6 +367,11 @@ oic_status ColoursAtLevel(const oic_object* object, uint32_t level, uint8_t* rgb
                    });
 }
 
+// The octree's depth L, the level of the voxels themselves (0 for NULL, which the callee refuses).
+uint32_t FullDepth(const oic_object* object) {
+  return object ? static_cast<uint32_t>(object->image.bvo.depth()) : 0;
+}
+
 oic_status ChosenImagesAtLevel(const oic_object* object, uint32_t level, int32_t* images, size_t capacity) {
   return ColourCut(
       object, level, images, capacity, 1,
@@ -380,8 +385,7 @@ oic_status ChosenImagesAtLevel(const oic_object* object, uint32_t level, int32_t
 extern "C" {
 
 oic_status oic_voxel_colours(const oic_object* object, uint8_t* rgba, size_t capacity) {
-  return ColoursAtLevel(object, object ? static_cast<uint32_t>(object->image.bvo.depth()) : 0, rgba,
-                        capacity);
+  return ColoursAtLevel(object, FullDepth(object), rgba, capacity);
 }
 
 oic_status oic_voxel_colours_at_level(const oic_object* object, uint32_t level, uint8_t* rgba,
@@ -390,8 +394,7 @@ oic_status oic_voxel_colours_at_level(const oic_object* object, uint32_t level, 
 }
 
 oic_status oic_voxel_chosen_images(const oic_object* object, int32_t* images, size_t capacity) {
-  return ChosenImagesAtLevel(object, object ? static_cast<uint32_t>(object->image.bvo.depth()) : 0, images,
-                             capacity);
+  return ChosenImagesAtLevel(object, FullDepth(object), images, capacity);
 }
 
 oic_status oic_voxel_chosen_images_at_level(const oic_object* object, uint32_t level, int32_t* images,
