@@ -147,6 +147,24 @@ oic_status Guarded(char* error, size_t error_size, F&& body) noexcept {
   }
 }
 
+// The frame of both decode entry points: *out cleared, the pointers checked (`what` names them), the limits
+// converted, every exception caught; `decode` gets the limits.
+template <class F>
+oic_status DecodeEntry(bool arguments_ok, const char* what, const oic_limits* limits, oic_object** out,
+                       char* error, size_t error_size, F&& decode) noexcept {
+  if (out) *out = nullptr;
+  return Guarded(error, error_size, [&] {
+    if (!out || !arguments_ok) {
+      WriteError(oic::StrCat("invalid argument: ", what, " must not be NULL"), error, error_size);
+      return OIC_ERROR_INVALID_ARGUMENT;
+    }
+    oic::DecodeLimits decode_limits;
+    const oic::Status valid = ToDecodeLimits(limits, decode_limits);
+    if (!valid.ok()) return Fail(valid, error, error_size);
+    return decode(decode_limits);
+  });
+}
+
 void CopyVoxels(const std::vector<oic::Voxel>& voxels, uint32_t* xyz) {
   for (size_t i = 0; i < voxels.size(); ++i) {
     xyz[3 * i] = voxels[i].x;
@@ -185,35 +203,23 @@ void oic_default_limits(oic_limits* limits) { (void)oic_limits_init(limits, kLim
 
 oic_status oic_decode(const uint8_t* data, size_t size, const oic_limits* limits, oic_object** out,
                       char* error, size_t error_size) {
-  if (out) *out = nullptr;
-  if (!out || (!data && size > 0)) {
-    WriteError("invalid argument: oic_decode: data and out must not be NULL", error, error_size);
-    return OIC_ERROR_INVALID_ARGUMENT;
-  }
-  return Guarded(error, error_size, [&] {
-    oic::DecodeLimits decode_limits;
-    const oic::Status valid = ToDecodeLimits(limits, decode_limits);
-    if (!valid.ok()) return Fail(valid, error, error_size);
-    return DecodeInto(std::span<const uint8_t>(data, size), decode_limits, "", out, error, error_size);
-  });
+  return DecodeEntry(data || size == 0, "oic_decode: data and out", limits, out, error, error_size,
+                     [&](const oic::DecodeLimits& decode_limits) {
+                       return DecodeInto(std::span<const uint8_t>(data, size), decode_limits, "", out, error,
+                                         error_size);
+                     });
 }
 
 oic_status oic_decode_file(const char* path, const oic_limits* limits, oic_object** out, char* error,
                            size_t error_size) {
-  if (out) *out = nullptr;
-  if (!out || !path) {
-    WriteError("invalid argument: oic_decode_file: path and out must not be NULL", error, error_size);
-    return OIC_ERROR_INVALID_ARGUMENT;
-  }
-  return Guarded(error, error_size, [&] {
-    oic::DecodeLimits decode_limits;
-    const oic::Status valid = ToDecodeLimits(limits, decode_limits);
-    if (!valid.ok()) return Fail(valid, error, error_size);
-    std::vector<uint8_t> bytes;
-    const oic::Status read = ReadFileBounded(path, decode_limits.max_memory_bytes, bytes);
-    if (!read.ok()) return Fail(read, error, error_size);
-    return DecodeInto(bytes, decode_limits, oic::StrCat("'", path, "': "), out, error, error_size);
-  });
+  return DecodeEntry(path != nullptr, "oic_decode_file: path and out", limits, out, error, error_size,
+                     [&](const oic::DecodeLimits& decode_limits) {
+                       std::vector<uint8_t> bytes;
+                       const oic::Status read = ReadFileBounded(path, decode_limits.max_memory_bytes, bytes);
+                       if (!read.ok()) return Fail(read, error, error_size);
+                       return DecodeInto(bytes, decode_limits, oic::StrCat("'", path, "': "), out, error,
+                                         error_size);
+                     });
 }
 
 void oic_object_destroy(oic_object* object) { delete object; }
