@@ -123,6 +123,20 @@ std::array<float, 4> OrientationLookingAlong(const Vec3& forward, const Vec3& up
           static_cast<float>(angle)};
 }
 
+Camera CameraLookingInwards(const std::array<float, 3>& position, const Vec3& outward, float field_of_view,
+                            float near_plane, float far_plane, bool orthographic, uint32_t size) {
+  Camera c;
+  c.position = position;
+  c.orientation = OrientationLookingAlong({-outward[0], -outward[1], -outward[2]},
+                                          std::abs(outward[1]) > 0.99 ? Vec3{0, 0, 1} : Vec3{0, 1, 0});
+  c.field_of_view = {field_of_view, field_of_view};
+  c.near_plane = near_plane;
+  c.far_plane = far_plane;
+  c.orthographic = orthographic;
+  c.width = c.height = size;
+  return c;
+}
+
 std::vector<Camera> Box6Rig(const std::array<double, 3>& cube_origin, double cube_side, uint32_t image_size) {
   const double half = cube_side * 0.5, margin = cube_side / 1024;
   std::vector<Camera> cameras;
@@ -130,18 +144,12 @@ std::vector<Camera> Box6Rig(const std::array<double, 3>& cube_origin, double cub
     for (const double sign : {1.0, -1.0}) {
       Vec3 side_dir = {0, 0, 0};
       side_dir[static_cast<size_t>(axis)] = sign;
-      Camera c;
+      std::array<float, 3> position;
       for (int k = 0; k < 3; ++k) {
-        c.position[k] = static_cast<float>(cube_origin[k] + half + side_dir[k] * (half + margin));
+        position[k] = static_cast<float>(cube_origin[k] + half + side_dir[k] * (half + margin));
       }
-      c.orientation = OrientationLookingAlong({-side_dir[0], -side_dir[1], -side_dir[2]},
-                                              axis == 1 ? Vec3{0, 0, 1} : Vec3{0, 1, 0});
-      c.field_of_view = {static_cast<float>(cube_side), static_cast<float>(cube_side)};
-      c.near_plane = 0.0f;
-      c.far_plane = static_cast<float>(cube_side + 2 * margin);
-      c.orthographic = true;
-      c.width = c.height = image_size;
-      cameras.push_back(c);
+      cameras.push_back(CameraLookingInwards(position, side_dir, static_cast<float>(cube_side), 0.0f,
+                                             static_cast<float>(cube_side + 2 * margin), true, image_size));
     }
   }
   return cameras;

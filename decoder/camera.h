@@ -105,6 +105,12 @@ class CameraModel {
 // `up` as close to the given up vector as possible; the VRML orientation field for such a camera.
 std::array<float, 4> OrientationLookingAlong(const Vec3& forward, const Vec3& up);
 
+// A square camera of `size` pixels at `position`, on the side `outward` points to and looking back along
+// -outward (a unit vector); up is +Y, or +Z when `outward` is nearly vertical. The rigs' cameras (Box6Rig,
+// the sphere rig of codec/views/camera_rig.h).
+Camera CameraLookingInwards(const std::array<float, 3>& position, const Vec3& outward, float field_of_view,
+                            float near_plane, float far_plane, bool orthographic, uint32_t size);
+
 // Six orthographic cameras, one per face, in the order +X, -X, +Y, -Y, +Z, -Z (the side of the cube the
 // camera stands on; it looks at the centre, along the opposite axis). Each view area is exactly the face
 // (fieldOfView = side x side), so the cube's silhouette fills the image and every corner projects onto an

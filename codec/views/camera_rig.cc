@@ -64,17 +64,10 @@ std::vector<Camera> SphereRig(int count, const std::array<double, 3>& cube_origi
     const double y = 1 - (2.0 * i + 1) / count, r = std::sqrt(std::max(0.0, 1 - y * y));
     const double phi = golden_angle * i;
     const Vec3 dir = {r * std::cos(phi), y, r * std::sin(phi)};
-    Camera c;
-    c.position = ToFloat3(
+    const std::array<float, 3> position = ToFloat3(
         {centre[0] + distance * dir[0], centre[1] + distance * dir[1], centre[2] + distance * dir[2]});
-    c.orientation = OrientationLookingAlong({-dir[0], -dir[1], -dir[2]},
-                                            std::abs(y) > 0.99 ? Vec3{0, 0, 1} : Vec3{0, 1, 0});
-    c.field_of_view = {fov, fov};
-    c.near_plane = static_cast<float>(distance - 1.01 * radius);
-    c.far_plane = static_cast<float>(distance + 1.01 * radius);
-    c.orthographic = false;
-    c.width = c.height = image_size;
-    cameras.push_back(c);
+    cameras.push_back(CameraLookingInwards(position, dir, fov, static_cast<float>(distance - 1.01 * radius),
+                                           static_cast<float>(distance + 1.01 * radius), false, image_size));
   }
   return cameras;
 }
