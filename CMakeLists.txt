@@ -56,6 +56,7 @@ add_subdirectory(codec)
 add_subdirectory(renderer)
 add_subdirectory(tools)  # its libraries always; oicenc and oicdec with OIC_BUILD_TOOLS
 if(OIC_BUILD_TESTS)
+  add_subdirectory(testing)  # oic::test_support, the fixtures several tests share
   add_subdirectory(conformance)
   # Every source as .clang-format has it (clang-format 14): CI fails on a formatting difference.
   add_test(NAME source_format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-format)

@@ -13,7 +13,7 @@ add_test(NAME make_conformance_check COMMAND make_conformance --check "${PROJECT
 
 file(GLOB conformance_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc")
 # c_api_check.c is plain C: it proves oic/oic.h compiles as C. OpenImageIO reads the tools' EXR frames back.
-oic_add_test_binary(conformance_tests SOURCES ${conformance_tests} c_api_check.c LIBS oic_conformance oic::codec oic_ply_writer
+oic_add_test_binary(conformance_tests SOURCES ${conformance_tests} c_api_check.c LIBS oic_conformance oic::codec oic_ply_writer oic::test_support
                     oic::decoder oic::renderer nlohmann_json::nlohmann_json liblzf::liblzf PkgConfig::OIIO)
 if(TARGET conformance_tests AND OIC_BUILD_TOOLS)
   add_dependencies(conformance_tests oicenc oicdec)

@@ -27,6 +27,7 @@
 #include "decoder/voxel_views.h"
 #include "oic/oic.h"
 #include "oic/oic.hpp"
+#include "testing/test_folder.h"
 
 // conformance/c_api_check.c (C).
 extern "C" {
@@ -88,33 +89,6 @@ const std::vector<uint8_t>& ViewsStream() {
   }();
   return stream;
 }
-
-std::vector<uint8_t> ReadBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
-}
-
-// A directory of its own for one test in one process (the suite runs in two binaries, tests in parallel).
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() / ("oic_c_api_" + std::to_string(::getpid()) + "_" +
-                                         testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string Write(const std::string& name, const std::vector<uint8_t>& bytes) const {
-    const fs::path file = path_ / name;
-    std::ofstream(file, std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    return file.string();
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 // Owns an oic_object for the length of a test.
 struct Decoded {
@@ -392,7 +366,7 @@ TEST(CApi, CommittedStreamsMatchTheCppDecoder) {
   for (const auto& entry : entries) {
     if (entry.path().extension() != ".oic") continue;
     const std::string name = entry.path().filename().string();
-    const std::vector<uint8_t> bytes = ReadBytes(entry.path());
+    const std::vector<uint8_t> bytes = ReadFileBytes(entry.path());
     const auto want = DecodeOctreeImage(bytes);
     const Decoded from_file(entry.path().string());
     const Decoded from_memory(bytes);
@@ -564,9 +538,9 @@ TEST(CApi, ReportsErrorsWithCodesAndMessages) {
 }
 
 TEST(CApi, DecodesFiles) {
-  const TempDir dir;
+  const TestFolder folder;
   const std::vector<uint8_t>& stream = ViewsStream();
-  const std::string path = dir.Write("views.oic", stream);
+  const std::string path = folder.Write("views.oic", stream);
   const OctreeImage want = DecodeOctreeImage(stream).value();
   {
     const Decoded d(path);
@@ -575,7 +549,7 @@ TEST(CApi, DecodesFiles) {
     ExpectSameViews(d.object, want);
   }
   // Missing, a directory, NULL.
-  const std::string missing = (dir.path() / "missing.oic").string();
+  const std::string missing = folder.Path("missing.oic");
   {
     const Decoded d(missing);
     EXPECT_EQ(d.status, OIC_ERROR_IO);
@@ -583,9 +557,9 @@ TEST(CApi, DecodesFiles) {
     EXPECT_EQ(std::string(d.error), "i/o error: cannot open '" + missing + "': No such file or directory");
   }
   {
-    const Decoded d(dir.path().string());
+    const Decoded d(folder.dir().string());
     EXPECT_EQ(d.status, OIC_ERROR_IO);
-    EXPECT_NE(std::string(d.error).find("'" + dir.path().string() + "'"), std::string::npos) << d.error;
+    EXPECT_NE(std::string(d.error).find("'" + folder.dir().string() + "'"), std::string::npos) << d.error;
   }
   oic_object* object = reinterpret_cast<oic_object*>(0x1);
   char error[64];
@@ -595,7 +569,7 @@ TEST(CApi, DecodesFiles) {
   // A corrupt file: the decoder's message, the file named.
   std::vector<uint8_t> bad = stream;
   bad[bad.size() / 2] ^= 0x40;
-  const std::string bad_path = dir.Write("bad.oic", bad);
+  const std::string bad_path = folder.Write("bad.oic", bad);
   {
     const Decoded d(bad_path);
     EXPECT_EQ(d.status, OIC_ERROR_CORRUPT);
@@ -612,9 +586,9 @@ TEST(CApi, DecodesFiles) {
 // A file is refused by its size, before it is read; a stream without a size (a device) once it passes the
 // limit.
 TEST(CApi, FileSizeIsBoundedByTheMemoryLimit) {
-  const TempDir dir;
+  const TestFolder folder;
   const std::vector<uint8_t>& stream = ViewsStream();
-  const std::string path = dir.Write("views.oic", stream);
+  const std::string path = folder.Write("views.oic", stream);
   oic_limits limits;
   oic_default_limits(&limits);
   limits.max_memory_bytes = stream.size() - 1;
@@ -627,7 +601,7 @@ TEST(CApi, FileSizeIsBoundedByTheMemoryLimit) {
   }
   // A sparse 64 GiB file under the default 4 GiB: refused at once, not read (that would take minutes and the
   // memory of the machine).
-  const std::string huge = dir.Write("huge.oic", stream);
+  const std::string huge = folder.Write("huge.oic", stream);
   fs::resize_file(huge, uint64_t{64} << 30);
   {
     const Decoded d(huge);
@@ -681,8 +655,8 @@ TEST(CApi, Limits) {
   oic_default_limits(nullptr);  // no crash
 
   const std::vector<uint8_t>& stream = ViewsStream();  // R = 32: depth 5; 6 images of 16 x 16
-  const TempDir dir;
-  const std::string path = dir.Write("views.oic", stream);
+  const TestFolder folder;
+  const std::string path = folder.Write("views.oic", stream);
   // Each limit, just below what the stream needs and at it, from memory and from the file.
   struct Case {
     const char* what;
@@ -962,8 +936,8 @@ PlyVertices ReadPlyVertices(const std::vector<uint8_t>& ply) {
 // The embedder's colours are oicdec's, byte for byte: every valid conformance stream with images, at every
 // level and without --level.
 TEST(CApi, VoxelColoursAreWhatOicdecWritesToPly) {
-  const TempDir dir;
-  const std::string ply = (dir.path() / "out.ply").string();
+  const TestFolder folder;
+  const std::string ply = folder.Path("out.ply");
   int compared = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(OIC_SOURCE_DIR) / "bitstreams/valid")) {
     const std::string stream = entry.path().string();
@@ -975,7 +949,7 @@ TEST(CApi, VoxelColoursAreWhatOicdecWritesToPly) {
       const std::string command = StrCat(OIC_OICDEC, " -q '", stream, "' -o '", ply, "' --index-property",
                                          level >= 0 ? StrCat(" --level ", level) : std::string());
       ASSERT_EQ(std::system(command.c_str()), 0) << command;
-      const PlyVertices want = ReadPlyVertices(ReadBytes(ply));
+      const PlyVertices want = ReadPlyVertices(ReadFileBytes(ply));
       CutColours c;
       c.rgba.resize(4 * want.count);
       c.chosen.resize(want.count);
@@ -1097,8 +1071,8 @@ TEST(CxxApi, ObjectIsAMoveOnlyOwner) {
   static_assert(!std::is_copy_constructible_v<api::Object> && !std::is_copy_assignable_v<api::Object>);
   static_assert(std::is_nothrow_move_constructible_v<api::Object> &&
                 std::is_nothrow_move_assignable_v<api::Object>);
-  const TempDir dir;
-  const std::string path = dir.Write("views.oic", ViewsStream());
+  const TestFolder folder;
+  const std::string path = folder.Write("views.oic", ViewsStream());
   api::Object a = api::Object::DecodeFile(path);
   oic_object* raw = a.get();
   ASSERT_NE(raw, nullptr);

@@ -24,6 +24,7 @@
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
 #include "oic/oic.h"
+#include "testing/test_folder.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define OIC_UNDER_ASAN 1
@@ -454,25 +455,21 @@ TEST(ConformanceSuite, MalformedStreamsAreRefusedInBoundedMemory) {
 // oicdec on malformed streams: a non-zero exit, one line on stderr naming the fault, and no output left
 // behind.
 TEST(ConformanceSuite, OicdecRefusesMalformedStreamsCleanly) {
-  const fs::path dir = fs::temp_directory_path() / ("oic_conformance_oicdec_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir / "out");
-  const fs::path err = dir / "stderr.txt", out_dir = dir / "out";
+  const TestFolder folder;
+  const fs::path err = folder.Path("stderr.txt"), out_dir = folder.Path("out");
+  fs::create_directories(out_dir);
   auto run = [&](const fs::path& input, const std::string& outputs) {
     const std::string command = std::string(OIC_OICDEC) + " '" + input.string() + "' " + outputs +
                                 " -q > /dev/null 2> '" + err.string() + "'";
     const int status = std::system(command.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   };
-  auto read_text = [](const fs::path& path) {
-    std::ifstream in(path);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
   const std::string outputs = "-o '" + (out_dir / "voxels.ply").string() + "' --images '" +
                               (out_dir / "views").string() + "' --cameras-json '" +
                               (out_dir / "cameras.json").string() + "'";
   // The harness sees success: a valid stream with images writes all three.
-  ASSERT_EQ(run(kBitstreams / kValidDir / "torus_r32_box6_png_alpha_tbvo.oic", outputs), 0) << read_text(err);
+  ASSERT_EQ(run(kBitstreams / kValidDir / "torus_r32_box6_png_alpha_tbvo.oic", outputs), 0)
+      << ReadFileText(err);
   EXPECT_TRUE(fs::exists(out_dir / "voxels.ply"));
   EXPECT_TRUE(fs::exists(out_dir / "cameras.json"));
   fs::remove_all(out_dir);
@@ -486,7 +483,7 @@ TEST(ConformanceSuite, OicdecRefusesMalformedStreamsCleanly) {
     SCOPED_TRACE(name);
     ASSERT_TRUE(entries.count(name));
     EXPECT_NE(run(kBitstreams / kMalformedDir / name, outputs), 0);
-    const std::string text = read_text(err);
+    const std::string text = ReadFileText(err);
     ASSERT_FALSE(text.empty());
     EXPECT_EQ(text.find('\n'), text.size() - 1) << "one line: " << text;
     EXPECT_NE(text.find(entries[name]["message"].get<std::string>()), std::string::npos) << text;
@@ -496,7 +493,6 @@ TEST(ConformanceSuite, OicdecRefusesMalformedStreamsCleanly) {
     }
     EXPECT_TRUE(left.empty()) << "left behind: " << (left.empty() ? "" : left[0]);
   }
-  fs::remove_all(dir);
 }
 #endif
 

@@ -31,6 +31,7 @@
 #include "decoder/image_decoder.h"
 #include "decoder/morton.h"
 #include "decoder/octree_image_decoder.h"
+#include "testing/test_folder.h"
 #include "tools/ply_writer.h"
 
 #ifdef OIC_OICENC  // the tools are built (OIC_BUILD_TOOLS)
@@ -44,18 +45,8 @@ struct RunResult {
   std::string out, err;
 };
 
-class ToolsTest : public testing::Test {
+class ToolsTest : public TestFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("oic_tools_" + std::to_string(::getpid()) + "_" +
-                                        testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-
   RunResult Run(const std::string& command) const {
     const std::string out = Path("stdout.txt"), err = Path("stderr.txt");
     const int status = std::system((command + " > '" + out + "' 2> '" + err + "'").c_str());
@@ -66,24 +57,12 @@ class ToolsTest : public testing::Test {
     return r;
   }
 
-  static std::string ReadText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  }
-  void WriteFile(const std::string& path, const std::vector<uint8_t>& bytes) const {
-    std::ofstream(path, std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  }
-  std::vector<uint8_t> ReadBytes(const std::string& path) const {
-    const std::string text = ReadText(path);
-    return std::vector<uint8_t>(text.begin(), text.end());
-  }
   // Nothing but the named files may remain in the folder (no temp files, no partial outputs).
   void ExpectOnlyFiles(std::set<std::string> names) const {
     names.insert("stdout.txt");
     names.insert("stderr.txt");
     std::set<std::string> present;
-    for (const auto& entry : fs::directory_iterator(dir_)) present.insert(entry.path().filename().string());
+    for (const auto& entry : fs::directory_iterator(dir())) present.insert(entry.path().filename().string());
     EXPECT_EQ(present, names);
   }
   void ExpectOneLineError(const RunResult& r, const std::string& fragment) const {
@@ -93,7 +72,6 @@ class ToolsTest : public testing::Test {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
 
-  fs::path dir_;
   const std::string enc_ = OIC_OICENC, dec_ = OIC_OICDEC;
 };
 
@@ -125,7 +103,7 @@ TEST_F(ToolsTest, IntegerGridRecoversTheVoxelSetExactly) {
   points.push_back({0, 0, 0});
   points.push_back({r - 1.0, r - 1.0, r - 1.0});
   points.push_back(points[7]);  // a duplicate
-  WriteFile(Path("in.ply"), WritePly(points, {}, PlyWriteOptions{}));
+  Write("in.ply", WritePly(points, {}, PlyWriteOptions{}));
   for (const std::string profile : {"raw", "afx"}) {
     SCOPED_TRACE(profile);
     RunResult enc = Run(enc_ + " " + Path("in.ply") + " -o " + Path("x.oic") +
@@ -146,7 +124,7 @@ TEST_F(ToolsTest, FittingKeepsEveryPointWithinHalfAVoxel) {
   const auto points = RandomPoints(20000, -3.7, 12.9, false, 2);
   PlyWriteOptions exact;
   exact.coords = PlyCoordType::kDouble;
-  WriteFile(Path("in.ply"), WritePly(points, {}, exact));
+  Write("in.ply", WritePly(points, {}, exact));
   RunResult enc = Run(enc_ + " " + Path("in.ply") + " -o " + Path("x.oic") + " -r 64 -q");
   ASSERT_EQ(enc.exit_code, 0) << enc.err;
   EXPECT_TRUE(enc.err.empty()) << "-q must be quiet: " << enc.err;
@@ -193,7 +171,7 @@ TEST_F(ToolsTest, FittingKeepsEveryPointWithinHalfAVoxel) {
 
 TEST_F(ToolsTest, StandardInputAndOutput) {
   const auto points = RandomPoints(3000, 0, 100, true, 3);
-  WriteFile(Path("in.ply"), WritePly(points, {}, PlyWriteOptions{}));
+  Write("in.ply", WritePly(points, {}, PlyWriteOptions{}));
   RunResult piped = Run("cat " + Path("in.ply") + " | " + enc_ + " - -o - --integer-grid -r 100 -q | " +
                         dec_ + " - -o - -q");
   ASSERT_EQ(piped.exit_code, 0) << piped.err;
@@ -234,7 +212,7 @@ TEST_F(ToolsTest, ToolMatchesTheLibraryOnAMesh) {
       "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
       "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf "
       "4 5 8\n";
-  WriteFile(Path("box.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
+  Write("box.obj", obj);
   RunResult enc = Run(enc_ + " " + Path("box.obj") + " -r 40 -o " + Path("box.oic"));
   ASSERT_EQ(enc.exit_code, 0) << enc.err;
   const Bvo bvo = DecodeOctreeImage(ReadBytes(Path("box.oic"))).value().bvo;
@@ -248,8 +226,8 @@ TEST_F(ToolsTest, ToolMatchesTheLibraryOnAMesh) {
 
 TEST_F(ToolsTest, FormatFromContentOrFlagWhenTheNameDoesNotTell) {
   const std::string obj = "v 0 0 0\nv 4 0 0\nv 0 4 1\nf 1 2 3\n";
-  WriteFile(Path("tri.dat"), std::vector<uint8_t>(obj.begin(), obj.end()));
-  WriteFile(Path("tri.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
+  Write("tri.dat", obj);
+  Write("tri.obj", obj);
   ASSERT_EQ(Run(enc_ + " " + Path("tri.obj") + " -r 16 -q -o " + Path("a.oic")).exit_code, 0);
   RunResult sniffed = Run(enc_ + " " + Path("tri.dat") + " -r 16 -q -o " + Path("b.oic"));
   ASSERT_EQ(sniffed.exit_code, 0) << sniffed.err;
@@ -267,7 +245,7 @@ TEST_F(ToolsTest, ErrorsAreOneLineAndLeaveNoOutput) {
   ExpectOnlyFiles({});
 
   const std::string garbage = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n2\n";
-  WriteFile(Path("bad.ply"), std::vector<uint8_t>(garbage.begin(), garbage.end()));
+  Write("bad.ply", garbage);
   ExpectOneLineError(Run(enc_ + " " + Path("bad.ply") + " -o " + Path("x.oic")), "bad.ply");
   ExpectOnlyFiles({"bad.ply"});
 
@@ -278,19 +256,19 @@ TEST_F(ToolsTest, ErrorsAreOneLineAndLeaveNoOutput) {
   ExpectOnlyFiles({"bad.ply"});
 
   const auto points = RandomPoints(100, 0, 200, true, 4);
-  WriteFile(Path("big.ply"), WritePly(points, {}, PlyWriteOptions{}));
+  Write("big.ply", WritePly(points, {}, PlyWriteOptions{}));
   ExpectOneLineError(Run(enc_ + " " + Path("big.ply") + " --integer-grid -r 100 -o " + Path("x.oic")),
                      "outside the voxel grid");
   ExpectOnlyFiles({"bad.ply", "big.ply"});
 
   // The decoder: garbage, a truncated stream, a missing file; an existing output is left untouched.
-  WriteFile(Path("junk.oic"), std::vector<uint8_t>(100, 0x42));
+  Write("junk.oic", std::vector<uint8_t>(100, 0x42));
   ExpectOneLineError(Run(dec_ + " " + Path("junk.oic") + " -o " + Path("out.ply")), "bad magic");
   ASSERT_EQ(Run(enc_ + " --example sphere -r 16 -q -o " + Path("s.oic")).exit_code, 0);
   std::vector<uint8_t> stream = ReadBytes(Path("s.oic"));
   stream.resize(stream.size() - 5);
-  WriteFile(Path("cut.oic"), stream);
-  WriteFile(Path("out.ply"), {'k', 'e', 'e', 'p'});
+  Write("cut.oic", stream);
+  Write("out.ply", {'k', 'e', 'e', 'p'});
   ExpectOneLineError(Run(dec_ + " " + Path("cut.oic") + " -o " + Path("out.ply")), "truncated");
   EXPECT_EQ(ReadText(Path("out.ply")), "keep");
   ExpectOneLineError(Run(dec_ + " " + Path("nothere.oic") + " --info"), "nothere.oic");
@@ -306,7 +284,7 @@ TEST_F(ToolsTest, MissingMaterialLibraryWarnsAndTexturesFindTheModule) {
   const std::string obj =
       "mtllib quad.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
       "usemtl textured\nf 1/1 2/2 3/3 4/4\n";
-  WriteFile(Path("quad.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
+  Write("quad.obj", obj);
   const std::string undefined =
       "oicenc: warning: material 'textured' is defined in no material library that was read: white (the "
       "default "
@@ -330,9 +308,9 @@ TEST_F(ToolsTest, MissingMaterialLibraryWarnsAndTexturesFindTheModule) {
   // A 2x1 uncompressed TGA (image type 2, 24-bit, top-left origin), then the same texels as PNG.
   const std::vector<uint8_t> tga = {0, 0, 2, 0, 0,  0,    0, 0, 0,   0,   0, 0,
                                     2, 0, 1, 0, 24, 0x20, 0, 0, 255, 255, 0, 0};
-  WriteFile(Path("tex.tga"), tga);
+  Write("tex.tga", tga);
   const std::string mtl = "newmtl textured\nKd 1 1 1\nmap_Kd tex.tga\n";
-  WriteFile(Path("quad.mtl"), std::vector<uint8_t>(mtl.begin(), mtl.end()));
+  Write("quad.mtl", mtl);
   // Built with += : GCC 12 warns falsely (-Wrestrict) on a chain of + that starts with a literal.
   std::string encode = " ";
   encode += Path("quad.obj");
@@ -348,9 +326,9 @@ TEST_F(ToolsTest, MissingMaterialLibraryWarnsAndTexturesFindTheModule) {
                                   "oic_oiio.so (" +
                                   Path("nowhere/oic_oiio.so") + ": cannot open shared object file");
   const std::vector<uint8_t> red_blue = {255, 0, 0, 0, 0, 255};
-  WriteFile(Path("tex.png"), EncodePng(2, 1, 3, red_blue).value());
+  Write("tex.png", EncodePng(2, 1, 3, red_blue).value());
   const std::string png_mtl = "newmtl textured\nKd 1 1 1\nmap_Kd tex.png\n";
-  WriteFile(Path("quad.mtl"), std::vector<uint8_t>(png_mtl.begin(), png_mtl.end()));
+  Write("quad.mtl", png_mtl);
   const RunResult png = Run(nowhere + enc_ + encode);
   EXPECT_EQ(png.exit_code, 0) << png.err;
 }
@@ -946,7 +924,7 @@ std::array<uint32_t, 2> CoveredBox(const RgbaImage& image) {
 // upright.
 TEST_F(ToolsTest, DefaultRenderShowsTheShapeAndUpTurnsTheOrbit) {
   const std::string obj = BoxObj({0, 0, 0}, {1, 1, 4});  // a post along z
-  WriteFile(Path("post.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
+  Write("post.obj", obj);
   ASSERT_EQ(Run(enc_ + " " + Path("post.obj") + " -r 64 --image-size 64 -q -o " + Path("p.oic")).exit_code,
             0);
   RunResult info = Run(dec_ + " " + Path("p.oic") + " --info");
@@ -995,9 +973,9 @@ TEST_F(ToolsTest, StrayVoxelsDoNotMoveTheFraming) {
       }
     }
   }
-  WriteFile(Path("blob.ply"), WritePly(blob, {}, PlyWriteOptions{}));
+  Write("blob.ply", WritePly(blob, {}, PlyWriteOptions{}));
   blob.push_back({170, 0, 170});
-  WriteFile(Path("stray.ply"), WritePly(blob, {}, PlyWriteOptions{}));
+  Write("stray.ply", WritePly(blob, {}, PlyWriteOptions{}));
   std::array<std::array<uint32_t, 2>, 2> boxes;
   for (int k = 0; k < 2; ++k) {
     const std::string name = k == 0 ? "blob" : "stray";
@@ -1030,7 +1008,7 @@ TEST_F(ToolsTest, EncodesAnOrganizedPcdCloud) {
   }
   for (const PcdData data : {PcdData::kAscii, PcdData::kBinary, PcdData::kBinaryCompressed}) {
     SCOPED_TRACE(PcdDataName(data));
-    WriteFile(Path("in.pcd"), WritePcd(records, data));
+    Write("in.pcd", WritePcd(records, data));
     RunResult enc = Run(enc_ + " " + Path("in.pcd") + " --integer-grid -r 4 --no-images -o " + Path("x.oic"));
     ASSERT_EQ(enc.exit_code, 0) << enc.err;
     EXPECT_NE(enc.err.find("in.pcd, 10 points (2 NaN skipped) -> 10 voxels at R=4"), std::string::npos)
@@ -1043,7 +1021,7 @@ TEST_F(ToolsTest, EncodesAnOrganizedPcdCloud) {
     const std::set<std::array<double, 3>> got(decoded->positions.begin(), decoded->positions.end());
     EXPECT_EQ(got, expected);
   }
-  WriteFile(Path("bad.pcd"), std::vector<uint8_t>{'F', 'I', 'E', 'L', 'D', 'S', ' ', 'x', '\n'});
+  Write("bad.pcd", std::vector<uint8_t>{'F', 'I', 'E', 'L', 'D', 'S', ' ', 'x', '\n'});
   ExpectOneLineError(Run(enc_ + " " + Path("bad.pcd") + " -o " + Path("x.oic")), "bad.pcd': PCD: header");
 }
 
@@ -1080,7 +1058,7 @@ TEST_F(ToolsTest, DevicesAndFifosAreWrittenNotReplaced) {
 // Issue 15, item 2: a run that fails changes nothing, whichever of its outputs fails.
 TEST_F(ToolsTest, AFailingRunLeavesEveryOutputAsItWas) {
   ASSERT_EQ(Run(enc_ + " --example sphere -r 16 --image-size 16 -q -o " + Path("s.oic")).exit_code, 0);
-  WriteFile(Path("keep.ply"), {'k', 'e', 'e', 'p'});
+  Write("keep.ply", {'k', 'e', 'e', 'p'});
   // A destination that cannot be written is found before anything is written.
   ExpectOneLineError(
       Run(dec_ + " " + Path("s.oic") + " -o " + Path("keep.ply") + " --render /nonexist/x.png"),
@@ -1096,7 +1074,7 @@ TEST_F(ToolsTest, AFailingRunLeavesEveryOutputAsItWas) {
   if (::geteuid() != 0) GTEST_SKIP() << "the failing device needs root (mknod)";
   // A device that fails at the end (like /dev/full): the files renamed into place before it are put back.
   ASSERT_EQ(::mknod(Path("full").c_str(), S_IFCHR | 0666, makedev(1, 7)), 0);
-  WriteFile(Path("old.json"), {'o', 'l', 'd'});
+  Write("old.json", {'o', 'l', 'd'});
   ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " -o " + Path("keep.ply") + " --images " +
                          Path("views") + " --cameras-json " + Path("old.json") + " --render " + Path("full")),
                      "No space left on device");
@@ -1118,7 +1096,7 @@ std::vector<uint8_t> FullCubeStream(int depth) {
 // Issue 15, item 3: an interrupted run removes its temporary file; a killed run's leftovers go on the next
 // run.
 TEST_F(ToolsTest, InterruptedRunsLeaveNoTemporaries) {
-  WriteFile(Path("full.oic"), FullCubeStream(8));  // a 201 MB PLY: long enough to be caught writing it
+  Write("full.oic", FullCubeStream(8));  // a 201 MB PLY: long enough to be caught writing it
   const std::string command = dec_ + " " + Path("full.oic") + " -q -o " + Path("big.ply");
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
@@ -1128,7 +1106,7 @@ TEST_F(ToolsTest, InterruptedRunsLeaveNoTemporaries) {
   }
   auto temporaries = [&] {
     int n = 0;
-    for (const auto& entry : fs::directory_iterator(dir_))
+    for (const auto& entry : fs::directory_iterator(dir()))
       n += entry.path().filename().string().find(".tmp.") != std::string::npos;
     return n;
   };
@@ -1151,8 +1129,7 @@ TEST_F(ToolsTest, InterruptedRunsLeaveNoTemporaries) {
   // process's temporary and other names stay.
   const std::string dead = "out.ply.tmp.2147483000.17",
                     alive = "out.ply.tmp." + std::to_string(::getpid()) + ".5";
-  for (const std::string& name : {dead, alive, std::string("out.ply.tmp.notes")})
-    WriteFile(Path(name), {'x'});
+  for (const std::string& name : {dead, alive, std::string("out.ply.tmp.notes")}) Write(name, {'x'});
   ASSERT_EQ(Run(enc_ + " --example sphere -r 8 --no-images -q -o " + Path("s.oic")).exit_code, 0);
   ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " -q -o " + Path("out.ply")).exit_code, 0);
   EXPECT_FALSE(fs::exists(Path(dead)));
@@ -1185,7 +1162,7 @@ MeasuredRun RunMeasured(const std::string& command) {
 // Issue 15 item 4: a 75 KB stream of the full 512^3 octree never takes oicdec past 1 GiB: what streams
 // streams, what cannot fit is refused up front with the size it would need.
 TEST_F(ToolsTest, MemoryStaysBoundedOnAFullOctree) {
-  WriteFile(Path("full.oic"), FullCubeStream(9));
+  Write("full.oic", FullCubeStream(9));
   EXPECT_LT(fs::file_size(Path("full.oic")), 100000u);
   const std::string err = Path("err.txt");
   // Rendering the full cube would need a render model of some 14 GiB: refused before any of it is made.
@@ -1200,7 +1177,7 @@ TEST_F(ToolsTest, MemoryStaysBoundedOnAFullOctree) {
       << message;
   // A PLY of 16.7 M voxels (201 MB, the full 256^3 cube: the same walk as the 512^3 one's, an eighth as long)
   // streams in a few tens of MiB.
-  WriteFile(Path("full256.oic"), FullCubeStream(8));
+  Write("full256.oic", FullCubeStream(8));
   const MeasuredRun ply = RunMeasured(dec_ + " " + Path("full256.oic") + " -q -o " + Path("cut.ply"));
   EXPECT_EQ(ply.exit_code, 0);
   EXPECT_LT(ply.max_rss_kib, 256L << 10);
@@ -1208,7 +1185,7 @@ TEST_F(ToolsTest, MemoryStaysBoundedOnAFullOctree) {
             ReadText(Path("cut.ply")).find("end_header\n") + 11 + (size_t{12} << 24));
   fs::remove(Path("cut.ply"));
   // A smaller limit is the user's to set; a nonsense one is refused as usage.
-  WriteFile(Path("full64.oic"), FullCubeStream(6));
+  Write("full64.oic", FullCubeStream(6));
   ExpectOneLineError(
       Run(dec_ + " " + Path("full64.oic") + " --render " + Path("f.png") + " --memory-limit 8M"),
       "over the memory limit of 8 MiB (--memory-limit 8M)");
@@ -1227,7 +1204,7 @@ TEST_F(ToolsTest, MemoryStaysBoundedOnAFullOctree) {
     obj += "f " + std::to_string(3 * i + 1) + " " + std::to_string(3 * i + 2) + " " +
            std::to_string(3 * i + 3) + "\n";
   }
-  WriteFile(Path("slivers.obj"), std::vector<uint8_t>(obj.begin(), obj.end()));
+  Write("slivers.obj", obj);
   ExpectOneLineError(
       Run(enc_ + " " + Path("slivers.obj") + " -r 4096 --no-images --memory-limit 1M -o " + Path("s.oic")),
       "triangles at R = 4096");

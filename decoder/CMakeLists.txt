@@ -45,7 +45,7 @@ set_target_properties(oic PROPERTIES
   LINK_DEPENDS ${oic_exports_map})
 
 if(OIC_BUILD_TESTS)
-  oic_add_test_binary(decoder_tests SOURCES ${decoder_tests} LIBS oic::decoder)
+  oic_add_test_binary(decoder_tests SOURCES ${decoder_tests} LIBS oic::decoder oic::test_support)
 
   # liboic.so exports the API's functions and nothing else, has soname liboic.so.<major>, and needs neither
   # OpenImageIO nor assimp.
@@ -60,7 +60,7 @@ if(OIC_BUILD_TESTS)
   add_executable(liboic_tests ${PROJECT_SOURCE_DIR}/conformance/c_api_test.cc
                               ${PROJECT_SOURCE_DIR}/conformance/c_api_check.c)
   oic_target_defaults(liboic_tests)
-  target_link_libraries(liboic_tests PRIVATE oic::oic oic::codec GTest::gtest GTest::gtest_main ${CMAKE_DL_LIBS})
+  target_link_libraries(liboic_tests PRIVATE oic::oic oic::codec oic::test_support GTest::gtest GTest::gtest_main ${CMAKE_DL_LIBS})
   target_compile_definitions(liboic_tests PRIVATE OIC_TEST_SHARED_LIBRARY=1 OIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              OIC_TEST_VERSION="${PROJECT_VERSION}")
   gtest_discover_tests(liboic_tests TEST_PREFIX "liboic." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

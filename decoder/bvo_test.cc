@@ -8,22 +8,10 @@
 #include <set>
 
 #include "decoder/morton.h"
+#include "testing/test_shapes.h"
 
 namespace oic {
 namespace {
-
-std::vector<Voxel> SphereShell(uint32_t resolution) {
-  std::vector<Voxel> voxels;
-  const double c = resolution / 2.0, r = resolution / 2.0 - 1.0;
-  for (uint32_t z = 0; z < resolution; ++z)
-    for (uint32_t y = 0; y < resolution; ++y)
-      for (uint32_t x = 0; x < resolution; ++x) {
-        const double dx = x + 0.5 - c, dy = y + 0.5 - c, dz = z + 0.5 - c;
-        const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-        if (std::abs(d - r) < 0.87) voxels.push_back({x, y, z});
-      }
-  return voxels;
-}
 
 std::vector<Voxel> RandomVoxels(uint32_t resolution, size_t count, uint32_t seed) {
   std::mt19937 rng(seed);
@@ -187,8 +175,8 @@ TEST(Bvo, FullCube) {
 }
 
 TEST(Bvo, SphereShellsAndRandomSets) {
-  ExpectRoundTrip(64, SphereShell(64));
-  ExpectRoundTrip(50, SphereShell(50));  // R not a power of two
+  ExpectRoundTrip(64, SphereShellVoxels(64, 31, 0.87));
+  ExpectRoundTrip(50, SphereShellVoxels(50, 24, 0.87));  // R not a power of two
   for (uint32_t r : {2u, 3u, 5u, 100u, 1000u, 1024u, 4097u}) ExpectRoundTrip(r, RandomVoxels(r, 3000, r));
   ExpectRoundTrip(65536, RandomVoxels(65536, 2000, 11));  // sparse at the maximum depth
   // Corners of a clipped cube are kept; the cube's far corner at R = 65536.

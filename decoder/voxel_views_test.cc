@@ -4,28 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/test_shapes.h"
+
 namespace oic {
 namespace {
 
-// A one-voxel-thick sphere surface (26-connected shell) in a cube of side r, integer mapping.
+// A one-voxel-thick sphere surface (26-connected shell) in a cube of side r, integer mapping; the distance of
+// each voxel from the centre, in Bvo order.
 Bvo Sphere(uint32_t r, std::vector<double>* radius_of_voxel) {
-  std::vector<Voxel> voxels;
-  const double c = r / 2.0, radius = r / 2.0 - 1;
-  for (uint32_t z = 0; z < r; ++z) {
-    for (uint32_t y = 0; y < r; ++y) {
-      for (uint32_t x = 0; x < r; ++x) {
-        const double d = std::sqrt((x + 0.5 - c) * (x + 0.5 - c) + (y + 0.5 - c) * (y + 0.5 - c) +
-                                   (z + 0.5 - c) * (z + 0.5 - c));
-        if (std::abs(d - radius) <= 0.87) voxels.push_back({x, y, z});
-      }
-    }
-  }
-  Bvo bvo = Bvo::FromVoxels(r, voxels).value();
-  for (const Voxel& v : bvo.ToVoxels()) {
-    radius_of_voxel->push_back(std::sqrt((v.x + 0.5 - c) * (v.x + 0.5 - c) +
-                                         (v.y + 0.5 - c) * (v.y + 0.5 - c) +
-                                         (v.z + 0.5 - c) * (v.z + 0.5 - c)));
-  }
+  Bvo bvo = Bvo::FromVoxels(r, SphereShellVoxels(r, r / 2.0 - 1, 0.87)).value();
+  for (const Voxel& v : bvo.ToVoxels()) radius_of_voxel->push_back(DistanceToCubeCentre(v, r));
   return bvo;
 }
 

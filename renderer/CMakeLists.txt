@@ -6,5 +6,5 @@ target_link_libraries(oic_renderer PUBLIC oic::decoder PRIVATE glm::glm)
 set_target_properties(oic_renderer PROPERTIES OUTPUT_NAME oicrenderer)
 
 if(OIC_BUILD_TESTS)
-  oic_add_test_binary(renderer_tests SOURCES ${renderer_tests} LIBS oic::renderer)
+  oic_add_test_binary(renderer_tests SOURCES ${renderer_tests} LIBS oic::renderer oic::test_support)
 endif()

@@ -8,6 +8,8 @@
 #include <functional>
 #include <numbers>
 
+#include "testing/test_shapes.h"
+
 namespace oic {
 namespace {
 
@@ -77,23 +79,16 @@ RenderModel ModelFromVoxels(const Bvo& bvo, const VoxelColour& colour, const Vox
   return model;
 }
 
-bool InShell(double x, double y, double z, double c, double radius) {
-  return std::abs(std::hypot(x - c, y - c, z - c) - radius) < 0.87;
-}
-
+// Thin shells (within 0.87 of the radius) about the centre, in the cube [-1, 1]^3; a second one inside when
+// inner_radius > 0.
 Bvo Shell(uint32_t resolution, double radius, double inner_radius = -1) {
-  std::vector<Voxel> voxels;
-  const double c = resolution / 2.0;
-  for (uint32_t z = 0; z < resolution; ++z)
-    for (uint32_t y = 0; y < resolution; ++y)
-      for (uint32_t x = 0; x < resolution; ++x) {
-        if (InShell(x + 0.5, y + 0.5, z + 0.5, c, radius) ||
-            (inner_radius > 0 && InShell(x + 0.5, y + 0.5, z + 0.5, c, inner_radius))) {
-          voxels.push_back({x, y, z});
-        }
-      }
+  std::vector<Voxel> voxels = SphereShellVoxels(resolution, radius, 0.87);
+  if (inner_radius > 0) {
+    const std::vector<Voxel> inner = SphereShellVoxels(resolution, inner_radius, 0.87);
+    voxels.insert(voxels.end(), inner.begin(), inner.end());
+  }
   Bvo bvo = Bvo::FromVoxels(resolution, voxels).value();
-  bvo.set_mapping({{-1, -1, -1}, 2.0 / resolution});  // the cube [-1, 1]^3
+  bvo.set_mapping({{-1, -1, -1}, 2.0 / resolution});
   return bvo;
 }
 

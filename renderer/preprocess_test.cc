@@ -11,29 +11,12 @@
 #include <gtest/gtest.h>
 
 #include "decoder/voxel_views.h"
+#include "testing/test_shapes.h"
 
 namespace oic {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
-
-// A sphere of radius `radius` around the centre of the cube [0, r]^3 (unit voxels at the origin): the voxels
-// whose centres lie within half_thickness of its surface. 0.87 gives a thin, 26-connected shell.
-Bvo SphereShell(uint32_t r, double radius, double half_thickness) {
-  std::vector<Voxel> voxels;
-  const double c = r / 2.0;
-  for (uint32_t z = 0; z < r; ++z) {
-    for (uint32_t y = 0; y < r; ++y) {
-      for (uint32_t x = 0; x < r; ++x) {
-        const double d = std::hypot(x + 0.5 - c, y + 0.5 - c, z + 0.5 - c);
-        if (std::abs(d - radius) <= half_thickness) voxels.push_back({x, y, z});
-      }
-    }
-  }
-  Bvo bvo = Bvo::FromVoxels(r, voxels).value();
-  bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
-  return bvo;
-}
 
 // The view directions of six cameras around the cube's centre, in the order +X -X +Y -Y +Z -Z (the side the
 // camera stands on; it looks the opposite way).

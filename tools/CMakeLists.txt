@@ -15,7 +15,7 @@ target_link_libraries(oic_render_tool PUBLIC oic::renderer oic::decoder
 
 if(OIC_BUILD_TESTS)
   # Frames are read back with OpenImageIO, an independent reader, and with ingest's own OpenEXRCore reader.
-  oic_add_test_binary(tools_tests SOURCES render_options_test.cc tool_support_test.cc LIBS oic_render_tool
+  oic_add_test_binary(tools_tests SOURCES render_options_test.cc tool_support_test.cc LIBS oic_render_tool oic::test_support
                       oic_tool_support oic::encoders oic::ingest PkgConfig::OIIO)
 endif()
 

@@ -5,18 +5,12 @@
 #include <filesystem>
 #include <fstream>
 
+#include "testing/test_folder.h"
+
 namespace oic {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path FreshFolder(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("oic_tool_support_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 std::vector<std::string> Entries(const fs::path& dir) {
   std::vector<std::string> names;
@@ -25,13 +19,9 @@ std::vector<std::string> Entries(const fs::path& dir) {
   return names;
 }
 
-std::string Text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 TEST(StagedOutput, CommitReplacesTheTargetAndDroppingLeavesNothing) {
-  const fs::path dir = FreshFolder("commit");
+  const TestFolder folder;
+  const fs::path& dir = folder.dir();
   const std::string target = (dir / "out.ply").string();
   std::ofstream(target) << "old";
   const std::vector<uint8_t> a = {'n', 'e'}, b = {'w'};
@@ -39,12 +29,12 @@ TEST(StagedOutput, CommitReplacesTheTargetAndDroppingLeavesNothing) {
     auto output = StagedOutput::Create(target);
     ASSERT_TRUE(output.ok()) << output.status().ToString();
     ASSERT_TRUE(output->Write(a).ok());
-    EXPECT_EQ(Text(target), "old");  // nothing shows before the commit
+    EXPECT_EQ(ReadFileText(target), "old");  // nothing shows before the commit
     EXPECT_EQ(Entries(dir).size(), 2u);
     ASSERT_TRUE(output->Write(b).ok());
     ASSERT_TRUE(output->Commit().ok());
   }
-  EXPECT_EQ(Text(target), "new");
+  EXPECT_EQ(ReadFileText(target), "new");
   EXPECT_EQ(Entries(dir), std::vector<std::string>{"out.ply"});
   {
     auto dropped = StagedOutput::Create(target);
@@ -52,7 +42,7 @@ TEST(StagedOutput, CommitReplacesTheTargetAndDroppingLeavesNothing) {
     ASSERT_TRUE(dropped->Write(a).ok());
     StagedOutput moved = std::move(dropped).value();  // a move hands the file on; only one removes it
   }
-  EXPECT_EQ(Text(target), "new");
+  EXPECT_EQ(ReadFileText(target), "new");
   EXPECT_EQ(Entries(dir), std::vector<std::string>{"out.ply"});
   const auto missing = StagedOutput::Create((dir / "no" / "x.ply").string());
   ASSERT_FALSE(missing.ok());

@@ -8,5 +8,5 @@ target_link_libraries(oic_encoders PUBLIC oic::decoder PRIVATE PNG::PNG PkgConfi
 set_target_properties(oic_encoders PROPERTIES OUTPUT_NAME oicencoders)
 
 if(OIC_BUILD_TESTS)
-  oic_add_test_binary(encoders_tests SOURCES ${encoders_tests} LIBS oic::encoders ZLIB::ZLIB)
+  oic_add_test_binary(encoders_tests SOURCES ${encoders_tests} LIBS oic::encoders ZLIB::ZLIB oic::test_support)
 endif()

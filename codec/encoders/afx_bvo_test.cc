@@ -16,30 +16,10 @@
 #include "decoder/afx_bvo_decoder.h"
 #include "decoder/bvo.h"
 #include "decoder/test_rng.h"
+#include "testing/test_shapes.h"
 
 namespace oic {
 namespace {
-
-// Voxels whose centre lies at distance [r - 1, r) from the centre of the cube [0, R)^3; integer arithmetic
-// only (distances doubled), so the set is the same on every build.
-std::vector<Voxel> SphereShell(uint32_t resolution, uint32_t radius) {
-  const int64_t n = resolution;
-  const int64_t lo = 4 * int64_t{radius - 1} * (radius - 1);
-  const int64_t hi = 4 * int64_t{radius} * radius;
-  std::vector<Voxel> voxels;
-  for (int64_t x = 0; x < n; ++x) {
-    for (int64_t y = 0; y < n; ++y) {
-      for (int64_t z = 0; z < n; ++z) {
-        const int64_t dx = 2 * x + 1 - n, dy = 2 * y + 1 - n, dz = 2 * z + 1 - n;
-        const int64_t d = dx * dx + dy * dy + dz * dz;
-        if (d >= lo && d < hi) {
-          voxels.push_back({static_cast<uint32_t>(x), static_cast<uint32_t>(y), static_cast<uint32_t>(z)});
-        }
-      }
-    }
-  }
-  return voxels;
-}
 
 std::vector<Voxel> RandomVoxels(uint32_t resolution, size_t count, uint32_t seed) {
   TestRng rng(seed);
@@ -93,7 +73,7 @@ TEST(AfxBvoTest, RandomVoxelSets) {
 
 TEST(AfxBvoTest, SphereShells) {
   for (uint32_t resolution : {4u, 16u, 32u, 64u, 128u, 256u}) {
-    ExpectRoundTrip(Build(resolution, SphereShell(resolution, resolution * 45 / 100)));
+    ExpectRoundTrip(Build(resolution, IntegerSphereShellVoxels(resolution, resolution * 45 / 100)));
   }
 }
 
@@ -158,7 +138,7 @@ constexpr uint64_t kGoldenNodeCount = 945;
 std::string GoldenPath() { return std::string(OIC_SOURCE_DIR) + "/bitstreams/golden/afx_bvo_v1_sphere.bin"; }
 
 TEST(AfxBvoTest, GoldenStream) {
-  const Bvo bvo = Build(kGoldenResolution, SphereShell(kGoldenResolution, kGoldenRadius));
+  const Bvo bvo = Build(kGoldenResolution, IntegerSphereShellVoxels(kGoldenResolution, kGoldenRadius));
   const std::vector<uint8_t> nodes(bvo.nodes().begin(), bvo.nodes().end());
   const std::vector<uint8_t> encoded = EncodeAfxBvo(nodes, bvo.depth());
   const char* regenerate = std::getenv("OIC_REGENERATE_GOLDEN");
@@ -204,10 +184,10 @@ void ExpectTruncationSweep(const Bvo& bvo, size_t stride) {
 }
 
 TEST(AfxBvoTest, TruncationSweep) {
-  ExpectTruncationSweep(Build(32, SphereShell(32, 14)), 1);
+  ExpectTruncationSweep(Build(32, IntegerSphereShellVoxels(32, 14)), 1);
   ExpectTruncationSweep(Build(2, {Voxel{1, 0, 1}}), 1);
   ExpectTruncationSweep(Build(100, RandomVoxels(100, 3000, 77)), 1);
-  ExpectTruncationSweep(Build(256, SphereShell(256, 115)), 31);
+  ExpectTruncationSweep(Build(256, IntegerSphereShellVoxels(256, 115)), 31);
 }
 
 bool IsValidOctree(const std::vector<uint8_t>& nodes, int depth, uint64_t node_count) {
@@ -215,7 +195,7 @@ bool IsValidOctree(const std::vector<uint8_t>& nodes, int depth, uint64_t node_c
 }
 
 TEST(AfxBvoTest, CorruptStreamsFailOrDecodeToValidOctrees) {
-  const Bvo bvo = Build(64, SphereShell(64, 28));
+  const Bvo bvo = Build(64, IntegerSphereShellVoxels(64, 28));
   const std::vector<uint8_t> nodes(bvo.nodes().begin(), bvo.nodes().end());
   const std::vector<uint8_t> stream = EncodeAfxBvo(nodes, bvo.depth());
   int failures = 0, decodes = 0;
@@ -250,7 +230,7 @@ TEST(AfxBvoTest, CorruptStreamsFailOrDecodeToValidOctrees) {
 }
 
 TEST(AfxBvoTest, WrongNodeCountOrDepthFails) {
-  const Bvo bvo = Build(64, SphereShell(64, 28));
+  const Bvo bvo = Build(64, IntegerSphereShellVoxels(64, 28));
   const std::vector<uint8_t> nodes(bvo.nodes().begin(), bvo.nodes().end());
   const std::vector<uint8_t> stream = EncodeAfxBvo(nodes, bvo.depth());
   EXPECT_EQ(DecodeCopy(stream, stream.size(), bvo.depth(), nodes.size() - 1).status().code(),
@@ -275,7 +255,7 @@ TEST(AfxBvoTest, ZeroNodeBytesAreRejectedWithTheirIndex) {
 }
 
 TEST(AfxBvoTest, NodeCountLimits) {
-  const Bvo bvo = Build(64, SphereShell(64, 28));
+  const Bvo bvo = Build(64, IntegerSphereShellVoxels(64, 28));
   const std::vector<uint8_t> nodes(bvo.nodes().begin(), bvo.nodes().end());
   const std::vector<uint8_t> stream = EncodeAfxBvo(nodes, bvo.depth());
   DecodeLimits tight;
@@ -329,7 +309,7 @@ TEST(AfxBvoTest, IdealCodeLengths) {
   const std::vector<uint8_t> pair = {0x03, 0x01, 0x02};
   EXPECT_NEAR(AfxIdealCodeLengthBits(pair, 2), 8.0 + 8.0 + std::log2(129.0 / 1.5), 1e-9);
 
-  const Bvo bvo = Build(128, SphereShell(128, 57));
+  const Bvo bvo = Build(128, IntegerSphereShellVoxels(128, 57));
   const std::vector<uint8_t> stream = EncodeAfxBvo(bvo.nodes(), bvo.depth());
   const double coded_bits = 8.0 * static_cast<double>(stream.size());
   const double model_bits = AfxModelCodeLengthBits(bvo.nodes(), bvo.depth());

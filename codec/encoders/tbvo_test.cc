@@ -4,26 +4,15 @@
 #include "decoder/morton.h"
 #include "decoder/tbvo_decoder.h"
 #include "decoder/test_rng.h"
+#include "testing/test_shapes.h"
 
 namespace oic {
 namespace {
 
 // A spherical shell in a cube of side r, with each voxel's index from the direction of its centre: the
 // octant-like patches a camera rig produces.
-Bvo Shell(uint32_t r) {
-  std::vector<Voxel> voxels;
-  const double c = r / 2.0, outer = r / 2.0 - 0.5, inner = outer - 1.5;
-  for (uint32_t z = 0; z < r; ++z) {
-    for (uint32_t y = 0; y < r; ++y) {
-      for (uint32_t x = 0; x < r; ++x) {
-        const double dx = x + 0.5 - c, dy = y + 0.5 - c, dz = z + 0.5 - c;
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 <= outer * outer && d2 >= inner * inner) voxels.push_back({x, y, z});
-      }
-    }
-  }
-  return Bvo::FromVoxels(r, voxels).value();
-}
+// Between r / 2 - 2 and r / 2 - 0.5 from the centre.
+Bvo Shell(uint32_t r) { return SphereShell(r, r / 2.0 - 1.25, 0.75); }
 
 std::vector<uint8_t> DirectionalIndices(const Bvo& bvo) {
   std::vector<uint8_t> out;

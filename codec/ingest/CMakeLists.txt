@@ -33,7 +33,7 @@ set_target_properties(oic_oiio PROPERTIES PREFIX "" SUFFIX ".so" LIBRARY_OUTPUT_
 
 if(OIC_BUILD_TESTS)
   # The PLY reader's tests write their files with the tools' PLY writer; the PCD reader's compress theirs.
-  oic_add_test_binary(ingest_tests SOURCES ${ingest_tests} LIBS oic::ingest oic_ply_writer PkgConfig::OIIO
+  oic_add_test_binary(ingest_tests SOURCES ${ingest_tests} LIBS oic::ingest oic_ply_writer oic::test_support PkgConfig::OIIO
                       PkgConfig::TURBOJPEG glm::glm ZLIB::ZLIB liblzf::liblzf)
   add_dependencies(ingest_tests oic_oiio)  # formats beyond PNG, JPEG and OpenEXR
 endif()

@@ -1,7 +1,6 @@
 #include "codec/ingest/image_reader.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -14,32 +13,14 @@
 #include "codec/encoders/image_encoder.h"
 #include "codec/encoders/test_cmyk_jpeg.h"
 #include "codec/ingest/oiio.h"
+#include "testing/test_folder.h"
 
 namespace oic {
 namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh folder per test, removed afterwards.
-class ImageReaderTest : public testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("oic_image_reader_" + std::to_string(getpid()) + "_" +
-                                        testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string Write(const std::string& name, const std::vector<uint8_t>& bytes) const {
-    std::ofstream(Path(name), std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    return Path(name);
-  }
-
-  fs::path dir_;
-};
+class ImageReaderTest : public TestFolderTest {};
 
 // Writes through OpenImageIO, a writer independent of the readers under test: samples of `type` in the file,
 // `data` of data_type; `configure` may set tiles, compression, a data window origin.
@@ -309,7 +290,7 @@ TEST_F(ImageReaderTest, NativeFormatsLeaveOpenImageIOUnloaded) {
 TEST_F(ImageReaderTest, ErrorsAndLimits) {
   EXPECT_EQ(ReadImage(Path("absent.png"), kMany).status().message(), "no such file");
   EXPECT_EQ(ReadImage(Path("absent.png"), kMany).status().code(), StatusCode::kIoError);
-  EXPECT_EQ(ReadImage(dir_.string(), kMany).status().code(), StatusCode::kIoError);
+  EXPECT_EQ(ReadImage(dir().string(), kMany).status().code(), StatusCode::kIoError);
   const std::vector<uint8_t> rgb(6 * 4 * 3, 1);
   const std::string png = Write("big.png", EncodePng(6, 4, 3, rgb).value());
   EXPECT_EQ(ReadImage(png, 23).status().code(), StatusCode::kLimitExceeded);

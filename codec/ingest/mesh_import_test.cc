@@ -1,10 +1,8 @@
 #include "codec/ingest/mesh_import.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <zlib.h>
 
-#include <atomic>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +13,7 @@
 #include "codec/encoders/image_encoder.h"
 #include "codec/ingest/mesh.h"
 #include "codec/ingest/oiio.h"
+#include "testing/test_folder.h"
 
 namespace oic {
 namespace {
@@ -23,31 +22,7 @@ namespace fs = std::filesystem;
 
 // ---- helpers: files, PNG, base64, glTF --------------------------------------------------------------------
 
-// A fresh folder per test, removed afterwards.
-class MeshImportTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    static std::atomic<int> counter{0};
-    dir_ = fs::temp_directory_path() /
-           ("oic_mesh_import_test_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  std::string Write(const std::string& name, const std::string& text) { return Write(name, Bytes(text)); }
-  std::string Write(const std::string& name, const std::vector<uint8_t>& bytes) {
-    const fs::path path = dir_ / name;
-    std::ofstream out(path, std::ios::binary);
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    EXPECT_TRUE(out.good()) << path;
-    return path.string();
-  }
-  static std::vector<uint8_t> Bytes(const std::string& s) { return {s.begin(), s.end()}; }
-
-  fs::path dir_;
-};
+class MeshImportTest : public TestFolderTest {};
 
 void Put32(std::vector<uint8_t>& out, uint32_t v, bool big_endian) {
   for (int i = 0; i < 4; ++i) {
@@ -254,12 +229,12 @@ TEST_F(MeshImportTest, ObjWithJpegAndTgaTextures) {
   EXPECT_NEAR(jpeg->textures[0].pixels.back()[2], 250, 6);
 
   Write("quad.mtl", "newmtl textured\nKd 1 1 1\nmap_Kd tex.tga\n");
-  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create((dir_ / "tex.tga").string());
+  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(Path("tex.tga"));
   ASSERT_TRUE(out);
   const OIIO::ImageSpec spec(2, 8, 3, OIIO::TypeUInt8);
-  ASSERT_TRUE(out->open((dir_ / "tex.tga").string(), spec) && out->write_image(OIIO::TypeUInt8, rgb.data()) &&
+  ASSERT_TRUE(out->open(Path("tex.tga"), spec) && out->write_image(OIIO::TypeUInt8, rgb.data()) &&
               out->close());
-  StatusOr<Mesh> tga = ImportMeshFile((dir_ / "quad.obj").string());
+  StatusOr<Mesh> tga = ImportMeshFile(Path("quad.obj"));
   ASSERT_TRUE(tga.ok()) << tga.status().ToString();
   ASSERT_EQ(tga->textures.size(), 1u);
   EXPECT_EQ(tga->textures[0].pixels.front(), (Rgba8{250, 5, 5, 255}));
@@ -276,7 +251,7 @@ TEST_F(MeshImportTest, ObjWithMissingMtlWarnsAndIsWhite) {
   EXPECT_TRUE(mesh->textures.empty());
   EXPECT_EQ(SurfaceColour(*mesh, 0, {1.0f / 3, 1.0f / 3, 1.0f / 3}), (Rgba8{255, 255, 255, 255}));
   EXPECT_EQ(warnings, (std::vector<std::string>{
-                          "material library '" + (dir_ / "quad.mtl").string() + "' (mtllib) cannot be found",
+                          "material library '" + Path("quad.mtl") + "' (mtllib) cannot be found",
                           "material 'textured' is defined in no material library that was read: white (the "
                           "default colour) instead"}));
 }
@@ -285,7 +260,7 @@ TEST_F(MeshImportTest, ObjFromMemoryOpensNoSideFileWarnsAndIsWhite) {
   // A library of that name in the working folder must not be picked up either.
   Write("quad.mtl", "newmtl textured\nKd 1 0 0\n");
   const fs::path previous = fs::current_path();
-  fs::current_path(dir_);
+  fs::current_path(dir());
   std::vector<std::string> warnings;
   StatusOr<Mesh> mesh = ImportMeshFromMemory(Bytes(kQuadObj), "obj", &warnings);
   fs::current_path(previous);
@@ -496,12 +471,12 @@ TEST_F(MeshImportTest, GlbWithEmbeddedPng) {
 // ---- errors ---------------------------------------------------------------------------------------------
 
 TEST_F(MeshImportTest, MissingFile) {
-  const std::string path = (dir_ / "nope" / "absent.obj").string();
+  const std::string path = Path("nope/absent.obj");
   StatusOr<Mesh> mesh = ImportMeshFile(path);
   ASSERT_FALSE(mesh.ok());
   EXPECT_EQ(mesh.status().code(), StatusCode::kIoError);
   EXPECT_NE(mesh.status().message().find(path), std::string::npos) << mesh.status().ToString();
-  EXPECT_EQ(ImportMeshFile(dir_.string()).status().code(), StatusCode::kIoError);  // a folder
+  EXPECT_EQ(ImportMeshFile(dir().string()).status().code(), StatusCode::kIoError);  // a folder
 }
 
 TEST_F(MeshImportTest, UnknownExtension) {

@@ -11,8 +11,8 @@
 
 #include "codec/encoders/image_encoder.h"
 #include "codec/ingest/mesh_import.h"
-#include "codec/ingest/test_folder.h"
 #include "codec/ingest/voxelizer.h"
+#include "testing/test_folder.h"
 
 namespace oic {
 namespace {

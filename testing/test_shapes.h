@@ -1,0 +1,25 @@
+// Tests only: voxel shapes that tests of every layer build.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "decoder/bvo.h"
+
+namespace oic {
+
+// How far the centre of voxel v lies from the centre of the cube [0, resolution)^3 of unit voxels.
+double DistanceToCubeCentre(const Voxel& v, uint32_t resolution);
+
+// The voxels whose centres lie within half_thickness of the sphere of `radius` about the cube's centre
+// (|distance - radius| <= half_thickness), in z, y, x order. 0.87 (just over sqrt(3) / 2) gives a thin,
+// 26-connected shell.
+std::vector<Voxel> SphereShellVoxels(uint32_t resolution, double radius, double half_thickness);
+// The same as an octree, with `mapping` (the default: unit voxels at the origin).
+Bvo SphereShell(uint32_t resolution, double radius, double half_thickness, const CubeMapping& mapping = {});
+
+// The voxels whose centres lie at distance [radius - 1, radius) from the cube's centre, in x, y, z order, in
+// integer arithmetic only (distances doubled): the same set on every build, for golden streams.
+std::vector<Voxel> IntegerSphereShellVoxels(uint32_t resolution, uint32_t radius);
+
+}  // namespace oic
