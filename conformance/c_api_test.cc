@@ -27,6 +27,7 @@
 #include "decoder/voxel_views.h"
 #include "oic/oic.h"
 #include "oic/oic.hpp"
+#include "testing/test_chunks.h"
 #include "testing/test_folder.h"
 
 // conformance/c_api_check.c (C).
@@ -314,14 +315,13 @@ TEST(CApi, HeaderQueries) {
 
 // A later minor version is read, and reported as it is.
 TEST(CApi, FormatVersionIsTheStreams) {
-  std::vector<uint8_t> stream = EncodeOctreeImage(Sample(), EncodeOptions{Profile::kRaw}).value();
-  // OHDR's payload starts at 16 (magic, length, type): version_minor at 18. Re-CRC the chunk.
-  ASSERT_EQ(std::memcmp(&stream[12], "OHDR", 4), 0);
-  stream[18] = 3;
-  const uint32_t length = stream[8] | (stream[9] << 8) | (stream[10] << 16) | (uint32_t{stream[11]} << 24);
-  const uint32_t crc = Crc32(std::span<const uint8_t>(stream).subspan(12, 4 + length));
-  for (int k = 0; k < 4; ++k) stream[16 + length + k] = static_cast<uint8_t>(crc >> (8 * k));
-  const Decoded d(stream);
+  std::vector<Chunk> chunks =
+      SplitChunks(EncodeOctreeImage(Sample(), EncodeOptions{Profile::kRaw}).value()).value();
+  ASSERT_EQ(chunks.front().type, kChunkHeader);
+  constexpr FieldPlace kMinor = FieldPlaceOf<Header>(
+      VisitHeaderFields, [](auto& h) -> auto& { return h.version_minor; });
+  PutField(ChunkPayload(chunks, kChunkHeader), kMinor, 3);
+  const Decoded d(AssembleChunks(chunks));
   ASSERT_EQ(d.status, OIC_OK) << d.error;
   uint32_t major = 0, minor = 0;
   ASSERT_EQ(oic_format_version(d.object, &major, &minor), OIC_OK);

@@ -2,18 +2,20 @@
 // encoder and decoder, and every malformed camera, image and TBVO chunk rejected with its reason.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 
 #include "codec/encoders/byte_writer.h"
-#include "codec/encoders/container_writer.h"
 #include "codec/encoders/image_encoder.h"
 #include "codec/encoders/octree_image_encoder.h"
 #include "codec/ingest/procedural.h"
 #include "codec/ingest/voxelizer.h"
 #include "codec/views/camera_rig.h"
 #include "codec/views/octree_image_builder.h"
+#include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
 #include "decoder/voxel_views.h"
+#include "testing/test_chunks.h"
 
 namespace oic {
 namespace {
@@ -167,39 +169,46 @@ TEST(OctreeImageTest, EncoderRefusesInconsistentNodes) {
   EXPECT_EQ(EncodeOctreeImage(bad, {}).status().code(), StatusCode::kInvalidArgument);
 }
 
-// A file assembled chunk by chunk, so each can be broken on its own.
-struct Parts {
-  Header header;
-  std::vector<uint8_t> cameras, bvo, tbvo;
-  std::vector<std::vector<uint8_t>> images;
-  std::vector<uint8_t> Assemble() const {
-    ContainerWriter w(header);
-    if (!cameras.empty()) w.AddChunk(kChunkCameras, cameras);
-    w.AddChunk(kChunkBvo, bvo);
-    if (!tbvo.empty()) w.AddChunk(kChunkTbvo, tbvo);
-    for (const auto& image : images) w.AddChunk(kChunkImage, image);
-    return w.Finish();
-  }
-};
+// A valid file split into its chunks (OHDR and OEND included), so each can be broken on its own.
+using Parts = std::vector<Chunk>;
 
 Parts SampleParts(const OctreeImage& image, const EncodeOptions& options) {
-  // Split a valid encoding into its chunks.
-  const std::vector<uint8_t> file = EncodeOctreeImage(image, options).value();
-  const Container container = ParseContainer(file, {}).value();
-  Parts parts;
-  parts.header = container.header;
-  for (const ChunkView& chunk : container.chunks) {
-    const std::vector<uint8_t> payload(chunk.payload.begin(), chunk.payload.end());
-    if (chunk.type == kChunkCameras) parts.cameras = payload;
-    if (chunk.type == kChunkBvo) parts.bvo = payload;
-    if (chunk.type == kChunkTbvo) parts.tbvo = payload;
-    if (chunk.type == kChunkImage) parts.images.push_back(payload);
-  }
-  return parts;
+  return SplitChunks(EncodeOctreeImage(image, options).value()).value();
+}
+std::vector<uint8_t>& Cameras(Parts& parts) { return ChunkPayload(parts, kChunkCameras); }
+std::vector<uint8_t>& Tbvo(Parts& parts) { return ChunkPayload(parts, kChunkTbvo); }
+std::vector<uint8_t>& Image(Parts& parts, int i) { return ChunkPayload(parts, kChunkImage, i); }
+void RemoveAll(Parts& parts, uint32_t type) {
+  std::erase_if(parts, [&](const Chunk& chunk) { return chunk.type == type; });
 }
 
+// Fields of the payloads, as their field lists place them.
+constexpr FieldPlace kCamerasCount = FieldPlaceOf<CamerasChunkHeader>(
+    VisitCamerasChunkFields, [](auto& h) -> auto& { return h.count; });
+template <class Select>
+consteval FieldPlace CameraField(Select select) {
+  return FieldPlaceOf<CameraRecord>(VisitCameraFields, select);
+}
+constexpr FieldPlace kCameraFar = CameraField([](auto& r) -> auto& { return r.camera.far_plane; });
+constexpr FieldPlace kCameraOrthographic =
+    CameraField([](auto& r) -> auto& { return r.camera.orthographic; });
+constexpr FieldPlace kCameraWidth = CameraField([](auto& r) -> auto& { return r.camera.width; });
+// Where camera i's record starts in the CAMS payload.
+constexpr uint64_t CameraBase(int i) { return kCamerasChunkHeaderSize + uint64_t(i) * kCameraRecordSize; }
+template <class Select>
+consteval FieldPlace ImageField(Select select) {
+  return FieldPlaceOf<ImageChunkHeader>(VisitImageChunkFields, select);
+}
+constexpr FieldPlace kImageCameraIndex = ImageField([](auto& h) -> auto& { return h.camera_index; });
+constexpr FieldPlace kImageCodec = ImageField([](auto& h) -> auto& { return h.colour_codec; });
+constexpr FieldPlace kImageAlphaMode = ImageField([](auto& h) -> auto& { return h.alpha_mode; });
+constexpr FieldPlace kImageReserved = ImageField([](auto& h) -> auto& { return h.reserved; });
+constexpr FieldPlace kImageColourBytes = ImageField([](auto& h) -> auto& { return h.colour_bytes; });
+constexpr FieldPlace kTbvoVoxelCount = FieldPlaceOf<TbvoChunkHeader>(
+    VisitTbvoChunkFields, [](auto& h) -> auto& { return h.voxel_count; });
+
 void ExpectError(const Parts& parts, StatusCode code, const std::string& fragment) {
-  const auto decoded = DecodeOctreeImage(parts.Assemble());
+  const auto decoded = DecodeOctreeImage(AssembleChunks(parts));
   ASSERT_FALSE(decoded.ok()) << "expected: " << fragment;
   EXPECT_EQ(decoded.status().code(), code) << decoded.status().ToString();
   EXPECT_NE(decoded.status().message().find(fragment), std::string::npos) << decoded.status().ToString();
@@ -212,53 +221,51 @@ TEST(OctreeImageTest, RejectsMalformedCameraAndTbvoChunks) {
   EncodeOptions options;
   options.image_codec = ImageCodec::kPng;
   const Parts good = SampleParts(image, options);
-  ASSERT_TRUE(DecodeOctreeImage(good.Assemble()).ok());
+  ASSERT_TRUE(DecodeOctreeImage(AssembleChunks(good)).ok());
 
   Parts p = good;
-  p.cameras.clear();
+  RemoveAll(p, kChunkCameras);
   ExpectError(p, StatusCode::kCorrupt, "no 'CAMS' chunk");
   p = good;
-  p.cameras[0] = 5;  // count
+  PutField(Cameras(p), kCamerasCount, 5);
   ExpectError(p, StatusCode::kCorrupt, "5 cameras, the header says 6");
   p = good;
-  p.cameras.pop_back();
+  Cameras(p).pop_back();
   ExpectError(p, StatusCode::kTruncated, "CAMS chunk");
   p = good;
-  p.cameras.push_back(0);
+  Cameras(p).push_back(0);
   ExpectError(p, StatusCode::kCorrupt, "CAMS chunk");
   p = good;
-  p.cameras[4 + 56 + 44] = 2;  // camera 1's orthographic byte
+  PutField(Cameras(p), kCameraOrthographic, 2, CameraBase(1));
   ExpectError(p, StatusCode::kCorrupt, "camera 1 at byte offset");
   p = good;
-  p.cameras[4 + 2 * 56 + 48] = 0;  // camera 2's width, low byte: 64 -> 0
+  PutField(Cameras(p), kCameraWidth, 0, CameraBase(2));  // 64 -> 0
   ExpectError(p, StatusCode::kCorrupt, "camera 2");
   p = good;
-  {
-    // camera 3's far plane below its near plane
-    ByteWriter far;
-    far.F32(-1.0f);
-    std::copy(far.data().begin(), far.data().end(), p.cameras.begin() + 4 + 3 * 56 + 40);
-  }
+  PutField(Cameras(p), kCameraFar, std::bit_cast<uint32_t>(-1.0f), CameraBase(3));  // below the near plane
   ExpectError(p, StatusCode::kCorrupt, "camera 3 at byte offset");
   p = good;
-  p.header.image_count = 0;
-  p.images.clear();
-  p.tbvo.clear();
+  PutField(ChunkPayload(p, kChunkHeader),
+           FieldPlaceOf<Header>(
+               VisitHeaderFields, [](auto& h) -> auto& { return h.image_count; }),
+           0);
+  RemoveAll(p, kChunkImage);
+  RemoveAll(p, kChunkTbvo);
   ExpectError(p, StatusCode::kCorrupt, "a 'CAMS' chunk in a file of 0");
   p = good;
-  p.images.pop_back();
+  p.erase(p.begin() + static_cast<std::ptrdiff_t>(*FindChunk(p, kChunkImage, 5)));  // the last
   ExpectError(p, StatusCode::kCorrupt, "5 'IMAG' chunks, the header says 6");
 
   p = good;
-  p.tbvo[0] ^= 1;  // voxel count
+  PutField(Tbvo(p), kTbvoVoxelCount, GetField(Tbvo(p), kTbvoVoxelCount) ^ 1);
   ExpectError(p, StatusCode::kCorrupt, "TBVO chunk");
   p = good;
-  p.tbvo.resize(5);
+  Tbvo(p).resize(5);
   ExpectError(p, StatusCode::kTruncated, "TBVO chunk header");
   p = good;
-  p.tbvo.resize(p.tbvo.size() - 1);
+  Tbvo(p).resize(Tbvo(p).size() - 1);
   {
-    const auto decoded = DecodeOctreeImage(p.Assemble());
+    const auto decoded = DecodeOctreeImage(AssembleChunks(p));
     ASSERT_FALSE(decoded.ok());
     EXPECT_NE(decoded.status().message().find("TBVO"), std::string::npos) << decoded.status().ToString();
   }
@@ -279,12 +286,13 @@ TEST(OctreeImageTest, TbvoOfAnEmptyOctreeIsItsVoxelCountAlone) {
   EncodeOptions png;
   png.image_codec = ImageCodec::kPng;
   Parts parts = SampleParts(image, png);
-  ASSERT_TRUE(parts.tbvo.empty());
-  parts.tbvo.assign(kTbvoChunkHeaderSize, 0);
-  const auto decoded = DecodeOctreeImage(parts.Assemble());
+  ASSERT_FALSE(FindChunk(parts, kChunkTbvo));
+  parts.insert(parts.begin() + static_cast<std::ptrdiff_t>(*FindChunk(parts, kChunkBvo)) + 1,
+               Chunk{kChunkTbvo, std::vector<uint8_t>(kTbvoChunkHeaderSize, 0)});
+  const auto decoded = DecodeOctreeImage(AssembleChunks(parts));
   ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
   EXPECT_TRUE(decoded->voxel_image_index.empty());
-  parts.tbvo.resize(kTbvoChunkHeaderSize + 4, 0);
+  Tbvo(parts).resize(kTbvoChunkHeaderSize + 4, 0);
   ExpectError(parts, StatusCode::kCorrupt, "TBVO: 4 bytes for an empty octree");
 }
 
@@ -292,33 +300,34 @@ TEST(OctreeImageTest, RejectsMalformedImageChunks) {
   const OctreeImage image = SampleImage();
   EncodeOptions jpeg;
   const Parts good = SampleParts(image, jpeg);  // JPEG colour + separate alpha planes
-  ASSERT_TRUE(DecodeOctreeImage(good.Assemble()).ok());
+  ASSERT_TRUE(DecodeOctreeImage(AssembleChunks(good)).ok());
   Parts p = good;
-  p.images[2][0] = 3;  // camera index
+  PutField(Image(p, 2), kImageCameraIndex, 3);
   ExpectError(p, StatusCode::kCorrupt, "IMAG chunk 2 at byte offset");
   p = good;
-  p.images[1][4] = 7;  // codec
+  PutField(Image(p, 1), kImageCodec, 7);
   ExpectError(p, StatusCode::kUnsupported, "unknown image codec 7");
   p = good;
-  p.images[1][5] = 9;  // alpha mode
+  PutField(Image(p, 1), kImageAlphaMode, 9);
   ExpectError(p, StatusCode::kUnsupported, "unknown alpha mode 9");
   p = good;
-  p.images[1][6] = 2;  // reserved
+  PutField(Image(p, 1), kImageReserved, 2);
   ExpectError(p, StatusCode::kUnsupported, "reserved field 2, not 0");
   p = good;
-  p.images[1][5] = 1;  // alpha "in colour" for a JPEG
+  PutField(Image(p, 1), kImageAlphaMode, 1);  // alpha "in colour" for a JPEG
   ExpectError(p, StatusCode::kCorrupt, "alpha inside a JPEG");
   p = good;
-  p.images[1][5] = 0;  // opaque, yet an alpha plane follows
+  PutField(Image(p, 1), kImageAlphaMode, 0);  // opaque, yet an alpha plane follows
   ExpectError(p, StatusCode::kCorrupt, "bytes after the colour stream");
   p = good;
-  p.images[0][11] = 0x7F;  // colour byte count far past the chunk
+  PutField(Image(p, 0), kImageColourBytes,
+           GetField(Image(p, 0), kImageColourBytes) | 0x7F000000);  // far past the chunk
   ExpectError(p, StatusCode::kTruncated, "colour stream of");
   p = good;
-  p.images[0].resize(20);  // both streams cut
+  Image(p, 0).resize(20);  // both streams cut
   ExpectError(p, StatusCode::kTruncated, "IMAG chunk 0");
   p = good;
-  p.images[3].resize(p.images[3].size() - 10);  // the alpha plane's PNG cut
+  Image(p, 3).resize(Image(p, 3).size() - 10);  // the alpha plane's PNG cut
   ExpectError(p, StatusCode::kTruncated, "IMAG chunk 3");
 
   // An image whose size is not its camera's.
@@ -333,18 +342,18 @@ TEST(OctreeImageTest, RejectsMalformedImageChunks) {
     chunk.U16(0);
     chunk.U32(static_cast<uint32_t>(png.size()));
     chunk.Bytes(png);
-    p.images[4] = chunk.Take();
+    Image(p, 4) = chunk.Take();
   }
   ExpectError(p, StatusCode::kCorrupt, "is 32x32, its camera 64x64");
   // A pixel limit below the cameras' images.
   DecodeLimits small;
   small.max_image_pixels = 1000;
-  const auto limited = DecodeOctreeImage(good.Assemble(), small);
+  const auto limited = DecodeOctreeImage(AssembleChunks(good), small);
   ASSERT_FALSE(limited.ok());
   EXPECT_EQ(limited.status().code(), StatusCode::kLimitExceeded) << limited.status().ToString();
   DecodeLimits tight;
   tight.max_memory_bytes = 100000;
-  const auto memory = DecodeOctreeImage(good.Assemble(), tight);
+  const auto memory = DecodeOctreeImage(AssembleChunks(good), tight);
   ASSERT_FALSE(memory.ok());
   EXPECT_EQ(memory.status().code(), StatusCode::kLimitExceeded) << memory.status().ToString();
 }
@@ -385,7 +394,7 @@ TEST(OctreeImageTest, ImageLargerThanItsCameraIsRefusedBeforeAllocation) {
   chunk.U16(0);
   chunk.U32(static_cast<uint32_t>(png.size()));
   chunk.Bytes(png);
-  p.images[0] = chunk.Take();
+  Image(p, 0) = chunk.Take();
   ExpectError(p, StatusCode::kCorrupt, "larger than its camera's 64x64");
 }
 
@@ -447,15 +456,16 @@ TEST(OctreeImageTest, ViewsTheDecoderWouldRefuseAreRefusedBeforeRendering) {
 TEST(OctreeImageTest, UnknownChunksBetweenKnownOnesAreSkipped) {
   const OctreeImage image = SampleImage();
   const Parts parts = SampleParts(image, EncodeOptions{});
-  ContainerWriter w(parts.header);
-  w.AddChunk(ChunkType("zzzz"), std::vector<uint8_t>(17, 0xAB));
-  w.AddChunk(kChunkCameras, parts.cameras);
-  w.AddChunk(kChunkBvo, parts.bvo);
-  for (const auto& im : parts.images) {
-    w.AddChunk(im.size() % 2 ? ChunkType("meta") : ChunkType("xtra"), std::vector<uint8_t>{1, 2, 3});
-    w.AddChunk(kChunkImage, im);
+  Parts p;
+  for (const Chunk& chunk : parts) {
+    if (chunk.type == kChunkImage) {
+      p.push_back(
+          {chunk.payload.size() % 2 ? ChunkType("meta") : ChunkType("xtra"), std::vector<uint8_t>{1, 2, 3}});
+    }
+    p.push_back(chunk);
+    if (chunk.type == kChunkHeader) p.push_back({ChunkType("zzzz"), std::vector<uint8_t>(17, 0xAB)});
   }
-  const auto decoded = DecodeOctreeImage(w.Finish());
+  const auto decoded = DecodeOctreeImage(AssembleChunks(p));
   ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
   EXPECT_EQ(decoded->images.size(), 6u);
 }
