@@ -81,13 +81,16 @@ OctreeImage Views(RigSpec rig, bool tbvo) {
   return BuildOctreeImage(scene, views).value();
 }
 
-// Six box6 views, PNG, with a TBVO: the stream most tests read.
+// Six box6 views, PNG.
+std::vector<uint8_t> PngViewsStream(bool tbvo) {
+  EncodeOptions options;
+  options.image_codec = ImageCodec::kPng;
+  return EncodeOctreeImage(Views(RigSpec{}, tbvo), options).value();
+}
+
+// With a TBVO: the stream most tests read.
 const std::vector<uint8_t>& ViewsStream() {
-  static const std::vector<uint8_t> stream = [] {
-    EncodeOptions options;
-    options.image_codec = ImageCodec::kPng;
-    return EncodeOctreeImage(Views(RigSpec{}, true), options).value();
-  }();
+  static const std::vector<uint8_t> stream = PngViewsStream(true);
   return stream;
 }
 
@@ -781,11 +784,7 @@ CutColours CColours(const oic_object* object, uint32_t level) {
 
 // A stream of six box6 views (PNG) without a TBVO: the colours come from the best-view search.
 const std::vector<uint8_t>& ViewsStreamWithoutTbvo() {
-  static const std::vector<uint8_t> stream = [] {
-    EncodeOptions options;
-    options.image_codec = ImageCodec::kPng;
-    return EncodeOctreeImage(Views(RigSpec{}, false), options).value();
-  }();
+  static const std::vector<uint8_t> stream = PngViewsStream(false);
   return stream;
 }
 

@@ -53,14 +53,12 @@ json LoadJson(const fs::path& path) {
   return json::parse(in, nullptr, /*allow_exceptions=*/false);
 }
 
-json ValidEntries() {
-  const json manifest = LoadJson(kBitstreams / kValidManifest);
+json ManifestStreams(const fs::path& path) {
+  const json manifest = LoadJson(path);
   return manifest.is_object() && manifest.contains("streams") ? manifest["streams"] : json::array();
 }
-json MalformedEntries() {
-  const json manifest = LoadJson(kBitstreams / kMalformedManifest);
-  return manifest.is_object() && manifest.contains("streams") ? manifest["streams"] : json::array();
-}
+json ValidEntries() { return ManifestStreams(kBitstreams / kValidManifest); }
+json MalformedEntries() { return ManifestStreams(kBitstreams / kMalformedManifest); }
 
 oic_status ToC(const std::string& expect) {
   if (expect == "truncated") return OIC_ERROR_TRUNCATED;

@@ -215,31 +215,32 @@ TEST(Container, RejectsBadHeaderFields) {
     w.AddChunk(kChunkBvo, BvoPayload(bvo.node_count(), bvo.voxel_count(), bvo.nodes()));
     return w.Finish();
   };
-  Header h = HeaderFor(bvo);
-  h.version_major = 2;
-  ExpectError(with_header(h), StatusCode::kUnsupported, "format version 2.0");
-  h = HeaderFor(bvo);
-  h.octree_resolution = 0;
-  ExpectError(with_header(h), StatusCode::kCorrupt, "octreeResolution 0");
-  h = HeaderFor(bvo);
-  h.octree_resolution = 70000;
-  ExpectError(with_header(h), StatusCode::kCorrupt, "octreeResolution 70000");
-  h = HeaderFor(bvo);
-  h.scale = 0;
-  ExpectError(with_header(h), StatusCode::kCorrupt, "scale");
-  h = HeaderFor(bvo);
-  h.origin[1] = std::numeric_limits<double>::quiet_NaN();
-  ExpectError(with_header(h), StatusCode::kCorrupt, "origin");
-  h = HeaderFor(bvo);
-  h.origin = {1e308, 0, 0};
-  h.scale = 1e307;  // finite, but voxel 100's centre is not
-  ExpectError(with_header(h), StatusCode::kCorrupt, "far corner");
-  h = HeaderFor(bvo);
-  h.profile = 9;
-  ExpectError(with_header(h), StatusCode::kUnsupported, "unknown coding profile 9");
-  h = HeaderFor(bvo);
-  h.image_count = 100000;
-  ExpectError(with_header(h), StatusCode::kLimitExceeded, "reference images");
+  struct Case {
+    void (*edit)(Header&);
+    StatusCode code;
+    const char* fragment;
+  };
+  const Case cases[] = {
+      {[](Header& h) { h.version_major = 2; }, StatusCode::kUnsupported, "format version 2.0"},
+      {[](Header& h) { h.octree_resolution = 0; }, StatusCode::kCorrupt, "octreeResolution 0"},
+      {[](Header& h) { h.octree_resolution = 70000; }, StatusCode::kCorrupt, "octreeResolution 70000"},
+      {[](Header& h) { h.scale = 0; }, StatusCode::kCorrupt, "scale"},
+      {[](Header& h) { h.origin[1] = std::numeric_limits<double>::quiet_NaN(); }, StatusCode::kCorrupt,
+       "origin"},
+      {[](Header& h) {
+         h.origin = {1e308, 0, 0};
+         h.scale = 1e307;  // finite, but voxel 100's centre is not
+       },
+       StatusCode::kCorrupt, "far corner"},
+      {[](Header& h) { h.profile = 9; }, StatusCode::kUnsupported, "unknown coding profile 9"},
+      {[](Header& h) { h.image_count = 100000; }, StatusCode::kLimitExceeded, "reference images"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.fragment);
+    Header h = HeaderFor(bvo);
+    c.edit(h);
+    ExpectError(with_header(h), c.code, c.fragment);
+  }
   // An OHDR cut to `size` bytes, framed with a valid CRC.
   auto short_header = [&](Header header, size_t size) {
     std::vector<uint8_t> fields = SerializeHeader(header);
@@ -247,7 +248,7 @@ TEST(Container, RejectsBadHeaderFields) {
     return WithRawHeader(fields);
   };
   ExpectError(short_header(HeaderFor(bvo), 20), StatusCode::kTruncated, "OHDR ends early");
-  h = HeaderFor(bvo);
+  Header h = HeaderFor(bvo);
   h.version_major = 2;
   // A newer major version is reported as such, whatever its header's length.
   ExpectError(short_header(h, 4), StatusCode::kUnsupported, "format version 2.0");

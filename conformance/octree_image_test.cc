@@ -301,24 +301,29 @@ TEST(OctreeImageTest, RejectsMalformedImageChunks) {
   EncodeOptions jpeg;
   const Parts good = SampleParts(image, jpeg);  // JPEG colour + separate alpha planes
   ASSERT_TRUE(DecodeOctreeImage(AssembleChunks(good)).ok());
-  Parts p = good;
-  PutField(Image(p, 2), kImageCameraIndex, 3);
-  ExpectError(p, StatusCode::kCorrupt, "IMAG chunk 2 at byte offset");
-  p = good;
-  PutField(Image(p, 1), kImageCodec, 7);
-  ExpectError(p, StatusCode::kUnsupported, "unknown image codec 7");
-  p = good;
-  PutField(Image(p, 1), kImageAlphaMode, 9);
-  ExpectError(p, StatusCode::kUnsupported, "unknown alpha mode 9");
-  p = good;
-  PutField(Image(p, 1), kImageReserved, 2);
-  ExpectError(p, StatusCode::kUnsupported, "reserved field 2, not 0");
-  p = good;
-  PutField(Image(p, 1), kImageAlphaMode, 1);  // alpha "in colour" for a JPEG
-  ExpectError(p, StatusCode::kCorrupt, "alpha inside a JPEG");
-  p = good;
-  PutField(Image(p, 1), kImageAlphaMode, 0);  // opaque, yet an alpha plane follows
-  ExpectError(p, StatusCode::kCorrupt, "bytes after the colour stream");
+  // One field of one image's header.
+  struct Case {
+    int image;
+    FieldPlace field;
+    uint64_t value;
+    StatusCode code;
+    const char* fragment;
+  };
+  const Case cases[] = {
+      {2, kImageCameraIndex, 3, StatusCode::kCorrupt, "IMAG chunk 2 at byte offset"},
+      {1, kImageCodec, 7, StatusCode::kUnsupported, "unknown image codec 7"},
+      {1, kImageAlphaMode, 9, StatusCode::kUnsupported, "unknown alpha mode 9"},
+      {1, kImageReserved, 2, StatusCode::kUnsupported, "reserved field 2, not 0"},
+      // Alpha "in colour" for a JPEG; opaque, yet an alpha plane follows.
+      {1, kImageAlphaMode, 1, StatusCode::kCorrupt, "alpha inside a JPEG"},
+      {1, kImageAlphaMode, 0, StatusCode::kCorrupt, "bytes after the colour stream"},
+  };
+  Parts p;
+  for (const Case& c : cases) {
+    p = good;
+    PutField(Image(p, c.image), c.field, c.value);
+    ExpectError(p, c.code, c.fragment);
+  }
   p = good;
   PutField(Image(p, 0), kImageColourBytes,
            GetField(Image(p, 0), kImageColourBytes) | 0x7F000000);  // far past the chunk

@@ -570,34 +570,39 @@ TEST_F(ToolsTest, RenderErrorsAreOneLineAndWriteNothing) {
   ASSERT_EQ(Run(dec_ + " " + Path("s.oic") + " --cameras-json " + Path("c.json") + " -q").exit_code, 0);
   const std::string base =
       dec_ + " " + Path("s.oic") + " -o " + Path("v.ply") + " --render " + Path("out.png");
-  ExpectOneLineError(Run(base + " --mode shiny"), "unknown mode 'shiny'");
-  ExpectOneLineError(Run(base + " --mode diffuse,view"), "alternatives");
-  ExpectOneLineError(Run(base + " --size 0x10"), "--size");
-  ExpectOneLineError(Run(base + " --size 10x"), "--size");
-  ExpectOneLineError(Run(base + " --view orbit:1"), "--view");
-  ExpectOneLineError(Run(base + " --view orbit:0,0,0.5"), "above 1");
-  ExpectOneLineError(Run(base + " --size 16384"), "unusable camera");  // over 2^26 pixels
-  ExpectOneLineError(Run(base + " --view orbit:0,0,1e39"), "unusable camera");
-  ExpectOneLineError(Run(base + " --view sideways"), "--view");
-  ExpectOneLineError(Run(base + " --view " + Path("c.json") + "#6"), "has 6 cameras");
-  ExpectOneLineError(Run(base + " --view " + Path("none.json")), "none.json");
-  ExpectOneLineError(Run(base + " --view camera:0,0,4,0,1,0,3.14159"), "behind the camera");
-  ExpectOneLineError(Run(base + " --turntable 3 --view camera:0,0,4,0,0,1,0"), "orbit view");
-  ExpectOneLineError(Run(base + " --turntable 3 --view " + Path("c.json")), "orbit view");
-  ExpectOneLineError(Run(base + " --turntable 0"), "--turntable");
-  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --render " + Path("f%s.png") + " --turntable 2"),
-                     "%d");
-  ExpectOneLineError(Run(base + " --light dir:0,0,0"), "non-zero direction");
-  ExpectOneLineError(Run(base + " --light lamp"), "--light");
-  ExpectOneLineError(Run(base + " --material 1,2"), "--material");
-  ExpectOneLineError(Run(base + " --kernel 2,0,1"), "--kernel");
-  ExpectOneLineError(Run(base + " --background '#12345'"), "--background");
-  ExpectOneLineError(Run(base + " --fov 180"), "--fov");
-  ExpectOneLineError(Run(base + " --depth"), ".exr");
-  ExpectOneLineError(Run(base + " --projection fisheye"), "--projection");
-  ExpectOneLineError(Run(base + " --view " + Path("c.json") + " --fov 30"), "do not apply");
-  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --mode lit -o " + Path("v.ply")), "--render");
-  ExpectOneLineError(Run(dec_ + " " + Path("s.oic") + " --render - --turntable 2"), "--render -");
+  const std::pair<std::string, std::string> cases[] = {
+      {base + " --mode shiny", "unknown mode 'shiny'"},
+      {base + " --mode diffuse,view", "alternatives"},
+      {base + " --size 0x10", "--size"},
+      {base + " --size 10x", "--size"},
+      {base + " --view orbit:1", "--view"},
+      {base + " --view orbit:0,0,0.5", "above 1"},
+      {base + " --size 16384", "unusable camera"},  // over 2^26 pixels
+      {base + " --view orbit:0,0,1e39", "unusable camera"},
+      {base + " --view sideways", "--view"},
+      {base + " --view " + Path("c.json") + "#6", "has 6 cameras"},
+      {base + " --view " + Path("none.json"), "none.json"},
+      {base + " --view camera:0,0,4,0,1,0,3.14159", "behind the camera"},
+      {base + " --turntable 3 --view camera:0,0,4,0,0,1,0", "orbit view"},
+      {base + " --turntable 3 --view " + Path("c.json"), "orbit view"},
+      {base + " --turntable 0", "--turntable"},
+      {dec_ + " " + Path("s.oic") + " --render " + Path("f%s.png") + " --turntable 2", "%d"},
+      {base + " --light dir:0,0,0", "non-zero direction"},
+      {base + " --light lamp", "--light"},
+      {base + " --material 1,2", "--material"},
+      {base + " --kernel 2,0,1", "--kernel"},
+      {base + " --background '#12345'", "--background"},
+      {base + " --fov 180", "--fov"},
+      {base + " --depth", ".exr"},
+      {base + " --projection fisheye", "--projection"},
+      {base + " --view " + Path("c.json") + " --fov 30", "do not apply"},
+      {dec_ + " " + Path("s.oic") + " --mode lit -o " + Path("v.ply"), "--render"},
+      {dec_ + " " + Path("s.oic") + " --render - --turntable 2", "--render -"},
+  };
+  for (const auto& [command, fragment] : cases) {
+    SCOPED_TRACE(command);
+    ExpectOneLineError(Run(command), fragment);
+  }
   ExpectOnlyFiles({"s.oic", "c.json"});
 }
 TEST_F(ToolsTest, LevelOfDetailOutput) {

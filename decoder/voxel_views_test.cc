@@ -9,10 +9,10 @@
 namespace oic {
 namespace {
 
-// A one-voxel-thick sphere surface (26-connected shell) in a cube of side r, integer mapping; the distance of
-// each voxel from the centre, in Bvo order.
+// A one-voxel-thick sphere surface (26-connected shell) in a cube of side r, unit voxels at the origin; the
+// distance of each voxel from the centre, in Bvo order.
 Bvo Sphere(uint32_t r, std::vector<double>* radius_of_voxel) {
-  Bvo bvo = Bvo::FromVoxels(r, SphereShellVoxels(r, r / 2.0 - 1, 0.87)).value();
+  const Bvo bvo = SphereShell(r, r / 2.0 - 1, 0.87, CubeMapping{{0, 0, 0}, 1.0});
   for (const Voxel& v : bvo.ToVoxels()) radius_of_voxel->push_back(DistanceToCubeCentre(v, r));
   return bvo;
 }
@@ -40,7 +40,6 @@ TEST(VoxelViewsTest, EachSphereVoxelIsBestSeenAlongItsDominantAxis) {
   const uint32_t r = 64;
   std::vector<double> radius;
   Bvo bvo = Sphere(r, &radius);
-  bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
   const std::vector<Camera> cameras = FaceCameras(r);
   const VoxelViews views = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}).value();
   const std::vector<Voxel> voxels = bvo.ToVoxels();
@@ -67,7 +66,6 @@ TEST(VoxelViewsTest, APreferredCameraWinsWithinTheSlack) {
   const uint32_t r = 32;
   std::vector<double> radius;
   Bvo bvo = Sphere(r, &radius);
-  bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
   const std::vector<Camera> cameras = FaceCameras(r);
   const VoxelViews plain = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}).value();
   const std::vector<int32_t> preferred(plain.best_camera.size(), 0);
@@ -97,7 +95,6 @@ TEST(VoxelViewsTest, APreferredCameraWinsWithinTheSlack) {
 TEST(VoxelViewsTest, ThreadCountDoesNotChangeTheResult) {
   std::vector<double> radius;
   Bvo bvo = Sphere(40, &radius);
-  bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
   const std::vector<Camera> cameras = FaceCameras(40);
   VoxelViewOptions one;
   one.threads = 1;

@@ -209,6 +209,14 @@ Comparison Compare(const RgbaImage& fast, const RayCast& slow) {
           both ? error / (3.0 * static_cast<double>(both)) : 0.0};
 }
 
+// The shells' usual model: gradient colours, radial normals.
+RenderModel GradientModel(const Bvo& bvo) {
+  const uint32_t r = bvo.resolution();
+  return ModelFromVoxels(
+      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
+      [&](const Voxel& v) { return Radial(v, r); });
+}
+
 TEST(FrameRenderer, MatchesTheReferenceRayCasterOrthographicAndPerspective) {
   const uint32_t r = 64;
   const Bvo bvo = Shell(r, 24);
@@ -233,9 +241,7 @@ TEST(FrameRenderer, MatchesTheReferenceRayCasterOrthographicAndPerspective) {
 TEST(FrameRenderer, ThreadsAndBandsDoNotChangeTheImage) {
   const uint32_t r = 64;
   const Bvo bvo = Shell(r, 24, 12);
-  const RenderModel model = ModelFromVoxels(
-      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
-      [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   for (RenderMode mode : {RenderMode{}, RenderMode{false, true, false}, RenderMode{false, false, true}}) {
     RenderOptions options;
     options.camera = ViewCamera(false, 200, {0.7, -0.2, 0.4});
@@ -253,9 +259,7 @@ TEST(FrameRenderer, ThreadsAndBandsDoNotChangeTheImage) {
 TEST(FrameRenderer, ThreadsDoNotChangeTheImageZoomedOut) {
   const uint32_t r = 64;
   const Bvo bvo = Shell(r, 24, 12);
-  const RenderModel model = ModelFromVoxels(
-      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
-      [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   for (double distance : {2.5, 4.0, 6.0, 9.0}) {
     for (RenderMode mode : {RenderMode{}, RenderMode{false, false, true}}) {
       RenderOptions options;
@@ -276,9 +280,7 @@ TEST(FrameRenderer, ThreadsDoNotChangeTheImageZoomedOut) {
 TEST(FrameRenderer, PerspectiveCloseUpHasNoCracks) {
   const uint32_t r = 64;
   const Bvo bvo = Shell(r, 24);
-  const RenderModel model = ModelFromVoxels(
-      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
-      [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   RenderOptions options;
   options.camera = ViewCamera(false, 256, {0, 0, 1}, 0.85);  // 0.1 in front of the shell at 0.75
   options.camera.near_plane = 0.01f;
@@ -290,9 +292,7 @@ TEST(FrameRenderer, PerspectiveCloseUpHasNoCracks) {
 TEST(FrameRenderer, ExtremeFieldsOfViewDoNotBreakIt) {
   const uint32_t r = 32;
   const Bvo bvo = Shell(r, 12);
-  const RenderModel model = ModelFromVoxels(
-      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
-      [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   for (float fov : {1e-8f, 1e-4f, 3.1f}) {
     RenderOptions options;
     options.camera = ViewCamera(false, 64, {0, 0, 1});
