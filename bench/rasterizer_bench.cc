@@ -55,6 +55,18 @@ size_t Covered(const oic::RenderedView& view) {
   return n;
 }
 
+// The timed loop: one view per iteration; "covered" from the last.
+template <class Render>
+void TimeRenders(benchmark::State& state, Render render) {
+  size_t covered = 0;
+  for (auto _ : state) {
+    oic::RenderedView view = render();
+    covered = Covered(view);
+    benchmark::DoNotOptimize(view.colour.rgba.data());
+  }
+  state.counters["covered"] = static_cast<double>(covered);
+}
+
 // Args: {image size, rig (0 box6, 1 sphere), specular}.
 void BM_RenderMesh(benchmark::State& state, const std::string& file) {
   const oic::Mesh* mesh =
@@ -64,13 +76,7 @@ void BM_RenderMesh(benchmark::State& state, const std::string& file) {
                                          static_cast<uint32_t>(state.range(0)));
   oic::Shading shading;
   shading.specular = state.range(2) != 0;
-  size_t covered = 0;
-  for (auto _ : state) {
-    oic::RenderedView view = oic::RenderMesh(*mesh, camera, shading);
-    covered = Covered(view);
-    benchmark::DoNotOptimize(view.colour.rgba.data());
-  }
-  state.counters["covered"] = static_cast<double>(covered);
+  TimeRenders(state, [&] { return oic::RenderMesh(*mesh, camera, shading); });
   state.counters["triangles"] = static_cast<double>(mesh->triangles.size());
 }
 
@@ -85,13 +91,7 @@ void BM_RenderPointCloud(benchmark::State& state, const std::string& file) {
   double extent = 0;
   for (int k = 0; k < 3; ++k) extent = std::max(extent, bounds[1][k] - bounds[0][k]);
   const double point_size = extent / 512;
-  size_t covered = 0;
-  for (auto _ : state) {
-    oic::RenderedView view = oic::RenderPointCloud(*cloud, camera, point_size);
-    covered = Covered(view);
-    benchmark::DoNotOptimize(view.colour.rgba.data());
-  }
-  state.counters["covered"] = static_cast<double>(covered);
+  TimeRenders(state, [&] { return oic::RenderPointCloud(*cloud, camera, point_size); });
   state.counters["points"] = static_cast<double>(cloud->positions.size());
 }
 
