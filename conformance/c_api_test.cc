@@ -29,6 +29,7 @@
 #include "oic/oic.hpp"
 #include "testing/test_chunks.h"
 #include "testing/test_folder.h"
+#include "testing/test_shapes.h"
 
 // conformance/c_api_check.c (C).
 extern "C" {
@@ -863,12 +864,7 @@ TEST(CApi, VoxelColourArgumentChecks) {
 TEST(CApi, VoxelColoursRefuseTooManyViewPairs) {
   const OctreeImage views = Views(RigSpec{}, false);
   OctreeImage image;
-  std::vector<Voxel> voxels;
-  for (uint32_t z = 0; z < 66; ++z) {
-    for (uint32_t y = 0; y < 66; ++y) {
-      for (uint32_t x = 0; x < 66; ++x) voxels.push_back({x, y, z});
-    }
-  }
+  const std::vector<Voxel> voxels = SolidCubeVoxels(66);
   image.bvo = Bvo::FromVoxels(128, voxels).value();
   image.bvo.set_mapping({views.bvo.mapping().origin, views.bvo.mapping().scale / 4});
   for (size_t i = 0; i < 4096; ++i) {

@@ -8,6 +8,7 @@
 #include "codec/encoders/octree_image_encoder.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
+#include "testing/test_shapes.h"
 
 namespace oic {
 namespace {
@@ -361,10 +362,7 @@ TEST(Container, RejectsInconsistentBvoChunks) {
   {
     // A clipped cube (R = 63) declaring far fewer voxels than its node bytes mark: refused at the first level
     // that outgrows the declared count, before the per-node work and memory of the deeper levels.
-    std::vector<Voxel> all;
-    for (uint32_t z = 0; z < 63; ++z)
-      for (uint32_t y = 0; y < 63; ++y)
-        for (uint32_t x = 0; x < 63; ++x) all.push_back({x, y, z});
+    const std::vector<Voxel> all = SolidCubeVoxels(63);
     const Bvo full = Bvo::FromVoxels(63, all).value();
     const uint64_t declared = (full.node_count() + 5) / 6;  // the fewest voxels 6 levels of nodes can hold
     ContainerWriter w(HeaderFor(full));

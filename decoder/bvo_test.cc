@@ -163,10 +163,7 @@ TEST(Bvo, OneVoxelAtEveryDepth) {
 }
 
 TEST(Bvo, FullCube) {
-  std::vector<Voxel> all;
-  for (uint32_t z = 0; z < 8; ++z)
-    for (uint32_t y = 0; y < 8; ++y)
-      for (uint32_t x = 0; x < 8; ++x) all.push_back({x, y, z});
+  const std::vector<Voxel> all = SolidCubeVoxels(8);
   auto bvo = Bvo::FromVoxels(8, all);
   ASSERT_TRUE(bvo.ok());
   EXPECT_EQ(bvo->node_count(), 1u + 8u + 64u);

@@ -6,6 +6,7 @@
 
 #include "decoder/tbvo_labels.h"
 #include "decoder/voxel_views.h"
+#include "testing/test_shapes.h"
 
 namespace oic {
 namespace {
@@ -13,12 +14,7 @@ namespace {
 // An R = 8 slab (z = 0..1) seen by two orthographic cameras, from above (+Z) and from the side (+X), each
 // with an image of one colour.
 OctreeImage Slab() {
-  std::vector<Voxel> voxels;
-  for (uint32_t z = 0; z < 2; ++z) {
-    for (uint32_t y = 0; y < 8; ++y) {
-      for (uint32_t x = 0; x < 8; ++x) voxels.push_back({x, y, z});
-    }
-  }
+  const std::vector<Voxel> voxels = SolidBoxVoxels(8, 8, 2);
   OctreeImage image;
   image.bvo = Bvo::FromVoxels(8, voxels).value();
   Camera top;  // looks down -Z
@@ -90,12 +86,7 @@ TEST(VoxelColoursTest, RefusesWhatItCannotChoose) {
   // 2^16 cameras and a solid 32^3 cube: over 2^30 pairs without a TBVO, within it at a coarser cut or with
   // one.
   OctreeImage many;
-  std::vector<Voxel> cube;
-  for (uint32_t z = 0; z < 32; ++z) {
-    for (uint32_t y = 0; y < 32; ++y) {
-      for (uint32_t x = 0; x < 32; ++x) cube.push_back({x, y, z});
-    }
-  }
+  const std::vector<Voxel> cube = SolidCubeVoxels(32);
   many.bvo = Bvo::FromVoxels(32, cube).value();
   many.cameras.assign(size_t{1} << 16, image.cameras[0]);
   many.images.assign(size_t{1} << 16, image.images[0]);

@@ -575,12 +575,7 @@ TEST(PreprocessTest, RejectsInconsistentInput) {
 
 TEST(PreprocessTest, RefusesMoreViewPairsThanTheLimit) {
   // 26^3 voxels x 65536 one-pixel cameras > 2^30 pairs: refused before anything is splatted.
-  std::vector<Voxel> voxels;
-  for (uint32_t z = 0; z < 26; ++z) {
-    for (uint32_t y = 0; y < 26; ++y) {
-      for (uint32_t x = 0; x < 26; ++x) voxels.push_back({x, y, z});
-    }
-  }
+  const std::vector<Voxel> voxels = SolidCubeVoxels(26);
   OctreeImage object;
   object.bvo = Bvo::FromVoxels(32, voxels).value();
   Camera camera = AxisCamera(32, 4, true, 1);

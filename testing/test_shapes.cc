@@ -4,6 +4,17 @@
 
 namespace oic {
 
+std::vector<Voxel> SolidBoxVoxels(uint32_t nx, uint32_t ny, uint32_t nz) {
+  std::vector<Voxel> voxels;
+  voxels.reserve(size_t{nx} * ny * nz);
+  for (uint32_t z = 0; z < nz; ++z) {
+    for (uint32_t y = 0; y < ny; ++y) {
+      for (uint32_t x = 0; x < nx; ++x) voxels.push_back({x, y, z});
+    }
+  }
+  return voxels;
+}
+
 double DistanceToCubeCentre(const Voxel& v, uint32_t resolution) {
   const double c = resolution / 2.0;
   return std::hypot(v.x + 0.5 - c, v.y + 0.5 - c, v.z + 0.5 - c);

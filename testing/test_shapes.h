@@ -8,6 +8,10 @@
 
 namespace oic {
 
+// Every voxel of the box [0, nx) x [0, ny) x [0, nz), in z, y, x order.
+std::vector<Voxel> SolidBoxVoxels(uint32_t nx, uint32_t ny, uint32_t nz);
+inline std::vector<Voxel> SolidCubeVoxels(uint32_t n) { return SolidBoxVoxels(n, n, n); }
+
 // How far the centre of voxel v lies from the centre of the cube [0, resolution)^3 of unit voxels.
 double DistanceToCubeCentre(const Voxel& v, uint32_t resolution);
 
