@@ -47,13 +47,7 @@ TEST(VoxelViewsTest, EachSphereVoxelIsBestSeenAlongItsDominantAxis) {
   for (size_t i = 0; i < voxels.size(); ++i) {
     if (radius[i] < r / 2.0 - 1.3) continue;  // inner voxels may hide behind their outer neighbours
     ++outer;
-    const double d[3] = {voxels[i].x + 0.5 - r / 2.0, voxels[i].y + 0.5 - r / 2.0,
-                         voxels[i].z + 0.5 - r / 2.0};
-    int axis = 0;
-    for (int k = 1; k < 3; ++k) {
-      if (std::abs(d[k]) > std::abs(d[axis])) axis = k;
-    }
-    const int expected = 2 * axis + (d[axis] < 0 ? 1 : 0);
+    const int expected = DominantFace(voxels[i], r);
     if (views.best_camera[i] < 0) ++outer_unseen;
     if (views.best_camera[i] == expected) ++agree;
   }

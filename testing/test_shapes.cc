@@ -20,6 +20,16 @@ double DistanceToCubeCentre(const Voxel& v, uint32_t resolution) {
   return std::hypot(v.x + 0.5 - c, v.y + 0.5 - c, v.z + 0.5 - c);
 }
 
+int DominantFace(const Voxel& v, uint32_t resolution) {
+  const double c = resolution / 2.0;
+  const double d[3] = {v.x + 0.5 - c, v.y + 0.5 - c, v.z + 0.5 - c};
+  int axis = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (std::abs(d[k]) > std::abs(d[axis])) axis = k;
+  }
+  return 2 * axis + (d[axis] < 0 ? 1 : 0);
+}
+
 std::vector<Voxel> SphereShellVoxels(uint32_t resolution, double radius, double half_thickness) {
   std::vector<Voxel> voxels;
   for (uint32_t z = 0; z < resolution; ++z) {

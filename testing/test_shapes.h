@@ -15,6 +15,10 @@ inline std::vector<Voxel> SolidCubeVoxels(uint32_t n) { return SolidBoxVoxels(n,
 // How far the centre of voxel v lies from the centre of the cube [0, resolution)^3 of unit voxels.
 double DistanceToCubeCentre(const Voxel& v, uint32_t resolution);
 
+// The side of the cube a voxel's centre faces from the cube's centre (its largest coordinate, the first on a
+// tie), in box6 order: 0 +X, 1 -X, 2 +Y, 3 -Y, 4 +Z, 5 -Z.
+int DominantFace(const Voxel& v, uint32_t resolution);
+
 // The voxels whose centres lie within half_thickness of the sphere of `radius` about the cube's centre
 // (|distance - radius| <= half_thickness), in z, y, x order. 0.87 (just over sqrt(3) / 2) gives a thin,
 // 26-connected shell.

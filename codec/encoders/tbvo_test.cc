@@ -11,20 +11,14 @@ namespace {
 
 // A spherical shell in a cube of side r, with each voxel's index from the direction of its centre: the
 // octant-like patches a camera rig produces.
-// Between r / 2 - 2 and r / 2 - 0.5 from the centre.
+// A spherical shell in a cube of side r: between r / 2 - 2 and r / 2 - 0.5 from the centre.
 Bvo Shell(uint32_t r) { return SphereShell(r, r / 2.0 - 1.25, 0.75); }
 
+// Each voxel's index from the direction of its centre: the octant-like patches a camera rig produces.
 std::vector<uint8_t> DirectionalIndices(const Bvo& bvo) {
   std::vector<uint8_t> out;
-  const double c = bvo.resolution() / 2.0;
-  for (const Voxel& v : bvo.ToVoxels()) {
-    const double d[3] = {v.x + 0.5 - c, v.y + 0.5 - c, v.z + 0.5 - c};
-    int axis = 0;
-    for (int k = 1; k < 3; ++k) {
-      if (std::abs(d[k]) > std::abs(d[axis])) axis = k;
-    }
-    out.push_back(static_cast<uint8_t>(2 * axis + (d[axis] < 0 ? 1 : 0)));  // box6 order: +X -X +Y -Y +Z -Z
-  }
+  for (const Voxel& v : bvo.ToVoxels())
+    out.push_back(static_cast<uint8_t>(DominantFace(v, bvo.resolution())));
   return out;
 }
 
