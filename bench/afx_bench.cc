@@ -125,12 +125,18 @@ void SetCounters(benchmark::State& state, const Dataset& d) {
   state.counters["zlib9_bpov"] = 8.0 * static_cast<double>(zlib_size) / voxels;
 }
 
-void BM_AfxEncode(benchmark::State& state, int id) {
+// The dataset, or nullptr once the benchmark is skipped with its error.
+const Dataset* DatasetOrSkip(benchmark::State& state, int id) {
   const Dataset& d = GetDataset(id);
-  if (!d.error.empty()) {
-    state.SkipWithError(d.error.c_str());
-    return;
-  }
+  if (d.error.empty()) return &d;
+  state.SkipWithError(d.error.c_str());
+  return nullptr;
+}
+
+void BM_AfxEncode(benchmark::State& state, int id) {
+  const Dataset* dataset = DatasetOrSkip(state, id);
+  if (dataset == nullptr) return;
+  const Dataset& d = *dataset;
   for (auto _ : state) {
     std::vector<uint8_t> stream = oic::EncodeAfxBvo(d.bvo.nodes(), d.bvo.depth());
     benchmark::DoNotOptimize(stream.data());
@@ -139,11 +145,9 @@ void BM_AfxEncode(benchmark::State& state, int id) {
 }
 
 void BM_AfxDecode(benchmark::State& state, int id) {
-  const Dataset& d = GetDataset(id);
-  if (!d.error.empty()) {
-    state.SkipWithError(d.error.c_str());
-    return;
-  }
+  const Dataset* dataset = DatasetOrSkip(state, id);
+  if (dataset == nullptr) return;
+  const Dataset& d = *dataset;
   for (auto _ : state) {
     auto nodes = oic::DecodeAfxBvo(d.stream, d.bvo.depth(), d.bvo.node_count(), oic::DecodeLimits{});
     if (!nodes.ok()) {

@@ -221,7 +221,7 @@ TEST(FrameRenderer, MatchesTheReferenceRayCasterOrthographicAndPerspective) {
   const uint32_t r = 64;
   const Bvo bvo = Shell(r, 24);
   const VoxelColour colour = [&](const Voxel& v) { return GradientColour(v, r); };
-  const RenderModel model = ModelFromVoxels(bvo, colour, [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   for (bool orthographic : {true, false}) {
     for (uint32_t size : {96u, 256u}) {  // about 1.5 and 4 pixels per voxel
       RenderOptions options;
@@ -309,7 +309,7 @@ TEST(FrameRenderer, LevelOfDetailDrawsFewerSplatsAndLeavesNoHoles) {
   const uint32_t r = 128;
   const Bvo bvo = Shell(r, 50);
   const VoxelColour colour = [&](const Voxel& v) { return GradientColour(v, r); };
-  const RenderModel model = ModelFromVoxels(bvo, colour, [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   RenderOptions options;
   options.camera = ViewCamera(true, 48, {0.2, 0.3, 1.0});  // under half a pixel per voxel
   RenderStats stats;
@@ -328,8 +328,7 @@ TEST(FrameRenderer, LevelOfDetailDrawsFewerSplatsAndLeavesNoHoles) {
 TEST(FrameRenderer, ZoomedInThereAreNoHolesAndNeighboursBlend) {
   const uint32_t r = 32;
   const Bvo bvo = Shell(r, 12);
-  const VoxelColour colour = [&](const Voxel& v) { return GradientColour(v, r); };
-  const RenderModel model = ModelFromVoxels(bvo, colour, [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   RenderOptions options;
   options.camera = ViewCamera(true, 32, {0, 0, 1});
   options.camera.field_of_view = {0.3f, 0.3f};  // the middle of the front face, 20 pixels per voxel
