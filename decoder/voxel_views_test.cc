@@ -4,28 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/test_shapes.h"
+
 namespace oic {
 namespace {
 
-// A one-voxel-thick sphere surface (26-connected shell) in a cube of side r, integer mapping.
+// A one-voxel-thick sphere surface (26-connected shell) in a cube of side r, unit voxels at the origin; the
+// distance of each voxel from the centre, in Bvo order.
 Bvo Sphere(uint32_t r, std::vector<double>* radius_of_voxel) {
-  std::vector<Voxel> voxels;
-  const double c = r / 2.0, radius = r / 2.0 - 1;
-  for (uint32_t z = 0; z < r; ++z) {
-    for (uint32_t y = 0; y < r; ++y) {
-      for (uint32_t x = 0; x < r; ++x) {
-        const double d = std::sqrt((x + 0.5 - c) * (x + 0.5 - c) + (y + 0.5 - c) * (y + 0.5 - c) +
-                                   (z + 0.5 - c) * (z + 0.5 - c));
-        if (std::abs(d - radius) <= 0.87) voxels.push_back({x, y, z});
-      }
-    }
-  }
-  Bvo bvo = Bvo::FromVoxels(r, voxels).value();
-  for (const Voxel& v : bvo.ToVoxels()) {
-    radius_of_voxel->push_back(std::sqrt((v.x + 0.5 - c) * (v.x + 0.5 - c) +
-                                         (v.y + 0.5 - c) * (v.y + 0.5 - c) +
-                                         (v.z + 0.5 - c) * (v.z + 0.5 - c)));
-  }
+  const Bvo bvo = SphereShell(r, r / 2.0 - 1, 0.87, CubeMapping{{0, 0, 0}, 1.0});
+  for (const Voxel& v : bvo.ToVoxels()) radius_of_voxel->push_back(DistanceToCubeCentre(v, r));
   return bvo;
 }
 
@@ -52,7 +40,6 @@ TEST(VoxelViewsTest, EachSphereVoxelIsBestSeenAlongItsDominantAxis) {
   const uint32_t r = 64;
   std::vector<double> radius;
   Bvo bvo = Sphere(r, &radius);
-  bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
   const std::vector<Camera> cameras = FaceCameras(r);
   const VoxelViews views = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}).value();
   const std::vector<Voxel> voxels = bvo.ToVoxels();
@@ -60,13 +47,7 @@ TEST(VoxelViewsTest, EachSphereVoxelIsBestSeenAlongItsDominantAxis) {
   for (size_t i = 0; i < voxels.size(); ++i) {
     if (radius[i] < r / 2.0 - 1.3) continue;  // inner voxels may hide behind their outer neighbours
     ++outer;
-    const double d[3] = {voxels[i].x + 0.5 - r / 2.0, voxels[i].y + 0.5 - r / 2.0,
-                         voxels[i].z + 0.5 - r / 2.0};
-    int axis = 0;
-    for (int k = 1; k < 3; ++k) {
-      if (std::abs(d[k]) > std::abs(d[axis])) axis = k;
-    }
-    const int expected = 2 * axis + (d[axis] < 0 ? 1 : 0);
+    const int expected = DominantFace(voxels[i], r);
     if (views.best_camera[i] < 0) ++outer_unseen;
     if (views.best_camera[i] == expected) ++agree;
   }
@@ -79,7 +60,6 @@ TEST(VoxelViewsTest, APreferredCameraWinsWithinTheSlack) {
   const uint32_t r = 32;
   std::vector<double> radius;
   Bvo bvo = Sphere(r, &radius);
-  bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
   const std::vector<Camera> cameras = FaceCameras(r);
   const VoxelViews plain = FindBestViews(bvo.ToVoxels(), bvo.mapping(), cameras, {}).value();
   const std::vector<int32_t> preferred(plain.best_camera.size(), 0);
@@ -109,7 +89,6 @@ TEST(VoxelViewsTest, APreferredCameraWinsWithinTheSlack) {
 TEST(VoxelViewsTest, ThreadCountDoesNotChangeTheResult) {
   std::vector<double> radius;
   Bvo bvo = Sphere(40, &radius);
-  bvo.set_mapping(CubeMapping{{0, 0, 0}, 1.0});
   const std::vector<Camera> cameras = FaceCameras(40);
   VoxelViewOptions one;
   one.threads = 1;

@@ -8,6 +8,8 @@
 #include <functional>
 #include <numbers>
 
+#include "testing/test_shapes.h"
+
 namespace oic {
 namespace {
 
@@ -77,23 +79,16 @@ RenderModel ModelFromVoxels(const Bvo& bvo, const VoxelColour& colour, const Vox
   return model;
 }
 
-bool InShell(double x, double y, double z, double c, double radius) {
-  return std::abs(std::hypot(x - c, y - c, z - c) - radius) < 0.87;
-}
-
+// Thin shells (within 0.87 of the radius) about the centre, in the cube [-1, 1]^3; a second one inside when
+// inner_radius > 0.
 Bvo Shell(uint32_t resolution, double radius, double inner_radius = -1) {
-  std::vector<Voxel> voxels;
-  const double c = resolution / 2.0;
-  for (uint32_t z = 0; z < resolution; ++z)
-    for (uint32_t y = 0; y < resolution; ++y)
-      for (uint32_t x = 0; x < resolution; ++x) {
-        if (InShell(x + 0.5, y + 0.5, z + 0.5, c, radius) ||
-            (inner_radius > 0 && InShell(x + 0.5, y + 0.5, z + 0.5, c, inner_radius))) {
-          voxels.push_back({x, y, z});
-        }
-      }
+  std::vector<Voxel> voxels = SphereShellVoxels(resolution, radius, 0.87);
+  if (inner_radius > 0) {
+    const std::vector<Voxel> inner = SphereShellVoxels(resolution, inner_radius, 0.87);
+    voxels.insert(voxels.end(), inner.begin(), inner.end());
+  }
   Bvo bvo = Bvo::FromVoxels(resolution, voxels).value();
-  bvo.set_mapping({{-1, -1, -1}, 2.0 / resolution});  // the cube [-1, 1]^3
+  bvo.set_mapping({{-1, -1, -1}, 2.0 / resolution});
   return bvo;
 }
 
@@ -214,11 +209,19 @@ Comparison Compare(const RgbaImage& fast, const RayCast& slow) {
           both ? error / (3.0 * static_cast<double>(both)) : 0.0};
 }
 
+// The shells' usual model: gradient colours, radial normals.
+RenderModel GradientModel(const Bvo& bvo) {
+  const uint32_t r = bvo.resolution();
+  return ModelFromVoxels(
+      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
+      [&](const Voxel& v) { return Radial(v, r); });
+}
+
 TEST(FrameRenderer, MatchesTheReferenceRayCasterOrthographicAndPerspective) {
   const uint32_t r = 64;
   const Bvo bvo = Shell(r, 24);
   const VoxelColour colour = [&](const Voxel& v) { return GradientColour(v, r); };
-  const RenderModel model = ModelFromVoxels(bvo, colour, [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   for (bool orthographic : {true, false}) {
     for (uint32_t size : {96u, 256u}) {  // about 1.5 and 4 pixels per voxel
       RenderOptions options;
@@ -238,9 +241,7 @@ TEST(FrameRenderer, MatchesTheReferenceRayCasterOrthographicAndPerspective) {
 TEST(FrameRenderer, ThreadsAndBandsDoNotChangeTheImage) {
   const uint32_t r = 64;
   const Bvo bvo = Shell(r, 24, 12);
-  const RenderModel model = ModelFromVoxels(
-      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
-      [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   for (RenderMode mode : {RenderMode{}, RenderMode{false, true, false}, RenderMode{false, false, true}}) {
     RenderOptions options;
     options.camera = ViewCamera(false, 200, {0.7, -0.2, 0.4});
@@ -258,9 +259,7 @@ TEST(FrameRenderer, ThreadsAndBandsDoNotChangeTheImage) {
 TEST(FrameRenderer, ThreadsDoNotChangeTheImageZoomedOut) {
   const uint32_t r = 64;
   const Bvo bvo = Shell(r, 24, 12);
-  const RenderModel model = ModelFromVoxels(
-      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
-      [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   for (double distance : {2.5, 4.0, 6.0, 9.0}) {
     for (RenderMode mode : {RenderMode{}, RenderMode{false, false, true}}) {
       RenderOptions options;
@@ -281,9 +280,7 @@ TEST(FrameRenderer, ThreadsDoNotChangeTheImageZoomedOut) {
 TEST(FrameRenderer, PerspectiveCloseUpHasNoCracks) {
   const uint32_t r = 64;
   const Bvo bvo = Shell(r, 24);
-  const RenderModel model = ModelFromVoxels(
-      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
-      [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   RenderOptions options;
   options.camera = ViewCamera(false, 256, {0, 0, 1}, 0.85);  // 0.1 in front of the shell at 0.75
   options.camera.near_plane = 0.01f;
@@ -295,9 +292,7 @@ TEST(FrameRenderer, PerspectiveCloseUpHasNoCracks) {
 TEST(FrameRenderer, ExtremeFieldsOfViewDoNotBreakIt) {
   const uint32_t r = 32;
   const Bvo bvo = Shell(r, 12);
-  const RenderModel model = ModelFromVoxels(
-      bvo, [&](const Voxel& v) { return GradientColour(v, r); },
-      [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   for (float fov : {1e-8f, 1e-4f, 3.1f}) {
     RenderOptions options;
     options.camera = ViewCamera(false, 64, {0, 0, 1});
@@ -314,7 +309,7 @@ TEST(FrameRenderer, LevelOfDetailDrawsFewerSplatsAndLeavesNoHoles) {
   const uint32_t r = 128;
   const Bvo bvo = Shell(r, 50);
   const VoxelColour colour = [&](const Voxel& v) { return GradientColour(v, r); };
-  const RenderModel model = ModelFromVoxels(bvo, colour, [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   RenderOptions options;
   options.camera = ViewCamera(true, 48, {0.2, 0.3, 1.0});  // under half a pixel per voxel
   RenderStats stats;
@@ -333,8 +328,7 @@ TEST(FrameRenderer, LevelOfDetailDrawsFewerSplatsAndLeavesNoHoles) {
 TEST(FrameRenderer, ZoomedInThereAreNoHolesAndNeighboursBlend) {
   const uint32_t r = 32;
   const Bvo bvo = Shell(r, 12);
-  const VoxelColour colour = [&](const Voxel& v) { return GradientColour(v, r); };
-  const RenderModel model = ModelFromVoxels(bvo, colour, [&](const Voxel& v) { return Radial(v, r); });
+  const RenderModel model = GradientModel(bvo);
   RenderOptions options;
   options.camera = ViewCamera(true, 32, {0, 0, 1});
   options.camera.field_of_view = {0.3f, 0.3f};  // the middle of the front face, 20 pixels per voxel

@@ -4,5 +4,5 @@ oic_add_library(encoders SOURCES ${encoders_sources} PUBLIC oic::decoder
                 PRIVATE PNG::PNG PkgConfig::TURBOJPEG ZLIB::ZLIB Threads::Threads)
 
 if(OIC_BUILD_TESTS)
-  oic_add_test_binary(encoders_tests SOURCES ${encoders_tests} LIBS oic::encoders ZLIB::ZLIB)
+  oic_add_test_binary(encoders_tests SOURCES ${encoders_tests} LIBS oic::encoders ZLIB::ZLIB oic::test_support)
 endif()
