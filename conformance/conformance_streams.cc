@@ -1384,14 +1384,6 @@ std::vector<uint8_t> DeepHeader(const MalformedSuite& s, Profile profile) {
   h[kHeaderProfile.offset] = static_cast<uint8_t>(profile);
   return h;
 }
-std::vector<uint8_t> BvoPayload(uint64_t nodes, uint64_t voxels, std::span<const uint8_t> data) {
-  ByteWriter w;
-  FieldWriter fields{w};
-  const BvoChunkHeader counts{nodes, voxels};
-  VisitBvoChunkFields(fields, counts);
-  w.Bytes(data);
-  return w.Take();
-}
 
 // Bombs by their counts alone: a byte or four of node data under counts beyond the limits.
 void AddClaimBombs(MalformedSuite& s) {
@@ -1404,25 +1396,27 @@ void AddClaimBombs(MalformedSuite& s) {
   s.Add("bomb_full_depth16_claim.oic", "bomb",
         "R = 65536 raw: the counts of a full depth-16 octree (4.1e13 nodes, 2^48 voxels), one node byte",
         Assemble({{kChunkHeader, DeepHeader(s, Profile::kRaw)},
-                  {kChunkBvo, BvoPayload(full_depth16_nodes, uint64_t{1} << 48, one_ff)},
+                  {kChunkBvo, AssembleBvoChunk(full_depth16_nodes, uint64_t{1} << 48, one_ff)},
                   {kChunkEnd, {}}}),
         kLimit, "nodes exceed the limit of 268435456");
   s.Add("bomb_billions_of_voxels.oic", "bomb",
         "R = 65536 afx: 2^20 nodes said to hold 2^33 voxels, a 4-byte stream",
-        Assemble({{kChunkHeader, DeepHeader(s, Profile::kAfx)},
-                  {kChunkBvo, BvoPayload(uint64_t{1} << 20, uint64_t{1} << 33, std::vector<uint8_t>(4, 0))},
-                  {kChunkEnd, {}}}),
+        Assemble(
+            {{kChunkHeader, DeepHeader(s, Profile::kAfx)},
+             {kChunkBvo, AssembleBvoChunk(uint64_t{1} << 20, uint64_t{1} << 33, std::vector<uint8_t>(4, 0))},
+             {kChunkEnd, {}}}),
         kLimit, "voxels exceed the limit of 1073741824");
   s.Add("bomb_memory_budget.oic", "bomb",
         "R = 65536 raw: 2^28 nodes and 2^28 voxels, 4.5 GiB to expand, 1 byte given",
         Assemble({{kChunkHeader, DeepHeader(s, Profile::kRaw)},
-                  {kChunkBvo, BvoPayload(uint64_t{1} << 28, uint64_t{1} << 28, one_ff)},
+                  {kChunkBvo, AssembleBvoChunk(uint64_t{1} << 28, uint64_t{1} << 28, one_ff)},
                   {kChunkEnd, {}}}),
         kLimit, "exceed the memory limit");
   s.Add("bomb_afx_tiny_payload.oic", "bomb", "R = 65536 afx: 2^27 nodes in a 4-byte range-coded stream",
-        Assemble({{kChunkHeader, DeepHeader(s, Profile::kAfx)},
-                  {kChunkBvo, BvoPayload(uint64_t{1} << 27, uint64_t{1} << 24, std::vector<uint8_t>(4, 0))},
-                  {kChunkEnd, {}}}),
+        Assemble(
+            {{kChunkHeader, DeepHeader(s, Profile::kAfx)},
+             {kChunkBvo, AssembleBvoChunk(uint64_t{1} << 27, uint64_t{1} << 24, std::vector<uint8_t>(4, 0))},
+             {kChunkEnd, {}}}),
         kTruncated, "cannot be coded in 4 bytes");
 }
 
@@ -1438,7 +1432,7 @@ void AddOutgrowingBombs(MalformedSuite& s) {
           "R = 65536 afx: a range-coded full octree of 2^22 0xFF node bytes claimed to be all the nodes of a "
           "depth-16 tree",
           Assemble({{kChunkHeader, DeepHeader(s, Profile::kAfx)},
-                    {kChunkBvo, BvoPayload(ff.size(), uint64_t{1} << 18, stream)},
+                    {kChunkBvo, AssembleBvoChunk(ff.size(), uint64_t{1} << 18, stream)},
                     {kChunkEnd, {}}}),
           kCorrupt, "afx BVO: level 7 has 2097152 nodes, more than the 262144 voxels the stream declares");
   }
@@ -1449,7 +1443,7 @@ void AddOutgrowingBombs(MalformedSuite& s) {
     s.Add("bomb_raw_levels_outgrow_voxels.oic", "bomb",
           "R = 65536 raw: 4681 node bytes of 0xFF whose levels outgrow the 586 voxels declared",
           Assemble({{kChunkHeader, DeepHeader(s, Profile::kRaw)},
-                    {kChunkBvo, BvoPayload(ff.size(), 586, ff)},
+                    {kChunkBvo, AssembleBvoChunk(ff.size(), 586, ff)},
                     {kChunkEnd, {}}}),
           kCorrupt, "more than the 586 voxels the stream declares");
   }
@@ -1464,7 +1458,7 @@ void AddOutgrowingBombs(MalformedSuite& s) {
           "R = 16 afx: 73 coded node bytes of 0xFF under the counts of a full depth-4 tree (585 nodes) with "
           "147 voxels",
           Assemble({{kChunkHeader, header},
-                    {kChunkBvo, BvoPayload(1 + 8 + 64 + 512, 147, EncodeAfxBvo(ff, 3))},
+                    {kChunkBvo, AssembleBvoChunk(1 + 8 + 64 + 512, 147, EncodeAfxBvo(ff, 3))},
                     {kChunkEnd, {}}}),
           kCorrupt, "afx BVO: level 3 has 512 nodes, more than the 147 voxels the stream declares");
   }

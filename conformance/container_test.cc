@@ -46,15 +46,6 @@ Header HeaderFor(const Bvo& bvo, Profile profile = Profile::kRaw) {
   return h;
 }
 
-std::vector<uint8_t> BvoPayload(uint64_t nodes, uint64_t voxels, std::span<const uint8_t> data) {
-  ByteWriter out;
-  FieldWriter fields{out};
-  const BvoChunkHeader counts{nodes, voxels};
-  VisitBvoChunkFields(fields, counts);
-  out.Bytes(data);
-  return out.Take();
-}
-
 // The magic and an OHDR chunk of these exact field bytes (any length), with a valid CRC; `rest` follows it.
 std::vector<uint8_t> WithRawHeader(std::span<const uint8_t> fields, std::span<const uint8_t> rest = {}) {
   std::vector<uint8_t> file(kMagic.begin(), kMagic.end());
@@ -179,7 +170,7 @@ TEST(Container, RejectsBadFraming) {
     ContainerWriter none(HeaderFor(bvo));
     ExpectError(none.Finish(), StatusCode::kCorrupt, "no 'BVO ' chunk");
     ContainerWriter twice(HeaderFor(bvo));
-    const std::vector<uint8_t> payload = BvoPayload(bvo.node_count(), bvo.voxel_count(), bvo.nodes());
+    const std::vector<uint8_t> payload = AssembleBvoChunk(bvo.node_count(), bvo.voxel_count(), bvo.nodes());
     twice.AddChunk(kChunkBvo, payload);
     twice.AddChunk(kChunkBvo, payload);
     ExpectError(twice.Finish(), StatusCode::kCorrupt, "appears twice");
@@ -202,7 +193,7 @@ TEST(Container, UnknownChunksAreSkipped) {
   ContainerWriter w(HeaderFor(bvo));
   const std::vector<uint8_t> extra = {1, 2, 3, 4, 5};
   w.AddChunk(ChunkType("XTRA"), extra);
-  w.AddChunk(kChunkBvo, BvoPayload(bvo.node_count(), bvo.voxel_count(), bvo.nodes()));
+  w.AddChunk(kChunkBvo, AssembleBvoChunk(bvo.node_count(), bvo.voxel_count(), bvo.nodes()));
   w.AddChunk(ChunkType("meta"), {});
   auto image = DecodeOctreeImage(w.Finish());
   ASSERT_TRUE(image.ok()) << image.status().ToString();
@@ -213,7 +204,7 @@ TEST(Container, RejectsBadHeaderFields) {
   const Bvo bvo = SampleBvo();
   auto with_header = [&](const Header& h) {
     ContainerWriter w(h);
-    w.AddChunk(kChunkBvo, BvoPayload(bvo.node_count(), bvo.voxel_count(), bvo.nodes()));
+    w.AddChunk(kChunkBvo, AssembleBvoChunk(bvo.node_count(), bvo.voxel_count(), bvo.nodes()));
     return w.Finish();
   };
   struct Case {
@@ -276,7 +267,7 @@ TEST(Container, HeaderFlagsAndReservedAreIgnored) {
 
 TEST(Container, RejectsMisplacedAndMalformedFramingChunks) {
   const Bvo bvo = SampleBvo();
-  const std::vector<uint8_t> payload = BvoPayload(bvo.node_count(), bvo.voxel_count(), bvo.nodes());
+  const std::vector<uint8_t> payload = AssembleBvoChunk(bvo.node_count(), bvo.voxel_count(), bvo.nodes());
   {  // OEND with a payload
     ContainerWriter w(HeaderFor(bvo));
     w.AddChunk(kChunkBvo, payload);
@@ -325,7 +316,7 @@ TEST(Container, MemoryLimitCoversNodesAndExpandedVoxels) {
   DecodeLimits open;
   open.max_nodes = open.max_voxels = open.max_memory_bytes = UINT64_MAX;
   ContainerWriter w(HeaderFor(bvo));
-  w.AddChunk(kChunkBvo, BvoPayload(UINT64_MAX / 2, UINT64_MAX / 2 + 7, bvo.nodes()));
+  w.AddChunk(kChunkBvo, AssembleBvoChunk(UINT64_MAX / 2, UINT64_MAX / 2 + 7, bvo.nodes()));
   auto image = DecodeOctreeImage(w.Finish(), open);
   ASSERT_FALSE(image.ok());
   EXPECT_EQ(image.status().code(), StatusCode::kLimitExceeded) << image.status().ToString();
@@ -340,24 +331,24 @@ TEST(Container, RejectsInconsistentBvoChunks) {
   };
   const std::vector<uint8_t> nodes(bvo.nodes().begin(), bvo.nodes().end());
   // Raw node bytes fewer than the count: the payload ends before them (truncated); more: corrupt.
-  ExpectError(with_payload(BvoPayload(bvo.node_count() + 1, bvo.voxel_count(), nodes)),
+  ExpectError(with_payload(AssembleBvoChunk(bvo.node_count() + 1, bvo.voxel_count(), nodes)),
               StatusCode::kTruncated, "node bytes, header says");
-  ExpectError(with_payload(BvoPayload(bvo.node_count() - 1, bvo.voxel_count(), nodes)), StatusCode::kCorrupt,
-              "node bytes, header says");
-  ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count() + 1, nodes)), StatusCode::kCorrupt,
-              "the stream says");
+  ExpectError(with_payload(AssembleBvoChunk(bvo.node_count() - 1, bvo.voxel_count(), nodes)),
+              StatusCode::kCorrupt, "node bytes, header says");
+  ExpectError(with_payload(AssembleBvoChunk(bvo.node_count(), bvo.voxel_count() + 1, nodes)),
+              StatusCode::kCorrupt, "the stream says");
   std::vector<uint8_t> zero = nodes;
   zero[3] = 0;
-  ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count(), zero)), StatusCode::kCorrupt,
+  ExpectError(with_payload(AssembleBvoChunk(bvo.node_count(), bvo.voxel_count(), zero)), StatusCode::kCorrupt,
               "node byte 3 (level 1) is zero");
   ExpectError(with_payload({1, 2, 3}), StatusCode::kTruncated, "BVO chunk header ends early");
   DecodeLimits tight;
   tight.max_nodes = bvo.node_count() - 1;
-  ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count(), nodes)),
+  ExpectError(with_payload(AssembleBvoChunk(bvo.node_count(), bvo.voxel_count(), nodes)),
               StatusCode::kLimitExceeded, "exceed the limit", tight);
   tight = {};
   tight.max_voxels = 10;
-  ExpectError(with_payload(BvoPayload(bvo.node_count(), bvo.voxel_count(), nodes)),
+  ExpectError(with_payload(AssembleBvoChunk(bvo.node_count(), bvo.voxel_count(), nodes)),
               StatusCode::kLimitExceeded, "voxels exceed the limit", tight);
   {
     // A clipped cube (R = 63) declaring far fewer voxels than its node bytes mark: refused at the first level
@@ -366,13 +357,13 @@ TEST(Container, RejectsInconsistentBvoChunks) {
     const Bvo full = Bvo::FromVoxels(63, all).value();
     const uint64_t declared = (full.node_count() + 5) / 6;  // the fewest voxels 6 levels of nodes can hold
     ContainerWriter w(HeaderFor(full));
-    w.AddChunk(kChunkBvo, BvoPayload(full.node_count(), declared, full.nodes()));
+    w.AddChunk(kChunkBvo, AssembleBvoChunk(full.node_count(), declared, full.nodes()));
     ExpectError(w.Finish(), StatusCode::kCorrupt,
                 "level 5 has " + std::to_string(full.LevelNodeCount(5)) + " nodes, more than the " +
                     std::to_string(declared));
   }
   // A node count no octree of that many voxels can have is refused before anything is allocated.
-  ExpectError(with_payload(BvoPayload(uint64_t{1} << 27, 2, {})), StatusCode::kCorrupt,
+  ExpectError(with_payload(AssembleBvoChunk(uint64_t{1} << 27, 2, {})), StatusCode::kCorrupt,
               "cannot hold only 2 voxels");
 }
 

@@ -25,20 +25,21 @@ std::vector<uint8_t> Channels(const RgbaImage& image, int first, int count) {
 
 }  // namespace
 
-std::vector<uint8_t> EncodeBvoChunk(const Bvo& bvo, Profile profile) {
+std::vector<uint8_t> AssembleBvoChunk(uint64_t node_count, uint64_t voxel_count,
+                                      std::span<const uint8_t> coded_nodes) {
   ByteWriter out;
   FieldWriter writer{out};
-  const BvoChunkHeader h{bvo.node_count(), bvo.voxel_count()};
+  const BvoChunkHeader h{node_count, voxel_count};
   VisitBvoChunkFields(writer, h);
-  switch (profile) {
-    case Profile::kRaw:
-      out.Bytes(bvo.nodes());
-      break;
-    case Profile::kAfx:
-      out.Bytes(EncodeAfxBvo(bvo.nodes(), bvo.depth()));
-      break;
-  }
+  out.Bytes(coded_nodes);
   return out.Take();
+}
+
+std::vector<uint8_t> EncodeBvoChunk(const Bvo& bvo, Profile profile) {
+  if (profile == Profile::kAfx) {
+    return AssembleBvoChunk(bvo.node_count(), bvo.voxel_count(), EncodeAfxBvo(bvo.nodes(), bvo.depth()));
+  }
+  return AssembleBvoChunk(bvo.node_count(), bvo.voxel_count(), bvo.nodes());
 }
 
 std::vector<uint8_t> EncodeCamerasChunk(const std::vector<Camera>& cameras) {

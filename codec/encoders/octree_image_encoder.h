@@ -38,6 +38,9 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const Bvo& bvo, const EncodeOpt
 
 // The chunk payloads alone, each the mirror of its decoder in decoder/octree_image_decoder.h.
 std::vector<uint8_t> EncodeBvoChunk(const Bvo& bvo, Profile profile);
+// The BVO chunk's payload from its two counts and the coded node bytes as given (tests write lying counts).
+std::vector<uint8_t> AssembleBvoChunk(uint64_t node_count, uint64_t voxel_count,
+                                      std::span<const uint8_t> coded_nodes);
 std::vector<uint8_t> EncodeCamerasChunk(const std::vector<Camera>& cameras);
 // The TBVO chunk: the voxel count, then the range-coded voxelImageIndex (codec/encoders/tbvo_encoder.h).
 StatusOr<std::vector<uint8_t>> EncodeTbvoChunk(const Bvo& bvo, std::span<const uint8_t> voxel_image_index,
