@@ -95,8 +95,8 @@ class ByteReader {
   uint64_t base_offset_;
   size_t pos_ = 0;
   bool overrun_ = false;
-  mutable bool overrun_seen_ =
-      false;  // the last overrun() or Close() saw the overrun (debug builds check it)
+  // The last overrun() or Close() saw the overrun (debug builds check it).
+  mutable bool overrun_seen_ = false;
 };
 
 // Adapts a ByteReader to the field lists (VisitHeaderFields and friends in decoder/container.h).

@@ -95,8 +95,8 @@ class RangeDecoder {
   uint32_t code_ = 0;  // the stream's value minus the low end of the interval, in the 32-bit window
   uint32_t step_ = 1;  // range / total of the symbol being decoded
   bool out_of_interval_ = false;
-  mutable bool failure_seen_ =
-      false;  // the last failed(), overrun() or Close() saw the failure (debug check)
+  // The last failed(), overrun() or Close() saw the failure (debug builds check it).
+  mutable bool failure_seen_ = false;
 };
 
 }  // namespace oic
