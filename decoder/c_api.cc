@@ -367,8 +367,8 @@ oic_status ColoursAtLevel(const oic_object* object, uint32_t level, uint8_t* rgb
   return ColourCut(object, level, rgba, capacity, 4,
                    [&](const std::vector<oic::Voxel>& voxels, const oic::CubeMapping& mapping,
                        const std::vector<int32_t>& chosen) {
-                     const std::vector<uint8_t> colours = oic::ColourVoxelsFromImages(
-                         voxels, mapping, object->image.cameras, object->image.images, chosen);
+                     const std::vector<uint8_t> colours =
+                         oic::ColourVoxels(object->image, voxels, mapping, chosen);
                      std::copy(colours.begin(), colours.end(), rgba);
                    });
 }

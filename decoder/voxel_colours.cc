@@ -78,4 +78,9 @@ bool ImagesCarryColour(const OctreeImage& image) {
   return other * 100 > covered;  // more than 1 % of another colour
 }
 
+std::vector<uint8_t> ColourVoxels(const OctreeImage& image, std::span<const Voxel> voxels,
+                                  const CubeMapping& mapping, std::span<const int32_t> chosen) {
+  return ColourVoxelsFromImages(voxels, mapping, image.cameras, image.images, chosen);
+}
+
 }  // namespace oic
