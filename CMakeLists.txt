@@ -33,6 +33,8 @@ find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+# The encoder writes JPEG through libjpeg itself: TurboJPEG 2.1 cannot ask for optimized Huffman tables.
+pkg_check_modules(LIBJPEG REQUIRED IMPORTED_TARGET libjpeg)
 find_package(glm CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 # Debian 12's OpenImageIO CMake config names /usr/include/opencv4; its pkg-config module works as is. Only the

@@ -22,10 +22,14 @@
 #include "codec/encoders/octree_image_encoder.h"
 #include "codec/encoders/test_cmyk_jpeg.h"
 #include "codec/ingest/ingest.h"
+#include "codec/views/layer_rig.h"
+#include "codec/views/voxel_view_painter.h"
 #include "conformance/sha256.h"
 #include "decoder/container.h"
 #include "decoder/morton.h"
 #include "decoder/octree_image_decoder.h"
+#include "decoder/voxel_colours.h"
+#include "decoder/voxel_views.h"
 
 namespace oic::conformance {
 namespace {
@@ -482,7 +486,8 @@ StatusOr<std::vector<uint8_t>> AssembledStream() {
   RgbaImage v2 = views[2];
   const std::vector<uint8_t> alpha2 = AlphaPlane(v2);
   FillBackgroundColour(v2);
-  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> jpeg2, EncodeJpeg(v2.width, v2.height, 1, Grey(v2), 90));
+  OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> jpeg2,
+                       EncodeJpeg(v2.width, v2.height, 1, Grey(v2), 90, false));
   OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> alpha_png2, EncodePng(v2.width, v2.height, 1, alpha2));
 
   OIC_ASSIGN_OR_RETURN(std::vector<uint8_t> tbvo,
@@ -511,6 +516,63 @@ void UnsetJpegEnvironment() {
 
 }  // namespace
 
+// Voxel views (docs/bitstream.md §5): two nested shells, three voxels thick, with a colour per voxel that no
+// neighbour predicts, through the layered rig as oicenc makes it: lossless PNG, and JPEG with a TBVO.
+Status AddVoxelViewStreams(std::vector<ValidStream>& suite) {
+  constexpr uint32_t kR = 32;
+  std::vector<Voxel> voxels;
+  for (const int64_t radius : {13, 12, 11, 6, 5}) {
+    const std::vector<Voxel> shell = SphereShell(kR, {16, 16, 16}, radius);
+    voxels.insert(voxels.end(), shell.begin(), shell.end());
+  }
+  OIC_ASSIGN_OR_RETURN(const Bvo bvo, MakeBvo(kR, voxels, CubeMapping::IntegerGrid()));
+  const std::vector<Voxel> ordered = bvo.ToVoxels();
+  std::vector<Rgba8> colours;
+  for (const Voxel& v : ordered) {
+    const uint32_t h = (v.x * 73856093u) ^ (v.y * 19349663u) ^ (v.z * 83492791u);
+    colours.push_back(
+        {static_cast<uint8_t>(h), static_cast<uint8_t>(h >> 8), static_cast<uint8_t>(h >> 16), 255});
+  }
+  struct Variant {
+    const char* name;
+    const char* exercises;
+    ImageCodec codec;
+    bool tbvo;
+  };
+  for (const Variant& v :
+       {Variant{"voxel_views_r32_layers_png.oic",
+                "voxel views (VOXV): nested 3-voxel-thick shells with a colour per voxel, the "
+                "layered rig (near planes inside the object), cropped opaque PNG RGB, afx",
+                ImageCodec::kPng, false},
+        Variant{"voxel_views_r32_layers_jpeg_tbvo.oic",
+                "voxel views (VOXV) as above, JPEG 4:2:0 (quality 60) with optimized "
+                "Huffman tables, a TBVO naming each voxel's owner, afx",
+                ImageCodec::kJpeg, true}}) {
+    OIC_ASSIGN_OR_RETURN(
+        VoxelViewImages views,
+        PaintVoxelViews(ordered, colours, bvo.mapping(), LayerRig(ordered, bvo.mapping(), kR), v.codec));
+    OctreeImage image;
+    image.bvo = bvo;
+    image.cameras = std::move(views.cameras);
+    image.images = std::move(views.images);
+    image.voxel_views = true;
+    if (v.tbvo) {
+      OIC_ASSIGN_OR_RETURN(VoxelViews owners, FindVoxelOwners(ordered, bvo.mapping(), image.cameras));
+      FillUnseenFromNeighbours(owners.best_camera);
+      for (const int32_t c : owners.best_camera)
+        image.voxel_image_index.push_back(static_cast<uint8_t>(std::max(c, 0)));
+    }
+    EncodeOptions options;
+    options.profile = Profile::kAfx;
+    options.image_codec = v.codec;
+    options.jpeg_quality = 60;
+    auto bytes = EncodeOctreeImage(image, options);
+    if (!bytes.ok()) return bytes.status().WithContext(StrCat(v.name, ": "));
+    suite.push_back({v.name, v.exercises, "encoder", std::move(bytes).value()});
+  }
+  return Status::Ok();
+}
+
 StatusOr<std::vector<ValidStream>> DefineValidStreams() {
   UnsetJpegEnvironment();
   std::vector<ValidStream> suite;
@@ -520,6 +582,7 @@ StatusOr<std::vector<ValidStream>> DefineValidStreams() {
     options.profile = profile;
     options.image_codec = codec;
     options.jpeg_quality = quality;
+    options.jpeg_optimized_tables = false;  // the frozen streams were written with the standard tables
     auto bytes = EncodeOctreeImage(image, options);
     if (!bytes.ok()) return bytes.status().WithContext(name + ": ");
     suite.push_back({name, exercises, "encoder", std::move(bytes).value()});
@@ -685,6 +748,7 @@ StatusOr<std::vector<ValidStream>> DefineValidStreams() {
                 "reference images of an empty octree: 2 opaque PNG views of the background, raw",
                 WithViews(bvo, views), Profile::kRaw, ImageCodec::kPng));
   }
+  OIC_RETURN_IF_ERROR(AddVoxelViewStreams(suite));
   {
     OIC_ASSIGN_OR_RETURN(std::vector<uint8_t> bytes, AssembledStream());
     suite.push_back(
@@ -1364,6 +1428,23 @@ void AddChunkOrder(MalformedSuite& s) {
                           Chunk{kChunkTbvo, Payload(png_chunks, kChunkTbvo)});
                }),
         kCorrupt, "a 'TBVO' chunk in a file without reference images");
+  // Voxel views (VOXV): at most once, only with images, exactly its one byte.
+  auto with_voxel_views = [](std::vector<uint8_t> payload, int copies) {
+    return [payload, copies](std::vector<Chunk>& c) {
+      for (int k = 0; k < copies; ++k)
+        c.insert(c.begin() + static_cast<std::ptrdiff_t>(Locate(c, kChunkBvo)),
+                 Chunk{kChunkVoxelViews, payload});
+    };
+  };
+  s.Add("duplicate_voxv.oic", "chunks", "VOXV twice", Edited(png_chunks, with_voxel_views({1}, 2)), kCorrupt,
+        "'VOXV' at byte offset");
+  s.Add("voxv_without_images.oic", "chunks", "a VOXV chunk in a geometry-only stream",
+        Edited(afx_chunks, with_voxel_views({1}, 1)), kCorrupt,
+        "a 'VOXV' chunk in a file without reference images");
+  s.Add("voxv_long.oic", "chunks", "a VOXV chunk of 2 bytes (its rule is 1 byte)",
+        Edited(png_chunks, with_voxel_views({1, 0}, 1)), kCorrupt, "VOXV chunk");
+  s.Add("voxv_empty.oic", "chunks", "an empty VOXV chunk", Edited(png_chunks, with_voxel_views({}, 1)),
+        kTruncated, "VOXV chunk");
   s.Add("cams_without_images.oic", "chunks", "the header says 0 images; CAMS and the rest are there",
         Edited(png_chunks,
                [](std::vector<Chunk>& c) {
@@ -1625,6 +1706,13 @@ const char* AlphaModeName(uint8_t mode) {
 
 }  // namespace
 
+StatusOr<std::vector<uint8_t>> DecodedVoxelColours(const OctreeImage& image) {
+  const std::vector<Voxel> voxels = image.bvo.ToVoxels();
+  OIC_ASSIGN_OR_RETURN(const std::vector<int32_t> chosen,
+                       ChooseVoxelImages(image, image.bvo.depth(), voxels, image.bvo.mapping()));
+  return ColourVoxels(image, image.bvo.depth(), voxels, image.bvo.mapping(), chosen);
+}
+
 StatusOr<json> DescribeValidStream(const ValidStream& stream) {
   auto decoded = DecodeOctreeImage(stream.bytes);
   if (!decoded.ok()) return decoded.status().WithContext(stream.name + ": ");
@@ -1666,6 +1754,11 @@ StatusOr<json> DescribeValidStream(const ValidStream& stream) {
   entry["tbvo"] = !image.voxel_image_index.empty();
   if (!image.voxel_image_index.empty()) {
     entry["voxel_image_index_sha256"] = Sha256Hex(image.voxel_image_index);
+  }
+  if (image.voxel_views) {
+    entry["voxel_views"] = true;
+    OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> rgba, DecodedVoxelColours(image));
+    entry["voxel_colours_sha256"] = Sha256Hex(rgba);
   }
   return entry;
 }

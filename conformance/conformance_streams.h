@@ -60,6 +60,9 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
 // x, y, z of every voxel in Morton order (the order of Bvo::ToVoxels and oic_voxels), each a u32 little
 // endian.
 std::vector<uint8_t> CanonicalVoxels(std::span<const Voxel> voxels);
+// A decoded stream's voxel colours as a decoder gives them (decoder/voxel_colours.h, at the octree's own
+// level): RGBA per voxel in Morton order. The manifest's voxel_colours_sha256 for voxel-view streams.
+StatusOr<std::vector<uint8_t>> DecodedVoxelColours(const OctreeImage& image);
 std::vector<uint8_t> CanonicalVoxelsFromXyz(std::span<const uint32_t> xyz);
 // A float as printf's "%.9g" of its exact value: always reads back to the same float, -0 included.
 std::string CanonicalFloat(float value);

@@ -89,7 +89,7 @@ std::string CurrentExpect(const json& entry) {
 TEST(ConformanceSuite, ManifestsListEveryFileOnceAndEachIsSmall) {
   const json valid = ValidEntries(), malformed = MalformedEntries();
   ASSERT_GE(valid.size(), 12u) << "bitstreams/manifest.json is missing, not JSON, or too short";
-  EXPECT_LE(valid.size(), 20u);
+  EXPECT_LE(valid.size(), 32u);  // a handful per feature, not a corpus
   ASSERT_GE(malformed.size(), 30u) << "bitstreams/malformed/manifest.json is missing, not JSON, or too short";
   std::set<fs::path> listed;
   for (const json& e : valid) {
@@ -212,6 +212,13 @@ TEST(ConformanceSuite, ValidStreamsDecodeToTheManifestHashes) {
     EXPECT_EQ(!image.voxel_image_index.empty(), e["tbvo"].get<bool>());
     if (!image.voxel_image_index.empty()) {
       EXPECT_EQ(Sha256Hex(image.voxel_image_index), e["voxel_image_index_sha256"].get<std::string>());
+    }
+    // Voxel views: the colours a decoder gives the voxels are part of the result.
+    EXPECT_EQ(image.voxel_views, e.value("voxel_views", false));
+    if (image.voxel_views) {
+      const auto rgba = DecodedVoxelColours(image);
+      ASSERT_TRUE(rgba.ok()) << rgba.status().ToString();
+      EXPECT_EQ(Sha256Hex(*rgba), e["voxel_colours_sha256"].get<std::string>());
     }
   }
 }

@@ -840,7 +840,7 @@ TEST_F(ToolsTest, UsageErrorsNameTheOptionAndWhatWasExpected) {
       {torus + " --quality 101", "--quality '101': expected an integer from 1 to 100"},
       {torus + " --profile zz", "--profile 'zz': expected afx or raw"},
       {torus + " --opacity 2", "--opacity '2': expected a number in (0, 1]"},
-      {torus + " --cameras ring:3", "--cameras 'ring:3': expected box6, sphere:N"},
+      {torus + " --cameras ring:3", "--cameras 'ring:3': expected auto, layers, box6, sphere:N"},
       {torus + " --bogus", "unexpected argument '--bogus'"},
       {dec_ + " " + Path("s.oic") + " --render x.png --background red",
        "--background 'red': expected R,G,B[,A] (integers 0 to 255) or #rrggbb[aa]"},

@@ -368,7 +368,7 @@ oic_status ColoursAtLevel(const oic_object* object, uint32_t level, uint8_t* rgb
                    [&](const std::vector<oic::Voxel>& voxels, const oic::CubeMapping& mapping,
                        const std::vector<int32_t>& chosen) {
                      const std::vector<uint8_t> colours =
-                         oic::ColourVoxels(object->image, voxels, mapping, chosen);
+                         oic::ColourVoxels(object->image, static_cast<int>(level), voxels, mapping, chosen);
                      std::copy(colours.begin(), colours.end(), rgba);
                    });
 }

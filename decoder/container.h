@@ -25,7 +25,8 @@ inline constexpr uint32_t kChunkBvo = ChunkType("BVO ");      // exactly once
 inline constexpr uint32_t kChunkCameras = ChunkType("CAMS");  // once when image_count > 0, absent otherwise
 inline constexpr uint32_t kChunkTbvo = ChunkType("TBVO");     // at most once, only with images
 inline constexpr uint32_t kChunkImage = ChunkType("IMAG");    // image_count times, in camera order
-inline constexpr uint32_t kChunkEnd = ChunkType("OEND");      // last chunk, empty payload
+inline constexpr uint32_t kChunkVoxelViews = ChunkType("VOXV");  // at most once, only with images
+inline constexpr uint32_t kChunkEnd = ChunkType("OEND");         // last chunk, empty payload
 
 // How the BVO chunk codes the node bytes.
 enum class Profile : uint8_t {
@@ -132,6 +133,14 @@ struct TbvoChunkHeader {
 };
 inline constexpr auto VisitTbvoChunkFields = [](auto& v, auto& h) { v.U64(h.voxel_count); };
 inline constexpr uint64_t kTbvoChunkHeaderSize = RecordSize<TbvoChunkHeader>(VisitTbvoChunkFields);
+
+// The VOXV chunk (docs/bitstream.md §5, "Voxel views"): its presence says the images are voxel views.
+struct VoxelViewsChunk {
+  uint8_t rule = 1;  // 1: voxel views as specified; a reader ignores a chunk with another value
+};
+inline constexpr auto VisitVoxelViewsChunkFields = [](auto& v, auto& h) { v.U8(h.rule); };
+inline constexpr uint64_t kVoxelViewsChunkSize = RecordSize<VoxelViewsChunk>(VisitVoxelViewsChunkFields);
+inline constexpr uint8_t kVoxelViewsRule = 1;
 
 struct Container {
   Header header;

@@ -78,7 +78,7 @@ StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLi
   Container container;
   ChunkSplitter splitter(file);
   bool saw_bvo = false, saw_end = false;
-  uint64_t cameras_chunks = 0, image_chunks = 0, tbvo_chunks = 0;
+  uint64_t cameras_chunks = 0, image_chunks = 0, tbvo_chunks = 0, voxel_views_chunks = 0;
   while (!splitter.done() && !saw_end) {
     OIC_ASSIGN_OR_RETURN(const ChunkView chunk, splitter.Next());
     OIC_RETURN_IF_ERROR(CheckChunkCrc(chunk));
@@ -111,6 +111,8 @@ StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLi
       if ((type == kChunkCameras ? cameras_chunks : tbvo_chunks)++ != 0) {
         return Corrupt("chunk '", name, "' at byte offset ", offset, " appears twice");
       }
+    } else if (type == kChunkVoxelViews) {
+      if (voxel_views_chunks++ != 0) return Corrupt("chunk 'VOXV' at byte offset ", offset, " appears twice");
     } else if (type == kChunkImage) {
       if (++image_chunks > container.header.image_count) {
         return Corrupt("chunk 'IMAG' at byte offset ", offset, " is one more than the header's ",
@@ -136,6 +138,8 @@ StatusOr<Container> ParseContainer(std::span<const uint8_t> file, const DecodeLi
     return Corrupt("the file has ", image_chunks, " 'IMAG' chunks, the header says ", images, " images");
   }
   if (tbvo_chunks != 0 && images == 0) return Corrupt("a 'TBVO' chunk in a file without reference images");
+  if (voxel_views_chunks != 0 && images == 0)
+    return Corrupt("a 'VOXV' chunk in a file without reference images");
   return container;
 }
 

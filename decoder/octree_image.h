@@ -31,6 +31,9 @@ struct OctreeImage {
   std::vector<ReferenceImage> images;  // parallel to cameras
   // TBVO: per voxel (Morton order) the index of the image that colours it; empty when the stream has none.
   std::vector<uint8_t> voxel_image_index;
+  // The images are voxel views (a VOXV chunk, docs/bitstream.md §5): each voxel is coloured by the pixels it
+  // wins in the camera that owns it (decoder/voxel_views.h, FindVoxelOwners).
+  bool voxel_views = false;
 };
 
 }  // namespace oic

@@ -280,6 +280,14 @@ StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const Dec
   const ChunkView* cameras_chunk = container.Find(kChunkCameras);
   OIC_ASSIGN_OR_RETURN(image.cameras, DecodeCamerasChunk(cameras_chunk->payload, header.image_count, limits,
                                                          cameras_chunk->payload_offset()));
+  if (const ChunkView* views = container.Find(kChunkVoxelViews); views != nullptr) {
+    ByteReader in(views->payload, views->payload_offset());
+    VoxelViewsChunk v;
+    FieldReader reader{in};
+    VisitVoxelViewsChunkFields(reader, v);
+    OIC_RETURN_IF_ERROR(in.Close("VOXV chunk", true));
+    image.voxel_views = v.rule == kVoxelViewsRule;  // another rule is a later version's: colour as without
+  }
   const ChunkView* tbvo_chunk = container.Find(kChunkTbvo);
   if (tbvo_chunk != nullptr && header.image_count > kMaxTbvoImages) {
     return Unsupported("TBVO chunk at byte offset ", tbvo_chunk->payload_offset(), ": ", header.image_count,

@@ -34,9 +34,12 @@ StatusOr<std::vector<int32_t>> ChooseVoxelImages(const OctreeImage& image, int l
 // oicdec renders such a stream lit (shaded) by default.
 bool ImagesCarryColour(const OctreeImage& image);
 
-// RGBA per voxel (4 bytes each, in the voxels' order) for `voxels`, the cut ChooseVoxelImages chose `chosen`
-// for: the colour a decoder gives each voxel from the image chosen for it (oicdec's PLY, the C API).
-std::vector<uint8_t> ColourVoxels(const OctreeImage& image, std::span<const Voxel> voxels,
+// RGBA per voxel (4 bytes each, in the voxels' order) for `voxels`, the cut at `level` that ChooseVoxelImages
+// chose `chosen` for: the colour a decoder gives each voxel (oicdec's PLY, the C API). Without voxel views,
+// the pixel under the voxel's centre in its chosen image (ColourVoxelsFromImages). With them, the voxels'
+// own colours (ColourVoxelsFromOwnedPixels, at the chosen images); a cut's node takes the rounded mean of
+// the colours of the voxels below it.
+std::vector<uint8_t> ColourVoxels(const OctreeImage& image, int level, std::span<const Voxel> voxels,
                                   const CubeMapping& mapping, std::span<const int32_t> chosen);
 
 }  // namespace oic

@@ -49,13 +49,50 @@ StatusOr<VoxelViews> FindBestViews(std::span<const Voxel> voxels, const CubeMapp
                                    std::span<const Camera> cameras, std::span<const ReferenceImage> images,
                                    const VoxelViewOptions& options = {});
 
-// The depth splat behind the rule above, shared with the renderer's preprocessing (renderer/preprocess.h):
-// every voxel centre in the camera's near..far range drawn as a square of the voxel's projected size (at
-// least the pixel holding the centre, at most 16 pixels wide), keeping the nearest depth. depth becomes
-// width * height depths along the viewing axis, rows top to bottom, +infinity where no voxel lands (its
-// capacity is reused).
+// Whether a point at `depth` along the camera's viewing axis lies in its near..far range (both ends
+// included): the one clipping rule of every visibility test (the splat below, the best views, the voxel
+// views, the renderer's preprocessing).
+inline bool InDepthRange(const Camera& camera, double depth) {
+  return depth >= camera.near_plane && depth <= camera.far_plane;
+}
+
+// The depth splat behind the rule above, shared with the renderer's preprocessing (renderer/preprocess.h)
+// and the encoder's voxel views: every voxel centre in the camera's near..far range drawn as a square of the
+// voxel's projected size (at least the pixel holding the centre, at most 16 pixels wide), keeping the
+// nearest depth. depth becomes width * height depths along the viewing axis, rows top to bottom, +infinity
+// where no voxel lands (its capacity is reused). winners, when given, becomes per pixel the index into
+// `voxels` of the voxel whose depth the pixel keeps (of equal depths the first in order), -1 where none:
+// the voxel that wins the pixel.
 void SplatVoxelCentres(const CameraModel& camera, std::span<const Voxel> voxels, const CubeMapping& mapping,
-                       std::vector<float>& depth);
+                       std::vector<float>& depth, std::vector<int32_t>* winners = nullptr);
+
+// Voxel views (docs/bitstream.md §5, "Voxel views"): the rule of a stream whose images show every voxel
+// exactly where it wins a pixel. A camera sees a voxel when the voxel wins one pixel of its splat or more;
+// the voxel's owner is, of those cameras, the one where it wins the most pixels, then the one whose depth
+// map is flattest at the pixel holding its centre (Slope, as for the best views), then the lowest index.
+// Per voxel the owner, or -1 when no camera sees it. Fails as FindBestViews.
+StatusOr<VoxelViews> FindVoxelOwners(std::span<const Voxel> voxels, const CubeMapping& mapping,
+                                     std::span<const Camera> cameras, unsigned threads = 2);
+
+// The pixels of camera c that carry colour under voxel views: those won by a voxel that c owns (owner[w] ==
+// c); 1 per pixel, rows top to bottom. The encoder paints exactly these and fills the rest.
+std::vector<uint8_t> OwnedPixels(const CameraModel& camera, size_t c, std::span<const Voxel> voxels,
+                                 const CubeMapping& mapping, std::span<const int32_t> owner);
+
+// RGBA per voxel under voxel views: the rounded mean of the pixels the voxel wins in camera owner[i]; for a
+// voxel that wins none there (a TBVO may name such a camera) the pixel under its centre; for a voxel no
+// camera sees (-1), the mean of its nearest seen neighbours (FillUnseenColours). `voxels` in Morton order.
+std::vector<uint8_t> ColourVoxelsFromOwnedPixels(std::span<const Voxel> voxels, const CubeMapping& mapping,
+                                                 std::span<const Camera> cameras,
+                                                 std::span<const ReferenceImage> images,
+                                                 std::span<const int32_t> owner, unsigned threads = 2);
+
+// Colours the voxels with known[i] == 0 (4 bytes each in rgba) ring by ring from the known ones: each takes
+// the rounded mean of its 26 neighbours known before its ring; voxels sorted by Morton code. When more than
+// kMaxUnseenFill voxels are unknown, or some stay unreached, they keep the colour they have.
+inline constexpr size_t kMaxUnseenFill = size_t{1} << 20;
+void FillUnseenColours(std::span<const Voxel> voxels, std::vector<uint8_t>& known,
+                       std::vector<uint8_t>& rgba);
 
 // Gives each unseen voxel (-1) the camera of the voxel before it in Morton order, or for leading unseen
 // voxels the first seen one's: a neighbour's camera is the likeliest to see its colour. All -1 stays -1.

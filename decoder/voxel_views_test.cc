@@ -1,9 +1,11 @@
 #include "decoder/voxel_views.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
 
+#include "decoder/morton.h"
 #include "testing/test_shapes.h"
 
 namespace oic {
@@ -152,6 +154,133 @@ TEST(VoxelViewsTest, AlphaMasksAndOcclusionHideVoxels) {
   const std::vector<uint8_t> rgba =
       ColourVoxelsFromImages(bvo.ToVoxels(), bvo.mapping(), cameras, images, std::vector<int32_t>{-1, 0});
   EXPECT_EQ(rgba, (std::vector<uint8_t>{128, 128, 128, 255, 200, 0, 0, 255}));
+}
+
+}  // namespace
+}  // namespace oic
+
+namespace oic {
+namespace {
+
+// Voxel views (docs/bitstream.md §5): the winner of a pixel, the owner of a voxel, its colour.
+
+Camera LookingDownZ(uint32_t r) {
+  return FaceCameras(r)[4];  // on the +Z side, looking along -Z: depth grows as z falls
+}
+
+TEST(VoxelOwnersTest, TheNearestVoxelWinsItsPixelAndTheFirstWinsATie) {
+  const uint32_t r = 8;
+  const CubeMapping mapping{{0, 0, 0}, 1.0};
+  const CameraModel model(LookingDownZ(r));
+  // Column (2, 3): z = 6 is nearer the +Z camera than z = 1.
+  const std::vector<Voxel> voxels = {{2, 3, 1}, {2, 3, 6}, {5, 5, 5}};
+  std::vector<float> depth;
+  std::vector<int32_t> winners;
+  SplatVoxelCentres(model, voxels, mapping, depth, &winners);
+  ASSERT_EQ(winners.size(), size_t{r} * r);
+  const auto pixel = [&](const Voxel& v) {
+    const auto p = model.Project(mapping.VoxelCentre(v));
+    return static_cast<size_t>(p->y) * r + static_cast<size_t>(p->x);
+  };
+  EXPECT_EQ(winners[pixel(voxels[0])], 1);
+  EXPECT_EQ(winners[pixel(voxels[2])], 2);
+  EXPECT_EQ(std::count(winners.begin(), winners.end(), -1), static_cast<ptrdiff_t>(r * r - 2));
+  // The same voxel twice: the first in order keeps the pixel.
+  const std::vector<Voxel> twice = {{4, 4, 4}, {4, 4, 4}};
+  SplatVoxelCentres(model, twice, mapping, depth, &winners);
+  EXPECT_EQ(winners[pixel(twice[0])], 0);
+  EXPECT_EQ(std::count(winners.begin(), winners.end(), 1), 0);
+}
+
+TEST(VoxelOwnersTest, HiddenVoxelsHaveNoOwnerAndNearPlanesReachThem) {
+  const uint32_t r = 8;
+  const CubeMapping mapping{{0, 0, 0}, 1.0};
+  // A column of three voxels along z; only +Z and -Z look along it.
+  const std::vector<Voxel> voxels = {{3, 3, 2}, {3, 3, 3}, {3, 3, 4}};
+  std::vector<Camera> cameras = {FaceCameras(r)[4], FaceCameras(r)[5]};
+  auto owners = FindVoxelOwners(voxels, mapping, cameras);
+  ASSERT_TRUE(owners.ok());
+  EXPECT_EQ(owners->best_camera, (std::vector<int32_t>{1, -1, 0}));
+  EXPECT_EQ(owners->unseen, 1u);
+  // A third camera on the +Z side whose near plane lies between z = 4 and z = 3 sees the middle voxel.
+  Camera layer = FaceCameras(r)[4];
+  const double face_depth = layer.position[2] - static_cast<double>(r);  // depth of the z = r face
+  layer.near_plane = static_cast<float>(face_depth + (r - 4));           // the plane z = 4
+  cameras.push_back(layer);
+  owners = FindVoxelOwners(voxels, mapping, cameras);
+  ASSERT_TRUE(owners.ok());
+  EXPECT_EQ(owners->best_camera, (std::vector<int32_t>{1, 2, 0}));
+  EXPECT_EQ(owners->unseen, 0u);
+}
+
+TEST(VoxelOwnersTest, TheCameraWithMorePixelsOrTheFlatterViewOwns) {
+  const uint32_t r = 16;
+  const CubeMapping mapping{{0, 0, 0}, 1.0};
+  const std::vector<Voxel> voxels = {{8, 8, 8}};
+  Camera coarse = FaceCameras(r)[4], fine = coarse;
+  fine.width = fine.height = 2 * r;  // each voxel covers 2 x 2 pixels
+  const std::vector<Camera> cameras = {coarse, fine};
+  auto owners = FindVoxelOwners(voxels, mapping, cameras);
+  ASSERT_TRUE(owners.ok());
+  EXPECT_EQ(owners->best_camera[0], 1);
+  // Equal cameras: the lower index.
+  const std::vector<Camera> same = {coarse, coarse};
+  owners = FindVoxelOwners(voxels, mapping, same);
+  ASSERT_TRUE(owners.ok());
+  EXPECT_EQ(owners->best_camera[0], 0);
+}
+
+TEST(VoxelOwnersTest, EachVoxelTakesTheMeanOfItsOwnedPixelsExactly) {
+  const uint32_t r = 16;
+  const CubeMapping mapping{{0, 0, 0}, 1.0};
+  const std::vector<Voxel> voxels = {{3, 4, 5}, {9, 9, 9}, {9, 9, 2}};  // the last hidden behind the second
+  Camera camera = FaceCameras(r)[4];
+  camera.width = camera.height = 2 * r;  // 2 x 2 pixels per voxel
+  const std::vector<Camera> cameras = {camera};
+  ReferenceImage image;
+  image.pixels.width = image.pixels.height = 2 * r;
+  image.pixels.rgba.assign(size_t{4} * r * r * 4, 7);
+  const CameraModel model(camera);
+  std::vector<float> depth;
+  std::vector<int32_t> winners;
+  SplatVoxelCentres(model, voxels, mapping, depth, &winners);
+  // Voxel 0's four pixels: 10, 20, 30, 41 in red: mean 25.25 -> 25; voxel 1 all 200.
+  int k = 0;
+  for (size_t p = 0; p < winners.size(); ++p) {
+    if (winners[p] == 0) image.pixels.rgba[4 * p] = static_cast<uint8_t>(k == 3 ? 41 : 10 * ++k);
+    if (winners[p] == 1) image.pixels.rgba[4 * p] = 200;
+  }
+  const std::vector<ReferenceImage> images = {image};
+  auto owners = FindVoxelOwners(voxels, mapping, cameras);
+  ASSERT_TRUE(owners.ok());
+  const std::vector<uint8_t> rgba =
+      ColourVoxelsFromOwnedPixels(voxels, mapping, cameras, images, owners->best_camera);
+  EXPECT_EQ(rgba[0], 25);
+  EXPECT_EQ(rgba[4], 200);
+  EXPECT_EQ(rgba[1], 7);
+  // The hidden voxel (-1) is no neighbour of a seen one: it keeps the fallback grey.
+  EXPECT_EQ(owners->best_camera[2], -1);
+  EXPECT_EQ(rgba[8], 128);
+}
+
+TEST(VoxelOwnersTest, UnseenVoxelsTakeTheirKnownNeighboursMeanRingByRing) {
+  // A line of five voxels along x (Morton order), the ends known.
+  std::vector<Voxel> voxels = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}, {4, 0, 0}};
+  std::sort(voxels.begin(), voxels.end(), [](const Voxel& a, const Voxel& b) {
+    return MortonEncode(a.x, a.y, a.z) < MortonEncode(b.x, b.y, b.z);
+  });
+  std::vector<uint8_t> known(5, 0), rgba(20, 0);
+  auto at = [&](uint32_t x) {
+    return static_cast<size_t>(std::find(voxels.begin(), voxels.end(), Voxel{x, 0, 0}) - voxels.begin());
+  };
+  known[at(0)] = known[at(4)] = 1;
+  rgba[4 * at(0)] = 100;
+  rgba[4 * at(4)] = 201;
+  FillUnseenColours(voxels, known, rgba);
+  EXPECT_EQ(rgba[4 * at(1)], 100);  // ring 1: its one known neighbour
+  EXPECT_EQ(rgba[4 * at(3)], 201);
+  EXPECT_EQ(rgba[4 * at(2)], 151);  // ring 2: (100 + 201 + 1) / 2, rounded
+  EXPECT_TRUE(std::all_of(known.begin(), known.end(), [](uint8_t k) { return k == 1; }));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "decoder/parallel_for.h"
+#include "decoder/voxel_colours.h"
 #include "decoder/voxel_views.h"
 #include "renderer/voxel_geometry.h"
 
@@ -45,8 +46,6 @@ constexpr std::array<uint8_t, 4> kUnseenColour = {128, 128, 128, 255};
 // number of threads.
 constexpr size_t kVoxelChunk = size_t{1} << 14;
 constexpr size_t kNodeChunk = size_t{1} << 12;
-
-bool InDepthRange(const Camera& c, double depth) { return depth >= c.near_plane && depth <= c.far_plane; }
 
 // Rounding half away from zero, as std::lround, without its library call (these run per sample). Both clamp
 // first, so that any input (NaN aside, which gives 0) converts safely.
@@ -637,6 +636,28 @@ Status FillVoxelSamples(const Bvo& bvo, std::span<const Voxel> voxels,
   });
 }
 
+// Voxel views (docs/bitstream.md §5): a voxel has one colour, its own, whichever camera looks; every sample
+// and the shade take the colour the decoder gives it (decoder/voxel_colours.h), so a rendered voxel shows
+// exactly the decoded colour. Visibility, weights and normals stay the cameras'.
+Status ApplyVoxelViewColours(const OctreeImage& object, std::span<const Voxel> voxels, RenderModel& model) {
+  const Bvo& bvo = object.bvo;
+  OIC_ASSIGN_OR_RETURN(const std::vector<int32_t> owners,
+                       ChooseVoxelImages(object, bvo.depth(), voxels, bvo.mapping()));
+  const std::vector<uint8_t> rgba = ColourVoxels(object, bvo.depth(), voxels, bvo.mapping(), owners);
+  const uint64_t voxel_begin = model.level_begin[static_cast<size_t>(bvo.depth())];
+  for (size_t i = 0; i < voxels.size(); ++i) {
+    const std::array<uint8_t, 4> colour = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]};
+    NodeShade& shade = model.shade[voxel_begin + i];
+    shade.rgba = colour;
+    shade.flags |= kShadeSeen;
+    // The voxels' sample_begin is still level-local here (PlaceInnerSamples makes it global).
+    const uint64_t first = i == 0 ? 0 : model.sample_begin[voxel_begin + i],
+                   end = model.sample_begin[voxel_begin + i + 1];
+    for (uint64_t s = first; s < end; ++s) model.samples[s].rgba = colour;
+  }
+  return Status::Ok();
+}
+
 // Step 4, bottom up: the inner levels' samples (level k's in levels[k]) and shade, from their children's.
 // levels[depth] is the voxels' (in the model already).
 StatusOr<std::vector<LevelSamples>> MergeInnerLevels(RenderModel& model, size_t reserve, unsigned threads) {
@@ -719,6 +740,7 @@ StatusOr<RenderModel> PreprocessOctreeImage(const OctreeImage& object, const Pre
     OIC_ASSIGN_OR_RETURN(const std::vector<CameraView> views, PrepareCameras(object, voxels, options));
     OIC_RETURN_IF_ERROR(FillVoxelSamples(bvo, voxels, geometry, views, options, reserve, model));
   }
+  if (object.voxel_views) OIC_RETURN_IF_ERROR(ApplyVoxelViewColours(object, voxels, model));
   OIC_ASSIGN_OR_RETURN(std::vector<LevelSamples> levels, MergeInnerLevels(model, reserve, options.threads));
   InheritFromAncestors(geometry, model);
   PlaceInnerSamples(levels, model);

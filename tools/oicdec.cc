@@ -522,7 +522,7 @@ oic::StatusOr<oic::StagedOutput> WriteVoxelPly(const oic::OctreeImage& image, co
                        ChooseVoxelImages(image, level, voxels, bvo.mapping()));
   std::vector<Rgba8> colours;
   if (colour) {
-    const std::vector<uint8_t> rgba = ColourVoxels(image, voxels, bvo.mapping(), chosen);
+    const std::vector<uint8_t> rgba = ColourVoxels(image, level, voxels, bvo.mapping(), chosen);
     colours.resize(voxels.size());
     for (size_t i = 0; i < voxels.size(); ++i)
       colours[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]};

@@ -28,7 +28,7 @@ struct Options {
   std::string input_format = "auto";
   std::string example;
   std::string dibr;
-  std::string cameras = "box6";
+  std::string cameras = "auto";
   uint32_t image_size = 0;  // ViewOptions: automatic
   std::string image_format = "jpeg";
   int quality = 90;
@@ -100,6 +100,7 @@ oic::StatusOr<oic::ViewOptions> ViewOptionsFor(const Options& options) {
   views.image_size = options.image_size;
   views.shading.specular = options.specular;
   views.tbvo = options.tbvo;
+  views.image_codec = options.image_format == "png" ? ImageCodec::kPng : ImageCodec::kJpeg;
   views.images = !options.no_images;
   views.opacity = options.opacity;
   return views;
@@ -248,8 +249,10 @@ int main(int argc, char** argv) {
       "Encode a DIBR rig instead of INPUT: cameras with colour and depth images (docs/dibr-rig.md)");
   app.add_option(
          "--cameras", options.cameras,
-         "Reference cameras: box6 (the 6 orthographic faces of the cube), sphere:N (N perspective cameras "
-         "around it) or a FILE.json of cameras (docs/dibr-rig.md)")
+         "Reference cameras: auto (layers for a point cloud, box6 for a mesh), layers (orthographic views "
+         "from the cube's faces, near planes cutting into the object until nearly every voxel is seen; "
+         "docs/bitstream.md, voxel views), box6 (the 6 orthographic faces of the cube), sphere:N (N "
+         "perspective cameras around it) or a FILE.json of cameras (docs/dibr-rig.md)")
       ->capture_default_str();
   app.add_option(
          "--image-size", options.image_size,

@@ -1,7 +1,7 @@
 # The encoder halves of the format: links the decoder (shared model code), libpng, libjpeg-turbo and zlib only.
 oic_sources(encoders_sources encoders_tests ${CMAKE_CURRENT_SOURCE_DIR})
 oic_add_library(encoders SOURCES ${encoders_sources} PUBLIC oic::decoder
-                PRIVATE PNG::PNG PkgConfig::TURBOJPEG ZLIB::ZLIB Threads::Threads)
+                PRIVATE PNG::PNG PkgConfig::LIBJPEG ZLIB::ZLIB Threads::Threads)
 
 if(OIC_BUILD_TESTS)
   oic_add_test_binary(encoders_tests SOURCES ${encoders_tests} LIBS oic::encoders ZLIB::ZLIB oic::test_support)

@@ -1,13 +1,14 @@
 #include "codec/encoders/image_encoder.h"
 
+#include <jpeglib.h>
 #include <png.h>
-#include <turbojpeg.h>
 #include <zlib.h>
 
 #include <bit>
 #include <cmath>
 #include <csetjmp>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <new>
@@ -123,14 +124,6 @@ Status CheckPngShape(uint32_t width, uint32_t height, int channels, size_t sampl
 constexpr int kJpegMaxDimension = 65500;  // libjpeg's JPEG_MAX_DIMENSION
 constexpr int kJpegFullChromaQuality = 90;
 
-struct TjDestroyer {
-  void operator()(void* handle) const { tjDestroy(handle); }
-};
-
-struct TjFreer {
-  void operator()(unsigned char* buffer) const { tjFree(buffer); }
-};
-
 }  // namespace
 
 StatusOr<std::vector<uint8_t>> EncodePng(uint32_t width, uint32_t height, int channels,
@@ -145,8 +138,58 @@ StatusOr<std::vector<uint8_t>> EncodePng16(uint32_t width, uint32_t height, int 
   return WritePng({width, height, channels, 16, reinterpret_cast<const uint8_t*>(samples.data())});
 }
 
+namespace {
+
+// libjpeg leaves by longjmp through error_exit: the landing pad and the message, plain data only.
+struct JpegErrorPad {
+  jpeg_error_mgr manager;
+  std::jmp_buf jump;
+  char message[JMSG_LENGTH_MAX];
+};
+
+[[noreturn]] void JpegErrorExit(j_common_ptr info) {
+  JpegErrorPad* pad = reinterpret_cast<JpegErrorPad*>(info->err);
+  (*info->err->format_message)(info, pad->message);
+  std::longjmp(pad->jump, 1);
+}
+
+// Compresses with libjpeg; false (and pad.message) on its error. No object with a destructor lives in this
+// frame, as a longjmp may leave it.
+bool CompressJpeg(jpeg_compress_struct& info, JpegErrorPad& pad, uint32_t width, uint32_t height,
+                  int channels, const uint8_t* pixels, int quality, bool subsample, bool optimize,
+                  unsigned char** buffer, unsigned long* size) {
+  info.err = jpeg_std_error(&pad.manager);
+  pad.manager.error_exit = JpegErrorExit;
+  if (setjmp(pad.jump)) return false;
+  jpeg_create_compress(&info);
+  jpeg_mem_dest(&info, buffer, size);
+  info.image_width = width;
+  info.image_height = height;
+  info.input_components = channels;
+  info.in_color_space = channels == 1 ? JCS_GRAYSCALE : JCS_RGB;
+  jpeg_set_defaults(&info);
+  jpeg_set_quality(&info, quality, TRUE);
+  info.dct_method = JDCT_ISLOW;
+  info.optimize_coding = optimize ? TRUE : FALSE;
+  if (channels == 3) {
+    info.comp_info[0].h_samp_factor = info.comp_info[0].v_samp_factor = subsample ? 2 : 1;
+    for (int c = 1; c < 3; ++c) info.comp_info[c].h_samp_factor = info.comp_info[c].v_samp_factor = 1;
+  }
+  jpeg_start_compress(&info, TRUE);
+  const size_t stride = size_t{width} * static_cast<size_t>(channels);
+  while (info.next_scanline < info.image_height) {
+    JSAMPROW row = const_cast<JSAMPROW>(pixels + info.next_scanline * stride);
+    jpeg_write_scanlines(&info, &row, 1);
+  }
+  jpeg_finish_compress(&info);
+  return true;
+}
+
+}  // namespace
+
 StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int channels,
-                                          std::span<const uint8_t> pixels, int quality) {
+                                          std::span<const uint8_t> pixels, int quality,
+                                          bool optimized_tables) {
   if (channels != 1 && channels != 3)
     return InvalidArgument("JPEG: ", channels, " channels (1 or 3 allowed)");
   if (quality < 1 || quality > 100) return InvalidArgument("JPEG: quality ", quality, " is outside 1..100");
@@ -155,19 +198,15 @@ StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int c
     return InvalidArgument("JPEG: ", width, "x", height, " is larger than JPEG allows (", kJpegMaxDimension,
                            ")");
   }
-  std::unique_ptr<void, TjDestroyer> tj(tjInitCompress());
-  if (!tj) return InvalidArgument("JPEG: cannot create the TurboJPEG compressor");
-  const bool grey = channels == 1;
-  const int subsampling = grey ? TJSAMP_GRAY : quality < kJpegFullChromaQuality ? TJSAMP_420 : TJSAMP_444;
+  jpeg_compress_struct info{};
+  JpegErrorPad pad{};
   unsigned char* buffer = nullptr;
   unsigned long size = 0;
-  const int failed =
-      tjCompress2(tj.get(), pixels.data(), static_cast<int>(width), static_cast<int>(width) * channels,
-                  static_cast<int>(height), grey ? TJPF_GRAY : TJPF_RGB, &buffer, &size, subsampling, quality,
-                  TJFLAG_ACCURATEDCT);
-  const std::unique_ptr<unsigned char, TjFreer> owned(buffer);
-  if (failed != 0)
-    return InvalidArgument("JPEG: TurboJPEG failed to encode the image: ", tjGetErrorStr2(tj.get()));
+  const bool ok = CompressJpeg(info, pad, width, height, channels, pixels.data(), quality,
+                               quality < kJpegFullChromaQuality, optimized_tables, &buffer, &size);
+  jpeg_destroy_compress(&info);
+  const std::unique_ptr<unsigned char, decltype(&std::free)> owned(buffer, &std::free);
+  if (!ok) return InvalidArgument("JPEG: libjpeg failed to encode the image: ", pad.message);
   return std::vector<uint8_t>(buffer, buffer + size);
 }
 

@@ -22,13 +22,14 @@ StatusOr<std::vector<uint8_t>> EncodePng(uint32_t width, uint32_t height, int ch
 StatusOr<std::vector<uint8_t>> EncodePng16(uint32_t width, uint32_t height, int channels,
                                            std::span<const uint16_t> samples);
 
-// channels: 1 grey or 3 RGB; quality 1..100 (the IJG scale). Baseline JPEG, accurate integer DCT, standard
-// Huffman tables. Chroma subsampling: 4:2:0 below quality 90, 4:4:4 from 90 up (at high quality the halved
-// chroma resolution, not quantization, becomes the largest error). width and height up to 65500.
-// libjpeg-turbo reads the environment variables TJ_OPTIMIZE, TJ_ARITHMETIC and TJ_RESTART when compressing;
-// set, they change the bytes (still valid JPEG), so leave them unset where streams must be reproducible.
+// channels: 1 grey or 3 RGB; quality 1..100 (the IJG scale). Baseline JPEG through libjpeg, accurate integer
+// DCT, Huffman tables fitted to the image (optimized_tables; about a fifth smaller on reference views) or the
+// standard ones (the bytes TurboJPEG's tjCompress2 writes). Chroma subsampling: 4:2:0 below quality 90, 4:4:4
+// from 90 up (at high quality the halved chroma resolution, not quantization, becomes the largest error).
+// width and height up to 65500.
 StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int channels,
-                                          std::span<const uint8_t> pixels, int quality);
+                                          std::span<const uint8_t> pixels, int quality,
+                                          bool optimized_tables = true);
 
 // PSNR in dB between two equal-size 8-bit buffers, over every byte (all channels): 10 log10(255^2 / MSE).
 // Infinity when the buffers are equal (also when both are empty), NaN when their sizes differ.

@@ -66,6 +66,13 @@ StatusOr<std::vector<uint8_t>> EncodeTbvoChunk(const Bvo& bvo, std::span<const u
 }
 
 void FillBackgroundColour(RgbaImage& image) {
+  std::vector<uint8_t> covered(image.pixel_count());
+  for (size_t i = 0; i < covered.size(); ++i) covered[i] = image.rgba[4 * i + 3] > 0;
+  FillUnusedPixels(image, covered, false);
+}
+
+void FillUnusedPixels(RgbaImage& image, std::span<const uint8_t> used, bool fill_alpha) {
+  const size_t channels = fill_alpha ? 4 : 3;
   // Level 0 is the image; each coarser level averages the covered pixels of 2x2 blocks ("push"), then each
   // uncovered pixel takes its parent's colour on the way back down ("pull").
   struct Level {
@@ -74,30 +81,30 @@ void FillBackgroundColour(RgbaImage& image) {
     std::vector<float> weight;
   };
   std::vector<Level> levels;
-  Level base{image.width, image.height, std::vector<float>(image.pixel_count() * 3),
+  Level base{image.width, image.height, std::vector<float>(image.pixel_count() * channels),
              std::vector<float>(image.pixel_count())};
   for (size_t i = 0; i < image.pixel_count(); ++i) {
-    const float w = image.rgba[4 * i + 3] > 0 ? 1.0f : 0.0f;
+    const float w = used[i] ? 1.0f : 0.0f;
     base.weight[i] = w;
-    for (int c = 0; c < 3; ++c) base.rgb[3 * i + c] = w * image.rgba[4 * i + c];
+    for (size_t c = 0; c < channels; ++c) base.rgb[channels * i + c] = w * image.rgba[4 * i + c];
   }
   levels.push_back(std::move(base));
   while (levels.back().w > 1 || levels.back().h > 1) {
     const Level& fine = levels.back();
     Level coarse{(fine.w + 1) / 2, (fine.h + 1) / 2, {}, {}};
-    coarse.rgb.assign(size_t{coarse.w} * coarse.h * 3, 0.0f);
+    coarse.rgb.assign(size_t{coarse.w} * coarse.h * channels, 0.0f);
     coarse.weight.assign(size_t{coarse.w} * coarse.h, 0.0f);
     for (uint32_t y = 0; y < fine.h; ++y) {
       for (uint32_t x = 0; x < fine.w; ++x) {
         const size_t f = size_t{y} * fine.w + x, c = size_t{y / 2} * coarse.w + x / 2;
         coarse.weight[c] += fine.weight[f];
-        for (int k = 0; k < 3; ++k) coarse.rgb[3 * c + k] += fine.rgb[3 * f + k];
+        for (size_t k = 0; k < channels; ++k) coarse.rgb[channels * c + k] += fine.rgb[channels * f + k];
       }
     }
     // Normalise to weight <= 1 so a coarse colour stays a colour.
     for (size_t c = 0; c < coarse.weight.size(); ++c) {
       if (coarse.weight[c] > 1.0f) {
-        for (int k = 0; k < 3; ++k) coarse.rgb[3 * c + k] /= coarse.weight[c];
+        for (size_t k = 0; k < channels; ++k) coarse.rgb[channels * c + k] /= coarse.weight[c];
         coarse.weight[c] = 1.0f;
       }
     }
@@ -111,17 +118,18 @@ void FillBackgroundColour(RgbaImage& image) {
         const size_t f = size_t{y} * fine.w + x, c = size_t{y / 2} * coarse.w + x / 2;
         if (fine.weight[f] >= 1.0f || coarse.weight[c] <= 0.0f) continue;
         const float missing = 1.0f - fine.weight[f];
-        for (int k = 0; k < 3; ++k) fine.rgb[3 * f + k] += missing * coarse.rgb[3 * c + k] / coarse.weight[c];
+        for (size_t k = 0; k < channels; ++k)
+          fine.rgb[channels * f + k] += missing * coarse.rgb[channels * c + k] / coarse.weight[c];
         fine.weight[f] = 1.0f;
       }
     }
   }
   const Level& top = levels[0];
   for (size_t i = 0; i < image.pixel_count(); ++i) {
-    if (image.rgba[4 * i + 3] > 0 || top.weight[i] <= 0.0f) continue;
-    for (int c = 0; c < 3; ++c) {
+    if (used[i] || top.weight[i] <= 0.0f) continue;
+    for (size_t c = 0; c < channels; ++c) {
       image.rgba[4 * i + c] =
-          static_cast<uint8_t>(std::clamp(top.rgb[3 * i + c] / top.weight[i] + 0.5f, 0.0f, 255.0f));
+          static_cast<uint8_t>(std::clamp(top.rgb[channels * i + c] / top.weight[i] + 0.5f, 0.0f, 255.0f));
     }
   }
 }
@@ -141,8 +149,8 @@ StatusOr<std::vector<uint8_t>> EncodeImageChunk(const RgbaImage& pixels, bool ha
     h.alpha_mode = static_cast<uint8_t>(has_alpha ? AlphaMode::kSeparatePng : AlphaMode::kOpaque);
     RgbaImage filled = pixels;
     if (has_alpha) FillBackgroundColour(filled);
-    OIC_ASSIGN_OR_RETURN(
-        colour, EncodeJpeg(pixels.width, pixels.height, 3, Channels(filled, 0, 3), options.jpeg_quality));
+    OIC_ASSIGN_OR_RETURN(colour, EncodeJpeg(pixels.width, pixels.height, 3, Channels(filled, 0, 3),
+                                            options.jpeg_quality, options.jpeg_optimized_tables));
     if (has_alpha) {
       OIC_ASSIGN_OR_RETURN(alpha, EncodePng(pixels.width, pixels.height, 1, Channels(pixels, 3, 1)));
     }
@@ -210,6 +218,13 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const
   };
   if (!image.cameras.empty()) {
     OIC_RETURN_IF_ERROR(add(kChunkCameras, EncodeCamerasChunk(image.cameras), &s.header_bytes));
+  }
+  if (image.voxel_views && !image.cameras.empty()) {
+    ByteWriter views;
+    FieldWriter writer_fields{views};
+    VoxelViewsChunk v;
+    VisitVoxelViewsChunkFields(writer_fields, v);
+    OIC_RETURN_IF_ERROR(add(kChunkVoxelViews, views.Take(), &s.header_bytes));
   }
   OIC_RETURN_IF_ERROR(add(kChunkBvo, EncodeBvoChunk(bvo, options.profile), &s.bvo_bytes));
   if (!image.voxel_image_index.empty()) {

@@ -16,6 +16,9 @@ struct EncodeOptions {
   Profile profile = Profile::kAfx;
   ImageCodec image_codec = ImageCodec::kJpeg;  // colour of every reference image; alpha is always PNG
   int jpeg_quality = 90;                       // 1..100
+  // Huffman tables fitted to each image (EncodeJpeg); false: the standard tables, as the encoder wrote
+  // before (the frozen conformance streams are made that way).
+  bool jpeg_optimized_tables = true;
 };
 
 // Where the bytes of a stream went: chunk payloads plus their 12 bytes of framing each.
@@ -53,5 +56,8 @@ StatusOr<std::vector<uint8_t>> EncodeImageChunk(const RgbaImage& pixels, bool ha
 // pyramid), leaving covered pixels as they are: a JPEG then spends no bits on a hard edge against the
 // background and does not bleed background colour into the object's silhouette.
 void FillBackgroundColour(RgbaImage& image);
+// The same for the pixels with used[i] == 0 (one entry per pixel), whatever their alpha; their alpha too when
+// fill_alpha. Voxel views fill the pixels no voxel takes its colour from (codec/views/voxel_view_painter.h).
+void FillUnusedPixels(RgbaImage& image, std::span<const uint8_t> used, bool fill_alpha);
 
 }  // namespace oic

@@ -4,5 +4,5 @@ oic_add_library(views SOURCES ${views_sources} PUBLIC oic::ingest oic::encoders 
                 PRIVATE glm::glm Threads::Threads)
 
 if(OIC_BUILD_TESTS)
-  oic_add_test_binary(views_tests SOURCES ${views_tests} LIBS oic::views oic::ingest)
+  oic_add_test_binary(views_tests SOURCES ${views_tests} LIBS oic::views oic::ingest oic::test_support)
 endif()

@@ -11,7 +11,7 @@ namespace {
 constexpr int kMaxSphereCameras = 1024;
 
 Status BadRig(const std::string& text) {
-  return InvalidArgument("--cameras '", text, "': expected box6, sphere:N with N from 1 to ",
+  return InvalidArgument("--cameras '", text, "': expected auto, layers, box6, sphere:N with N from 1 to ",
                          kMaxSphereCameras, ", or a camera file FILE.json");
 }
 
@@ -23,7 +23,16 @@ std::array<float, 3> ToFloat3(const Vec3& v) {
 
 StatusOr<RigSpec> ParseRigSpec(const std::string& text) {
   RigSpec spec;
-  if (text == "box6") return spec;
+  if (text == "auto") return spec;
+  if (text == "layers") {
+    spec.kind = RigSpec::Kind::kLayers;
+    spec.count = 0;
+    return spec;
+  }
+  if (text == "box6") {
+    spec.kind = RigSpec::Kind::kBox6;
+    return spec;
+  }
   const std::string prefix = "sphere:";
   if (text.starts_with(prefix)) {
     const std::string digits = text.substr(prefix.size());

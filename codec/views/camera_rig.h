@@ -13,12 +13,15 @@
 namespace oic {
 
 struct RigSpec {
-  enum class Kind { kBox6, kSphere, kFile } kind = Kind::kBox6;
-  int count = 6;     // cameras: 6 for box6, N for sphere:N, 0 for a file (known once it is read)
+  // kAuto: layers for a voxel set (a point cloud), box6 for a mesh. kLayers: the layered rig of voxel views
+  // (codec/views/layer_rig.h); for a mesh, box6.
+  enum class Kind { kAuto, kLayers, kBox6, kSphere, kFile } kind = Kind::kAuto;
+  int count = 6;     // cameras: 6 for box6, N for sphere:N, 0 for a file or the layers (known once chosen)
   std::string path;  // kFile only
 };
 
-// "box6", "sphere:N" (decimal digits only, 1 <= N <= 1024), or a path ending in ".json" (any case) -> kFile.
+// "auto", "layers", "box6", "sphere:N" (decimal digits only, 1 <= N <= 1024), or a path ending in ".json"
+// (any case) -> kFile.
 // Anything else: InvalidArgument naming the text and the accepted forms.
 StatusOr<RigSpec> ParseRigSpec(const std::string& text);
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "codec/views/layer_rig.h"
+#include "codec/views/voxel_view_painter.h"
 #include "decoder/octree_image_decoder.h"
 #include "decoder/parallel_for.h"
 #include "decoder/tbvo_labels.h"
@@ -48,6 +50,8 @@ StatusOr<std::vector<Camera>> RigCameras(const Bvo& bvo, const ViewOptions& opti
   const double side = bvo.resolution() * bvo.mapping().scale;
   const uint32_t size = options.image_size != 0 ? options.image_size : DefaultImageSize(bvo.resolution());
   switch (options.rig.kind) {
+    case RigSpec::Kind::kAuto:
+    case RigSpec::Kind::kLayers:
     case RigSpec::Kind::kBox6:
       return Box6Rig(bvo.mapping().origin, side, size);
     case RigSpec::Kind::kSphere:
@@ -109,6 +113,63 @@ StatusOr<std::vector<uint8_t>> ChooseTbvoIndices(const OctreeImage& image, uint6
   return indices;
 }
 
+namespace {
+
+// The cameras of voxel views: the layered rig, or box6, at one pixel per voxel side where the images stay
+// within kMaxVoxelViewSide; other rigs (and finer grids) as RigCameras makes them.
+constexpr uint32_t kMaxVoxelViewSide = 4096;
+
+StatusOr<std::vector<Camera>> VoxelViewCameras(const Bvo& bvo, std::span<const Voxel> voxels,
+                                               const ViewOptions& options) {
+  const RigSpec::Kind kind = options.rig.kind;
+  const bool face_rig =
+      kind == RigSpec::Kind::kAuto || kind == RigSpec::Kind::kLayers || kind == RigSpec::Kind::kBox6;
+  const bool per_voxel = options.image_size == 0 || options.image_size == bvo.resolution();
+  if (!face_rig || !per_voxel || bvo.resolution() > kMaxVoxelViewSide) return RigCameras(bvo, options);
+  LayerRigOptions rig;
+  rig.layers = kind != RigSpec::Kind::kBox6;
+  if (!rig.layers) rig.min_gain = 0;
+  return LayerRig(voxels, bvo.mapping(), bvo.resolution(), rig);
+}
+
+// A voxel set's reference views are voxel views (codec/views/voxel_view_painter.h): every voxel a camera
+// owns shows in exactly its colour.
+Status BuildVoxelViews(const VoxelSet& voxel_set, const ViewOptions& options, OctreeImage& image) {
+  const std::vector<Voxel> voxels = image.bvo.ToVoxels();
+  OIC_ASSIGN_OR_RETURN(std::vector<Camera> cameras, VoxelViewCameras(image.bvo, voxels, options));
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const Status valid = CheckCamera(cameras[i]);
+    if (!valid.ok()) return InvalidArgument("camera ", i, ": ", valid.message());
+  }
+  const Status fits = CheckDecodedMemory(image.bvo.node_count(), image.bvo.voxel_count(), cameras,
+                                         options.tbvo, DecodeLimits{});
+  if (!fits.ok()) return InvalidArgument("these reference views are too large: ", fits.message());
+  std::vector<Rgba8> colours = voxel_set.colours;
+  if (options.opacity != 1) {
+    if (colours.empty()) colours.assign(voxels.size(), Rgba8{255, 255, 255, 255});
+    for (Rgba8& c : colours) c[3] = static_cast<uint8_t>(std::lround(c[3] * options.opacity));
+  }
+  OIC_ASSIGN_OR_RETURN(VoxelViewImages views, PaintVoxelViews(voxels, colours, image.bvo.mapping(),
+                                                              std::move(cameras), options.image_codec));
+  image.cameras = std::move(views.cameras);
+  image.images = std::move(views.images);
+  image.voxel_views = true;
+  if (options.tbvo && !image.cameras.empty()) {
+    if (image.cameras.size() > kMaxTbvoImages) {
+      return InvalidArgument("a TBVO names at most ", kMaxTbvoImages, " images; these views have ",
+                             image.cameras.size());
+    }
+    OIC_ASSIGN_OR_RETURN(VoxelViews owners, FindVoxelOwners(voxels, image.bvo.mapping(), image.cameras));
+    FillUnseenFromNeighbours(owners.best_camera);
+    image.voxel_image_index.resize(voxels.size());
+    for (size_t i = 0; i < voxels.size(); ++i)
+      image.voxel_image_index[i] = static_cast<uint8_t>(std::max(owners.best_camera[i], 0));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
 StatusOr<OctreeImage> BuildOctreeImage(Scene& scene, const ViewOptions& options) {
   if (!(options.opacity > 0 && options.opacity <= 1)) {
     return InvalidArgument("opacity ", options.opacity, " is not in (0, 1]");
@@ -116,6 +177,10 @@ StatusOr<OctreeImage> BuildOctreeImage(Scene& scene, const ViewOptions& options)
   OctreeImage image;
   OIC_ASSIGN_OR_RETURN(image.bvo, OctreeOf(scene.voxels));
   if (!options.images) return image;
+  if (scene.mesh.triangles.empty()) {
+    OIC_RETURN_IF_ERROR(BuildVoxelViews(scene.voxels, options, image));
+    return image;
+  }
   OIC_ASSIGN_OR_RETURN(image.cameras, RigCameras(image.bvo, options));
   for (size_t i = 0; i < image.cameras.size(); ++i) {
     const Status valid = CheckCamera(image.cameras[i]);

@@ -26,6 +26,8 @@ struct ViewOptions {
   // Multiplies every rendered view's alpha (rounded), in (0, 1]: a semi-transparent object for the renderer's
   // transparent mode. Applies to rendered views only (BuildOctreeImage).
   double opacity = 1.0;
+  // The codec the images will be coded with: voxel views fill their unused pixels to suit it.
+  ImageCodec image_codec = ImageCodec::kPng;
 };
 
 // About one pixel per voxel across the cube: R clamped to [64, 512].
