@@ -188,8 +188,8 @@ bool CompressJpeg(jpeg_compress_struct& info, JpegErrorPad& pad, uint32_t width,
 }  // namespace
 
 StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int channels,
-                                          std::span<const uint8_t> pixels, int quality,
-                                          bool optimized_tables) {
+                                          std::span<const uint8_t> pixels, int quality, bool optimized_tables,
+                                          JpegChroma chroma) {
   if (channels != 1 && channels != 3)
     return InvalidArgument("JPEG: ", channels, " channels (1 or 3 allowed)");
   if (quality < 1 || quality > 100) return InvalidArgument("JPEG: quality ", quality, " is outside 1..100");
@@ -202,8 +202,10 @@ StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int c
   JpegErrorPad pad{};
   unsigned char* buffer = nullptr;
   unsigned long size = 0;
-  const bool ok = CompressJpeg(info, pad, width, height, channels, pixels.data(), quality,
-                               quality < kJpegFullChromaQuality, optimized_tables, &buffer, &size);
+  const bool ok = CompressJpeg(
+      info, pad, width, height, channels, pixels.data(), quality,
+      chroma == JpegChroma::k420 || (chroma == JpegChroma::kAuto && quality < kJpegFullChromaQuality),
+      optimized_tables, &buffer, &size);
   jpeg_destroy_compress(&info);
   const std::unique_ptr<unsigned char, decltype(&std::free)> owned(buffer, &std::free);
   if (!ok) return InvalidArgument("JPEG: libjpeg failed to encode the image: ", pad.message);

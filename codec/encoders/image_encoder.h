@@ -22,6 +22,9 @@ StatusOr<std::vector<uint8_t>> EncodePng(uint32_t width, uint32_t height, int ch
 StatusOr<std::vector<uint8_t>> EncodePng16(uint32_t width, uint32_t height, int channels,
                                            std::span<const uint16_t> samples);
 
+// Chroma resolution of an RGB JPEG: kAuto is 4:2:0 below quality 90 and 4:4:4 from 90 up.
+enum class JpegChroma { kAuto, k420, k444 };
+
 // channels: 1 grey or 3 RGB; quality 1..100 (the IJG scale). Baseline JPEG through libjpeg, accurate integer
 // DCT, Huffman tables fitted to the image (optimized_tables; about a fifth smaller on reference views) or the
 // standard ones (the bytes TurboJPEG's tjCompress2 writes). Chroma subsampling: 4:2:0 below quality 90, 4:4:4
@@ -29,7 +32,8 @@ StatusOr<std::vector<uint8_t>> EncodePng16(uint32_t width, uint32_t height, int 
 // width and height up to 65500.
 StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int channels,
                                           std::span<const uint8_t> pixels, int quality,
-                                          bool optimized_tables = true);
+                                          bool optimized_tables = true,
+                                          JpegChroma chroma = JpegChroma::kAuto);
 
 // PSNR in dB between two equal-size 8-bit buffers, over every byte (all channels): 10 log10(255^2 / MSE).
 // Infinity when the buffers are equal (also when both are empty), NaN when their sizes differ.

@@ -149,8 +149,9 @@ StatusOr<std::vector<uint8_t>> EncodeImageChunk(const RgbaImage& pixels, bool ha
     h.alpha_mode = static_cast<uint8_t>(has_alpha ? AlphaMode::kSeparatePng : AlphaMode::kOpaque);
     RgbaImage filled = pixels;
     if (has_alpha) FillBackgroundColour(filled);
-    OIC_ASSIGN_OR_RETURN(colour, EncodeJpeg(pixels.width, pixels.height, 3, Channels(filled, 0, 3),
-                                            options.jpeg_quality, options.jpeg_optimized_tables));
+    OIC_ASSIGN_OR_RETURN(
+        colour, EncodeJpeg(pixels.width, pixels.height, 3, Channels(filled, 0, 3), options.jpeg_quality,
+                           options.jpeg_optimized_tables, options.jpeg_chroma));
     if (has_alpha) {
       OIC_ASSIGN_OR_RETURN(alpha, EncodePng(pixels.width, pixels.height, 1, Channels(pixels, 3, 1)));
     }
@@ -237,10 +238,13 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const
         EncodeTbvoChunk(bvo, image.voxel_image_index, static_cast<uint32_t>(image.cameras.size())));
     OIC_RETURN_IF_ERROR(add(kChunkTbvo, tbvo, &s.tbvo_bytes));
   }
+  EncodeOptions image_options = options;
+  if (image_options.jpeg_chroma == JpegChroma::kAuto && image.voxel_views)
+    image_options.jpeg_chroma = JpegChroma::k420;
   for (size_t i = 0; i < image.images.size(); ++i) {
     uint64_t alpha = 0;
     auto chunk = EncodeImageChunk(image.images[i].pixels, image.images[i].has_alpha, static_cast<uint32_t>(i),
-                                  options, &alpha);
+                                  image_options, &alpha);
     if (!chunk.ok()) return chunk.status().WithContext(StrCat("cannot encode image ", i, ": "));
     OIC_RETURN_IF_ERROR(add(kChunkImage, *chunk, &s.image_bytes));
     s.alpha_bytes += alpha;

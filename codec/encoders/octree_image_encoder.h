@@ -5,6 +5,7 @@
 #include <span>
 #include <vector>
 
+#include "codec/encoders/image_encoder.h"
 #include "decoder/bvo.h"
 #include "decoder/container.h"
 #include "decoder/octree_image.h"
@@ -19,6 +20,9 @@ struct EncodeOptions {
   // Huffman tables fitted to each image (EncodeJpeg); false: the standard tables, as the encoder wrote
   // before (the frozen conformance streams are made that way).
   bool jpeg_optimized_tables = true;
+  // kAuto: 4:2:0 for voxel views at every quality (measured on sarah9_vox9: the same Y-PSNR for a fifth fewer
+  // bits even at quality 95), else EncodeJpeg's kAuto.
+  JpegChroma jpeg_chroma = JpegChroma::kAuto;
 };
 
 // Where the bytes of a stream went: chunk payloads plus their 12 bytes of framing each.

@@ -84,8 +84,8 @@ std::vector<Camera> LayerRig(std::span<const Voxel> voxels, const CubeMapping& m
   for (size_t i = 0; i < voxels.size(); ++i) count(i, +1);
   std::vector<uint8_t> seen(voxels.size(), 0);
   uint64_t left = voxels.size();
-  const uint64_t min_gain =
-      std::max<uint64_t>(1, static_cast<uint64_t>(std::ceil(options.min_gain * static_cast<double>(voxels.size()))));
+  const uint64_t min_gain = std::max<uint64_t>(
+      1, static_cast<uint64_t>(std::ceil(options.min_gain * static_cast<double>(voxels.size()))));
   std::vector<Camera> cameras;
   std::vector<std::pair<int, size_t>> chosen;
   while (left > 0 && static_cast<int>(cameras.size()) < options.max_cameras) {

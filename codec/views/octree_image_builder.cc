@@ -129,6 +129,9 @@ StatusOr<std::vector<Camera>> VoxelViewCameras(const Bvo& bvo, std::span<const V
   LayerRigOptions rig;
   rig.layers = kind != RigSpec::Kind::kBox6;
   if (!rig.layers) rig.min_gain = 0;
+  // A JPEG image costs about 400 bytes of headers and tables before its first pixel: for lossy images fewer
+  // layers pay (sarah9_vox9, quality 60: 37.5 dB at 1.06 colour bits per voxel with 1/100, 1.2 with 1/500).
+  if (rig.layers && options.image_codec == ImageCodec::kJpeg) rig.min_gain = 1.0 / 100;
   return LayerRig(voxels, bvo.mapping(), bvo.resolution(), rig);
 }
 

@@ -39,7 +39,8 @@ Camera Cropped(const Camera& camera, const PixelBox& box) {
   const double shift_y = (0.5 * (box.y0 + box.y1) - 0.5 * camera.height) * pixel_y;  // image y runs down
   Camera c = camera;
   for (int k = 0; k < 3; ++k) {
-    c.position[k] = static_cast<float>(camera.position[k] + shift_x * model.right()[k] - shift_y * model.up()[k]);
+    c.position[k] =
+        static_cast<float>(camera.position[k] + shift_x * model.right()[k] - shift_y * model.up()[k]);
   }
   c.width = box.x1 - box.x0;
   c.height = box.y1 - box.y0;
@@ -67,11 +68,12 @@ void RepeatUsedPixels(RgbaImage& image, std::span<const uint8_t> used) {
   }
 }
 
-// Camera c's image: each pixel won by a voxel c owns in that voxel's colour, the rest filled for `codec`: JPEG
-// gets the smooth push-pull fill (no edges to spend coefficients on), PNG repeats (runs of zeros after Sub).
+// Camera c's image: each pixel won by a voxel c owns in that voxel's colour, the rest filled for `codec`:
+// JPEG gets the smooth push-pull fill (no edges to spend coefficients on), PNG repeats (runs of zeros after
+// Sub).
 ReferenceImage Paint(const Camera& camera, size_t c, std::span<const Voxel> voxels,
-                     std::span<const Rgba8> colours, const CubeMapping& mapping, std::span<const int32_t> owner,
-                     bool has_alpha, ImageCodec codec) {
+                     std::span<const Rgba8> colours, const CubeMapping& mapping,
+                     std::span<const int32_t> owner, bool has_alpha, ImageCodec codec) {
   const CameraModel model(camera);
   std::vector<float> depth;
   std::vector<int32_t> winners;
@@ -115,7 +117,8 @@ StatusOr<VoxelViewImages> PaintVoxelViews(std::span<const Voxel> voxels, std::sp
   for (size_t c = 0; c < cameras.size(); ++c) {
     if (owned_voxels[c] == 0) continue;
     if (frame && cameras[c].orthographic) {
-      const std::vector<uint8_t> owned = OwnedPixels(CameraModel(cameras[c]), c, voxels, mapping, owners.best_camera);
+      const std::vector<uint8_t> owned =
+          OwnedPixels(CameraModel(cameras[c]), c, voxels, mapping, owners.best_camera);
       const PixelBox box = OwnedBox(owned, cameras[c].width, cameras[c].height);
       if (box.empty()) continue;
       kept.push_back(Cropped(cameras[c], box));

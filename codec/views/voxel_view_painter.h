@@ -25,8 +25,9 @@ struct VoxelViewImages {
 
 // Views of `voxels` (Morton order) with `colours` (parallel; empty: white) through `cameras`. Cameras that
 // own no voxel are dropped; with `frame`, each orthographic camera is cropped to the pixels it owns (the same
-// pixel grid, so the same voxels win them); the unused pixels are filled as suits `codec`) and the owners are found again on the cropped cameras, exactly as
-// a decoder will. Images have alpha only when some colour is not opaque.
+// pixel grid, so the same voxels win them); the unused pixels are filled as suits `codec`) and the owners are
+// found again on the cropped cameras, exactly as a decoder will. Images have alpha only when some colour is
+// not opaque.
 StatusOr<VoxelViewImages> PaintVoxelViews(std::span<const Voxel> voxels, std::span<const Rgba8> colours,
                                           const CubeMapping& mapping, std::vector<Camera> cameras,
                                           ImageCodec codec, bool frame = true);
