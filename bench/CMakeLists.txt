@@ -26,3 +26,13 @@ if(OIC_BUILD_TOOLS)
 else()
   target_compile_definitions(startup_bench PRIVATE OIC_BENCH_OICDEC="" OIC_BENCH_OICENC="")
 endif()
+
+# Another codec's decoded cloud (TMC13's) against its reference, by oicdec --compare's metrics.
+add_executable(cloud_compare cloud_compare.cc)
+oic_target_defaults(cloud_compare)
+target_link_libraries(cloud_compare PRIVATE oic_cloud_metrics oic::ingest_base)
+if(TARGET conformance_tests AND OIC_BUILD_TOOLS)
+  # tools_test.cc checks it against oicdec --compare on the same clouds.
+  add_dependencies(conformance_tests cloud_compare)
+  target_compile_definitions(conformance_tests PRIVATE OIC_CLOUD_COMPARE="$<TARGET_FILE:cloud_compare>")
+endif()

@@ -32,6 +32,7 @@
 #include "decoder/morton.h"
 #include "decoder/octree_image_decoder.h"
 #include "testing/test_folder.h"
+#include "testing/test_shapes.h"
 #include "tools/ply_writer.h"
 
 #ifdef OIC_OICENC  // the tools are built (OIC_BUILD_TOOLS)
@@ -1215,6 +1216,219 @@ TEST_F(ToolsTest, MemoryStaysBoundedOnAFullOctree) {
       "triangles at R = 4096");
   EXPECT_EQ(Run(enc_ + " " + Path("slivers.obj") + " -r 4096 --no-images -q -o " + Path("s.oic")).exit_code,
             0);
+}
+
+// oicdec --compare and oicenc --reconstructed (docs/quality-metrics.md) on a coloured sphere shell whose
+// coordinates are voxel indices, coloured by position.
+class CompareTest : public ToolsTest {
+ protected:
+  static constexpr uint32_t kResolution = 64;
+
+  // Writes the shell (without the voxels `drop` names) as ref.ply; returns its voxels and colours.
+  void WriteReference(const std::string& name, bool colour, std::set<size_t> drop = {}) {
+    points_.clear();
+    colours_.clear();
+    const std::vector<Voxel> shell = SphereShellVoxels(kResolution, 24, 0.87);
+    for (size_t i = 0; i < shell.size(); ++i) {
+      if (drop.count(i) > 0) continue;
+      const Voxel& v = shell[i];
+      points_.push_back({double(v.x), double(v.y), double(v.z)});
+      colours_.push_back({static_cast<uint8_t>(4 * v.x), static_cast<uint8_t>(4 * v.y),
+                          static_cast<uint8_t>(255 - 4 * v.z), 255});
+    }
+    Write(name, WritePly(points_, colour ? colours_ : std::vector<Rgba8>{}, PlyWriteOptions{}));
+  }
+
+  std::vector<std::string> Lines(const std::string& text) const {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
+  }
+
+  std::vector<std::array<double, 3>> points_;
+  std::vector<Rgba8> colours_;
+};
+
+std::string Fixed2(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f", value);
+  return text;
+}
+
+// With lossless PNG views the report must say what the decoded PLY holds: its share of exact colours and its
+// Y'CbCr PSNR, computed here from the PLY that oicdec -o writes.
+TEST_F(CompareTest, ReportsWhatTheDecodedPlyHolds) {
+  WriteReference("ref.ply", true);
+  ASSERT_EQ(
+      Run(enc_ + " " + Path("ref.ply") + " -r 64 --integer-grid --image-format png -q -o " + Path("x.oic"))
+          .exit_code,
+      0);
+  const RunResult compare = Run(dec_ + " " + Path("x.oic") + " --compare " + Path("ref.ply"));
+  ASSERT_EQ(compare.exit_code, 0) << compare.err;
+  EXPECT_EQ(compare.err, "");
+  const std::vector<std::string> lines = Lines(compare.out);
+  ASSERT_EQ(lines.size(), 4u) << compare.out;
+  const std::string n = std::to_string(points_.size());
+  EXPECT_EQ(lines[0], "compare: " + Path("ref.ply") + ", " + n + " reference points in " + n +
+                          " voxels; decoded " + n + " voxels at level 6");
+  EXPECT_EQ(lines[1], "geometry: 0 missing, 0 extra, D1 PSNR inf dB (peak 63)");
+
+  ASSERT_EQ(Run(dec_ + " " + Path("x.oic") + " -q -o " + Path("dec.ply")).exit_code, 0);
+  const PointCloud decoded = ReadPlyPointCloud(ReadBytes(Path("dec.ply"))).value();
+  std::map<std::array<double, 3>, Rgba8> by_position;
+  for (size_t i = 0; i < decoded.positions.size(); ++i)
+    by_position[decoded.positions[i]] = decoded.colours[i];
+  ASSERT_EQ(by_position.size(), points_.size());
+  size_t exact = 0;
+  std::array<double, 3> squared{};
+  auto yuv = [](const Rgba8& c) {
+    const double y = 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+    return std::array<double, 3>{y, (c[2] - y) / 1.8556 + 128, (c[0] - y) / 1.5748 + 128};
+  };
+  for (size_t i = 0; i < points_.size(); ++i) {
+    ASSERT_EQ(by_position.count(points_[i]), 1u);
+    const Rgba8& got = by_position[points_[i]];
+    exact += got[0] == colours_[i][0] && got[1] == colours_[i][1] && got[2] == colours_[i][2];
+    const auto a = yuv(colours_[i]), b = yuv(got);
+    for (int c = 0; c < 3; ++c) squared[c] += (a[c] - b[c]) * (a[c] - b[c]);
+  }
+  EXPECT_GT(exact, 0u);
+  EXPECT_LT(exact, points_.size()) << "a shell seen from six sides hides some voxels behind others";
+  std::string psnr[3];
+  for (int c = 0; c < 3; ++c) {
+    const double mse = squared[c] / static_cast<double>(points_.size());
+    psnr[c] = mse == 0 ? "inf" : Fixed2(10 * std::log10(255.0 * 255.0 / mse));
+  }
+  // One point per voxel and the same voxels: both directions are the same, and so is the symmetric value.
+  EXPECT_EQ(lines[2], "colour: Y-PSNR " + psnr[0] + " dB, U-PSNR " + psnr[1] + " dB, V-PSNR " + psnr[2] +
+                          " dB (BT.709, symmetric)");
+  EXPECT_EQ(lines[3],
+            "exact: " + Fixed2(100.0 * static_cast<double>(exact) / static_cast<double>(points_.size())) +
+                " % of reference points");
+
+  // With the other outputs: --info first, then the comparison; the PLY as before.
+  const RunResult both =
+      Run(dec_ + " " + Path("x.oic") + " --info --compare " + Path("ref.ply") + " -q -o " + Path("dec2.ply"));
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  EXPECT_NE(both.out.find("\nvoxels: "), std::string::npos);
+  EXPECT_EQ(both.out.substr(both.out.find("compare: ")), compare.out);
+  EXPECT_EQ(ReadBytes(Path("dec2.ply")), ReadBytes(Path("dec.ply")));
+
+  // bench/cloud_compare on the decoded PLY (its centres are the voxel indices) prints the same report.
+#ifdef OIC_CLOUD_COMPARE
+  const RunResult bench = Run(std::string(OIC_CLOUD_COMPARE) + " " + Path("ref.ply") + " " + Path("dec.ply"));
+  ASSERT_EQ(bench.exit_code, 0) << bench.err;
+  EXPECT_EQ(bench.out.substr(bench.out.find('\n') + 1), compare.out.substr(compare.out.find('\n') + 1));
+#endif
+}
+
+// A reference voxel the stream lacks: one missing, and D1 from its distance to the nearest decoded voxel.
+TEST_F(CompareTest, AMissingVoxelGivesItsD1) {
+  WriteReference("part.ply", true, {100});
+  const std::vector<std::array<double, 3>> kept = points_;
+  ASSERT_EQ(Run(enc_ + " " + Path("part.ply") + " -r 64 --integer-grid -q -o " + Path("x.oic")).exit_code, 0);
+  WriteReference("ref.ply", false);
+  const std::array<double, 3> lost = points_[100];
+  double nearest = 1e9;
+  for (const auto& p : kept) {
+    nearest = std::min(nearest, (p[0] - lost[0]) * (p[0] - lost[0]) + (p[1] - lost[1]) * (p[1] - lost[1]) +
+                                    (p[2] - lost[2]) * (p[2] - lost[2]));
+  }
+  const double mse = nearest / static_cast<double>(points_.size());
+  const RunResult r = Run(dec_ + " " + Path("x.oic") + " --compare " + Path("ref.ply"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> lines = Lines(r.out);
+  ASSERT_EQ(lines.size(), 3u) << r.out;
+  EXPECT_EQ(lines[1], "geometry: 1 missing, 0 extra, D1 PSNR " +
+                          Fixed2(10 * std::log10(3 * 63.0 * 63.0 / mse)) + " dB (peak 63)");
+  EXPECT_EQ(lines[2], "colour: not compared (the reference has no colour)");
+}
+
+// --level: the reference goes into the cut's cells, whose side is the cut's.
+TEST_F(CompareTest, HonoursTheLevel) {
+  WriteReference("ref.ply", true);
+  ASSERT_EQ(Run(enc_ + " " + Path("ref.ply") + " -r 64 --integer-grid -q -o " + Path("x.oic")).exit_code, 0);
+  const Bvo cut = DecodeOctreeImage(ReadBytes(Path("x.oic"))).value().bvo.CutToLevel(4);
+  const RunResult r = Run(dec_ + " " + Path("x.oic") + " --level 4 --compare " + Path("ref.ply"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<std::string> lines = Lines(r.out);
+  ASSERT_EQ(lines.size(), 4u) << r.out;
+  const std::string cells = std::to_string(cut.voxel_count());
+  EXPECT_EQ(lines[0], "compare: " + Path("ref.ply") + ", " + std::to_string(points_.size()) +
+                          " reference points in " + cells + " voxels; decoded " + cells +
+                          " voxels at level 4");
+  EXPECT_EQ(lines[1], "geometry: 0 missing, 0 extra, D1 PSNR inf dB (peak 15)");
+}
+
+TEST_F(CompareTest, BadInputIsAOneLineError) {
+  WriteReference("ref.ply", true);
+  ASSERT_EQ(Run(enc_ + " " + Path("ref.ply") + " -r 64 --integer-grid -q -o " + Path("x.oic")).exit_code, 0);
+  ExpectOneLineError(Run(dec_ + " " + Path("x.oic") + " --compare " + Path("nothere.ply")),
+                     "cannot open '" + Path("nothere.ply") + "'");
+  Write("empty.ply",
+        "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+        "property float z\nend_header\n");
+  ExpectOneLineError(Run(dec_ + " " + Path("x.oic") + " --compare " + Path("empty.ply")),
+                     "--compare '" + Path("empty.ply") + "': the file holds no points");
+  Write("junk.ply", "not a ply at all\n");
+  ExpectOneLineError(Run(dec_ + " " + Path("x.oic") + " --compare " + Path("junk.ply")), "PLY");
+  ExpectOneLineError(Run(dec_ + " " + Path("x.oic") + " --compare " + Path("ref.ply") + " -o -"),
+                     "--compare and -o - would both write standard output");
+  ExpectOneLineError(Run(dec_ + " " + Path("nothere.oic") + " --compare " + Path("ref.ply")), "nothere.oic");
+  // The comparison's memory is part of the run's.
+  Write("full64.oic", FullCubeStream(6));
+  const RunResult memory =
+      Run(dec_ + " " + Path("full64.oic") + " --compare " + Path("ref.ply") + " --memory-limit 8M");
+  ExpectOneLineError(memory, "the comparison");
+  EXPECT_NE(memory.err.find("over the memory limit of 8 MiB"), std::string::npos) << memory.err;
+  // A stream without images still compares its geometry.
+  ASSERT_EQ(Run(enc_ + " " + Path("ref.ply") + " -r 64 --integer-grid --no-images -q -o " + Path("g.oic"))
+                .exit_code,
+            0);
+  const RunResult geometry = Run(dec_ + " " + Path("g.oic") + " --compare " + Path("ref.ply"));
+  ASSERT_EQ(geometry.exit_code, 0) << geometry.err;
+  EXPECT_NE(geometry.out.find("\ngeometry: 0 missing, 0 extra, D1 PSNR inf dB (peak 63)\n"
+                              "colour: not compared (the stream has no reference images)\n"),
+            std::string::npos)
+      << geometry.out;
+  ExpectOnlyFiles({"ref.ply", "x.oic", "empty.ply", "junk.ply", "full64.oic", "g.oic"});
+}
+
+// oicenc --reconstructed writes byte for byte what oicdec -o writes of the stream, with every kind of images.
+TEST_F(CompareTest, ReconstructedIsOicdecsPly) {
+  WriteReference("ref.ply", true);
+  const std::vector<std::string> inputs = {
+      Path("ref.ply") + " -r 64 --integer-grid --image-format png", Path("ref.ply") + " -r 64 --integer-grid",
+      Path("ref.ply") + " -r 64 --integer-grid --tbvo --cameras sphere:5",
+      Path("ref.ply") + " -r 64 --no-images", "--example torus -r 48 --opacity 0.5"};
+  for (const std::string& input : inputs) {
+    SCOPED_TRACE(input);
+    const RunResult enc =
+        Run(enc_ + " " + input + " -o " + Path("x.oic") + " --reconstructed " + Path("r.ply"));
+    ASSERT_EQ(enc.exit_code, 0) << enc.err;
+    EXPECT_NE(enc.err.find("oicenc: reconstructed "), std::string::npos) << enc.err;
+    ASSERT_EQ(Run(dec_ + " " + Path("x.oic") + " -q -o " + Path("d.ply")).exit_code, 0);
+    const std::vector<uint8_t> reconstructed = ReadBytes(Path("r.ply"));
+    EXPECT_GT(reconstructed.size(), 1000u);
+    EXPECT_EQ(reconstructed, ReadBytes(Path("d.ply")));
+  }
+  // To standard output too.
+  const RunResult to_stdout = Run(enc_ + " " + inputs[0] + " -q -o " + Path("x.oic") + " --reconstructed -");
+  ASSERT_EQ(to_stdout.exit_code, 0) << to_stdout.err;
+  ASSERT_EQ(Run(dec_ + " " + Path("x.oic") + " -q -o " + Path("d.ply")).exit_code, 0);
+  EXPECT_EQ(to_stdout.out, ReadText(Path("d.ply")));
+
+  // Checked before any work; a failing run writes neither output.
+  ExpectOneLineError(Run(enc_ + " " + inputs[0] + " -o - --reconstructed -"),
+                     "-o - and --reconstructed - would both write standard output");
+  ExpectOneLineError(
+      Run(enc_ + " " + inputs[0] + " -o " + Path("y.oic") + " --reconstructed " + Path("r.obj")),
+      "--reconstructed '" + Path("r.obj") + "': the decoded voxels are written as PLY");
+  ExpectOneLineError(
+      Run(enc_ + " " + inputs[0] + " -o " + Path("y.oic") + " --reconstructed " + Path("nothere/r.ply")),
+      "--reconstructed '" + Path("nothere/r.ply") + "'");
+  ExpectOnlyFiles({"ref.ply", "x.oic", "r.ply", "d.ply"});
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // oicdec: an OctreeImage bitstream (.oic) -> voxel centres in model coordinates (PLY), rendered frames (PNG,
-// EXR), the reference images and cameras, or a report (--info).
+// EXR), the reference images and cameras, or a report (--info, and --compare against a reference cloud).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -9,6 +9,7 @@
 
 #include "codec/encoders/image_encoder.h"
 #include "codec/ingest/camera_json.h"
+#include "codec/ingest/ply_reader.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
 #include "decoder/parallel_for.h"
@@ -17,11 +18,12 @@
 #include "renderer/frame_renderer.h"
 #include "renderer/preprocess.h"
 #include "renderer/view_camera.h"
+#include "tools/cloud_metrics.h"
 #include "tools/command_line.h"
 #include "tools/frame_output.h"
-#include "tools/ply_writer.h"
 #include "tools/render_options.h"
 #include "tools/tool_support.h"
+#include "tools/voxel_ply.h"
 
 namespace {
 
@@ -57,6 +59,7 @@ struct Options {
   std::string cameras_json;
   bool index_property = false;
   bool no_colour = false;
+  std::string compare;  // --compare REF.ply
   std::string memory_limit = oic::kDefaultMemoryLimit;
   uint64_t memory_limit_bytes = 0;  // parsed from memory_limit
 };
@@ -334,21 +337,44 @@ std::string Mebibytes(uint64_t bytes) {
   return text;
 }
 
+oic::VoxelPlyOptions PlyOptions(const Options& options) {
+  oic::VoxelPlyOptions ply;
+  ply.ascii = options.ascii;
+  ply.double_precision = options.double_precision;
+  ply.colour = !options.no_colour;
+  ply.image_index = options.index_property;
+  return ply;
+}
+
+// The voxels' colours and chosen images are needed by the PLY (unless it streams without them) and by
+// --compare (when the stream has colour to compare).
+bool NeedsColouring(const oic::OctreeImage& image, const Options& options) {
+  return (!options.output.empty() && oic::VoxelPlyNeedsColouring(image, PlyOptions(options))) ||
+         (!options.compare.empty() && !image.cameras.empty());
+}
+
 // What the run will hold at its peak, estimated before the work from the decoded object: the object itself,
-// the voxels' colours for the PLY (none when it streams without them), the render model and the frames being
-// made. Refused, naming the parts, when it is over --memory-limit.
+// the voxels' colours (none when the PLY streams without them), --compare's reference and search structures,
+// the render model and the frames being made. Refused, naming the parts, when it is over --memory-limit.
 oic::Status CheckRunMemory(const oic::OctreeImage& image, const oic::Bvo& bvo, const Options& options,
-                           const std::optional<RenderPlan>& plan) {
+                           const std::optional<RenderPlan>& plan, const oic::PointCloud* reference) {
   using namespace oic;
   std::vector<std::pair<std::string, uint64_t>> parts;
   uint64_t object = image.bvo.node_count() + bvo.node_count() + image.voxel_image_index.size();
   for (const ReferenceImage& r : image.images) object += r.pixels.rgba.size();
   parts.emplace_back("the decoded stream", object);
-  if (!options.output.empty() && ((!image.cameras.empty() && !options.no_colour) || options.index_property)) {
+  if (NeedsColouring(image, options)) {
     // The voxels, their image indices, colours both ways, and the best-view search's depth buffers.
     uint64_t pixels = 0;
     for (const Camera& c : image.cameras) pixels += uint64_t{c.width} * c.height;
-    parts.emplace_back("the PLY's colours", bvo.voxel_count() * 24 + pixels * 8);
+    parts.emplace_back(options.output.empty() ? "the voxels' colours" : "the PLY's colours",
+                       bvo.voxel_count() * 24 + pixels * 8);
+  }
+  if (reference != nullptr) {
+    // The reference as read and in voxels, the decoded voxels as a cloud, and the comparison's own.
+    const uint64_t points = reference->positions.size();
+    parts.emplace_back("the comparison", points * (24 + 4 + 16) + bvo.voxel_count() * 16 +
+                                             EstimateCompareBytes(points, bvo.voxel_count()));
   }
   if (plan) {
     OctreeImage rendered;
@@ -371,6 +397,7 @@ oic::Status CheckRunMemory(const oic::OctreeImage& image, const oic::Bvo& bvo, c
       "this run needs about ", Mebibytes(total), " (", list, "), over the memory limit of ",
       Mebibytes(options.memory_limit_bytes), " (--memory-limit ", options.memory_limit, ")",
       plan ? "; --level renders a coarser cut" : "",
+      reference != nullptr ? "; --level compares a coarser cut" : "",
       !options.output.empty() && !options.no_colour ? "; -o with --no-colour streams the PLY" : "");
 }
 
@@ -472,70 +499,37 @@ oic::StatusOr<std::string> RenderFrames(const oic::OctreeImage& object, const Re
                 " pixels covered", n == 1 ? "" : " per frame", "); ", timing, " -> ", where, notes);
 }
 
-// The voxel centres of `bvo` (the octree or its --level cut) as PLY, coloured from the reference images
-// unless
-// --no-colour, with the image index when asked, streamed into a staged output that the caller commits.
-oic::StatusOr<oic::StagedOutput> WriteVoxelPly(const oic::OctreeImage& image, const oic::Bvo& bvo,
-                                               const Options& options) {
+// --compare: the reference against the decoded voxels of `cut` (their colours from `colouring`, when the
+// stream has them), as the report's lines (docs/quality-metrics.md). The reference is let go once it is in
+// voxels.
+oic::StatusOr<std::string> CompareWithReference(oic::PointCloud reference, const oic::Bvo& cut, int level,
+                                                const oic::VoxelColouring* colouring,
+                                                const Options& options) {
   using namespace oic;
-  PlyWriteOptions ply;
-  ply.ascii = options.ascii;
-  ply.coords = options.double_precision ? PlyCoordType::kDouble : PlyCoordType::kFloat;
-  ply.comment = "voxel centres decoded by oicdec " OIC_VERSION;
-  const bool colour = !image.cameras.empty() && !options.no_colour;
-  ply.write_alpha = colour && std::any_of(image.images.begin(), image.images.end(),
-                                          [](const ReferenceImage& r) { return r.has_alpha; });
-  const PlyVertexWriter writer(bvo.voxel_count(), colour, options.index_property, ply);
-  OIC_ASSIGN_OR_RETURN(StagedOutput file, StagedOutput::Create(options.output));
-  OIC_RETURN_IF_ERROR(file.Write(std::span<const uint8_t>(
-      reinterpret_cast<const uint8_t*>(writer.header().data()), writer.header().size())));
-
-  // Records a chunk at a time, so that only the chunk's bytes are held.
-  constexpr size_t kChunk = size_t{1} << 13;  // small enough that its buffers cost few page faults
-  std::vector<std::array<double, 3>> centres;
-  std::vector<uint8_t> bytes;
-  auto write_chunk = [&](std::span<const Voxel> voxels, std::span<const Rgba8> colours,
-                         std::span<const int32_t> index) -> Status {
-    centres.resize(voxels.size());
-    for (size_t i = 0; i < voxels.size(); ++i) centres[i] = bvo.mapping().VoxelCentre(voxels[i]);
-    bytes.clear();
-    writer.Append(centres, colours, index, bytes);
-    return file.Write(bytes);
+  auto in_voxels = VoxelizeReference(reference.positions, reference.colours, cut.mapping(), cut.resolution());
+  if (!in_voxels.ok()) return in_voxels.status().WithContext(StrCat("--compare '", options.compare, "': "));
+  reference = PointCloud{};
+  VoxelCloud decoded;
+  decoded.points.reserve(cut.voxel_count());
+  auto add = [&](std::span<const Voxel> voxels) {
+    for (const Voxel& v : voxels) {
+      decoded.points.push_back(
+          {static_cast<int32_t>(v.x), static_cast<int32_t>(v.y), static_cast<int32_t>(v.z)});
+    }
   };
-  if (!colour && !options.index_property) {
-    Status status = Status::Ok();
-    bvo.ForEachVoxelChunk(kChunk, [&](std::span<const Voxel> voxels) {
-      if (status.ok()) status = write_chunk(voxels, {}, {});
-    });
-    OIC_RETURN_IF_ERROR(status);
-    return file;
+  if (colouring != nullptr) {
+    add(colouring->voxels);
+    decoded.colours = colouring->colours;
+  } else {
+    cut.ForEachVoxelChunk(size_t{1} << 13, add);
   }
-  // Colours and image indices need every voxel at once (the best view of each).
-  const int level = options.level >= 0 ? options.level : image.bvo.depth();
-  if (const Status choice = CheckVoxelImageChoice(image, level); !choice.ok()) {
-    if (choice.code() != StatusCode::kLimitExceeded) return choice;
-    return Status(choice.code(),
-                  StrCat(choice.message(), "; use --no-colour, or --level to colour a coarser cut"));
-  }
-  const std::vector<Voxel> voxels = bvo.ToVoxels();
-  OIC_ASSIGN_OR_RETURN(const std::vector<int32_t> chosen,
-                       ChooseVoxelImages(image, level, voxels, bvo.mapping()));
-  std::vector<Rgba8> colours;
-  if (colour) {
-    const std::vector<uint8_t> rgba = ColourVoxels(image, voxels, bvo.mapping(), chosen);
-    colours.resize(voxels.size());
-    for (size_t i = 0; i < voxels.size(); ++i)
-      colours[i] = {rgba[4 * i], rgba[4 * i + 1], rgba[4 * i + 2], rgba[4 * i + 3]};
-  }
-  for (size_t first = 0; first < voxels.size(); first += kChunk) {
-    const size_t n = std::min(kChunk, voxels.size() - first);
-    OIC_RETURN_IF_ERROR(
-        write_chunk(std::span<const Voxel>(voxels).subspan(first, n),
-                    colour ? std::span<const Rgba8>(colours).subspan(first, n) : std::span<const Rgba8>(),
-                    options.index_property ? std::span<const int32_t>(chosen).subspan(first, n)
-                                           : std::span<const int32_t>()));
-  }
-  return file;
+  CloudCompareOptions compare;
+  compare.peak = std::max<double>(cut.resolution() - 1.0, 1.0);
+  compare.threads = options.threads;
+  OIC_ASSIGN_OR_RETURN(const CloudComparison result, CompareClouds(*in_voxels, decoded, compare));
+  return StrCat("compare: ", options.compare, ", ", result.reference_points, " reference points in ",
+                result.reference_voxels, " voxels; decoded ", result.decoded_voxels, " voxels at level ",
+                level, "\n", FormatComparison(result, "the stream has no reference images"));
 }
 
 // Every output's destination can be written, checked before any work (a folder named by --images may be
@@ -563,14 +557,18 @@ oic::Status CheckDestinations(const Options& options, const std::optional<Render
   return Status::Ok();
 }
 
-// Which outputs would write standard output; more than one of them cannot.
+// Which outputs would write standard output; more than one of them cannot, except the two reports (--info,
+// then --compare's lines).
 oic::Status CheckStandardOutput(const Options& options) {
   std::vector<std::string> users;
   if (options.info) users.push_back("--info");
+  if (!options.compare.empty()) users.push_back("--compare");
   if (options.output == "-") users.push_back("-o -");
   if (options.render == "-") users.push_back("--render -");
   if (options.cameras_json == "-") users.push_back("--cameras-json -");
-  if (users.size() < 2) return oic::Status::Ok();
+  if (users.size() < 2 || (users.size() == 2 && options.info && !options.compare.empty())) {
+    return oic::Status::Ok();
+  }
   std::string list;
   for (size_t i = 0; i < users.size(); ++i)
     list += (i == 0 ? "" : i + 1 == users.size() ? " and " : ", ") + users[i];
@@ -582,10 +580,10 @@ oic::Status CheckStandardOutput(const Options& options) {
 oic::Status CheckRequest(const Options& options) {
   using namespace oic;
   if (!options.info && options.output.empty() && options.render.empty() && options.images_dir.empty() &&
-      options.cameras_json.empty()) {
+      options.cameras_json.empty() && options.compare.empty()) {
     return InvalidArgument(
-        "give -o OUTPUT.ply, --render IMAGE.png, --images DIR, --cameras-json FILE or --info "
-        "(see --help)");
+        "give -o OUTPUT.ply, --render IMAGE.png, --images DIR, --cameras-json FILE, --compare REF.ply or "
+        "--info (see --help)");
   }
   OIC_RETURN_IF_ERROR(CheckStandardOutput(options));
   if (!options.output.empty()) {
@@ -610,14 +608,26 @@ int Run(const Options& options) {
   if (const Status destinations = CheckDestinations(options, plan); !destinations.ok()) {
     return ReportError(kTool, destinations);
   }
-  const bool writes =
-      !options.output.empty() || plan || !options.images_dir.empty() || !options.cameras_json.empty();
-  ProgressBar progress(plan ? 5 : 3, options.quiet || !writes);
+  const bool compare = !options.compare.empty();
+  const bool writes = !options.output.empty() || plan || !options.images_dir.empty() ||
+                      !options.cameras_json.empty() || compare;
+  ProgressBar progress((plan ? 5 : 3) + (compare ? 2 : 0), options.quiet || !writes);
   // Errors are reported after the bar is gone, so the one line stands alone.
   auto fail = [&](const Status& status) {
     progress.Done();
     return ReportError(kTool, status);
   };
+  // The reference first: a wrong name is found before the stream is decoded.
+  std::optional<PointCloud> reference;
+  if (compare) {
+    progress.Stage("reading the reference");
+    auto read = ReadPlyPointCloudFile(options.compare);
+    if (!read.ok()) return fail(read.status().WithContext("--compare: "));
+    if (read->positions.empty()) {
+      return fail(InvalidArgument("--compare '", options.compare, "': the file holds no points"));
+    }
+    reference = std::move(read).value();
+  }
   progress.Stage("reading");
   auto file = ReadInput(options.input);
   if (!file.ok()) return fail(file.status());
@@ -658,7 +668,13 @@ int Run(const Options& options) {
     if (auto cameras = FrameCameras(*plan, BoundsOf(bvo), options); !cameras.ok())
       return fail(cameras.status());
   }
-  if (const Status memory = CheckRunMemory(*image, bvo, options, plan); !memory.ok()) return fail(memory);
+  if (compare && bvo.empty()) {
+    return fail(InvalidArgument("--compare: '", options.input, "' decodes to no voxels: nothing to compare"));
+  }
+  if (const Status memory = CheckRunMemory(*image, bvo, options, plan, reference ? &*reference : nullptr);
+      !memory.ok()) {
+    return fail(memory);
+  }
   if (!options.images_dir.empty()) {
     // The one folder a run may create (and leave, empty, when it fails).
     std::error_code error;
@@ -673,22 +689,49 @@ int Run(const Options& options) {
         options.cameras_json, std::span(reinterpret_cast<const uint8_t*>(json.data()), json.size()), staged);
     if (!written.ok()) return fail(written);
   }
+  const bool voxels_later = !options.output.empty() || compare;
   if (plan) {
     // The object rendered holds the octree (or its --level cut) and, with a cut, no TBVO; both come back for
-    // the PLY below.
-    Bvo full = std::exchange(image->bvo, options.output.empty() ? std::move(bvo) : bvo);
+    // the PLY and the comparison below.
+    Bvo full = std::exchange(image->bvo, voxels_later ? bvo : std::move(bvo));
     std::vector<uint8_t> tbvo;
     if (options.level >= 0) tbvo = std::exchange(image->voxel_image_index, {});
     auto message =
         RenderFrames(*image, *plan, options, progress, options.memory_limit_bytes, staged, warnings);
     if (!message.ok()) return fail(message.status());
     messages.push_back(std::move(message).value());
-    if (!options.output.empty()) image->bvo = std::move(full);
+    if (voxels_later) image->bvo = std::move(full);
     if (options.level >= 0) image->voxel_image_index = std::move(tbvo);
+  }
+  // The voxels' colours, once for the PLY and the comparison: exactly what a decoder gives them.
+  const int level = options.level >= 0 ? options.level : image->bvo.depth();
+  std::optional<VoxelColouring> colouring;
+  if (NeedsColouring(*image, options)) {
+    auto coloured = ColourCut(*image, bvo, level);
+    if (!coloured.ok()) {
+      const Status& choice = coloured.status();
+      if (choice.code() != StatusCode::kLimitExceeded) return fail(choice);
+      // --no-colour helps only the PLY: --compare always compares the colours there are.
+      return fail(
+          Status(choice.code(), StrCat(choice.message(), compare ? "; use --level to colour a coarser cut"
+                                                                 : "; use --no-colour, or --level to "
+                                                                   "colour a coarser cut")));
+    }
+    colouring = std::move(coloured).value();
+  }
+  std::string report;
+  if (compare) {
+    progress.Stage("comparing");
+    auto compared =
+        CompareWithReference(std::move(*reference), bvo, level, colouring ? &*colouring : nullptr, options);
+    reference.reset();
+    if (!compared.ok()) return fail(compared.status());
+    report = std::move(compared).value();
   }
   // The PLY is written as it is made (it can be far larger than the stream), last.
   if (!options.output.empty()) {
-    auto written = WriteVoxelPly(*image, bvo, options);
+    auto written =
+        WriteVoxelPly(options.output, *image, bvo, colouring ? &*colouring : nullptr, PlyOptions(options));
     if (!written.ok()) return fail(written.status());
     staged.push_back(std::move(written).value());
     messages.push_back(StrCat(kTool, ": ", WithThousands(bvo.voxel_count()), " voxel",
@@ -698,6 +741,7 @@ int Run(const Options& options) {
   progress.Stage("writing");
   if (const Status committed = CommitOutputs(staged); !committed.ok()) return fail(committed);
   progress.Done();
+  std::fputs(report.c_str(), stdout);
   if (!options.quiet) {
     for (const std::string& w : warnings) ReportWarning(kTool, w);
   }
@@ -736,6 +780,11 @@ int main(int argc, char** argv) {
                "outputs, before they are written)");
   app.add_option("--level", options.level, "Decode the level-of-detail cut at this octree level")
       ->check(oic::IntegerIn(0, 16));
+  app.add_option("--compare", options.compare,
+                 "Compare the decoded voxels (of the --level cut) with a reference point cloud (PLY, model "
+                 "coordinates) as MPEG's pc_error does: missing and extra voxels, D1 PSNR, Y'CbCr colour "
+                 "PSNR, exact colours (docs/quality-metrics.md); the lines go to standard output")
+      ->type_name("REF.ply");
   app.add_flag("--ascii", options.ascii, "Write ASCII PLY (default: binary little endian)")->needs(output);
   app.add_flag("--double", options.double_precision, "Write double-precision coordinates (default: float)")
       ->needs(output);

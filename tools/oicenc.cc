@@ -1,17 +1,23 @@
-// oicenc: a mesh, point cloud or built-in model -> an OctreeImage bitstream (.oic).
+// oicenc: a mesh, point cloud or built-in model -> an OctreeImage bitstream (.oic), and on request the voxels
+// that stream decodes to (--reconstructed, oicdec's PLY).
 #include <algorithm>
 #include <cstdio>
 #include <initializer_list>
+#include <optional>
 #include <set>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "codec/encoders/octree_image_encoder.h"
 #include "codec/ingest/camera_json.h"
 #include "codec/ingest/ingest.h"
 #include "codec/views/octree_image_builder.h"
+#include "decoder/octree_image_decoder.h"
 #include "tools/command_line.h"
 #include "tools/tool_support.h"
+#include "tools/voxel_ply.h"
 
 namespace {
 
@@ -22,6 +28,7 @@ constexpr uint64_t kFewVoxels = 64;
 struct Options {
   std::string input;
   std::string output;
+  std::string reconstructed;  // --reconstructed OUT.ply
   uint32_t resolution = 1024;
   bool integer_grid = false;
   std::string profile = "afx";
@@ -86,6 +93,13 @@ oic::Status CheckCombinations(const Options& options) {
   if (options.output != "-") {
     OIC_RETURN_IF_ERROR(CheckOutputName("-o", options.output, {".oic"}, "oicenc writes .oic bitstreams"));
   }
+  if (!options.reconstructed.empty()) {
+    OIC_RETURN_IF_ERROR(CheckOutputName("--reconstructed", options.reconstructed, {".ply"},
+                                        "the decoded voxels are written as PLY"));
+    if (options.output == "-" && options.reconstructed == "-") {
+      return InvalidArgument("-o - and --reconstructed - would both write standard output");
+    }
+  }
   return Status::Ok();
 }
 
@@ -105,6 +119,26 @@ oic::StatusOr<oic::ViewOptions> ViewOptionsFor(const Options& options) {
   return views;
 }
 
+// --reconstructed: the stream just made, decoded by the decoder library, and its voxels as oicdec -o writes
+// them (coloured from the reference images when there are some), staged beside the stream.
+oic::StatusOr<oic::StagedOutput> StageReconstruction(std::span<const uint8_t> stream, const Options& options,
+                                                     uint64_t* voxels) {
+  using namespace oic;
+  DecodeLimits limits;
+  limits.max_memory_bytes = ParseMemorySize(options.memory_limit).value_or(0);
+  auto decoded = DecodeOctreeImage(stream, limits);
+  if (!decoded.ok()) return decoded.status().WithContext("--reconstructed: decoding the stream: ");
+  const VoxelPlyOptions ply;
+  std::optional<VoxelColouring> colouring;
+  if (VoxelPlyNeedsColouring(*decoded, ply)) {
+    auto coloured = ColourCut(*decoded, decoded->bvo, decoded->bvo.depth());
+    if (!coloured.ok()) return coloured.status().WithContext("--reconstructed: ");
+    colouring = std::move(coloured).value();
+  }
+  *voxels = decoded->bvo.voxel_count();
+  return WriteVoxelPly(options.reconstructed, *decoded, decoded->bvo, colouring ? &*colouring : nullptr, ply);
+}
+
 int Run(const Options& options) {
   using namespace oic;
   auto profile = ParseProfileName(options.profile);
@@ -116,6 +150,12 @@ int Run(const Options& options) {
   }
   if (const Status destination = CheckOutputDestination("-o", options.output); !destination.ok()) {
     return ReportError(kTool, destination);
+  }
+  if (!options.reconstructed.empty()) {
+    if (const Status destination = CheckOutputDestination("--reconstructed", options.reconstructed);
+        !destination.ok()) {
+      return ReportError(kTool, destination);
+    }
   }
   auto views = ViewOptionsFor(options);
   if (!views.ok()) return ReportError(kTool, views.status());
@@ -130,7 +170,9 @@ int Run(const Options& options) {
   ingest.format = *format;
   ingest.max_memory_bytes = ParseMemorySize(options.memory_limit).value_or(0);
 
-  ProgressBar progress(options.input == "-" ? 5 : 4, options.quiet);  // stdin reads as a stage of its own
+  // stdin reads as a stage of its own, and so does --reconstructed's decoding
+  ProgressBar progress((options.input == "-" ? 5 : 4) + (options.reconstructed.empty() ? 0 : 1),
+                       options.quiet);
   // Errors are reported after the bar is gone, so the one line stands alone.
   auto fail = [&](const Status& status) {
     progress.Done();
@@ -174,7 +216,20 @@ int Run(const Options& options) {
   EncodeStats stats;
   auto stream = EncodeOctreeImage(*image, encode, &stats);
   if (!stream.ok()) return fail(stream.status());
-  const Status written = WriteOutputAtomically(options.output, *stream);
+  // The stream and its reconstruction are committed together, so a failing run writes neither.
+  std::vector<StagedOutput> staged;
+  auto stream_output = StagedOutput::Create(options.output);
+  if (!stream_output.ok()) return fail(stream_output.status());
+  staged.push_back(std::move(stream_output).value());
+  if (const Status written = staged.back().Write(*stream); !written.ok()) return fail(written);
+  uint64_t reconstructed_voxels = 0;
+  if (!options.reconstructed.empty()) {
+    progress.Stage("decoding the stream for --reconstructed");
+    auto reconstruction = StageReconstruction(*stream, options, &reconstructed_voxels);
+    if (!reconstruction.ok()) return fail(reconstruction.status());
+    staged.push_back(std::move(reconstruction).value());
+  }
+  const Status written = CommitOutputs(staged);
   progress.Done();
   if (!written.ok()) return fail(written);
 
@@ -210,6 +265,11 @@ int Run(const Options& options) {
                    WithThousands(stats.image_bytes).c_str(), WithThousands(stats.alpha_bytes).c_str(),
                    WithThousands(stats.header_bytes).c_str());
     }
+    if (!options.reconstructed.empty()) {
+      std::fprintf(stderr, "%s: reconstructed %s voxel%s, as oicdec decodes them -> %s\n", kTool,
+                   WithThousands(reconstructed_voxels).c_str(), reconstructed_voxels == 1 ? "" : "s",
+                   options.reconstructed == "-" ? "standard output" : options.reconstructed.c_str());
+    }
   }
   return 0;
 }
@@ -229,6 +289,11 @@ int main(int argc, char** argv) {
                  "Output .oic file (.oic, or a name without extension); '-' writes "
                  "standard output")
       ->required();
+  app.add_option("--reconstructed", options.reconstructed,
+                 "Also decode the stream just written and write its voxels as PLY, byte for byte what "
+                 "oicdec OUT.oic -o OUT.ply writes (colours from the reference images); '-' writes standard "
+                 "output")
+      ->type_name("OUT.ply");
   app.add_option("-r,--resolution", options.resolution, "octreeResolution R: voxels along the cube's side")
       ->check(oic::IntegerIn(1, 65536))
       ->capture_default_str();

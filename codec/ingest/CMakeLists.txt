@@ -1,12 +1,15 @@
-# Real assets -> voxels. oic::ingest_base (whole-file reading, camera JSON) depends on nothing heavy, so oicdec
-# links it; oic::ingest (PLY, PCD, OBJ, other meshes through assimp, DIBR rigs, image files, voxelizer) is the only
-# library that links assimp, and liblzf (PCD's binary_compressed). OpenImageIO is linked by none: only by
-# oic_oiio.so, which image_reader.cc loads at run time.
+# Real assets -> voxels. oic::ingest_base (whole-file reading, camera JSON, the PLY point-cloud reader) depends on
+# nothing heavy, so oicdec links it (camera files, --compare's reference); oic::ingest (PCD, OBJ, other meshes
+# through assimp, DIBR rigs, image files, voxelizer) is the only library that links assimp, and liblzf (PCD's
+# binary_compressed). OpenImageIO is linked by none: only by oic_oiio.so, which image_reader.cc loads at run time.
 oic_sources(ingest_sources ingest_tests ${CMAKE_CURRENT_SOURCE_DIR})
-set(ingest_base_sources ${CMAKE_CURRENT_SOURCE_DIR}/file_io.cc ${CMAKE_CURRENT_SOURCE_DIR}/camera_json.cc)
+set(ingest_base_sources ${CMAKE_CURRENT_SOURCE_DIR}/file_io.cc ${CMAKE_CURRENT_SOURCE_DIR}/camera_json.cc
+                        ${CMAKE_CURRENT_SOURCE_DIR}/ply_reader.cc)
 list(REMOVE_ITEM ingest_sources ${ingest_base_sources})
 
-oic_add_library(ingest_base SOURCES ${ingest_base_sources} PUBLIC oic::decoder PRIVATE nlohmann_json::nlohmann_json)
+# The PLY reader's PointCloud holds codec/encoders' Rgba8.
+oic_add_library(ingest_base SOURCES ${ingest_base_sources} PUBLIC oic::encoders oic::decoder
+                PRIVATE nlohmann_json::nlohmann_json)
 oic_add_library(ingest SOURCES ${ingest_sources} PUBLIC oic::ingest_base oic::encoders oic::decoder
                 PRIVATE glm::glm assimp::assimp OpenEXR::OpenEXRCore ZLIB::ZLIB Threads::Threads liblzf::liblzf
                         ${CMAKE_DL_LIBS})
