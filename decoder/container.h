@@ -135,11 +135,12 @@ inline constexpr auto VisitTbvoChunkFields = [](auto& v, auto& h) { v.U64(h.voxe
 inline constexpr uint64_t kTbvoChunkHeaderSize = RecordSize<TbvoChunkHeader>(VisitTbvoChunkFields);
 
 // The VOXV chunk (docs/bitstream.md §5, "Voxel views"): its presence says the images are voxel views.
-// rule:u8, then for rule 2 grid:u8. Rule 1: one image pixel per visibility pixel; rule 2: `grid` visibility
-// pixels per image pixel across and down (2..kMaxVoxelViewGrid), colour sampled bilinearly. A reader ignores
-// a chunk with another rule.
+struct VoxelViewsChunk {
+  uint8_t rule = 1;  // 1: voxel views as specified; a reader ignores a chunk with another value
+};
+inline constexpr auto VisitVoxelViewsChunkFields = [](auto& v, auto& h) { v.U8(h.rule); };
+inline constexpr uint64_t kVoxelViewsChunkSize = RecordSize<VoxelViewsChunk>(VisitVoxelViewsChunkFields);
 inline constexpr uint8_t kVoxelViewsRule = 1;
-inline constexpr uint8_t kVoxelViewsGridRule = 2;
 
 struct Container {
   Header header;

@@ -34,8 +34,6 @@ struct OctreeImage {
   // The images are voxel views (a VOXV chunk, docs/bitstream.md §5): each voxel is coloured by the pixels it
   // wins in the camera that owns it (decoder/voxel_views.h, FindVoxelOwners).
   bool voxel_views = false;
-  // Visibility pixels per image pixel across and down (VOXV rule 2; 1 for rule 1).
-  uint32_t voxel_view_grid = 1;
 };
 
 }  // namespace oic

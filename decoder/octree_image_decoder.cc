@@ -6,7 +6,6 @@
 #include "decoder/byte_reader.h"
 #include "decoder/tbvo_decoder.h"
 #include "decoder/tbvo_model.h"
-#include "decoder/voxel_views.h"
 
 namespace oic {
 namespace {
@@ -71,33 +70,6 @@ RgbaImage ToRgba(const DecodedImage& d) {
     }
   }
   return out;
-}
-
-// VOXV (docs/bitstream.md §5): the rule and its grid, checked against the cameras.
-Status DecodeVoxelViewsChunk(const ChunkView& chunk, const DecodeLimits& limits, OctreeImage& image) {
-  ByteReader in(chunk.payload, chunk.payload_offset());
-  const uint8_t rule = in.U8();
-  if (rule != kVoxelViewsRule && rule != kVoxelViewsGridRule) {
-    in.SetAsideOverrun();
-    return in.overrun() ? Truncated("VOXV chunk at byte offset ", chunk.payload_offset(), " is empty")
-                        : Status::Ok();  // a later version's rule: colour as without
-  }
-  const uint32_t grid = rule == kVoxelViewsGridRule ? in.U8() : 1;
-  OIC_RETURN_IF_ERROR(in.Close("VOXV chunk", true));
-  if (grid < 1 || grid > kMaxVoxelViewGrid || (rule == kVoxelViewsGridRule && grid == 1)) {
-    return Corrupt("VOXV chunk at byte offset ", chunk.payload_offset(), ": grid ", grid, " is outside 2..",
-                   kMaxVoxelViewGrid);
-  }
-  for (size_t c = 0; c < image.cameras.size(); ++c) {
-    const uint64_t pixels = uint64_t{image.cameras[c].width} * image.cameras[c].height * grid * grid;
-    if (pixels > limits.max_image_pixels) {
-      return LimitExceeded("VOXV chunk: camera ", c, "'s visibility grid of ", pixels,
-                           " pixels is over the limit of ", limits.max_image_pixels);
-    }
-  }
-  image.voxel_views = true;
-  image.voxel_view_grid = grid;
-  return Status::Ok();
 }
 
 }  // namespace
@@ -309,7 +281,12 @@ StatusOr<OctreeImage> DecodeOctreeImage(std::span<const uint8_t> file, const Dec
   OIC_ASSIGN_OR_RETURN(image.cameras, DecodeCamerasChunk(cameras_chunk->payload, header.image_count, limits,
                                                          cameras_chunk->payload_offset()));
   if (const ChunkView* views = container.Find(kChunkVoxelViews); views != nullptr) {
-    OIC_RETURN_IF_ERROR(DecodeVoxelViewsChunk(*views, limits, image));
+    ByteReader in(views->payload, views->payload_offset());
+    VoxelViewsChunk v;
+    FieldReader reader{in};
+    VisitVoxelViewsChunkFields(reader, v);
+    OIC_RETURN_IF_ERROR(in.Close("VOXV chunk", true));
+    image.voxel_views = v.rule == kVoxelViewsRule;  // another rule is a later version's: colour as without
   }
   const ChunkView* tbvo_chunk = container.Find(kChunkTbvo);
   if (tbvo_chunk != nullptr && header.image_count > kMaxTbvoImages) {

@@ -33,7 +33,7 @@ std::vector<int32_t> VoxelViewOwners(const OctreeImage& image, std::span<const V
   if (!image.voxel_image_index.empty()) {
     return std::vector<int32_t>(image.voxel_image_index.begin(), image.voxel_image_index.end());
   }
-  auto owners = FindVoxelOwners(voxels, mapping, image.cameras, image.voxel_view_grid);
+  auto owners = FindVoxelOwners(voxels, mapping, image.cameras);
   return owners.ok() ? std::move(owners->best_camera) : std::vector<int32_t>(voxels.size(), -1);
 }
 
@@ -133,13 +133,12 @@ std::vector<uint8_t> ColourVoxels(const OctreeImage& image, int level, std::span
                                   const CubeMapping& mapping, std::span<const int32_t> chosen) {
   if (!image.voxel_views) return ColourVoxelsFromImages(voxels, mapping, image.cameras, image.images, chosen);
   if (level == image.bvo.depth()) {
-    return ColourVoxelsFromOwnedPixels(voxels, mapping, image.cameras, image.images, chosen,
-                                       image.voxel_view_grid);
+    return ColourVoxelsFromOwnedPixels(voxels, mapping, image.cameras, image.images, chosen);
   }
   const std::vector<Voxel> full = image.bvo.ToVoxels();
   const std::vector<int32_t> owners = VoxelViewOwners(image, full, image.bvo.mapping());
-  const std::vector<uint8_t> full_rgba = ColourVoxelsFromOwnedPixels(
-      full, image.bvo.mapping(), image.cameras, image.images, owners, image.voxel_view_grid);
+  const std::vector<uint8_t> full_rgba =
+      ColourVoxelsFromOwnedPixels(full, image.bvo.mapping(), image.cameras, image.images, owners);
   std::vector<uint8_t> rgba(voxels.size() * 4, 0);
   ForEachCutNode(image.bvo, level, full, [&](size_t node, size_t begin, size_t end) {
     if (node >= voxels.size()) return;

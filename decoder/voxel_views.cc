@@ -287,15 +287,8 @@ void FindOwnersOf(std::span<const Voxel> voxels, const CubeMapping& mapping, con
 
 }  // namespace
 
-Camera VisibilityCamera(const Camera& camera, uint32_t grid) {
-  Camera fine = camera;
-  fine.width = camera.width * grid;
-  fine.height = camera.height * grid;
-  return fine;
-}
-
 StatusOr<VoxelViews> FindVoxelOwners(std::span<const Voxel> voxels, const CubeMapping& mapping,
-                                     std::span<const Camera> cameras, uint32_t grid, unsigned threads) {
+                                     std::span<const Camera> cameras, unsigned threads) {
   // As FindBestViews: camera groups, one worker's partial owners each, merged by the same order.
   constexpr uint64_t kPairsPerTask = uint64_t{1} << 17, kMaxGroups = 16;
   const uint64_t pairs = uint64_t{voxels.size()} * cameras.size();
@@ -306,8 +299,7 @@ StatusOr<VoxelViews> FindVoxelOwners(std::span<const Voxel> voxels, const CubeMa
   std::vector<std::vector<int32_t>> winners(workers);
   OIC_RETURN_IF_ERROR(ParallelFor(groups, threads, [&](size_t group, size_t worker) {
     for (size_t c = cameras.size() * group / groups; c < cameras.size() * (group + 1) / groups; ++c)
-      FindOwnersOf(voxels, mapping, VisibilityCamera(cameras[c], grid), c, won[worker], winners[worker],
-                   parts[worker]);
+      FindOwnersOf(voxels, mapping, cameras[c], c, won[worker], winners[worker], parts[worker]);
   }));
   for (size_t t = 1; t < parts.size(); ++t) parts[0].Merge(parts[t]);
   VoxelViews views;
@@ -330,41 +322,18 @@ std::vector<uint8_t> OwnedPixels(const CameraModel& camera, size_t c, std::span<
   return owned;
 }
 
-namespace {
-
-// Fine pixel column (or row) f of a grid-g visibility camera sampled from an image `size` pixels across:
-// its centre lies at (2f + 1 - g) / (2g) image pixels (in pixel-centre coordinates), between pixels a and b =
-// a + 1 (both clamped to the image) with weight 2g - t on a and t on b, t in [0, 2g).
-struct Tap {
-  uint32_t a = 0, b = 0;
-  uint32_t t = 0;
-};
-
-Tap TapOf(uint32_t f, uint32_t grid, uint32_t size) {
-  const int64_t num = 2 * int64_t{f} + 1 - grid, den = 2 * int64_t{grid};
-  const int64_t lo = num >= 0 ? num / den : -((-num + den - 1) / den);  // floor(num / den)
-  const int64_t top = int64_t{size} - 1;
-  return {static_cast<uint32_t>(std::clamp<int64_t>(lo, 0, top)),
-          static_cast<uint32_t>(std::clamp<int64_t>(lo + 1, 0, top)), static_cast<uint32_t>(num - lo * den)};
-}
-
-}  // namespace
-
 std::vector<uint8_t> ColourVoxelsFromOwnedPixels(std::span<const Voxel> voxels, const CubeMapping& mapping,
                                                  std::span<const Camera> cameras,
                                                  std::span<const ReferenceImage> images,
-                                                 std::span<const int32_t> owner, uint32_t grid,
-                                                 unsigned threads) {
-  // Sums per voxel, in units of 1 / (2 grid)^2 of a sample: a voxel has one owner, so the cameras' tasks
-  // write disjoint voxels.
-  std::vector<std::array<uint64_t, 4>> sum(voxels.size(), {0, 0, 0, 0});
+                                                 std::span<const int32_t> owner, unsigned threads) {
+  // Sums per voxel: a voxel has one owner, so the cameras' tasks write disjoint voxels.
+  std::vector<std::array<uint32_t, 4>> sum(voxels.size(), {0, 0, 0, 0});
   std::vector<uint32_t> count(voxels.size(), 0);
   const size_t usable = std::min(cameras.size(), images.size());
-  const uint32_t span = 2 * grid;
   const Status done = ParallelFor(usable, threads, [&](size_t c, size_t) {
-    const CameraModel model(VisibilityCamera(cameras[c], grid));
+    const CameraModel model(cameras[c]);
     const RgbaImage& image = images[c].pixels;
-    if (image.width != cameras[c].width || image.height != cameras[c].height) return;
+    if (image.width != model.width() || image.height != model.height()) return;
     std::vector<float> depth;
     std::vector<int32_t> winners;
     SplatVoxelCentres(model, voxels, mapping, depth, &winners);
@@ -374,16 +343,7 @@ std::vector<uint8_t> ColourVoxelsFromOwnedPixels(std::span<const Voxel> voxels, 
           owner[static_cast<size_t>(w)] != static_cast<int32_t>(c))
         continue;
       const size_t i = static_cast<size_t>(w);
-      const Tap tx = TapOf(static_cast<uint32_t>(p % model.width()), grid, image.width);
-      const Tap ty = TapOf(static_cast<uint32_t>(p / model.width()), grid, image.height);
-      const uint8_t* aa = image.at(tx.a, ty.a);
-      const uint8_t* ba = image.at(tx.b, ty.a);
-      const uint8_t* ab = image.at(tx.a, ty.b);
-      const uint8_t* bb = image.at(tx.b, ty.b);
-      const uint64_t wax = span - tx.t, wbx = tx.t, way = span - ty.t, wby = ty.t;
-      for (int k = 0; k < 4; ++k) {
-        sum[i][k] += way * (wax * aa[k] + wbx * ba[k]) + wby * (wax * ab[k] + wbx * bb[k]);
-      }
+      for (int k = 0; k < 4; ++k) sum[i][k] += image.rgba[4 * p + static_cast<size_t>(k)];
       ++count[i];
     }
   });
@@ -394,14 +354,12 @@ std::vector<uint8_t> ColourVoxelsFromOwnedPixels(std::span<const Voxel> voxels, 
   }
   // Voxels whose owner shows them nowhere: the pixel under the centre, as without voxel views.
   std::vector<uint8_t> rgba = ColourVoxelsFromImages(voxels, mapping, cameras, images, centre_owner);
-  const uint64_t unit = uint64_t{span} * span;
   for (size_t i = 0; i < voxels.size(); ++i) {
     if (centre_owner[i] >= 0) {
       known[i] = 1;
     } else if (count[i] > 0 && done.ok()) {
-      const uint64_t den = unit * count[i];
       for (int k = 0; k < 4; ++k)
-        rgba[4 * i + static_cast<size_t>(k)] = static_cast<uint8_t>((sum[i][k] + den / 2) / den);
+        rgba[4 * i + static_cast<size_t>(k)] = static_cast<uint8_t>((sum[i][k] + count[i] / 2) / count[i]);
       known[i] = 1;
     }
   }

@@ -71,30 +71,21 @@ void SplatVoxelCentres(const CameraModel& camera, std::span<const Voxel> voxels,
 // the voxel's owner is, of those cameras, the one where it wins the most pixels, then the one whose depth
 // map is flattest at the pixel holding its centre (Slope, as for the best views), then the lowest index.
 // Per voxel the owner, or -1 when no camera sees it. Fails as FindBestViews.
-// `grid` (1 to kMaxVoxelViewGrid): winners and owners are found on each camera's VisibilityCamera.
 StatusOr<VoxelViews> FindVoxelOwners(std::span<const Voxel> voxels, const CubeMapping& mapping,
-                                     std::span<const Camera> cameras, uint32_t grid = 1,
-                                     unsigned threads = 2);
-
-// Voxel views at `grid` fine pixels per image pixel across and down (VOXV rule 2, docs/bitstream.md §5):
-// the camera whose winners decide visibility has the image's view with grid times as many pixels each way.
-inline constexpr uint32_t kMaxVoxelViewGrid = 4;
-Camera VisibilityCamera(const Camera& camera, uint32_t grid);
+                                     std::span<const Camera> cameras, unsigned threads = 2);
 
 // The pixels of camera c that carry colour under voxel views: those won by a voxel that c owns (owner[w] ==
 // c); 1 per pixel, rows top to bottom. The encoder paints exactly these and fills the rest.
 std::vector<uint8_t> OwnedPixels(const CameraModel& camera, size_t c, std::span<const Voxel> voxels,
                                  const CubeMapping& mapping, std::span<const int32_t> owner);
 
-// RGBA per voxel under voxel views: the rounded mean, over the pixels the voxel wins in camera owner[i]'s
-// VisibilityCamera, of the image sampled bilinearly at their centres (for grid 1 the pixels themselves); for
-// a voxel that wins none there (a TBVO may name such a camera) the pixel under its centre; for a voxel no
+// RGBA per voxel under voxel views: the rounded mean of the pixels the voxel wins in camera owner[i]; for a
+// voxel that wins none there (a TBVO may name such a camera) the pixel under its centre; for a voxel no
 // camera sees (-1), the mean of its nearest seen neighbours (FillUnseenColours). `voxels` in Morton order.
 std::vector<uint8_t> ColourVoxelsFromOwnedPixels(std::span<const Voxel> voxels, const CubeMapping& mapping,
                                                  std::span<const Camera> cameras,
                                                  std::span<const ReferenceImage> images,
-                                                 std::span<const int32_t> owner, uint32_t grid = 1,
-                                                 unsigned threads = 2);
+                                                 std::span<const int32_t> owner, unsigned threads = 2);
 
 // Colours the voxels with known[i] == 0 (4 bytes each in rgba) ring by ring from the known ones: each takes
 // the rounded mean of its 26 neighbours known before its ring; voxels sorted by Morton code. When more than

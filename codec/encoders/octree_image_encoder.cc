@@ -9,7 +9,6 @@
 #include "codec/encoders/tbvo_encoder.h"
 #include "decoder/octree_image_decoder.h"
 #include "decoder/tbvo_model.h"
-#include "decoder/voxel_views.h"
 
 namespace oic {
 namespace {
@@ -222,17 +221,10 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const
     OIC_RETURN_IF_ERROR(add(kChunkCameras, EncodeCamerasChunk(image.cameras), &s.header_bytes));
   }
   if (image.voxel_views && !image.cameras.empty()) {
-    if (image.voxel_view_grid < 1 || image.voxel_view_grid > kMaxVoxelViewGrid) {
-      return InvalidArgument("cannot encode voxel views at grid ", image.voxel_view_grid, " (1 to ",
-                             kMaxVoxelViewGrid, ")");
-    }
     ByteWriter views;
-    if (image.voxel_view_grid == 1) {
-      views.U8(kVoxelViewsRule);
-    } else {
-      views.U8(kVoxelViewsGridRule);
-      views.U8(static_cast<uint8_t>(image.voxel_view_grid));
-    }
+    FieldWriter writer_fields{views};
+    VoxelViewsChunk v;
+    VisitVoxelViewsChunkFields(writer_fields, v);
     OIC_RETURN_IF_ERROR(add(kChunkVoxelViews, views.Take(), &s.header_bytes));
   }
   OIC_RETURN_IF_ERROR(add(kChunkBvo, EncodeBvoChunk(bvo, options.profile), &s.bvo_bytes));
