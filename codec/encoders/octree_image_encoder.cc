@@ -148,7 +148,7 @@ StatusOr<std::vector<uint8_t>> EncodeImageChunk(const RgbaImage& pixels, bool ha
   } else {
     h.alpha_mode = static_cast<uint8_t>(has_alpha ? AlphaMode::kSeparatePng : AlphaMode::kOpaque);
     RgbaImage filled = pixels;
-    if (has_alpha) FillBackgroundColour(filled);
+    if (has_alpha && options.fill_transparent) FillBackgroundColour(filled);
     OIC_ASSIGN_OR_RETURN(
         colour, EncodeJpeg(pixels.width, pixels.height, 3, Channels(filled, 0, 3), options.jpeg_quality,
                            options.jpeg_optimized_tables, options.jpeg_chroma));
@@ -239,8 +239,10 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const
     OIC_RETURN_IF_ERROR(add(kChunkTbvo, tbvo, &s.tbvo_bytes));
   }
   EncodeOptions image_options = options;
-  if (image_options.jpeg_chroma == JpegChroma::kAuto && image.voxel_views)
-    image_options.jpeg_chroma = JpegChroma::k420;
+  if (image.voxel_views) {
+    if (image_options.jpeg_chroma == JpegChroma::kAuto) image_options.jpeg_chroma = JpegChroma::k420;
+    image_options.fill_transparent = false;
+  }
   for (size_t i = 0; i < image.images.size(); ++i) {
     uint64_t alpha = 0;
     auto chunk = EncodeImageChunk(image.images[i].pixels, image.images[i].has_alpha, static_cast<uint32_t>(i),

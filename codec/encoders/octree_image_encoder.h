@@ -23,6 +23,10 @@ struct EncodeOptions {
   // kAuto: 4:2:0 for voxel views at every quality (measured on sarah9_vox9: the same Y-PSNR for a fifth fewer
   // bits even at quality 95), else EncodeJpeg's kAuto.
   JpegChroma jpeg_chroma = JpegChroma::kAuto;
+  // Before JPEG coding, fill the colour of pixels with alpha 0 (FillBackgroundColour). EncodeOctreeImage
+  // clears it for voxel views: their painter has filled what is unused, and a voxel of alpha 0 keeps its
+  // colour.
+  bool fill_transparent = true;
 };
 
 // Where the bytes of a stream went: chunk payloads plus their 12 bytes of framing each.

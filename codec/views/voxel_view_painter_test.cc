@@ -134,3 +134,43 @@ TEST(VoxelViewPainterTest, CroppedViewsKeepThePixelGridAndDropEmptyCameras) {
 
 }  // namespace
 }  // namespace oic
+
+namespace oic {
+namespace {
+
+// JPEG voxel views keep the colour of a voxel whose alpha is 0: the image encoder's fill of transparent
+// pixels (for rendered views, whose transparent pixels are background) must not run over voxel views.
+TEST(VoxelViewPainterTest, TransparentVoxelsKeepTheirColourInJpeg) {
+  const Bvo bvo = NestedShells();
+  const std::vector<Voxel> voxels = bvo.ToVoxels();
+  std::vector<Rgba8> colours(voxels.size());
+  for (size_t i = 0; i < voxels.size(); ++i)
+    colours[i] = voxels[i].x < kR / 2 ? Rgba8{230, 20, 20, 0} : Rgba8{20, 20, 230, 255};
+  auto views =
+      PaintVoxelViews(voxels, colours, bvo.mapping(), LayerRig(voxels, bvo.mapping(), kR), ImageCodec::kJpeg);
+  ASSERT_TRUE(views.ok());
+  OctreeImage image;
+  image.bvo = bvo;
+  image.cameras = views->cameras;
+  image.images = views->images;
+  image.voxel_views = true;
+  EncodeOptions options;
+  options.image_codec = ImageCodec::kJpeg;
+  options.jpeg_quality = 90;
+  auto decoded = DecodeOctreeImage(EncodeOctreeImage(image, options).value());
+  ASSERT_TRUE(decoded.ok());
+  auto chosen = ChooseVoxelImages(*decoded, bvo.depth(), voxels, bvo.mapping());
+  ASSERT_TRUE(chosen.ok());
+  const std::vector<uint8_t> rgba = ColourVoxels(*decoded, bvo.depth(), voxels, bvo.mapping(), *chosen);
+  size_t red = 0, transparent = 0;
+  for (size_t i = 0; i < voxels.size(); ++i) {
+    if (colours[i][3] != 0 || (*chosen)[i] < 0) continue;
+    ++transparent;
+    red += rgba[4 * i] > 150 && rgba[4 * i + 2] < 100 && rgba[4 * i + 3] == 0;
+  }
+  ASSERT_GT(transparent, 1000u);
+  EXPECT_GT(red, transparent * 95 / 100);
+}
+
+}  // namespace
+}  // namespace oic
