@@ -594,3 +594,45 @@ TEST(PreprocessTest, RefusesMoreViewPairsThanTheLimit) {
 
 }  // namespace
 }  // namespace oic
+
+namespace oic {
+namespace {
+
+// Voxel views (docs/bitstream.md §5): every voxel renders in its decoded colour, from the camera that owns
+// it, even where another camera shows a neighbour within the position kernel's reach.
+TEST(PreprocessTest, VoxelViewsGiveEveryVoxelItsDecodedColour) {
+  const uint32_t r = 8;
+  // A column of two voxels along z: the +Z camera (index 4 of AxisCamera) sees only the front one; the +X
+  // camera (index 0) sees both side by side.
+  OctreeImage object;
+  const std::vector<Voxel> column = {{3, 3, 3}, {3, 3, 4}};
+  object.bvo = Bvo::FromVoxels(r, column).value();
+  object.cameras = {AxisCamera(r, 4, true, r), AxisCamera(r, 0, true, r)};
+  object.images = {FilledImage(object.cameras[0], {250, 0, 0, 255}),
+                   FilledImage(object.cameras[1], {0, 250, 0, 255})};
+  const std::vector<Voxel> voxels = object.bvo.ToVoxels();
+  object.voxel_views = true;
+  auto model = PreprocessOctreeImage(object);
+  ASSERT_TRUE(model.ok()) << model.status().ToString();
+  const uint64_t first = model->level_begin[static_cast<size_t>(object.bvo.depth())];
+  auto owners = FindVoxelOwners(voxels, object.bvo.mapping(), object.cameras);
+  ASSERT_TRUE(owners.ok());
+  for (size_t i = 0; i < voxels.size(); ++i) {
+    SCOPED_TRACE(i);
+    const std::array<uint8_t, 4> want = owners->best_camera[i] == 0 ? std::array<uint8_t, 4>{250, 0, 0, 255}
+                                                                    : std::array<uint8_t, 4>{0, 250, 0, 255};
+    EXPECT_EQ(model->shade[first + i].rgba, want);
+    for (uint64_t s = model->sample_begin[first + i]; s < model->sample_begin[first + i + 1]; ++s)
+      EXPECT_EQ(model->samples[s].rgba, want);
+  }
+  // The back voxel (z = 3) is hidden from +Z, so the +X camera owns it; without voxel views the +Z camera's
+  // red would be blended into it (it lies within 1.5 voxel sides of the surface +Z sees).
+  EXPECT_EQ(owners->best_camera[0], 1);
+  object.voxel_views = false;
+  auto blended = PreprocessOctreeImage(object);
+  ASSERT_TRUE(blended.ok());
+  EXPECT_GT(blended->shade[first].rgba[0], 0);
+}
+
+}  // namespace
+}  // namespace oic
