@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "decoder/voxel_colours.h"
 #include "decoder/voxel_views.h"
 #include "fuzz/chunk_mutator.h"
 #include "fuzz/fuzz_common.h"
@@ -50,5 +51,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::vector<uint8_t> rgba =
       oic::ColourVoxelsFromImages(voxels, image->bvo.mapping(), image->cameras, image->images, chosen);
   OIC_FUZZ_CHECK(rgba.size() == 4 * voxels.size());
+  // What a decoder gives (voxel views' owners and colours when the stream has VOXV), at the octree and at the
+  // root's cut.
+  for (const int level : {image->bvo.depth(), 0}) {
+    const oic::Bvo cut = level == image->bvo.depth() ? image->bvo : image->bvo.CutToLevel(level);
+    const std::vector<oic::Voxel> cells = cut.ToVoxels();
+    const auto decided = oic::ChooseVoxelImages(*image, level, cells, cut.mapping());
+    OIC_FUZZ_CHECK(decided.ok());
+    for (int32_t c : *decided) OIC_FUZZ_CHECK(c >= -1 && c < static_cast<int32_t>(cameras));
+    const std::vector<uint8_t> colours = oic::ColourVoxels(*image, level, cells, cut.mapping(), *decided);
+    OIC_FUZZ_CHECK(colours.size() == 4 * cells.size());
+  }
   return 0;
 }
