@@ -156,7 +156,7 @@ struct JpegErrorPad {
 // Compresses with libjpeg; false (and pad.message) on its error. No object with a destructor lives in this
 // frame, as a longjmp may leave it.
 bool CompressJpeg(jpeg_compress_struct& info, JpegErrorPad& pad, uint32_t width, uint32_t height,
-                  int channels, const uint8_t* pixels, int quality, bool subsample, bool optimize,
+                  int channels, const uint8_t* pixels, int quality, bool subsample, bool optimize, bool flat,
                   unsigned char** buffer, unsigned long* size) {
   info.err = jpeg_std_error(&pad.manager);
   pad.manager.error_exit = JpegErrorExit;
@@ -169,6 +169,17 @@ bool CompressJpeg(jpeg_compress_struct& info, JpegErrorPad& pad, uint32_t width,
   info.in_color_space = channels == 1 ? JCS_GRAYSCALE : JCS_RGB;
   jpeg_set_defaults(&info);
   jpeg_set_quality(&info, quality, TRUE);
+  if (flat) {
+    // The same step for every coefficient, 16 for luma and 24 for chroma at quality 50 (the IJG tables' DC
+    // steps), scaled by quality as IJG's are: error spread evenly over frequencies, which is what a PSNR of
+    // the decoded samples rewards (the IJG tables spend it where eyes do not look).
+    unsigned int luma[DCTSIZE2], chroma[DCTSIZE2];
+    std::fill_n(luma, DCTSIZE2, 16u);
+    std::fill_n(chroma, DCTSIZE2, 24u);
+    const int scale = jpeg_quality_scaling(quality);
+    jpeg_add_quant_table(&info, 0, luma, scale, TRUE);
+    jpeg_add_quant_table(&info, 1, chroma, scale, TRUE);
+  }
   info.dct_method = JDCT_ISLOW;
   info.optimize_coding = optimize ? TRUE : FALSE;
   if (channels == 3) {
@@ -189,7 +200,7 @@ bool CompressJpeg(jpeg_compress_struct& info, JpegErrorPad& pad, uint32_t width,
 
 StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int channels,
                                           std::span<const uint8_t> pixels, int quality, bool optimized_tables,
-                                          JpegChroma chroma) {
+                                          JpegChroma chroma, JpegQuantization quantization) {
   if (channels != 1 && channels != 3)
     return InvalidArgument("JPEG: ", channels, " channels (1 or 3 allowed)");
   if (quality < 1 || quality > 100) return InvalidArgument("JPEG: quality ", quality, " is outside 1..100");
@@ -205,7 +216,7 @@ StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int c
   const bool ok = CompressJpeg(
       info, pad, width, height, channels, pixels.data(), quality,
       chroma == JpegChroma::k420 || (chroma == JpegChroma::kAuto && quality < kJpegFullChromaQuality),
-      optimized_tables, &buffer, &size);
+      optimized_tables, quantization == JpegQuantization::kFlat, &buffer, &size);
   jpeg_destroy_compress(&info);
   const std::unique_ptr<unsigned char, decltype(&std::free)> owned(buffer, &std::free);
   if (!ok) return InvalidArgument("JPEG: libjpeg failed to encode the image: ", pad.message);

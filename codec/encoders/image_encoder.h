@@ -24,6 +24,9 @@ StatusOr<std::vector<uint8_t>> EncodePng16(uint32_t width, uint32_t height, int 
 
 // Chroma resolution of an RGB JPEG: kAuto is 4:2:0 below quality 90 and 4:4:4 from 90 up.
 enum class JpegChroma { kAuto, k420, k444 };
+// Quantization tables: IJG's (Annex K, perceptual) or flat (one step for every coefficient: 16 for luma, 24
+// for chroma at quality 50, both scaled by quality as IJG's are), which a PSNR of the samples rewards.
+enum class JpegQuantization { kIjg, kFlat };
 
 // channels: 1 grey or 3 RGB; quality 1..100 (the IJG scale). Baseline JPEG through libjpeg, accurate integer
 // DCT, Huffman tables fitted to the image (optimized_tables; about a fifth smaller on reference views) or the
@@ -32,8 +35,8 @@ enum class JpegChroma { kAuto, k420, k444 };
 // width and height up to 65500.
 StatusOr<std::vector<uint8_t>> EncodeJpeg(uint32_t width, uint32_t height, int channels,
                                           std::span<const uint8_t> pixels, int quality,
-                                          bool optimized_tables = true,
-                                          JpegChroma chroma = JpegChroma::kAuto);
+                                          bool optimized_tables = true, JpegChroma chroma = JpegChroma::kAuto,
+                                          JpegQuantization quantization = JpegQuantization::kIjg);
 
 // PSNR in dB between two equal-size 8-bit buffers, over every byte (all channels): 10 log10(255^2 / MSE).
 // Infinity when the buffers are equal (also when both are empty), NaN when their sizes differ.

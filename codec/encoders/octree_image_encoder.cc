@@ -151,7 +151,7 @@ StatusOr<std::vector<uint8_t>> EncodeImageChunk(const RgbaImage& pixels, bool ha
     if (has_alpha && options.fill_transparent) FillBackgroundColour(filled);
     OIC_ASSIGN_OR_RETURN(
         colour, EncodeJpeg(pixels.width, pixels.height, 3, Channels(filled, 0, 3), options.jpeg_quality,
-                           options.jpeg_optimized_tables, options.jpeg_chroma));
+                           options.jpeg_optimized_tables, options.jpeg_chroma, options.jpeg_quantization));
     if (has_alpha) {
       OIC_ASSIGN_OR_RETURN(alpha, EncodePng(pixels.width, pixels.height, 1, Channels(pixels, 3, 1)));
     }
@@ -242,6 +242,7 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const
   if (image.voxel_views) {
     if (image_options.jpeg_chroma == JpegChroma::kAuto) image_options.jpeg_chroma = JpegChroma::k420;
     image_options.fill_transparent = false;
+    image_options.jpeg_quantization = JpegQuantization::kFlat;
   }
   for (size_t i = 0; i < image.images.size(); ++i) {
     uint64_t alpha = 0;

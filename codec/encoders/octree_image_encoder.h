@@ -27,6 +27,10 @@ struct EncodeOptions {
   // clears it for voxel views: their painter has filled what is unused, and a voxel of alpha 0 keeps its
   // colour.
   bool fill_transparent = true;
+  // EncodeOctreeImage uses flat quantization for voxel views (measured on sarah9_vox9: 36.5 dB at 0.744
+  // colour bits per voxel against 36.0 dB at 0.750 with IJG's tables; 18 % fewer bits at 37.7 dB), IJG's
+  // otherwise.
+  JpegQuantization jpeg_quantization = JpegQuantization::kIjg;
 };
 
 // Where the bytes of a stream went: chunk payloads plus their 12 bytes of framing each.
