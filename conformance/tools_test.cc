@@ -842,6 +842,7 @@ TEST_F(ToolsTest, UsageErrorsNameTheOptionAndWhatWasExpected) {
       {torus + " --profile zz", "--profile 'zz': expected afx or raw"},
       {torus + " --opacity 2", "--opacity '2': expected a number in (0, 1]"},
       {torus + " --cameras ring:3", "--cameras 'ring:3': expected auto, layers, box6, sphere:N"},
+      {torus + " --image-format png --jpeg-tables flat", "--jpeg-tables sets JPEG's quantization"},
       {torus + " --bogus", "unexpected argument '--bogus'"},
       {dec_ + " " + Path("s.oic") + " --render x.png --background red",
        "--background 'red': expected R,G,B[,A] (integers 0 to 255) or #rrggbb[aa]"},

@@ -43,6 +43,7 @@ struct Options {
   bool tbvo = false;
   bool no_images = false;
   double opacity = 1;
+  std::string jpeg_tables = "auto";
   std::string memory_limit = oic::kDefaultMemoryLimit;
   bool quiet = false;
   std::set<std::string> given;  // the options on the command line, by their long names
@@ -78,14 +79,18 @@ oic::Status CheckCombinations(const Options& options) {
     }
   }
   if (options.no_images) {
-    if (const std::string list = GivenAmong(options, {"--cameras", "--image-size", "--image-format",
-                                                      "--quality", "--specular", "--tbvo", "--opacity"});
+    if (const std::string list =
+            GivenAmong(options, {"--cameras", "--image-size", "--image-format", "--quality", "--specular",
+                                 "--tbvo", "--opacity", "--jpeg-tables"});
         !list.empty()) {
       return InvalidArgument("--no-images writes no reference images: ", list);
     }
   }
   if (options.image_format == "png" && options.given.count("--quality") > 0) {
     return InvalidArgument("--quality sets JPEG's quality; --image-format png is lossless");
+  }
+  if (options.image_format == "png" && options.given.count("--jpeg-tables") > 0) {
+    return InvalidArgument("--jpeg-tables sets JPEG's quantization; --image-format png is lossless");
   }
   if (!options.example.empty() && options.given.count("--input-format") > 0) {
     return InvalidArgument("--input-format names the format of an INPUT file; --example builds its model");
@@ -164,6 +169,9 @@ int Run(const Options& options) {
   encode.profile = *profile;
   encode.image_codec = options.image_format == "png" ? ImageCodec::kPng : ImageCodec::kJpeg;
   encode.jpeg_quality = options.quality;
+  encode.jpeg_quantization = options.jpeg_tables == "flat"  ? JpegQuantization::kFlat
+                             : options.jpeg_tables == "ijg" ? JpegQuantization::kIjg
+                                                            : JpegQuantization::kAuto;
 
   IngestOptions ingest;
   ingest.resolution = options.resolution;
@@ -327,6 +335,11 @@ int main(int argc, char** argv) {
   app.add_option("--image-format", options.image_format,
                  "Reference image colour coding; alpha is always lossless")
       ->check(oic::OneOf({"jpeg", "png"}))
+      ->capture_default_str();
+  app.add_option("--jpeg-tables", options.jpeg_tables,
+                 "JPEG quantization: ijg (IJG's perceptual tables), flat (one luma step for every frequency, "
+                 "for PSNR), auto (flat for a point cloud's voxel views, ijg for a mesh's rendered views)")
+      ->check(oic::OneOf({"auto", "ijg", "flat"}))
       ->capture_default_str();
   app.add_option("--quality", options.quality, "JPEG quality")
       ->check(oic::IntegerIn(1, 100))

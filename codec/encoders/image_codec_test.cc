@@ -546,6 +546,41 @@ TEST(ImageJpeg, ChromaIsSubsampledBelowQuality90Only) {
   const std::vector<uint8_t> pixels = SmoothPixels(32, 32, 3);
   EXPECT_EQ(LumaSamplingFactors(*EncodeJpeg(32, 32, 3, pixels, 89)), 0x22);  // 4:2:0
   EXPECT_EQ(LumaSamplingFactors(*EncodeJpeg(32, 32, 3, pixels, 90)), 0x11);  // 4:4:4
+  EXPECT_EQ(LumaSamplingFactors(*EncodeJpeg(32, 32, 3, pixels, 95, true, JpegChroma::k420)), 0x22);
+  EXPECT_EQ(LumaSamplingFactors(*EncodeJpeg(32, 32, 3, pixels, 50, true, JpegChroma::k444)), 0x11);
+}
+
+// The quantization steps of table `id` (DQT, 8-bit precision, natural order or zigzag alike), or empty.
+std::vector<int> QuantTable(const std::vector<uint8_t>& jpeg, int id) {
+  for (size_t i = 2; i + 4 < jpeg.size(); ++i) {
+    if (jpeg[i] != 0xFF || jpeg[i + 1] != 0xDB) continue;
+    const size_t end = i + 2 + (size_t{jpeg[i + 2]} << 8 | jpeg[i + 3]);
+    for (size_t t = i + 4; t + 65 <= end && t + 65 <= jpeg.size(); t += 65) {
+      if ((jpeg[t] & 0x0F) == id && (jpeg[t] >> 4) == 0)
+        return std::vector<int>(jpeg.begin() + static_cast<ptrdiff_t>(t) + 1,
+                                jpeg.begin() + static_cast<ptrdiff_t>(t) + 65);
+    }
+  }
+  return {};
+}
+
+TEST(ImageJpeg, FlatQuantizationHasOneLumaStepAndIjgChroma) {
+  const std::vector<uint8_t> pixels = SmoothPixels(32, 32, 3);
+  const std::vector<uint8_t> flat =
+      *EncodeJpeg(32, 32, 3, pixels, 50, true, JpegChroma::kAuto, JpegQuantization::kFlat);
+  const std::vector<uint8_t> ijg =
+      *EncodeJpeg(32, 32, 3, pixels, 50, true, JpegChroma::kAuto, JpegQuantization::kIjg);
+  const std::vector<int> flat_luma = QuantTable(flat, 0), ijg_luma = QuantTable(ijg, 0);
+  ASSERT_EQ(flat_luma.size(), 64u);
+  ASSERT_EQ(ijg_luma.size(), 64u);
+  EXPECT_TRUE(std::all_of(flat_luma.begin(), flat_luma.end(), [](int q) { return q == 16; }));  // quality 50
+  EXPECT_FALSE(std::all_of(ijg_luma.begin(), ijg_luma.end(), [&](int q) { return q == ijg_luma[0]; }));
+  EXPECT_EQ(QuantTable(flat, 1), QuantTable(ijg, 1));  // chroma: IJG's in both
+  // Quality scales the flat step as IJG's: 5000 / 25 = 200 % at quality 25.
+  const std::vector<int> coarse =
+      QuantTable(*EncodeJpeg(32, 32, 3, pixels, 25, true, JpegChroma::kAuto, JpegQuantization::kFlat), 0);
+  ASSERT_EQ(coarse.size(), 64u);
+  EXPECT_EQ(coarse[0], 32);
 }
 
 TEST(ImageJpeg, OddSizesRoundTrip) {

@@ -170,15 +170,13 @@ bool CompressJpeg(jpeg_compress_struct& info, JpegErrorPad& pad, uint32_t width,
   jpeg_set_defaults(&info);
   jpeg_set_quality(&info, quality, TRUE);
   if (flat) {
-    // The same step for every coefficient, 16 for luma and 24 for chroma at quality 50 (the IJG tables' DC
-    // steps), scaled by quality as IJG's are: error spread evenly over frequencies, which is what a PSNR of
-    // the decoded samples rewards (the IJG tables spend it where eyes do not look).
-    unsigned int luma[DCTSIZE2], chroma[DCTSIZE2];
+    // Luma: the same step for every coefficient, 16 at quality 50 (the IJG table's DC step), scaled by
+    // quality as IJG's is: error spread evenly over frequencies, which a PSNR of the samples rewards (the IJG
+    // table spends it where eyes do not look). Chroma keeps IJG's table: a flat one cost 1-2 dB of U and V
+    // PSNR on sarah9_vox9 for 1-2 % of the bits.
+    unsigned int luma[DCTSIZE2];
     std::fill_n(luma, DCTSIZE2, 16u);
-    std::fill_n(chroma, DCTSIZE2, 24u);
-    const int scale = jpeg_quality_scaling(quality);
-    jpeg_add_quant_table(&info, 0, luma, scale, TRUE);
-    jpeg_add_quant_table(&info, 1, chroma, scale, TRUE);
+    jpeg_add_quant_table(&info, 0, luma, jpeg_quality_scaling(quality), TRUE);
   }
   info.dct_method = JDCT_ISLOW;
   info.optimize_coding = optimize ? TRUE : FALSE;

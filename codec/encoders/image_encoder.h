@@ -24,9 +24,10 @@ StatusOr<std::vector<uint8_t>> EncodePng16(uint32_t width, uint32_t height, int 
 
 // Chroma resolution of an RGB JPEG: kAuto is 4:2:0 below quality 90 and 4:4:4 from 90 up.
 enum class JpegChroma { kAuto, k420, k444 };
-// Quantization tables: IJG's (Annex K, perceptual) or flat (one step for every coefficient: 16 for luma, 24
-// for chroma at quality 50, both scaled by quality as IJG's are), which a PSNR of the samples rewards.
-enum class JpegQuantization { kIjg, kFlat };
+// Quantization tables: IJG's (Annex K, perceptual), or a flat luma table (one step for every coefficient, 16
+// at quality 50, scaled by quality as IJG's is: what a PSNR of the samples rewards) with IJG's chroma table.
+// kAuto is for EncodeOptions: flat for voxel views, IJG's otherwise (EncodeJpeg takes it as kIjg).
+enum class JpegQuantization { kAuto, kIjg, kFlat };
 
 // channels: 1 grey or 3 RGB; quality 1..100 (the IJG scale). Baseline JPEG through libjpeg, accurate integer
 // DCT, Huffman tables fitted to the image (optimized_tables; about a fifth smaller on reference views) or the

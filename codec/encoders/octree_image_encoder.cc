@@ -242,7 +242,8 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const
   if (image.voxel_views) {
     if (image_options.jpeg_chroma == JpegChroma::kAuto) image_options.jpeg_chroma = JpegChroma::k420;
     image_options.fill_transparent = false;
-    image_options.jpeg_quantization = JpegQuantization::kFlat;
+    if (image_options.jpeg_quantization == JpegQuantization::kAuto)
+      image_options.jpeg_quantization = JpegQuantization::kFlat;
   }
   for (size_t i = 0; i < image.images.size(); ++i) {
     uint64_t alpha = 0;

@@ -27,10 +27,9 @@ struct EncodeOptions {
   // clears it for voxel views: their painter has filled what is unused, and a voxel of alpha 0 keeps its
   // colour.
   bool fill_transparent = true;
-  // EncodeOctreeImage uses flat quantization for voxel views (measured on sarah9_vox9: 36.5 dB at 0.744
-  // colour bits per voxel against 36.0 dB at 0.750 with IJG's tables; 18 % fewer bits at 37.7 dB), IJG's
-  // otherwise.
-  JpegQuantization jpeg_quantization = JpegQuantization::kIjg;
+  // kAuto: the flat luma table for voxel views (on sarah9_vox9 9-23 % fewer colour bits at equal Y-PSNR than
+  // IJG's; on a voxelized bunny with a marble texture 2-20 % more: `oicenc --jpeg-tables`), IJG's otherwise.
+  JpegQuantization jpeg_quantization = JpegQuantization::kAuto;
 };
 
 // Where the bytes of a stream went: chunk payloads plus their 12 bytes of framing each.
