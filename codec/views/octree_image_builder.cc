@@ -129,9 +129,11 @@ StatusOr<std::vector<Camera>> VoxelViewCameras(const Bvo& bvo, std::span<const V
   LayerRigOptions rig;
   rig.layers = kind != RigSpec::Kind::kBox6;
   if (!rig.layers) rig.min_gain = 0;
-  // A JPEG image costs about 400 bytes of headers and tables before its first pixel: for lossy images fewer
-  // layers pay (sarah9_vox9, quality 60: 37.5 dB at 1.06 colour bits per voxel with 1/100, 1.2 with 1/500).
-  if (rig.layers && options.image_codec == ImageCodec::kJpeg) rig.min_gain = 1.0 / 100;
+  // A JPEG image costs about 400 bytes of headers and tables before its first pixel, and a layer's scattered
+  // pixels cost JPEG more than PNG: for lossy images fewer layers pay. bench/colour_rd --quick, colour bits
+  // per voxel over TMC13's at equal Y-PSNR (35-41 dB): 1/100 sarah9 5.75-8.60x, voxelized bunny 2.02-3.03x;
+  // 1/40 5.92-6.88x and 1.71-2.14x; 1/20 6.45-10.08x and 1.84-2.18x.
+  if (rig.layers && options.image_codec == ImageCodec::kJpeg) rig.min_gain = 1.0 / 40;
   return LayerRig(voxels, bvo.mapping(), bvo.resolution(), rig);
 }
 
