@@ -16,9 +16,8 @@ namespace oic {
 
 struct LayerRigOptions {
   // Cameras stop when the next would newly show fewer than this fraction of the voxels (and at least one),
-  // or at max_cameras.
-  // 1/500 keeps the cameras that pay on a body scan: sarah9_vox9 stops at 19 cameras with 7 % of its voxels
-  // unseen, against 4 % at 48 (docs/performance.md, voxel views).
+  // or at max_cameras. 1/500 keeps the cameras that pay on a body scan: sarah9_vox9 stops at 19 cameras with
+  // about 8 % of its voxels unseen, against 4 % at 48 (docs/performance.md, colour rate-distortion).
   double min_gain = 1.0 / 500;
   int max_cameras = 48;
   bool layers = true;  // false: the six outside views only (box6 at one pixel per voxel)
