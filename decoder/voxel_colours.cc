@@ -45,11 +45,13 @@ Status CheckVoxelImageChoice(const OctreeImage& image, int level) {
   if (level < 0 || level > image.bvo.depth()) {
     return InvalidArgument("level ", level, " is outside the octree's levels 0..", image.bvo.depth());
   }
-  const uint64_t voxels = image.bvo.LevelNodeCount(level);
-  if (image.voxel_image_index.empty() && voxels > kMaxViewPairs / image.cameras.size()) {
-    return LimitExceeded("colouring ", voxels, " voxels from ", image.cameras.size(),
-                         " cameras without a TBVO is over the limit of ", kMaxViewPairs,
-                         " (voxel, camera) pairs");
+  // Voxel views splat every voxel of the octree into every camera, at any cut and with a TBVO too.
+  const uint64_t voxels = image.voxel_views ? image.bvo.voxel_count() : image.bvo.LevelNodeCount(level);
+  if ((image.voxel_views || image.voxel_image_index.empty()) &&
+      voxels > kMaxViewPairs / image.cameras.size()) {
+    return LimitExceeded("colouring ", voxels, " voxels from ", image.cameras.size(), " cameras ",
+                         image.voxel_views ? "as voxel views" : "without a TBVO", " is over the limit of ",
+                         kMaxViewPairs, " (voxel, camera) pairs");
   }
   return Status::Ok();
 }

@@ -17,7 +17,8 @@ namespace oic {
 // Whether ChooseVoxelImages can choose for the cut of image.bvo at `level` (0..depth; depth is the octree
 // itself), checked before the cut's voxels are expanded: InvalidArgument without reference images or for a
 // level outside 0..depth; LimitExceeded when there is no TBVO and the cut's voxels times the cameras are
-// more than kMaxViewPairs (the best-view search would take minutes).
+// more than kMaxViewPairs (the best-view search would take minutes), or for voxel views when the octree's
+// voxels times the cameras are (their colours splat every voxel into every camera, at any cut).
 Status CheckVoxelImageChoice(const OctreeImage& image, int level);
 
 // The image that colours each of `voxels`: the voxels of image.bvo's cut at `level` (Bvo::CutToLevel; at

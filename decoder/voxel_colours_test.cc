@@ -99,6 +99,11 @@ TEST(VoxelColoursTest, RefusesWhatItCannotChoose) {
   EXPECT_TRUE(CheckVoxelImageChoice(many, 0).ok());
   many.voxel_image_index.assign(many.bvo.voxel_count(), 0);
   EXPECT_TRUE(CheckVoxelImageChoice(many, many.bvo.depth()).ok());
+  // Voxel views splat every voxel into every camera: over the limit at any cut, TBVO or not.
+  many.voxel_views = true;
+  EXPECT_EQ(CheckVoxelImageChoice(many, many.bvo.depth()).code(), StatusCode::kLimitExceeded);
+  EXPECT_EQ(CheckVoxelImageChoice(many, 0).code(), StatusCode::kLimitExceeded);
+  EXPECT_NE(CheckVoxelImageChoice(many, 0).message().find("as voxel views"), std::string::npos);
   image.cameras.clear();
   image.images.clear();
   EXPECT_EQ(CheckVoxelImageChoice(image, depth).code(), StatusCode::kInvalidArgument);
