@@ -553,15 +553,10 @@ Status AddVoxelViewStreams(std::vector<ValidStream>& suite) {
         PaintVoxelViews(ordered, colours, bvo.mapping(), LayerRig(ordered, bvo.mapping(), kR), v.codec));
     OctreeImage image;
     image.bvo = bvo;
+    if (v.tbvo) image.voxel_image_index = OwnerImageIndex(views);
     image.cameras = std::move(views.cameras);
     image.images = std::move(views.images);
     image.voxel_views = true;
-    if (v.tbvo) {
-      OIC_ASSIGN_OR_RETURN(VoxelViews owners, FindVoxelOwners(ordered, bvo.mapping(), image.cameras));
-      FillUnseenFromNeighbours(owners.best_camera);
-      for (const int32_t c : owners.best_camera)
-        image.voxel_image_index.push_back(static_cast<uint8_t>(std::max(c, 0)));
-    }
     EncodeOptions options;
     options.profile = Profile::kAfx;
     options.image_codec = v.codec;

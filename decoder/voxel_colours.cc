@@ -28,13 +28,13 @@ void ForEachCutNode(const Bvo& bvo, int level, std::span<const Voxel> full, cons
   }
 }
 
-std::vector<int32_t> VoxelViewOwners(const OctreeImage& image, std::span<const Voxel> voxels,
-                                     const CubeMapping& mapping) {
+StatusOr<std::vector<int32_t>> VoxelViewOwners(const OctreeImage& image, std::span<const Voxel> voxels,
+                                               const CubeMapping& mapping) {
   if (!image.voxel_image_index.empty()) {
     return std::vector<int32_t>(image.voxel_image_index.begin(), image.voxel_image_index.end());
   }
-  auto owners = FindVoxelOwners(voxels, mapping, image.cameras);
-  return owners.ok() ? std::move(owners->best_camera) : std::vector<int32_t>(voxels.size(), -1);
+  OIC_ASSIGN_OR_RETURN(VoxelViews owners, FindVoxelOwners(voxels, mapping, image.cameras));
+  return std::move(owners.best_camera);
 }
 
 }  // namespace
@@ -66,8 +66,9 @@ StatusOr<std::vector<int32_t>> ChooseVoxelImages(const OctreeImage& image, int l
   if (image.voxel_views) {
     const bool full_level = level == image.bvo.depth();
     const std::vector<Voxel> full = full_level ? std::vector<Voxel>() : image.bvo.ToVoxels();
-    std::vector<int32_t> owners =
-        VoxelViewOwners(image, full_level ? voxels : std::span<const Voxel>(full), image.bvo.mapping());
+    OIC_ASSIGN_OR_RETURN(
+        std::vector<int32_t> owners,
+        VoxelViewOwners(image, full_level ? voxels : std::span<const Voxel>(full), image.bvo.mapping()));
     if (full_level) return owners;
     std::vector<int32_t> chosen(voxels.size(), -1);
     std::vector<uint64_t> votes(image.cameras.size());
@@ -138,7 +139,10 @@ std::vector<uint8_t> ColourVoxels(const OctreeImage& image, int level, std::span
     return ColourVoxelsFromOwnedPixels(voxels, mapping, image.cameras, image.images, chosen);
   }
   const std::vector<Voxel> full = image.bvo.ToVoxels();
-  const std::vector<int32_t> owners = VoxelViewOwners(image, full, image.bvo.mapping());
+  // ColourVoxels has no status: owners it cannot find (the system refused memory) colour nothing.
+  auto found = VoxelViewOwners(image, full, image.bvo.mapping());
+  const std::vector<int32_t> owners =
+      found.ok() ? std::move(found).value() : std::vector<int32_t>(full.size(), -1);
   const std::vector<uint8_t> full_rgba =
       ColourVoxelsFromOwnedPixels(full, image.bvo.mapping(), image.cameras, image.images, owners);
   std::vector<uint8_t> rgba(voxels.size() * 4, 0);

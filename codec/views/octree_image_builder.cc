@@ -156,20 +156,16 @@ Status BuildVoxelViews(const VoxelSet& voxel_set, const ViewOptions& options, Oc
   }
   OIC_ASSIGN_OR_RETURN(VoxelViewImages views, PaintVoxelViews(voxels, colours, image.bvo.mapping(),
                                                               std::move(cameras), options.image_codec));
+  if (options.tbvo && !views.cameras.empty()) {
+    if (views.cameras.size() > kMaxTbvoImages) {
+      return InvalidArgument("a TBVO names at most ", kMaxTbvoImages, " images; these views have ",
+                             views.cameras.size());
+    }
+    image.voxel_image_index = OwnerImageIndex(views);
+  }
   image.cameras = std::move(views.cameras);
   image.images = std::move(views.images);
   image.voxel_views = true;
-  if (options.tbvo && !image.cameras.empty()) {
-    if (image.cameras.size() > kMaxTbvoImages) {
-      return InvalidArgument("a TBVO names at most ", kMaxTbvoImages, " images; these views have ",
-                             image.cameras.size());
-    }
-    OIC_ASSIGN_OR_RETURN(VoxelViews owners, FindVoxelOwners(voxels, image.bvo.mapping(), image.cameras));
-    FillUnseenFromNeighbours(owners.best_camera);
-    image.voxel_image_index.resize(voxels.size());
-    for (size_t i = 0; i < voxels.size(); ++i)
-      image.voxel_image_index[i] = static_cast<uint8_t>(std::max(owners.best_camera[i], 0));
-  }
   return Status::Ok();
 }
 

@@ -132,6 +132,7 @@ StatusOr<VoxelViewImages> PaintVoxelViews(std::span<const Voxel> voxels, std::sp
     OIC_ASSIGN_OR_RETURN(owners, FindVoxelOwners(voxels, mapping, out.cameras));
   }
   out.unseen = owners.unseen;
+  out.owner = owners.best_camera;
   const bool has_alpha =
       std::any_of(colours.begin(), colours.end(), [](const Rgba8& c) { return c[3] != 255; });
   out.images.resize(out.cameras.size());
@@ -139,6 +140,14 @@ StatusOr<VoxelViewImages> PaintVoxelViews(std::span<const Voxel> voxels, std::sp
     out.images[c] = Paint(out.cameras[c], c, voxels, colours, mapping, owners.best_camera, has_alpha, codec);
   }));
   return out;
+}
+
+std::vector<uint8_t> OwnerImageIndex(const VoxelViewImages& views) {
+  std::vector<int32_t> owner = views.owner;
+  FillUnseenFromNeighbours(owner);
+  std::vector<uint8_t> index(owner.size());
+  for (size_t i = 0; i < owner.size(); ++i) index[i] = static_cast<uint8_t>(std::max(owner[i], 0));
+  return index;
 }
 
 }  // namespace oic
