@@ -35,6 +35,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 # The encoder writes JPEG through libjpeg itself: TurboJPEG 2.1 cannot ask for optimized Huffman tables.
 pkg_check_modules(LIBJPEG REQUIRED IMPORTED_TARGET libjpeg)
+# AV1 reference images, oic's extension (docs/bitstream.md §5): dav1d decodes, libaom encodes. OFF builds a
+# decoder and encoder that report AV1 as unsupported.
+option(OIC_WITH_AV1 "AV1 reference images (dav1d to decode, libaom to encode)" ON)
+if(OIC_WITH_AV1)
+  pkg_check_modules(DAV1D REQUIRED IMPORTED_TARGET dav1d)
+  pkg_check_modules(AOM REQUIRED IMPORTED_TARGET aom)
+endif()
 find_package(glm CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)
 # Debian 12's OpenImageIO CMake config names /usr/include/opencv4; its pkg-config module works as is. Only the

@@ -1,6 +1,10 @@
 oic_sources(decoder_sources decoder_tests ${CMAKE_CURRENT_SOURCE_DIR})
 # libpng and libjpeg-turbo only behind the image adapter (decoder/image_decoder.*).
 oic_add_library(decoder SOURCES ${decoder_sources} PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG Threads::Threads)
+if(OIC_WITH_AV1)
+  target_link_libraries(oic_decoder PRIVATE PkgConfig::DAV1D)
+endif()
+target_compile_definitions(oic_decoder PRIVATE OIC_HAVE_DAV1D=$<BOOL:${OIC_WITH_AV1}>)
 target_include_directories(oic_decoder PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_definitions(oic_decoder PRIVATE OIC_VERSION="${PROJECT_VERSION}")
 
@@ -16,6 +20,10 @@ set_property(TARGET oic PROPERTY INTERFACE_COMPILE_FEATURES)
 target_include_directories(oic PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(oic PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG Threads::Threads)
+if(OIC_WITH_AV1)
+  target_link_libraries(oic PRIVATE PkgConfig::DAV1D)
+endif()
+target_compile_definitions(oic PRIVATE OIC_HAVE_DAV1D=$<BOOL:${OIC_WITH_AV1}>)
 target_compile_definitions(oic PRIVATE OIC_VERSION="${PROJECT_VERSION}")
 target_link_options(oic PRIVATE "LINKER:--version-script=${oic_exports_map}")
 if(NOT OIC_SANITIZE AND NOT OIC_ENABLE_FUZZERS)

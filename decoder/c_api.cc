@@ -29,7 +29,8 @@ static_assert(sizeof(oic_limits) == kLimitsSizeV0 && offsetof(oic_limits, reserv
               "oic_limits is ABI: fields are only appended");
 static_assert(sizeof(oic_camera) == 56, "oic_camera is ABI: frozen");
 static_assert(static_cast<int>(OIC_IMAGE_CODEC_PNG) == static_cast<int>(oic::ImageCodec::kPng) &&
-              static_cast<int>(OIC_IMAGE_CODEC_JPEG) == static_cast<int>(oic::ImageCodec::kJpeg));
+              static_cast<int>(OIC_IMAGE_CODEC_JPEG) == static_cast<int>(oic::ImageCodec::kJpeg) &&
+              static_cast<int>(OIC_IMAGE_CODEC_AV1) == static_cast<int>(oic::ImageCodec::kAv1));
 static_assert(static_cast<int>(OIC_PROFILE_RAW) == static_cast<int>(oic::Profile::kRaw) &&
               static_cast<int>(OIC_PROFILE_AFX) == static_cast<int>(oic::Profile::kAfx));
 
@@ -320,7 +321,7 @@ oic_status oic_image_info(const oic_object* object, uint32_t index, uint32_t* wi
   if (width) *width = image.pixels.width;
   if (height) *height = image.pixels.height;
   if (has_alpha) *has_alpha = image.has_alpha ? 1 : 0;
-  if (codec) *codec = image.codec == oic::ImageCodec::kJpeg ? OIC_IMAGE_CODEC_JPEG : OIC_IMAGE_CODEC_PNG;
+  if (codec) *codec = static_cast<oic_image_codec>(image.codec);
   return OIC_OK;
 }
 

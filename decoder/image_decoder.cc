@@ -12,6 +12,7 @@
 #include <memory>
 #include <string_view>
 
+#include "decoder/av1_decoder.h"
 #include "decoder/enum_names.h"
 
 namespace oic {
@@ -331,13 +332,16 @@ StatusOr<DecodedImage> DecodeImageFile(ImageCodec codec, std::span<const uint8_t
       return DecodePng(bytes, max_pixels, options);
     case ImageCodec::kJpeg:
       return DecodeJpeg(bytes, max_pixels, options);
+    case ImageCodec::kAv1:
+      return DecodeAv1(bytes, max_pixels);
   }
   return Unsupported("image codec ", static_cast<int>(codec), " is not known");
 }
 
 const char* ImageCodecName(ImageCodec codec) {
-  static constexpr std::array<const char*, 2> kNames = {"PNG", "JPEG"};  // from kPng = 1
+  static constexpr std::array<const char*, 3> kNames = {"PNG", "JPEG", "AV1"};  // from kPng = 1
   static_assert(static_cast<int>(ImageCodec::kJpeg) == static_cast<int>(ImageCodec::kPng) + 1);
+  static_assert(static_cast<int>(ImageCodec::kAv1) == static_cast<int>(ImageCodec::kPng) + 2);
   return EnumName(codec, kNames, "unknown", static_cast<int>(ImageCodec::kPng));
 }
 

@@ -11,9 +11,10 @@
 namespace oic {
 
 // The codec tag of a reference-image chunk; the numbers are part of the bitstream.
-enum class ImageCodec : uint8_t { kPng = 1, kJpeg = 2 };
+// kAv1 is oic's extension (not an AFX codec): decoder/av1_decoder.h.
+enum class ImageCodec : uint8_t { kPng = 1, kJpeg = 2, kAv1 = 3 };
 
-// "PNG", "JPEG", or "unknown" for a value outside the enum.
+// "PNG", "JPEG", "AV1", or "unknown" for a value outside the enum.
 const char* ImageCodecName(ImageCodec codec);
 
 struct DecodedImage {
@@ -33,7 +34,8 @@ class ImageDecoder {
                                         uint64_t max_pixels) const = 0;
 };
 
-// libpng + libjpeg-turbo (TurboJPEG API). Stateless and thread-safe.
+// libpng + libjpeg-turbo (TurboJPEG API), and dav1d for AV1 (decoder/av1_decoder.h). Stateless and
+// thread-safe.
 //  PNG: palette expanded to RGB (an index past the PLTE is Corrupt), tRNS turned into an alpha channel,
 //  16-bit
 //       samples cut to their high byte, low bit depths scaled to 8, interlacing undone; grey stays 1 channel,

@@ -154,8 +154,8 @@ StatusOr<ReferenceImage> DecodeImageChunk(std::span<const uint8_t> payload, uint
   OIC_RETURN_IF_ERROR(in.Close(where, false));
   if (h.camera_index != ordinal)
     return Corrupt(where, ": camera index ", h.camera_index, ", expected ", ordinal);
-  if (h.colour_codec != static_cast<uint8_t>(ImageCodec::kPng) &&
-      h.colour_codec != static_cast<uint8_t>(ImageCodec::kJpeg)) {
+  if (h.colour_codec < static_cast<uint8_t>(ImageCodec::kPng) ||
+      h.colour_codec > static_cast<uint8_t>(ImageCodec::kAv1)) {
     return Unsupported(where, ": unknown image codec ", int{h.colour_codec});
   }
   if (h.alpha_mode > static_cast<uint8_t>(AlphaMode::kSeparatePng)) {
@@ -166,7 +166,7 @@ StatusOr<ReferenceImage> DecodeImageChunk(std::span<const uint8_t> payload, uint
   const ImageCodec codec = static_cast<ImageCodec>(h.colour_codec);
   const AlphaMode alpha = static_cast<AlphaMode>(h.alpha_mode);
   if (alpha == AlphaMode::kInColour && codec != ImageCodec::kPng) {
-    return Corrupt(where, ": alpha inside a JPEG colour stream");
+    return Corrupt(where, ": alpha inside a ", ImageCodecName(codec), " colour stream");
   }
   if (h.colour_bytes > in.remaining()) {
     return Truncated(where, ": colour stream of ", h.colour_bytes, " bytes, ", in.remaining(), " are left");

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "codec/encoders/av1_encoder.h"
 #include "codec/encoders/octree_image_encoder.h"
 #include "codec/ingest/camera_json.h"
 #include "codec/ingest/ingest.h"
@@ -39,6 +40,7 @@ struct Options {
   uint32_t image_size = 0;  // ViewOptions: automatic
   std::string image_format = "jpeg";
   int quality = 90;
+  int av1_speed = 6;
   bool specular = false;
   bool tbvo = false;
   bool no_images = false;
@@ -81,16 +83,23 @@ oic::Status CheckCombinations(const Options& options) {
   if (options.no_images) {
     if (const std::string list =
             GivenAmong(options, {"--cameras", "--image-size", "--image-format", "--quality", "--specular",
-                                 "--tbvo", "--opacity", "--jpeg-tables"});
+                                 "--tbvo", "--opacity", "--jpeg-tables", "--av1-speed"});
         !list.empty()) {
       return InvalidArgument("--no-images writes no reference images: ", list);
     }
   }
   if (options.image_format == "png" && options.given.count("--quality") > 0) {
-    return InvalidArgument("--quality sets JPEG's quality; --image-format png is lossless");
+    return InvalidArgument("--quality sets JPEG's or AV1's quality; --image-format png is lossless");
   }
-  if (options.image_format == "png" && options.given.count("--jpeg-tables") > 0) {
-    return InvalidArgument("--jpeg-tables sets JPEG's quantization; --image-format png is lossless");
+  if (options.image_format != "jpeg" && options.given.count("--jpeg-tables") > 0) {
+    return InvalidArgument("--jpeg-tables sets JPEG's quantization, not ", options.image_format, "'s");
+  }
+  if (options.image_format != "av1" && options.given.count("--av1-speed") > 0) {
+    return InvalidArgument("--av1-speed sets the AV1 encoder's effort; the images are ",
+                           options.image_format);
+  }
+  if (options.image_format == "av1" && !oic::Av1EncodingAvailable()) {
+    return Unsupported("--image-format av1: this build of oic has no AV1 encoder (OIC_WITH_AV1=OFF)");
   }
   if (!options.example.empty() && options.given.count("--input-format") > 0) {
     return InvalidArgument("--input-format names the format of an INPUT file; --example builds its model");
@@ -108,6 +117,11 @@ oic::Status CheckCombinations(const Options& options) {
   return Status::Ok();
 }
 
+oic::ImageCodec ImageCodecOf(const std::string& format) {
+  if (format == "png") return oic::ImageCodec::kPng;
+  return format == "av1" ? oic::ImageCodec::kAv1 : oic::ImageCodec::kJpeg;
+}
+
 // The reference views the options ask for: a rig spec, and the cameras of a camera file.
 oic::StatusOr<oic::ViewOptions> ViewOptionsFor(const Options& options) {
   using namespace oic;
@@ -119,7 +133,7 @@ oic::StatusOr<oic::ViewOptions> ViewOptionsFor(const Options& options) {
   views.image_size = options.image_size;
   views.shading.specular = options.specular;
   views.tbvo = options.tbvo;
-  views.image_codec = options.image_format == "png" ? ImageCodec::kPng : ImageCodec::kJpeg;
+  views.image_codec = ImageCodecOf(options.image_format);
   views.images = !options.no_images;
   views.opacity = options.opacity;
   return views;
@@ -167,8 +181,9 @@ int Run(const Options& options) {
   if (!views.ok()) return ReportError(kTool, views.status());
   EncodeOptions encode;
   encode.profile = *profile;
-  encode.image_codec = options.image_format == "png" ? ImageCodec::kPng : ImageCodec::kJpeg;
+  encode.image_codec = ImageCodecOf(options.image_format);
   encode.jpeg_quality = options.quality;
+  encode.av1_speed = options.av1_speed;
   encode.jpeg_quantization = options.jpeg_tables == "flat"  ? JpegQuantization::kFlat
                              : options.jpeg_tables == "ijg" ? JpegQuantization::kIjg
                                                             : JpegQuantization::kAuto;
@@ -332,17 +347,25 @@ int main(int argc, char** argv) {
          "Width and height of each rendered reference view (default: R, clamped to 64..512, about a pixel "
          "per voxel)")
       ->check(oic::IntegerIn(1, 8192));
-  app.add_option("--image-format", options.image_format,
-                 "Reference image colour coding; alpha is always lossless")
-      ->check(oic::OneOf({"jpeg", "png"}))
+  app.add_option(
+         "--image-format", options.image_format,
+         "Reference image colour coding: jpeg or png (the AFX codecs), or av1 (oic's extension: about "
+         "half JPEG's bits at equal PSNR, but only oic's decoder reads it; docs/bitstream.md §5); alpha "
+         "is always lossless PNG")
+      ->check(oic::OneOf({"jpeg", "png", "av1"}))
       ->capture_default_str();
   app.add_option("--jpeg-tables", options.jpeg_tables,
                  "JPEG quantization: ijg (IJG's perceptual tables), flat (one luma step for every frequency, "
                  "for PSNR), auto (flat for a point cloud's voxel views, ijg for a mesh's rendered views)")
       ->check(oic::OneOf({"auto", "ijg", "flat"}))
       ->capture_default_str();
-  app.add_option("--quality", options.quality, "JPEG quality")
+  app.add_option("--quality", options.quality,
+                 "JPEG quality (IJG scale), or AV1's: quantizer round((100 - Q) * 63 / 100)")
       ->check(oic::IntegerIn(1, 100))
+      ->capture_default_str();
+  app.add_option("--av1-speed", options.av1_speed,
+                 "AV1 encoder effort: libaom's cpu-used, 0 (slowest, smallest) to 9")
+      ->check(oic::IntegerIn(0, 9))
       ->capture_default_str();
   app.add_flag("--specular", options.specular,
                "Render the reference views with Phong highlights from a fixed light (view-dependent colour)");

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "codec/encoders/afx_bvo_encoder.h"
+#include "codec/encoders/av1_encoder.h"
 #include "codec/encoders/byte_writer.h"
 #include "codec/encoders/container_writer.h"
 #include "codec/encoders/image_encoder.h"
@@ -149,9 +150,14 @@ StatusOr<std::vector<uint8_t>> EncodeImageChunk(const RgbaImage& pixels, bool ha
     h.alpha_mode = static_cast<uint8_t>(has_alpha ? AlphaMode::kSeparatePng : AlphaMode::kOpaque);
     RgbaImage filled = pixels;
     if (has_alpha && options.fill_transparent) FillBackgroundColour(filled);
-    OIC_ASSIGN_OR_RETURN(
-        colour, EncodeJpeg(pixels.width, pixels.height, 3, Channels(filled, 0, 3), options.jpeg_quality,
-                           options.jpeg_optimized_tables, options.jpeg_chroma, options.jpeg_quantization));
+    if (options.image_codec == ImageCodec::kAv1) {
+      OIC_ASSIGN_OR_RETURN(colour, EncodeAv1(pixels.width, pixels.height, Channels(filled, 0, 3),
+                                             options.jpeg_quality, options.av1_speed));
+    } else {
+      OIC_ASSIGN_OR_RETURN(
+          colour, EncodeJpeg(pixels.width, pixels.height, 3, Channels(filled, 0, 3), options.jpeg_quality,
+                             options.jpeg_optimized_tables, options.jpeg_chroma, options.jpeg_quantization));
+    }
     if (has_alpha) {
       OIC_ASSIGN_OR_RETURN(alpha, EncodePng(pixels.width, pixels.height, 1, Channels(pixels, 3, 1)));
     }
@@ -185,7 +191,7 @@ StatusOr<std::vector<uint8_t>> EncodeOctreeImage(const OctreeImage& image, const
     return InvalidArgument("cannot encode ", image.cameras.size(), " cameras with ", image.images.size(),
                            " images");
   }
-  if (options.image_codec != ImageCodec::kPng && options.image_codec != ImageCodec::kJpeg) {
+  if (options.image_codec < ImageCodec::kPng || options.image_codec > ImageCodec::kAv1) {
     return InvalidArgument("cannot encode: unknown image codec");
   }
   for (size_t i = 0; i < image.cameras.size(); ++i) {

@@ -133,7 +133,7 @@ StatusOr<std::vector<Camera>> VoxelViewCameras(const Bvo& bvo, std::span<const V
   // pixels cost JPEG more than PNG: for lossy images fewer layers pay. bench/colour_rd --quick, colour bits
   // per voxel over TMC13's at equal Y-PSNR (35-41 dB): 1/100 sarah9 5.75-8.60x, voxelized bunny 2.02-3.03x;
   // 1/40 5.92-6.88x and 1.71-2.14x; 1/20 6.45-10.08x and 1.84-2.18x.
-  if (rig.layers && options.image_codec == ImageCodec::kJpeg) rig.min_gain = 1.0 / 40;
+  if (rig.layers && options.image_codec != ImageCodec::kPng) rig.min_gain = 1.0 / 40;
   return LayerRig(voxels, bvo.mapping(), bvo.resolution(), rig);
 }
 

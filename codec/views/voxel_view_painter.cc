@@ -91,7 +91,7 @@ ReferenceImage Paint(const Camera& camera, size_t c, std::span<const Voxel> voxe
     const Rgba8 colour = colours.empty() ? Rgba8{255, 255, 255, 255} : colours[static_cast<size_t>(w)];
     std::copy(colour.begin(), colour.end(), image.pixels.rgba.begin() + static_cast<ptrdiff_t>(4 * p));
   }
-  if (codec == ImageCodec::kJpeg) {
+  if (codec != ImageCodec::kPng) {
     FillUnusedPixels(image.pixels, used, has_alpha);
   } else {
     RepeatUsedPixels(image.pixels, used);

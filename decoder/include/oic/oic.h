@@ -64,7 +64,12 @@ typedef enum oic_profile {
 } oic_profile;
 
 /* How a reference image's colour is coded (the IMAG chunk's colour_codec field). */
-typedef enum oic_image_codec { OIC_IMAGE_CODEC_PNG = 1, OIC_IMAGE_CODEC_JPEG = 2 } oic_image_codec;
+/* OIC_IMAGE_CODEC_AV1 is oic's extension to the AFX codecs (docs/bitstream.md §5). */
+typedef enum oic_image_codec {
+  OIC_IMAGE_CODEC_PNG = 1,
+  OIC_IMAGE_CODEC_JPEG = 2,
+  OIC_IMAGE_CODEC_AV1 = 3
+} oic_image_codec;
 
 /* What one decode may be asked to build; every count read from a stream is checked against these before
  * anything it sizes is allocated. Fill it with oic_default_limits (or oic_limits_init), then lower fields.

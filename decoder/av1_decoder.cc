@@ -1,0 +1,193 @@
+#include "decoder/av1_decoder.h"
+
+#include "decoder/ycbcr.h"
+
+#if OIC_HAVE_DAV1D
+#include <dav1d/dav1d.h>
+
+#include <cerrno>
+#include <climits>
+#include <cstring>
+#include <memory>
+#endif
+
+namespace oic {
+
+#if OIC_HAVE_DAV1D
+namespace {
+
+struct ContextCloser {
+  void operator()(Dav1dContext* c) const { dav1d_close(&c); }
+};
+using Context = std::unique_ptr<Dav1dContext, ContextCloser>;
+
+// A picture dav1d gave us, released with its context still open.
+class Picture {
+ public:
+  Picture() { std::memset(&picture_, 0, sizeof picture_); }
+  ~Picture() { Reset(); }
+  Picture(const Picture&) = delete;
+  Picture& operator=(const Picture&) = delete;
+  void Reset() {
+    if (picture_.data[0] != nullptr) dav1d_picture_unref(&picture_);
+  }
+  Dav1dPicture* get() { return &picture_; }
+  const Dav1dPicture& operator*() const { return picture_; }
+  bool empty() const { return picture_.data[0] == nullptr; }
+
+ private:
+  Dav1dPicture picture_;
+};
+
+Status Dav1dFailure(int code, const char* what) {
+  return Corrupt("AV1: ", what, " (dav1d: ", std::strerror(-code), ")");
+}
+
+// The sequence header's colour description as this decoder reads it, or why it cannot.
+StatusOr<YcbcrPlanes> PlanesFor(const Dav1dSequenceHeader& seq) {
+  if (seq.hbd != 0)
+    return Corrupt("AV1: ", seq.hbd == 1 ? 10 : 12, "-bit samples (only 8-bit streams are allowed)");
+  YcbcrPlanes planes;
+  switch (seq.layout) {
+    case DAV1D_PIXEL_LAYOUT_I400:
+      planes.monochrome = true;
+      break;
+    case DAV1D_PIXEL_LAYOUT_I420:
+      planes.shift_x = planes.shift_y = 1;
+      break;
+    case DAV1D_PIXEL_LAYOUT_I422:
+      planes.shift_x = 1;
+      break;
+    case DAV1D_PIXEL_LAYOUT_I444:
+      break;
+  }
+  planes.full_range = seq.color_range != 0;
+  switch (seq.mtrx) {
+    case DAV1D_MC_IDENTITY:
+      if (seq.layout != DAV1D_PIXEL_LAYOUT_I444)
+        return Corrupt("AV1: identity matrix (RGB) with subsampled chroma");
+      planes.matrix = YcbcrMatrix::kIdentity;
+      break;
+    case DAV1D_MC_BT709:
+      planes.matrix = YcbcrMatrix::kBt709;
+      break;
+    case DAV1D_MC_UNKNOWN:  // as AVIF and JFIF read it
+    case DAV1D_MC_BT470BG:
+    case DAV1D_MC_BT601:
+      planes.matrix = YcbcrMatrix::kBt601;
+      break;
+    default:
+      return Corrupt("AV1: matrix coefficients ", static_cast<int>(seq.mtrx),
+                     " (allowed: 0 identity, 1 BT.709, 2 unspecified, 5 and 6 BT.601)");
+  }
+  return planes;
+}
+
+}  // namespace
+
+bool Av1DecodingAvailable() { return true; }
+
+StatusOr<DecodedImage> DecodeAv1(std::span<const uint8_t> bytes, uint64_t max_pixels) {
+  if (bytes.empty()) return Truncated("AV1: empty stream");
+  Dav1dSequenceHeader seq;
+  if (const int r = dav1d_parse_sequence_header(&seq, bytes.data(), bytes.size()); r != 0) {
+    if (r == DAV1D_ERR(ENOENT)) return Corrupt("AV1: no sequence header");
+    return Dav1dFailure(r, "bad sequence header");
+  }
+  const uint64_t most = uint64_t(seq.max_width) * uint64_t(seq.max_height);
+  if (most > max_pixels) {
+    return LimitExceeded("AV1: the sequence header allows ", seq.max_width, "x", seq.max_height,
+                         " pixels, more than the limit of ", max_pixels);
+  }
+  OIC_ASSIGN_OR_RETURN(YcbcrPlanes planes, PlanesFor(seq));
+
+  Dav1dSettings settings;
+  dav1d_default_settings(&settings);
+  settings.n_threads = 1;
+  settings.max_frame_delay = 1;
+  settings.apply_grain = 0;
+  settings.all_layers = 0;
+  settings.frame_size_limit = static_cast<unsigned>(std::min<uint64_t>(max_pixels, UINT_MAX));
+  settings.strict_std_compliance = 1;
+  settings.logger.callback = nullptr;
+  Dav1dContext* raw = nullptr;
+  if (const int r = dav1d_open(&raw, &settings); r < 0) return Dav1dFailure(r, "cannot open the decoder");
+  const Context context(raw);
+
+  Dav1dData data;
+  std::memset(&data, 0, sizeof data);
+  // The bytes outlive the decode: nothing for dav1d to free.
+  if (const int r = dav1d_data_wrap(
+          &data, bytes.data(), bytes.size(), [](const uint8_t*, void*) {}, nullptr);
+      r < 0) {
+    return Dav1dFailure(r, "cannot take the data");
+  }
+  Picture picture, extra;
+  // Take every picture the data makes: sending stops (EAGAIN) while a picture waits to be taken.
+  auto take = [&]() -> Status {
+    while (true) {
+      Picture& into = picture.empty() ? picture : extra;
+      const int r = dav1d_get_picture(context.get(), into.get());
+      if (r == DAV1D_ERR(EAGAIN)) return Status::Ok();
+      if (r < 0) return Dav1dFailure(r, "bad frame");
+      if (&into == &extra) return Corrupt("AV1: more than one frame");
+    }
+  };
+  while (data.sz > 0) {
+    const int r = dav1d_send_data(context.get(), &data);
+    if (r < 0 && r != DAV1D_ERR(EAGAIN)) {
+      dav1d_data_unref(&data);
+      return Dav1dFailure(r, "bad data");
+    }
+    if (const Status s = take(); !s.ok()) {
+      dav1d_data_unref(&data);
+      return s;
+    }
+  }
+  OIC_RETURN_IF_ERROR(take());
+  if (picture.empty()) return Truncated("AV1: the stream ends before a whole frame");
+
+  const Dav1dPicture& p = *picture;
+  if (p.p.bpc != 8) return Corrupt("AV1: ", p.p.bpc, "-bit samples (only 8-bit streams are allowed)");
+  // The frame's own sequence header rules (a stream may repeat it).
+  if (p.seq_hdr != nullptr) {
+    OIC_ASSIGN_OR_RETURN(planes, PlanesFor(*p.seq_hdr));
+  }
+  if (p.p.w <= 0 || p.p.h <= 0) return Corrupt("AV1: empty frame");
+  DecodedImage image;
+  image.width = static_cast<uint32_t>(p.p.w);
+  image.height = static_cast<uint32_t>(p.p.h);
+  if (uint64_t{image.width} * image.height > max_pixels) {
+    return LimitExceeded("AV1: a ", image.width, "x", image.height, " frame, more than the limit of ",
+                         max_pixels, " pixels");
+  }
+  planes.width = image.width;
+  planes.height = image.height;
+  for (int i = 0; i < 3; ++i) {
+    planes.plane[i] = static_cast<const uint8_t*>(p.data[i]);
+    planes.stride[i] = p.stride[i == 0 ? 0 : 1];
+  }
+  std::vector<uint8_t> rgb(size_t{3} * image.width * image.height);
+  YcbcrToRgb(planes, rgb);
+  if (planes.monochrome) {
+    image.channels = 1;
+    image.pixels.resize(size_t{image.width} * image.height);
+    for (size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = rgb[3 * i];
+  } else {
+    image.channels = 3;
+    image.pixels = std::move(rgb);
+  }
+  return image;
+}
+
+#else
+
+bool Av1DecodingAvailable() { return false; }
+
+StatusOr<DecodedImage> DecodeAv1(std::span<const uint8_t>, uint64_t) {
+  return Unsupported("AV1: this build of oic has no AV1 decoder (configured with OIC_WITH_AV1=OFF)");
+}
+
+#endif
+
+}  // namespace oic
