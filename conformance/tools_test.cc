@@ -19,6 +19,7 @@
 #include <set>
 #include <sstream>
 
+#include "codec/encoders/av1_encoder.h"
 #include "codec/encoders/image_encoder.h"
 #include "codec/encoders/octree_image_encoder.h"
 #include "codec/ingest/camera_json.h"
@@ -843,6 +844,10 @@ TEST_F(ToolsTest, UsageErrorsNameTheOptionAndWhatWasExpected) {
       {torus + " --opacity 2", "--opacity '2': expected a number in (0, 1]"},
       {torus + " --cameras ring:3", "--cameras 'ring:3': expected auto, layers, box6, sphere:N"},
       {torus + " --image-format png --jpeg-tables flat", "--jpeg-tables sets JPEG's quantization"},
+      {torus + " --image-format av1 --jpeg-tables flat", "--jpeg-tables sets JPEG's quantization, not av1's"},
+      {torus + " --av1-speed 3", "--av1-speed sets the AV1 encoder's effort; the images are jpeg"},
+      {torus + " --image-format av1 --av1-speed 11", "--av1-speed '11': expected an integer from 0 to 9"},
+      {torus + " --image-format webp", "--image-format 'webp': expected jpeg, png or av1"},
       {torus + " --bogus", "unexpected argument '--bogus'"},
       {dec_ + " " + Path("s.oic") + " --render x.png --background red",
        "--background 'red': expected R,G,B[,A] (integers 0 to 255) or #rrggbb[aa]"},
@@ -1322,6 +1327,39 @@ TEST_F(CompareTest, ReportsWhatTheDecodedPlyHolds) {
   ASSERT_EQ(bench.exit_code, 0) << bench.err;
   EXPECT_EQ(bench.out.substr(bench.out.find('\n') + 1), compare.out.substr(compare.out.find('\n') + 1));
 #endif
+}
+
+// --image-format av1 (oic's extension): the views are AV1, the colours close to the reference, and fewer
+// colour bytes than JPEG's at a quality that gives no better colour.
+TEST_F(CompareTest, Av1ViewsCarryTheColourInFewerBytesThanJpeg) {
+  if (!Av1EncodingAvailable()) GTEST_SKIP() << "built with OIC_WITH_AV1=OFF";
+  WriteReference("ref.ply", true);
+  const std::string enc = enc_ + " " + Path("ref.ply") + " -r 64 --integer-grid -q";
+  ASSERT_EQ(Run(enc + " --no-images -o " + Path("g.oic")).exit_code, 0);
+  ASSERT_EQ(Run(enc + " --image-format av1 --quality 60 -o " + Path("a.oic")).exit_code, 0);
+  ASSERT_EQ(Run(enc + " --image-format jpeg --quality 60 -o " + Path("j.oic")).exit_code, 0);
+  const RunResult info = Run(dec_ + " " + Path("a.oic") + " --info");
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("; AV1, "), std::string::npos) << info.out;
+  EXPECT_EQ(info.out.find("; JPEG, "), std::string::npos) << info.out;
+  auto y_psnr = [&](const std::string& file) {
+    const RunResult r = Run(dec_ + " " + Path(file) + " --compare " + Path("ref.ply"));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    double y = 0;
+    const size_t at = r.out.find("Y-PSNR ");
+    if (at == std::string::npos || std::sscanf(r.out.c_str() + at, "Y-PSNR %lf", &y) != 1)
+      ADD_FAILURE() << r.out;
+    return y;
+  };
+  const double av1 = y_psnr("a.oic"), jpeg = y_psnr("j.oic");
+  EXPECT_GE(av1, 38.0);
+  const size_t geometry = ReadBytes(Path("g.oic")).size();
+  const size_t av1_colour = ReadBytes(Path("a.oic")).size() - geometry;
+  const size_t jpeg_colour = ReadBytes(Path("j.oic")).size() - geometry;
+  if (av1 >= jpeg) {
+    EXPECT_LT(av1_colour, jpeg_colour) << av1 << " dB vs " << jpeg << " dB";
+  }
+  EXPECT_LT(av1_colour, jpeg_colour + jpeg_colour / 4) << av1 << " dB vs " << jpeg << " dB";
 }
 
 // A reference voxel the stream lacks: one missing, and D1 from its distance to the nearest decoded voxel.
