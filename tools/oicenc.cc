@@ -40,7 +40,7 @@ struct Options {
   uint32_t image_size = 0;  // ViewOptions: automatic
   std::string image_format = "jpeg";
   int quality = 90;
-  int av1_speed = 6;
+  int av1_speed = 4;
   bool specular = false;
   bool tbvo = false;
   bool no_images = false;
@@ -134,6 +134,7 @@ oic::StatusOr<oic::ViewOptions> ViewOptionsFor(const Options& options) {
   views.shading.specular = options.specular;
   views.tbvo = options.tbvo;
   views.image_codec = ImageCodecOf(options.image_format);
+  views.quality = options.quality;
   views.images = !options.no_images;
   views.opacity = options.opacity;
   return views;

@@ -17,7 +17,7 @@ struct EncodeOptions {
   Profile profile = Profile::kAfx;
   ImageCodec image_codec = ImageCodec::kJpeg;  // colour of every reference image; alpha is always PNG
   int jpeg_quality = 90;                       // 1..100, JPEG's and AV1's (Av1QuantizerForQuality)
-  int av1_speed = 6;                           // libaom's cpu-used, 0..9 (codec/encoders/av1_encoder.h)
+  int av1_speed = 4;                           // libaom's cpu-used, 0..9 (codec/encoders/av1_encoder.h)
   // Huffman tables fitted to each image (EncodeJpeg); false: the standard tables, as the encoder wrote
   // before (the frozen conformance streams are made that way).
   bool jpeg_optimized_tables = true;

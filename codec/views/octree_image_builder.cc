@@ -133,7 +133,14 @@ StatusOr<std::vector<Camera>> VoxelViewCameras(const Bvo& bvo, std::span<const V
   // pixels cost JPEG more than PNG: for lossy images fewer layers pay. bench/colour_rd --quick, colour bits
   // per voxel over TMC13's at equal Y-PSNR (35-41 dB): 1/100 sarah9 5.75-8.60x, voxelized bunny 2.02-3.03x;
   // 1/40 5.92-6.88x and 1.71-2.14x; 1/20 6.45-10.08x and 1.84-2.18x.
-  if (rig.layers && options.image_codec != ImageCodec::kPng) rig.min_gain = 1.0 / 40;
+  if (rig.layers && options.image_codec == ImageCodec::kJpeg) rig.min_gain = 1.0 / 40;
+  // AV1 spends less per image and per scattered pixel than JPEG, so the rig follows the quality: at low
+  // quality the coding error dwarfs what unseen voxels lose, at high quality they dominate it. Measured on
+  // sarah9_vox9 (colour bits per voxel over TMC13's at equal Y-PSNR, speed 4): 1/20 3.03-3.05x at quality
+  // 30-40 where 1/40 gives 3.28x; 1/100 2.90-2.97x at 50-70 where 1/40 gives 3.01-3.16x.
+  if (rig.layers && options.image_codec == ImageCodec::kAv1) {
+    rig.min_gain = options.quality < 50 ? 1.0 / 20 : 1.0 / 100;
+  }
   return LayerRig(voxels, bvo.mapping(), bvo.resolution(), rig);
 }
 

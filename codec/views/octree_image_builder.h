@@ -28,6 +28,7 @@ struct ViewOptions {
   double opacity = 1.0;
   // The codec the images will be coded with: voxel views fill their unused pixels to suit it.
   ImageCodec image_codec = ImageCodec::kPng;
+  int quality = 90;  // the lossy codec's quality (1..100): the layered rig of AV1 voxel views follows it
 };
 
 // About one pixel per voxel across the cube: R clamped to [64, 512].
