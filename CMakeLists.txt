@@ -41,6 +41,17 @@ option(OIC_WITH_AV1 "AV1 reference images (dav1d to decode, libaom to encode)" O
 if(OIC_WITH_AV1)
   pkg_check_modules(DAV1D REQUIRED IMPORTED_TARGET dav1d)
   pkg_check_modules(AOM REQUIRED IMPORTED_TARGET aom)
+  # The decoder loads dav1d when it meets an AV1 stream (decoder/av1_decoder.cc), by the soname it was built
+  # against.
+  find_library(OIC_DAV1D_LIBRARY NAMES dav1d HINTS ${DAV1D_LIBRARY_DIRS} REQUIRED)
+  execute_process(COMMAND ${CMAKE_READELF} -d ${OIC_DAV1D_LIBRARY} OUTPUT_VARIABLE dav1d_dynamic
+                  RESULT_VARIABLE dav1d_readelf)
+  string(REGEX MATCH "Library soname: \\[([^]]+)\\]" dav1d_soname_line "${dav1d_dynamic}")
+  set(OIC_DAV1D_SONAME "${CMAKE_MATCH_1}")
+  if(NOT dav1d_readelf EQUAL 0 OR OIC_DAV1D_SONAME STREQUAL "")
+    message(FATAL_ERROR "cannot read the soname of ${OIC_DAV1D_LIBRARY} with ${CMAKE_READELF}")
+  endif()
+  message(STATUS "AV1: dav1d loaded at run time as ${OIC_DAV1D_SONAME}, libaom linked")
 endif()
 find_package(glm CONFIG REQUIRED)
 find_package(assimp CONFIG REQUIRED)

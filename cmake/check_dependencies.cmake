@@ -1,7 +1,8 @@
 # ctest tools_dependencies: the shared libraries oicdec, oicenc and the format libraries need at start-up (their
 # DT_NEEDED entries) leave out the expensive ones (docs/performance.md, start-up). OpenImageIO (some 260 libraries
 # with it on Debian 12) only ever comes through the run-time module oic_oiio.so; OpenEXR only as its C library
-# OpenEXRCore, not the C++ Imf/Iex/IlmThread/Imath ones; assimp only in oicenc.
+# OpenEXRCore, not the C++ Imf/Iex/IlmThread/Imath ones; assimp only in oicenc; dav1d never (the decoder loads it
+# when it meets an AV1 image) and libaom only in oicenc.
 #   cmake -DREADELF=readelf -DOICDEC=oicdec -DOICENC=oicenc -DPROBE=link_probe [-DOICDEC_STATIC_LIBSTDCXX=ON]
 #         -P check_dependencies.cmake
 # PROBE is a program that links oic::encoders and oic::decoder alone (conformance/link_probe.cc).
@@ -15,7 +16,7 @@ endforeach()
 set(cpp_openexr "libOpenEXR-|libOpenEXRUtil-|libIex-|libIlmThread-|libImath-")
 # program, then the pattern of library names it must not need.
 set(rules
-  "${OICDEC}" "libOpenImageIO|libassimp|${cpp_openexr}"
+  "${OICDEC}" "libOpenImageIO|libassimp|libdav1d|libaom|${cpp_openexr}"
   "${OICENC}" "libOpenImageIO|${cpp_openexr}"
   "${PROBE}" "libOpenImageIO|libassimp|libOpenEXR")
 list(LENGTH rules count)

@@ -1,8 +1,11 @@
 oic_sources(decoder_sources decoder_tests ${CMAKE_CURRENT_SOURCE_DIR})
 # libpng and libjpeg-turbo only behind the image adapter (decoder/image_decoder.*).
 oic_add_library(decoder SOURCES ${decoder_sources} PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG Threads::Threads)
+# dav1d: its headers only; decoder/av1_decoder.cc loads the library itself when an AV1 stream needs it.
 if(OIC_WITH_AV1)
-  target_link_libraries(oic_decoder PRIVATE PkgConfig::DAV1D)
+  target_include_directories(oic_decoder SYSTEM PRIVATE ${DAV1D_INCLUDE_DIRS})
+  target_compile_definitions(oic_decoder PRIVATE OIC_DAV1D_SONAME="${OIC_DAV1D_SONAME}")
+  target_link_libraries(oic_decoder PRIVATE ${CMAKE_DL_LIBS})
 endif()
 target_compile_definitions(oic_decoder PRIVATE OIC_HAVE_DAV1D=$<BOOL:${OIC_WITH_AV1}>)
 target_include_directories(oic_decoder PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -21,7 +24,9 @@ target_include_directories(oic PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_D
                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(oic PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG Threads::Threads)
 if(OIC_WITH_AV1)
-  target_link_libraries(oic PRIVATE PkgConfig::DAV1D)
+  target_include_directories(oic SYSTEM PRIVATE ${DAV1D_INCLUDE_DIRS})
+  target_compile_definitions(oic PRIVATE OIC_DAV1D_SONAME="${OIC_DAV1D_SONAME}")
+  target_link_libraries(oic PRIVATE ${CMAKE_DL_LIBS})
 endif()
 target_compile_definitions(oic PRIVATE OIC_HAVE_DAV1D=$<BOOL:${OIC_WITH_AV1}>)
 target_compile_definitions(oic PRIVATE OIC_VERSION="${PROJECT_VERSION}")

@@ -4,11 +4,14 @@
 
 #if OIC_HAVE_DAV1D
 #include <dav1d/dav1d.h>
+#include <dlfcn.h>
 
 #include <cerrno>
 #include <climits>
 #include <cstring>
 #include <memory>
+#include <string>
+#include <variant>
 #endif
 
 namespace oic {
@@ -16,26 +19,76 @@ namespace oic {
 #if OIC_HAVE_DAV1D
 namespace {
 
-struct ContextCloser {
-  void operator()(Dav1dContext* c) const { dav1d_close(&c); }
+// dav1d is loaded when the first AV1 stream is met, not at start-up: most streams hold PNG or JPEG, and
+// linking it would cost every run of oicdec a third of a MiB of RSS (docs/performance.md, start-up).
+struct Dav1dApi {
+  decltype(&dav1d_default_settings) default_settings;
+  decltype(&dav1d_open) open;
+  decltype(&dav1d_parse_sequence_header) parse_sequence_header;
+  decltype(&dav1d_send_data) send_data;
+  decltype(&dav1d_get_picture) get_picture;
+  decltype(&dav1d_close) close;
+  decltype(&dav1d_picture_unref) picture_unref;
+  decltype(&dav1d_data_wrap) data_wrap;
+  decltype(&dav1d_data_unref) data_unref;
+};
+
+// The library's functions, or why they cannot be had. Loaded once per process and never unloaded.
+const std::variant<Dav1dApi, std::string>& LoadedDav1d() {
+  static const std::variant<Dav1dApi, std::string> loaded = []() -> std::variant<Dav1dApi, std::string> {
+    void* library = dlopen(OIC_DAV1D_SONAME, RTLD_NOW | RTLD_LOCAL);
+    if (library == nullptr) {
+      const char* why = dlerror();
+      return std::string("cannot load " OIC_DAV1D_SONAME ": ") + (why ? why : "unknown reason");
+    }
+    Dav1dApi api{};
+    std::string missing;
+    auto find = [&](auto& function, const char* name) {
+      void* symbol = dlsym(library, name);
+      if (symbol == nullptr) missing = name;
+      function = reinterpret_cast<std::remove_reference_t<decltype(function)>>(symbol);
+    };
+    find(api.default_settings, "dav1d_default_settings");
+    find(api.open, "dav1d_open");
+    find(api.parse_sequence_header, "dav1d_parse_sequence_header");
+    find(api.send_data, "dav1d_send_data");
+    find(api.get_picture, "dav1d_get_picture");
+    find(api.close, "dav1d_close");
+    find(api.picture_unref, "dav1d_picture_unref");
+    find(api.data_wrap, "dav1d_data_wrap");
+    find(api.data_unref, "dav1d_data_unref");
+    if (!missing.empty()) return OIC_DAV1D_SONAME " has no " + missing;
+    return api;
+  }();
+  return loaded;
+}
+
+class ContextCloser {
+ public:
+  explicit ContextCloser(const Dav1dApi* api = nullptr) : api_(api) {}
+  void operator()(Dav1dContext* c) const { api_->close(&c); }
+
+ private:
+  const Dav1dApi* api_;
 };
 using Context = std::unique_ptr<Dav1dContext, ContextCloser>;
 
 // A picture dav1d gave us, released with its context still open.
 class Picture {
  public:
-  Picture() { std::memset(&picture_, 0, sizeof picture_); }
+  explicit Picture(const Dav1dApi& api) : api_(api) { std::memset(&picture_, 0, sizeof picture_); }
   ~Picture() { Reset(); }
   Picture(const Picture&) = delete;
   Picture& operator=(const Picture&) = delete;
   void Reset() {
-    if (picture_.data[0] != nullptr) dav1d_picture_unref(&picture_);
+    if (picture_.data[0] != nullptr) api_.picture_unref(&picture_);
   }
   Dav1dPicture* get() { return &picture_; }
   const Dav1dPicture& operator*() const { return picture_; }
   bool empty() const { return picture_.data[0] == nullptr; }
 
  private:
+  const Dav1dApi& api_;
   Dav1dPicture picture_;
 };
 
@@ -85,12 +138,15 @@ StatusOr<YcbcrPlanes> PlanesFor(const Dav1dSequenceHeader& seq) {
 
 }  // namespace
 
-bool Av1DecodingAvailable() { return true; }
+bool Av1DecodingAvailable() { return std::holds_alternative<Dav1dApi>(LoadedDav1d()); }
 
 StatusOr<DecodedImage> DecodeAv1(std::span<const uint8_t> bytes, uint64_t max_pixels) {
+  const auto& loaded = LoadedDav1d();
+  if (const auto* why = std::get_if<std::string>(&loaded)) return Unsupported("AV1: ", *why);
+  const Dav1dApi& dav1d = std::get<Dav1dApi>(loaded);
   if (bytes.empty()) return Truncated("AV1: empty stream");
   Dav1dSequenceHeader seq;
-  if (const int r = dav1d_parse_sequence_header(&seq, bytes.data(), bytes.size()); r != 0) {
+  if (const int r = dav1d.parse_sequence_header(&seq, bytes.data(), bytes.size()); r != 0) {
     if (r == DAV1D_ERR(ENOENT)) return Corrupt("AV1: no sequence header");
     return Dav1dFailure(r, "bad sequence header");
   }
@@ -102,7 +158,7 @@ StatusOr<DecodedImage> DecodeAv1(std::span<const uint8_t> bytes, uint64_t max_pi
   OIC_ASSIGN_OR_RETURN(YcbcrPlanes planes, PlanesFor(seq));
 
   Dav1dSettings settings;
-  dav1d_default_settings(&settings);
+  dav1d.default_settings(&settings);
   settings.n_threads = 1;
   settings.max_frame_delay = 1;
   settings.apply_grain = 0;
@@ -111,36 +167,36 @@ StatusOr<DecodedImage> DecodeAv1(std::span<const uint8_t> bytes, uint64_t max_pi
   settings.strict_std_compliance = 1;
   settings.logger.callback = nullptr;
   Dav1dContext* raw = nullptr;
-  if (const int r = dav1d_open(&raw, &settings); r < 0) return Dav1dFailure(r, "cannot open the decoder");
-  const Context context(raw);
+  if (const int r = dav1d.open(&raw, &settings); r < 0) return Dav1dFailure(r, "cannot open the decoder");
+  const Context context(raw, ContextCloser(&dav1d));
 
   Dav1dData data;
   std::memset(&data, 0, sizeof data);
   // The bytes outlive the decode: nothing for dav1d to free.
-  if (const int r = dav1d_data_wrap(
+  if (const int r = dav1d.data_wrap(
           &data, bytes.data(), bytes.size(), [](const uint8_t*, void*) {}, nullptr);
       r < 0) {
     return Dav1dFailure(r, "cannot take the data");
   }
-  Picture picture, extra;
+  Picture picture(dav1d), extra(dav1d);
   // Take every picture the data makes: sending stops (EAGAIN) while a picture waits to be taken.
   auto take = [&]() -> Status {
     while (true) {
       Picture& into = picture.empty() ? picture : extra;
-      const int r = dav1d_get_picture(context.get(), into.get());
+      const int r = dav1d.get_picture(context.get(), into.get());
       if (r == DAV1D_ERR(EAGAIN)) return Status::Ok();
       if (r < 0) return Dav1dFailure(r, "bad frame");
       if (&into == &extra) return Corrupt("AV1: more than one frame");
     }
   };
   while (data.sz > 0) {
-    const int r = dav1d_send_data(context.get(), &data);
+    const int r = dav1d.send_data(context.get(), &data);
     if (r < 0 && r != DAV1D_ERR(EAGAIN)) {
-      dav1d_data_unref(&data);
+      dav1d.data_unref(&data);
       return Dav1dFailure(r, "bad data");
     }
     if (const Status s = take(); !s.ok()) {
-      dav1d_data_unref(&data);
+      dav1d.data_unref(&data);
       return s;
     }
   }
