@@ -1,15 +1,22 @@
 oic_sources(decoder_sources decoder_tests ${CMAKE_CURRENT_SOURCE_DIR})
-# libpng and libjpeg-turbo only behind the image adapter (decoder/image_decoder.*).
-oic_add_library(decoder SOURCES ${decoder_sources} PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG Threads::Threads)
-# dav1d: its headers only; decoder/av1_decoder.cc loads the library itself when an AV1 stream needs it.
-if(OIC_WITH_AV1)
-  target_include_directories(oic_decoder SYSTEM PRIVATE ${DAV1D_INCLUDE_DIRS})
-  target_compile_definitions(oic_decoder PRIVATE OIC_DAV1D_SONAME="${OIC_DAV1D_SONAME}")
-  target_link_libraries(oic_decoder PRIVATE ${CMAKE_DL_LIBS})
-endif()
-target_compile_definitions(oic_decoder PRIVATE OIC_HAVE_DAV1D=$<BOOL:${OIC_WITH_AV1}>)
+
+# What both builds of the decoder's sources need besides them: libpng and libjpeg-turbo behind the image adapter
+# (decoder/image_decoder.*), and dav1d's headers (decoder/av1_decoder.cc loads the library itself when an AV1
+# stream needs it).
+function(oic_decoder_dependencies target)
+  target_link_libraries(${target} PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG Threads::Threads)
+  target_compile_definitions(${target} PRIVATE OIC_VERSION="${PROJECT_VERSION}"
+                                               OIC_HAVE_DAV1D=$<BOOL:${OIC_WITH_AV1}>)
+  if(OIC_WITH_AV1)
+    target_include_directories(${target} SYSTEM PRIVATE ${DAV1D_INCLUDE_DIRS})
+    target_compile_definitions(${target} PRIVATE OIC_DAV1D_SONAME="${OIC_DAV1D_SONAME}")
+    target_link_libraries(${target} PRIVATE ${CMAKE_DL_LIBS})
+  endif()
+endfunction()
+
+oic_add_library(decoder SOURCES ${decoder_sources})
+oic_decoder_dependencies(oic_decoder)
 target_include_directories(oic_decoder PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_compile_definitions(oic_decoder PRIVATE OIC_VERSION="${PROJECT_VERSION}")
 
 # liboic.so: the C API (include/oic/oic.h) and the decoder behind it, for embedders. The same sources compiled
 # again, position independent with hidden visibility; the version script exports only oic_* (hidden visibility
@@ -22,14 +29,7 @@ oic_target_defaults(oic)
 set_property(TARGET oic PROPERTY INTERFACE_COMPILE_FEATURES)
 target_include_directories(oic PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(oic PRIVATE ZLIB::ZLIB PNG::PNG PkgConfig::TURBOJPEG Threads::Threads)
-if(OIC_WITH_AV1)
-  target_include_directories(oic SYSTEM PRIVATE ${DAV1D_INCLUDE_DIRS})
-  target_compile_definitions(oic PRIVATE OIC_DAV1D_SONAME="${OIC_DAV1D_SONAME}")
-  target_link_libraries(oic PRIVATE ${CMAKE_DL_LIBS})
-endif()
-target_compile_definitions(oic PRIVATE OIC_HAVE_DAV1D=$<BOOL:${OIC_WITH_AV1}>)
-target_compile_definitions(oic PRIVATE OIC_VERSION="${PROJECT_VERSION}")
+oic_decoder_dependencies(oic)
 target_link_options(oic PRIVATE "LINKER:--version-script=${oic_exports_map}")
 if(NOT OIC_SANITIZE AND NOT OIC_ENABLE_FUZZERS)
   # Every dependency named at link time. Not with sanitizers: their runtime comes with the executable.

@@ -72,44 +72,41 @@ TEST(YcbcrTest, IdentityMatrixIsGbr) {
   EXPECT_EQ(Convert(10, 20, 30, YcbcrMatrix::kIdentity), (std::array<uint8_t, 3>{30, 10, 20}));
 }
 
-// The triangle filter: each chroma sample centred on the two (four) pixels it covers, 3:1 towards the nearer
-// neighbour, edges repeated.
-TEST(YcbcrTest, SubsampledChromaIsTriangleFiltered) {
-  // 4:2:2, width 4: Cb samples 0 and 255 under pixels 0-1 and 2-3; identity puts Cb in blue.
+// The blue channel of a picture whose Cb plane is `cb` (identity matrix: blue is Cb), Y and Cr 0.
+std::vector<int> BlueOf(uint32_t width, uint32_t height, int shift_x, int shift_y,
+                        const std::vector<uint8_t>& cb) {
   YcbcrPlanes p;
-  p.width = 4;
-  p.height = 1;
-  p.shift_x = 1;
+  p.width = width;
+  p.height = height;
+  p.shift_x = shift_x;
+  p.shift_y = shift_y;
   p.matrix = YcbcrMatrix::kIdentity;
-  const std::vector<uint8_t> y(4, 0), cb{0, 255}, cr{0, 0};
+  const std::vector<uint8_t> y(size_t{width} * height, 0), cr(cb.size(), 0);
   p.plane[0] = y.data();
   p.plane[1] = cb.data();
   p.plane[2] = cr.data();
-  p.stride[0] = 4;
-  p.stride[1] = p.stride[2] = 2;
-  std::vector<uint8_t> rgb(12);
+  p.stride[0] = width;
+  p.stride[1] = p.stride[2] = (width + static_cast<uint32_t>(shift_x)) >> shift_x;
+  std::vector<uint8_t> rgb(3 * y.size());
   YcbcrToRgb(p, rgb);
-  EXPECT_EQ(rgb[2], 0);
-  EXPECT_EQ(rgb[5], 64);   // (3 * 0 + 255 + 2) / 4
-  EXPECT_EQ(rgb[8], 191);  // (3 * 255 + 0 + 2) / 4
-  EXPECT_EQ(rgb[11], 255);
+  std::vector<int> blue;
+  for (size_t i = 0; i < y.size(); ++i) blue.push_back(rgb[3 * i + 2]);
+  return blue;
+}
+
+// The triangle filter: each chroma sample centred on the two (four) pixels it covers, 3:1 towards the nearer
+// neighbour, edges repeated.
+TEST(YcbcrTest, SubsampledChromaIsTriangleFiltered) {
+  // 4:2:2, width 4: Cb samples 0 and 255 under pixels 0-1 and 2-3.
+  EXPECT_EQ(BlueOf(4, 1, 1, 0, {0, 255}), (std::vector<int>{0, 64, 191, 255}));  // (3 a + b + 2) / 4
 
   // 4:2:0, 3x3 (odd: a 2x2 chroma plane), the same filter in both directions.
-  p.width = p.height = 3;
-  p.shift_x = p.shift_y = 1;
-  const std::vector<uint8_t> y3(9, 0), cb3{0, 0, 0, 160}, cr3(4, 0);
-  p.plane[0] = y3.data();
-  p.plane[1] = cb3.data();
-  p.plane[2] = cr3.data();
-  p.stride[0] = 3;
-  p.stride[1] = p.stride[2] = 2;
-  std::vector<uint8_t> rgb3(27);
-  YcbcrToRgb(p, rgb3);
-  auto blue = [&](int x, int yy) { return int{rgb3[3 * (3 * yy + x) + 2]}; };
-  EXPECT_EQ(blue(0, 0), 0);
-  EXPECT_EQ(blue(1, 1), (160 + 8) / 16);      // 1/16 of the diagonal sample
-  EXPECT_EQ(blue(2, 1), (3 * 160 + 8) / 16);  // 3/16: beside it
-  EXPECT_EQ(blue(2, 2), (9 * 160 + 8) / 16);  // its own, 3/4 in each direction
+  const std::vector<int> blue = BlueOf(3, 3, 1, 1, {0, 0, 0, 160});
+  auto at = [&](int x, int y) { return blue[static_cast<size_t>(3 * y + x)]; };
+  EXPECT_EQ(at(0, 0), 0);
+  EXPECT_EQ(at(1, 1), (160 + 8) / 16);      // 1/16 of the diagonal sample
+  EXPECT_EQ(at(2, 1), (3 * 160 + 8) / 16);  // 3/16: beside it
+  EXPECT_EQ(at(2, 2), (9 * 160 + 8) / 16);  // its own, 3/4 in each direction
 }
 
 TEST(YcbcrTest, MonochromeHasNeutralChroma) {
