@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,7 @@
 #include <set>
 
 #include "codec/encoders/afx_bvo_encoder.h"
+#include "codec/encoders/av1_encoder.h"
 #include "codec/encoders/byte_writer.h"
 #include "codec/encoders/container_writer.h"
 #include "codec/encoders/image_encoder.h"
@@ -514,18 +516,100 @@ void UnsetJpegEnvironment() {
   for (const char* name : {"TJ_OPTIMIZE", "TJ_ARITHMETIC", "TJ_RESTART", "TJ_PROGRESSIVE"}) ::unsetenv(name);
 }
 
+// ---- AV1 colour streams (bitstreams/README.md, "AV1 colour streams") ----
+
+constexpr std::string_view kBase64Alphabet =
+    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+// RFC 4648 base64 to bytes: how the frozen streams are written down. Only the definitions' own constants
+// come here, so a character outside the alphabet is a bug in them.
+std::vector<uint8_t> FromBase64(std::string_view text) {
+  std::vector<uint8_t> out;
+  uint32_t bits = 0;
+  int held = 0;
+  for (const char c : text) {
+    if (c == '=') break;
+    const size_t value = kBase64Alphabet.find(c);
+    if (value == std::string_view::npos) {
+      std::fprintf(stderr, "conformance definitions: '%c' in a frozen AV1 stream is not base64\n", c);
+      std::abort();
+    }
+    bits = (bits << 6 | static_cast<uint32_t>(value)) & 0xFFFFFF;
+    held += 6;
+    if (held >= 8) {
+      held -= 8;
+      out.push_back(static_cast<uint8_t>(bits >> held));
+    }
+  }
+  return out;
+}
+
+// voxel_views_r16_layers_av1.oic's colour streams, one per image in camera order, as kAv1FrozenEncoder wrote
+// them through EncodeAv1 (quality 60, speed 4). make_conformance --print-av1 prints them from this build.
+constexpr std::string_view kVoxelViewsAv1Frozen[] = {
+    "EgAKCRgM4hkgIaAwgDI4FkAAAEAAw9rt7uH0yhdXIBaAcV7GNwuSRqHMKrvt96yK7bkjxvWIx0oZrt9E8CCEPQ8pAof5wPA=",
+    "EgAKCRgM6pkgIaAwgDJHFkAAAEBAycanpLMvQB1y+uLLGY22ta5x3yDcr66kb4uVbV5XgN+zvIM6R8D+oOdG4MBjHcksiXO6"
+    "KVh5hGj4NUvbtCEHsxA=",
+    "EgAKCRgM81kgIaAwgDJjFkAAAEBAzRe59taUk9r2R+hBnZVauGnQ6RvXVy3f6eDhoAh0PsdG4M8IGhQtNDQbh/swALXj8flO"
+    "qF8cRq/2EyIh1PM9+Hph0TrzLFpaDS9iM85p3d83iiDc22bBB/kxwfUg",
+    "EgAKCRgM81kgIaAwgDJqFkAAAEBAzTnLkA8gw4X6gTuIEEBu+LFgxpKz4zhMTiO+XIV79euMrEGRYQ/NOf3S7dHJaBtma5c8"
+    "4xbDezgt+mIswKtJIbuoT4syKVwq1EB/zoAnMWu02KeGZ8gDBKxRi3DJ4iQ4pWbb0A==",
+    "EgAKCRgM81kgIaAwgDJQFkAAAEBA+ZNF7ijbljDkC31gG+r0lXqYUeTwzQEgLqpcF3bIo8mlOgwza2GrABgRDyi2wxlc6neZ"
+    "G4Ktw/zakwFOb6ukrOz0OOYftWWIEp8=",
+    "EgAKCRgM7xkgIaAwgDJKFkAAAEBA+ZNd0n1B3C/tBtd3oQovTdWcCSJnKtCsA3km1kZglC+40PnLMRzZFMHfJefpBCF0R9qq"
+    "qXLCR7hwV/D1gRV9+t9sCyA=",
+    "EgAKCRgM81kgIaAwgDJbFkABBAAEBMPW6JdBIm4B1mLFNc7TZsfncUG5WSfUnYtN+qiHcAZep8Xa545cUqCDWQDyCs9+pMSy"
+    "ylGmxAvlOPDD8NHAug99lTM+xc6NUq8SG1qa3CzH7QvdUA==",
+    "EgAKCRgM81kgIaAwgDJTFkAHHAIEAP43fymJwne/1sHSBOt7apvgvwVfPO730jTXY5NlvK42XhBeu0gBxP1TcyXGdFbwkTme"
+    "0LoBvZmQ9JcJ2rwiOFobIMQvpW2cCq6o44w=",
+    "EgAKCRgM7xkgIaAwgDJXFkAAAEBAzVboIOhUB2b/oc8OtM+NJKFE0vWSy0DXUAc4PS5kMiM8kEzI5QIVK0boVYrQMuqcaokO"
+    "OKiXLYe9bXJjKqwNfkhBPyUCroqjgMfofzkdkXTK",
+    "EgAKCRgM7xkgIaAwgDJoFkAEEAAEBM5uJJyb+uwk4lgJQrQFVcw1KBGIpgeeeiVCJIPb3IU2aV4XCsF/bHR27w09va29fWxV"
+    "9lUfhGEBqWMUdTJ5T737SRmbo6zjBhajiEFProvcTkd6WBJX8RHC1wzfvMeFmAQ=",
+    "EgAKCRgM7xkgIaAwgDJTFkAAAEBAw8KogknMBuvbqBlfd+IyL3R7S1Oq32bwOez/FddStpoR+XAwArjVtXVRVZ80Lk43m/UK"
+    "T93H0/rJ9T45FfC0DzqmEE5D8Bbmi0xjgNA=",
+    "EgAKCRgM6pkgIaAwgDJHFkAAAEBAzVbvYwsV6Ae3zbDVQ24WyvFbLE7oqjgC//XQENv7F2NqZS0nlNHktvK8YyqLtNOLSEfL"
+    "qAPQQUhg+NkrLYYLsoA=",
+};
+
+}  // namespace
+
+namespace {
+
+// Sphere shells about voxel `centre`, one per radius, in the integer grid of the cube [0, resolution)^3.
+StatusOr<Bvo> Shells(uint32_t resolution, const std::array<int64_t, 3>& centre,
+                     std::initializer_list<int64_t> radii) {
+  std::vector<Voxel> voxels;
+  for (const int64_t radius : radii) {
+    const std::vector<Voxel> shell = SphereShell(resolution, centre, radius);
+    voxels.insert(voxels.end(), shell.begin(), shell.end());
+  }
+  return MakeBvo(resolution, voxels, CubeMapping::IntegerGrid());
+}
+
+// `bvo` with its voxel views as oicenc paints them for `codec` (`colours` per voxel in Morton order) through
+// the layered rig; with `tbvo`, a TBVO naming each voxel's owner.
+StatusOr<OctreeImage> WithVoxelViews(const Bvo& bvo, std::span<const Rgba8> colours, ImageCodec codec,
+                                     bool tbvo) {
+  const std::vector<Voxel> ordered = bvo.ToVoxels();
+  OIC_ASSIGN_OR_RETURN(VoxelViewImages views,
+                       PaintVoxelViews(ordered, colours, bvo.mapping(),
+                                       LayerRig(ordered, bvo.mapping(), bvo.resolution()), codec));
+  OctreeImage image;
+  image.bvo = bvo;
+  if (tbvo) image.voxel_image_index = OwnerImageIndex(views);
+  image.cameras = std::move(views.cameras);
+  image.images = std::move(views.images);
+  image.voxel_views = true;
+  return image;
+}
+
 }  // namespace
 
 // Voxel views (docs/bitstream.md §5): two nested shells, three voxels thick, with a colour per voxel that no
 // neighbour predicts, through the layered rig as oicenc makes it: lossless PNG, and JPEG with a TBVO.
 Status AddVoxelViewStreams(std::vector<ValidStream>& suite) {
-  constexpr uint32_t kR = 32;
-  std::vector<Voxel> voxels;
-  for (const int64_t radius : {13, 12, 11, 6, 5}) {
-    const std::vector<Voxel> shell = SphereShell(kR, {16, 16, 16}, radius);
-    voxels.insert(voxels.end(), shell.begin(), shell.end());
-  }
-  OIC_ASSIGN_OR_RETURN(const Bvo bvo, MakeBvo(kR, voxels, CubeMapping::IntegerGrid()));
+  OIC_ASSIGN_OR_RETURN(const Bvo bvo, Shells(32, {16, 16, 16}, {13, 12, 11, 6, 5}));
   const std::vector<Voxel> ordered = bvo.ToVoxels();
   std::vector<Rgba8> colours;
   for (const Voxel& v : ordered) {
@@ -548,15 +632,7 @@ Status AddVoxelViewStreams(std::vector<ValidStream>& suite) {
                 "voxel views (VOXV) as above, JPEG 4:2:0 (quality 60) with optimized "
                 "Huffman tables, a TBVO naming each voxel's owner, afx",
                 ImageCodec::kJpeg, true}}) {
-    OIC_ASSIGN_OR_RETURN(
-        VoxelViewImages views,
-        PaintVoxelViews(ordered, colours, bvo.mapping(), LayerRig(ordered, bvo.mapping(), kR), v.codec));
-    OctreeImage image;
-    image.bvo = bvo;
-    if (v.tbvo) image.voxel_image_index = OwnerImageIndex(views);
-    image.cameras = std::move(views.cameras);
-    image.images = std::move(views.images);
-    image.voxel_views = true;
+    OIC_ASSIGN_OR_RETURN(const OctreeImage image, WithVoxelViews(bvo, colours, v.codec, v.tbvo));
     EncodeOptions options;
     options.profile = Profile::kAfx;
     options.image_codec = v.codec;
@@ -568,7 +644,67 @@ Status AddVoxelViewStreams(std::vector<ValidStream>& suite) {
   return Status::Ok();
 }
 
-StatusOr<std::vector<ValidStream>> DefineValidStreams() {
+// libaom names its version in aom/aom_codec.h. Declared weak here, so that a build without AV1
+// (OIC_WITH_AV1=OFF: no libaom linked) links as well and names none.
+extern "C" const char* aom_codec_version_str(void) __attribute__((weak));
+
+std::string Av1EncoderName() {
+  if (!Av1EncodingAvailable() || aom_codec_version_str == nullptr) return "";
+  return StrCat("libaom ", aom_codec_version_str());
+}
+
+namespace {
+
+// Voxel views in AV1 (oic's colour_codec 3): three shells about a centre off the cube's, so the cube clips
+// the outer two and the cropped views come out odd and even, square and not; colour ramps with a checker, for
+// edges. The views are coded 4:2:0 at quality 60 by libaom, and those colour streams are frozen (Av1Source).
+Status AddAv1VoxelViewStream(std::vector<ValidStream>& suite, Av1Source source) {
+  constexpr char kName[] = "voxel_views_r16_layers_av1.oic";
+  OIC_ASSIGN_OR_RETURN(const Bvo bvo, Shells(16, {5, 9, 10}, {7, 6, 3}));
+  std::vector<Rgba8> colours;
+  for (const Voxel& v : bvo.ToVoxels()) {
+    const Rgb rgb = VoxelColour(v, bvo.resolution());
+    colours.push_back({rgb[0], rgb[1], rgb[2], 255});
+  }
+  OIC_ASSIGN_OR_RETURN(const OctreeImage image, WithVoxelViews(bvo, colours, ImageCodec::kAv1, false));
+  EncodeOptions options;
+  options.profile = Profile::kAfx;
+  options.image_codec = ImageCodec::kAv1;
+  options.jpeg_quality = 60;
+  options.av1_speed = 4;
+  ValidStream stream{kName,
+                     "voxel views (VOXV) in AV1 (oic's colour_codec 3): three shells the cube clips, the "
+                     "layered rig, cropped opaque 4:2:0 views in odd and even sizes, quality 60, afx",
+                     "encoder",
+                     {},
+                     source == Av1Source::kFrozen ? kAv1FrozenEncoder : Av1EncoderName()};
+  if (source == Av1Source::kEncodeNow) {
+    auto bytes = EncodeOctreeImage(image, options);
+    if (!bytes.ok()) return bytes.status().WithContext(StrCat(kName, ": "));
+    stream.bytes = std::move(bytes).value();
+  } else {
+    // The encoder's stream with the frozen colour streams in its IMAG chunks: what it wrote with libaom
+    // kAv1FrozenEncoder. (The PNG coding only lays the chunks out.)
+    if (image.images.size() != std::size(kVoxelViewsAv1Frozen)) {
+      return InvalidArgument(kName, ": ", image.images.size(), " views for ", std::size(kVoxelViewsAv1Frozen),
+                             " frozen AV1 streams");
+    }
+    options.image_codec = ImageCodec::kPng;
+    OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> laid_out, EncodeOctreeImage(image, options));
+    OIC_ASSIGN_OR_RETURN(std::vector<Chunk> chunks, Split(laid_out));
+    for (uint32_t k = 0; k < image.images.size(); ++k) {
+      Payload(chunks, kChunkImage, static_cast<int>(k)) =
+          ImagePayload(k, ImageCodec::kAv1, AlphaMode::kOpaque, FromBase64(kVoxelViewsAv1Frozen[k]), {});
+    }
+    stream.bytes = Assemble(chunks);
+  }
+  suite.push_back(std::move(stream));
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<std::vector<ValidStream>> DefineValidStreams(Av1Source av1) {
   UnsetJpegEnvironment();
   std::vector<ValidStream> suite;
   auto encoded = [&](const std::string& name, const std::string& exercises, const OctreeImage& image,
@@ -752,7 +888,33 @@ StatusOr<std::vector<ValidStream>> DefineValidStreams() {
          "and CAMS, grey PNG, grey+alpha PNG, grey JPEG with an alpha plane; TBVO, afx",
          "assembled", std::move(bytes)});
   }
+  OIC_RETURN_IF_ERROR(AddAv1VoxelViewStream(suite, av1));
   return suite;
+}
+
+StatusOr<std::vector<std::vector<uint8_t>>> Av1ColourStreams(std::span<const uint8_t> file) {
+  OIC_ASSIGN_OR_RETURN(const std::vector<Chunk> chunks, Split(file));
+  std::vector<std::vector<uint8_t>> streams;
+  for (const Chunk& c : chunks) {
+    if (c.type != kChunkImage || c.payload.size() < kImageColour) continue;
+    if (Get(c.payload, kImageCodec) == static_cast<uint8_t>(ImageCodec::kAv1)) {
+      streams.push_back(SplitImage(c.payload).colour);
+    }
+  }
+  return streams;
+}
+
+std::string Base64(std::span<const uint8_t> bytes) {
+  std::string out;
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const size_t n = std::min<size_t>(3, bytes.size() - i);
+    uint32_t group = 0;
+    for (size_t k = 0; k < 3; ++k) group = group << 8 | (k < n ? bytes[i + k] : 0u);
+    for (size_t k = 0; k < 4; ++k) {
+      out += k <= n ? kBase64Alphabet[(group >> (18 - 6 * k)) & 63] : '=';
+    }
+  }
+  return out;
 }
 
 // ---- The malformed streams ----
@@ -771,6 +933,8 @@ struct MalformedBases {
   std::vector<Chunk> clipped_chunks;  // R = 33, raw
   std::vector<Chunk> opaque_chunks;   // 6 orthographic cameras, opaque RGB PNGs, raw
   std::vector<Chunk> empty_chunks;    // an empty octree with 2 opaque PNG views
+  std::vector<Chunk> tiny_chunks;     // R = 2, raw, no images
+  std::vector<Chunk> av1_chunks;      // AV1 voxel views, 12 opaque images
 };
 
 StatusOr<MalformedBases> LoadBases(const std::vector<ValidStream>& valid) {
@@ -787,7 +951,9 @@ StatusOr<MalformedBases> LoadBases(const std::vector<ValidStream>& valid) {
   const std::vector<uint8_t>* clipped = base("box_r33_raw.oic");
   const std::vector<uint8_t>* opaque = base("block_r16_box6_png_opaque_tbvo_raw.oic");
   const std::vector<uint8_t>* empty = base("empty_r8_png_images.oic");
-  if (!afx || !raw || !png || !jpeg || !clipped || !opaque || !empty) {
+  const std::vector<uint8_t>* tiny = base("tiny_r2_raw.oic");
+  const std::vector<uint8_t>* av1 = base("voxel_views_r16_layers_av1.oic");
+  if (!afx || !raw || !png || !jpeg || !clipped || !opaque || !empty || !tiny || !av1) {
     return InvalidArgument("the malformed streams' base streams are missing from the valid suite");
   }
   MalformedBases b;
@@ -801,6 +967,8 @@ StatusOr<MalformedBases> LoadBases(const std::vector<ValidStream>& valid) {
   OIC_ASSIGN_OR_RETURN(b.clipped_chunks, Split(*clipped));
   OIC_ASSIGN_OR_RETURN(b.opaque_chunks, Split(*opaque));
   OIC_ASSIGN_OR_RETURN(b.empty_chunks, Split(*empty));
+  OIC_ASSIGN_OR_RETURN(b.tiny_chunks, Split(*tiny));
+  OIC_ASSIGN_OR_RETURN(b.av1_chunks, Split(*av1));
   return b;
 }
 
@@ -1540,7 +1708,93 @@ void AddOutgrowingBombs(MalformedSuite& s) {
   }
 }
 
-// Not an .oic file at all (added last).
+// ---- AV1 colour streams (oic's colour_codec 3) ----
+
+// Where the first OBU of `type` starts in an AV1 colour stream (AV1 5.3: a header byte, an extension byte
+// when its flag is set, then the payload size as leb128); the definitions only ask for OBUs their streams
+// have.
+size_t Av1ObuAt(const std::vector<uint8_t>& stream, int type) {
+  for (size_t at = 0; at < stream.size();) {
+    const uint8_t header = stream[at];
+    if (((header >> 3) & 15) == type) return at;
+    size_t p = at + 1 + ((header >> 2) & 1);
+    uint64_t size = 0;
+    for (int shift = 0; p < stream.size(); shift += 7) {
+      size |= uint64_t{stream[p] & 0x7Fu} << shift;
+      if ((stream[p++] & 0x80) == 0) break;
+    }
+    at = p + size;
+  }
+  std::fprintf(stderr, "conformance definitions: no OBU of type %d in an AV1 stream\n", type);
+  std::abort();
+}
+constexpr int kObuSequenceHeader = 1, kObuFrame = 6;
+
+// The AV1 faults' base, a few hundred bytes: tiny_r2_raw's octree with one image, the first view of
+// voxel_views_r16_layers_av1 (its 9 x 9 camera and its 71-byte AV1 colour stream).
+std::vector<Chunk> OneAv1View(const MalformedBases& b) {
+  const std::vector<uint8_t>& cameras = Payload(b.av1_chunks, kChunkCameras);
+  std::vector<uint8_t> one(cameras.begin(), cameras.begin() + static_cast<std::ptrdiff_t>(CameraRecordAt(1)));
+  Put(one, kCamerasCount, 1);
+  std::vector<Chunk> c = {{kChunkHeader, Payload(b.tiny_chunks, kChunkHeader)},
+                          {kChunkCameras, std::move(one)},
+                          {kChunkBvo, Payload(b.tiny_chunks, kChunkBvo)},
+                          {kChunkImage, Payload(b.av1_chunks, kChunkImage, 0)},
+                          {kChunkEnd, {}}};
+  Put(c[0].payload, kHeaderImageCount, 1);
+  return c;
+}
+
+void AddAv1Faults(MalformedSuite& s) {
+  const std::vector<Chunk> view = OneAv1View(s.bases);
+  auto colour = [&view](const std::function<void(std::vector<uint8_t>&)>& edit) {
+    return ColourEdited(view, 0, edit);
+  };
+  auto camera = [&view](FieldPlace field, uint64_t value) {
+    return Edited(view, [field, value](std::vector<Chunk>& c) {
+      Put(Payload(c, kChunkCameras), field, value, CameraRecordAt(0));
+    });
+  };
+  s.Add("truncated_av1_empty_stream.oic", "truncation", "an AV1 image whose colour stream is empty",
+        colour([](std::vector<uint8_t>& c) { c.clear(); }), kTruncated, "colour: AV1: empty stream");
+  s.Add("truncated_av1_sequence_header_only.oic", "truncation",
+        "an AV1 colour stream cut after its sequence header OBU: no frame",
+        colour([](std::vector<uint8_t>& c) { c.resize(Av1ObuAt(c, kObuFrame)); }), kTruncated,
+        "colour: AV1: the stream ends before a whole frame");
+  // What dav1d makes of it: the sequence header parser walks every OBU and refuses the one that runs past
+  // the end (bitstreams/README.md).
+  s.Add("truncated_av1_in_frame.oic", "truncation",
+        "an AV1 colour stream cut in the middle of its frame OBU (colour_bytes follows the cut)",
+        colour([](std::vector<uint8_t>& c) { c.resize((Av1ObuAt(c, kObuFrame) + c.size()) / 2); }), kCorrupt,
+        "colour: AV1: bad sequence header");
+  s.Add("av1_garbage.oic", "image_forms", "an AV1 image whose colour stream is 24 bytes of garbage",
+        colour([](std::vector<uint8_t>& c) {
+          c.resize(24);
+          for (size_t i = 0; i < c.size(); ++i) c[i] = static_cast<uint8_t>(i * 37 + 11);
+        }),
+        kCorrupt, "colour: AV1: bad sequence header");
+  s.Add("av1_no_sequence_header.oic", "image_forms",
+        "an AV1 colour stream without its sequence header OBU: a temporal delimiter and a frame",
+        colour([](std::vector<uint8_t>& c) {
+          const auto at = c.begin() + static_cast<std::ptrdiff_t>(Av1ObuAt(c, kObuSequenceHeader));
+          c.erase(at, c.begin() + static_cast<std::ptrdiff_t>(Av1ObuAt(c, kObuFrame)));
+        }),
+        kCorrupt, "colour: AV1: no sequence header");
+  s.Add("av1_two_frames.oic", "image_forms", "an AV1 colour stream of two temporal units, each a whole frame",
+        colour([](std::vector<uint8_t>& c) { c.insert(c.end(), c.begin(), c.end()); }), kCorrupt,
+        "colour: AV1: more than one frame");
+  s.Add("av1_alpha_in_colour.oic", "image_forms",
+        "an AV1 image with alpha mode 1 (alpha in the colour stream)",
+        Edited(view, [](std::vector<Chunk>& c) { Put(Payload(c, kChunkImage), kImageAlphaMode, 1); }),
+        kCorrupt, "alpha inside a AV1 colour stream");
+  s.Add("lie_av1_camera_wider.oic", "lying_count", "the camera says 10 pixels wide, its AV1 frame is 9",
+        camera(kCameraWidth, 10), kCorrupt, "colour is 9x9, its camera 10x9");
+  s.Add("lie_av1_camera_lower.oic", "lying_count",
+        "the camera says 8 pixels high: the AV1 sequence header allows more than that",
+        camera(kCameraHeight, 8), kCorrupt, "larger than its camera's 9x8");
+}
+
+// Not an .oic file at all (added after the bombs).
 void AddTextFile(MalformedSuite& s) {
   const std::vector<uint8_t> text = {'h', 'e', 'l', 'l', 'o'};
   s.Add("short_not_magic.oic", "magic", "a 5-byte text file: not an .oic file, and no prefix of one", text,
@@ -1568,6 +1822,7 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
   AddClaimBombs(suite);
   AddOutgrowingBombs(suite);
   AddTextFile(suite);
+  AddAv1Faults(suite);
   return std::move(suite.streams);
 }
 
@@ -1659,6 +1914,12 @@ const char* ExpectName(StatusCode code) {
   return "?";
 }
 
+std::string CodecName(ImageCodec codec) {
+  std::string name = ImageCodecName(codec);
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return name;
+}
+
 const char* CStatusName(StatusCode code) {
   switch (code) {
     case StatusCode::kOk:
@@ -1740,7 +2001,7 @@ StatusOr<json> DescribeValidStream(const ValidStream& stream) {
   const std::vector<const ChunkView*> chunks = container.FindAll(kChunkImage);
   for (size_t i = 0; i < image.images.size(); ++i) {
     const ReferenceImage& r = image.images[i];
-    entry["images"].push_back({{"codec", r.codec == ImageCodec::kPng ? "png" : "jpeg"},
+    entry["images"].push_back({{"codec", CodecName(r.codec)},
                                {"alpha", AlphaModeName(chunks[i]->payload[kImageAlphaMode.offset])},
                                {"width", r.pixels.width},
                                {"height", r.pixels.height},
@@ -1755,6 +2016,7 @@ StatusOr<json> DescribeValidStream(const ValidStream& stream) {
     OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> rgba, DecodedVoxelColours(image));
     entry["voxel_colours_sha256"] = Sha256Hex(rgba);
   }
+  if (!stream.av1_encoder.empty()) entry["av1_encoder"] = stream.av1_encoder;
   return entry;
 }
 
@@ -1800,7 +2062,7 @@ json MalformedManifest(const std::vector<MalformedStream>& streams) {
 
 std::string ManifestText(const json& manifest) { return manifest.dump(2) + "\n"; }
 
-StatusOr<std::vector<SuiteFile>> BuildSuite() {
+StatusOr<std::vector<SuiteFile>> BuildSuite(bool manifests) {
   OIC_ASSIGN_OR_RETURN(const std::vector<ValidStream> valid, DefineValidStreams());
   OIC_ASSIGN_OR_RETURN(const std::vector<MalformedStream> malformed, DefineMalformedStreams(valid));
   std::vector<SuiteFile> files;
@@ -1808,6 +2070,7 @@ StatusOr<std::vector<SuiteFile>> BuildSuite() {
   for (const MalformedStream& s : malformed) {
     files.push_back({std::string(kMalformedDir) + "/" + s.name, s.bytes});
   }
+  if (!manifests) return files;
   OIC_ASSIGN_OR_RETURN(const json valid_manifest, ValidManifest(valid));
   const std::string valid_text = ManifestText(valid_manifest);
   const std::string malformed_text = ManifestText(MalformedManifest(malformed));

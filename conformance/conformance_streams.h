@@ -13,6 +13,7 @@
 
 #include "decoder/bvo.h"
 #include "decoder/camera.h"
+#include "decoder/image_decoder.h"
 #include "decoder/octree_image.h"
 #include "decoder/status.h"
 
@@ -32,6 +33,8 @@ struct ValidStream {
   // decoder must accept what the encoder never writes: minor versions, unknown chunks, other orders, grey).
   std::string producer;
   std::vector<uint8_t> bytes;
+  // A stream with AV1 images: the encoder that wrote their colour streams ("libaom v3.6.0"; see Av1Source).
+  std::string av1_encoder = {};
 };
 
 struct MalformedStream {
@@ -49,10 +52,25 @@ struct MalformedStream {
   std::vector<uint8_t> bytes;
 };
 
+// Where the AV1 colour streams of the valid streams come from (bitstreams/README.md, "AV1 colour streams").
+// libaom's bytes change from one libaom version to the next while AV1 decoding is exact, so the definitions
+// hold the streams kAv1FrozenEncoder wrote (kFrozen: the same streams on every machine, whatever its libaom,
+// or without one); kEncodeNow codes the same views again with this build's libaom, which gives exactly the
+// frozen streams when it is that version.
+enum class Av1Source { kFrozen, kEncodeNow };
+inline constexpr char kAv1FrozenEncoder[] = "libaom v3.6.0";
+// This build's AV1 encoder as the manifest names it ("libaom v3.6.0"), or "" when it has none.
+std::string Av1EncoderName();
+
 // Deterministic: the same bytes on every run, compiler and optimisation level (integer scenes, double
-// projection through decoder/camera.h, the frozen encoders). Unsets the TurboJPEG environment variables that
-// would change JPEG bytes (TJ_OPTIMIZE, TJ_ARITHMETIC, TJ_RESTART, TJ_PROGRESSIVE).
-StatusOr<std::vector<ValidStream>> DefineValidStreams();
+// projection through decoder/camera.h, the frozen encoders, the frozen AV1 streams). Unsets the TurboJPEG
+// environment variables that would change JPEG bytes (TJ_OPTIMIZE, TJ_ARITHMETIC, TJ_RESTART,
+// TJ_PROGRESSIVE).
+StatusOr<std::vector<ValidStream>> DefineValidStreams(Av1Source av1 = Av1Source::kFrozen);
+// The colour streams of a stream's AV1 images, in image order (for make_conformance --print-av1).
+StatusOr<std::vector<std::vector<uint8_t>>> Av1ColourStreams(std::span<const uint8_t> file);
+// RFC 4648 base64 with padding: how the definitions write the frozen AV1 streams down.
+std::string Base64(std::span<const uint8_t> bytes);
 StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<ValidStream>& valid);
 
 // ---- Canonical forms of decoded output (docs/bitstream.md §8, "Canonical forms") ----
@@ -71,6 +89,8 @@ std::string CanonicalFloat(float value);
 std::string CanonicalCamerasJson(std::span<const Camera> cameras);
 // snake_case names used by the manifests: "ok", "truncated", "corrupt", "limit_exceeded", "unsupported", ...
 const char* ExpectName(StatusCode code);
+// The manifest's name for an image codec: "png", "jpeg", "av1".
+std::string CodecName(ImageCodec codec);
 // The C API's enumerator name for a code: "OIC_ERROR_CORRUPT".
 const char* CStatusName(StatusCode code);
 
@@ -88,7 +108,9 @@ struct SuiteFile {
   std::string path;
   std::vector<uint8_t> bytes;
 };
-StatusOr<std::vector<SuiteFile>> BuildSuite();
+// The manifests describe every stream decoded, AV1 ones included; without `manifests`, only the streams
+// (which a build without AV1, OIC_WITH_AV1=OFF, makes byte for byte too).
+StatusOr<std::vector<SuiteFile>> BuildSuite(bool manifests = true);
 
 // Writes the suite under `bitstreams_dir`, each file through a temporary file renamed into place. A valid
 // stream that exists with other bytes is refused unless `allow_changed_valid` (a deliberate format change

@@ -21,6 +21,8 @@
 #include "codec/encoders/octree_image_encoder.h"
 #include "conformance/conformance_streams.h"
 #include "conformance/sha256.h"
+#include "decoder/av1_decoder.h"
+#include "decoder/byte_reader.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
 #include "oic/oic.h"
@@ -82,6 +84,23 @@ StatusCode FromExpectName(const std::string& name) {
 std::string CurrentExpect(const json& entry) {
   return entry.contains("currently") ? entry["currently"].get<std::string>()
                                      : entry["expect"].get<std::string>();
+}
+
+// A stream with an AV1 image: a build without AV1 (OIC_WITH_AV1=OFF) refuses it as unsupported, so the
+// suite checks only that of it there.
+bool UndecodableHere(std::span<const uint8_t> file) {
+  if (Av1DecodingAvailable()) return false;
+  const auto chunks = SplitChunks(file, /*check_crc=*/false);
+  if (!chunks.ok()) return false;
+  for (const Chunk& c : *chunks) {
+    if (c.type != kChunkImage) continue;
+    ByteReader in(c.payload);
+    ImageChunkHeader h;
+    FieldReader reader{in};
+    VisitImageChunkFields(reader, h);
+    if (!in.overrun() && h.colour_codec == static_cast<uint8_t>(ImageCodec::kAv1)) return true;
+  }
+  return false;
 }
 
 // ---- Layout ----
@@ -152,7 +171,7 @@ TEST(ConformanceSuite, ValidStreamsCoverEveryFeature) {
   EXPECT_TRUE(sparse_65536);
   EXPECT_TRUE(orthographic);
   EXPECT_TRUE(perspective);
-  EXPECT_EQ(codecs, (std::set<std::string>{"jpeg", "png"}));
+  EXPECT_EQ(codecs, (std::set<std::string>{"av1", "jpeg", "png"}));
   EXPECT_EQ(alpha_modes, (std::set<std::string>{"in_colour", "opaque", "separate_png"}));
   EXPECT_TRUE(tbvo_on);
   EXPECT_TRUE(tbvo_off);
@@ -177,6 +196,10 @@ TEST(ConformanceSuite, ValidStreamsDecodeToTheManifestHashes) {
     SCOPED_TRACE(file);
     const std::vector<uint8_t> bytes = ReadFile(kBitstreams / file);
     const auto decoded = DecodeOctreeImage(bytes);
+    if (UndecodableHere(bytes)) {
+      EXPECT_EQ(decoded.status().code(), StatusCode::kUnsupported) << decoded.status().ToString();
+      continue;
+    }
     ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
     const OctreeImage& image = *decoded;
     const Bvo& bvo = image.bvo;
@@ -203,7 +226,7 @@ TEST(ConformanceSuite, ValidStreamsDecodeToTheManifestHashes) {
     for (size_t i = 0; i < image.images.size(); ++i) {
       const json& want = e["images"][i];
       const ReferenceImage& r = image.images[i];
-      EXPECT_EQ(r.codec == ImageCodec::kPng ? "png" : "jpeg", want["codec"].get<std::string>()) << i;
+      EXPECT_EQ(CodecName(r.codec), want["codec"].get<std::string>()) << i;
       EXPECT_EQ(AlphaModeOf(*container, i), want["alpha"].get<std::string>()) << i;
       EXPECT_EQ(r.pixels.width, want["width"].get<uint32_t>()) << i;
       EXPECT_EQ(r.pixels.height, want["height"].get<uint32_t>()) << i;
@@ -232,6 +255,12 @@ TEST(ConformanceSuite, ValidStreamsDecodeThroughTheCApi) {
     const std::vector<uint8_t> bytes = ReadFile(kBitstreams / file);
     oic_object* object = nullptr;
     char error[1024] = "";
+    if (UndecodableHere(bytes)) {
+      EXPECT_EQ(oic_decode(bytes.data(), bytes.size(), nullptr, &object, error, sizeof error),
+                OIC_ERROR_UNSUPPORTED)
+          << error;
+      continue;
+    }
     ASSERT_EQ(oic_decode(bytes.data(), bytes.size(), nullptr, &object, error, sizeof error), OIC_OK) << error;
     ASSERT_NE(object, nullptr);
     EXPECT_EQ(oic_resolution(object), e["resolution"].get<uint32_t>());
@@ -278,7 +307,7 @@ TEST(ConformanceSuite, ValidStreamsDecodeThroughTheCApi) {
       int has_alpha = -1;
       oic_image_codec codec{};
       ASSERT_EQ(oic_image_info(object, i, &width, &height, &has_alpha, &codec), OIC_OK);
-      EXPECT_EQ(codec == OIC_IMAGE_CODEC_PNG ? "png" : "jpeg", want["codec"].get<std::string>()) << i;
+      EXPECT_EQ(CodecName(static_cast<ImageCodec>(codec)), want["codec"].get<std::string>()) << i;
       EXPECT_EQ(has_alpha != 0, want["alpha"].get<std::string>() != "opaque") << i;
       EXPECT_EQ(width, want["width"].get<uint32_t>()) << i;
       EXPECT_EQ(height, want["height"].get<uint32_t>()) << i;
@@ -329,7 +358,8 @@ TEST(ConformanceSuite, EveryPrefixOfAValidStreamIsTruncated) {
 TEST(ConformanceSuite, TheDefinitionsReproduceEveryCommittedFile) {
   // Encoder, TBVO coder, image codecs and scene drift shows up here: valid streams are frozen per format
   // version.
-  const auto files = BuildSuite();
+  // Without AV1 decoding the manifests cannot be described again; the streams still come out the same.
+  const auto files = BuildSuite(/*manifests=*/Av1DecodingAvailable());
   ASSERT_TRUE(files.ok()) << files.status().ToString();
   size_t valid = 0, malformed = 0;
   for (const SuiteFile& f : *files) {
@@ -342,6 +372,41 @@ TEST(ConformanceSuite, TheDefinitionsReproduceEveryCommittedFile) {
   }
   EXPECT_EQ(valid, ValidEntries().size());
   EXPECT_EQ(malformed, MalformedEntries().size());
+}
+
+// The AV1 colour streams are frozen (bitstreams/README.md, "AV1 colour streams"): libaom's bytes change from
+// one version to the next, AV1 decoding does not. With the libaom that wrote them the encoder must still
+// write exactly them, so every stream that holds them comes out byte for byte from the encoder itself; with
+// another libaom only their decoding is compared (ValidStreamsDecodeToTheManifestHashes, always).
+TEST(ConformanceSuite, FrozenAv1StreamsAreWhatLibaomWrites) {
+  std::set<std::string> recorded;
+  for (const json& e : ValidEntries()) {
+    if (e.contains("av1_encoder")) recorded.insert(e["av1_encoder"].get<std::string>());
+  }
+  ASSERT_EQ(recorded, std::set<std::string>{kAv1FrozenEncoder}) << "the manifest names who wrote them";
+  const std::string running = Av1EncoderName();
+  if (running != kAv1FrozenEncoder) {
+    GTEST_SKIP() << "the frozen AV1 colour streams are " << kAv1FrozenEncoder
+                 << "'s and this build encodes with " << (running.empty() ? "no AV1 encoder" : running)
+                 << ": their bytes are not compared with the encoder's (their decoding is)";
+  }
+  const auto frozen = DefineValidStreams(Av1Source::kFrozen);
+  const auto now = DefineValidStreams(Av1Source::kEncodeNow);
+  ASSERT_TRUE(frozen.ok()) << frozen.status().ToString();
+  ASSERT_TRUE(now.ok()) << now.status().ToString();
+  ASSERT_EQ(frozen->size(), now->size());
+  int with_av1 = 0;
+  for (size_t i = 0; i < frozen->size(); ++i) {
+    const ValidStream &a = (*frozen)[i], &b = (*now)[i];
+    ASSERT_EQ(a.name, b.name);
+    EXPECT_EQ(a.av1_encoder, b.av1_encoder) << a.name;
+    EXPECT_TRUE(a.bytes == b.bytes) << a.name << ": libaom " << running << " now writes " << b.bytes.size()
+                                    << " bytes (SHA-256 " << Sha256Hex(b.bytes)
+                                    << "), the frozen streams make " << a.bytes.size() << " ("
+                                    << Sha256Hex(a.bytes) << ")";
+    with_av1 += !a.av1_encoder.empty();
+  }
+  EXPECT_GE(with_av1, 1);
 }
 
 // The format and the encoder are frozen together: decoding a stream the encoder wrote and encoding the result
@@ -393,6 +458,7 @@ TEST(ConformanceSuite, MalformedStreamsFailWithTheirCodes) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_LT(seconds, kBudgetSeconds) << "rejected too slowly";
     ASSERT_FALSE(decoded.ok()) << "a malformed stream decoded";
+    if (UndecodableHere(bytes) && decoded.status().code() == StatusCode::kUnsupported) continue;
     EXPECT_EQ(ExpectName(decoded.status().code()), expect) << decoded.status().ToString();
     EXPECT_EQ(std::string(CStatusName(FromExpectName(e["expect"]))), e["c_status"].get<std::string>());
     EXPECT_NE(decoded.status().message().find(fragment), std::string::npos) << decoded.status().ToString();
@@ -450,6 +516,7 @@ TEST(ConformanceSuite, MalformedStreamsAreRefusedInBoundedMemory) {
     int wstatus = 0;
     ASSERT_EQ(::waitpid(child, &wstatus, 0), child);
     ASSERT_TRUE(WIFEXITED(wstatus)) << "the decoder crashed";
+    if (UndecodableHere(bytes) && WEXITSTATUS(wstatus) == OIC_ERROR_UNSUPPORTED) continue;
     EXPECT_EQ(WEXITSTATUS(wstatus), static_cast<int>(ToC(CurrentExpect(e))))
         << "(7 is OIC_ERROR_OUT_OF_MEMORY: the decoder allocated beyond the bound)";
   }

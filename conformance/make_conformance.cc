@@ -10,6 +10,7 @@
 #include <string>
 
 #include "conformance/conformance_streams.h"
+#include "decoder/av1_decoder.h"
 
 namespace {
 
@@ -18,6 +19,7 @@ namespace fs = std::filesystem;
 constexpr char kUsage[] =
     "usage: make_conformance --out DIR [--allow-changed-valid] [-q]\n"
     "       make_conformance --check DIR\n"
+    "       make_conformance --print-av1\n"
     "\n"
     "Rebuilds the oic conformance suite from its procedural definitions "
     "(conformance/conformance_streams.cc):\n"
@@ -30,6 +32,9 @@ constexpr char kUsage[] =
     "                         missing, or is a .oic file the manifests do not list\n"
     "  --allow-changed-valid  let --out replace a valid stream whose bytes changed (a deliberate format\n"
     "                         change only; valid streams are frozen)\n"
+    "  --print-av1            code the AV1 streams' views with this build's libaom and print their colour\n"
+    "                         streams as the definitions hold them frozen (base64 C++ literals), to freeze\n"
+    "                         a new AV1 stream (bitstreams/README.md, \"AV1 colour streams\")\n"
     "  -q                     no per-file lines\n"
     "  -h, --help             this text\n";
 
@@ -39,7 +44,12 @@ int Fail(const std::string& message) {
 }
 
 int Check(const fs::path& dir) {
-  auto files = oic::conformance::BuildSuite();
+  // Describing the AV1 streams in the manifests takes an AV1 decoder; the streams themselves do not.
+  const bool manifests = oic::Av1DecodingAvailable();
+  if (!manifests) {
+    std::printf("this build decodes no AV1 (OIC_WITH_AV1=OFF): the streams are checked, the manifests not\n");
+  }
+  auto files = oic::conformance::BuildSuite(manifests);
   if (!files.ok()) return Fail(files.status().ToString());
   int differences = 0;
   std::set<fs::path> expected;
@@ -72,6 +82,27 @@ int Check(const fs::path& dir) {
   return 0;
 }
 
+// The AV1 colour streams libaom writes now, one C++ literal each (adjacent pieces within the column limit).
+int PrintAv1() {
+  if (oic::conformance::Av1EncoderName().empty()) return Fail("this build has no AV1 encoder");
+  auto valid = oic::conformance::DefineValidStreams(oic::conformance::Av1Source::kEncodeNow);
+  if (!valid.ok()) return Fail(valid.status().ToString());
+  for (const auto& s : *valid) {
+    if (s.av1_encoder.empty()) continue;
+    auto streams = oic::conformance::Av1ColourStreams(s.bytes);
+    if (!streams.ok()) return Fail(streams.status().ToString());
+    std::printf("// %s: %zu colour streams, %s\n", s.name.c_str(), streams->size(), s.av1_encoder.c_str());
+    for (const auto& stream : *streams) {
+      const std::string text = oic::conformance::Base64(stream);
+      constexpr size_t kPiece = 96;
+      for (size_t at = 0; at < text.size(); at += kPiece) {
+        std::printf("    \"%s\"%s\n", text.substr(at, kPiece).c_str(), at + kPiece < text.size() ? "" : ",");
+      }
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -85,6 +116,8 @@ int main(int argc, char** argv) {
     }
     if ((arg == "--out" || arg == "--check") && i + 1 < argc) {
       (arg == "--out" ? out : check) = argv[++i];
+    } else if (arg == "--print-av1") {
+      return PrintAv1();
     } else if (arg == "--allow-changed-valid") {
       allow_changed_valid = true;
     } else if (arg == "-q") {
