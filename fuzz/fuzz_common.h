@@ -75,7 +75,8 @@ inline void CheckImage(const ReferenceImage& image, const Camera& camera, const 
   OIC_FUZZ_CHECK(image.pixels.width == camera.width && image.pixels.height == camera.height);
   OIC_FUZZ_CHECK(image.pixels.rgba.size() == image.pixels.pixel_count() * 4);
   OIC_FUZZ_CHECK(image.pixels.pixel_count() >= 1 && image.pixels.pixel_count() <= limits.max_image_pixels);
-  OIC_FUZZ_CHECK(image.codec == ImageCodec::kPng || image.codec == ImageCodec::kJpeg);
+  OIC_FUZZ_CHECK(image.codec == ImageCodec::kPng || image.codec == ImageCodec::kJpeg ||
+                 image.codec == ImageCodec::kAv1);
   if (!image.has_alpha) OIC_FUZZ_CHECK(!image.pixels.HasTransparency());
 }
 

@@ -1,27 +1,30 @@
 // libFuzzer target: the reference-image adapters: oic::DefaultImageDecoder() (PNG through libpng, JPEG
-// through libjpeg-turbo, decoder/image_decoder.h) and the IMAG chunk decoder above them (colour plus a
-// separate PNG alpha plane, checked against the camera's size).
-// Input: byte 0 picks the mode by its value mod 3:
+// through libjpeg-turbo, AV1 through dav1d and decoder/ycbcr.h; decoder/image_decoder.h) and the IMAG chunk
+// decoder above them (colour plus a separate PNG alpha plane, checked against the camera's size).
+// Input: byte 0 picks the mode by its value mod 4:
 //   1  PNG: the rest is a PNG stream          2  JPEG: the rest is a JPEG stream
+//   3  AV1: the rest is an AV1 stream (low-overhead OBUs, decoder/av1_decoder.h)
 //   0  IMAG chunk: bytes 1-2 and 3-4 (little endian) the camera's width - 1 and height - 1, byte 5 the
 //      chunk's ordinal; the rest is the IMAG chunk payload (docs/bitstream.md section 5).
 // A custom mutator rewrites the length and CRC of a mutated PNG chunk (PNG mode), so IHDR, PLTE, tRNS and the
 // adapter's transforms are reached past libpng's CRC checks. Pixel limit 2^16 (oic::fuzz::Limits()).
 // Seeds: fuzz/make_seeds: the colour and alpha streams and the IMAG payloads of the streams with images, and
-// small PNGs and JPEGs of every layout the adapter handles (grey, grey+alpha, RGB, RGBA, palette with tRNS,
-// 1/2/4/16-bit, interlaced; baseline, 4:2:0, 4:4:4, grey and progressive JPEG).
-// Checks: a decoded image is exactly the size and layout it says, within the pixel limit, and refused
-// (LimitExceeded) with a limit one pixel smaller; PNG pixels survive EncodePng and decoding again exactly;
-// a JPEG re-encoded (EncodeJpeg) decodes to the same size and channels. An IMAG chunk that decodes is its
-// camera's size, opaque when it has no alpha, and re-encoded (EncodeImageChunk) as PNG decodes to the same
-// pixels; as JPEG to the same size and the same alpha plane (alpha is always lossless).
-// Build: see fuzz/decode_fuzzer.cc or scripts/fuzz. Run:
+// small PNGs, JPEGs and AV1 streams of every layout the adapter handles (grey, grey+alpha, RGB, RGBA, palette
+// with tRNS, 1/2/4/16-bit, interlaced; baseline, 4:2:0, 4:4:4, grey and progressive JPEG; AV1 4:2:0 from 1 x
+// 1 up, odd sizes, lossless to coarse). Checks: a decoded image is exactly the size and layout it says,
+// within the pixel limit, and refused (LimitExceeded) with a limit one pixel smaller; PNG pixels survive
+// EncodePng and decoding again exactly; a JPEG or AV1 image re-encoded (EncodeJpeg, EncodeAv1) decodes to the
+// same size (and, for JPEG, the same channels; AV1 is always coded as colour). An IMAG chunk that decodes is
+// its camera's size, opaque when it has no alpha, and re-encoded (EncodeImageChunk) as PNG decodes to the
+// same pixels; in its own lossy codec (JPEG, AV1) to the same size and the same alpha plane (alpha is always
+// lossless). Build: see fuzz/decode_fuzzer.cc or scripts/fuzz. Run:
 //   build-fuzz/fuzz/image_decoder_fuzzer -max_total_time=60 -timeout=5 -malloc_limit_mb=128 CORPUS_DIR
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <vector>
 
+#include "codec/encoders/av1_encoder.h"
 #include "codec/encoders/byte_writer.h"
 #include "codec/encoders/image_encoder.h"
 #include "codec/encoders/octree_image_encoder.h"
@@ -34,6 +37,15 @@ extern "C" size_t LLVMFuzzerMutate(uint8_t* data, size_t size, size_t max_size);
 namespace {
 
 constexpr uint8_t kPngSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+// libaom's fastest speed: the re-encoding checks sizes, not compression.
+constexpr int kAv1Speed = 9;
+
+// Byte 0 of an input, mod 4: which decoder it drives.
+constexpr int kModes = 4;
+constexpr int kModeImageChunk = 0;
+oic::ImageCodec ModeCodec(int mode) {
+  return mode == 1 ? oic::ImageCodec::kPng : mode == 2 ? oic::ImageCodec::kJpeg : oic::ImageCodec::kAv1;
+}
 
 uint32_t Be32(const uint8_t* p) {
   return uint32_t{p[0]} << 24 | uint32_t{p[1]} << 16 | uint32_t{p[2]} << 8 | uint32_t{p[3]};
@@ -100,12 +112,24 @@ void CheckDecoded(oic::ImageCodec codec, std::span<const uint8_t> bytes, const o
     auto again = decoder.Decode(codec, *png, max_pixels);
     OIC_FUZZ_CHECK(again.ok() && again->width == image.width && again->height == image.height &&
                    again->channels == image.channels && again->pixels == image.pixels);
-  } else if (image.width <= 65500 && image.height <= 65500) {
+  } else if (codec == oic::ImageCodec::kJpeg && image.width <= 65500 && image.height <= 65500) {
     auto jpeg = oic::EncodeJpeg(image.width, image.height, image.channels, image.pixels, 90);
     OIC_FUZZ_CHECK(jpeg.ok());
     auto again = decoder.Decode(codec, *jpeg, max_pixels);
     OIC_FUZZ_CHECK(again.ok() && again->width == image.width && again->height == image.height &&
                    again->channels == image.channels);
+  } else if (codec == oic::ImageCodec::kAv1) {
+    // EncodeAv1 takes RGB: grey (4:0:0) is widened.
+    std::vector<uint8_t> rgb;
+    for (size_t i = 0; i < pixels; ++i) {
+      for (int k = 0; k < 3; ++k)
+        rgb.push_back(image.pixels[i * image.channels + (image.channels == 3 ? k : 0)]);
+    }
+    auto av1 = oic::EncodeAv1(image.width, image.height, rgb, 90, kAv1Speed);
+    OIC_FUZZ_CHECK(av1.ok());
+    auto again = decoder.Decode(codec, *av1, max_pixels);
+    OIC_FUZZ_CHECK(again.ok() && again->width == image.width && again->height == image.height &&
+                   again->channels == 3);
   }
 }
 
@@ -124,15 +148,16 @@ void CheckImageChunk(std::span<const uint8_t> payload, uint32_t ordinal, const o
   OIC_FUZZ_CHECK(chunk.ok());
   auto again = oic::DecodeImageChunk(*chunk, ordinal, camera, decoder, limits);
   OIC_FUZZ_CHECK(again.ok() && again->pixels == image->pixels && again->has_alpha == image->has_alpha);
-  if (image->codec != oic::ImageCodec::kJpeg) return;
-  // JPEG colour is lossy and the stream does not record its quality: only the size and alpha can match.
-  oic::EncodeOptions jpeg;
-  jpeg.image_codec = oic::ImageCodec::kJpeg;
-  chunk = oic::EncodeImageChunk(image->pixels, image->has_alpha, ordinal, jpeg);
+  if (image->codec == oic::ImageCodec::kPng) return;
+  // JPEG and AV1 colour is lossy and the stream does not record its quality: only the size and alpha can
+  // match.
+  oic::EncodeOptions lossy;
+  lossy.image_codec = image->codec;
+  lossy.av1_speed = kAv1Speed;
+  chunk = oic::EncodeImageChunk(image->pixels, image->has_alpha, ordinal, lossy);
   OIC_FUZZ_CHECK(chunk.ok());
   again = oic::DecodeImageChunk(*chunk, ordinal, camera, decoder, limits);
-  OIC_FUZZ_CHECK(again.ok() && again->has_alpha == image->has_alpha &&
-                 again->codec == oic::ImageCodec::kJpeg);
+  OIC_FUZZ_CHECK(again.ok() && again->has_alpha == image->has_alpha && again->codec == image->codec);
   for (size_t i = 3; i < image->pixels.rgba.size(); i += 4) {
     OIC_FUZZ_CHECK(again->pixels.rgba[i] == image->pixels.rgba[i]);
   }
@@ -141,7 +166,8 @@ void CheckImageChunk(std::span<const uint8_t> payload, uint32_t ordinal, const o
 }  // namespace
 
 extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max_size, unsigned int seed) {
-  if (size > 0 && data[0] % 3 == 1 && (seed & 1) != 0 && MutatePngChunk(data, size, max_size, seed >> 1)) {
+  if (size > 0 && data[0] % kModes == 1 && (seed & 1) != 0 &&
+      MutatePngChunk(data, size, max_size, seed >> 1)) {
     return size;
   }
   return LLVMFuzzerMutate(data, size, max_size);
@@ -150,9 +176,9 @@ extern "C" size_t LLVMFuzzerCustomMutator(uint8_t* data, size_t size, size_t max
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   const oic::DecodeLimits limits = oic::fuzz::Limits();
-  const int mode = data[0] % 3;
-  if (mode != 0) {
-    const auto codec = mode == 1 ? oic::ImageCodec::kPng : oic::ImageCodec::kJpeg;
+  const int mode = data[0] % kModes;
+  if (mode != kModeImageChunk) {
+    const oic::ImageCodec codec = ModeCodec(mode);
     const std::span<const uint8_t> bytes(data + 1, size - 1);
     auto image = oic::DefaultImageDecoder().Decode(codec, bytes, limits.max_image_pixels);
     if (image.ok()) CheckDecoded(codec, bytes, *image, limits.max_image_pixels);

@@ -2,16 +2,16 @@
 // OUT_DIR/<target>/ for every fuzz target (scripts/fuzz runs it on every bitstreams/**/*.oic).
 //
 // The streams are the given files plus a few it encodes itself with reference images, since the conformance
-// streams carry octrees only: small procedural models with box6 and sphere rigs, PNG, JPEG and mixed images,
-// alpha (rendered silhouettes, half opacity), a TBVO, and grey and grey+alpha images the encoder never
-// writes. Each stream becomes:
+// streams carry octrees only: small procedural models with box6 and sphere rigs, PNG, JPEG, AV1 and mixed
+// images, alpha (rendered silhouettes, half opacity), a TBVO, and grey and grey+alpha images the encoder
+// never writes. Each stream becomes:
 //   decode_fuzzer, chunk_fuzzer, roundtrip_fuzzer, c_api_fuzzer   the whole file
 //   bvo_chunk_fuzzer       the BVO chunk payload behind its header's profile and resolution
 //   tbvo_fuzzer            the octree's node bytes and the TBVO stream (or, without one, a TBVO encoded for
 //                          six images chosen by each voxel's direction from the centre)
 //   afx_roundtrip_fuzzer   the resolution and up to 1024 of the octree's voxels
 //   image_decoder_fuzzer   every IMAG payload with its camera's size, its colour and alpha streams alone, and
-//                          small PNGs and JPEGs of every layout the adapter handles
+//                          small PNGs, JPEGs and AV1 streams of every layout the adapter handles
 // and, from no stream, pcd_reader_fuzzer gets small PCD files of PCL's point types in every encoding, and
 // obj_reader_fuzzer OBJ files (each with its material library after a NUL byte) of every feature the reader
 // takes. Malformed streams are split leniently (CRCs ignored), so their chunks seed the targets too.
@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "codec/encoders/av1_encoder.h"
 #include "codec/encoders/byte_writer.h"
 #include "codec/encoders/container_writer.h"
 #include "codec/encoders/image_encoder.h"
@@ -108,7 +109,7 @@ Bytes ImagChunk(uint32_t ordinal, oic::ImageCodec codec, oic::AlphaMode alpha, c
 }
 
 // How image i of a generated stream is coded.
-enum class ImageStyle { kPng, kJpeg, kMixed, kGrey };
+enum class ImageStyle { kPng, kJpeg, kAv1, kMixed, kGrey };
 
 // One IMAG chunk in the given style: kMixed alternates PNG and JPEG; kGrey cycles through a grey PNG, a
 // grey+alpha PNG and a grey JPEG with a separate alpha plane (layouts the decoder reads, the encoder never
@@ -123,6 +124,10 @@ Bytes StyledImageChunk(const oic::ReferenceImage& image, uint32_t i, ImageStyle 
       break;
     case ImageStyle::kJpeg:
       options.image_codec = oic::ImageCodec::kJpeg;
+      break;
+    case ImageStyle::kAv1:
+      options.image_codec = oic::ImageCodec::kAv1;
+      options.av1_speed = 8;
       break;
     case ImageStyle::kMixed:
       options.image_codec = i % 2 == 0 ? oic::ImageCodec::kPng : oic::ImageCodec::kJpeg;
@@ -201,6 +206,10 @@ std::vector<Generated> GenerateStreams() {
        ImageStyle::kMixed, 85},
       {"gen_sphere_r10_sphere3_grey_tbvo_afx", "sphere", 10, "sphere:3", 10, true, 1.0, oic::Profile::kAfx,
        ImageStyle::kGrey, 80},
+      {"gen_torus_r16_box6_av1_tbvo_afx", "torus", 16, "box6", 16, true, 1.0, oic::Profile::kAfx,
+       ImageStyle::kAv1, 60},
+      {"gen_sphere_r12_sphere2_av1_half_raw", "sphere", 12, "sphere:2", 13, false, 0.5, oic::Profile::kRaw,
+       ImageStyle::kAv1, 95},
   };
   std::vector<Generated> out;
   for (const Recipe& r : recipes) {
@@ -342,6 +351,21 @@ void WriteImageSeeds(SeedWriter& seeds) {
               Tagged(2, Check(oic::EncodeJpeg(17, 9, 3, Gradient(17, 9, 3), 70), "JPEG")));
   seeds.Write(target, "jpeg_444", Tagged(2, Check(oic::EncodeJpeg(8, 8, 3, Gradient(8, 8, 3), 95), "JPEG")));
   seeds.Write(target, "jpeg_422_progressive", Tagged(2, ProgressiveJpeg(19, 11)));
+  // AV1 (4:2:0, as EncodeAv1 writes it): the smallest picture, odd and even sizes, lossless to coarse.
+  struct Av1Spec {
+    const char* name;
+    uint32_t width, height;
+    int quality, speed;
+  };
+  const Av1Spec av1[] = {
+      {"av1_1x1", 1, 1, 90, 8},          {"av1_2x2_lossless", 2, 2, 100, 8},  {"av1_7x5", 7, 5, 60, 8},
+      {"av1_17x9_coarse", 17, 9, 10, 8}, {"av1_16x16_speed4", 16, 16, 75, 4}, {"av1_1x33", 1, 33, 60, 8}};
+  for (const Av1Spec& a : av1) {
+    seeds.Write(
+        target, a.name,
+        Tagged(3, Check(oic::EncodeAv1(a.width, a.height, Gradient(a.width, a.height, 3), a.quality, a.speed),
+                        "AV1")));
+  }
 }
 
 // ---- PCD files ----
@@ -570,8 +594,7 @@ void SplitStream(SeedWriter& seeds, const std::string& name, const Bytes& file) 
     oic::ImageChunkHeader h;
     oic::FieldReader fields_reader{in};
     oic::VisitImageChunkFields(fields_reader, h);
-    if (in.overrun() || h.colour_bytes > in.remaining() || (h.colour_codec != 1 && h.colour_codec != 2))
-      continue;
+    if (in.overrun() || h.colour_bytes > in.remaining() || h.colour_codec < 1 || h.colour_codec > 3) continue;
     const std::span<const uint8_t> colour = in.Bytes(h.colour_bytes);
     const std::span<const uint8_t> alpha = in.Bytes(in.remaining());
     seeds.Write("image_decoder_fuzzer", stem + "_colour", Tagged(h.colour_codec, colour));

@@ -8,10 +8,11 @@
 //     the input used; the decoded pixels of a JPEG image are reproduced exactly too.
 //   - the re-encoded stream is a fixed point: encoding its decode gives the same bytes again (the encoder is
 //     deterministic and the lossless path loses nothing).
-//   - images re-encoded as JPEG (when the input has a JPEG image): JPEG colour is lossy and the stream does
-//     not record the quality it was coded at, so neither its bytes nor its colour can be reproduced; what
-//     must still be exact is everything above except the colour: octree, cameras, TBVO, image sizes,
-//     has_alpha and the alpha plane (always coded as lossless PNG).
+//   - images re-encoded as JPEG or AV1 (when the input has an image in that codec): their colour is lossy and
+//     the stream does not record the quality it was coded at, so neither its bytes nor its colour can be
+//     reproduced; what must still be exact is everything above except the colour: octree, cameras, TBVO,
+//     image sizes, has_alpha and the alpha plane (always coded as lossless PNG). AV1 at libaom's fastest
+//     speed, which changes nothing of that.
 // Input: a whole .oic file. Seeds: every bitstreams/**/*.oic and the streams fuzz/make_seeds writes.
 // Build: see fuzz/decode_fuzzer.cc or scripts/fuzz. Run:
 //   build-fuzz/fuzz/roundtrip_fuzzer -max_total_time=60 -timeout=5 -malloc_limit_mb=128 CORPUS_DIR
@@ -44,6 +45,7 @@ std::vector<uint8_t> Encode(const oic::OctreeImage& image, oic::Profile profile,
   oic::EncodeOptions options;
   options.profile = profile;
   options.image_codec = codec;
+  options.av1_speed = 9;
   auto file = oic::EncodeOctreeImage(image, options);
   // A stream that decoded within limits tighter than the defaults is always encodable.
   OIC_FUZZ_CHECK(file.ok());
@@ -74,11 +76,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const oic::OctreeImage second = Decode(lossless, limits);
   OIC_FUZZ_CHECK(second.profile == first->profile);
   CheckSameExceptColour(*first, second);
-  bool any_jpeg = false;
+  bool any_jpeg = false, any_av1 = false;
   for (size_t i = 0; i < second.images.size(); ++i) {
     OIC_FUZZ_CHECK(second.images[i].codec == oic::ImageCodec::kPng);
     OIC_FUZZ_CHECK(second.images[i].pixels == first->images[i].pixels);
     any_jpeg = any_jpeg || first->images[i].codec == oic::ImageCodec::kJpeg;
+    any_av1 = any_av1 || first->images[i].codec == oic::ImageCodec::kAv1;
   }
   OIC_FUZZ_CHECK(Encode(second, second.profile, oic::ImageCodec::kPng) == lossless);
 
@@ -89,16 +92,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const oic::OctreeImage converted = Decode(Encode(geometry, other, oic::ImageCodec::kPng), limits);
   OIC_FUZZ_CHECK(converted.profile == other && converted.bvo == first->bvo);
 
-  // Lossy: JPEG images keep everything but their colour. (The JPEG encoder takes sides up to 65500; a PNG
-  // image of the stream may be wider.)
+  // Lossy: JPEG and AV1 images keep everything but their colour. (The JPEG encoder takes sides up to 65500; a
+  // PNG image of the stream may be wider. AV1 takes 65536, the most a camera within the limits can have.)
   bool jpeg_sized = true;
   for (const oic::Camera& camera : first->cameras)
     jpeg_sized = jpeg_sized && camera.width <= 65500 && camera.height <= 65500;
-  if (any_jpeg && jpeg_sized) {
-    const oic::OctreeImage third = Decode(Encode(*first, first->profile, oic::ImageCodec::kJpeg), limits);
+  for (const oic::ImageCodec lossy : {oic::ImageCodec::kJpeg, oic::ImageCodec::kAv1}) {
+    if (lossy == oic::ImageCodec::kJpeg ? !(any_jpeg && jpeg_sized) : !any_av1) continue;
+    const oic::OctreeImage third = Decode(Encode(*first, first->profile, lossy), limits);
     CheckSameExceptColour(*first, third);
-    for (const oic::ReferenceImage& image : third.images)
-      OIC_FUZZ_CHECK(image.codec == oic::ImageCodec::kJpeg);
+    for (const oic::ReferenceImage& image : third.images) OIC_FUZZ_CHECK(image.codec == lossy);
   }
   return 0;
 }
