@@ -937,6 +937,8 @@ TEST(CApi, VoxelColoursAreWhatOicdecWritesToPly) {
   for (const auto& entry : fs::directory_iterator(fs::path(OIC_SOURCE_DIR) / "bitstreams/valid")) {
     const std::string stream = entry.path().string();
     const Decoded d(stream);
+    // A build without AV1 (OIC_WITH_AV1=OFF) refuses the AV1 stream, and so does its oicdec.
+    if (d.status == OIC_ERROR_UNSUPPORTED && std::strstr(d.error, "AV1: ") != nullptr) continue;
     ASSERT_EQ(d.status, OIC_OK) << stream << ": " << d.error;
     if (oic_image_count(d.object) == 0) continue;
     const uint32_t depth = oic_depth(d.object);

@@ -644,15 +644,6 @@ Status AddVoxelViewStreams(std::vector<ValidStream>& suite) {
   return Status::Ok();
 }
 
-// libaom names its version in aom/aom_codec.h. Declared weak here, so that a build without AV1
-// (OIC_WITH_AV1=OFF: no libaom linked) links as well and names none.
-extern "C" const char* aom_codec_version_str(void) __attribute__((weak));
-
-std::string Av1EncoderName() {
-  if (!Av1EncodingAvailable() || aom_codec_version_str == nullptr) return "";
-  return StrCat("libaom ", aom_codec_version_str());
-}
-
 namespace {
 
 // Voxel views in AV1 (oic's colour_codec 3): three shells about a centre off the cube's, so the cube clips
@@ -677,7 +668,7 @@ Status AddAv1VoxelViewStream(std::vector<ValidStream>& suite, Av1Source source) 
                      "layered rig, cropped opaque 4:2:0 views in odd and even sizes, quality 60, afx",
                      "encoder",
                      {},
-                     source == Av1Source::kFrozen ? kAv1FrozenEncoder : Av1EncoderName()};
+                     source == Av1Source::kFrozen ? kAv1FrozenEncoder : Av1EncoderVersion()};
   if (source == Av1Source::kEncodeNow) {
     auto bytes = EncodeOctreeImage(image, options);
     if (!bytes.ok()) return bytes.status().WithContext(StrCat(kName, ": "));
@@ -1761,18 +1752,17 @@ void AddAv1Faults(MalformedSuite& s) {
         "an AV1 colour stream cut after its sequence header OBU: no frame",
         colour([](std::vector<uint8_t>& c) { c.resize(Av1ObuAt(c, kObuFrame)); }), kTruncated,
         "colour: AV1: the stream ends before a whole frame");
-  // What dav1d makes of it: the sequence header parser walks every OBU and refuses the one that runs past
-  // the end (bitstreams/README.md).
+  // The OBU framing check finds the frame OBU running past the end (docs/bitstream.md §5, AV1).
   s.Add("truncated_av1_in_frame.oic", "truncation",
         "an AV1 colour stream cut in the middle of its frame OBU (colour_bytes follows the cut)",
-        colour([](std::vector<uint8_t>& c) { c.resize((Av1ObuAt(c, kObuFrame) + c.size()) / 2); }), kCorrupt,
-        "colour: AV1: bad sequence header");
+        colour([](std::vector<uint8_t>& c) { c.resize((Av1ObuAt(c, kObuFrame) + c.size()) / 2); }),
+        kTruncated, "colour: AV1: OBU at byte 13 (type 6) holds 56 bytes, 27 are left");
   s.Add("av1_garbage.oic", "image_forms", "an AV1 image whose colour stream is 24 bytes of garbage",
         colour([](std::vector<uint8_t>& c) {
           c.resize(24);
-          for (size_t i = 0; i < c.size(); ++i) c[i] = static_cast<uint8_t>(i * 37 + 11);
+          for (size_t i = 0; i < c.size(); ++i) c[i] = static_cast<uint8_t>(i * 37 + 0x8B);
         }),
-        kCorrupt, "colour: AV1: bad sequence header");
+        kCorrupt, "colour: AV1: OBU at byte 0: forbidden bit set");
   s.Add("av1_no_sequence_header.oic", "image_forms",
         "an AV1 colour stream without its sequence header OBU: a temporal delimiter and a frame",
         colour([](std::vector<uint8_t>& c) {
@@ -1781,8 +1771,20 @@ void AddAv1Faults(MalformedSuite& s) {
         }),
         kCorrupt, "colour: AV1: no sequence header");
   s.Add("av1_two_frames.oic", "image_forms", "an AV1 colour stream of two temporal units, each a whole frame",
-        colour([](std::vector<uint8_t>& c) { c.insert(c.end(), c.begin(), c.end()); }), kCorrupt,
-        "colour: AV1: more than one frame");
+        colour([](std::vector<uint8_t>& c) {
+          const std::vector<uint8_t> once = c;
+          c.insert(c.end(), once.begin(), once.end());
+        }),
+        kCorrupt, "colour: AV1: a second temporal unit at byte 71");
+  s.Add("av1_two_frames_one_unit.oic", "image_forms",
+        "an AV1 colour stream of one temporal unit holding two whole frames (the second without its temporal "
+        "delimiter)",
+        colour([](std::vector<uint8_t>& c) {
+          const std::vector<uint8_t> once = c;
+          c.insert(c.end(), once.begin() + static_cast<std::ptrdiff_t>(Av1ObuAt(once, kObuSequenceHeader)),
+                   once.end());
+        }),
+        kCorrupt, "colour: AV1: more than one frame");
   s.Add("av1_alpha_in_colour.oic", "image_forms",
         "an AV1 image with alpha mode 1 (alpha in the colour stream)",
         Edited(view, [](std::vector<Chunk>& c) { Put(Payload(c, kChunkImage), kImageAlphaMode, 1); }),

@@ -58,9 +58,9 @@ struct MalformedStream {
 // or without one); kEncodeNow codes the same views again with this build's libaom, which gives exactly the
 // frozen streams when it is that version.
 enum class Av1Source { kFrozen, kEncodeNow };
+// The AV1 encoder that wrote the frozen streams, as Av1EncoderVersion() (codec/encoders/av1_encoder.h) names
+// it.
 inline constexpr char kAv1FrozenEncoder[] = "libaom v3.6.0";
-// This build's AV1 encoder as the manifest names it ("libaom v3.6.0"), or "" when it has none.
-std::string Av1EncoderName();
 
 // Deterministic: the same bytes on every run, compiler and optimisation level (integer scenes, double
 // projection through decoder/camera.h, the frozen encoders, the frozen AV1 streams). Unsets the TurboJPEG

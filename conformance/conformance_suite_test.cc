@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "codec/encoders/av1_encoder.h"
 #include "codec/encoders/octree_image_encoder.h"
 #include "conformance/conformance_streams.h"
 #include "conformance/sha256.h"
@@ -384,7 +385,7 @@ TEST(ConformanceSuite, FrozenAv1StreamsAreWhatLibaomWrites) {
     if (e.contains("av1_encoder")) recorded.insert(e["av1_encoder"].get<std::string>());
   }
   ASSERT_EQ(recorded, std::set<std::string>{kAv1FrozenEncoder}) << "the manifest names who wrote them";
-  const std::string running = Av1EncoderName();
+  const std::string running = Av1EncoderVersion();
   if (running != kAv1FrozenEncoder) {
     GTEST_SKIP() << "the frozen AV1 colour streams are " << kAv1FrozenEncoder
                  << "'s and this build encodes with " << (running.empty() ? "no AV1 encoder" : running)

@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 
+#include "codec/encoders/av1_encoder.h"
 #include "conformance/conformance_streams.h"
 #include "decoder/av1_decoder.h"
 
@@ -84,7 +85,7 @@ int Check(const fs::path& dir) {
 
 // The AV1 colour streams libaom writes now, one C++ literal each (adjacent pieces within the column limit).
 int PrintAv1() {
-  if (oic::conformance::Av1EncoderName().empty()) return Fail("this build has no AV1 encoder");
+  if (oic::Av1EncoderVersion().empty()) return Fail("this build has no AV1 encoder");
   auto valid = oic::conformance::DefineValidStreams(oic::conformance::Av1Source::kEncodeNow);
   if (!valid.ok()) return Fail(valid.status().ToString());
   for (const auto& s : *valid) {

@@ -10,6 +10,7 @@
 #include <climits>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <variant>
 #endif
@@ -136,6 +137,48 @@ StatusOr<YcbcrPlanes> PlanesFor(const Dav1dSequenceHeader& seq) {
   return planes;
 }
 
+// Checks the OBU framing of the low-overhead format (AV1 §5.3) before dav1d sees the bytes, so that a cut is
+// Truncated, trailing bytes are Corrupt and every sequence header's size is within the limit: each OBU has
+// obu_has_size_field set and ends inside the stream; the types are 1-7 and 15 (no reserved types, no tile
+// list); a temporal delimiter only first. `each_sequence_header` gets every sequence header OBU, its own
+// bytes only (header included).
+template <typename OnSequenceHeader>
+Status CheckObuFraming(std::span<const uint8_t> bytes, OnSequenceHeader each_sequence_header) {
+  constexpr int kSequenceHeader = 1, kTemporalDelimiter = 2, kTileList = 8, kPadding = 15;
+  size_t at = 0;
+  while (at < bytes.size()) {
+    const size_t start = at;
+    const uint8_t header = bytes[at];
+    const int type = (header >> 3) & 15;
+    if (header & 0x80) return Corrupt("AV1: OBU at byte ", start, ": forbidden bit set");
+    if (!(header & 0x02)) return Corrupt("AV1: OBU at byte ", start, " has no size field");
+    at += (header & 0x04) ? 2 : 1;  // the extension byte
+    uint64_t size = 0;
+    for (int i = 0;; ++i) {
+      if (at >= bytes.size()) return Truncated("AV1: the stream ends inside the OBU header at byte ", start);
+      if (i == 8) return Corrupt("AV1: OBU at byte ", start, ": size field longer than 8 bytes");
+      const uint8_t b = bytes[at++];
+      size |= uint64_t{b & 0x7Fu} << (7 * i);
+      if (!(b & 0x80)) break;
+    }
+    if (size > bytes.size() - at) {
+      return Truncated("AV1: OBU at byte ", start, " (type ", type, ") holds ", size, " bytes, ",
+                       bytes.size() - at, " are left");
+    }
+    if (type == 0 || (type > kTileList && type != kPadding)) {
+      return Corrupt("AV1: OBU at byte ", start, ": reserved type ", type);
+    }
+    if (type == kTileList)
+      return Corrupt("AV1: OBU at byte ", start, ": a tile list (large-scale tile decoding)");
+    if (type == kTemporalDelimiter && start != 0) {
+      return Corrupt("AV1: a second temporal unit at byte ", start);
+    }
+    at += size;
+    if (type == kSequenceHeader) OIC_RETURN_IF_ERROR(each_sequence_header(bytes.subspan(start, at - start)));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 bool Av1DecodingAvailable() { return std::holds_alternative<Dav1dApi>(LoadedDav1d()); }
@@ -145,17 +188,22 @@ StatusOr<DecodedImage> DecodeAv1(std::span<const uint8_t> bytes, uint64_t max_pi
   if (const auto* why = std::get_if<std::string>(&loaded)) return Unsupported("AV1: ", *why);
   const Dav1dApi& dav1d = std::get<Dav1dApi>(loaded);
   if (bytes.empty()) return Truncated("AV1: empty stream");
-  Dav1dSequenceHeader seq;
-  if (const int r = dav1d.parse_sequence_header(&seq, bytes.data(), bytes.size()); r != 0) {
-    if (r == DAV1D_ERR(ENOENT)) return Corrupt("AV1: no sequence header");
-    return Dav1dFailure(r, "bad sequence header");
-  }
-  const uint64_t most = uint64_t(seq.max_width) * uint64_t(seq.max_height);
-  if (most > max_pixels) {
-    return LimitExceeded("AV1: the sequence header allows ", seq.max_width, "x", seq.max_height,
-                         " pixels, more than the limit of ", max_pixels);
-  }
-  OIC_ASSIGN_OR_RETURN(YcbcrPlanes planes, PlanesFor(seq));
+  // Every sequence header, not only the first: a later one may allow larger frames.
+  std::optional<Dav1dSequenceHeader> first;
+  OIC_RETURN_IF_ERROR(CheckObuFraming(bytes, [&](std::span<const uint8_t> from) -> Status {
+    Dav1dSequenceHeader seq;
+    if (const int r = dav1d.parse_sequence_header(&seq, from.data(), from.size()); r != 0) {
+      return Dav1dFailure(r, "bad sequence header");
+    }
+    if (uint64_t{static_cast<uint32_t>(seq.max_width)} * static_cast<uint32_t>(seq.max_height) > max_pixels) {
+      return LimitExceeded("AV1: a sequence header allows ", seq.max_width, "x", seq.max_height,
+                           " pixels, more than the limit of ", max_pixels);
+    }
+    if (!first) first = seq;
+    return Status::Ok();
+  }));
+  if (!first) return Corrupt("AV1: no sequence header");
+  OIC_ASSIGN_OR_RETURN(YcbcrPlanes planes, PlanesFor(*first));
 
   Dav1dSettings settings;
   dav1d.default_settings(&settings);
@@ -193,6 +241,8 @@ StatusOr<DecodedImage> DecodeAv1(std::span<const uint8_t> bytes, uint64_t max_pi
     const int r = dav1d.send_data(context.get(), &data);
     if (r < 0 && r != DAV1D_ERR(EAGAIN)) {
       dav1d.data_unref(&data);
+      // dav1d's frame_size_limit: a frame larger than its sequence header's maximum.
+      if (r == DAV1D_ERR(ERANGE)) return LimitExceeded("AV1: a frame of more than ", max_pixels, " pixels");
       return Dav1dFailure(r, "bad data");
     }
     if (const Status s = take(); !s.ok()) {

@@ -126,13 +126,32 @@ TEST_F(Av1CodecTest, HostileStreamsAreRefusedCleanly) {
   std::vector<uint8_t> garbage(300);
   for (size_t i = 0; i < garbage.size(); ++i) garbage[i] = static_cast<uint8_t>(i * 37 + 11);
   EXPECT_EQ(code(garbage), StatusCode::kCorrupt);
-  // Two pictures where one belongs.
+  // Two pictures where one belongs: two temporal units, or two frames in one.
   std::vector<uint8_t> two = stream;
   two.insert(two.end(), stream.begin(), stream.end());
   auto twice = DecodeAv1(two, 32 * 32);
   EXPECT_EQ(twice.status().code(), StatusCode::kCorrupt);
-  EXPECT_NE(twice.status().message().find("more than one frame"), std::string::npos)
+  EXPECT_NE(twice.status().message().find("a second temporal unit"), std::string::npos)
       << twice.status().ToString();
+  ASSERT_EQ(stream[0], 0x12);  // the temporal delimiter OBU, 2 bytes
+  std::vector<uint8_t> one_unit = stream;
+  one_unit.insert(one_unit.end(), stream.begin() + 2, stream.end());
+  auto frames = DecodeAv1(one_unit, 32 * 32);
+  EXPECT_EQ(frames.status().code(), StatusCode::kCorrupt);
+  EXPECT_NE(frames.status().message().find("more than one frame"), std::string::npos)
+      << frames.status().ToString();
+  // Bytes after the frame: a padding OBU is allowed, anything else is not.
+  std::vector<uint8_t> padded = stream;
+  padded.insert(padded.end(), {0x7A, 0x02, 0x00, 0x00});  // OBU_PADDING with its size field, 2 bytes
+  EXPECT_TRUE(DecodeAv1(padded, 32 * 32).ok());
+  for (const std::vector<uint8_t>& tail : {std::vector<uint8_t>{0x00}, std::vector<uint8_t>{0x01, 0x02, 0x03},
+                                           std::vector<uint8_t>{0x12, 0x00}}) {
+    std::vector<uint8_t> trailing = stream;
+    trailing.insert(trailing.end(), tail.begin(), tail.end());
+    EXPECT_EQ(code(trailing), StatusCode::kCorrupt) << int{tail[0]};
+  }
+  // A cut inside an OBU is Truncated.
+  EXPECT_EQ(code(std::span(stream).first(stream.size() - 1)), StatusCode::kTruncated);
   // Larger than the caller allows: refused from the sequence header, before any picture.
   auto large = DecodeAv1(stream, 32 * 31);
   EXPECT_EQ(large.status().code(), StatusCode::kLimitExceeded);

@@ -12,32 +12,40 @@
 
 namespace oic {
 
+// 2^16 times BT.709's full-range forward matrix, rounded: the luma row sums to 2^16, the chroma rows to 0.
+// Integers, so that the planes (and with them libaom's bytes) are the same on every machine.
+constexpr int32_t kYr = 13933, kYg = 46871, kYb = 4732;
+constexpr int32_t kCbR = -7509, kCbG = -25259, kCbB = 32768;
+constexpr int32_t kCrR = 32768, kCrG = -29763, kCrB = -3005;
+
 Ycbcr420 RgbToYcbcr420(uint32_t width, uint32_t height, std::span<const uint8_t> rgb) {
-  constexpr float kr = 0.2126f, kb = 0.0722f, kg = 1 - kr - kb;
   Ycbcr420 out;
   out.width = width;
   out.height = height;
   const uint32_t cw = (width + 1) / 2, ch = (height + 1) / 2;
   out.y.resize(size_t{width} * height);
-  std::vector<float> cb(size_t{cw} * ch, 0.0f), cr(cb.size(), 0.0f), count(cb.size(), 0.0f);
-  auto to_byte = [](float v) { return static_cast<uint8_t>(std::clamp(std::lround(v), 0L, 255L)); };
+  std::vector<int64_t> cb(size_t{cw} * ch, 0), cr(cb.size(), 0), count(cb.size(), 0);
   for (uint32_t y = 0; y < height; ++y) {
     for (uint32_t x = 0; x < width; ++x) {
       const size_t i = size_t{y} * width + x;
-      const float r = rgb[3 * i], g = rgb[3 * i + 1], b = rgb[3 * i + 2];
-      const float luma = kr * r + kg * g + kb * b;
-      out.y[i] = to_byte(luma);
+      const int32_t r = rgb[3 * i], g = rgb[3 * i + 1], b = rgb[3 * i + 2];
+      out.y[i] = static_cast<uint8_t>((kYr * r + kYg * g + kYb * b + 32768) >> 16);
       const size_t c = size_t{y / 2} * cw + x / 2;
-      cb[c] += (b - luma) / (2 * (1 - kb));
-      cr[c] += (r - luma) / (2 * (1 - kr));
-      count[c] += 1;
+      cb[c] += kCbR * r + kCbG * g + kCbB * b;
+      cr[c] += kCrR * r + kCrG * g + kCrB * b;
+      ++count[c];
     }
   }
+  // 128 + the mean, rounded half up: with 128 folded in the sum is positive, so integer division floors it.
+  auto chroma = [](int64_t sum, int64_t n) {
+    const int64_t unit = n * 65536;
+    return static_cast<uint8_t>(std::min<int64_t>(255, (sum + 128 * unit + unit / 2) / unit));
+  };
   out.cb.resize(cb.size());
   out.cr.resize(cr.size());
   for (size_t c = 0; c < cb.size(); ++c) {
-    out.cb[c] = to_byte(cb[c] / count[c] + 128);
-    out.cr[c] = to_byte(cr[c] / count[c] + 128);
+    out.cb[c] = chroma(cb[c], count[c]);
+    out.cr[c] = chroma(cr[c], count[c]);
   }
   return out;
 }
@@ -49,6 +57,8 @@ int Av1QuantizerForQuality(int quality) {
 #if OIC_HAVE_AOM
 
 bool Av1EncodingAvailable() { return true; }
+
+std::string Av1EncoderVersion() { return std::string("libaom ") + aom_codec_version_str(); }
 
 namespace {
 
@@ -159,6 +169,8 @@ StatusOr<std::vector<uint8_t>> EncodeAv1(uint32_t width, uint32_t height, std::s
 #else
 
 bool Av1EncodingAvailable() { return false; }
+
+std::string Av1EncoderVersion() { return ""; }
 
 StatusOr<std::vector<uint8_t>> EncodeAv1(uint32_t, uint32_t, std::span<const uint8_t>, int, int) {
   return Unsupported("AV1: this build of oic has no AV1 encoder (configured with OIC_WITH_AV1=OFF)");

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "decoder/status.h"
@@ -13,6 +14,8 @@ namespace oic {
 
 // True when this build encodes AV1 (OIC_WITH_AV1).
 bool Av1EncodingAvailable();
+// The AV1 encoder library and its version, as "libaom v3.6.0"; empty without AV1.
+std::string Av1EncoderVersion();
 
 // The Y'CbCr 4:2:0 planes of `rgb` (width * height RGB triples), as EncodeAv1 codes them.
 struct Ycbcr420 {
