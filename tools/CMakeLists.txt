@@ -52,6 +52,9 @@ oic_target_defaults(oicdec)
 target_link_libraries(oicdec PRIVATE oic::decoder oic::encoders oic::ingest_base oic::renderer oic_render_tool
                                      oic_voxel_ply oic_cloud_metrics oic_tool_support CLI11::CLI11)
 target_compile_definitions(oicdec PRIVATE OIC_VERSION="${PROJECT_VERSION}")
+# Only the shared libraries oicdec uses become start-up dependencies: oic::encoders brings libaom to the link
+# line, and oicdec encodes no AV1 (Debian's GCC links --as-needed by default, clang does not).
+target_link_options(oicdec PRIVATE "LINKER:--as-needed")
 # libstdc++ linked in, and only the parts used (its archive has a section per function): the shared library
 # costs oicdec about 1 MiB of start-up memory and a fifth of its start-up time (docs/performance.md). Safe
 # because oicdec loads no C++ shared library (OpenEXRCore, libpng, libjpeg-turbo and zlib are C), so one C++
