@@ -1788,7 +1788,7 @@ void AddAv1Faults(MalformedSuite& s) {
   s.Add("av1_alpha_in_colour.oic", "image_forms",
         "an AV1 image with alpha mode 1 (alpha in the colour stream)",
         Edited(view, [](std::vector<Chunk>& c) { Put(Payload(c, kChunkImage), kImageAlphaMode, 1); }),
-        kCorrupt, "alpha inside a AV1 colour stream");
+        kCorrupt, "alpha inside an AV1 colour stream");
   s.Add("lie_av1_camera_wider.oic", "lying_count", "the camera says 10 pixels wide, its AV1 frame is 9",
         camera(kCameraWidth, 10), kCorrupt, "colour is 9x9, its camera 10x9");
   s.Add("lie_av1_camera_lower.oic", "lying_count",

@@ -166,7 +166,8 @@ StatusOr<ReferenceImage> DecodeImageChunk(std::span<const uint8_t> payload, uint
   const ImageCodec codec = static_cast<ImageCodec>(h.colour_codec);
   const AlphaMode alpha = static_cast<AlphaMode>(h.alpha_mode);
   if (alpha == AlphaMode::kInColour && codec != ImageCodec::kPng) {
-    return Corrupt(where, ": alpha inside a ", ImageCodecName(codec), " colour stream");
+    return Corrupt(where, ": alpha inside ", codec == ImageCodec::kAv1 ? "an " : "a ", ImageCodecName(codec),
+                   " colour stream");
   }
   if (h.colour_bytes > in.remaining()) {
     return Truncated(where, ": colour stream of ", h.colour_bytes, " bytes, ", in.remaining(), " are left");
