@@ -10,7 +10,6 @@
 #include <climits>
 #include <cstring>
 #include <memory>
-#include <optional>
 #include <string>
 #include <variant>
 #endif
@@ -188,8 +187,8 @@ StatusOr<DecodedImage> DecodeAv1(std::span<const uint8_t> bytes, uint64_t max_pi
   if (const auto* why = std::get_if<std::string>(&loaded)) return Unsupported("AV1: ", *why);
   const Dav1dApi& dav1d = std::get<Dav1dApi>(loaded);
   if (bytes.empty()) return Truncated("AV1: empty stream");
-  // Every sequence header, not only the first: a later one may allow larger frames.
-  std::optional<Dav1dSequenceHeader> first;
+  // Every sequence header, not only the first: a later one may allow larger frames or another form.
+  bool any_sequence_header = false;
   OIC_RETURN_IF_ERROR(CheckObuFraming(bytes, [&](std::span<const uint8_t> from) -> Status {
     Dav1dSequenceHeader seq;
     if (const int r = dav1d.parse_sequence_header(&seq, from.data(), from.size()); r != 0) {
@@ -199,11 +198,10 @@ StatusOr<DecodedImage> DecodeAv1(std::span<const uint8_t> bytes, uint64_t max_pi
       return LimitExceeded("AV1: a sequence header allows ", seq.max_width, "x", seq.max_height,
                            " pixels, more than the limit of ", max_pixels);
     }
-    if (!first) first = seq;
-    return Status::Ok();
+    any_sequence_header = true;
+    return PlanesFor(seq).status();
   }));
-  if (!first) return Corrupt("AV1: no sequence header");
-  OIC_ASSIGN_OR_RETURN(YcbcrPlanes planes, PlanesFor(*first));
+  if (!any_sequence_header) return Corrupt("AV1: no sequence header");
 
   Dav1dSettings settings;
   dav1d.default_settings(&settings);
@@ -255,10 +253,9 @@ StatusOr<DecodedImage> DecodeAv1(std::span<const uint8_t> bytes, uint64_t max_pi
 
   const Dav1dPicture& p = *picture;
   if (p.p.bpc != 8) return Corrupt("AV1: ", p.p.bpc, "-bit samples (only 8-bit streams are allowed)");
-  // The frame's own sequence header rules (a stream may repeat it).
-  if (p.seq_hdr != nullptr) {
-    OIC_ASSIGN_OR_RETURN(planes, PlanesFor(*p.seq_hdr));
-  }
+  // The frame's own sequence header (one of those checked above) says how to read its planes.
+  if (p.seq_hdr == nullptr) return Corrupt("AV1: a frame without its sequence header");
+  OIC_ASSIGN_OR_RETURN(YcbcrPlanes planes, PlanesFor(*p.seq_hdr));
   if (p.p.w <= 0 || p.p.h <= 0) return Corrupt("AV1: empty frame");
   DecodedImage image;
   image.width = static_cast<uint32_t>(p.p.w);

@@ -135,12 +135,11 @@ inline constexpr auto VisitTbvoChunkFields = [](auto& v, auto& h) { v.U64(h.voxe
 inline constexpr uint64_t kTbvoChunkHeaderSize = RecordSize<TbvoChunkHeader>(VisitTbvoChunkFields);
 
 // The VOXV chunk (docs/bitstream.md §5, "Voxel views"): its presence says the images are voxel views.
+inline constexpr uint8_t kVoxelViewsRule = 1;
 struct VoxelViewsChunk {
-  uint8_t rule = 1;  // 1: voxel views as specified; a reader ignores a chunk with another value
+  uint8_t rule = kVoxelViewsRule;  // voxel views as specified; a reader ignores a chunk with another value
 };
 inline constexpr auto VisitVoxelViewsChunkFields = [](auto& v, auto& h) { v.U8(h.rule); };
-inline constexpr uint64_t kVoxelViewsChunkSize = RecordSize<VoxelViewsChunk>(VisitVoxelViewsChunkFields);
-inline constexpr uint8_t kVoxelViewsRule = 1;
 
 struct Container {
   Header header;

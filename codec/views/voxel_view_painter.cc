@@ -132,12 +132,12 @@ StatusOr<VoxelViewImages> PaintVoxelViews(std::span<const Voxel> voxels, std::sp
     OIC_ASSIGN_OR_RETURN(owners, FindVoxelOwners(voxels, mapping, out.cameras));
   }
   out.unseen = owners.unseen;
-  out.owner = owners.best_camera;
+  out.owner = std::move(owners.best_camera);
   const bool has_alpha =
       std::any_of(colours.begin(), colours.end(), [](const Rgba8& c) { return c[3] != 255; });
   out.images.resize(out.cameras.size());
   OIC_RETURN_IF_ERROR(ParallelFor(out.cameras.size(), 2, [&](size_t c, size_t) {
-    out.images[c] = Paint(out.cameras[c], c, voxels, colours, mapping, owners.best_camera, has_alpha, codec);
+    out.images[c] = Paint(out.cameras[c], c, voxels, colours, mapping, out.owner, has_alpha, codec);
   }));
   return out;
 }
