@@ -32,7 +32,8 @@ static_assert(static_cast<int>(OIC_IMAGE_CODEC_PNG) == static_cast<int>(oic::Ima
               static_cast<int>(OIC_IMAGE_CODEC_JPEG) == static_cast<int>(oic::ImageCodec::kJpeg) &&
               static_cast<int>(OIC_IMAGE_CODEC_AV1) == static_cast<int>(oic::ImageCodec::kAv1));
 static_assert(static_cast<int>(OIC_PROFILE_RAW) == static_cast<int>(oic::Profile::kRaw) &&
-              static_cast<int>(OIC_PROFILE_AFX) == static_cast<int>(oic::Profile::kAfx));
+              static_cast<int>(OIC_PROFILE_AFX) == static_cast<int>(oic::Profile::kAfx) &&
+              static_cast<int>(OIC_PROFILE_CM) == static_cast<int>(oic::Profile::kCm));
 
 // The C codes are the C++ ones, value for value (and so are their names: oic_status_string).
 constexpr bool SameCode(oic_status c, oic::StatusCode cxx) {
@@ -233,7 +234,7 @@ oic_status oic_format_version(const oic_object* object, uint32_t* major, uint32_
 }
 
 oic_profile oic_object_profile(const oic_object* object) {
-  return object && object->image.profile == oic::Profile::kAfx ? OIC_PROFILE_AFX : OIC_PROFILE_RAW;
+  return object ? static_cast<oic_profile>(object->image.profile) : OIC_PROFILE_RAW;
 }
 
 uint32_t oic_resolution(const oic_object* object) { return object ? object->image.bvo.resolution() : 0; }

@@ -28,7 +28,7 @@ Status CheckHeader(const Header& h, const DecodeLimits& limits) {
     if (!std::isfinite(o + h.scale * h.octree_resolution))
       return Corrupt("OHDR: the cube's far corner is not finite");
   }
-  if (h.profile > static_cast<uint8_t>(Profile::kAfx)) {
+  if (h.profile > static_cast<uint8_t>(Profile::kCm)) {
     return Unsupported("OHDR: unknown coding profile ", int{h.profile});
   }
   if (h.image_count > limits.max_images) {
@@ -44,6 +44,8 @@ const char* ProfileName(Profile profile) {
       return "raw";
     case Profile::kAfx:
       return "afx";
+    case Profile::kCm:
+      return "cm";
   }
   return "unknown";
 }
@@ -51,7 +53,8 @@ const char* ProfileName(Profile profile) {
 StatusOr<Profile> ParseProfileName(const std::string& name) {
   if (name == "raw") return Profile::kRaw;
   if (name == "afx") return Profile::kAfx;
-  return InvalidArgument("unknown profile '", name, "' (expected raw or afx)");
+  if (name == "cm") return Profile::kCm;
+  return InvalidArgument("unknown profile '", name, "' (expected raw, afx or cm)");
 }
 
 std::vector<const ChunkView*> Container::FindAll(uint32_t type) const {

@@ -4,6 +4,7 @@
 
 #include "decoder/afx_bvo_decoder.h"
 #include "decoder/byte_reader.h"
+#include "decoder/cm_bvo_decoder.h"
 #include "decoder/tbvo_decoder.h"
 #include "decoder/tbvo_model.h"
 
@@ -256,6 +257,13 @@ StatusOr<Bvo> DecodeBvoChunk(std::span<const uint8_t> payload, const Header& hea
       auto decoded = DecodeAfxBvo(data, depth, h.node_count, limits, h.voxel_count);
       if (!decoded.ok())
         return decoded.status().WithContext(StrCat("BVO chunk (afx) at byte offset ", data_offset, ": "));
+      nodes = std::move(decoded).value();
+      break;
+    }
+    case Profile::kCm: {
+      auto decoded = DecodeCmBvo(data, depth, h.node_count, limits, h.voxel_count);
+      if (!decoded.ok())
+        return decoded.status().WithContext(StrCat("BVO chunk (cm) at byte offset ", data_offset, ": "));
       nodes = std::move(decoded).value();
       break;
     }

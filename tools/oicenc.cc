@@ -325,8 +325,9 @@ int main(int argc, char** argv) {
   app.add_flag(
       "--integer-grid", options.integer_grid,
       "Input coordinates already are voxel indices in [0, R): no fitting, lossless for integer input");
-  app.add_option("--profile", options.profile, "BVO coding: afx (context-modelled range coding) or raw")
-      ->check(oic::OneOf({"afx", "raw"}))
+  app.add_option("--profile", options.profile,
+                 "BVO coding: afx (the AFX scheme), cm (oic's context-mixing extension, smallest) or raw")
+      ->check(oic::OneOf({"afx", "cm", "raw"}))
       ->capture_default_str();
   app.add_option("--input-format", options.input_format, "Input format when the name or content can't tell")
       ->check(oic::OneOf({"auto", "ply", "pcd", "obj", "gltf", "glb"}))

@@ -5,6 +5,7 @@
 #include "codec/encoders/afx_bvo_encoder.h"
 #include "codec/encoders/av1_encoder.h"
 #include "codec/encoders/byte_writer.h"
+#include "codec/encoders/cm_bvo_encoder.h"
 #include "codec/encoders/container_writer.h"
 #include "codec/encoders/image_encoder.h"
 #include "codec/encoders/tbvo_encoder.h"
@@ -39,6 +40,9 @@ std::vector<uint8_t> AssembleBvoChunk(uint64_t node_count, uint64_t voxel_count,
 std::vector<uint8_t> EncodeBvoChunk(const Bvo& bvo, Profile profile) {
   if (profile == Profile::kAfx) {
     return AssembleBvoChunk(bvo.node_count(), bvo.voxel_count(), EncodeAfxBvo(bvo.nodes(), bvo.depth()));
+  }
+  if (profile == Profile::kCm) {
+    return AssembleBvoChunk(bvo.node_count(), bvo.voxel_count(), EncodeCmBvo(bvo.nodes(), bvo.depth()));
   }
   return AssembleBvoChunk(bvo.node_count(), bvo.voxel_count(), bvo.nodes());
 }

@@ -60,7 +60,8 @@ typedef enum oic_status {
 /* How the octree's node bytes are coded in the stream (the header's profile field). */
 typedef enum oic_profile {
   OIC_PROFILE_RAW = 0, /* stored as they are */
-  OIC_PROFILE_AFX = 1  /* adaptive range coding with symmetry-reduced contexts */
+  OIC_PROFILE_AFX = 1, /* adaptive range coding with symmetry-reduced contexts */
+  OIC_PROFILE_CM = 2   /* oic's extension: context-mixed binary arithmetic coding */
 } oic_profile;
 
 /* How a reference image's colour is coded (the IMAG chunk's colour_codec field). */

@@ -1,0 +1,119 @@
+// The integer logistic arithmetic of the `cm` profile (docs/bitstream.md §3.3): squash and stretch, the
+// adaptive bit models, the mixer and the adaptive probability map. Probabilities are of a 1, in units of
+// 2^-12 (bit models keep 22 bits); the logistic domain ("stretch") is ln(p / (1 - p)) in units of 1/256,
+// clamped to [-2047, 2047]. Every operation is on integers, so every build computes the same bits.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace oic {
+
+// 4096 / (1 + e^(-x / 256)) for x in [-2047, 2047], interpolated between 33 fixed knots (x = -2048 + 128 j).
+int CmSquash(int x);
+// The inverse of CmSquash on [0, 4095]: the smallest x whose squash reaches p, by the table of
+// cm_logistic.cc.
+int CmStretch(int p);
+
+namespace cm_internal {
+struct StretchTable {
+  std::array<int16_t, 4096> value;
+};
+const StretchTable& Stretches();
+}  // namespace cm_internal
+
+inline int CmStretchFast(int p) { return cm_internal::Stretches().value[static_cast<size_t>(p)]; }
+
+// An adaptive probability with a hit count: 22 bits of probability over 10 bits of count in one word. Each
+// update moves the probability towards the bit by 1 / (count + 1.5) (so the first updates average, later
+// ones track), the count stopping at `limit`.
+class CmBitModels {
+ public:
+  CmBitModels(int index_bits, int count_limit)
+      : entries_(size_t{1} << index_bits, kInitial), limit_(static_cast<uint32_t>(count_limit)) {}
+  uint32_t& at(size_t index) { return entries_[index]; }
+  static int P12(uint32_t entry) { return static_cast<int>(entry >> 20); }
+  void Update(uint32_t& entry, int bit) const {
+    const uint32_t count = entry & 1023u;
+    const int64_t p22 = entry >> 10;
+    const int64_t target = bit ? (int64_t{1} << 22) - 1 : 0;
+    const int64_t moved = p22 + (((target - p22) * kRate[count]) >> 16);
+    entry = (static_cast<uint32_t>(moved) << 10) | (count < limit_ ? count + 1 : count);
+  }
+
+  static constexpr uint32_t kInitial = (uint32_t{1} << 31);  // p = 1/2, count 0
+  static const std::array<int32_t, 1024> kRate;              // floor(2^17 / (2 n + 3))
+
+ private:
+  std::vector<uint32_t> entries_;
+  uint32_t limit_;
+};
+
+// Logistic mixing: p = squash(sum_i w_i s_i / 2^16) with weights chosen by a small context and trained
+// online towards the coded bit.
+class CmMixer {
+ public:
+  static constexpr int kInputs = 10;
+  CmMixer(int weight_sets, int32_t initial_weight, int learning_rate)
+      : weights_(static_cast<size_t>(weight_sets) * kInputs, initial_weight), rate_(learning_rate) {}
+
+  // inputs[kInputs] in [-2047, 2047]; returns the mixed stretch, clamped, and remembers the set.
+  int Mix(const int* inputs, int set) {
+    int32_t* w = &weights_[static_cast<size_t>(set) * kInputs];
+    int64_t dot = 0;
+    for (int i = 0; i < kInputs; ++i) dot += int64_t{w[i]} * inputs[i];
+    int x = static_cast<int>(dot >> 16);
+    x = x < -2047 ? -2047 : (x > 2047 ? 2047 : x);
+    set_ = set;
+    inputs_ = inputs;
+    p_ = CmSquash(x);
+    return x;
+  }
+  int p() const { return p_; }
+  void Update(int bit) {
+    int32_t* w = &weights_[static_cast<size_t>(set_) * kInputs];
+    const int64_t error = int64_t{(bit << 12) - p_} * rate_;
+    for (int i = 0; i < kInputs; ++i) {
+      int64_t v = w[i] + ((inputs_[i] * error + (1 << 13)) >> 14);
+      v = v < -kWeightLimit ? -kWeightLimit : (v > kWeightLimit ? kWeightLimit : v);
+      w[i] = static_cast<int32_t>(v);
+    }
+  }
+
+  static constexpr int64_t kWeightLimit = int64_t{1} << 22;
+
+ private:
+  std::vector<int32_t> weights_;
+  int rate_;
+  int set_ = 0;
+  const int* inputs_ = nullptr;
+  int p_ = 2048;
+};
+
+// An adaptive probability map (secondary estimation): 33 knots per context over the stretch domain; the
+// output interpolates the two knots around the input, and the nearer knot learns the bit.
+class CmApm {
+ public:
+  CmApm(int contexts, int rate);
+  int Refine(int stretch, int context) {
+    const int s = stretch + 2048;  // [1, 4095]
+    const int weight = s & 127;
+    index_ = static_cast<size_t>(context) * 33 + static_cast<size_t>(s >> 7);
+    const int p = (int{knots_[index_]} * (128 - weight) + int{knots_[index_ + 1]} * weight) >> 11;
+    if (weight >= 64) ++index_;
+    return p;
+  }
+  void Update(int bit) {
+    const int target = bit ? 65535 : 0;
+    knots_[index_] = static_cast<uint16_t>(knots_[index_] + ((target - int{knots_[index_]}) >> rate_));
+  }
+
+ private:
+  std::vector<uint16_t> knots_;
+  int rate_;
+  size_t index_ = 0;
+};
+
+}  // namespace oic

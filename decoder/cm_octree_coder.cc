@@ -1,0 +1,159 @@
+#include "decoder/cm_octree_coder.h"
+
+namespace oic {
+namespace {
+
+// Face cells of the 3x3x3 neighbourhood (x + 3 y + 9 z) around the child at 13: -x, +x, -y, +y, -z, +z.
+constexpr std::array<int, 6> kFaceCells = {12, 14, 10, 16, 4, 22};
+
+uint32_t FaceBits(uint32_t cells) {
+  uint32_t f = 0;
+  for (size_t i = 0; i < kFaceCells.size(); ++i) f |= ((cells >> kFaceCells[i]) & 1u) << i;
+  return f;
+}
+
+// The 6 permutations of the axes: permutation q moves cell (c0, c1, c2) to (c[q0], c[q1], c[q2]).
+constexpr int kAxisPermutations[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+
+// Each permutation as three tables, one per z slab of 9 cells, so a 27-cell mask permutes in three lookups.
+struct PermutationTables {
+  std::array<std::array<std::array<uint32_t, 512>, 3>, 6> slab;
+};
+const PermutationTables& Permutations() {
+  static const PermutationTables tables = [] {
+    PermutationTables t{};
+    for (size_t q = 0; q < 6; ++q) {
+      for (int z = 0; z < 3; ++z) {
+        for (int m = 0; m < 512; ++m) {
+          uint32_t out = 0;
+          for (int i = 0; i < 9; ++i) {
+            if (!((m >> i) & 1)) continue;
+            const int c[3] = {i % 3, i / 3, z};
+            out |= 1u << (c[kAxisPermutations[q][0]] + 3 * c[kAxisPermutations[q][1]] +
+                          9 * c[kAxisPermutations[q][2]]);
+          }
+          t.slab[q][static_cast<size_t>(z)][static_cast<size_t>(m)] = out;
+        }
+      }
+    }
+    return t;
+  }();
+  return tables;
+}
+inline uint32_t Permute(const PermutationTables& t, size_t q, uint32_t m) {
+  const auto& s = t.slab[q];
+  return s[0][m & 511] | s[1][(m >> 9) & 511] | s[2][m >> 18];
+}
+
+// A model's table slot for a context value: a multiplicative hash, keyed by the model's number.
+inline size_t Slot(uint64_t context, uint64_t model, int bits) {
+  return static_cast<size_t>(((context + model * kCmModelKey) * kCmHashMultiplier) >> (64 - bits));
+}
+
+// How much a model's slot has seen: 0 (never), 1 (1-3 times), 2 (4-15), 3 (16 or more).
+inline int Confidence(uint32_t entry) {
+  const uint32_t count = entry & 1023u;
+  return count == 0 ? 0 : (count < 4 ? 1 : (count < 16 ? 2 : 3));
+}
+
+}  // namespace
+
+namespace cm_internal {
+const SpreadTable& Spreads() {
+  static const SpreadTable table = [] {
+    SpreadTable t{};
+    for (int k = 0; k < 27; ++k) {
+      for (int b = 0; b < 256; ++b) {
+        uint64_t cells = 0;
+        for (int co = 0; co < 8; ++co) {
+          const int lx = 2 * (Dx(k) + 1) + (co & 1) - 1, ly = 2 * (Dy(k) + 1) + ((co >> 1) & 1) - 1,
+                    lz = 2 * (Dz(k) + 1) + (co >> 2) - 1;
+          if (lx < 0 || lx > 3 || ly < 0 || ly > 3 || lz < 0 || lz > 3) continue;
+          const uint64_t cell = uint64_t{1} << (lx + 4 * ly + 16 * lz);
+          if (b == 255) t.all[static_cast<size_t>(k)] |= cell;
+          if ((b >> co) & 1) cells |= cell;
+        }
+        t.cells[static_cast<size_t>(k)][static_cast<size_t>(b)] = cells;
+      }
+    }
+    return t;
+  }();
+  return table;
+}
+}  // namespace cm_internal
+
+uint64_t CmScratchBytes(uint64_t level_nodes, uint64_t parent_nodes) {
+  return 4 * (27 * level_nodes + 28 * parent_nodes);
+}
+
+CmModel::CmModel()
+    : tables_{CmBitModels(kCmModelBits[0], kCmCountLimit), CmBitModels(kCmModelBits[1], kCmCountLimit),
+              CmBitModels(kCmModelBits[2], kCmCountLimit), CmBitModels(kCmModelBits[3], kCmCountLimit),
+              CmBitModels(kCmModelBits[4], kCmCountLimit), CmBitModels(kCmModelBits[5], kCmCountLimit),
+              CmBitModels(kCmModelBits[6], kCmCountLimit), CmBitModels(kCmModelBits[7], kCmCountLimit),
+              CmBitModels(kCmModelBits[8], kCmCountLimit)},
+      mixer_a_(kCmMixerASets, kCmInitialWeight, kCmMixerRate),
+      mixer_b_(kCmMixerBSets, kCmInitialWeight, kCmMixerRate),
+      apm_(kCmApmContexts, kCmApmRate) {}
+
+void CmModel::Canonicalize(CmChildNeighbourhood& n) {
+  // The axis permutation that makes (known_occupied, unknown, nodes) smallest, the first on a tie.
+  const PermutationTables& t = Permutations();
+  uint64_t best = ~uint64_t{0};
+  uint32_t best_nodes = ~0u;
+  for (size_t q = 0; q < 6; ++q) {
+    const uint64_t key = (uint64_t{Permute(t, q, n.known_occupied)} << 27) | Permute(t, q, n.unknown);
+    if (key > best) continue;
+    const uint32_t nodes = Permute(t, q, n.nodes);
+    if (key < best || nodes < best_nodes) {
+      best = key;
+      best_nodes = nodes;
+    }
+  }
+  n.known_occupied = static_cast<uint32_t>(best >> 27);
+  n.unknown = static_cast<uint32_t>(best & 0x7FFFFFFu);
+  n.nodes = best_nodes;
+}
+
+int CmModel::Predict(CmChildNeighbourhood n, int child, int partial, int levels_below) {
+  Canonicalize(n);
+  const uint64_t known = n.known_occupied, unknown = n.unknown, nodes = n.nodes;
+  const uint32_t fk = FaceBits(n.known_occupied);
+  const uint32_t fu = FaceBits(n.unknown);
+  const uint64_t faces = fk | (fu << 6);
+  const uint64_t lb = static_cast<uint64_t>(levels_below);
+  const uint64_t coded = static_cast<uint64_t>(partial) | (static_cast<uint64_t>(child) << 8);
+  const std::array<uint64_t, kCmModels> contexts = {
+      faces | (lb << 12),
+      known | (unknown << 27) | (lb << 54),
+      nodes | (faces << 27) | (lb << 39),
+      coded | (lb << 11) | (static_cast<uint64_t>(std::popcount(n.nodes)) << 13),
+      (known & 0x1FF) | ((unknown & 0x1FF) << 9) | (uint64_t{fk} << 18) | (lb << 24),
+      known | (unknown << 27) | ((nodes & kCmOutwardNodes) << 54),
+      nodes | (coded << 27) | (lb << 38),
+      known | (unknown << 27) | ((nodes & kCmMiddleNodes) << 50),
+      (n.known_block * kCmBlockMultiplier) ^ n.unknown_block,
+  };
+  for (size_t i = 0; i < kCmModels; ++i) {
+    slots_[i] = &tables_[i].at(Slot(contexts[i], i, kCmModelBits[i]));
+    inputs_[i] = CmStretchFast(CmBitModels::P12(*slots_[i]));
+  }
+  inputs_[kCmModels] = kCmBiasInput;
+  const int fk_count = std::popcount(fk);
+  const int set_a = Confidence(*slots_[5]) + 4 * Confidence(*slots_[2]) + 16 * (fk_count < 3 ? fk_count : 3) +
+                    64 * levels_below;
+  const int set_b = std::popcount(fu) + 7 * (Confidence(*slots_[1]) + 4 * levels_below);
+  const int mixed = (mixer_a_.Mix(inputs_.data(), set_a) + mixer_b_.Mix(inputs_.data(), set_b)) >> 1;
+  const int refined = apm_.Refine(mixed, static_cast<int>(faces | (lb << 12)));
+  const int p = (CmSquash(mixed) + 3 * refined + 2) >> 2;
+  return p < 1 ? 1 : (p > 4095 ? 4095 : p);
+}
+
+void CmModel::Update(int bit) {
+  for (size_t i = 0; i < kCmModels; ++i) tables_[i].Update(*slots_[i], bit);
+  mixer_a_.Update(bit);
+  mixer_b_.Update(bit);
+  apm_.Update(bit);
+}
+
+}  // namespace oic
