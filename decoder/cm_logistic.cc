@@ -28,24 +28,24 @@ constexpr std::array<int32_t, 1024> MakeRates() {
 
 int CmSquash(int x) { return SquashOf(x); }
 
-namespace cm_internal {
-const StretchTable& Stretches() {
+const CmLogisticTables& CmTables() {
   // stretch(p) = the smallest x in [-2047, 2047] with squash(x) >= p, else 2047: squash is monotone, so one
   // sweep fills the table.
-  static const StretchTable table = [] {
-    StretchTable t{};
+  static const CmLogisticTables tables = [] {
+    CmLogisticTables t{};
+    for (int x = -2047; x <= 2047; ++x)
+      t.squash[static_cast<size_t>(x + 2047)] = static_cast<int16_t>(SquashOf(x));
     int x = -2047;
     for (int p = 0; p < 4096; ++p) {
       while (x < 2047 && SquashOf(x) < p) ++x;
-      t.value[static_cast<size_t>(p)] = static_cast<int16_t>(x);
+      t.stretch[static_cast<size_t>(p)] = static_cast<int16_t>(x);
     }
     return t;
   }();
-  return table;
+  return tables;
 }
-}  // namespace cm_internal
 
-int CmStretch(int p) { return CmStretchFast(p < 0 ? 0 : (p > 4095 ? 4095 : p)); }
+int CmStretch(int p) { return CmTables().Stretch(p < 0 ? 0 : (p > 4095 ? 4095 : p)); }
 
 const std::array<int32_t, 1024> CmBitModels::kRate = MakeRates();
 

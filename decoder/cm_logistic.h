@@ -13,18 +13,24 @@ namespace oic {
 
 // 4096 / (1 + e^(-x / 256)) for x in [-2047, 2047], interpolated between 33 fixed knots (x = -2048 + 128 j).
 int CmSquash(int x);
-// The inverse of CmSquash on [0, 4095]: the smallest x whose squash reaches p, by the table of
-// cm_logistic.cc.
+// The inverse of CmSquash on [0, 4095]: the smallest x in [-2047, 2047] whose squash reaches p.
 int CmStretch(int p);
 
-namespace cm_internal {
-struct StretchTable {
-  std::array<int16_t, 4096> value;
+// Both as tables, built once: the hot loop's form of CmSquash and CmStretch.
+struct CmLogisticTables {
+  std::array<int16_t, 4095> squash;   // squash[x + 2047]
+  std::array<int16_t, 4096> stretch;  // stretch[p]
+  int Squash(int x) const { return squash[static_cast<size_t>(x + 2047)]; }
+  int Stretch(int p) const { return stretch[static_cast<size_t>(p)]; }
 };
-const StretchTable& Stretches();
-}  // namespace cm_internal
+const CmLogisticTables& CmTables();
 
-inline int CmStretchFast(int p) { return cm_internal::Stretches().value[static_cast<size_t>(p)]; }
+// Population count without a library call on CPUs that lack the instruction (x86-64's baseline).
+inline int CmPopcount(uint32_t v) {
+  v = v - ((v >> 1) & 0x55555555u);
+  v = (v & 0x33333333u) + ((v >> 2) & 0x33333333u);
+  return static_cast<int>((((v + (v >> 4)) & 0x0F0F0F0Fu) * 0x01010101u) >> 24);
+}
 
 // An adaptive probability with a hit count: 22 bits of probability over 10 bits of count in one word. Each
 // update moves the probability towards the bit by 1 / (count + 1.5) (so the first updates average, later
@@ -60,7 +66,7 @@ class CmMixer {
       : weights_(static_cast<size_t>(weight_sets) * kInputs, initial_weight), rate_(learning_rate) {}
 
   // inputs[kInputs] in [-2047, 2047]; returns the mixed stretch, clamped, and remembers the set.
-  int Mix(const int* inputs, int set) {
+  int Mix(const int* inputs, int set, const CmLogisticTables& tables) {
     int32_t* w = &weights_[static_cast<size_t>(set) * kInputs];
     int64_t dot = 0;
     for (int i = 0; i < kInputs; ++i) dot += int64_t{w[i]} * inputs[i];
@@ -68,7 +74,7 @@ class CmMixer {
     x = x < -2047 ? -2047 : (x > 2047 ? 2047 : x);
     set_ = set;
     inputs_ = inputs;
-    p_ = CmSquash(x);
+    p_ = tables.Squash(x);
     return x;
   }
   int p() const { return p_; }

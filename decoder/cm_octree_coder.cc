@@ -87,7 +87,8 @@ uint64_t CmScratchBytes(uint64_t level_nodes, uint64_t parent_nodes) {
 }
 
 CmModel::CmModel()
-    : tables_{CmBitModels(kCmModelBits[0], kCmCountLimit), CmBitModels(kCmModelBits[1], kCmCountLimit),
+    : logistic_(CmTables()),
+      tables_{CmBitModels(kCmModelBits[0], kCmCountLimit), CmBitModels(kCmModelBits[1], kCmCountLimit),
               CmBitModels(kCmModelBits[2], kCmCountLimit), CmBitModels(kCmModelBits[3], kCmCountLimit),
               CmBitModels(kCmModelBits[4], kCmCountLimit), CmBitModels(kCmModelBits[5], kCmCountLimit),
               CmBitModels(kCmModelBits[6], kCmCountLimit), CmBitModels(kCmModelBits[7], kCmCountLimit),
@@ -96,7 +97,7 @@ CmModel::CmModel()
       mixer_b_(kCmMixerBSets, kCmInitialWeight, kCmMixerRate),
       apm_(kCmApmContexts, kCmApmRate) {}
 
-void CmModel::Canonicalize(CmChildNeighbourhood& n) {
+CmChildNeighbourhood CmModel::Canonical(const CmChildNeighbourhood& n) {
   // The axis permutation that makes (known_occupied, unknown, nodes) smallest, the first on a tie.
   const PermutationTables& t = Permutations();
   uint64_t best = ~uint64_t{0};
@@ -110,13 +111,15 @@ void CmModel::Canonicalize(CmChildNeighbourhood& n) {
       best_nodes = nodes;
     }
   }
-  n.known_occupied = static_cast<uint32_t>(best >> 27);
-  n.unknown = static_cast<uint32_t>(best & 0x7FFFFFFu);
-  n.nodes = best_nodes;
+  CmChildNeighbourhood canonical = n;
+  canonical.known_occupied = static_cast<uint32_t>(best >> 27);
+  canonical.unknown = static_cast<uint32_t>(best & 0x7FFFFFFu);
+  canonical.nodes = best_nodes;
+  return canonical;
 }
 
-int CmModel::Predict(CmChildNeighbourhood n, int child, int partial, int levels_below) {
-  Canonicalize(n);
+int CmModel::Predict(const CmChildNeighbourhood& hood, int child, int partial, int levels_below) {
+  const CmChildNeighbourhood n = Canonical(hood);
   const uint64_t known = n.known_occupied, unknown = n.unknown, nodes = n.nodes;
   const uint32_t fk = FaceBits(n.known_occupied);
   const uint32_t fu = FaceBits(n.unknown);
@@ -127,7 +130,7 @@ int CmModel::Predict(CmChildNeighbourhood n, int child, int partial, int levels_
       faces | (lb << 12),
       known | (unknown << 27) | (lb << 54),
       nodes | (faces << 27) | (lb << 39),
-      coded | (lb << 11) | (static_cast<uint64_t>(std::popcount(n.nodes)) << 13),
+      coded | (lb << 11) | (static_cast<uint64_t>(CmPopcount(n.nodes)) << 13),
       (known & 0x1FF) | ((unknown & 0x1FF) << 9) | (uint64_t{fk} << 18) | (lb << 24),
       known | (unknown << 27) | ((nodes & kCmOutwardNodes) << 54),
       nodes | (coded << 27) | (lb << 38),
@@ -136,16 +139,17 @@ int CmModel::Predict(CmChildNeighbourhood n, int child, int partial, int levels_
   };
   for (size_t i = 0; i < kCmModels; ++i) {
     slots_[i] = &tables_[i].at(Slot(contexts[i], i, kCmModelBits[i]));
-    inputs_[i] = CmStretchFast(CmBitModels::P12(*slots_[i]));
+    inputs_[i] = logistic_.Stretch(CmBitModels::P12(*slots_[i]));
   }
   inputs_[kCmModels] = kCmBiasInput;
-  const int fk_count = std::popcount(fk);
+  const int fk_count = CmPopcount(fk);
   const int set_a = Confidence(*slots_[5]) + 4 * Confidence(*slots_[2]) + 16 * (fk_count < 3 ? fk_count : 3) +
                     64 * levels_below;
-  const int set_b = std::popcount(fu) + 7 * (Confidence(*slots_[1]) + 4 * levels_below);
-  const int mixed = (mixer_a_.Mix(inputs_.data(), set_a) + mixer_b_.Mix(inputs_.data(), set_b)) >> 1;
+  const int set_b = CmPopcount(fu) + 7 * (Confidence(*slots_[1]) + 4 * levels_below);
+  const int mixed =
+      (mixer_a_.Mix(inputs_.data(), set_a, logistic_) + mixer_b_.Mix(inputs_.data(), set_b, logistic_)) >> 1;
   const int refined = apm_.Refine(mixed, static_cast<int>(faces | (lb << 12)));
-  const int p = (CmSquash(mixed) + 3 * refined + 2) >> 2;
+  const int p = (logistic_.Squash(mixed) + 3 * refined + 2) >> 2;
   return p < 1 ? 1 : (p > 4095 ? 4095 : p);
 }
 

@@ -35,8 +35,8 @@ struct CmChildNeighbourhood {
 
 // The profile's constants (docs/bitstream.md §3.3 lists them with the contexts they serve).
 inline constexpr size_t kCmModels = 9;
-inline constexpr std::array<int, kCmModels> kCmModelBits = {16, 22, 22, 18, 16,
-                                                            22, 20, 22, 22};  // log2 slots
+inline constexpr std::array<int, kCmModels> kCmModelBits = {16, 20, 20, 18, 16,
+                                                            20, 20, 20, 20};  // log2 slots
 inline constexpr int kCmCountLimit = 127;             // bit models' hit count stops here
 inline constexpr int32_t kCmInitialWeight = 1 << 14;  // 1/4 in 16.16
 inline constexpr int kCmMixerRate = 12;
@@ -57,13 +57,14 @@ class CmModel {
   CmModel();
   // The probability (of a 1, in [1, 4095] / 4096) of the child bit; `partial` holds the node's bits coded so
   // far, `child` the bit's index, `levels_below` min(3, depth - 1 - level).
-  int Predict(CmChildNeighbourhood n, int child, int partial, int levels_below);
+  int Predict(const CmChildNeighbourhood& n, int child, int partial, int levels_below);
   void Update(int bit);
 
  private:
   // Pools the 6 axis permutations: rewrites the masks by the permutation that makes them smallest.
-  static void Canonicalize(CmChildNeighbourhood& n);
+  static CmChildNeighbourhood Canonical(const CmChildNeighbourhood& n);
 
+  const CmLogisticTables& logistic_;
   std::array<CmBitModels, kCmModels> tables_;
   std::array<uint32_t*, kCmModels> slots_{};
   std::array<int, CmMixer::kInputs> inputs_{};
@@ -81,6 +82,26 @@ namespace cm_internal {
 constexpr int Dx(int k) { return k % 3 - 1; }
 constexpr int Dy(int k) { return (k / 3) % 3 - 1; }
 constexpr int Dz(int k) { return k / 9 - 1; }
+
+// Where neighbour k of the child at `offset` lies: in the parent's neighbour q, at child index co.
+struct NeighbourStep {
+  uint8_t q;
+  uint8_t co;
+};
+constexpr std::array<std::array<NeighbourStep, 27>, 8> MakeNeighbourSteps() {
+  std::array<std::array<NeighbourStep, 27>, 8> steps{};
+  for (int offset = 0; offset < 8; ++offset) {
+    for (int k = 0; k < 27; ++k) {
+      const int tx = (offset & 1) + Dx(k), ty = ((offset >> 1) & 1) + Dy(k), tz = (offset >> 2) + Dz(k);
+      const int q = ((tx >> 1) + 1) + 3 * ((ty >> 1) + 1) + 9 * ((tz >> 1) + 1);
+      const int co = (tx & 1) | ((ty & 1) << 1) | ((tz & 1) << 2);
+      steps[static_cast<size_t>(offset)][static_cast<size_t>(k)] = {static_cast<uint8_t>(q),
+                                                                    static_cast<uint8_t>(co)};
+    }
+  }
+  return steps;
+}
+inline constexpr std::array<std::array<NeighbourStep, 27>, 8> kNeighbourSteps = MakeNeighbourSteps();
 
 // The cells of the 4x4x4 block one level down around a node's children (cell x + 4 y + 16 z, the node's own
 // children at 1..2 on each axis) that the children of neighbour k with the occupancy byte b fill.
@@ -168,7 +189,7 @@ Status CodeCmOctree(Io& io, std::vector<uint8_t>& nodes, int depth, uint64_t nod
       uint32_t next = 0;
       for (uint64_t p = 0; p < parent_count; ++p) {
         first_child[p] = next;
-        next += static_cast<uint32_t>(std::popcount(nodes[parent_begin + p]));
+        next += static_cast<uint32_t>(CmPopcount(nodes[parent_begin + p]));
       }
     }
     neighbours.assign(keep_neighbours ? static_cast<size_t>(level_count) * 27 : 0, -1);
@@ -185,20 +206,19 @@ Status CodeCmOctree(Io& io, std::vector<uint8_t>& nodes, int depth, uint64_t nod
         // The node's 27 neighbours at its level, from its parent's.
         std::array<int32_t, 27> nb;
         uint32_t occupied = 0;
+        const std::array<NeighbourStep, 27>& steps = kNeighbourSteps[static_cast<size_t>(offset)];
         for (int k = 0; k < 27; ++k) {
           int32_t index = -1;
           if (level == 0) {
             index = k == 13 ? 0 : -1;
           } else {
-            const int tx = (offset & 1) + Dx(k), ty = ((offset >> 1) & 1) + Dy(k), tz = (offset >> 2) + Dz(k);
-            const int q = ((tx >> 1) + 1) + 3 * ((ty >> 1) + 1) + 9 * ((tz >> 1) + 1);
-            const int32_t np = pn[q];
+            const int32_t np = pn[steps[static_cast<size_t>(k)].q];
             if (np >= 0) {
               const unsigned b = nodes[parent_begin + static_cast<uint64_t>(np)];
-              const int co = (tx & 1) | ((ty & 1) << 1) | ((tz & 1) << 2);
+              const unsigned co = steps[static_cast<size_t>(k)].co;
               if ((b >> co) & 1u) {
                 index = static_cast<int32_t>(first_child[static_cast<size_t>(np)] +
-                                             static_cast<uint32_t>(std::popcount(b & ((1u << co) - 1u))));
+                                             static_cast<uint32_t>(CmPopcount(b & ((1u << co) - 1u))));
               }
             }
           }
@@ -251,7 +271,7 @@ Status CodeCmOctree(Io& io, std::vector<uint8_t>& nodes, int depth, uint64_t nod
     // The level boundary: the next level's size, checked before any of it is coded.
     uint64_t next = 0;
     for (uint64_t j = 0; j < level_count; ++j)
-      next += static_cast<uint64_t>(std::popcount(nodes[level_begin + j]));
+      next += static_cast<uint64_t>(CmPopcount(nodes[level_begin + j]));
     if (level + 1 < depth) {
       if (next > voxel_count) {
         return Corrupt("cm BVO: level ", level + 1, " has ", next, " nodes, more than the ", voxel_count,
