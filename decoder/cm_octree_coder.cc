@@ -3,6 +3,8 @@
 namespace oic {
 namespace {
 
+using cm_internal::Reflect4;
+
 // Face cells of the 3x3x3 neighbourhood (x + 3 y + 9 z) around the child at 13: -x, +x, -y, +y, -z, +z.
 constexpr std::array<int, 6> kFaceCells = {12, 14, 10, 16, 4, 22};
 
@@ -86,13 +88,25 @@ uint64_t CmScratchBytes(uint64_t level_nodes, uint64_t parent_nodes) {
   return 4 * (27 * level_nodes + 28 * parent_nodes);
 }
 
-CmModel::CmModel()
+std::array<int, kCmModels> ModelBits(uint64_t node_count) {
+  int log2 = 0;
+  while (log2 < 63 && (uint64_t{1} << log2) < node_count) ++log2;
+  std::array<int, kCmModels> bits{};
+  for (size_t i = 0; i < kCmModels; ++i) {
+    const int wanted = log2 + 5 < kCmMinModelBits ? kCmMinModelBits : log2 + 5;
+    bits[i] = wanted < kCmModelBits[i] ? wanted : kCmModelBits[i];
+  }
+  return bits;
+}
+
+CmModel::CmModel(uint64_t node_count)
     : logistic_(CmTables()),
-      tables_{CmBitModels(kCmModelBits[0], kCmCountLimit), CmBitModels(kCmModelBits[1], kCmCountLimit),
-              CmBitModels(kCmModelBits[2], kCmCountLimit), CmBitModels(kCmModelBits[3], kCmCountLimit),
-              CmBitModels(kCmModelBits[4], kCmCountLimit), CmBitModels(kCmModelBits[5], kCmCountLimit),
-              CmBitModels(kCmModelBits[6], kCmCountLimit), CmBitModels(kCmModelBits[7], kCmCountLimit),
-              CmBitModels(kCmModelBits[8], kCmCountLimit)},
+      bits_(ModelBits(node_count)),
+      tables_{CmBitModels(bits_[0], kCmCountLimit), CmBitModels(bits_[1], kCmCountLimit),
+              CmBitModels(bits_[2], kCmCountLimit), CmBitModels(bits_[3], kCmCountLimit),
+              CmBitModels(bits_[4], kCmCountLimit), CmBitModels(bits_[5], kCmCountLimit),
+              CmBitModels(bits_[6], kCmCountLimit), CmBitModels(bits_[7], kCmCountLimit),
+              CmBitModels(bits_[8], kCmCountLimit)},
       mixer_a_(kCmMixerASets, kCmInitialWeight, kCmMixerRate),
       mixer_b_(kCmMixerBSets, kCmInitialWeight, kCmMixerRate),
       apm_(kCmApmContexts, kCmApmRate) {}
@@ -126,19 +140,25 @@ int CmModel::Predict(const CmChildNeighbourhood& hood, int child, int partial, i
   const uint64_t faces = fk | (fu << 6);
   const uint64_t lb = static_cast<uint64_t>(levels_below);
   const uint64_t coded = static_cast<uint64_t>(partial) | (static_cast<uint64_t>(child) << 8);
+  // Model 1 first: where it is sure, its probability is the prediction.
+  const uint64_t sure_context = known | (unknown << 27) | (lb << 54);
+  slots_[1] = &tables_[1].at(Slot(sure_context, 1, bits_[1]));
+  const int p1 = CmBitModels::P12(*slots_[1]);
+  sure_ = (*slots_[1] & 1023u) >= kCmSureCount && (p1 < kCmSure || p1 > 4095 - kCmSure);
+  if (sure_) return p1 < 1 ? 1 : p1;  // P12 is at most 4095
   const std::array<uint64_t, kCmModels> contexts = {
       faces | (lb << 12),
-      known | (unknown << 27) | (lb << 54),
+      sure_context,
       nodes | (faces << 27) | (lb << 39),
       coded | (lb << 11) | (static_cast<uint64_t>(CmPopcount(n.nodes)) << 13),
       (known & 0x1FF) | ((unknown & 0x1FF) << 9) | (uint64_t{fk} << 18) | (lb << 24),
       known | (unknown << 27) | ((nodes & kCmOutwardNodes) << 54),
       nodes | (coded << 27) | (lb << 38),
       known | (unknown << 27) | ((nodes & kCmMiddleNodes) << 50),
-      (n.known_block * kCmBlockMultiplier) ^ n.unknown_block,
+      (Reflect4(n.known_block, n.child) * kCmBlockMultiplier) ^ Reflect4(n.unknown_block, n.child),
   };
   for (size_t i = 0; i < kCmModels; ++i) {
-    slots_[i] = &tables_[i].at(Slot(contexts[i], i, kCmModelBits[i]));
+    slots_[i] = &tables_[i].at(Slot(contexts[i], i, bits_[i]));
     inputs_[i] = logistic_.Stretch(CmBitModels::P12(*slots_[i]));
   }
   inputs_[kCmModels] = kCmBiasInput;
@@ -154,6 +174,10 @@ int CmModel::Predict(const CmChildNeighbourhood& hood, int child, int partial, i
 }
 
 void CmModel::Update(int bit) {
+  if (sure_) {
+    tables_[1].Update(*slots_[1], bit);
+    return;
+  }
   for (size_t i = 0; i < kCmModels; ++i) tables_[i].Update(*slots_[i], bit);
   mixer_a_.Update(bit);
   mixer_b_.Update(bit);

@@ -29,14 +29,16 @@ struct CmChildNeighbourhood {
   uint32_t known_occupied = 0;  // cells one level down known to be occupied
   uint32_t unknown = 0;         // cells one level down not yet coded (in an occupied node); the child's own
   uint32_t nodes = 0;           // the node's level: the 27 nodes around it that are occupied (13 = itself)
-  uint64_t known_block = 0;     // the 4x4x4 block one level down, reflected: known occupied cells
+  uint64_t known_block = 0;     // the 4x4x4 block one level down, not reflected: known occupied cells
   uint64_t unknown_block = 0;   // and the cells not yet coded
+  int child = 0;                // the child's index: the reflection
 };
 
 // The profile's constants (docs/bitstream.md §3.3 lists them with the contexts they serve).
 inline constexpr size_t kCmModels = 9;
 inline constexpr std::array<int, kCmModels> kCmModelBits = {16, 20, 20, 18, 16,
                                                             20, 20, 20, 20};  // log2 slots
+inline constexpr int kCmMinModelBits = 12;
 inline constexpr int kCmCountLimit = 127;             // bit models' hit count stops here
 inline constexpr int32_t kCmInitialWeight = 1 << 14;  // 1/4 in 16.16
 inline constexpr int kCmMixerRate = 12;
@@ -45,6 +47,10 @@ inline constexpr int kCmMixerBSets = 7 * 16;
 inline constexpr int kCmApmContexts = 4096 * 4;
 inline constexpr int kCmApmRate = 7;
 inline constexpr int kCmBiasInput = 256;
+// A bit whose model-1 slot has seen kCmSureCount bits or more and gives p <= kCmSure / 4096 (or >= 1 - that)
+// takes that probability directly: the other models and the mixers neither predict nor learn it.
+inline constexpr uint32_t kCmSureCount = 16;
+inline constexpr int kCmSure = 32;
 inline constexpr uint64_t kCmHashMultiplier = 0x9E3779B97F4A7C15ull;
 inline constexpr uint64_t kCmModelKey = 0xD6E8FEB86659FD93ull;
 inline constexpr uint64_t kCmBlockMultiplier = 0x2545F4914F6CDD1Dull;
@@ -54,7 +60,9 @@ inline constexpr uint32_t kCmMiddleNodes = 0x3E0;    // cells 5..9
 // Everything the model adapts; one per coded octree.
 class CmModel {
  public:
-  CmModel();
+  // Each model's table has min(kCmModelBits[i], max(kCmMinModelBits, ceil(log2(node_count)) + 5)) index bits:
+  // a small octree gets small tables.
+  explicit CmModel(uint64_t node_count);
   // The probability (of a 1, in [1, 4095] / 4096) of the child bit; `partial` holds the node's bits coded so
   // far, `child` the bit's index, `levels_below` min(3, depth - 1 - level).
   int Predict(const CmChildNeighbourhood& n, int child, int partial, int levels_below);
@@ -65,8 +73,10 @@ class CmModel {
   static CmChildNeighbourhood Canonical(const CmChildNeighbourhood& n);
 
   const CmLogisticTables& logistic_;
+  std::array<int, kCmModels> bits_{};
   std::array<CmBitModels, kCmModels> tables_;
   std::array<uint32_t*, kCmModels> slots_{};
+  bool sure_ = false;
   std::array<int, CmMixer::kInputs> inputs_{};
   CmMixer mixer_a_;
   CmMixer mixer_b_;
@@ -164,7 +174,7 @@ Status CodeCmOctree(Io& io, std::vector<uint8_t>& nodes, int depth, uint64_t nod
   using namespace cm_internal;
   if (node_count == 0 || depth == 0) return Status::Ok();
   const SpreadTable& spreads = Spreads();
-  CmModel model;
+  CmModel model(node_count);
   // Level `level`'s neighbour indices (27 per node, -1 for none) and, for the level above, each node's first
   // child.
   std::vector<int32_t> parent_neighbours(27, -1);
@@ -249,10 +259,13 @@ Status CodeCmOctree(Io& io, std::vector<uint8_t>& nodes, int depth, uint64_t nod
             bit = 1;  // implied: a node has a child
           } else {
             CmChildNeighbourhood hood;
-            hood.known_block = Reflect4(known, c);
-            hood.unknown_block = Reflect4(unknown, c);
-            hood.known_occupied = Inner27(hood.known_block);
-            hood.unknown = Inner27(hood.unknown_block) & ~(1u << 13);
+            // The child's 3x3x3 starts at its offset in the block; reflected, the child is at its centre.
+            const int shift = (c & 1) + 4 * ((c >> 1) & 1) + 16 * (c >> 2);
+            hood.known_block = known;
+            hood.unknown_block = unknown;
+            hood.child = c;
+            hood.known_occupied = Reflect3(Inner27(known >> shift), c);
+            hood.unknown = Reflect3(Inner27(unknown >> shift), c) & ~(1u << 13);
             hood.nodes = Reflect3(occupied, c);
             const int probability = model.Predict(hood, c, byte, levels_below);
             bit = io.Code((actual >> c) & 1, probability);
