@@ -268,7 +268,7 @@ TEST(CApi, CallsBindToTheSharedLibrary) {
 
 TEST(CApi, DecodesAndReadsOut) {
   const Bvo bvo = Sample();
-  for (Profile profile : {Profile::kRaw, Profile::kAfx}) {
+  for (Profile profile : {Profile::kRaw, Profile::kAfx, Profile::kCm}) {
     const std::vector<uint8_t> file = EncodeOctreeImage(bvo, EncodeOptions{profile}).value();
     oic_object* object = nullptr;
     char error[256] = "unset";
@@ -300,14 +300,14 @@ TEST(CApi, DecodesAndReadsOut) {
 
 TEST(CApi, HeaderQueries) {
   const Bvo bvo = Sample();
-  for (Profile profile : {Profile::kRaw, Profile::kAfx}) {
+  for (Profile profile : {Profile::kRaw, Profile::kAfx, Profile::kCm}) {
     const Decoded d(EncodeOctreeImage(bvo, EncodeOptions{profile}).value());
     ASSERT_EQ(d.status, OIC_OK) << d.error;
     uint32_t major = 99, minor = 99;
     ASSERT_EQ(oic_format_version(d.object, &major, &minor), OIC_OK);
     EXPECT_EQ(major, kVersionMajor);
     EXPECT_EQ(minor, kVersionMinor);
-    EXPECT_EQ(oic_object_profile(d.object), profile == Profile::kAfx ? OIC_PROFILE_AFX : OIC_PROFILE_RAW);
+    EXPECT_EQ(static_cast<int>(oic_object_profile(d.object)), static_cast<int>(profile));
     EXPECT_EQ(oic_image_count(d.object), 0u);
     EXPECT_EQ(oic_camera_count(d.object), 0u);
     EXPECT_EQ(oic_has_voxel_image_index(d.object), 0);

@@ -84,7 +84,7 @@ static_assert(kImageChunkHeaderSize == 12, "§5: the IMAG fields");
 static_assert(kTbvoChunkHeaderSize == 8, "§6: voxel_count");
 
 TEST(Container, RoundTripKeepsOctreeAndMapping) {
-  for (Profile profile : {Profile::kRaw, Profile::kAfx})
+  for (Profile profile : {Profile::kRaw, Profile::kAfx, Profile::kCm})
     for (uint32_t r : {1u, 2u, 100u, 1024u, 65536u}) {
       for (size_t count : {size_t{0}, size_t{1}, size_t{700}}) {
         SCOPED_TRACE(testing::Message() << ProfileName(profile) << " R=" << r << " voxels=" << count);
@@ -121,7 +121,7 @@ TEST(Container, LayoutIsMagicHeaderBvoEnd) {
 }
 
 TEST(Container, EveryPrefixFailsAndTrailingBytesFail) {
-  for (Profile profile : {Profile::kRaw, Profile::kAfx}) {
+  for (Profile profile : {Profile::kRaw, Profile::kAfx, Profile::kCm}) {
     const std::vector<uint8_t> file = Encode(SampleBvo(64, 200), profile);
     for (size_t n = 0; n < file.size(); ++n) {
       std::vector<uint8_t> prefix(file.begin(),
@@ -137,7 +137,7 @@ TEST(Container, EveryPrefixFailsAndTrailingBytesFail) {
 }
 
 TEST(Container, FlippedBytesNeverPass) {
-  for (Profile profile : {Profile::kRaw, Profile::kAfx}) {
+  for (Profile profile : {Profile::kRaw, Profile::kAfx, Profile::kCm}) {
     const std::vector<uint8_t> file = Encode(SampleBvo(64, 200), profile);
     for (size_t i = 0; i < file.size(); ++i) {
       std::vector<uint8_t> bad = file;

@@ -106,11 +106,14 @@ TEST_F(ToolsTest, IntegerGridRecoversTheVoxelSetExactly) {
   points.push_back({r - 1.0, r - 1.0, r - 1.0});
   points.push_back(points[7]);  // a duplicate
   Write("in.ply", WritePly(points, {}, PlyWriteOptions{}));
-  for (const std::string profile : {"raw", "afx"}) {
+  for (const std::string profile : {"raw", "afx", "cm"}) {
     SCOPED_TRACE(profile);
     RunResult enc = Run(enc_ + " " + Path("in.ply") + " -o " + Path("x.oic") +
                         " --integer-grid -r 300 --profile " + profile);
     ASSERT_EQ(enc.exit_code, 0) << enc.err;
+    RunResult info = Run(dec_ + " --info " + Path("x.oic"));
+    ASSERT_EQ(info.exit_code, 0) << info.err;
+    EXPECT_NE(info.out.find("profile: " + profile + "\n"), std::string::npos) << info.out;
     RunResult dec = Run(dec_ + " " + Path("x.oic") + " -o " + Path("out.ply"));
     ASSERT_EQ(dec.exit_code, 0) << dec.err;
     auto decoded = ReadPlyPointCloud(ReadBytes(Path("out.ply")));
@@ -840,7 +843,7 @@ TEST_F(ToolsTest, UsageErrorsNameTheOptionAndWhatWasExpected) {
       {torus + " -r abc", "invalid argument: --resolution 'abc': expected an integer from 1 to 65536"},
       {torus + " -r 0", "invalid argument: --resolution '0': expected an integer from 1 to 65536"},
       {torus + " --quality 101", "--quality '101': expected an integer from 1 to 100"},
-      {torus + " --profile zz", "--profile 'zz': expected afx or raw"},
+      {torus + " --profile zz", "--profile 'zz': expected afx, cm or raw"},
       {torus + " --opacity 2", "--opacity '2': expected a number in (0, 1]"},
       {torus + " --cameras ring:3", "--cameras 'ring:3': expected auto, layers, box6, sphere:N"},
       {torus + " --image-format png --jpeg-tables flat", "--jpeg-tables sets JPEG's quantization"},

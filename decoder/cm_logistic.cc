@@ -1,5 +1,9 @@
 #include "decoder/cm_logistic.h"
 
+#include <algorithm>
+#include <cstdlib>
+#include <new>
+
 namespace oic {
 namespace {
 
@@ -49,11 +53,24 @@ int CmStretch(int p) { return CmTables().Stretch(p < 0 ? 0 : (p > 4095 ? 4095 : 
 
 const std::array<int32_t, 1024> CmBitModels::kRate = MakeRates();
 
+template <class T>
+void* CmZeroTable<T>::Allocate(size_t bytes) {
+  void* memory = std::calloc(bytes > 0 ? bytes : 1, 1);
+  if (memory == nullptr) throw std::bad_alloc();
+  return memory;
+}
+
+template <class T>
+void CmZeroTable<T>::Release(void* p, size_t /*bytes*/) {
+  std::free(p);
+}
+
+template class CmZeroTable<uint16_t>;
+template class CmZeroTable<uint32_t>;
+
 CmApm::CmApm(int contexts, int rate) : knots_(static_cast<size_t>(contexts) * 33), rate_(rate) {
-  for (size_t i = 0; i < knots_.size(); ++i) {
-    const int x = (static_cast<int>(i % 33) - 16) * 128;
-    knots_[i] = static_cast<uint16_t>(SquashOf(x) * 16);
-  }
+  for (size_t j = 0; j < 33; ++j)
+    initial_[j] = static_cast<uint16_t>(SquashOf((static_cast<int>(j) - 16) * 128) * 16);
 }
 
 }  // namespace oic

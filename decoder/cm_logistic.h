@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace oic {
@@ -32,28 +33,56 @@ inline int CmPopcount(uint32_t v) {
   return static_cast<int>((((v + (v >> 4)) & 0x0F0F0F0Fu) * 0x01010101u) >> 24);
 }
 
-// An adaptive probability with a hit count: 22 bits of probability over 10 bits of count in one word. Each
-// update moves the probability towards the bit by 1 / (count + 1.5) (so the first updates average, later
-// ones track), the count stopping at `limit`.
+// A table of `count` zero-initialised T from calloc: fresh large blocks come as zero pages the system maps
+// when first touched (a decode that stops early pays only for the entries it reaches), and blocks the
+// allocator reuses are cleared without a page fault.
+template <class T>
+class CmZeroTable {
+ public:
+  explicit CmZeroTable(size_t count) : count_(count), data_(static_cast<T*>(Allocate(count * sizeof(T)))) {}
+  ~CmZeroTable() { Release(data_, count_ * sizeof(T)); }
+  CmZeroTable(const CmZeroTable&) = delete;
+  CmZeroTable& operator=(const CmZeroTable&) = delete;
+  CmZeroTable(CmZeroTable&& other) noexcept : count_(other.count_), data_(other.data_) {
+    other.data_ = nullptr;
+    other.count_ = 0;
+  }
+  CmZeroTable& operator=(CmZeroTable&&) = delete;
+  T& operator[](size_t i) { return data_[i]; }
+  const T& operator[](size_t i) const { return data_[i]; }
+
+ private:
+  static void* Allocate(size_t bytes);  // throws std::bad_alloc
+  static void Release(void* p, size_t bytes);
+  size_t count_;
+  T* data_;
+};
+
+// An adaptive probability with a hit count in one word: the probability (22 bits, of a 1) XOR 2^21 over a
+// 10-bit count, so that the zero word is the initial state (p = 1/2, count 0) and a table starts as zero
+// pages. Each update moves the probability towards the bit by 1 / (count + 1.5) (the first updates average,
+// later ones track), the count stopping at `limit`.
 class CmBitModels {
  public:
   CmBitModels(int index_bits, int count_limit)
-      : entries_(size_t{1} << index_bits, kInitial), limit_(static_cast<uint32_t>(count_limit)) {}
+      : entries_(size_t{1} << index_bits), limit_(static_cast<uint32_t>(count_limit)) {}
   uint32_t& at(size_t index) { return entries_[index]; }
-  static int P12(uint32_t entry) { return static_cast<int>(entry >> 20); }
+  static uint32_t P22(uint32_t entry) { return (entry >> 10) ^ kHalf; }
+  static int P12(uint32_t entry) { return static_cast<int>(P22(entry) >> 10); }
+  static uint32_t Count(uint32_t entry) { return entry & 1023u; }
   void Update(uint32_t& entry, int bit) const {
-    const uint32_t count = entry & 1023u;
-    const int64_t p22 = entry >> 10;
+    const uint32_t count = Count(entry);
+    const int64_t p22 = P22(entry);
     const int64_t target = bit ? (int64_t{1} << 22) - 1 : 0;
     const int64_t moved = p22 + (((target - p22) * kRate[count]) >> 16);
-    entry = (static_cast<uint32_t>(moved) << 10) | (count < limit_ ? count + 1 : count);
+    entry = ((static_cast<uint32_t>(moved) ^ kHalf) << 10) | (count < limit_ ? count + 1 : count);
   }
 
-  static constexpr uint32_t kInitial = (uint32_t{1} << 31);  // p = 1/2, count 0
-  static const std::array<int32_t, 1024> kRate;              // floor(2^17 / (2 n + 3))
+  static constexpr uint32_t kHalf = uint32_t{1} << 21;
+  static const std::array<int32_t, 1024> kRate;  // floor(2^17 / (2 n + 3))
 
  private:
-  std::vector<uint32_t> entries_;
+  CmZeroTable<uint32_t> entries_;
   uint32_t limit_;
 };
 
@@ -98,28 +127,39 @@ class CmMixer {
   int p_ = 2048;
 };
 
-// An adaptive probability map (secondary estimation): 33 knots per context over the stretch domain; the
-// output interpolates the two knots around the input, and the nearer knot learns the bit.
+// An adaptive probability map (secondary estimation): 33 knots per context over the stretch domain, knot j
+// starting at 16 squash(128 (j - 16)); the output interpolates the two knots around the input, and the nearer
+// knot learns the bit. Knots are kept XOR their initial value, so the table starts as zero pages.
 class CmApm {
  public:
   CmApm(int contexts, int rate);
   int Refine(int stretch, int context) {
     const int s = stretch + 2048;  // [1, 4095]
     const int weight = s & 127;
-    index_ = static_cast<size_t>(context) * 33 + static_cast<size_t>(s >> 7);
-    const int p = (int{knots_[index_]} * (128 - weight) + int{knots_[index_ + 1]} * weight) >> 11;
-    if (weight >= 64) ++index_;
+    const size_t j = static_cast<size_t>(s >> 7);
+    index_ = static_cast<size_t>(context) * 33 + j;
+    const int p = (Knot(index_, j) * (128 - weight) + Knot(index_ + 1, j + 1) * weight) >> 11;
+    if (weight >= 64) {
+      ++index_;
+      knot_ = j + 1;
+    } else {
+      knot_ = j;
+    }
     return p;
   }
   void Update(int bit) {
     const int target = bit ? 65535 : 0;
-    knots_[index_] = static_cast<uint16_t>(knots_[index_] + ((target - int{knots_[index_]}) >> rate_));
+    const int knot = Knot(index_, knot_);
+    knots_[index_] = static_cast<uint16_t>((knot + ((target - knot) >> rate_)) ^ initial_[knot_]);
   }
 
  private:
-  std::vector<uint16_t> knots_;
+  int Knot(size_t index, size_t j) const { return knots_[index] ^ initial_[j]; }
+  std::array<uint16_t, 33> initial_{};
+  CmZeroTable<uint16_t> knots_;
   int rate_;
   size_t index_ = 0;
+  size_t knot_ = 0;
 };
 
 }  // namespace oic
