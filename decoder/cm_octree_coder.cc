@@ -99,6 +99,14 @@ std::array<int, kCmModels> ModelBits(uint64_t node_count) {
   return bits;
 }
 
+uint64_t CmModelBytes(uint64_t node_count) {
+  uint64_t bytes = 0;
+  for (int bits : ModelBits(node_count)) bytes += sizeof(uint32_t) << bits;
+  bytes += sizeof(int32_t) * CmMixer::kInputs * (kCmMixerASets + kCmMixerBSets);
+  bytes += sizeof(uint16_t) * 33 * uint64_t{kCmApmContexts};
+  return bytes;
+}
+
 CmModel::CmModel(uint64_t node_count)
     : logistic_(CmTables()),
       bits_(ModelBits(node_count)),
@@ -152,7 +160,7 @@ int CmModel::Predict(const CmChildNeighbourhood& hood, int child, int partial, i
       nodes | (faces << 27) | (lb << 39),
       coded | (lb << 11) | (static_cast<uint64_t>(CmPopcount(n.nodes)) << 13),
       (known & 0x1FF) | ((unknown & 0x1FF) << 9) | (uint64_t{fk} << 18) | (lb << 24),
-      known | (unknown << 27) | ((nodes & kCmOutwardNodes) << 54),
+      ((known | (unknown << 27)) * kCmBlockMultiplier) ^ (nodes & kCmOutwardNodes),
       nodes | (coded << 27) | (lb << 38),
       known | (unknown << 27) | ((nodes & kCmMiddleNodes) << 50),
       (Reflect4(n.known_block, n.child) * kCmBlockMultiplier) ^ Reflect4(n.unknown_block, n.child),

@@ -85,6 +85,8 @@ class CmModel {
 
 // Scratch memory CodeCmOctree needs for a level of n nodes under a parent level of m: 4 (27 n + 28 m) bytes.
 uint64_t CmScratchBytes(uint64_t level_nodes, uint64_t parent_nodes);
+// The model's tables for an octree of node_count nodes: the bit models, both mixers and the APM.
+uint64_t CmModelBytes(uint64_t node_count);
 
 namespace cm_internal {
 
@@ -174,6 +176,11 @@ Status CodeCmOctree(Io& io, std::vector<uint8_t>& nodes, int depth, uint64_t nod
   using namespace cm_internal;
   if (node_count == 0 || depth == 0) return Status::Ok();
   const SpreadTable& spreads = Spreads();
+  const uint64_t model_bytes = CmModelBytes(node_count);
+  if (model_bytes > limits.max_memory_bytes) {
+    return LimitExceeded("cm BVO: the model's ", model_bytes, " bytes of tables exceed the memory limit of ",
+                         limits.max_memory_bytes, " bytes");
+  }
   CmModel model(node_count);
   // Level `level`'s neighbour indices (27 per node, -1 for none) and, for the level above, each node's first
   // child.
@@ -189,10 +196,11 @@ Status CodeCmOctree(Io& io, std::vector<uint8_t>& nodes, int depth, uint64_t nod
     const bool keep_neighbours = level + 1 < depth;
     const int levels_below = depth - 1 - level < 3 ? depth - 1 - level : 3;
     if (level_count >= (uint64_t{1} << 31) ||
-        CmScratchBytes(keep_neighbours ? level_count : 0, parent_count) > limits.max_memory_bytes) {
+        CmScratchBytes(keep_neighbours ? level_count : 0, parent_count) >
+            limits.max_memory_bytes - model_bytes) {
       return LimitExceeded("cm BVO: level ", level, " of ", level_count,
-                           " nodes needs more scratch memory than the limit of ", limits.max_memory_bytes,
-                           " bytes");
+                           " nodes needs more scratch memory than is left of the limit of ",
+                           limits.max_memory_bytes, " bytes");
     }
     first_child.assign(static_cast<size_t>(parent_count), 0);
     {

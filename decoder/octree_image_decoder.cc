@@ -261,7 +261,10 @@ StatusOr<Bvo> DecodeBvoChunk(std::span<const uint8_t> payload, const Header& hea
       break;
     }
     case Profile::kCm: {
-      auto decoded = DecodeCmBvo(data, depth, h.node_count, limits, h.voxel_count);
+      // The model and its scratch come out of what the node bytes and voxels leave of the memory limit.
+      DecodeLimits left = limits;
+      left.max_memory_bytes -= h.node_count + h.voxel_count * kBytesPerVoxel;
+      auto decoded = DecodeCmBvo(data, depth, h.node_count, left, h.voxel_count);
       if (!decoded.ok())
         return decoded.status().WithContext(StrCat("BVO chunk (cm) at byte offset ", data_offset, ": "));
       nodes = std::move(decoded).value();

@@ -15,6 +15,7 @@
 #include "codec/encoders/cm_bvo_encoder.h"
 #include "decoder/bvo.h"
 #include "decoder/cm_bvo_decoder.h"
+#include "decoder/cm_octree_coder.h"
 #include "decoder/test_rng.h"
 #include "testing/test_shapes.h"
 
@@ -285,11 +286,19 @@ TEST(CmBvoTest, NodeAndMemoryLimits) {
             StatusCode::kLimitExceeded);
   tight.max_nodes = nodes.size();
   EXPECT_TRUE(DecodeCmBvo(stream, bvo.depth(), nodes.size(), tight).ok());
-  // The neighbour tables of the widest level do not fit in 64 KiB.
+  // The model's tables do not fit in 64 KiB; with room for them, the neighbour tables of the widest level do
+  // not fit in the 1000 bytes left.
   tight.max_memory_bytes = 64 << 10;
-  const auto memory = DecodeCmBvo(stream, bvo.depth(), nodes.size(), tight);
-  EXPECT_EQ(memory.status().code(), StatusCode::kLimitExceeded) << memory.status().ToString();
-  EXPECT_NE(memory.status().message().find("scratch memory"), std::string::npos) << memory.status().message();
+  const auto model = DecodeCmBvo(stream, bvo.depth(), nodes.size(), tight);
+  EXPECT_EQ(model.status().code(), StatusCode::kLimitExceeded) << model.status().ToString();
+  EXPECT_NE(model.status().message().find("the model's"), std::string::npos) << model.status().message();
+  tight.max_memory_bytes = CmModelBytes(nodes.size()) + 1000;
+  const auto scratch = DecodeCmBvo(stream, bvo.depth(), nodes.size(), tight);
+  EXPECT_EQ(scratch.status().code(), StatusCode::kLimitExceeded) << scratch.status().ToString();
+  EXPECT_NE(scratch.status().message().find("scratch memory"), std::string::npos)
+      << scratch.status().message();
+  // 2^16 and 2^18-slot tables of 4 bytes, 3680 mixer weights, 16384 x 33 APM knots.
+  EXPECT_EQ(CmModelBytes(nodes.size()), 4 * ((2u << 16) + (7u << 18)) + 4 * 3680 + 2 * 33 * 16384);
 }
 
 // A binary coder can decode many bits from few bytes: a tiny stream declaring a huge octree stops at the end
