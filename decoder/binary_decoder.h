@@ -1,5 +1,5 @@
 // The binary arithmetic decoder of the `cm` profile (encoder: codec/encoders/binary_encoder.h; the scheme:
-// docs/bitstream.md §3.3).
+// docs/bitstream.md §3, "Profile `cm` node data").
 //
 // A carry-less 32-bit binary coder: the interval [low, high] starts as [0, 2^32 - 1]; a bit whose probability
 // of being 1 is p / 4096 (1 <= p <= 4095) splits it at mid = low + floor((high - low) * p / 4096): 1 keeps

@@ -1,5 +1,5 @@
 // Decoder of the `cm` BVO profile (encoder: codec/encoders/cm_bvo_encoder.h; the model and traversal both
-// share: decoder/cm_octree_coder.h; the scheme: docs/bitstream.md §3.3).
+// share: decoder/cm_octree_coder.h; the scheme: docs/bitstream.md §3, "Profile `cm` node data").
 #pragma once
 
 #include <cstdint>

@@ -7,7 +7,8 @@
 namespace oic {
 namespace {
 
-// 4096 / (1 + e^(-x / 256)) at x = -2048 + 128 j, rounded (the knots of CmSquash; docs/bitstream.md §3.3).
+// 4096 / (1 + e^(-x / 256)) at x = -2048 + 128 j, rounded (the knots of CmSquash; docs/bitstream.md §3,
+// "Profile `cm` node data").
 constexpr std::array<int, 33> kSquashKnots = {
     1,    2,    3,    6,    10,   16,   27,   45,   73,   120,  194,  310,  488,  747,  1101, 1546, 2047,
     2549, 2994, 3348, 3607, 3785, 3901, 3975, 4022, 4050, 4068, 4079, 4085, 4089, 4092, 4093, 4094};

@@ -1,7 +1,8 @@
-// The integer logistic arithmetic of the `cm` profile (docs/bitstream.md §3.3): squash and stretch, the
-// adaptive bit models, the mixer and the adaptive probability map. Probabilities are of a 1, in units of
-// 2^-12 (bit models keep 22 bits); the logistic domain ("stretch") is ln(p / (1 - p)) in units of 1/256,
-// clamped to [-2047, 2047]. Every operation is on integers, so every build computes the same bits.
+// The integer logistic arithmetic of the `cm` profile (docs/bitstream.md §3, "Profile `cm` node data"):
+// squash and stretch, the adaptive bit models, the mixer and the adaptive probability map. Probabilities are
+// of a 1, in units of 2^-12 (bit models keep 22 bits); the logistic domain ("stretch") is ln(p / (1 - p)) in
+// units of 1/256, clamped to [-2047, 2047]. Every operation is on integers, so every build computes the same
+// bits.
 #pragma once
 
 #include <array>

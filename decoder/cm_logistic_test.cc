@@ -1,6 +1,6 @@
 // The integer logistic arithmetic of the `cm` profile (decoder/cm_logistic.h) against what docs/bitstream.md
-// §3.3 states of it: the squash knots, stretch as squash's inverse, the bit models' update rule, the mixer's
-// and the APM's learning.
+// §3 ("Profile `cm` node data") states of it: the squash knots, stretch as squash's inverse, the bit models'
+// update rule, the mixer's and the APM's learning.
 #include "decoder/cm_logistic.h"
 
 #include <gtest/gtest.h>

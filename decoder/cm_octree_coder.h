@@ -1,7 +1,7 @@
 // The `cm` BVO profile's model and traversal, shared by the encoder (codec/encoders/cm_bvo_encoder.h) and
 // the decoder (decoder/cm_bvo_decoder.h), so the two halves cannot drift apart: both run CodeCmOctree, the
 // encoder with a bit coder that writes the bits it is given, the decoder with one that returns the bits it
-// reads. The scheme, to the bit: docs/bitstream.md §3.3.
+// reads. The scheme, to the bit: docs/bitstream.md §3, "Profile `cm` node data".
 //
 // Level by level, node by node in breadth-first (= Morton) order, each node's eight child bits in child
 // order 0..7 are coded as binary decisions; the last bit of a node whose first seven are 0 is implied. Every
@@ -27,14 +27,14 @@ namespace oic {
 // cell 13; coordinate 0 is outward, across the node's face, 2 is inward, a sibling).
 struct CmChildNeighbourhood {
   uint32_t known_occupied = 0;  // cells one level down known to be occupied
-  uint32_t unknown = 0;         // cells one level down not yet coded (in an occupied node); the child's own
-  uint32_t nodes = 0;           // the node's level: the 27 nodes around it that are occupied (13 = itself)
-  uint64_t known_block = 0;     // the 4x4x4 block one level down, not reflected: known occupied cells
-  uint64_t unknown_block = 0;   // and the cells not yet coded
-  int child = 0;                // the child's index: the reflection
+  uint32_t unknown = 0;      // cells one level down not yet coded (in an occupied node), the child's own not
+  uint32_t nodes = 0;        // the node's level: the 27 nodes around it that are occupied (13 = itself)
+  uint64_t known_block = 0;  // the 4x4x4 block one level down, not reflected: known occupied cells
+  uint64_t unknown_block = 0;  // and the cells not yet coded, the child's own included
+  int child = 0;               // the child's index: the reflection
 };
 
-// The profile's constants (docs/bitstream.md §3.3 lists them with the contexts they serve).
+// The profile's constants (docs/bitstream.md §3, "Profile `cm` node data", lists them with their contexts).
 inline constexpr size_t kCmModels = 9;
 inline constexpr std::array<int, kCmModels> kCmModelBits = {16, 20, 20, 18, 16,
                                                             20, 20, 20, 20};  // log2 slots
@@ -47,7 +47,7 @@ inline constexpr int kCmMixerBSets = 7 * 16;
 inline constexpr int kCmApmContexts = 4096 * 4;
 inline constexpr int kCmApmRate = 7;
 inline constexpr int kCmBiasInput = 256;
-// A bit whose model-1 slot has seen kCmSureCount bits or more and gives p <= kCmSure / 4096 (or >= 1 - that)
+// A bit whose model-1 slot has seen kCmSureCount bits or more and gives p < kCmSure / 4096 (or p > 1 - that)
 // takes that probability directly: the other models and the mixers neither predict nor learn it.
 inline constexpr uint32_t kCmSureCount = 16;
 inline constexpr int kCmSure = 32;

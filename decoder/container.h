@@ -32,7 +32,8 @@ inline constexpr uint32_t kChunkEnd = ChunkType("OEND");         // last chunk, 
 enum class Profile : uint8_t {
   kRaw = 0,  // node bytes stored as they are
   kAfx = 1,  // adaptive range coding with symmetry-reduced contexts (docs/afx-coding.md)
-  kCm = 2,   // oic's extension: binary decisions, context mixing, arithmetic coding (docs/bitstream.md §3.3)
+  kCm = 2,   // oic's extension: binary decisions, context mixing, arithmetic coding (docs/bitstream.md §3,
+             // "Profile `cm` node data")
 };
 const char* ProfileName(Profile profile);
 StatusOr<Profile> ParseProfileName(const std::string& name);

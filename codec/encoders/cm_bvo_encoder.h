@@ -1,6 +1,6 @@
 // Encoder of the `cm` BVO profile: the node bytes as binary decisions, each predicted by the context-mixing
 // model of decoder/cm_octree_coder.h and arithmetic coded. Decoder: decoder/cm_bvo_decoder.h; the scheme:
-// docs/bitstream.md §3.3.
+// docs/bitstream.md §3, "Profile `cm` node data".
 #pragma once
 
 #include <cstdint>
