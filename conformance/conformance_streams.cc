@@ -19,6 +19,7 @@
 #include "codec/encoders/afx_bvo_encoder.h"
 #include "codec/encoders/av1_encoder.h"
 #include "codec/encoders/byte_writer.h"
+#include "codec/encoders/cm_bvo_encoder.h"
 #include "codec/encoders/container_writer.h"
 #include "codec/encoders/image_encoder.h"
 #include "codec/encoders/octree_image_encoder.h"
@@ -880,7 +881,64 @@ StatusOr<std::vector<ValidStream>> DefineValidStreams(Av1Source av1) {
          "assembled", std::move(bytes)});
   }
   OIC_RETURN_IF_ERROR(AddAv1VoxelViewStream(suite, av1));
+
+  // The cm profile (oic's extension, profile 2): the afx geometry streams' octrees again, and the afx stream
+  // with images, so that every shape of tree the afx streams exercise is coded by the cm model too.
+  OIC_RETURN_IF_ERROR(
+      geometry("torus_r64_cm.oic", "torus_r64_afx's octree in the cm profile", torus, Profile::kCm));
+  OIC_RETURN_IF_ERROR(
+      geometry("sphere_r100_cm.oic", "R not a power of two (clipped cube), cm", sphere, Profile::kCm));
+  OIC_RETURN_IF_ERROR(geometry("full_r16_cm.oic", "the full cube in cm: every child bit certain once learnt",
+                               full, Profile::kCm));
+  OIC_RETURN_IF_ERROR(geometry("empty_r256_cm.oic",
+                               "an empty octree in cm: no node bytes, the 4 bytes of a flushed coder", empty,
+                               Profile::kCm));
+  OIC_RETURN_IF_ERROR(
+      geometry("one_voxel_r1_cm.oic", "R = 1, depth 0, cm: no node bytes, 4-byte stream", one, Profile::kCm));
+  {
+    std::vector<Voxel> line;
+    for (uint32_t x = 0; x < 128; ++x) line.push_back({x, 5, 77});
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo, MakeBvo(128, line, {}));
+    OIC_RETURN_IF_ERROR(geometry("line_r128_cm.oic", "one long line along x, cm", bvo, Profile::kCm));
+  }
+  {
+    // sparse_r65536_afx's voxels: depth 16, the deepest the cm traversal goes.
+    std::mt19937 rng(65536);
+    std::vector<Voxel> sparse = {
+        {0, 0, 0}, {65535, 65535, 65535}, {65535, 0, 0}, {0, 65535, 0}, {0, 0, 65535}};
+    for (int i = 0; i < 200; ++i) {
+      sparse.push_back({static_cast<uint32_t>(rng() & 0xFFFF), static_cast<uint32_t>(rng() & 0xFFFF),
+                        static_cast<uint32_t>(rng() & 0xFFFF)});
+    }
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo, MakeBvo(65536, sparse, CubeMapping::IntegerGrid()));
+    OIC_RETURN_IF_ERROR(geometry("sparse_r65536_cm.oic",
+                                 "maximum depth 16 in cm, corners and random voxels, integer-grid mapping",
+                                 bvo, Profile::kCm));
+  }
+  {
+    // torus_r32_box6_png_alpha_tbvo.oic with its octree in cm.
+    OIC_ASSIGN_OR_RETURN(const Bvo bvo,
+                         MakeBvo(32, TorusShell(32, 9.0, 4.0, 0.75), CubeMapping{{-1, -1, -1}, 0.0625}));
+    ViewSpec views;
+    for (int face = 0; face < 6; ++face) views.cameras.push_back(OrthoFace(face, {0, 0, 0}, 1.0, 24, 24));
+    views.tbvo = true;
+    OIC_RETURN_IF_ERROR(
+        encoded("torus_r32_box6_png_alpha_tbvo_cm.oic",
+                "6 orthographic cameras, PNG RGBA images (alpha in the colour stream), TBVO, cm",
+                WithViews(bvo, views), Profile::kCm, ImageCodec::kPng));
+  }
   return suite;
+}
+
+StatusOr<Bvo> CmGoldenOctree() {
+  // Three sphere shells about a voxel off the cube's centre, the outer one clipped by the cube's faces:
+  // integer arithmetic only, so the same octree on every build.
+  return Shells(64, {30, 33, 35}, {31, 22, 12});
+}
+
+StatusOr<std::vector<uint8_t>> CmGoldenStream() {
+  OIC_ASSIGN_OR_RETURN(const Bvo bvo, CmGoldenOctree());
+  return EncodeCmBvo(bvo.nodes(), bvo.depth());
 }
 
 StatusOr<std::vector<std::vector<uint8_t>>> Av1ColourStreams(std::span<const uint8_t> file) {
@@ -920,12 +978,15 @@ struct MalformedBases {
   std::vector<uint8_t> afx, raw;  // torus_r64_afx, torus_r64_raw
   std::vector<uint8_t> png;       // 6 orthographic cameras, PNG with alpha, TBVO, afx
   std::vector<Chunk> afx_chunks, raw_chunks, png_chunks;
-  std::vector<Chunk> jpeg_chunks;     // 4 perspective cameras, JPEG with alpha planes, raw
-  std::vector<Chunk> clipped_chunks;  // R = 33, raw
-  std::vector<Chunk> opaque_chunks;   // 6 orthographic cameras, opaque RGB PNGs, raw
-  std::vector<Chunk> empty_chunks;    // an empty octree with 2 opaque PNG views
-  std::vector<Chunk> tiny_chunks;     // R = 2, raw, no images
-  std::vector<Chunk> av1_chunks;      // AV1 voxel views, 12 opaque images
+  std::vector<Chunk> jpeg_chunks;      // 4 perspective cameras, JPEG with alpha planes, raw
+  std::vector<Chunk> clipped_chunks;   // R = 33, raw
+  std::vector<Chunk> opaque_chunks;    // 6 orthographic cameras, opaque RGB PNGs, raw
+  std::vector<Chunk> empty_chunks;     // an empty octree with 2 opaque PNG views
+  std::vector<Chunk> tiny_chunks;      // R = 2, raw, no images
+  std::vector<Chunk> av1_chunks;       // AV1 voxel views, 12 opaque images
+  std::vector<Chunk> cm_chunks;        // torus_r64_cm
+  std::vector<Chunk> full_cm_chunks;   // R = 16, the full cube, cm
+  std::vector<Chunk> empty_cm_chunks;  // R = 256, an empty octree, cm
 };
 
 StatusOr<MalformedBases> LoadBases(const std::vector<ValidStream>& valid) {
@@ -944,7 +1005,11 @@ StatusOr<MalformedBases> LoadBases(const std::vector<ValidStream>& valid) {
   const std::vector<uint8_t>* empty = base("empty_r8_png_images.oic");
   const std::vector<uint8_t>* tiny = base("tiny_r2_raw.oic");
   const std::vector<uint8_t>* av1 = base("voxel_views_r16_layers_av1.oic");
-  if (!afx || !raw || !png || !jpeg || !clipped || !opaque || !empty || !tiny || !av1) {
+  const std::vector<uint8_t>* cm = base("torus_r64_cm.oic");
+  const std::vector<uint8_t>* full_cm = base("full_r16_cm.oic");
+  const std::vector<uint8_t>* empty_cm = base("empty_r256_cm.oic");
+  if (!afx || !raw || !png || !jpeg || !clipped || !opaque || !empty || !tiny || !av1 || !cm || !full_cm ||
+      !empty_cm) {
     return InvalidArgument("the malformed streams' base streams are missing from the valid suite");
   }
   MalformedBases b;
@@ -960,6 +1025,9 @@ StatusOr<MalformedBases> LoadBases(const std::vector<ValidStream>& valid) {
   OIC_ASSIGN_OR_RETURN(b.empty_chunks, Split(*empty));
   OIC_ASSIGN_OR_RETURN(b.tiny_chunks, Split(*tiny));
   OIC_ASSIGN_OR_RETURN(b.av1_chunks, Split(*av1));
+  OIC_ASSIGN_OR_RETURN(b.cm_chunks, Split(*cm));
+  OIC_ASSIGN_OR_RETURN(b.full_cm_chunks, Split(*full_cm));
+  OIC_ASSIGN_OR_RETURN(b.empty_cm_chunks, Split(*empty_cm));
   return b;
 }
 
@@ -1445,9 +1513,9 @@ void AddVersions(MalformedSuite& s) {
                }),
         kUnsupported, "format version 2");
   s.Add(
-      "unknown_profile.oic", "version", "coding profile 2",
-      Edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkHeader)[kHeaderProfile.offset] = 2; }),
-      kUnsupported, "unknown coding profile 2");
+      "unknown_profile.oic", "version", "coding profile 3 (the first one no version defines)",
+      Edited(afx_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkHeader)[kHeaderProfile.offset] = 3; }),
+      kUnsupported, "unknown coding profile 3");
   s.Add("unknown_image_codec.oic", "version", "image 1's colour codec 7",
         Edited(png_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkImage, 1)[kImageCodec.offset] = 7; }),
         kUnsupported, "unknown image codec 7");
@@ -1803,6 +1871,132 @@ void AddTextFile(MalformedSuite& s) {
         kCorrupt, "bad magic");
 }
 
+// The first file from `candidates` (an edit of `chunks` per index, the CRCs right) that this decoder refuses
+// with `code` and a message holding `fragment`. How the cm decoder notices a given flip or garbage depends
+// on its model, so the definitions look for one that shows the fault they mean, and a change of the model
+// only moves them (make_conformance --out writes them again). None found is a bug in the definitions.
+std::vector<uint8_t> FirstRefused(const std::vector<Chunk>& chunks, size_t candidates,
+                                  const std::function<void(size_t, std::vector<Chunk>&)>& edit,
+                                  StatusCode code, const std::string& fragment) {
+  for (size_t i = 0; i < candidates; ++i) {
+    std::vector<uint8_t> file = Edited(chunks, [&](std::vector<Chunk>& c) { edit(i, c); });
+    const auto decoded = DecodeOctreeImage(file);
+    if (!decoded.ok() && decoded.status().code() == code &&
+        decoded.status().message().find(fragment) != std::string::npos) {
+      return file;
+    }
+  }
+  std::fprintf(stderr, "conformance definitions: no candidate is refused as %s with '%s'\n", ExpectName(code),
+               fragment.c_str());
+  std::abort();
+}
+
+// The cm profile (added with it): its payload cut, lengthened, flipped, replaced and lied about, CRC right,
+// so that the cm decoder itself (decoder/cm_bvo_decoder.h) must notice. Made from torus_r64_cm, full_r16_cm
+// and empty_r256_cm. The messages hold nothing the model decides (no coded sizes), so the entries stay right
+// when the model changes and only the files are written again.
+void AddCmFaults(MalformedSuite& s) {
+  const auto& cm_chunks = s.bases.cm_chunks;
+  auto cm_payload = [&cm_chunks](const std::function<void(std::vector<uint8_t>&)>& edit) {
+    return Edited(cm_chunks, [&edit](std::vector<Chunk>& c) { edit(Payload(c, kChunkBvo)); });
+  };
+  const size_t cm_bytes = Payload(cm_chunks, kChunkBvo).size() - kBvoData;
+  const std::string in_cm = "BVO chunk (cm) at byte offset 92: ";
+  s.Add("bad_cm_short.oic", "truncation", "the cm stream one byte short inside a valid chunk",
+        cm_payload([](std::vector<uint8_t>& p) { p.pop_back(); }), kTruncated,
+        in_cm + "arithmetic-coded stream of");
+  s.Add("truncated_in_cm_payload.oic", "truncation",
+        "the cm stream cut to half its bytes inside a valid chunk: the decoder runs out mid-octree",
+        cm_payload([cm_bytes](std::vector<uint8_t>& p) { p.resize(kBvoData + cm_bytes / 2); }), kTruncated,
+        in_cm + "arithmetic-coded stream of");
+  s.Add("truncated_cm_no_payload.oic", "truncation",
+        "torus_r64_cm's counts with no coded bytes at all (the coder reads 4 before its first bit)",
+        cm_payload([](std::vector<uint8_t>& p) { p.resize(kBvoData); }), kTruncated,
+        in_cm + "arithmetic-coded stream of 0 bytes ended 4 bytes early");
+  s.Add("truncated_cm_empty_octree.oic", "truncation",
+        "an empty octree's cm stream of 3 bytes, one short of a flushed coder's 4",
+        Edited(s.bases.empty_cm_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo).pop_back(); }),
+        kTruncated, in_cm + "arithmetic-coded stream of 3 bytes ended 1 bytes early");
+  s.Add("bad_cm_long.oic", "trailing", "the cm stream with one byte too many inside a valid chunk",
+        cm_payload([](std::vector<uint8_t>& p) { p.push_back(0x55); }), kCorrupt,
+        in_cm + "arithmetic-coded stream: 1 trailing bytes after the");
+  s.Add("trailing_cm_empty_octree.oic", "trailing",
+        "an empty octree's cm stream of 5 bytes, one more than a flushed coder's 4",
+        Edited(s.bases.empty_cm_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo).push_back(0); }),
+        kCorrupt, in_cm + "arithmetic-coded stream: 1 trailing bytes after the 4 bytes coded");
+  // Flips: bit k of byte k / 8 counted from the middle of the stream (wrapping round), the first that does
+  // what the entry says.
+  auto cm_flip = [cm_bytes](size_t from) {
+    return [cm_bytes, from](size_t k, std::vector<Chunk>& c) {
+      uint8_t& byte = Payload(c, kChunkBvo)[kBvoData + (from + k / 8) % cm_bytes];
+      byte = static_cast<uint8_t>(byte ^ (1u << (k % 8)));
+    };
+  };
+  s.Add("flip_cm_runs_out.oic", "flipped_bits",
+        "a flipped bit in the second half of the cm-coded node bytes: the decoder wants more bytes than the "
+        "chunk has (reported as the early end it is), CRC recomputed",
+        FirstRefused(cm_chunks, 8 * cm_bytes, cm_flip(cm_bytes / 2), kTruncated,
+                     in_cm + "arithmetic-coded stream of"),
+        kTruncated, in_cm + "arithmetic-coded stream of");
+  s.Add("flip_cm_level_outgrows_nodes.oic", "flipped_bits",
+        "a flipped bit in the cm-coded node bytes after which a level has more nodes than the node count "
+        "leaves, CRC recomputed",
+        FirstRefused(cm_chunks, 8 * cm_bytes, cm_flip(0), kCorrupt, "left of the 3585 the stream holds"),
+        kCorrupt, "left of the 3585 the stream holds");
+  s.Add("cm_garbage.oic", "flipped_bits",
+        "torus_r64_cm's counts over as many bytes of garbage (xorshift32) as its cm stream has, CRC "
+        "recomputed: a node structure the counts refuse",
+        FirstRefused(
+            cm_chunks, 64,
+            [](size_t seed, std::vector<Chunk>& c) {
+              std::vector<uint8_t>& p = Payload(c, kChunkBvo);
+              uint32_t x = 0x2545F491u + static_cast<uint32_t>(seed);
+              for (size_t i = kBvoData; i < p.size(); ++i) {
+                x ^= x << 13, x ^= x >> 17, x ^= x << 5;
+                p[i] = static_cast<uint8_t>(x >> 24);
+              }
+            },
+            kCorrupt, in_cm + "cm BVO: "),
+        kCorrupt, in_cm + "cm BVO: ");
+  s.Add("lie_cm_node_count.oic", "lying_count", "the cm BVO claims one node more than it codes",
+        cm_payload([](std::vector<uint8_t>& p) { Put(p, kBvoNodeCount, Get(p, kBvoNodeCount) + 1); }),
+        kCorrupt, in_cm + "cm BVO: the levels hold 3585 nodes, the stream says 3586");
+  s.Add("lie_cm_voxel_count.oic", "lying_count", "the cm BVO claims one voxel fewer than its node bytes mark",
+        cm_payload([](std::vector<uint8_t>& p) { Put(p, kBvoVoxelCount, Get(p, kBvoVoxelCount) - 1); }),
+        kCorrupt, "more than the 10951 voxels the stream declares");
+  s.Add("lie_cm_levels_outgrow_voxels.oic", "lying_count",
+        "R = 16 cm: the full cube's 585 nodes said to hold 147 voxels (the fewest the container allows): "
+        "level 3's 512 nodes outgrow them at its boundary",
+        Edited(s.bases.full_cm_chunks,
+               [](std::vector<Chunk>& c) { Put(Payload(c, kChunkBvo), kBvoVoxelCount, 147); }),
+        kCorrupt, in_cm + "cm BVO: level 3 has 512 nodes, more than the 147 voxels the stream declares");
+  {
+    // R = 2 (depth 1) holds at most the root: two nodes are more than the tree can have.
+    std::vector<uint8_t> header = Payload(cm_chunks, kChunkHeader);
+    Put(header, kHeaderResolution, 2);
+    s.Add("lie_cm_more_nodes_than_depth.oic", "lying_count",
+          "R = 2 cm: 2 nodes (a depth-1 octree has 1) and 8 voxels over a 4-byte stream",
+          Assemble({{kChunkHeader, header},
+                    {kChunkBvo, AssembleBvoChunk(2, 8, std::vector<uint8_t>(4, 0))},
+                    {kChunkEnd, {}}}),
+          kCorrupt, in_cm + "cm BVO: 2 nodes is more than an octree of depth 1 can have");
+  }
+  const uint64_t max_nodes = DecodeLimits{}.max_nodes;
+  s.Add("bomb_cm_node_limit.oic", "bomb",
+        "R = 65536 cm: one node more than the default node limit (2^28 + 1) and 2^28 voxels, a 4-byte stream",
+        Assemble({{kChunkHeader, DeepHeader(s, Profile::kCm)},
+                  {kChunkBvo, AssembleBvoChunk(max_nodes + 1, max_nodes, std::vector<uint8_t>(4, 0))},
+                  {kChunkEnd, {}}}),
+        kLimit, "268435457 nodes exceed the limit of 268435456");
+  s.Add("bomb_cm_tiny_payload.oic", "bomb",
+        "R = 65536 cm: 2^27 nodes and 2^24 voxels in a 4-byte stream: it runs out within the first levels",
+        Assemble(
+            {{kChunkHeader, DeepHeader(s, Profile::kCm)},
+             {kChunkBvo, AssembleBvoChunk(uint64_t{1} << 27, uint64_t{1} << 24, std::vector<uint8_t>(4, 0))},
+             {kChunkEnd, {}}}),
+        kTruncated, in_cm + "arithmetic-coded stream of 4 bytes ended");
+}
+
 }  // namespace
 
 StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<ValidStream>& valid) {
@@ -1825,6 +2019,7 @@ StatusOr<std::vector<MalformedStream>> DefineMalformedStreams(const std::vector<
   AddOutgrowingBombs(suite);
   AddTextFile(suite);
   AddAv1Faults(suite);
+  AddCmFaults(suite);
   return std::move(suite.streams);
 }
 
@@ -2072,6 +2267,8 @@ StatusOr<std::vector<SuiteFile>> BuildSuite(bool manifests) {
   for (const MalformedStream& s : malformed) {
     files.push_back({std::string(kMalformedDir) + "/" + s.name, s.bytes});
   }
+  OIC_ASSIGN_OR_RETURN(std::vector<uint8_t> golden, CmGoldenStream());
+  files.push_back({kCmGoldenFile, std::move(golden)});
   if (!manifests) return files;
   OIC_ASSIGN_OR_RETURN(const json valid_manifest, ValidManifest(valid));
   const std::string valid_text = ManifestText(valid_manifest);
@@ -2119,17 +2316,18 @@ Status WriteAtomically(const fs::path& path, std::span<const uint8_t> bytes) {
 
 Status WriteSuite(const fs::path& bitstreams_dir, bool allow_changed_valid, std::string* log) {
   OIC_ASSIGN_OR_RETURN(const std::vector<SuiteFile> files, BuildSuite());
-  // Refuse before writing anything, so a refused run changes nothing.
+  // Refuse before writing anything, so a refused run changes nothing. The golden stream is frozen as the
+  // valid streams are.
   for (const SuiteFile& f : files) {
     const fs::path path = bitstreams_dir / f.path;
-    if (f.path.rfind(std::string(kValidDir) + "/", 0) != 0 || !fs::exists(path) || allow_changed_valid) {
-      continue;
-    }
+    const bool frozen = f.path.rfind(std::string(kValidDir) + "/", 0) == 0 ||
+                        f.path.rfind(std::string(kGoldenDir) + "/", 0) == 0;
+    if (!frozen || !fs::exists(path) || allow_changed_valid) continue;
     OIC_ASSIGN_OR_RETURN(const std::vector<uint8_t> old, ReadExisting(path));
     if (old != f.bytes) {
       return InvalidArgument(
           path.string(),
-          " exists with other bytes: valid streams are frozen (they must keep "
+          " exists with other bytes: valid streams and golden streams are frozen (they must keep "
           "decoding in every later version); pass --allow-changed-valid only for a deliberate "
           "format change");
     }

@@ -25,6 +25,10 @@ inline constexpr char kMalformedDir[] = "malformed";
 inline constexpr char kValidManifest[] = "manifest.json";                // bitstreams/manifest.json
 inline constexpr char kMalformedManifest[] = "malformed/manifest.json";  // bitstreams/malformed/manifest.json
 inline constexpr uint64_t kMaxStreamBytes = 64 * 1024;
+// The golden cm stream (bitstreams/README.md): the bare cm payload of CmGoldenOctree(), frozen like a valid
+// stream (make_conformance writes it; conformance_suite_test.cc's GoldenCmStream holds its SHA-256).
+inline constexpr char kGoldenDir[] = "golden";
+inline constexpr char kCmGoldenFile[] = "golden/cm_bvo_v1_shells.bin";
 
 struct ValidStream {
   std::string name;       // file name in valid/
@@ -67,6 +71,10 @@ inline constexpr char kAv1FrozenEncoder[] = "libaom v3.6.0";
 // environment variables that would change JPEG bytes (TJ_OPTIMIZE, TJ_ARITHMETIC, TJ_RESTART,
 // TJ_PROGRESSIVE).
 StatusOr<std::vector<ValidStream>> DefineValidStreams(Av1Source av1 = Av1Source::kFrozen);
+// The golden cm stream's octree (R = 64, three sphere shells, integer arithmetic) and its payload as
+// EncodeCmBvo writes it: no container, no BVO chunk header (node and voxel counts are the octree's).
+StatusOr<Bvo> CmGoldenOctree();
+StatusOr<std::vector<uint8_t>> CmGoldenStream();
 // The colour streams of a stream's AV1 images, in image order (for make_conformance --print-av1).
 StatusOr<std::vector<std::vector<uint8_t>>> Av1ColourStreams(std::span<const uint8_t> file);
 // RFC 4648 base64 with padding: how the definitions write the frozen AV1 streams down.

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "conformance/sha256.h"
+#include "decoder/octree_image_decoder.h"
 
 namespace oic::conformance {
 namespace {
@@ -96,6 +97,48 @@ TEST(Definitions, AreDeterministicDistinctAndSmall) {
     EXPECT_NE(s.expect, StatusCode::kOk) << s.name;
     EXPECT_FALSE(s.message.empty()) << s.name;
   }
+}
+
+// Each cm stream codes its afx namesake's content (NAME_cm.oic: NAME_afx.oic, or NAME.oic when that is an afx
+// stream): the same octree, cameras, images and TBVO, only the profile differs.
+TEST(Definitions, CmStreamsMirrorTheirAfxNamesakes) {
+  const auto streams = DefineValidStreams();
+  ASSERT_TRUE(streams.ok()) << streams.status().ToString();
+  auto find = [&](const std::string& name) -> const ValidStream* {
+    for (const ValidStream& s : *streams) {
+      if (s.name == name) return &s;
+    }
+    return nullptr;
+  };
+  int mirrored = 0;
+  for (const ValidStream& s : *streams) {
+    const std::string suffix = "_cm.oic";
+    if (s.name.size() <= suffix.size() ||
+        s.name.compare(s.name.size() - suffix.size(), suffix.size(), suffix)) {
+      continue;
+    }
+    SCOPED_TRACE(s.name);
+    const std::string stem = s.name.substr(0, s.name.size() - suffix.size());
+    const ValidStream* afx = find(stem + "_afx.oic");
+    if (afx == nullptr) afx = find(stem + ".oic");
+    ASSERT_NE(afx, nullptr) << "no afx namesake";
+    const auto cm = DecodeOctreeImage(s.bytes);
+    const auto other = DecodeOctreeImage(afx->bytes);
+    ASSERT_TRUE(cm.ok()) << cm.status().ToString();
+    ASSERT_TRUE(other.ok()) << other.status().ToString();
+    EXPECT_EQ(cm->profile, Profile::kCm);
+    EXPECT_EQ(other->profile, Profile::kAfx) << afx->name;
+    EXPECT_TRUE(cm->bvo == other->bvo);
+    EXPECT_TRUE(cm->cameras == other->cameras);
+    EXPECT_EQ(cm->voxel_image_index, other->voxel_image_index);
+    ASSERT_EQ(cm->images.size(), other->images.size());
+    for (size_t i = 0; i < cm->images.size(); ++i) {
+      EXPECT_TRUE(cm->images[i].pixels == other->images[i].pixels) << i;
+      EXPECT_EQ(cm->images[i].has_alpha, other->images[i].has_alpha) << i;
+    }
+    ++mirrored;
+  }
+  EXPECT_GE(mirrored, 8);
 }
 
 }  // namespace

@@ -19,11 +19,13 @@
 #include <set>
 
 #include "codec/encoders/av1_encoder.h"
+#include "codec/encoders/cm_bvo_encoder.h"
 #include "codec/encoders/octree_image_encoder.h"
 #include "conformance/conformance_streams.h"
 #include "conformance/sha256.h"
 #include "decoder/av1_decoder.h"
 #include "decoder/byte_reader.h"
+#include "decoder/cm_bvo_decoder.h"
 #include "decoder/container.h"
 #include "decoder/octree_image_decoder.h"
 #include "oic/oic.h"
@@ -167,7 +169,7 @@ TEST(ConformanceSuite, ValidStreamsCoverEveryFeature) {
       non_square |= image["width"] != image["height"];
     }
   }
-  EXPECT_EQ(profiles, (std::set<std::string>{"afx", "raw"}));
+  EXPECT_EQ(profiles, (std::set<std::string>{"afx", "cm", "raw"}));
   for (uint32_t r : {1u, 2u, 3u, 256u, 1024u, 65536u}) EXPECT_TRUE(resolutions.count(r)) << "R = " << r;
   EXPECT_TRUE(sparse_65536);
   EXPECT_TRUE(orthographic);
@@ -433,6 +435,58 @@ TEST(ConformanceSuite, ReencodingTheDecodedNodeGivesTheSameStream) {
     ++checked;
   }
   EXPECT_GE(checked, 14);
+}
+
+// ---- The golden cm stream ----
+
+// bitstreams/golden/cm_bvo_v1_shells.bin, the cm payload of CmGoldenOctree(): make_conformance writes it (and
+// refuses to change it without --allow-changed-valid), and these constants freeze it. The octree's constants
+// belong to the procedural definition and never change; the stream's SHA-256 changes with the cm model and
+// nothing else: after a deliberate change of the model, regenerate (make_conformance --out bitstreams
+// --allow-changed-valid) and set kCmGoldenStreamSha256 to the SHA-256 this test then reports.
+constexpr uint64_t kCmGoldenNodeCount = 8164;
+constexpr uint64_t kCmGoldenVoxelCount = 19259;
+constexpr char kCmGoldenNodeBytesSha256[] =
+    "e8e42e8fb8bb86eae88f018c7132b46ec1790fb27f7885b0ab65e1265856405a";
+constexpr char kCmGoldenStreamSha256[] = "7919a3a92e8e21ece9cf431efbc4a12e38e8e7d69e392f53ca8d6da03465b0b7";
+
+TEST(ConformanceSuite, GoldenCmStreamIsFrozen) {
+  const auto bvo = CmGoldenOctree();
+  ASSERT_TRUE(bvo.ok()) << bvo.status().ToString();
+  EXPECT_EQ(bvo->node_count(), kCmGoldenNodeCount);
+  EXPECT_EQ(bvo->voxel_count(), kCmGoldenVoxelCount);
+  EXPECT_EQ(Sha256Hex(bvo->nodes()), kCmGoldenNodeBytesSha256) << "the golden octree's definition changed";
+
+  const std::vector<uint8_t> committed = ReadFile(kBitstreams / kCmGoldenFile);
+  ASSERT_FALSE(committed.empty()) << "missing " << (kBitstreams / kCmGoldenFile);
+  EXPECT_EQ(Sha256Hex(committed), kCmGoldenStreamSha256)
+      << kCmGoldenFile << " (" << committed.size() << " bytes) is not the frozen golden cm stream";
+  EXPECT_TRUE(EncodeCmBvo(bvo->nodes(), bvo->depth()) == committed)
+      << "the cm encoder no longer writes " << kCmGoldenFile;
+
+  // Decoded from allocations of exactly their size, so a sanitizer sees an over-read.
+  const std::vector<uint8_t> exact(committed.begin(), committed.end());
+  const auto decoded =
+      DecodeCmBvo(exact, bvo->depth(), kCmGoldenNodeCount, DecodeLimits{}, kCmGoldenVoxelCount);
+  ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+  EXPECT_EQ(Sha256Hex(*decoded), kCmGoldenNodeBytesSha256);
+  EXPECT_TRUE(std::ranges::equal(*decoded, bvo->nodes()));
+  for (const size_t size : {size_t{0}, size_t{3}, size_t{4}, committed.size() / 2, committed.size() - 1}) {
+    const std::vector<uint8_t> prefix(committed.begin(),
+                                      committed.begin() + static_cast<std::ptrdiff_t>(size));
+    const auto cut =
+        DecodeCmBvo(prefix, bvo->depth(), kCmGoldenNodeCount, DecodeLimits{}, kCmGoldenVoxelCount);
+    ASSERT_FALSE(cut.ok()) << "a prefix of " << size << " bytes decoded";
+    EXPECT_EQ(cut.status().code(), StatusCode::kTruncated) << size << ": " << cut.status().ToString();
+  }
+  for (const uint8_t extra : {uint8_t{0}, uint8_t{0xFF}}) {
+    std::vector<uint8_t> longer = committed;
+    longer.push_back(extra);
+    const auto more =
+        DecodeCmBvo(longer, bvo->depth(), kCmGoldenNodeCount, DecodeLimits{}, kCmGoldenVoxelCount);
+    ASSERT_FALSE(more.ok()) << "a trailing byte was accepted";
+    EXPECT_EQ(more.status().code(), StatusCode::kCorrupt) << more.status().ToString();
+  }
 }
 
 // ---- Malformed streams ----

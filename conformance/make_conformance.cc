@@ -1,8 +1,8 @@
-// make_conformance: rebuilds the conformance suite (bitstreams/valid, bitstreams/malformed and both
-// manifests) from its definitions in conformance/conformance_streams.cc, or checks that the committed suite
-// is what they give. Only a deliberate format change regenerates valid streams: they must keep decoding in
-// every later version, so an existing valid stream with other bytes is refused unless --allow-changed-valid
-// is given.
+// make_conformance: rebuilds the conformance suite (bitstreams/valid, bitstreams/malformed, both manifests
+// and the golden cm stream) from its definitions in conformance/conformance_streams.cc, or checks that the
+// committed suite is what they give. Only a deliberate format change regenerates valid streams: they must
+// keep decoding in every later version, so an existing valid stream with other bytes is refused unless
+// --allow-changed-valid is given.
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -24,15 +24,16 @@ constexpr char kUsage[] =
     "\n"
     "Rebuilds the oic conformance suite from its procedural definitions "
     "(conformance/conformance_streams.cc):\n"
-    "DIR/valid/*.oic, DIR/malformed/*.oic, DIR/manifest.json and DIR/malformed/manifest.json, where DIR is "
-    "the\n"
-    "repository's bitstreams/ folder. Every file is written to a temporary file and renamed into place.\n"
+    "DIR/valid/*.oic, DIR/malformed/*.oic, DIR/manifest.json, DIR/malformed/manifest.json and the golden cm\n"
+    "stream DIR/golden/cm_bvo_v1_shells.bin, where DIR is the repository's bitstreams/ folder. Every file "
+    "is\n"
+    "written to a temporary file and renamed into place.\n"
     "\n"
     "  --out DIR              write the suite under DIR\n"
     "  --check DIR            write nothing; exit 1 if any file under DIR differs from the definitions, is\n"
     "                         missing, or is a .oic file the manifests do not list\n"
-    "  --allow-changed-valid  let --out replace a valid stream whose bytes changed (a deliberate format\n"
-    "                         change only; valid streams are frozen)\n"
+    "  --allow-changed-valid  let --out replace a valid or golden stream whose bytes changed (a deliberate\n"
+    "                         format change only; valid and golden streams are frozen)\n"
     "  --print-av1            code the AV1 streams' views with this build's libaom and print their colour\n"
     "                         streams as the definitions hold them frozen (base64 C++ literals), to freeze\n"
     "                         a new AV1 stream (bitstreams/README.md, \"AV1 colour streams\")\n"

@@ -1,14 +1,18 @@
-// libFuzzer target: the BVO chunk decoder (profiles raw and afx) behind the container's CRC, which would stop
-// almost every mutation of a whole file. Limits: oic::fuzz::Limits(), except max_depth = 16, since here the
-// resolution is part of the input.
-// Input: byte 0 bit 0 the profile (0 raw, 1 afx); bytes 1-2 (big endian) R - 1; the rest is the BVO chunk
-// payload (node_count:u64, voxel_count:u64, node data). Seeds: the BVO chunk of every bitstreams/**/*.oic and
-// of the streams fuzz/make_seeds writes, behind its header's profile and resolution.
+// libFuzzer target: the BVO chunk decoder (profiles raw, afx and cm) behind the container's CRC, which would
+// stop almost every mutation of a whole file. Limits: oic::fuzz::Limits(), except max_depth = 16, since here
+// the resolution is part of the input.
+// Input: byte 0 modulo 3 the profile (0 raw, 1 afx, 2 cm); bytes 1-2 (big endian) R - 1; the rest is the BVO
+// chunk payload (node_count:u64, voxel_count:u64, node data). Seeds: the BVO chunk of every
+// bitstreams/**/*.oic and of the streams fuzz/make_seeds writes, behind its header's profile and resolution,
+// and every such octree small enough coded in cm too.
 // Checks: a chunk that decodes passes oic::fuzz::CheckBvo (canonical node bytes, limits) and carries the
 // header's resolution and mapping; re-encoding it (codec/encoders/octree_image_encoder.h EncodeBvoChunk)
-// decodes to the same octree in both profiles; the input one byte shorter or longer does not decode; in raw
-// the re-encoded chunk is the input byte for byte (in afx the decoder may accept non-canonical streams, so
-// only the octree must match). Build: see fuzz/decode_fuzzer.cc or scripts/fuzz. Run:
+// decodes to the same octree in its profile and in the others (raw <-> afx, cm -> both; raw and afx octrees
+// in cm: cm_roundtrip_fuzzer, fuzz/fuzz_common.h ConversionProfiles); the input one byte shorter or longer
+// does not decode; in raw
+// the re-encoded chunk is the input byte for byte (afx and cm decoders may accept non-canonical streams, for
+// one the last bytes of an arithmetic coder's flush, so only the octree must match, and re-encoding that is
+// a fixed point). Build: see fuzz/decode_fuzzer.cc or scripts/fuzz. Run:
 //   build-fuzz/fuzz/bvo_chunk_fuzzer -max_total_time=60 -timeout=5 -malloc_limit_mb=128 CORPUS_DIR
 #include <cstddef>
 #include <cstdint>
@@ -20,7 +24,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 3) return 0;
   oic::Header header;
-  header.profile = data[0] & 1;
+  header.profile = data[0] % 3;
   header.octree_resolution = 1u + (uint32_t{data[1]} << 8 | data[2]);
   header.origin = {-1.5, 0.25, 3.0};
   header.scale = 0.125;
@@ -50,10 +54,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   OIC_FUZZ_CHECK(again.ok() && *again == *bvo);
   OIC_FUZZ_CHECK(oic::EncodeBvoChunk(*again, profile) == chunk);
 
-  oic::Header other = header;
-  other.profile = header.profile ^ 1;
-  auto converted =
-      oic::DecodeBvoChunk(oic::EncodeBvoChunk(*bvo, static_cast<oic::Profile>(other.profile)), other, limits);
-  OIC_FUZZ_CHECK(converted.ok() && *converted == *bvo);
+  for (const oic::Profile to : oic::fuzz::ConversionProfiles(profile)) {
+    oic::Header other = header;
+    other.profile = static_cast<uint8_t>(to);
+    auto converted = oic::DecodeBvoChunk(oic::EncodeBvoChunk(*bvo, to), other, limits);
+    OIC_FUZZ_CHECK(converted.ok() && *converted == *bvo);
+  }
   return 0;
 }

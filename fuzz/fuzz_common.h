@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <span>
+#include <vector>
 
 #include "decoder/bvo.h"
 #include "decoder/limits.h"
@@ -23,6 +24,18 @@
   } while (0)
 
 namespace oic::fuzz {
+
+// The profiles a target that re-encodes a decoded octree converts it to, besides its own: every other one,
+// except cm for an octree of another profile. Coding in cm costs each execution the set-up of the cm model,
+// so that direction (any octree in cm) has a target of its own, cm_roundtrip_fuzzer; a cm octree goes to both
+// others.
+inline std::vector<Profile> ConversionProfiles(Profile from) {
+  std::vector<Profile> to;
+  for (const Profile p : {Profile::kRaw, Profile::kAfx, Profile::kCm}) {
+    if (p != from && p != Profile::kCm) to.push_back(p);
+  }
+  return to;
+}
 
 // Tight limits, well below the defaults: what a decoder embedded in a viewer of small objects would accept.
 // They keep every execution small (no false timeouts or OOMs) and put the limit checks themselves within
@@ -82,7 +95,8 @@ inline void CheckImage(const ReferenceImage& image, const Camera& camera, const 
 
 // Everything a successful DecodeOctreeImage promises.
 inline void CheckOctreeImage(const OctreeImage& image, const DecodeLimits& limits) {
-  OIC_FUZZ_CHECK(image.profile == Profile::kRaw || image.profile == Profile::kAfx);
+  OIC_FUZZ_CHECK(image.profile == Profile::kRaw || image.profile == Profile::kAfx ||
+                 image.profile == Profile::kCm);
   CheckBvo(image.bvo, limits);
   OIC_FUZZ_CHECK(image.cameras.size() <= limits.max_images);
   OIC_FUZZ_CHECK(image.images.size() == image.cameras.size());

@@ -4,12 +4,14 @@
 // The streams are the given files plus a few it encodes itself with reference images, since the conformance
 // streams carry octrees only: small procedural models with box6 and sphere rigs, PNG, JPEG, AV1 and mixed
 // images, alpha (rendered silhouettes, half opacity), a TBVO, and grey and grey+alpha images the encoder
-// never writes. Each stream becomes:
+// never writes, in the raw, afx and cm profiles. Each stream becomes:
 //   decode_fuzzer, chunk_fuzzer, roundtrip_fuzzer, c_api_fuzzer   the whole file
-//   bvo_chunk_fuzzer       the BVO chunk payload behind its header's profile and resolution
+//   bvo_chunk_fuzzer       the BVO chunk payload behind its header's profile and resolution, and (for an
+//                          octree of at most 2^16 nodes in another profile) the octree coded in cm
 //   tbvo_fuzzer            the octree's node bytes and the TBVO stream (or, without one, a TBVO encoded for
 //                          six images chosen by each voxel's direction from the centre)
-//   afx_roundtrip_fuzzer   the resolution and up to 1024 of the octree's voxels
+//   afx_roundtrip_fuzzer,  the resolution and up to 1024 of the octree's voxels
+//   cm_roundtrip_fuzzer
 //   image_decoder_fuzzer   every IMAG payload with its camera's size, its colour and alpha streams alone, and
 //                          small PNGs, JPEGs and AV1 streams of every layout the adapter handles
 // and, from no stream, pcd_reader_fuzzer gets small PCD files of PCL's point types in every encoding, and
@@ -210,6 +212,12 @@ std::vector<Generated> GenerateStreams() {
        ImageStyle::kAv1, 60},
       {"gen_sphere_r12_sphere2_av1_half_raw", "sphere", 12, "sphere:2", 13, false, 0.5, oic::Profile::kRaw,
        ImageStyle::kAv1, 95},
+      {"gen_torus_r16_box6_png_tbvo_cm", "torus", 16, "box6", 16, true, 1.0, oic::Profile::kCm,
+       ImageStyle::kPng, 90},
+      {"gen_sphere_r12_sphere2_jpeg444_half_cm", "sphere", 12, "sphere:2", 12, false, 0.5, oic::Profile::kCm,
+       ImageStyle::kJpeg, 95},
+      {"gen_sphere_r10_sphere3_grey_tbvo_cm", "sphere", 10, "sphere:3", 10, true, 1.0, oic::Profile::kCm,
+       ImageStyle::kGrey, 80},
   };
   std::vector<Generated> out;
   for (const Recipe& r : recipes) {
@@ -550,6 +558,14 @@ void SplitStream(SeedWriter& seeds, const std::string& name, const Bytes& file) 
     seeds.Write("bvo_chunk_fuzzer", name, seed);
 
     auto bvo = oic::DecodeBvoChunk(bvo_chunk->payload, header, limits);
+    if (bvo.ok() && header.profile != static_cast<uint8_t>(oic::Profile::kCm) &&
+        bvo->node_count() <= (1u << 16)) {
+      Bytes cm = {static_cast<uint8_t>(oic::Profile::kCm)};
+      PutU16Be(cm, header.octree_resolution - 1);
+      const Bytes chunk = oic::EncodeBvoChunk(*bvo, oic::Profile::kCm);
+      cm.insert(cm.end(), chunk.begin(), chunk.end());
+      seeds.Write("bvo_chunk_fuzzer", name + "_cm", cm);
+    }
     if (bvo.ok()) {
       Bytes voxels;
       PutU16Be(voxels, bvo->resolution() - 1);
@@ -559,6 +575,7 @@ void SplitStream(SeedWriter& seeds, const std::string& name, const Bytes& file) 
         for (uint32_t c : {all[i].x, all[i].y, all[i].z}) PutU16Be(voxels, c);
       }
       seeds.Write("afx_roundtrip_fuzzer", name, voxels);
+      seeds.Write("cm_roundtrip_fuzzer", name, voxels);
 
       if (bvo->node_count() <= (1u << 16) && bvo->voxel_count() <= (1u << 18)) {
         if (tbvo_chunk != nullptr && header.image_count >= 1 && header.image_count <= 256 &&

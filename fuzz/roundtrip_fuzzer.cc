@@ -3,7 +3,8 @@
 // the first. Mutations go through fuzz/chunk_mutator.h (lengths and CRCs kept valid), so most inputs decode.
 // What "equal" means, per part:
 //   - octree: node bytes, resolution and cube mapping exactly (Bvo ==), in the stream's profile and in the
-//     other one; cameras exactly (they are float32 fields both ways); TBVO indices exactly.
+//     others (raw <-> afx, cm -> both; into cm: cm_roundtrip_fuzzer, fuzz/fuzz_common.h ConversionProfiles);
+//     cameras exactly (they are float32 fields both ways); TBVO indices exactly.
 //   - images re-encoded as PNG (lossless): every pixel, alpha included, and has_alpha exactly, whatever codec
 //     the input used; the decoded pixels of a JPEG image are reproduced exactly too.
 //   - the re-encoded stream is a fixed point: encoding its decode gives the same bytes again (the encoder is
@@ -85,12 +86,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   OIC_FUZZ_CHECK(Encode(second, second.profile, oic::ImageCodec::kPng) == lossless);
 
-  // The other profile codes the same octree.
-  const oic::Profile other = first->profile == oic::Profile::kAfx ? oic::Profile::kRaw : oic::Profile::kAfx;
+  // The other profiles code the same octree.
   oic::OctreeImage geometry;
   geometry.bvo = first->bvo;
-  const oic::OctreeImage converted = Decode(Encode(geometry, other, oic::ImageCodec::kPng), limits);
-  OIC_FUZZ_CHECK(converted.profile == other && converted.bvo == first->bvo);
+  for (const oic::Profile other : oic::fuzz::ConversionProfiles(first->profile)) {
+    const oic::OctreeImage converted = Decode(Encode(geometry, other, oic::ImageCodec::kPng), limits);
+    OIC_FUZZ_CHECK(converted.profile == other && converted.bvo == first->bvo);
+  }
 
   // Lossy: JPEG and AV1 images keep everything but their colour. (The JPEG encoder takes sides up to 65500; a
   // PNG image of the stream may be wider. AV1 takes 65536, the most a camera within the limits can have.)
