@@ -1910,9 +1910,9 @@ void AddCmFaults(MalformedSuite& s) {
         cm_payload([cm_bytes](std::vector<uint8_t>& p) { p.resize(kBvoData + cm_bytes / 2); }), kTruncated,
         in_cm + "arithmetic-coded stream of");
   s.Add("truncated_cm_no_payload.oic", "truncation",
-        "torus_r64_cm's counts with no coded bytes at all (the coder reads 4 before its first bit)",
+        "torus_r64_cm's counts with no coded bytes at all: more nodes than 0 bytes can code",
         cm_payload([](std::vector<uint8_t>& p) { p.resize(kBvoData); }), kTruncated,
-        in_cm + "arithmetic-coded stream of 0 bytes ended 4 bytes early");
+        in_cm + "cm BVO: 3585 nodes cannot be coded in 0 bytes");
   s.Add("truncated_cm_empty_octree.oic", "truncation",
         "an empty octree's cm stream of 3 bytes, one short of a flushed coder's 4",
         Edited(s.bases.empty_cm_chunks, [](std::vector<Chunk>& c) { Payload(c, kChunkBvo).pop_back(); }),
@@ -1989,12 +1989,12 @@ void AddCmFaults(MalformedSuite& s) {
                   {kChunkEnd, {}}}),
         kLimit, "268435457 nodes exceed the limit of 268435456");
   s.Add("bomb_cm_tiny_payload.oic", "bomb",
-        "R = 65536 cm: 2^27 nodes and 2^24 voxels in a 4-byte stream: it runs out within the first levels",
+        "R = 65536 cm: 2^27 nodes and 2^24 voxels in a 4-byte stream: refused by the nodes-per-byte bound",
         Assemble(
             {{kChunkHeader, DeepHeader(s, Profile::kCm)},
              {kChunkBvo, AssembleBvoChunk(uint64_t{1} << 27, uint64_t{1} << 24, std::vector<uint8_t>(4, 0))},
              {kChunkEnd, {}}}),
-        kTruncated, in_cm + "arithmetic-coded stream of 4 bytes ended");
+        kTruncated, in_cm + "cm BVO: 134217728 nodes cannot be coded in 4 bytes");
 }
 
 }  // namespace

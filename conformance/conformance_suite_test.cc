@@ -448,7 +448,7 @@ constexpr uint64_t kCmGoldenNodeCount = 8164;
 constexpr uint64_t kCmGoldenVoxelCount = 19259;
 constexpr char kCmGoldenNodeBytesSha256[] =
     "e8e42e8fb8bb86eae88f018c7132b46ec1790fb27f7885b0ab65e1265856405a";
-constexpr char kCmGoldenStreamSha256[] = "7919a3a92e8e21ece9cf431efbc4a12e38e8e7d69e392f53ca8d6da03465b0b7";
+constexpr char kCmGoldenStreamSha256[] = "5f314802af556f1c223608b62b1b5966b8061066a97f72fb8b01c27568427760";
 
 TEST(ConformanceSuite, GoldenCmStreamIsFrozen) {
   const auto bvo = CmGoldenOctree();

@@ -24,6 +24,10 @@ struct DecodingIo {
 
 }  // namespace
 
+uint64_t CmMaxNodesForStreamBytes(uint64_t stream_bytes) {
+  return 3300 * std::min<uint64_t>(stream_bytes, uint64_t{1} << 40);  // no overflow
+}
+
 StatusOr<std::vector<uint8_t>> DecodeCmBvo(std::span<const uint8_t> stream, int depth, uint64_t node_count,
                                            const DecodeLimits& limits, uint64_t voxel_count) {
   if (depth < 0 || depth > kMaxDepth) {
@@ -34,6 +38,10 @@ StatusOr<std::vector<uint8_t>> DecodeCmBvo(std::span<const uint8_t> stream, int 
   }
   if (node_count > MaxNodesForDepth(depth)) {
     return Corrupt("cm BVO: ", node_count, " nodes is more than an octree of depth ", depth, " can have");
+  }
+  if (node_count > CmMaxNodesForStreamBytes(stream.size())) {
+    // Too few bytes for that many nodes: the stream ends before its nodes do.
+    return Truncated("cm BVO: ", node_count, " nodes cannot be coded in ", stream.size(), " bytes");
   }
   DecodingIo io{BinaryDecoder(stream)};
   std::vector<uint8_t> nodes;

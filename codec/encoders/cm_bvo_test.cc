@@ -303,6 +303,26 @@ TEST(CmBvoTest, NodeAndMemoryLimits) {
 
 // A binary coder can decode many bits from few bytes: a tiny stream declaring a huge octree stops at the end
 // of its bytes, Truncated, without allocating for the declared count.
+TEST(CmBvoTest, NodeBoundPerByteHoldsForTheMostCompressibleOctree) {
+  // The full cube: every decision as sure as the model gets.
+  std::vector<uint8_t> nodes;
+  for (int level = 0; level < 7; ++level) nodes.insert(nodes.end(), size_t{1} << (3 * level), 0xFF);
+  const std::vector<uint8_t> stream = EncodeCmBvo(nodes, 7);
+  std::printf("full cube R=128: %zu nodes in %zu bytes (%.0f nodes/byte; bound %llu)\n", nodes.size(),
+              stream.size(), static_cast<double>(nodes.size()) / static_cast<double>(stream.size()),
+              static_cast<unsigned long long>(CmMaxNodesForStreamBytes(stream.size())));
+  EXPECT_LE(nodes.size(), CmMaxNodesForStreamBytes(stream.size()));
+  StatusOr<std::vector<uint8_t>> decoded = DecodeCopy(stream, stream.size(), 7, nodes.size());
+  ASSERT_TRUE(decoded.ok()) << decoded.status().ToString();
+  EXPECT_EQ(*decoded, nodes);
+  // One node past the bound for a stream's size is truncated before anything is decoded.
+  const std::vector<uint8_t> ten(10, 0x55);
+  const auto past = DecodeCmBvo(ten, 16, CmMaxNodesForStreamBytes(10) + 1, {});
+  EXPECT_EQ(past.status().code(), StatusCode::kTruncated);
+  EXPECT_NE(past.status().message().find("33001 nodes cannot be coded in 10 bytes"), std::string::npos)
+      << past.status().message();
+}
+
 TEST(CmBvoTest, HugeDeclaredCountsInTinyStreamsStopAtTheirEnd) {
   DecodeLimits unlimited;
   unlimited.max_nodes = UINT64_MAX;
