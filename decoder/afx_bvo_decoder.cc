@@ -4,19 +4,10 @@
 #include <bit>
 
 #include "decoder/afx_context_model.h"
+#include "decoder/bvo.h"
 #include "decoder/range_decoder.h"
 
 namespace oic {
-namespace {
-
-// Internal nodes of a full octree of the given depth: sum of 8^k for k < depth.
-uint64_t MaxNodesForDepth(int depth) {
-  uint64_t total = 0;
-  for (int k = 0; k < depth; ++k) total += uint64_t{1} << (3 * k);
-  return total;
-}
-
-}  // namespace
 
 uint64_t AfxMaxSymbolsForStreamBytes(uint64_t stream_bytes) {
   if (stream_bytes <= 3) return 0;
@@ -32,7 +23,7 @@ StatusOr<std::vector<uint8_t>> DecodeAfxBvo(std::span<const uint8_t> stream, int
   if (node_count > limits.max_nodes) {
     return LimitExceeded("afx BVO: ", node_count, " nodes exceed the limit of ", limits.max_nodes);
   }
-  if (node_count > MaxNodesForDepth(depth)) {
+  if (node_count > MaxNodeCountForDepth(depth)) {
     return Corrupt("afx BVO: ", node_count, " nodes is more than an octree of depth ", depth, " can have");
   }
   if (node_count > AfxMaxSymbolsForStreamBytes(stream.size())) {

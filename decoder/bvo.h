@@ -28,6 +28,14 @@ constexpr int ChildIndex(int x_half, int y_half, int z_half) {
   return x_half | (y_half << 1) | (z_half << 2);
 }
 
+// The internal nodes of a full octree of the given depth: the sum of 8^k for k < depth (no octree of that
+// depth has more node bytes).
+constexpr uint64_t MaxNodeCountForDepth(int depth) {
+  uint64_t total = 0;
+  for (int k = 0; k < depth; ++k) total += uint64_t{1} << (3 * k);
+  return total;
+}
+
 // L = ceil(log2 R) for 1 <= R <= 65536; R = 1 gives depth 0 (the cube is one voxel).
 int DepthForResolution(uint32_t resolution);
 Status CheckResolution(uint32_t resolution);

@@ -3,17 +3,11 @@
 #include <algorithm>
 
 #include "decoder/binary_decoder.h"
+#include "decoder/bvo.h"
 #include "decoder/cm_octree_coder.h"
 
 namespace oic {
 namespace {
-
-// Internal nodes of a full octree of the given depth: sum of 8^k for k < depth.
-uint64_t MaxNodesForDepth(int depth) {
-  uint64_t total = 0;
-  for (int k = 0; k < depth; ++k) total += uint64_t{1} << (3 * k);
-  return total;
-}
 
 struct DecodingIo {
   static constexpr bool kDecoding = true;
@@ -36,7 +30,7 @@ StatusOr<std::vector<uint8_t>> DecodeCmBvo(std::span<const uint8_t> stream, int 
   if (node_count > limits.max_nodes) {
     return LimitExceeded("cm BVO: ", node_count, " nodes exceed the limit of ", limits.max_nodes);
   }
-  if (node_count > MaxNodesForDepth(depth)) {
+  if (node_count > MaxNodeCountForDepth(depth)) {
     return Corrupt("cm BVO: ", node_count, " nodes is more than an octree of depth ", depth, " can have");
   }
   if (node_count > CmMaxNodesForStreamBytes(stream.size())) {

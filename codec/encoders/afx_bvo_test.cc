@@ -16,31 +16,17 @@
 #include "decoder/afx_bvo_decoder.h"
 #include "decoder/bvo.h"
 #include "decoder/test_rng.h"
+#include "testing/bvo_test_helpers.h"
 #include "testing/test_shapes.h"
 
 namespace oic {
 namespace {
 
-std::vector<Voxel> RandomVoxels(uint32_t resolution, size_t count, uint32_t seed) {
-  TestRng rng(seed);
-  std::vector<Voxel> voxels(count);
-  for (Voxel& v : voxels) v = {rng() % resolution, rng() % resolution, rng() % resolution};
-  return voxels;
-}
-
-Bvo Build(uint32_t resolution, const std::vector<Voxel>& voxels) {
-  StatusOr<Bvo> bvo = Bvo::FromVoxels(resolution, voxels);
-  EXPECT_TRUE(bvo.ok()) << bvo.status().ToString();
-  return std::move(bvo).value();
-}
-
-// Decodes from a fresh heap allocation of exactly the stream's size, so that ASan sees any overread.
+// Decodes the first `length` bytes from an allocation of exactly that size (ExactCopy).
 StatusOr<std::vector<uint8_t>> DecodeCopy(const std::vector<uint8_t>& stream, size_t length, int depth,
                                           uint64_t node_count, const DecodeLimits& limits = {}) {
-  std::unique_ptr<uint8_t[]> copy(length > 0 ? new uint8_t[length] : nullptr);
-  if (length > 0) std::memcpy(copy.get(), stream.data(), std::min(length, stream.size()));
-  for (size_t i = stream.size(); i < length; ++i) copy[i] = 0;
-  return DecodeAfxBvo(std::span<const uint8_t>(copy.get(), length), depth, node_count, limits);
+  const ExactCopy copy(stream, length);
+  return DecodeAfxBvo(copy.span(), depth, node_count, limits);
 }
 
 void ExpectRoundTrip(const Bvo& bvo) {
@@ -53,27 +39,18 @@ void ExpectRoundTrip(const Bvo& bvo) {
   EXPECT_LE(nodes.size(), AfxMaxSymbolsForStreamBytes(stream.size()));
 }
 
-uint64_t Fnv1a64(std::span<const uint8_t> bytes) {
-  uint64_t h = 0xcbf29ce484222325ull;
-  for (uint8_t b : bytes) {
-    h ^= b;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
 TEST(AfxBvoTest, RandomVoxelSets) {
   uint32_t seed = 1;
   for (uint32_t resolution : {2u, 3u, 5u, 8u, 17u, 64u, 100u, 256u, 1000u}) {
     for (size_t count : {size_t{1}, size_t{10}, size_t{1000}, size_t{20000}}) {
-      ExpectRoundTrip(Build(resolution, RandomVoxels(resolution, count, seed++)));
+      ExpectRoundTrip(BuildBvo(resolution, RandomVoxels(resolution, count, seed++)));
     }
   }
 }
 
 TEST(AfxBvoTest, SphereShells) {
   for (uint32_t resolution : {4u, 16u, 32u, 64u, 128u, 256u}) {
-    ExpectRoundTrip(Build(resolution, IntegerSphereShellVoxels(resolution, resolution * 45 / 100)));
+    ExpectRoundTrip(BuildBvo(resolution, IntegerSphereShellVoxels(resolution, resolution * 45 / 100)));
   }
 }
 
@@ -83,7 +60,7 @@ TEST(AfxBvoTest, SingleVoxelAtEveryDepth) {
     const uint32_t r = 1u << depth;
     for (const Voxel& v :
          {Voxel{0, 0, 0}, Voxel{r - 1, r - 1, r - 1}, Voxel{rng() % r, rng() % r, rng() % r}}) {
-      const Bvo bvo = Build(r, {v});
+      const Bvo bvo = BuildBvo(r, {v});
       ASSERT_EQ(bvo.node_count(), static_cast<uint64_t>(depth));
       ExpectRoundTrip(bvo);
     }
@@ -98,7 +75,7 @@ TEST(AfxBvoTest, FullCubes) {
         for (uint32_t z = 0; z < resolution; ++z) all.push_back({x, y, z});
       }
     }
-    const Bvo bvo = Build(resolution, all);
+    const Bvo bvo = BuildBvo(resolution, all);
     ExpectRoundTrip(bvo);
   }
 }
@@ -112,7 +89,7 @@ TEST(AfxBvoTest, LinesAlongEachAxis) {
       c[axis] = i;
       line.push_back({c[0], c[1], c[2]});
     }
-    ExpectRoundTrip(Build(r, line));
+    ExpectRoundTrip(BuildBvo(r, line));
   }
 }
 
@@ -138,7 +115,7 @@ constexpr uint64_t kGoldenNodeCount = 945;
 std::string GoldenPath() { return std::string(OIC_SOURCE_DIR) + "/bitstreams/golden/afx_bvo_v1_sphere.bin"; }
 
 TEST(AfxBvoTest, GoldenStream) {
-  const Bvo bvo = Build(kGoldenResolution, IntegerSphereShellVoxels(kGoldenResolution, kGoldenRadius));
+  const Bvo bvo = BuildBvo(kGoldenResolution, IntegerSphereShellVoxels(kGoldenResolution, kGoldenRadius));
   const std::vector<uint8_t> nodes(bvo.nodes().begin(), bvo.nodes().end());
   const std::vector<uint8_t> encoded = EncodeAfxBvo(nodes, bvo.depth());
   const char* regenerate = std::getenv("OIC_REGENERATE_GOLDEN");
@@ -184,18 +161,14 @@ void ExpectTruncationSweep(const Bvo& bvo, size_t stride) {
 }
 
 TEST(AfxBvoTest, TruncationSweep) {
-  ExpectTruncationSweep(Build(32, IntegerSphereShellVoxels(32, 14)), 1);
-  ExpectTruncationSweep(Build(2, {Voxel{1, 0, 1}}), 1);
-  ExpectTruncationSweep(Build(100, RandomVoxels(100, 3000, 77)), 1);
-  ExpectTruncationSweep(Build(256, IntegerSphereShellVoxels(256, 115)), 31);
-}
-
-bool IsValidOctree(const std::vector<uint8_t>& nodes, int depth, uint64_t node_count) {
-  return nodes.size() == node_count && ValidateNodeBytes(1u << depth, nodes).ok();
+  ExpectTruncationSweep(BuildBvo(32, IntegerSphereShellVoxels(32, 14)), 1);
+  ExpectTruncationSweep(BuildBvo(2, {Voxel{1, 0, 1}}), 1);
+  ExpectTruncationSweep(BuildBvo(100, RandomVoxels(100, 3000, 77)), 1);
+  ExpectTruncationSweep(BuildBvo(256, IntegerSphereShellVoxels(256, 115)), 31);
 }
 
 TEST(AfxBvoTest, CorruptStreamsFailOrDecodeToValidOctrees) {
-  const Bvo bvo = Build(64, IntegerSphereShellVoxels(64, 28));
+  const Bvo bvo = BuildBvo(64, IntegerSphereShellVoxels(64, 28));
   const std::vector<uint8_t> nodes(bvo.nodes().begin(), bvo.nodes().end());
   const std::vector<uint8_t> stream = EncodeAfxBvo(nodes, bvo.depth());
   int failures = 0, decodes = 0;
@@ -230,7 +203,7 @@ TEST(AfxBvoTest, CorruptStreamsFailOrDecodeToValidOctrees) {
 }
 
 TEST(AfxBvoTest, WrongNodeCountOrDepthFails) {
-  const Bvo bvo = Build(64, IntegerSphereShellVoxels(64, 28));
+  const Bvo bvo = BuildBvo(64, IntegerSphereShellVoxels(64, 28));
   const std::vector<uint8_t> nodes(bvo.nodes().begin(), bvo.nodes().end());
   const std::vector<uint8_t> stream = EncodeAfxBvo(nodes, bvo.depth());
   EXPECT_EQ(DecodeCopy(stream, stream.size(), bvo.depth(), nodes.size() - 1).status().code(),
@@ -255,7 +228,7 @@ TEST(AfxBvoTest, ZeroNodeBytesAreRejectedWithTheirIndex) {
 }
 
 TEST(AfxBvoTest, NodeCountLimits) {
-  const Bvo bvo = Build(64, IntegerSphereShellVoxels(64, 28));
+  const Bvo bvo = BuildBvo(64, IntegerSphereShellVoxels(64, 28));
   const std::vector<uint8_t> nodes(bvo.nodes().begin(), bvo.nodes().end());
   const std::vector<uint8_t> stream = EncodeAfxBvo(nodes, bvo.depth());
   DecodeLimits tight;
@@ -309,7 +282,7 @@ TEST(AfxBvoTest, IdealCodeLengths) {
   const std::vector<uint8_t> pair = {0x03, 0x01, 0x02};
   EXPECT_NEAR(AfxIdealCodeLengthBits(pair, 2), 8.0 + 8.0 + std::log2(129.0 / 1.5), 1e-9);
 
-  const Bvo bvo = Build(128, IntegerSphereShellVoxels(128, 57));
+  const Bvo bvo = BuildBvo(128, IntegerSphereShellVoxels(128, 57));
   const std::vector<uint8_t> stream = EncodeAfxBvo(bvo.nodes(), bvo.depth());
   const double coded_bits = 8.0 * static_cast<double>(stream.size());
   const double model_bits = AfxModelCodeLengthBits(bvo.nodes(), bvo.depth());

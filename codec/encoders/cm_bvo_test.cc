@@ -17,38 +17,22 @@
 #include "decoder/cm_bvo_decoder.h"
 #include "decoder/cm_octree_coder.h"
 #include "decoder/test_rng.h"
+#include "testing/bvo_test_helpers.h"
 #include "testing/test_shapes.h"
 
 namespace oic {
 namespace {
 
-std::vector<Voxel> RandomVoxels(uint32_t resolution, size_t count, uint32_t seed) {
-  TestRng rng(seed);
-  std::vector<Voxel> voxels(count);
-  for (Voxel& v : voxels) v = {rng() % resolution, rng() % resolution, rng() % resolution};
-  return voxels;
-}
-
-Bvo Build(uint32_t resolution, const std::vector<Voxel>& voxels) {
-  StatusOr<Bvo> bvo = Bvo::FromVoxels(resolution, voxels);
-  EXPECT_TRUE(bvo.ok()) << bvo.status().ToString();
-  return std::move(bvo).value();
-}
-
-std::vector<uint8_t> NodesOf(const Bvo& bvo) { return {bvo.nodes().begin(), bvo.nodes().end()}; }
-
-// Decodes from a fresh heap allocation of exactly `length` bytes, so that ASan sees any overread.
+// Decodes the first `length` bytes from an allocation of exactly that size (ExactCopy).
 StatusOr<std::vector<uint8_t>> DecodeCopy(const std::vector<uint8_t>& stream, size_t length, int depth,
                                           uint64_t node_count, const DecodeLimits& limits = {},
                                           uint64_t voxel_count = UINT64_MAX) {
-  std::unique_ptr<uint8_t[]> copy(length > 0 ? new uint8_t[length] : nullptr);
-  if (length > 0) std::memcpy(copy.get(), stream.data(), std::min(length, stream.size()));
-  for (size_t i = stream.size(); i < length; ++i) copy[i] = 0;
-  return DecodeCmBvo(std::span<const uint8_t>(copy.get(), length), depth, node_count, limits, voxel_count);
+  const ExactCopy copy(stream, length);
+  return DecodeCmBvo(copy.span(), depth, node_count, limits, voxel_count);
 }
 
 void ExpectRoundTrip(const Bvo& bvo) {
-  const std::vector<uint8_t> nodes = NodesOf(bvo);
+  const std::vector<uint8_t> nodes = NodeBytesOf(bvo);
   const std::vector<uint8_t> stream = EncodeCmBvo(nodes, bvo.depth());
   StatusOr<std::vector<uint8_t>> decoded =
       DecodeCopy(stream, stream.size(), bvo.depth(), nodes.size(), {}, bvo.voxel_count());
@@ -57,27 +41,18 @@ void ExpectRoundTrip(const Bvo& bvo) {
   ASSERT_EQ(*decoded, nodes) << "R " << bvo.resolution();
 }
 
-uint64_t Fnv1a64(std::span<const uint8_t> bytes) {
-  uint64_t h = 0xcbf29ce484222325ull;
-  for (uint8_t b : bytes) {
-    h ^= b;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
 TEST(CmBvoTest, RandomVoxelSets) {
   uint32_t seed = 1;
   for (uint32_t resolution : {2u, 3u, 5u, 8u, 17u, 64u, 100u, 256u, 1000u}) {
     for (size_t count : {size_t{1}, size_t{10}, size_t{1000}, size_t{20000}}) {
-      ExpectRoundTrip(Build(resolution, RandomVoxels(resolution, count, seed++)));
+      ExpectRoundTrip(BuildBvo(resolution, RandomVoxels(resolution, count, seed++)));
     }
   }
 }
 
 TEST(CmBvoTest, SphereShells) {
   for (uint32_t resolution : {4u, 16u, 32u, 64u, 128u, 256u}) {
-    ExpectRoundTrip(Build(resolution, IntegerSphereShellVoxels(resolution, resolution * 45 / 100)));
+    ExpectRoundTrip(BuildBvo(resolution, IntegerSphereShellVoxels(resolution, resolution * 45 / 100)));
   }
 }
 
@@ -87,7 +62,7 @@ TEST(CmBvoTest, SingleVoxelAtEveryDepth) {
     const uint32_t r = 1u << depth;
     for (const Voxel& v :
          {Voxel{0, 0, 0}, Voxel{r - 1, r - 1, r - 1}, Voxel{rng() % r, rng() % r, rng() % r}}) {
-      const Bvo bvo = Build(r, {v});
+      const Bvo bvo = BuildBvo(r, {v});
       ASSERT_EQ(bvo.node_count(), static_cast<uint64_t>(depth));
       ExpectRoundTrip(bvo);
     }
@@ -102,10 +77,10 @@ TEST(CmBvoTest, FullCubesCostAlmostNothing) {
         for (uint32_t z = 0; z < resolution; ++z) all.push_back({x, y, z});
       }
     }
-    const Bvo bvo = Build(resolution, all);
+    const Bvo bvo = BuildBvo(resolution, all);
     ExpectRoundTrip(bvo);
     // 4681 node bytes of 0xFF at R = 32: the models learn "all occupied" within a few hundred bits.
-    EXPECT_LT(EncodeCmBvo(NodesOf(bvo), bvo.depth()).size(), 4 + bvo.node_count() / 16 + 64);
+    EXPECT_LT(EncodeCmBvo(NodeBytesOf(bvo), bvo.depth()).size(), 4 + bvo.node_count() / 16 + 64);
   }
 }
 
@@ -118,7 +93,7 @@ TEST(CmBvoTest, LinesAlongEachAxis) {
       c[axis] = i;
       line.push_back({c[0], c[1], c[2]});
     }
-    ExpectRoundTrip(Build(r, line));
+    ExpectRoundTrip(BuildBvo(r, line));
   }
 }
 
@@ -139,9 +114,9 @@ TEST(CmBvoTest, EmptyOctreesAndDepthZero) {
 // The same octree through every profile yields the same node bytes, and cm is the smallest on surfaces.
 TEST(CmBvoTest, SmallerThanAfxOnSurfaces) {
   for (uint32_t resolution : {64u, 256u}) {
-    const Bvo bvo = Build(resolution, IntegerSphereShellVoxels(resolution, resolution * 45 / 100));
-    const size_t cm = EncodeCmBvo(NodesOf(bvo), bvo.depth()).size();
-    const size_t afx = EncodeAfxBvo(NodesOf(bvo), bvo.depth()).size();
+    const Bvo bvo = BuildBvo(resolution, IntegerSphereShellVoxels(resolution, resolution * 45 / 100));
+    const size_t cm = EncodeCmBvo(NodeBytesOf(bvo), bvo.depth()).size();
+    const size_t afx = EncodeAfxBvo(NodeBytesOf(bvo), bvo.depth()).size();
     std::printf("sphere shell R=%u: %llu voxels, afx %zu bytes, cm %zu bytes (%.3f)\n", resolution,
                 static_cast<unsigned long long>(bvo.voxel_count()), afx, cm,
                 static_cast<double>(cm) / static_cast<double>(afx));
@@ -160,8 +135,8 @@ constexpr uint64_t kGoldenNodeCount = 4185;
 std::string GoldenPath() { return std::string(OIC_SOURCE_DIR) + "/bitstreams/golden/cm_bvo_v1_sphere.bin"; }
 
 TEST(CmBvoTest, GoldenStream) {
-  const Bvo bvo = Build(kGoldenResolution, IntegerSphereShellVoxels(kGoldenResolution, kGoldenRadius));
-  const std::vector<uint8_t> nodes = NodesOf(bvo);
+  const Bvo bvo = BuildBvo(kGoldenResolution, IntegerSphereShellVoxels(kGoldenResolution, kGoldenRadius));
+  const std::vector<uint8_t> nodes = NodeBytesOf(bvo);
   const std::vector<uint8_t> encoded = EncodeCmBvo(nodes, bvo.depth());
   const char* regenerate = std::getenv("OIC_REGENERATE_GOLDEN");
   if (regenerate != nullptr && std::string(regenerate) == "1") {
@@ -188,7 +163,7 @@ TEST(CmBvoTest, GoldenStream) {
 // Every proper prefix is truncated (the decoder reads in step with the encoder's writes, so it reaches the
 // cut before it can finish); every extra byte is corrupt.
 void ExpectTruncationSweep(const Bvo& bvo, size_t stride) {
-  const std::vector<uint8_t> nodes = NodesOf(bvo);
+  const std::vector<uint8_t> nodes = NodeBytesOf(bvo);
   const std::vector<uint8_t> stream = EncodeCmBvo(nodes, bvo.depth());
   for (size_t len = 0; len < stream.size(); len += (len + stride + 16 < stream.size()) ? stride : 1) {
     StatusOr<std::vector<uint8_t>> decoded = DecodeCopy(stream, len, bvo.depth(), nodes.size());
@@ -209,19 +184,15 @@ void ExpectTruncationSweep(const Bvo& bvo, size_t stride) {
 }
 
 TEST(CmBvoTest, TruncationSweep) {
-  ExpectTruncationSweep(Build(32, IntegerSphereShellVoxels(32, 14)), 1);
-  ExpectTruncationSweep(Build(2, {Voxel{1, 0, 1}}), 1);
-  ExpectTruncationSweep(Build(100, RandomVoxels(100, 1000, 77)), 13);
-  ExpectTruncationSweep(Build(64, IntegerSphereShellVoxels(64, 28)), 5);
-}
-
-bool IsValidOctree(const std::vector<uint8_t>& nodes, int depth, uint64_t node_count) {
-  return nodes.size() == node_count && ValidateNodeBytes(1u << depth, nodes).ok();
+  ExpectTruncationSweep(BuildBvo(32, IntegerSphereShellVoxels(32, 14)), 1);
+  ExpectTruncationSweep(BuildBvo(2, {Voxel{1, 0, 1}}), 1);
+  ExpectTruncationSweep(BuildBvo(100, RandomVoxels(100, 1000, 77)), 13);
+  ExpectTruncationSweep(BuildBvo(64, IntegerSphereShellVoxels(64, 28)), 5);
 }
 
 TEST(CmBvoTest, CorruptStreamsFailOrDecodeToValidOctrees) {
-  const Bvo bvo = Build(32, IntegerSphereShellVoxels(32, 14));
-  const std::vector<uint8_t> nodes = NodesOf(bvo);
+  const Bvo bvo = BuildBvo(32, IntegerSphereShellVoxels(32, 14));
+  const std::vector<uint8_t> nodes = NodeBytesOf(bvo);
   const std::vector<uint8_t> stream = EncodeCmBvo(nodes, bvo.depth());
   int failures = 0, decodes = 0;
   for (size_t pos = 0; pos < stream.size(); ++pos) {
@@ -255,8 +226,8 @@ TEST(CmBvoTest, CorruptStreamsFailOrDecodeToValidOctrees) {
 }
 
 TEST(CmBvoTest, WrongCountsOrDepthFail) {
-  const Bvo bvo = Build(64, IntegerSphereShellVoxels(64, 28));
-  const std::vector<uint8_t> nodes = NodesOf(bvo);
+  const Bvo bvo = BuildBvo(64, IntegerSphereShellVoxels(64, 28));
+  const std::vector<uint8_t> nodes = NodeBytesOf(bvo);
   const std::vector<uint8_t> stream = EncodeCmBvo(nodes, bvo.depth());
   // One node short: the last level does not fit in what is left.
   const auto short_count = DecodeCopy(stream, stream.size(), bvo.depth(), nodes.size() - 1);
@@ -277,8 +248,8 @@ TEST(CmBvoTest, WrongCountsOrDepthFail) {
 }
 
 TEST(CmBvoTest, NodeAndMemoryLimits) {
-  const Bvo bvo = Build(64, IntegerSphereShellVoxels(64, 28));
-  const std::vector<uint8_t> nodes = NodesOf(bvo);
+  const Bvo bvo = BuildBvo(64, IntegerSphereShellVoxels(64, 28));
+  const std::vector<uint8_t> nodes = NodeBytesOf(bvo);
   const std::vector<uint8_t> stream = EncodeCmBvo(nodes, bvo.depth());
   DecodeLimits tight;
   tight.max_nodes = nodes.size() - 1;
@@ -341,11 +312,11 @@ TEST(CmBvoTest, HugeDeclaredCountsInTinyStreamsStopAtTheirEnd) {
 // and a zero byte cannot be encoded faithfully.
 TEST(CmBvoTest, TheLastChildOfAnOtherwiseEmptyNodeIsImplied) {
   // Voxel (1, 1, 1) at R = 2: the root byte is 0x80, the one case where bit 7 is implied.
-  const Bvo corner = Build(2, {Voxel{1, 1, 1}});
-  ASSERT_EQ(NodesOf(corner), std::vector<uint8_t>{0x80});
+  const Bvo corner = BuildBvo(2, {Voxel{1, 1, 1}});
+  ASSERT_EQ(NodeBytesOf(corner), std::vector<uint8_t>{0x80});
   ExpectRoundTrip(corner);
   // Root 0x80 at R = 2 codes seven decisions; root 0x01 codes eight. Both fit in the 4 flushed bytes.
-  EXPECT_EQ(EncodeCmBvo(NodesOf(corner), 1).size(), 4u);
+  EXPECT_EQ(EncodeCmBvo(NodeBytesOf(corner), 1).size(), 4u);
 }
 
 }  // namespace
