@@ -3,14 +3,14 @@
 // resolution and a voxel set; building the octree (Bvo::FromVoxels), encoding it in cm through the whole
 // container (codec/encoders/octree_image_encoder.h) and decoding it must give back exactly the same octree.
 // Each limit is then set one below what this octree needs (nodes, voxels, memory, depth), and the decoder
-// must refuse it with LimitExceeded. In cm the memory an octree needs is the most of its node bytes plus 16
-// bytes a voxel (the BVO chunk's budget) and the scratch memory of its largest level
-// (decoder/cm_octree_coder.h CmScratchBytes, which the cm decoder checks at each level boundary). And the cm
-// payload itself (decoder/cm_bvo_decoder.h DecodeCmBvo): one byte short or cut to half is Truncated, one byte
-// longer Corrupt, whole it decodes to the node bytes. Input: bytes 0-1 (big endian) R - 1, then 6 bytes per
-// voxel, x, y and z big endian, each taken modulo R (as afx_roundtrip_fuzzer's). Seeds: fuzz/make_seeds, the
-// voxels of every bitstreams/**/*.oic octree (about 1024 of them). Build: see fuzz/decode_fuzzer.cc or
-// scripts/fuzz. Run:
+// must refuse it with LimitExceeded. In cm the memory an octree needs is its node bytes plus 16 bytes a voxel
+// (the BVO chunk's budget), plus, for a non-empty octree, the model's tables (CmModelBytes) and the scratch
+// memory of its largest level (CmScratchBytes, decoder/cm_octree_coder.h), which the cm decoder checks
+// against what the chunk's budget leaves. And the cm payload itself (decoder/cm_bvo_decoder.h DecodeCmBvo):
+// one byte short or cut to half is Truncated, one byte longer Corrupt, whole it decodes to the node bytes.
+// Input: bytes 0-1 (big endian) R - 1, then 6 bytes per voxel, x, y and z big endian, each taken modulo R (as
+// afx_roundtrip_fuzzer's). Seeds: fuzz/make_seeds, the voxels of every bitstreams/**/*.oic octree (about 1024
+// of them). Build: see fuzz/decode_fuzzer.cc or scripts/fuzz. Run:
 //   build-fuzz/fuzz/cm_roundtrip_fuzzer -max_total_time=60 -timeout=5 -malloc_limit_mb=128 CORPUS_DIR
 #include <algorithm>
 #include <cstddef>
@@ -44,7 +44,9 @@ oic::DecodeLimits ExactLimits(const oic::Bvo& bvo) {
   oic::DecodeLimits limits = oic::fuzz::Limits();
   limits.max_nodes = bvo.node_count();
   limits.max_voxels = bvo.voxel_count();
-  limits.max_memory_bytes = std::max(bvo.node_count() + 16 * bvo.voxel_count(), CmScratchNeed(bvo));
+  limits.max_memory_bytes = bvo.node_count() + 16 * bvo.voxel_count();
+  if (bvo.node_count() > 0)
+    limits.max_memory_bytes += oic::CmModelBytes(bvo.node_count()) + CmScratchNeed(bvo);
   limits.max_depth = bvo.depth();
   return limits;
 }
