@@ -54,7 +54,7 @@ inline size_t Slot(uint64_t context, uint64_t model, int bits) {
 
 // How much a model's slot has seen: 0 (never), 1 (1-3 times), 2 (4-15), 3 (16 or more).
 inline int Confidence(uint32_t entry) {
-  const uint32_t count = entry & 1023u;
+  const uint32_t count = CmBitModels::Count(entry);
   return count == 0 ? 0 : (count < 4 ? 1 : (count < 16 ? 2 : 3));
 }
 
@@ -140,23 +140,23 @@ CmChildNeighbourhood CmModel::Canonical(const CmChildNeighbourhood& n) {
   return canonical;
 }
 
-int CmModel::Predict(const CmChildNeighbourhood& hood, int child, int partial, int levels_below) {
+int CmModel::Predict(const CmChildNeighbourhood& hood, int partial, int levels_below) {
   const CmChildNeighbourhood n = Canonical(hood);
   const uint64_t known = n.known_occupied, unknown = n.unknown, nodes = n.nodes;
+  const uint64_t lb = static_cast<uint64_t>(levels_below);
+  // Model 1 first: where it is sure, its probability is the prediction and nothing else is computed.
+  slots_[1] = &tables_[1].at(Slot(known | (unknown << 27) | (lb << 54), 1, bits_[1]));
+  const int p1 = CmBitModels::P12(*slots_[1]);
+  sure_ = CmBitModels::Count(*slots_[1]) >= kCmSureCount && (p1 < kCmSure || p1 > 4095 - kCmSure);
+  if (sure_) return p1 < 1 ? 1 : p1;  // P12 is at most 4095
+
   const uint32_t fk = FaceBits(n.known_occupied);
   const uint32_t fu = FaceBits(n.unknown);
   const uint64_t faces = fk | (fu << 6);
-  const uint64_t lb = static_cast<uint64_t>(levels_below);
-  const uint64_t coded = static_cast<uint64_t>(partial) | (static_cast<uint64_t>(child) << 8);
-  // Model 1 first: where it is sure, its probability is the prediction.
-  const uint64_t sure_context = known | (unknown << 27) | (lb << 54);
-  slots_[1] = &tables_[1].at(Slot(sure_context, 1, bits_[1]));
-  const int p1 = CmBitModels::P12(*slots_[1]);
-  sure_ = (*slots_[1] & 1023u) >= kCmSureCount && (p1 < kCmSure || p1 > 4095 - kCmSure);
-  if (sure_) return p1 < 1 ? 1 : p1;  // P12 is at most 4095
+  const uint64_t coded = static_cast<uint64_t>(partial) | (static_cast<uint64_t>(n.child) << 8);
   const std::array<uint64_t, kCmModels> contexts = {
       faces | (lb << 12),
-      sure_context,
+      0,  // model 1's slot is already found
       nodes | (faces << 27) | (lb << 39),
       coded | (lb << 11) | (static_cast<uint64_t>(CmPopcount(n.nodes)) << 13),
       (known & 0x1FF) | ((unknown & 0x1FF) << 9) | (uint64_t{fk} << 18) | (lb << 24),
@@ -166,7 +166,7 @@ int CmModel::Predict(const CmChildNeighbourhood& hood, int child, int partial, i
       (Reflect4(n.known_block, n.child) * kCmBlockMultiplier) ^ Reflect4(n.unknown_block, n.child),
   };
   for (size_t i = 0; i < kCmModels; ++i) {
-    slots_[i] = &tables_[i].at(Slot(contexts[i], i, bits_[i]));
+    if (i != 1) slots_[i] = &tables_[i].at(Slot(contexts[i], i, bits_[i]));
     inputs_[i] = logistic_.Stretch(CmBitModels::P12(*slots_[i]));
   }
   inputs_[kCmModels] = kCmBiasInput;

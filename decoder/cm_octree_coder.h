@@ -63,9 +63,9 @@ class CmModel {
   // Each model's table has min(kCmModelBits[i], max(kCmMinModelBits, ceil(log2(node_count)) + 5)) index bits:
   // a small octree gets small tables.
   explicit CmModel(uint64_t node_count);
-  // The probability (of a 1, in [1, 4095] / 4096) of the child bit; `partial` holds the node's bits coded so
-  // far, `child` the bit's index, `levels_below` min(3, depth - 1 - level).
-  int Predict(const CmChildNeighbourhood& n, int child, int partial, int levels_below);
+  // The probability (of a 1, in [1, 4095] / 4096) of child n.child's bit; `partial` holds the node's bits
+  // coded so far, `levels_below` min(3, depth - 1 - level).
+  int Predict(const CmChildNeighbourhood& n, int partial, int levels_below);
   void Update(int bit);
 
  private:
@@ -167,7 +167,7 @@ constexpr uint32_t Inner27(uint64_t m) {
 // Codes (Io::kDecoding false: reads `nodes`, all node_count of them) or decodes (true: appends to `nodes`)
 // the node bytes of an octree of `depth` levels. Io has int Code(int bit, int p): the encoder codes `bit`
 // and returns it, the decoder returns the bit it decodes; and bool Failed(): the stream has run out (checked
-// once per node, so garbage stops early). The decoder's level checks: a level has no more nodes than
+// once per parent node, so garbage stops early). The decoder's level checks: a level has no more nodes than
 // voxel_count nor than the nodes left of node_count (Corrupt), the scratch memory fits limits
 // (LimitExceeded), the levels hold exactly node_count nodes (Corrupt).
 template <class Io>
@@ -182,8 +182,8 @@ Status CodeCmOctree(Io& io, std::vector<uint8_t>& nodes, int depth, uint64_t nod
                          limits.max_memory_bytes, " bytes");
   }
   CmModel model(node_count);
-  // Level `level`'s neighbour indices (27 per node, -1 for none) and, for the level above, each node's first
-  // child.
+  // The neighbour indices (27 per node, -1 for none) of the level above and of this level, and the index of
+  // each node of the level above's first child (filled at the level boundary).
   std::vector<int32_t> parent_neighbours(27, -1);
   parent_neighbours[13] = 0;
   std::vector<int32_t> neighbours;
@@ -201,14 +201,6 @@ Status CodeCmOctree(Io& io, std::vector<uint8_t>& nodes, int depth, uint64_t nod
       return LimitExceeded("cm BVO: level ", level, " of ", level_count,
                            " nodes needs more scratch memory than is left of the limit of ",
                            limits.max_memory_bytes, " bytes");
-    }
-    first_child.assign(static_cast<size_t>(parent_count), 0);
-    {
-      uint32_t next = 0;
-      for (uint64_t p = 0; p < parent_count; ++p) {
-        first_child[p] = next;
-        next += static_cast<uint32_t>(CmPopcount(nodes[parent_begin + p]));
-      }
     }
     neighbours.assign(keep_neighbours ? static_cast<size_t>(level_count) * 27 : 0, -1);
     const uint8_t* level_bytes = nullptr;
@@ -275,7 +267,7 @@ Status CodeCmOctree(Io& io, std::vector<uint8_t>& nodes, int depth, uint64_t nod
             hood.known_occupied = Reflect3(Inner27(known >> shift), c);
             hood.unknown = Reflect3(Inner27(unknown >> shift), c) & ~(1u << 13);
             hood.nodes = Reflect3(occupied, c);
-            const int probability = model.Predict(hood, c, byte, levels_below);
+            const int probability = model.Predict(hood, byte, levels_below);
             bit = io.Code((actual >> c) & 1, probability);
             model.Update(bit);
           }
@@ -289,10 +281,14 @@ Status CodeCmOctree(Io& io, std::vector<uint8_t>& nodes, int depth, uint64_t nod
         if constexpr (Io::kDecoding) nodes.push_back(static_cast<uint8_t>(byte));
       }
     }
-    // The level boundary: the next level's size, checked before any of it is coded.
+    // The level boundary: the next level's size, checked before any of it is coded, and where each of this
+    // level's nodes has its first child there.
+    first_child.resize(static_cast<size_t>(level_count));
     uint64_t next = 0;
-    for (uint64_t j = 0; j < level_count; ++j)
+    for (uint64_t j = 0; j < level_count; ++j) {
+      first_child[j] = static_cast<uint32_t>(next);
       next += static_cast<uint64_t>(CmPopcount(nodes[level_begin + j]));
+    }
     if (level + 1 < depth) {
       if (next > voxel_count) {
         return Corrupt("cm BVO: level ", level + 1, " has ", next, " nodes, more than the ", voxel_count,
